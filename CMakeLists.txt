@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.22)
+project(seekd VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+option(SEEKD_BUILD_TESTS "Build the tests" ON)
+option(SEEKD_BUILD_BENCH "Build the Google Benchmark targets" ON)
+
+# Tests and experiments read the reference homes from the shared folder beside the repository.
+set(SEEKD_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data"
+    CACHE PATH "Folder with the reference maps, annotations and scenarios")
+
+find_package(Threads REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(OpenCVParts REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Warnings apply to our own targets only.
+add_library(seekd_warnings INTERFACE)
+target_compile_options(seekd_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+add_subdirectory(core)
+add_subdirectory(proto)
+add_subdirectory(maps)
+add_subdirectory(storage)
+add_subdirectory(server)
+add_subdirectory(client)
+
+if(SEEKD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

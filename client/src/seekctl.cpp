@@ -1,0 +1,431 @@
+#include "seekctl.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "seekd/v1/locations.grpc.pb.h"
+#include "seekd/v1/maps.grpc.pb.h"
+#include "seekd/v1/objects.grpc.pb.h"
+#include "table.hpp"
+
+namespace seekd::client {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string CodeName(grpc::StatusCode code) {
+  static const char* kNames[] = {"OK", "CANCELLED", "UNKNOWN", "INVALID_ARGUMENT",
+                                 "DEADLINE_EXCEEDED", "NOT_FOUND", "ALREADY_EXISTS",
+                                 "PERMISSION_DENIED", "RESOURCE_EXHAUSTED", "FAILED_PRECONDITION",
+                                 "ABORTED", "OUT_OF_RANGE", "UNIMPLEMENTED", "INTERNAL",
+                                 "UNAVAILABLE", "DATA_LOSS", "UNAUTHENTICATED"};
+  const int i = static_cast<int>(code);
+  return i >= 0 && i < 17 ? kNames[i] : "UNKNOWN";
+}
+
+// Prints the failure and returns the exit code: 1 for a server's refusal, 3 when unreachable.
+int Fail(const grpc::Status& status, const std::string& server) {
+  if (status.error_code() == grpc::StatusCode::UNAVAILABLE) {
+    std::cerr << "seekctl: cannot reach seekd at " << server << ": " << status.error_message()
+              << "\n";
+    return 3;
+  }
+  std::cerr << "seekctl: " << CodeName(status.error_code()) << ": " << status.error_message()
+            << "\n";
+  return 1;
+}
+
+bool ReadFile(const std::string& path, std::string* out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    std::cerr << "seekctl: cannot read '" << path << "'\n";
+    return false;
+  }
+  std::ostringstream s;
+  s << in.rdbuf();
+  *out = s.str();
+  return true;
+}
+
+std::string CategoryWord(v1::PriorCategory c) {
+  switch (c) {
+    case v1::GUARANTEED: return "guaranteed";
+    case v1::LIKELY: return "likely";
+    case v1::UNLIKELY: return "unlikely";
+    case v1::IMPOSSIBLE: return "impossible";
+    default: return "-";
+  }
+}
+
+std::string PriorsText(const v1::Location& l) {
+  std::map<std::string, v1::PriorCategory> sorted(l.priors().begin(), l.priors().end());
+  std::string out;
+  for (const auto& [object, category] : sorted) {
+    if (!out.empty()) out += ", ";
+    out += object + "=" + CategoryWord(category);
+  }
+  return out.empty() ? "-" : out;
+}
+
+std::string BoundsText(const v1::Location& l) {
+  if (l.polygon_size() == 0) return "-";
+  double x0 = l.polygon(0).x(), x1 = x0, y0 = l.polygon(0).y(), y1 = y0;
+  for (const auto& p : l.polygon()) {
+    x0 = std::min(x0, p.x());
+    x1 = std::max(x1, p.x());
+    y0 = std::min(y0, p.y());
+    y1 = std::max(y1, p.y());
+  }
+  return "[" + Fixed(x0, 2) + ", " + Fixed(y0, 2) + "]-[" + Fixed(x1, 2) + ", " + Fixed(y1, 2) + "]";
+}
+
+void PrintMaps(const std::vector<v1::Map>& maps) {
+  Table t({"ID", "NAME", "SIZE (cells)", "RESOLUTION (m)", "SIZE (m)", "FREE", "OCCUPIED",
+           "UNKNOWN", "LOCATIONS"});
+  for (const auto& m : maps) {
+    t.AddRow({m.id(), m.name(), std::to_string(m.width()) + " x " + std::to_string(m.height()),
+              Fixed(m.resolution(), 3),
+              Fixed(m.width() * m.resolution(), 2) + " x " + Fixed(m.height() * m.resolution(), 2),
+              std::to_string(m.free_cells()), std::to_string(m.occupied_cells()),
+              std::to_string(m.unknown_cells()), std::to_string(m.location_count())});
+  }
+  t.Print(std::cout);
+}
+
+void PrintLocations(const std::vector<v1::Location>& locations) {
+  Table t({"ID", "NAME", "VERTICES", "BOUNDS (m)", "HEIGHT (m)", "PRIORS"});
+  for (const auto& l : locations) {
+    t.AddRow({l.id(), l.name(), std::to_string(l.polygon_size()), BoundsText(l),
+              Fixed(l.height_m(), 2), PriorsText(l)});
+  }
+  t.Print(std::cout);
+}
+
+}  // namespace
+
+std::shared_ptr<grpc::Channel> Seekctl::Channel() {
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(80 << 20);
+  args.SetMaxSendMessageSize(80 << 20);
+  return grpc::CreateCustomChannel(server_, grpc::InsecureChannelCredentials(), args);
+}
+
+int Seekctl::Run() {
+  if (!command_) {
+    std::cerr << "seekctl: name a command; see seekctl --help\n";
+    return 2;
+  }
+  return command_();
+}
+
+void Seekctl::Register(CLI::App& app) {
+  app.add_option("--server", server_, "seekd address, host:port")->capture_default_str();
+  app.add_option("--timeout", timeout_s_, "Deadline per call, seconds")->capture_default_str();
+  app.require_subcommand(1);
+
+  auto context = [this]() {
+    auto ctx = std::make_unique<grpc::ClientContext>();
+    ctx->set_deadline(std::chrono::system_clock::now() +
+                      std::chrono::milliseconds(static_cast<long>(timeout_s_ * 1000)));
+    return ctx;
+  };
+
+  // ---- map ----
+  CLI::App* map = app.add_subcommand("map", "Maps (homes as occupancy grids)");
+  map->require_subcommand(1);
+
+  CLI::App* map_import = map->add_subcommand("import", "Import a ROS map_server YAML + image");
+  map_import->add_option("name", name_, "Name for the map")->required();
+  map_import->add_option("yaml", file_, "The map_server YAML file")->required()->check(CLI::ExistingFile);
+  map_import->add_option("--image", image_, "The PGM/PNG image (default: the YAML's 'image', "
+                                            "relative to the YAML file)");
+  map_import->callback([this, context] {
+    command_ = [this, context] {
+      v1::ImportMapRequest request;
+      request.set_name(name_);
+      if (!ReadFile(file_, request.mutable_yaml())) return 2;
+      std::string image = image_;
+      if (image.empty()) {
+        try {
+          image = YAML::Load(request.yaml())["image"].as<std::string>("");
+        } catch (const YAML::Exception&) {
+        }
+        if (image.empty()) {
+          std::cerr << "seekctl: the YAML names no image; pass --image\n";
+          return 2;
+        }
+        if (fs::path(image).is_relative()) image = (fs::path(file_).parent_path() / image).string();
+      }
+      if (!ReadFile(image, request.mutable_image_data())) return 2;
+      v1::Map response;
+      auto status = v1::MapService::NewStub(Channel())->ImportMap(context().get(), request, &response);
+      if (!status.ok()) return Fail(status, server_);
+      PrintMaps({response});
+      return 0;
+    };
+  });
+
+  CLI::App* map_list = map->add_subcommand("list", "List maps");
+  map_list->callback([this, context] {
+    command_ = [this, context] {
+      auto stub = v1::MapService::NewStub(Channel());
+      std::vector<v1::Map> all;
+      v1::ListMapsRequest request;
+      do {
+        v1::ListMapsResponse response;
+        auto status = stub->ListMaps(context().get(), request, &response);
+        if (!status.ok()) return Fail(status, server_);
+        all.insert(all.end(), response.maps().begin(), response.maps().end());
+        request.set_page_token(response.next_page_token());
+      } while (!request.page_token().empty());
+      PrintMaps(all);
+      return 0;
+    };
+  });
+
+  CLI::App* map_show = map->add_subcommand("show", "Show a map, its locations and their priors");
+  map_show->add_option("map", map_, "Map id or name")->required();
+  map_show->callback([this, context] {
+    command_ = [this, context] {
+      v1::GetMapRequest request;
+      request.set_map(map_);
+      v1::Map m;
+      auto status = v1::MapService::NewStub(Channel())->GetMap(context().get(), request, &m);
+      if (!status.ok()) return Fail(status, server_);
+      std::cout << "map " << m.id() << " '" << m.name() << "': " << m.width() << " x "
+                << m.height() << " cells at " << m.resolution() << " m (" 
+                << Fixed(m.width() * m.resolution(), 2) << " x "
+                << Fixed(m.height() * m.resolution(), 2) << " m), origin (" << m.origin().x()
+                << ", " << m.origin().y() << ", " << m.origin().yaw() << "), mode " << m.mode()
+                << "\n  cells: " << m.free_cells() << " free, " << m.occupied_cells()
+                << " occupied, " << m.unknown_cells() << " unknown\n\n";
+      auto stub = v1::LocationService::NewStub(Channel());
+      std::vector<v1::Location> all;
+      v1::ListLocationsRequest list;
+      list.set_map(m.id());
+      do {
+        v1::ListLocationsResponse response;
+        status = stub->ListLocations(context().get(), list, &response);
+        if (!status.ok()) return Fail(status, server_);
+        all.insert(all.end(), response.locations().begin(), response.locations().end());
+        list.set_page_token(response.next_page_token());
+      } while (!list.page_token().empty());
+      std::cout << all.size() << " location(s):\n";
+      PrintLocations(all);
+      return 0;
+    };
+  });
+
+  CLI::App* map_delete = map->add_subcommand("delete", "Delete a map");
+  map_delete->add_option("map", map_, "Map id or name")->required();
+  map_delete->add_flag("--force", force_, "Also delete the map's locations");
+  map_delete->callback([this, context] {
+    command_ = [this, context] {
+      v1::DeleteMapRequest request;
+      request.set_map(map_);
+      request.set_force(force_);
+      v1::DeleteMapResponse response;
+      auto status = v1::MapService::NewStub(Channel())->DeleteMap(context().get(), request, &response);
+      if (!status.ok()) return Fail(status, server_);
+      std::cout << "deleted map '" << map_ << "' and " << response.deleted_locations()
+                << " location(s)\n";
+      return 0;
+    };
+  });
+
+  // ---- location ----
+  CLI::App* location = app.add_subcommand("location", "Locations (furniture polygons)");
+  location->require_subcommand(1);
+
+  CLI::App* loc_import = location->add_subcommand("import", "Import a GeoJSON FeatureCollection");
+  loc_import->add_option("map", map_, "Map id or name")->required();
+  loc_import->add_option("file", file_, "GeoJSON file")->required()->check(CLI::ExistingFile);
+  loc_import->add_flag("--replace", replace_, "Replace the map's existing locations");
+  loc_import->callback([this, context] {
+    command_ = [this, context] {
+      v1::ImportLocationsRequest request;
+      request.set_map(map_);
+      request.set_replace_existing(replace_);
+      if (!ReadFile(file_, request.mutable_geojson())) return 2;
+      v1::ImportLocationsResponse response;
+      auto status =
+          v1::LocationService::NewStub(Channel())->ImportLocations(context().get(), request, &response);
+      if (!status.ok()) return Fail(status, server_);
+      PrintLocations({response.locations().begin(), response.locations().end()});
+      if (response.created_objects_size() > 0) {
+        std::cout << "created objects:";
+        for (const auto& o : response.created_objects()) std::cout << " " << o;
+        std::cout << "\n";
+      }
+      return 0;
+    };
+  });
+
+  CLI::App* loc_export = location->add_subcommand("export", "Export a map's locations as GeoJSON");
+  loc_export->add_option("map", map_, "Map id or name")->required();
+  loc_export->add_option("-o,--output", output_, "File to write (default: standard output)");
+  loc_export->callback([this, context] {
+    command_ = [this, context] {
+      v1::ExportLocationsRequest request;
+      request.set_map(map_);
+      v1::ExportLocationsResponse response;
+      auto status =
+          v1::LocationService::NewStub(Channel())->ExportLocations(context().get(), request, &response);
+      if (!status.ok()) return Fail(status, server_);
+      if (output_.empty()) {
+        std::cout << response.geojson();
+      } else {
+        std::ofstream out(output_, std::ios::binary);
+        out << response.geojson();
+        if (!out) {
+          std::cerr << "seekctl: cannot write '" << output_ << "'\n";
+          return 2;
+        }
+      }
+      return 0;
+    };
+  });
+
+  CLI::App* loc_list = location->add_subcommand("list", "List a map's locations");
+  loc_list->add_option("map", map_, "Map id or name")->required();
+  loc_list->callback([this, context] {
+    command_ = [this, context] {
+      auto stub = v1::LocationService::NewStub(Channel());
+      std::vector<v1::Location> all;
+      v1::ListLocationsRequest request;
+      request.set_map(map_);
+      do {
+        v1::ListLocationsResponse response;
+        auto status = stub->ListLocations(context().get(), request, &response);
+        if (!status.ok()) return Fail(status, server_);
+        all.insert(all.end(), response.locations().begin(), response.locations().end());
+        request.set_page_token(response.next_page_token());
+      } while (!request.page_token().empty());
+      PrintLocations(all);
+      return 0;
+    };
+  });
+
+  CLI::App* loc_show = location->add_subcommand("show", "Show one location with its vertices");
+  loc_show->add_option("id", id_, "Location id, e.g. loc-3")->required();
+  loc_show->callback([this, context] {
+    command_ = [this, context] {
+      v1::GetLocationRequest request;
+      request.set_id(id_);
+      v1::Location l;
+      auto status = v1::LocationService::NewStub(Channel())->GetLocation(context().get(), request, &l);
+      if (!status.ok()) return Fail(status, server_);
+      PrintLocations({l});
+      std::cout << "\nvertices (m):\n";
+      Table t({"#", "X", "Y"});
+      for (int i = 0; i < l.polygon_size(); ++i) {
+        t.AddRow({std::to_string(i), Fixed(l.polygon(i).x(), 3), Fixed(l.polygon(i).y(), 3)});
+      }
+      t.Print(std::cout);
+      return 0;
+    };
+  });
+
+  CLI::App* loc_delete = location->add_subcommand("delete", "Delete a location and its priors");
+  loc_delete->add_option("id", id_, "Location id")->required();
+  loc_delete->callback([this, context] {
+    command_ = [this, context] {
+      v1::DeleteLocationRequest request;
+      request.set_id(id_);
+      v1::DeleteLocationResponse response;
+      auto status =
+          v1::LocationService::NewStub(Channel())->DeleteLocation(context().get(), request, &response);
+      if (!status.ok()) return Fail(status, server_);
+      std::cout << "deleted location " << id_ << "\n";
+      return 0;
+    };
+  });
+
+  // ---- object ----
+  CLI::App* object = app.add_subcommand("object", "Objects that can be searched for");
+  object->require_subcommand(1);
+  CLI::App* obj_list = object->add_subcommand("list", "List objects");
+  obj_list->callback([this, context] {
+    command_ = [this, context] {
+      auto stub = v1::ObjectService::NewStub(Channel());
+      Table t({"ID", "NAME"});
+      v1::ListObjectsRequest request;
+      do {
+        v1::ListObjectsResponse response;
+        auto status = stub->ListObjects(context().get(), request, &response);
+        if (!status.ok()) return Fail(status, server_);
+        for (const auto& o : response.objects()) t.AddRow({o.id(), o.name()});
+        request.set_page_token(response.next_page_token());
+      } while (!request.page_token().empty());
+      t.Print(std::cout);
+      return 0;
+    };
+  });
+  CLI::App* obj_create = object->add_subcommand("create", "Create an object");
+  obj_create->add_option("name", name_, "Object name (lower case)")->required();
+  obj_create->callback([this, context] {
+    command_ = [this, context] {
+      v1::CreateObjectRequest request;
+      request.set_name(name_);
+      v1::Object o;
+      auto status = v1::ObjectService::NewStub(Channel())->CreateObject(context().get(), request, &o);
+      if (!status.ok()) return Fail(status, server_);
+      std::cout << "created object " << o.id() << " '" << o.name() << "'\n";
+      return 0;
+    };
+  });
+
+  // ---- prior ----
+  CLI::App* prior = app.add_subcommand("prior", "Object priors per location");
+  prior->require_subcommand(1);
+  CLI::App* prior_set = prior->add_subcommand("set", "Set (or with 'none', clear) one prior");
+  prior_set->add_option("location", location_, "Location id")->required();
+  prior_set->add_option("object", object_, "Object name or id")->required();
+  prior_set->add_option("category", category_, "guaranteed, likely, unlikely, impossible or none")
+      ->required()
+      ->check(CLI::IsMember({"guaranteed", "likely", "unlikely", "impossible", "none"}));
+  prior_set->callback([this, context] {
+    command_ = [this, context] {
+      v1::SetPriorRequest request;
+      request.set_location_id(location_);
+      request.set_object(object_);
+      const std::map<std::string, v1::PriorCategory> words = {
+          {"guaranteed", v1::GUARANTEED}, {"likely", v1::LIKELY}, {"unlikely", v1::UNLIKELY},
+          {"impossible", v1::IMPOSSIBLE}, {"none", v1::PRIOR_CATEGORY_UNSPECIFIED}};
+      request.set_category(words.at(category_));
+      v1::Prior p;
+      auto status = v1::ObjectService::NewStub(Channel())->SetPrior(context().get(), request, &p);
+      if (!status.ok()) return Fail(status, server_);
+      std::cout << p.location_name() << " (" << p.location_id() << "): " << p.object() << " = "
+                << CategoryWord(p.category()) << "\n";
+      return 0;
+    };
+  });
+  CLI::App* prior_list = prior->add_subcommand("list", "List priors, by location and/or object");
+  prior_list->add_option("--location", location_, "Location id");
+  prior_list->add_option("--object", object_, "Object name or id");
+  prior_list->callback([this, context] {
+    command_ = [this, context] {
+      v1::GetPriorsRequest request;
+      request.set_location_id(location_);
+      request.set_object(object_);
+      v1::GetPriorsResponse response;
+      auto status = v1::ObjectService::NewStub(Channel())->GetPriors(context().get(), request, &response);
+      if (!status.ok()) return Fail(status, server_);
+      Table t({"MAP", "LOCATION", "NAME", "OBJECT", "CATEGORY"});
+      for (const auto& p : response.priors()) {
+        t.AddRow({p.map_id(), p.location_id(), p.location_name(), p.object(),
+                  CategoryWord(p.category())});
+      }
+      t.Print(std::cout);
+      return 0;
+    };
+  });
+}
+
+}  // namespace seekd::client

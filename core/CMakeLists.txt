@@ -1,0 +1,3 @@
+add_library(seekd_core INTERFACE)
+target_include_directories(seekd_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(seekd_core INTERFACE cxx_std_20)

@@ -1,0 +1,9 @@
+add_library(seekd_maps
+  src/occupancy_grid.cpp
+  src/polygon.cpp
+  src/geojson.cpp
+)
+target_include_directories(seekd_maps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(seekd_maps
+  PUBLIC seekd_core Eigen3::Eigen
+  PRIVATE seekd_warnings OpenCV::imgcodecs yaml-cpp nlohmann_json::nlohmann_json)

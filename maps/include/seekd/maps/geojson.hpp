@@ -1,0 +1,37 @@
+#pragma once
+// Furniture annotations as GeoJSON: a FeatureCollection of Polygon features whose properties
+// are {"name": str, "height_m": number, "priors": {object: category}}, coordinates in metres
+// in the map frame.
+
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "seekd/core/prior.hpp"
+#include "seekd/core/status.hpp"
+#include "seekd/maps/polygon.hpp"
+
+namespace seekd::maps {
+
+struct LocationSpec {
+  std::string name;
+  Polygon polygon;       // normalised: not closed
+  double height_m = 0;   // m
+  std::map<std::string, PriorCategory> priors;  // object name -> category
+
+  bool operator==(const LocationSpec&) const = default;
+};
+
+// Checks one location: its name, polygon (on `grid` when given), height and priors.
+[[nodiscard]] Status ValidateLocationSpec(const LocationSpec& spec, const GridInfo* grid);
+
+// Parses and validates every feature. INVALID_ARGUMENT naming the first bad feature by index
+// and name ("feature 2 ('bar'): polygon is self-intersecting ...") or a duplicate name.
+[[nodiscard]] Result<std::vector<LocationSpec>> ParseLocationsGeoJson(std::string_view text,
+                                                                      const GridInfo* grid);
+
+// Writes a FeatureCollection that ParseLocationsGeoJson reads back to equal specs.
+std::string WriteLocationsGeoJson(std::string_view map_name, const std::vector<LocationSpec>& specs);
+
+}  // namespace seekd::maps

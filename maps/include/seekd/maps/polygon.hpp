@@ -1,0 +1,51 @@
+#pragma once
+// Polygons in the map frame (metres): validation, area, centroid, containment, distance.
+
+#include <random>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "seekd/core/status.hpp"
+#include "seekd/maps/occupancy_grid.hpp"
+
+namespace seekd::maps {
+
+// Vertices in order, not closed: the first vertex is not repeated at the end.
+using Polygon = std::vector<Eigen::Vector2d>;
+
+// Removes a closing vertex equal to the first and consecutive duplicate vertices.
+Polygon Normalised(Polygon polygon);
+
+// Checks a normalised polygon: at least 3 distinct vertices, finite coordinates, non-zero area,
+// no two edges crossing or touching except neighbours at their shared vertex, and (when `grid`
+// is given) every vertex on the map. INVALID_ARGUMENT with the reason otherwise.
+[[nodiscard]] Status ValidatePolygon(const Polygon& polygon, const GridInfo* grid = nullptr);
+
+// Signed area by the shoelace formula, m^2: positive for counter-clockwise vertices.
+double SignedArea(const Polygon& polygon);
+
+// Exact area centroid (shoelace), m. The polygon must have non-zero area.
+Eigen::Vector2d Centroid(const Polygon& polygon);
+
+// The paper's centroid: the mean of `samples` uniform points in the bounding box that pass the
+// even-odd test. Deterministic for a given generator state. Returns the vertex mean if no sample
+// lands inside.
+Eigen::Vector2d MonteCarloCentroid(const Polygon& polygon, int samples, std::mt19937_64& rng);
+
+// Even-odd (horizontal ray) test. Points exactly on an edge may fall either way.
+bool ContainsEvenOdd(const Polygon& polygon, const Eigen::Vector2d& p);
+
+// Distance from p to the segment [v, w] by projection clamped to the segment (eqs. 2.3-2.4), m.
+double PointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& v,
+                            const Eigen::Vector2d& w);
+
+// Distance from p to the polygon's boundary: the minimum over all edges, m. (The paper's
+// algorithm 2.1 returns after the first edge; this does not.)
+double PointPolygonDistance(const Polygon& polygon, const Eigen::Vector2d& p);
+
+// True when the closed segments [a, b] and [c, d] share at least one point.
+bool SegmentsIntersect(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                       const Eigen::Vector2d& c, const Eigen::Vector2d& d);
+
+}  // namespace seekd::maps

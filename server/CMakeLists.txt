@@ -1,0 +1,17 @@
+add_library(seekd_server
+  src/server.cpp
+  src/config.cpp
+  src/status_mapping.cpp
+  src/to_proto.cpp
+  src/from_proto.cpp
+  src/map_service.cpp
+  src/location_service.cpp
+  src/object_service.cpp
+)
+target_include_directories(seekd_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(seekd_server
+  PUBLIC seekd_core seekd_maps seekd_storage seekd_proto
+  PRIVATE seekd_warnings gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog yaml-cpp)
+
+add_executable(seekd src/main.cpp)
+target_link_libraries(seekd PRIVATE seekd_server seekd_warnings spdlog::spdlog CLI11::CLI11)

@@ -1,0 +1,22 @@
+#pragma once
+// seekd's configuration file (YAML). Command-line flags override what it sets.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "seekd/core/status.hpp"
+
+namespace seekd::server {
+
+struct FileConfig {
+  std::optional<std::string> listen;
+  std::optional<std::string> db;
+  std::optional<std::string> log_level;
+};
+
+// INVALID_ARGUMENT for a file that does not parse or has a key seekd does not know; NOT_FOUND
+// when the file is missing.
+[[nodiscard]] Result<FileConfig> LoadConfig(const std::filesystem::path& path);
+
+}  // namespace seekd::server

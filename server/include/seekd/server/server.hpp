@@ -1,0 +1,46 @@
+#pragma once
+// The seekd gRPC server: storage, services, reflection and health in one object.
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "seekd/core/status.hpp"
+#include "seekd/maps/occupancy_grid.hpp"
+
+namespace seekd::server {
+
+struct ServerOptions {
+  // host:port; port 0 picks a free one (see Server::port()).
+  std::string listen = "127.0.0.1:50051";
+  std::filesystem::path db_path = "var/seekd.db";
+  maps::ImportLimits import_limits;
+  // Largest request the server accepts, bytes (a map image travels in one message).
+  int max_message_bytes = 80 << 20;
+};
+
+class Server {
+ public:
+  // Opens the database (applying migrations), registers the services and starts listening.
+  // UNAVAILABLE when the database cannot be opened or the address cannot be bound.
+  [[nodiscard]] static Result<std::unique_ptr<Server>> Start(const ServerOptions& options);
+  ~Server();
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+
+  // The port bound, useful with port 0.
+  int port() const;
+  // Stops accepting calls, lets in-flight calls finish until the deadline, then closes the
+  // database. Safe to call more than once.
+  void Shutdown(std::chrono::milliseconds grace = std::chrono::seconds(5));
+  // Blocks until Shutdown.
+  void Wait();
+
+ private:
+  struct Impl;
+  explicit Server(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace seekd::server

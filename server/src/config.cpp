@@ -1,0 +1,41 @@
+#include "seekd/server/config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+namespace seekd::server {
+
+Result<FileConfig> LoadConfig(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) {
+    return Status::NotFound("config file '" + path.string() + "' does not exist");
+  }
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path.string());
+  } catch (const YAML::Exception& e) {
+    return Status::InvalidArgument("config file '" + path.string() + "' does not parse: " + e.what());
+  }
+  FileConfig config;
+  if (root.IsNull()) return config;
+  if (!root.IsMap()) {
+    return Status::InvalidArgument("config file '" + path.string() + "' must be a YAML mapping");
+  }
+  for (const auto& entry : root) {
+    const std::string key = entry.first.as<std::string>();
+    std::optional<std::string>* field = nullptr;
+    if (key == "listen") field = &config.listen;
+    else if (key == "db") field = &config.db;
+    else if (key == "log_level") field = &config.log_level;
+    else {
+      return Status::InvalidArgument("config file '" + path.string() + "': unknown key '" + key +
+                                     "' (known: listen, db, log_level)");
+    }
+    if (!entry.second.IsScalar()) {
+      return Status::InvalidArgument("config file '" + path.string() + "': '" + key +
+                                     "' must be a string");
+    }
+    *field = entry.second.as<std::string>();
+  }
+  return config;
+}
+
+}  // namespace seekd::server

@@ -1,0 +1,31 @@
+#pragma once
+// Conversions between the API's messages and seekd's domain types: to_proto.cpp one way,
+// from_proto.cpp the other.
+
+#include <optional>
+
+#include "seekd/core/status.hpp"
+#include "seekd/storage/records.hpp"
+#include "seekd/v1/locations.pb.h"
+#include "seekd/v1/maps.pb.h"
+#include "seekd/v1/objects.pb.h"
+
+namespace seekd::server {
+
+// Domain -> proto (to_proto.cpp).
+void ToProto(const storage::MapRecord& in, v1::Map* out);
+void ToProto(const storage::LocationRecord& in, v1::Location* out);
+void ToProto(const storage::ObjectRecord& in, v1::Object* out);
+void ToProto(const storage::PriorRecord& in, v1::Prior* out);
+v1::PriorCategory ToProto(PriorCategory category);
+
+// Proto -> domain (from_proto.cpp). INVALID_ARGUMENT for an unspecified or unknown category.
+[[nodiscard]] Result<PriorCategory> FromProto(v1::PriorCategory category, std::string_view object);
+[[nodiscard]] Result<maps::LocationSpec> FromProto(const v1::Location& in);
+
+// Page tokens are opaque to clients: "p<row>" here.
+std::string MakePageToken(std::optional<std::int64_t> after_row);
+// INVALID_ARGUMENT for a page size outside [0, 1000] or a token this server did not issue.
+[[nodiscard]] Result<storage::PageRequest> PageFromProto(int page_size, const std::string& token);
+
+}  // namespace seekd::server

@@ -1,0 +1,140 @@
+#include <spdlog/spdlog.h>
+
+#include "convert.hpp"
+#include "seekd/storage/repositories.hpp"
+#include "services.hpp"
+#include "status_mapping.hpp"
+
+namespace seekd::server {
+namespace {
+
+// Validates a spec against its map's grid.
+Status ValidateOnMap(storage::Database& db, std::string_view map_id, const maps::LocationSpec& spec) {
+  auto map = storage::MapRepository(db).Get(map_id);
+  if (!map.ok()) return map.status();
+  return maps::ValidateLocationSpec(spec, &map->info);
+}
+
+}  // namespace
+
+grpc::Status LocationServiceImpl::CreateLocation(grpc::ServerContext*,
+                                                 const v1::CreateLocationRequest* request,
+                                                 v1::Location* response) {
+  const auto& in = request->location();
+  if (in.map_id().empty()) {
+    return ToGrpc(Status::InvalidArgument("location.map_id must name a map (id or name)"));
+  }
+  auto spec = FromProto(in);
+  if (!spec.ok()) return ToGrpc(spec.status());
+  if (Status s = ValidateOnMap(db_, in.map_id(), *spec); !s.ok()) return ToGrpc(s);
+  auto record = storage::LocationRepository(db_).Create(in.map_id(), *spec);
+  if (!record.ok()) return ToGrpc(record.status());
+  spdlog::info("location created: id={} map={} name='{}' {} vertices", record->id, record->map_id,
+               record->spec.name, record->spec.polygon.size());
+  ToProto(*record, response);
+  return grpc::Status::OK;
+}
+
+grpc::Status LocationServiceImpl::GetLocation(grpc::ServerContext*,
+                                              const v1::GetLocationRequest* request,
+                                              v1::Location* response) {
+  auto record = storage::LocationRepository(db_).Get(request->id());
+  if (!record.ok()) return ToGrpc(record.status());
+  ToProto(*record, response);
+  return grpc::Status::OK;
+}
+
+grpc::Status LocationServiceImpl::ListLocations(grpc::ServerContext*,
+                                                const v1::ListLocationsRequest* request,
+                                                v1::ListLocationsResponse* response) {
+  if (request->map().empty()) {
+    return ToGrpc(Status::InvalidArgument("map must name a map (id or name)"));
+  }
+  auto page = PageFromProto(request->page_size(), request->page_token());
+  if (!page.ok()) return ToGrpc(page.status());
+  auto records = storage::LocationRepository(db_).List(request->map(), *page);
+  if (!records.ok()) return ToGrpc(records.status());
+  for (const auto& r : records->items) ToProto(r, response->add_locations());
+  response->set_next_page_token(MakePageToken(records->next_after_row));
+  return grpc::Status::OK;
+}
+
+grpc::Status LocationServiceImpl::UpdateLocation(grpc::ServerContext*,
+                                                 const v1::UpdateLocationRequest* request,
+                                                 v1::Location* response) {
+  storage::LocationRepository repo(db_);
+  auto current = repo.Get(request->location().id());
+  if (!current.ok()) return ToGrpc(current.status());
+  auto patch = FromProto(request->location());
+  if (!patch.ok()) return ToGrpc(patch.status());
+
+  maps::LocationSpec spec = current->spec;
+  const auto& paths = request->update_mask().paths();
+  const bool all = paths.empty();
+  for (const auto& path : paths) {
+    if (path != "name" && path != "polygon" && path != "height_m" && path != "priors") {
+      return ToGrpc(Status::InvalidArgument("update_mask path '" + path +
+                                            "' is not one of name, polygon, height_m, priors"));
+    }
+  }
+  auto has = [&](std::string_view p) {
+    return all || std::find(paths.begin(), paths.end(), p) != paths.end();
+  };
+  if (has("name")) spec.name = patch->name;
+  if (has("polygon")) spec.polygon = patch->polygon;
+  if (has("height_m")) spec.height_m = patch->height_m;
+  if (has("priors")) spec.priors = patch->priors;
+
+  if (Status s = ValidateOnMap(db_, current->map_id, spec); !s.ok()) return ToGrpc(s);
+  auto record = repo.Update(current->id, spec);
+  if (!record.ok()) return ToGrpc(record.status());
+  spdlog::info("location updated: id={} name='{}'", record->id, record->spec.name);
+  ToProto(*record, response);
+  return grpc::Status::OK;
+}
+
+grpc::Status LocationServiceImpl::DeleteLocation(grpc::ServerContext*,
+                                                 const v1::DeleteLocationRequest* request,
+                                                 v1::DeleteLocationResponse*) {
+  if (Status s = storage::LocationRepository(db_).Delete(request->id()); !s.ok()) return ToGrpc(s);
+  spdlog::info("location deleted: id={}", request->id());
+  return grpc::Status::OK;
+}
+
+grpc::Status LocationServiceImpl::ImportLocations(grpc::ServerContext*,
+                                                  const v1::ImportLocationsRequest* request,
+                                                  v1::ImportLocationsResponse* response) {
+  if (request->map().empty()) {
+    return ToGrpc(Status::InvalidArgument("map must name a map (id or name)"));
+  }
+  auto map = storage::MapRepository(db_).Get(request->map());
+  if (!map.ok()) return ToGrpc(map.status());
+  auto specs = maps::ParseLocationsGeoJson(request->geojson(), &map->info);
+  if (!specs.ok()) return ToGrpc(specs.status());
+  auto result =
+      storage::LocationRepository(db_).Import(map->id, *specs, request->replace_existing());
+  if (!result.ok()) return ToGrpc(result.status());
+  spdlog::info("locations imported: map={} count={} new objects={}", map->id,
+               result->locations.size(), result->created_objects.size());
+  for (const auto& r : result->locations) ToProto(r, response->add_locations());
+  for (const auto& o : result->created_objects) response->add_created_objects(o);
+  return grpc::Status::OK;
+}
+
+grpc::Status LocationServiceImpl::ExportLocations(grpc::ServerContext*,
+                                                  const v1::ExportLocationsRequest* request,
+                                                  v1::ExportLocationsResponse* response) {
+  if (request->map().empty()) {
+    return ToGrpc(Status::InvalidArgument("map must name a map (id or name)"));
+  }
+  auto map = storage::MapRepository(db_).Get(request->map());
+  if (!map.ok()) return ToGrpc(map.status());
+  auto records = storage::LocationRepository(db_).ListAll(map->id);
+  if (!records.ok()) return ToGrpc(records.status());
+  std::vector<maps::LocationSpec> specs;
+  for (const auto& r : *records) specs.push_back(r.spec);
+  response->set_geojson(maps::WriteLocationsGeoJson(map->name, specs));
+  return grpc::Status::OK;
+}
+
+}  // namespace seekd::server

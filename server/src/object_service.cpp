@@ -1,0 +1,81 @@
+#include <spdlog/spdlog.h>
+
+#include "convert.hpp"
+#include "seekd/core/names.hpp"
+#include "seekd/storage/repositories.hpp"
+#include "services.hpp"
+#include "status_mapping.hpp"
+
+namespace seekd::server {
+
+grpc::Status ObjectServiceImpl::CreateObject(grpc::ServerContext*,
+                                             const v1::CreateObjectRequest* request,
+                                             v1::Object* response) {
+  if (Status s = ValidateObjectName(request->name()); !s.ok()) return ToGrpc(s);
+  if (storage::ParseId("obj", request->name())) {
+    return ToGrpc(Status::InvalidArgument("object name '" + request->name() +
+                                          "' looks like an object id; choose another"));
+  }
+  auto record = storage::ObjectRepository(db_).Create(request->name());
+  if (!record.ok()) return ToGrpc(record.status());
+  spdlog::info("object created: id={} name='{}'", record->id, record->name);
+  ToProto(*record, response);
+  return grpc::Status::OK;
+}
+
+grpc::Status ObjectServiceImpl::ListObjects(grpc::ServerContext*,
+                                            const v1::ListObjectsRequest* request,
+                                            v1::ListObjectsResponse* response) {
+  auto page = PageFromProto(request->page_size(), request->page_token());
+  if (!page.ok()) return ToGrpc(page.status());
+  auto records = storage::ObjectRepository(db_).List(*page);
+  if (!records.ok()) return ToGrpc(records.status());
+  for (const auto& r : records->items) ToProto(r, response->add_objects());
+  response->set_next_page_token(MakePageToken(records->next_after_row));
+  return grpc::Status::OK;
+}
+
+grpc::Status ObjectServiceImpl::DeleteObject(grpc::ServerContext*,
+                                             const v1::DeleteObjectRequest* request,
+                                             v1::DeleteObjectResponse* response) {
+  if (request->object().empty()) {
+    return ToGrpc(Status::InvalidArgument("object must name an object (id or name)"));
+  }
+  auto deleted = storage::ObjectRepository(db_).Delete(request->object(), request->force());
+  if (!deleted.ok()) return ToGrpc(deleted.status());
+  spdlog::info("object deleted: '{}' with {} prior(s)", request->object(), *deleted);
+  response->set_deleted_priors(static_cast<std::uint32_t>(*deleted));
+  return grpc::Status::OK;
+}
+
+grpc::Status ObjectServiceImpl::SetPrior(grpc::ServerContext*, const v1::SetPriorRequest* request,
+                                         v1::Prior* response) {
+  if (request->location_id().empty() || request->object().empty()) {
+    return ToGrpc(Status::InvalidArgument("SetPrior needs location_id and object"));
+  }
+  std::optional<PriorCategory> category;
+  if (request->category() != v1::PRIOR_CATEGORY_UNSPECIFIED) {
+    auto c = FromProto(request->category(), request->object());
+    if (!c.ok()) return ToGrpc(c.status());
+    category = *c;
+  }
+  auto record =
+      storage::ObjectRepository(db_).SetPrior(request->location_id(), request->object(), category);
+  if (!record.ok()) return ToGrpc(record.status());
+  spdlog::info("prior {}: location={} object='{}' category={}", category ? "set" : "cleared",
+               record->location_id, record->object,
+               category ? ToString(*category) : std::string_view("none"));
+  ToProto(*record, response);
+  if (!category) response->set_category(v1::PRIOR_CATEGORY_UNSPECIFIED);
+  return grpc::Status::OK;
+}
+
+grpc::Status ObjectServiceImpl::GetPriors(grpc::ServerContext*, const v1::GetPriorsRequest* request,
+                                          v1::GetPriorsResponse* response) {
+  auto records = storage::ObjectRepository(db_).GetPriors(request->location_id(), request->object());
+  if (!records.ok()) return ToGrpc(records.status());
+  for (const auto& r : *records) ToProto(r, response->add_priors());
+  return grpc::Status::OK;
+}
+
+}  // namespace seekd::server

@@ -1,0 +1,78 @@
+#include "seekd/server/server.hpp"
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <grpcpp/grpcpp.h>
+#include <spdlog/spdlog.h>
+
+#include <mutex>
+
+#include "grpc/health/v1/health.pb.h"
+#include "seekd/storage/repositories.hpp"
+#include "services.hpp"
+
+namespace seekd::server {
+
+struct Server::Impl {
+  std::unique_ptr<storage::Database> db;
+  std::unique_ptr<MapServiceImpl> maps;
+  std::unique_ptr<LocationServiceImpl> locations;
+  std::unique_ptr<ObjectServiceImpl> objects;
+  std::unique_ptr<grpc::Server> grpc_server;
+  int port = 0;
+  std::once_flag shutdown_once;
+};
+
+Server::Server(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+Server::~Server() { Shutdown(std::chrono::milliseconds(0)); }
+
+Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
+  auto impl = std::make_unique<Impl>();
+  auto db = storage::Database::Open(options.db_path, storage::SeekdMigrations());
+  if (!db.ok()) return db.status();
+  impl->db = std::move(db).value();
+  impl->maps = std::make_unique<MapServiceImpl>(*impl->db, options.import_limits);
+  impl->locations = std::make_unique<LocationServiceImpl>(*impl->db);
+  impl->objects = std::make_unique<ObjectServiceImpl>(*impl->db);
+
+  // Keep the health proto's descriptor linked in, so reflection can describe the service.
+  (void)grpc::health::v1::HealthCheckRequest::descriptor();
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(options.listen, grpc::InsecureServerCredentials(), &impl->port);
+  builder.SetMaxReceiveMessageSize(options.max_message_bytes);
+  builder.SetMaxSendMessageSize(options.max_message_bytes);
+  builder.RegisterService(impl->maps.get());
+  builder.RegisterService(impl->locations.get());
+  builder.RegisterService(impl->objects.get());
+  impl->grpc_server = builder.BuildAndStart();
+  if (!impl->grpc_server || impl->port == 0) {
+    return Status::Unavailable("cannot listen on '" + options.listen +
+                               "' (address in use or not valid?)");
+  }
+  spdlog::info("seekd listening on {} (port {}), database {}", options.listen, impl->port,
+               impl->db->path().string());
+  return std::unique_ptr<Server>(new Server(std::move(impl)));
+}
+
+int Server::port() const { return impl_->port; }
+
+void Server::Shutdown(std::chrono::milliseconds grace) {
+  std::call_once(impl_->shutdown_once, [&] {
+    if (impl_->grpc_server) {
+      impl_->grpc_server->Shutdown(std::chrono::system_clock::now() + grace);
+      impl_->grpc_server->Wait();
+    }
+    impl_->db.reset();
+    spdlog::info("seekd stopped; database closed");
+  });
+}
+
+void Server::Wait() {
+  if (impl_->grpc_server) impl_->grpc_server->Wait();
+}
+
+}  // namespace seekd::server

@@ -1,0 +1,71 @@
+#pragma once
+// The gRPC services over storage. Each handler validates its request fully before it writes.
+
+#include "seekd/maps/occupancy_grid.hpp"
+#include "seekd/storage/database.hpp"
+#include "seekd/v1/locations.grpc.pb.h"
+#include "seekd/v1/maps.grpc.pb.h"
+#include "seekd/v1/objects.grpc.pb.h"
+
+namespace seekd::server {
+
+class MapServiceImpl final : public v1::MapService::Service {
+ public:
+  MapServiceImpl(storage::Database& db, maps::ImportLimits limits) : db_(db), limits_(limits) {}
+
+  grpc::Status ImportMap(grpc::ServerContext*, const v1::ImportMapRequest*, v1::Map*) override;
+  grpc::Status GetMap(grpc::ServerContext*, const v1::GetMapRequest*, v1::Map*) override;
+  grpc::Status ListMaps(grpc::ServerContext*, const v1::ListMapsRequest*,
+                        v1::ListMapsResponse*) override;
+  grpc::Status DeleteMap(grpc::ServerContext*, const v1::DeleteMapRequest*,
+                         v1::DeleteMapResponse*) override;
+  grpc::Status GetMapImage(grpc::ServerContext*, const v1::GetMapImageRequest*,
+                           v1::MapImage*) override;
+
+ private:
+  storage::Database& db_;
+  maps::ImportLimits limits_;
+};
+
+class LocationServiceImpl final : public v1::LocationService::Service {
+ public:
+  explicit LocationServiceImpl(storage::Database& db) : db_(db) {}
+
+  grpc::Status CreateLocation(grpc::ServerContext*, const v1::CreateLocationRequest*,
+                              v1::Location*) override;
+  grpc::Status GetLocation(grpc::ServerContext*, const v1::GetLocationRequest*,
+                           v1::Location*) override;
+  grpc::Status ListLocations(grpc::ServerContext*, const v1::ListLocationsRequest*,
+                             v1::ListLocationsResponse*) override;
+  grpc::Status UpdateLocation(grpc::ServerContext*, const v1::UpdateLocationRequest*,
+                              v1::Location*) override;
+  grpc::Status DeleteLocation(grpc::ServerContext*, const v1::DeleteLocationRequest*,
+                              v1::DeleteLocationResponse*) override;
+  grpc::Status ImportLocations(grpc::ServerContext*, const v1::ImportLocationsRequest*,
+                               v1::ImportLocationsResponse*) override;
+  grpc::Status ExportLocations(grpc::ServerContext*, const v1::ExportLocationsRequest*,
+                               v1::ExportLocationsResponse*) override;
+
+ private:
+  storage::Database& db_;
+};
+
+class ObjectServiceImpl final : public v1::ObjectService::Service {
+ public:
+  explicit ObjectServiceImpl(storage::Database& db) : db_(db) {}
+
+  grpc::Status CreateObject(grpc::ServerContext*, const v1::CreateObjectRequest*,
+                            v1::Object*) override;
+  grpc::Status ListObjects(grpc::ServerContext*, const v1::ListObjectsRequest*,
+                           v1::ListObjectsResponse*) override;
+  grpc::Status DeleteObject(grpc::ServerContext*, const v1::DeleteObjectRequest*,
+                            v1::DeleteObjectResponse*) override;
+  grpc::Status SetPrior(grpc::ServerContext*, const v1::SetPriorRequest*, v1::Prior*) override;
+  grpc::Status GetPriors(grpc::ServerContext*, const v1::GetPriorsRequest*,
+                         v1::GetPriorsResponse*) override;
+
+ private:
+  storage::Database& db_;
+};
+
+}  // namespace seekd::server

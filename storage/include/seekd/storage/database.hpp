@@ -1,0 +1,117 @@
+#pragma once
+// RAII wrappers over SQLite: a connection, prepared statements and transactions. One
+// connection, one writer: every use goes through the connection's mutex (a Transaction or a
+// ReadLock holds it).
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "seekd/core/status.hpp"
+
+struct sqlite3;
+struct sqlite3_stmt;
+
+namespace seekd::storage {
+
+class Database;
+
+// A prepared statement. Parameters are bound, never spliced into SQL. Indices start at 1.
+class Statement {
+ public:
+  Statement(Statement&& other) noexcept;
+  Statement& operator=(Statement&&) = delete;
+  Statement(const Statement&) = delete;
+  ~Statement();
+
+  Statement& Bind(int index, std::int64_t value);
+  Statement& Bind(int index, double value);
+  Statement& Bind(int index, std::string_view text);
+  Statement& BindBlob(int index, std::string_view bytes);
+  Statement& BindNull(int index);
+
+  // Steps once: true when a row is available, false when done; a failed Status on error.
+  [[nodiscard]] Result<bool> Step();
+  // Steps to completion, expecting no rows.
+  [[nodiscard]] Status Run();
+
+  std::int64_t ColumnInt(int index) const;
+  double ColumnDouble(int index) const;
+  std::string ColumnText(int index) const;
+  std::string ColumnBlob(int index) const;
+  bool ColumnIsNull(int index) const;
+
+ private:
+  friend class Database;
+  Statement(sqlite3* db, sqlite3_stmt* stmt) : db_(db), stmt_(stmt) {}
+  sqlite3* db_;
+  sqlite3_stmt* stmt_;
+  Status bind_error_;
+};
+
+// A write transaction (BEGIN IMMEDIATE). Holds the connection's lock; rolls back in its
+// destructor unless committed, and never throws from it.
+class Transaction {
+ public:
+  explicit Transaction(Database& db);
+  Transaction(const Transaction&) = delete;
+  Transaction& operator=(const Transaction&) = delete;
+  ~Transaction();
+
+  // The status of BEGIN; check it before using the transaction.
+  const Status& begin_status() const { return begin_status_; }
+  [[nodiscard]] Status Commit();
+
+ private:
+  Database& db_;
+  std::unique_lock<std::recursive_mutex> lock_;
+  Status begin_status_;
+  bool done_ = false;
+};
+
+struct Migration {
+  int version;
+  std::string name;
+  std::string sql;
+};
+
+class Database {
+ public:
+  // Opens (creating if needed) the file, sets WAL, synchronous=FULL, foreign keys on and a busy
+  // timeout, then applies the migrations not yet recorded, each in its own transaction with its
+  // version row. UNAVAILABLE when the file cannot be opened; INTERNAL when a migration fails.
+  [[nodiscard]] static Result<std::unique_ptr<Database>> Open(const std::filesystem::path& path,
+                                                              const std::vector<Migration>& migrations);
+  ~Database();
+  Database(const Database&) = delete;
+  Database& operator=(const Database&) = delete;
+
+  [[nodiscard]] Result<Statement> Prepare(std::string_view sql);
+  [[nodiscard]] Status Exec(std::string_view sql);
+  std::int64_t LastInsertId() const;
+  int Changes() const;
+
+  // Serialises use of the one connection. Transactions take it; readers take it too.
+  std::unique_lock<std::recursive_mutex> Lock() { return std::unique_lock(mutex_); }
+
+  // Versions recorded in schema_migrations, ascending.
+  [[nodiscard]] Result<std::vector<int>> AppliedMigrations();
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  Database(sqlite3* db, std::filesystem::path path) : db_(db), path_(std::move(path)) {}
+  Status Migrate(const std::vector<Migration>& migrations);
+
+  friend class Statement;
+  friend class Transaction;
+  sqlite3* db_;
+  std::filesystem::path path_;
+  std::recursive_mutex mutex_;
+};
+
+}  // namespace seekd::storage

@@ -1,0 +1,67 @@
+#include "internal.hpp"
+
+namespace seekd::storage::internal {
+namespace {
+
+Result<std::int64_t> ResolveByIdOrName(Database& db, std::string_view kind,
+                                       std::string_view table, std::string_view reference) {
+  if (auto row = ParseId(kind, reference)) {
+    auto st = db.Prepare("SELECT id FROM " + std::string(table) + " WHERE id = ?");
+    if (!st.ok()) return st.status();
+    st->Bind(1, *row);
+    auto found = st->Step();
+    if (!found.ok()) return found.status();
+    if (*found) return *row;
+  }
+  auto st = db.Prepare("SELECT id FROM " + std::string(table) + " WHERE name = ?");
+  if (!st.ok()) return st.status();
+  st->Bind(1, reference);
+  auto found = st->Step();
+  if (!found.ok()) return found.status();
+  if (!*found) {
+    const std::string what = kind == "map" ? "map" : "object";
+    return Status::NotFound("no " + what + " '" + std::string(reference) + "'");
+  }
+  return st->ColumnInt(0);
+}
+
+}  // namespace
+
+Result<std::int64_t> ResolveMap(Database& db, std::string_view reference) {
+  return ResolveByIdOrName(db, "map", "maps", reference);
+}
+
+Result<std::int64_t> ResolveObject(Database& db, std::string_view reference) {
+  return ResolveByIdOrName(db, "obj", "objects", reference);
+}
+
+Result<std::int64_t> ResolveLocation(Database& db, std::string_view id) {
+  const auto row = ParseId("loc", id);
+  if (row) {
+    auto st = db.Prepare("SELECT id FROM locations WHERE id = ?");
+    if (!st.ok()) return st.status();
+    st->Bind(1, *row);
+    auto found = st->Step();
+    if (!found.ok()) return found.status();
+    if (*found) return *row;
+  }
+  return Status::NotFound("no location '" + std::string(id) + "'");
+}
+
+Result<std::int64_t> EnsureObject(Database& db, const std::string& name,
+                                  std::vector<std::string>* created) {
+  auto st = db.Prepare("SELECT id FROM objects WHERE name = ?");
+  if (!st.ok()) return st.status();
+  st->Bind(1, name);
+  auto found = st->Step();
+  if (!found.ok()) return found.status();
+  if (*found) return st->ColumnInt(0);
+  auto insert = db.Prepare("INSERT INTO objects(name) VALUES (?)");
+  if (!insert.ok()) return insert.status();
+  insert->Bind(1, name);
+  SEEKD_RETURN_IF_ERROR(insert->Run());
+  if (created != nullptr) created->push_back(name);
+  return db.LastInsertId();
+}
+
+}  // namespace seekd::storage::internal

@@ -1,0 +1,34 @@
+#pragma once
+// Helpers shared by the repositories. Callers hold the database lock.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "seekd/storage/database.hpp"
+#include "seekd/storage/records.hpp"
+
+namespace seekd::storage::internal {
+
+// Id or name -> row id; NOT_FOUND otherwise.
+Result<std::int64_t> ResolveMap(Database& db, std::string_view reference);
+Result<std::int64_t> ResolveObject(Database& db, std::string_view reference);
+// "loc-N" -> row id when that location exists; NOT_FOUND otherwise.
+Result<std::int64_t> ResolveLocation(Database& db, std::string_view id);
+
+// The object's row id, creating it when missing; `created` gets the names of new objects.
+Result<std::int64_t> EnsureObject(Database& db, const std::string& name,
+                                  std::vector<std::string>* created);
+
+// Steps a statement through all its rows, calling `on_row` for each.
+template <typename F>
+Status ForEachRow(Statement& st, F&& on_row) {
+  while (true) {
+    auto row = st.Step();
+    if (!row.ok()) return row.status();
+    if (!*row) return Status::Ok();
+    on_row(st);
+  }
+}
+
+}  // namespace seekd::storage::internal

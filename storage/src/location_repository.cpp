@@ -1,0 +1,237 @@
+#include <set>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "internal.hpp"
+#include "seekd/storage/repositories.hpp"
+
+namespace seekd::storage {
+namespace {
+
+using internal::EnsureObject;
+using internal::ForEachRow;
+using internal::ResolveLocation;
+using internal::ResolveMap;
+
+std::string PolygonToJson(const maps::Polygon& polygon) {
+  nlohmann::json ring = nlohmann::json::array();
+  for (const auto& v : polygon) ring.push_back({v.x(), v.y()});
+  return ring.dump();
+}
+
+maps::Polygon PolygonFromJson(const std::string& text) {
+  maps::Polygon polygon;
+  const auto ring = nlohmann::json::parse(text, nullptr, false);
+  if (!ring.is_array()) return polygon;
+  for (const auto& v : ring) polygon.emplace_back(v[0].get<double>(), v[1].get<double>());
+  return polygon;
+}
+
+Status LoadPriors(Database& db, std::int64_t location_row, maps::LocationSpec& spec) {
+  auto st = db.Prepare(
+      "SELECT o.name, p.category FROM priors p JOIN objects o ON o.id = p.object_id "
+      "WHERE p.location_id = ? ORDER BY o.name");
+  if (!st.ok()) return st.status();
+  st->Bind(1, location_row);
+  return ForEachRow(*st, [&](const Statement& row) {
+    spec.priors[row.ColumnText(0)] =
+        ParsePriorCategory(row.ColumnText(1)).value_or(PriorCategory::kImpossible);
+  });
+}
+
+// Reads the locations a query selects (columns id, map_id, name, height_m, polygon).
+Result<std::vector<LocationRecord>> ReadLocations(Database& db, Statement& st,
+                                                  std::vector<std::int64_t>* rows = nullptr) {
+  std::vector<LocationRecord> out;
+  std::vector<std::int64_t> ids;
+  SEEKD_RETURN_IF_ERROR(ForEachRow(st, [&](const Statement& row) {
+    LocationRecord r;
+    ids.push_back(row.ColumnInt(0));
+    r.id = FormatId("loc", row.ColumnInt(0));
+    r.map_id = FormatId("map", row.ColumnInt(1));
+    r.spec.name = row.ColumnText(2);
+    r.spec.height_m = row.ColumnDouble(3);
+    r.spec.polygon = PolygonFromJson(row.ColumnText(4));
+    out.push_back(std::move(r));
+  }));
+  for (size_t i = 0; i < out.size(); ++i) SEEKD_RETURN_IF_ERROR(LoadPriors(db, ids[i], out[i].spec));
+  if (rows != nullptr) *rows = std::move(ids);
+  return out;
+}
+
+Result<LocationRecord> GetByRow(Database& db, std::int64_t row) {
+  auto st = db.Prepare("SELECT id, map_id, name, height_m, polygon FROM locations WHERE id = ?");
+  if (!st.ok()) return st.status();
+  st->Bind(1, row);
+  auto records = ReadLocations(db, *st);
+  if (!records.ok()) return records.status();
+  if (records->empty()) return Status::NotFound("no location '" + FormatId("loc", row) + "'");
+  return std::move(records->front());
+}
+
+Status CheckNameFree(Database& db, std::int64_t map_row, const std::string& name,
+                     std::int64_t except_row) {
+  auto st = db.Prepare("SELECT id FROM locations WHERE map_id = ? AND name = ? AND id != ?");
+  if (!st.ok()) return st.status();
+  st->Bind(1, map_row).Bind(2, name).Bind(3, except_row);
+  auto taken = st->Step();
+  if (!taken.ok()) return taken.status();
+  if (*taken) {
+    return Status::AlreadyExists("map '" + FormatId("map", map_row) +
+                                 "' already has a location named '" + name + "'");
+  }
+  return Status::Ok();
+}
+
+Status WritePriors(Database& db, std::int64_t location_row, const maps::LocationSpec& spec,
+                   std::vector<std::string>* created) {
+  auto del = db.Prepare("DELETE FROM priors WHERE location_id = ?");
+  if (!del.ok()) return del.status();
+  del->Bind(1, location_row);
+  SEEKD_RETURN_IF_ERROR(del->Run());
+  for (const auto& [object, category] : spec.priors) {
+    auto object_row = EnsureObject(db, object, created);
+    if (!object_row.ok()) return object_row.status();
+    auto st = db.Prepare("INSERT INTO priors(location_id, object_id, category) VALUES (?, ?, ?)");
+    if (!st.ok()) return st.status();
+    st->Bind(1, location_row).Bind(2, *object_row).Bind(3, ToString(category));
+    SEEKD_RETURN_IF_ERROR(st->Run());
+  }
+  return Status::Ok();
+}
+
+Result<std::int64_t> Insert(Database& db, std::int64_t map_row, const maps::LocationSpec& spec,
+                            std::vector<std::string>* created) {
+  SEEKD_RETURN_IF_ERROR(CheckNameFree(db, map_row, spec.name, 0));
+  auto st = db.Prepare(
+      "INSERT INTO locations(map_id, name, height_m, polygon) VALUES (?, ?, ?, ?)");
+  if (!st.ok()) return st.status();
+  st->Bind(1, map_row).Bind(2, spec.name).Bind(3, spec.height_m).Bind(4, PolygonToJson(spec.polygon));
+  SEEKD_RETURN_IF_ERROR(st->Run());
+  const std::int64_t row = db.LastInsertId();
+  SEEKD_RETURN_IF_ERROR(WritePriors(db, row, spec, created));
+  return row;
+}
+
+}  // namespace
+
+Result<LocationRecord> LocationRepository::Create(std::string_view map_id,
+                                                  const maps::LocationSpec& spec) {
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
+  auto map_row = ResolveMap(db_, map_id);
+  if (!map_row.ok()) return map_row.status();
+  auto row = Insert(db_, *map_row, spec, nullptr);
+  if (!row.ok()) return row.status();
+  auto record = GetByRow(db_, *row);
+  if (!record.ok()) return record.status();
+  SEEKD_RETURN_IF_ERROR(tx.Commit());
+  return record;
+}
+
+Result<LocationRecord> LocationRepository::Get(std::string_view id) {
+  auto lock = db_.Lock();
+  auto row = ResolveLocation(db_, id);
+  if (!row.ok()) return row.status();
+  return GetByRow(db_, *row);
+}
+
+Result<Page<LocationRecord>> LocationRepository::List(std::string_view map_id,
+                                                      const PageRequest& page) {
+  auto lock = db_.Lock();
+  auto map_row = ResolveMap(db_, map_id);
+  if (!map_row.ok()) return map_row.status();
+  auto st = db_.Prepare(
+      "SELECT id, map_id, name, height_m, polygon FROM locations WHERE map_id = ? AND id > ? "
+      "ORDER BY id LIMIT ?");
+  if (!st.ok()) return st.status();
+  st->Bind(1, *map_row).Bind(2, page.after_row).Bind(3, static_cast<std::int64_t>(page.limit) + 1);
+  std::vector<std::int64_t> rows;
+  auto records = ReadLocations(db_, *st, &rows);
+  if (!records.ok()) return records.status();
+  Page<LocationRecord> out;
+  out.items = std::move(records).value();
+  if (static_cast<int>(out.items.size()) > page.limit) {
+    out.items.resize(page.limit);
+    out.next_after_row = rows[page.limit - 1];
+  }
+  return out;
+}
+
+Result<std::vector<LocationRecord>> LocationRepository::ListAll(std::string_view map_id) {
+  auto lock = db_.Lock();
+  auto map_row = ResolveMap(db_, map_id);
+  if (!map_row.ok()) return map_row.status();
+  auto st = db_.Prepare(
+      "SELECT id, map_id, name, height_m, polygon FROM locations WHERE map_id = ? ORDER BY id");
+  if (!st.ok()) return st.status();
+  st->Bind(1, *map_row);
+  return ReadLocations(db_, *st);
+}
+
+Result<LocationRecord> LocationRepository::Update(std::string_view id,
+                                                  const maps::LocationSpec& spec) {
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
+  auto row = ResolveLocation(db_, id);
+  if (!row.ok()) return row.status();
+  auto current = GetByRow(db_, *row);
+  if (!current.ok()) return current.status();
+  const auto map_row = ParseId("map", current->map_id).value_or(0);
+  SEEKD_RETURN_IF_ERROR(CheckNameFree(db_, map_row, spec.name, *row));
+  auto st = db_.Prepare("UPDATE locations SET name = ?, height_m = ?, polygon = ? WHERE id = ?");
+  if (!st.ok()) return st.status();
+  st->Bind(1, spec.name).Bind(2, spec.height_m).Bind(3, PolygonToJson(spec.polygon)).Bind(4, *row);
+  SEEKD_RETURN_IF_ERROR(st->Run());
+  SEEKD_RETURN_IF_ERROR(WritePriors(db_, *row, spec, nullptr));
+  auto record = GetByRow(db_, *row);
+  if (!record.ok()) return record.status();
+  SEEKD_RETURN_IF_ERROR(tx.Commit());
+  return record;
+}
+
+Status LocationRepository::Delete(std::string_view id) {
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
+  auto row = ResolveLocation(db_, id);
+  if (!row.ok()) return row.status();
+  auto st = db_.Prepare("DELETE FROM locations WHERE id = ?");
+  if (!st.ok()) return st.status();
+  st->Bind(1, *row);
+  SEEKD_RETURN_IF_ERROR(st->Run());
+  return tx.Commit();
+}
+
+Result<ImportResult> LocationRepository::Import(std::string_view map_id,
+                                                const std::vector<maps::LocationSpec>& specs,
+                                                bool replace_existing) {
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
+  auto map_row = ResolveMap(db_, map_id);
+  if (!map_row.ok()) return map_row.status();
+  if (replace_existing) {
+    auto del = db_.Prepare("DELETE FROM locations WHERE map_id = ?");
+    if (!del.ok()) return del.status();
+    del->Bind(1, *map_row);
+    SEEKD_RETURN_IF_ERROR(del->Run());
+  }
+  ImportResult result;
+  std::vector<std::int64_t> rows;
+  for (size_t i = 0; i < specs.size(); ++i) {
+    auto row = Insert(db_, *map_row, specs[i], &result.created_objects);
+    if (!row.ok()) {
+      return row.status().WithPrefix("feature " + std::to_string(i) + " ('" + specs[i].name + "')");
+    }
+    rows.push_back(*row);
+  }
+  for (std::int64_t row : rows) {
+    auto record = GetByRow(db_, row);
+    if (!record.ok()) return record.status();
+    result.locations.push_back(std::move(record).value());
+  }
+  SEEKD_RETURN_IF_ERROR(tx.Commit());
+  return result;
+}
+
+}  // namespace seekd::storage

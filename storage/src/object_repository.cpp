@@ -1,0 +1,159 @@
+#include <string>
+
+#include "internal.hpp"
+#include "seekd/storage/repositories.hpp"
+
+namespace seekd::storage {
+namespace {
+
+using internal::ForEachRow;
+using internal::ResolveLocation;
+using internal::ResolveObject;
+
+constexpr const char* kPriorSelect =
+    "SELECT l.id, l.name, l.map_id, o.name, p.category FROM priors p "
+    "JOIN locations l ON l.id = p.location_id JOIN objects o ON o.id = p.object_id ";
+
+PriorRecord ReadPrior(const Statement& st) {
+  PriorRecord p;
+  p.location_id = FormatId("loc", st.ColumnInt(0));
+  p.location_name = st.ColumnText(1);
+  p.map_id = FormatId("map", st.ColumnInt(2));
+  p.object = st.ColumnText(3);
+  p.category = ParsePriorCategory(st.ColumnText(4)).value_or(PriorCategory::kImpossible);
+  return p;
+}
+
+}  // namespace
+
+Result<ObjectRecord> ObjectRepository::Create(std::string_view name) {
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
+  auto taken = db_.Prepare("SELECT 1 FROM objects WHERE name = ?");
+  if (!taken.ok()) return taken.status();
+  taken->Bind(1, name);
+  auto found = taken->Step();
+  if (!found.ok()) return found.status();
+  if (*found) return Status::AlreadyExists("an object named '" + std::string(name) + "' exists");
+  auto st = db_.Prepare("INSERT INTO objects(name) VALUES (?)");
+  if (!st.ok()) return st.status();
+  st->Bind(1, name);
+  SEEKD_RETURN_IF_ERROR(st->Run());
+  ObjectRecord record{FormatId("obj", db_.LastInsertId()), std::string(name)};
+  SEEKD_RETURN_IF_ERROR(tx.Commit());
+  return record;
+}
+
+Result<ObjectRecord> ObjectRepository::Get(std::string_view reference) {
+  auto lock = db_.Lock();
+  auto row = ResolveObject(db_, reference);
+  if (!row.ok()) return row.status();
+  auto st = db_.Prepare("SELECT name FROM objects WHERE id = ?");
+  if (!st.ok()) return st.status();
+  st->Bind(1, *row);
+  auto found = st->Step();
+  if (!found.ok()) return found.status();
+  return ObjectRecord{FormatId("obj", *row), st->ColumnText(0)};
+}
+
+Result<Page<ObjectRecord>> ObjectRepository::List(const PageRequest& page) {
+  auto lock = db_.Lock();
+  auto st = db_.Prepare("SELECT id, name FROM objects WHERE id > ? ORDER BY id LIMIT ?");
+  if (!st.ok()) return st.status();
+  st->Bind(1, page.after_row).Bind(2, static_cast<std::int64_t>(page.limit) + 1);
+  Page<ObjectRecord> out;
+  std::vector<std::int64_t> rows;
+  SEEKD_RETURN_IF_ERROR(ForEachRow(*st, [&](const Statement& row) {
+    rows.push_back(row.ColumnInt(0));
+    out.items.push_back({FormatId("obj", row.ColumnInt(0)), row.ColumnText(1)});
+  }));
+  if (static_cast<int>(out.items.size()) > page.limit) {
+    out.items.resize(page.limit);
+    out.next_after_row = rows[page.limit - 1];
+  }
+  return out;
+}
+
+Result<int> ObjectRepository::Delete(std::string_view reference, bool force) {
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
+  auto row = ResolveObject(db_, reference);
+  if (!row.ok()) return row.status();
+  auto count = db_.Prepare("SELECT COUNT(*) FROM priors WHERE object_id = ?");
+  if (!count.ok()) return count.status();
+  count->Bind(1, *row);
+  if (auto r = count->Step(); !r.ok()) return r.status();
+  const int priors = static_cast<int>(count->ColumnInt(0));
+  if (priors > 0 && !force) {
+    return Status::FailedPrecondition(std::to_string(priors) + " prior(s) name object '" +
+                                      std::string(reference) +
+                                      "'; clear them first or pass force to delete them too");
+  }
+  for (const char* sql : {"DELETE FROM priors WHERE object_id = ?", "DELETE FROM objects WHERE id = ?"}) {
+    auto st = db_.Prepare(sql);
+    if (!st.ok()) return st.status();
+    st->Bind(1, *row);
+    SEEKD_RETURN_IF_ERROR(st->Run());
+  }
+  SEEKD_RETURN_IF_ERROR(tx.Commit());
+  return priors;
+}
+
+Result<PriorRecord> ObjectRepository::SetPrior(std::string_view location_id,
+                                               std::string_view object,
+                                               std::optional<PriorCategory> category) {
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
+  auto location_row = ResolveLocation(db_, location_id);
+  if (!location_row.ok()) return location_row.status();
+  auto object_row = ResolveObject(db_, object);
+  if (!object_row.ok()) return object_row.status();
+  auto st = category ? db_.Prepare(
+                           "INSERT INTO priors(location_id, object_id, category) VALUES (?, ?, ?) "
+                           "ON CONFLICT(location_id, object_id) DO UPDATE SET category = excluded.category")
+                     : db_.Prepare("DELETE FROM priors WHERE location_id = ? AND object_id = ?");
+  if (!st.ok()) return st.status();
+  st->Bind(1, *location_row).Bind(2, *object_row);
+  if (category) st->Bind(3, ToString(*category));
+  SEEKD_RETURN_IF_ERROR(st->Run());
+
+  auto info = db_.Prepare(
+      "SELECT l.id, l.name, l.map_id, o.name FROM locations l, objects o WHERE l.id = ? AND o.id = ?");
+  if (!info.ok()) return info.status();
+  info->Bind(1, *location_row).Bind(2, *object_row);
+  if (auto r = info->Step(); !r.ok()) return r.status();
+  PriorRecord record;
+  record.location_id = FormatId("loc", info->ColumnInt(0));
+  record.location_name = info->ColumnText(1);
+  record.map_id = FormatId("map", info->ColumnInt(2));
+  record.object = info->ColumnText(3);
+  record.category = category.value_or(PriorCategory::kImpossible);
+  SEEKD_RETURN_IF_ERROR(tx.Commit());
+  return record;
+}
+
+Result<std::vector<PriorRecord>> ObjectRepository::GetPriors(std::string_view location_id,
+                                                             std::string_view object) {
+  auto lock = db_.Lock();
+  std::int64_t location_row = 0, object_row = 0;
+  if (!location_id.empty()) {
+    auto r = ResolveLocation(db_, location_id);
+    if (!r.ok()) return r.status();
+    location_row = *r;
+  }
+  if (!object.empty()) {
+    auto r = ResolveObject(db_, object);
+    if (!r.ok()) return r.status();
+    object_row = *r;
+  }
+  auto st = db_.Prepare(std::string(kPriorSelect) +
+                        "WHERE (?1 = 0 OR p.location_id = ?1) AND (?2 = 0 OR p.object_id = ?2) "
+                        "ORDER BY l.id, o.name");
+  if (!st.ok()) return st.status();
+  st->Bind(1, location_row).Bind(2, object_row);
+  std::vector<PriorRecord> out;
+  SEEKD_RETURN_IF_ERROR(ForEachRow(*st, [&](const Statement& row) { out.push_back(ReadPrior(row)); }));
+  return out;
+}
+
+}  // namespace seekd::storage
