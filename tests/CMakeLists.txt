@@ -1,2 +1,36 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+add_library(seekd_test_support INTERFACE)
+target_include_directories(seekd_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(seekd_test_support INTERFACE
+  SEEKD_SHARED_DATA_DIR="${SEEKD_SHARED_DATA_DIR}")
+target_link_libraries(seekd_test_support INTERFACE GTest::gtest GTest::gtest_main seekd_warnings)
+
+# One executable per module; tests are registered with CTest one by one.
+function(seekd_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE seekd_test_support ${T_LIBS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+endfunction()
+
+seekd_test(maps_test
+  SOURCES maps/occupancy_grid_test.cpp maps/polygon_test.cpp maps/geojson_test.cpp
+  LIBS seekd_maps OpenCV::imgcodecs)
+seekd_test(storage_test
+  SOURCES storage/repositories_test.cpp
+  LIBS seekd_storage)
+seekd_test(server_test
+  SOURCES server/catalogue_service_test.cpp
+  LIBS seekd_server nlohmann_json::nlohmann_json)
+
+# The reflection path, as grpcurl uses it, from Python's grpcio against the real binary.
+find_program(SEEKD_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(SEEKD_PYTHON)
+  add_test(NAME reflection_and_cli_test
+    COMMAND ${SEEKD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/server/reflection_test.py
+      --seekd $<TARGET_FILE:seekd> --seekctl $<TARGET_FILE:seekctl>
+      --data ${SEEKD_SHARED_DATA_DIR} --grpc-proto ${SEEKD_GRPC_PROTO_DIR})
+  set_tests_properties(reflection_and_cli_test PROPERTIES TIMEOUT 120)
+endif()

@@ -76,7 +76,11 @@ Status ValidatePolygon(const Polygon& polygon, const GridInfo* grid) {
       }
     }
   }
-  if (std::abs(SignedArea(polygon)) < kMinArea) {
+  bool collinear = true;
+  for (size_t i = 2; i < polygon.size() && collinear; ++i) {
+    collinear = Orientation(polygon[0], polygon[1], polygon[i]) == 0;
+  }
+  if (collinear) {
     return Status::InvalidArgument("polygon has zero area (its vertices are collinear)");
   }
   const size_t n = polygon.size();
@@ -105,6 +109,9 @@ Status ValidatePolygon(const Polygon& polygon, const GridInfo* grid) {
                                        std::to_string(j) + " " + Fmt(c) + "-" + Fmt(d));
       }
     }
+  }
+  if (std::abs(SignedArea(polygon)) < kMinArea) {
+    return Status::InvalidArgument("polygon has zero area (below 1e-6 m^2)");
   }
   return Status::Ok();
 }

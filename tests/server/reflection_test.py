@@ -1,0 +1,168 @@
+#!/usr/bin/env python3
+"""End-to-end check of the seekd binary as a grpcurl user and a seekctl user meet it.
+
+Starts seekd on a free loopback port with a fresh SQLite file, imports the arena with seekctl,
+then uses gRPC server reflection (the path grpcurl takes) to list the services, fetch their
+descriptors and call ListMaps with messages built from those descriptors alone. Ends with
+SIGTERM and checks for a clean exit.
+"""
+import argparse
+import importlib.util
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+
+import grpc
+from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
+
+
+def fail(message):
+    print(f"FAIL: {message}", file=sys.stderr)
+    sys.exit(1)
+
+
+def check(condition, message):
+    if not condition:
+        fail(message)
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--seekd", required=True)
+    parser.add_argument("--seekctl", required=True)
+    parser.add_argument("--data", required=True)
+    parser.add_argument("--grpc-proto", required=True)
+    args = parser.parse_args()
+
+    work = tempfile.mkdtemp(prefix="seekd-reflection-")
+    try:
+        run(args, work)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    print("1 passed, 0 failed")
+
+
+def run(args, work):
+    # Python classes for the reflection protocol, generated from Debian's grpc-proto.
+    protoc = shutil.which("protoc") or "/usr/bin/protoc"
+    subprocess.run([protoc, f"--proto_path={args.grpc_proto}", f"--python_out={work}",
+                    "grpc/reflection/v1alpha/reflection.proto"], check=True)
+    # Loaded by path: the name 'grpc' is grpcio's package.
+    spec = importlib.util.spec_from_file_location(
+        "reflection_pb2", os.path.join(work, "grpc/reflection/v1alpha/reflection_pb2.py"))
+    reflection_pb2 = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(reflection_pb2)
+
+    server = subprocess.Popen([args.seekd, "--listen", "127.0.0.1:0", "--db",
+                               os.path.join(work, "seekd.db")],
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        port = None
+        log = []
+        for line in server.stdout:
+            log.append(line)
+            m = re.search(r"listening on .* \(port (\d+)\)", line)
+            if m:
+                port = int(m.group(1))
+                break
+        check(port, "seekd did not report its port: " + "".join(log))
+        address = f"127.0.0.1:{port}"
+
+        def seekctl(*argv):
+            return subprocess.run([args.seekctl, "--server", address, *argv],
+                                  capture_output=True, text=True, timeout=30)
+
+        r = seekctl("map", "import", "arena", os.path.join(args.data, "arena.yaml"))
+        check(r.returncode == 0, f"seekctl map import failed: {r.stderr}")
+        r = seekctl("location", "import", "arena", os.path.join(args.data, "arena.geojson"))
+        check(r.returncode == 0, f"seekctl location import failed: {r.stderr}")
+        r = seekctl("map", "show", "arena")
+        check(r.returncode == 0 and "5 location(s)" in r.stdout and "side table" in r.stdout,
+              f"seekctl map show: {r.stdout} {r.stderr}")
+        r = seekctl("map", "show", "attic")
+        check(r.returncode == 1 and "NOT_FOUND" in r.stderr and "attic" in r.stderr,
+              f"seekctl should report NOT_FOUND: rc={r.returncode} {r.stderr}")
+        r = seekctl("location", "import", "arena", os.path.join(args.data, "arena.geojson"))
+        check(r.returncode == 1 and "ALREADY_EXISTS" in r.stderr, f"reimport: {r.stderr}")
+
+        channel = grpc.insecure_channel(address)
+        reflect = channel.stream_stream(
+            "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo",
+            request_serializer=reflection_pb2.ServerReflectionRequest.SerializeToString,
+            response_deserializer=reflection_pb2.ServerReflectionResponse.FromString)
+
+        def ask(**kwargs):
+            responses = list(reflect(iter([reflection_pb2.ServerReflectionRequest(**kwargs)]),
+                                     timeout=10))
+            check(len(responses) == 1, "expected one reflection response")
+            return responses[0]
+
+        listed = {s.name for s in ask(list_services="").list_services_response.service}
+        for service in ["seekd.v1.MapService", "seekd.v1.LocationService",
+                        "seekd.v1.ObjectService", "grpc.health.v1.Health"]:
+            check(service in listed, f"{service} not listed by reflection: {sorted(listed)}")
+
+        pool = descriptor_pool.DescriptorPool()
+        seen = set()
+        for symbol in ["seekd.v1.MapService", "grpc.health.v1.Health"]:
+            response = ask(file_containing_symbol=symbol)
+            check(response.HasField("file_descriptor_response"),
+                  f"no descriptor for {symbol}: {response}")
+            files = [descriptor_pb2.FileDescriptorProto.FromString(b)
+                     for b in response.file_descriptor_response.file_descriptor_proto]
+            # Add dependencies before dependants; the well-known types come from the default pool.
+            pending = [f for f in files if f.name not in seen]
+            while pending:
+                progressed = False
+                for f in list(pending):
+                    if all(d in seen or d.startswith("google/protobuf/") for d in f.dependency):
+                        for d in f.dependency:
+                            if d.startswith("google/protobuf/") and d not in seen:
+                                fd = descriptor_pool.Default().FindFileByName(d)
+                                proto = descriptor_pb2.FileDescriptorProto()
+                                fd.CopyToProto(proto)
+                                pool.Add(proto)
+                                seen.add(d)
+                        pool.Add(f)
+                        seen.add(f.name)
+                        pending.remove(f)
+                        progressed = True
+                check(progressed, f"unresolvable dependencies: {[f.name for f in pending]}")
+
+        service = pool.FindServiceByName("seekd.v1.MapService")
+        method = service.FindMethodByName("ListMaps")
+        factory = message_factory.MessageFactory(pool)
+        request_class = factory.GetPrototype(method.input_type)
+        response_class = factory.GetPrototype(method.output_type)
+        list_maps = channel.unary_unary("/seekd.v1.MapService/ListMaps",
+                                        request_serializer=request_class.SerializeToString,
+                                        response_deserializer=response_class.FromString)
+        maps = list_maps(request_class(), timeout=10)
+        check([m.name for m in maps.maps] == ["arena"], f"ListMaps via reflection: {maps}")
+        check(maps.maps[0].width == 200 and maps.maps[0].location_count == 5, str(maps))
+
+        health = pool.FindServiceByName("grpc.health.v1.Health").FindMethodByName("Check")
+        hreq = factory.GetPrototype(health.input_type)
+        hresp = factory.GetPrototype(health.output_type)
+        check_call = channel.unary_unary("/grpc.health.v1.Health/Check",
+                                         request_serializer=hreq.SerializeToString,
+                                         response_deserializer=hresp.FromString)
+        check(check_call(hreq(), timeout=10).status == 1, "health is not SERVING")
+        channel.close()
+
+        server.send_signal(signal.SIGTERM)
+        rest = server.communicate(timeout=20)[0]
+        check(server.returncode == 0, f"seekd exited with {server.returncode}")
+        check("database closed" in rest, f"no clean shutdown in the log: {rest}")
+    finally:
+        if server.poll() is None:
+            server.kill()
+            server.wait()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,241 @@
+#include "seekd/storage/repositories.hpp"
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+namespace seekd::storage {
+namespace {
+
+using seekd::testing::ReadFile;
+using seekd::testing::SharedData;
+using seekd::testing::TempDir;
+
+NewMap ArenaMap(const std::string& name = "arena") {
+  NewMap map;
+  map.name = name;
+  map.yaml_text = ReadFile(SharedData("arena.yaml"));
+  map.image = ReadFile(SharedData("arena.pgm"));
+  map.yaml = maps::ParseMapYaml(map.yaml_text).value();
+  map.grid = maps::DecodeMapImage(map.yaml, map.image).value();
+  return map;
+}
+
+std::vector<maps::LocationSpec> ArenaLocations() {
+  maps::GridInfo grid;
+  grid.width = 200;
+  grid.height = 160;
+  return maps::ParseLocationsGeoJson(ReadFile(SharedData("arena.geojson")), &grid).value();
+}
+
+struct RepositoriesTest : ::testing::Test {
+  void SetUp() override {
+    auto opened = Database::Open(dir.path() / "seekd.db", SeekdMigrations());
+    ASSERT_TRUE(opened.ok()) << opened.status().ToString();
+    db = std::move(opened).value();
+  }
+  TempDir dir;
+  std::unique_ptr<Database> db;
+};
+
+TEST_F(RepositoriesTest, MigrationsAreRecordedAndNotReapplied) {
+  auto applied = db->AppliedMigrations();
+  ASSERT_TRUE(applied.ok());
+  ASSERT_EQ(applied->size(), SeekdMigrations().size());
+  EXPECT_EQ(applied->front(), 1);
+  db.reset();
+  // Reopening applies nothing new (a second CREATE TABLE would fail the open).
+  auto reopened = Database::Open(dir.path() / "seekd.db", SeekdMigrations());
+  ASSERT_TRUE(reopened.ok()) << reopened.status().ToString();
+  EXPECT_EQ((*reopened)->AppliedMigrations()->size(), SeekdMigrations().size());
+}
+
+TEST_F(RepositoriesTest, AFailingMigrationLeavesNoTrace) {
+  db.reset();
+  std::vector<Migration> migrations = SeekdMigrations();
+  migrations.push_back({99, "broken", "CREATE TABLE half_done(x INTEGER); SELECT * FROM nowhere;"});
+  auto opened = Database::Open(dir.path() / "seekd.db", migrations);
+  ASSERT_FALSE(opened.ok());
+  EXPECT_NE(opened.status().message().find("migration 99"), std::string::npos);
+  auto again = Database::Open(dir.path() / "seekd.db", SeekdMigrations());
+  ASSERT_TRUE(again.ok());
+  auto st = (*again)->Prepare("SELECT COUNT(*) FROM sqlite_master WHERE name = 'half_done'");
+  ASSERT_TRUE(st.ok());
+  ASSERT_TRUE(st->Step().value());
+  EXPECT_EQ(st->ColumnInt(0), 0);
+}
+
+TEST_F(RepositoriesTest, TransactionRollsBackUnlessCommitted) {
+  {
+    Transaction tx(*db);
+    ASSERT_TRUE(tx.begin_status().ok());
+    ASSERT_TRUE(db->Exec("INSERT INTO objects(name) VALUES ('ghost')").ok());
+  }
+  auto objects = ObjectRepository(*db).List({});
+  ASSERT_TRUE(objects.ok());
+  EXPECT_TRUE(objects->items.empty());
+}
+
+TEST_F(RepositoriesTest, MapCreateGetListDelete) {
+  MapRepository maps(*db);
+  auto created = maps.Create(ArenaMap());
+  ASSERT_TRUE(created.ok()) << created.status().ToString();
+  EXPECT_EQ(created->id, "map-1");
+  EXPECT_EQ(created->info.width, 200);
+  EXPECT_FALSE(created->created_at.empty());
+  EXPECT_EQ(maps.Create(ArenaMap()).status().code(), StatusCode::kAlreadyExists);
+
+  EXPECT_EQ(maps.Get("arena")->id, "map-1");
+  EXPECT_EQ(maps.Get("map-1")->name, "arena");
+  EXPECT_EQ(maps.Get("nowhere").status().code(), StatusCode::kNotFound);
+
+  auto grid = maps.LoadGrid("map-1");
+  ASSERT_TRUE(grid.ok());
+  EXPECT_EQ(grid->cells(), ArenaMap().grid.cells());
+  EXPECT_EQ(maps.LoadSource("arena")->image, ArenaMap().image);
+
+  auto deleted = maps.Delete("arena", false);
+  ASSERT_TRUE(deleted.ok());
+  EXPECT_EQ(*deleted, 0);
+  EXPECT_EQ(maps.Get("arena").status().code(), StatusCode::kNotFound);
+}
+
+TEST_F(RepositoriesTest, ListPagesThroughEveryMapOnce) {
+  MapRepository maps(*db);
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(maps.Create(ArenaMap("m" + std::to_string(i))).ok());
+  std::vector<std::string> names;
+  PageRequest page{0, 2};
+  int pages = 0;
+  while (true) {
+    auto result = maps.List(page);
+    ASSERT_TRUE(result.ok());
+    ++pages;
+    for (const auto& m : result->items) names.push_back(m.name);
+    if (!result->next_after_row) break;
+    page.after_row = *result->next_after_row;
+  }
+  EXPECT_EQ(pages, 3);
+  EXPECT_EQ(names, (std::vector<std::string>{"m0", "m1", "m2", "m3", "m4"}));
+}
+
+TEST_F(RepositoriesTest, ImportCreatesObjectsAndIsAllOrNothing) {
+  ASSERT_TRUE(MapRepository(*db).Create(ArenaMap()).ok());
+  LocationRepository locations(*db);
+  auto imported = locations.Import("arena", ArenaLocations(), false);
+  ASSERT_TRUE(imported.ok()) << imported.status().ToString();
+  EXPECT_EQ(imported->locations.size(), 5u);
+  EXPECT_EQ(imported->created_objects.size(), 6u);
+
+  // A second import of the same file collides on the first name and writes nothing.
+  auto again = locations.Import("arena", ArenaLocations(), false);
+  ASSERT_FALSE(again.ok());
+  EXPECT_EQ(again.status().code(), StatusCode::kAlreadyExists);
+  EXPECT_NE(again.status().message().find("feature 0 ('bar')"), std::string::npos);
+  EXPECT_EQ(locations.ListAll("arena")->size(), 5u);
+
+  // replace_existing swaps them for the new set.
+  auto replaced = locations.Import("arena", ArenaLocations(), true);
+  ASSERT_TRUE(replaced.ok());
+  EXPECT_EQ(locations.ListAll("arena")->size(), 5u);
+  EXPECT_TRUE(replaced->created_objects.empty());
+}
+
+TEST_F(RepositoriesTest, MapWithLocationsIsDeletedOnlyWhenForced) {
+  MapRepository maps(*db);
+  ASSERT_TRUE(maps.Create(ArenaMap()).ok());
+  ASSERT_TRUE(LocationRepository(*db).Import("arena", ArenaLocations(), false).ok());
+  auto refused = maps.Delete("arena", false);
+  EXPECT_EQ(refused.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_TRUE(maps.Get("arena").ok());
+  auto forced = maps.Delete("arena", true);
+  ASSERT_TRUE(forced.ok());
+  EXPECT_EQ(*forced, 5);
+  EXPECT_TRUE(ObjectRepository(*db).GetPriors("", "")->empty());
+}
+
+TEST_F(RepositoriesTest, LocationUpdateAndNameClash) {
+  ASSERT_TRUE(MapRepository(*db).Create(ArenaMap()).ok());
+  LocationRepository locations(*db);
+  auto specs = ArenaLocations();
+  auto bar = locations.Create("arena", specs[0]);
+  auto table = locations.Create("arena", specs[1]);
+  ASSERT_TRUE(bar.ok() && table.ok());
+
+  maps::LocationSpec renamed = bar->spec;
+  renamed.name = specs[1].name;
+  EXPECT_EQ(locations.Update(bar->id, renamed).status().code(), StatusCode::kAlreadyExists);
+
+  renamed.name = "counter";
+  renamed.priors = {{"spoon", PriorCategory::kGuaranteed}};
+  auto updated = locations.Update(bar->id, renamed);
+  ASSERT_TRUE(updated.ok()) << updated.status().ToString();
+  EXPECT_EQ(updated->spec, renamed);
+  EXPECT_EQ(locations.Get(bar->id)->spec.name, "counter");
+  EXPECT_TRUE(ObjectRepository(*db).Get("spoon").ok());
+
+  EXPECT_TRUE(locations.Delete(bar->id).ok());
+  EXPECT_EQ(locations.Get(bar->id).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(locations.Delete(bar->id).code(), StatusCode::kNotFound);
+}
+
+TEST_F(RepositoriesTest, PriorsSetClearAndFilter) {
+  ASSERT_TRUE(MapRepository(*db).Create(ArenaMap()).ok());
+  ASSERT_TRUE(LocationRepository(*db).Import("arena", ArenaLocations(), false).ok());
+  ObjectRepository objects(*db);
+  auto set = objects.SetPrior("loc-1", "glasses", PriorCategory::kGuaranteed);
+  ASSERT_TRUE(set.ok()) << set.status().ToString();
+  EXPECT_EQ(set->location_name, "bar");
+  auto glasses = objects.GetPriors("", "glasses");
+  ASSERT_TRUE(glasses.ok());
+  ASSERT_EQ(glasses->size(), 5u);
+  EXPECT_EQ((*glasses)[0].category, PriorCategory::kGuaranteed);
+
+  ASSERT_TRUE(objects.SetPrior("loc-1", "glasses", std::nullopt).ok());
+  EXPECT_EQ(objects.GetPriors("", "glasses")->size(), 4u);
+  EXPECT_EQ(objects.GetPriors("loc-1", "")->size(), 5u);
+
+  EXPECT_EQ(objects.SetPrior("loc-99", "glasses", PriorCategory::kLikely).status().code(),
+            StatusCode::kNotFound);
+  EXPECT_EQ(objects.SetPrior("loc-1", "umbrella", PriorCategory::kLikely).status().code(),
+            StatusCode::kNotFound);
+  EXPECT_EQ(objects.GetPriors("", "umbrella").status().code(), StatusCode::kNotFound);
+}
+
+TEST_F(RepositoriesTest, ObjectDeleteIsRefusedWhilePriorsNameIt) {
+  ASSERT_TRUE(MapRepository(*db).Create(ArenaMap()).ok());
+  ASSERT_TRUE(LocationRepository(*db).Import("arena", ArenaLocations(), false).ok());
+  ObjectRepository objects(*db);
+  EXPECT_EQ(objects.Delete("keys", false).status().code(), StatusCode::kFailedPrecondition);
+  auto deleted = objects.Delete("keys", true);
+  ASSERT_TRUE(deleted.ok());
+  EXPECT_EQ(*deleted, 5);
+  EXPECT_EQ(objects.Get("keys").status().code(), StatusCode::kNotFound);
+  ASSERT_TRUE(objects.Create("umbrella").ok());
+  EXPECT_EQ(objects.Create("umbrella").status().code(), StatusCode::kAlreadyExists);
+}
+
+TEST_F(RepositoriesTest, EverythingSurvivesAReopen) {
+  ASSERT_TRUE(MapRepository(*db).Create(ArenaMap()).ok());
+  ASSERT_TRUE(LocationRepository(*db).Import("arena", ArenaLocations(), false).ok());
+  db.reset();
+  auto reopened = Database::Open(dir.path() / "seekd.db", SeekdMigrations());
+  ASSERT_TRUE(reopened.ok());
+  auto locations = LocationRepository(**reopened).ListAll("arena");
+  ASSERT_TRUE(locations.ok());
+  ASSERT_EQ(locations->size(), 5u);
+  auto expected = ArenaLocations();
+  for (size_t i = 0; i < expected.size(); ++i) EXPECT_EQ((*locations)[i].spec, expected[i]);
+}
+
+TEST(IdTest, FormatAndParse) {
+  EXPECT_EQ(FormatId("map", 12), "map-12");
+  EXPECT_EQ(ParseId("map", "map-12"), 12);
+  EXPECT_FALSE(ParseId("map", "loc-12"));
+  EXPECT_FALSE(ParseId("map", "map-"));
+  EXPECT_FALSE(ParseId("map", "map-1x"));
+  EXPECT_FALSE(ParseId("map", "map-0"));
+  EXPECT_FALSE(ParseId("map", "arena"));
+}
+
+}  // namespace
+}  // namespace seekd::storage

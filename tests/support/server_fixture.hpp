@@ -1,0 +1,82 @@
+#pragma once
+// A real seekd server on an ephemeral loopback port with a temporary SQLite file.
+
+#include <gtest/gtest.h>
+#include <grpcpp/grpcpp.h>
+
+#include <memory>
+
+#include "seekd/server/server.hpp"
+#include "seekd/v1/locations.grpc.pb.h"
+#include "seekd/v1/maps.grpc.pb.h"
+#include "seekd/v1/objects.grpc.pb.h"
+#include "test_support.hpp"
+
+namespace seekd::testing {
+
+struct ServerTest : ::testing::Test {
+  void SetUp() override { StartServer(); }
+  void TearDown() override { StopServer(); }
+
+  void StartServer() {
+    server::ServerOptions options;
+    options.listen = "127.0.0.1:0";
+    options.db_path = dir.path() / "seekd.db";
+    options.import_limits.max_width = 4000;
+    options.import_limits.max_height = 4000;
+    auto started = server::Server::Start(options);
+    ASSERT_TRUE(started.ok()) << started.status().ToString();
+    server = std::move(started).value();
+    channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(server->port()),
+                                  grpc::InsecureChannelCredentials());
+    maps = v1::MapService::NewStub(channel);
+    locations = v1::LocationService::NewStub(channel);
+    objects = v1::ObjectService::NewStub(channel);
+  }
+
+  void StopServer() {
+    maps.reset();
+    locations.reset();
+    objects.reset();
+    channel.reset();
+    if (server) server->Shutdown();
+    server.reset();
+  }
+
+  // A context with a 10 s deadline.
+  static std::unique_ptr<grpc::ClientContext> Ctx() {
+    auto ctx = std::make_unique<grpc::ClientContext>();
+    ctx->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+    return ctx;
+  }
+
+  v1::ImportMapRequest ArenaImport(const std::string& name = "arena") {
+    v1::ImportMapRequest request;
+    request.set_name(name);
+    request.set_yaml(ReadFile(SharedData("arena.yaml")));
+    request.set_image_data(ReadFile(SharedData("arena.pgm")));
+    return request;
+  }
+
+  // Imports the reference arena and its five locations.
+  void ImportArena() {
+    v1::Map map;
+    auto status = maps->ImportMap(Ctx().get(), ArenaImport(), &map);
+    ASSERT_TRUE(status.ok()) << status.error_message();
+    v1::ImportLocationsRequest request;
+    request.set_map("arena");
+    request.set_geojson(ReadFile(SharedData("arena.geojson")));
+    v1::ImportLocationsResponse response;
+    status = locations->ImportLocations(Ctx().get(), request, &response);
+    ASSERT_TRUE(status.ok()) << status.error_message();
+  }
+
+  TempDir dir;
+  std::unique_ptr<server::Server> server;
+  std::shared_ptr<grpc::Channel> channel;
+  std::unique_ptr<v1::MapService::Stub> maps;
+  std::unique_ptr<v1::LocationService::Stub> locations;
+  std::unique_ptr<v1::ObjectService::Stub> objects;
+};
+
+}  // namespace seekd::testing
