@@ -2,8 +2,11 @@ add_library(seekd_maps
   src/occupancy_grid.cpp
   src/polygon.cpp
   src/geojson.cpp
+  src/costmap.cpp
+  src/path_distance.cpp
+  src/viewpoints.cpp
 )
 target_include_directories(seekd_maps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(seekd_maps
   PUBLIC seekd_core Eigen3::Eigen
-  PRIVATE seekd_warnings OpenCV::imgcodecs yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE seekd_warnings OpenCV::imgcodecs OpenCV::imgproc yaml-cpp nlohmann_json::nlohmann_json)

@@ -7,10 +7,12 @@ add_library(seekd_server
   src/map_service.cpp
   src/location_service.cpp
   src/object_service.cpp
+  src/search_service.cpp
+  src/planning.cpp
 )
 target_include_directories(seekd_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(seekd_server
-  PUBLIC seekd_core seekd_maps seekd_storage seekd_proto
+  PUBLIC seekd_core seekd_maps seekd_planner seekd_storage seekd_proto
   PRIVATE seekd_warnings gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog yaml-cpp)
 
 add_executable(seekd src/main.cpp)

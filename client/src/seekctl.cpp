@@ -11,6 +11,8 @@
 #include "seekd/v1/locations.grpc.pb.h"
 #include "seekd/v1/maps.grpc.pb.h"
 #include "seekd/v1/objects.grpc.pb.h"
+#include "seekd/v1/search.grpc.pb.h"
+#include "plan_drawing.hpp"
 #include "table.hpp"
 
 namespace seekd::client {
@@ -376,6 +378,109 @@ void Seekctl::Register(CLI::App& app) {
       auto status = v1::ObjectService::NewStub(Channel())->CreateObject(context().get(), request, &o);
       if (!status.ok()) return Fail(status, server_);
       std::cout << "created object " << o.id() << " '" << o.name() << "'\n";
+      return 0;
+    };
+  });
+
+  // ---- plan ----
+  CLI::App* plan = app.add_subcommand("plan", "Plan where and in which order to look (moves no robot)");
+  plan->add_option("--map", map_, "Map id or name")->required();
+  plan->add_option("--objects", objects_, "Target objects, comma-separated")->required()->delimiter(',');
+  plan->add_option("--start", start_, "Start pose x,y[,yaw] in metres and radians")
+      ->required()
+      ->delimiter(',')
+      ->expected(2, 3);
+  plan->add_option("--cost", cost_, "normal, weighted or quadratic")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"normal", "weighted", "quadratic"}));
+  plan->add_option("--distance", distance_, "euclidean (the paper) or path (on the costmap)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"euclidean", "path"}));
+  plan->add_option("--nearest-by", nearest_by_, "How a location's viewpoint is chosen: euclidean or path")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"euclidean", "path"}));
+  plan->add_option("--radius", radius_, "Robot radius, m (default 0.25)");
+  plan->add_option("--band", band_, "Viewpoint distance band min,max in m (default 0.35,0.9)")
+      ->delimiter(',')
+      ->expected(2);
+  plan->add_option("--speed", speed_, "Speed for time estimates, m/s (default 0.3)");
+  plan->add_option("--weight", weight_, "Weight of prob for the weighted cost (default 0.6)");
+  plan->add_option("--seed", seed_, "Viewpoint sampling seed (default 1)");
+  plan->add_option("--png", output_, "Also draw the plan to this PNG file");
+  plan->callback([this, context] {
+    command_ = [this, context] {
+      v1::PlanSearchRequest request;
+      request.set_map(map_);
+      for (const auto& o : objects_) request.add_targets(o);
+      request.mutable_start()->set_x(start_[0]);
+      request.mutable_start()->set_y(start_[1]);
+      if (start_.size() > 2) request.mutable_start()->set_yaw(start_[2]);
+      const std::map<std::string, v1::CostFunction> costs = {
+          {"normal", v1::NORMAL}, {"weighted", v1::WEIGHTED}, {"quadratic", v1::QUADRATIC}};
+      request.set_cost_function(costs.at(cost_));
+      request.set_distance(distance_ == "path" ? v1::PATH : v1::EUCLIDEAN);
+      auto* p = request.mutable_parameters();
+      p->set_nearest_by(nearest_by_ == "path" ? v1::PATH : v1::EUCLIDEAN);
+      p->set_robot_radius_m(radius_);
+      if (band_.size() == 2) {
+        p->set_thresh_min_m(band_[0]);
+        p->set_thresh_max_m(band_[1]);
+      }
+      p->set_speed_mps(speed_);
+      p->set_weight(weight_);
+      p->set_seed(seed_);
+      v1::SearchPlan response;
+      auto status = v1::SearchService::NewStub(Channel())->PlanSearch(context().get(), request, &response);
+      if (!status.ok()) return Fail(status, server_);
+
+      std::string targets;
+      for (const auto& t : response.targets()) targets += (targets.empty() ? "" : ", ") + t;
+      std::cout << "plan on " << map_ << " for " << targets << " (cost " << cost_ << ", distance "
+                << distance_ << "): " << response.steps_size() << " steps, "
+                << Fixed(response.total_distance_m(), 2) << " m, "
+                << Fixed(response.total_time_s(), 1) << " s at "
+                << Fixed(response.parameters().speed_mps(), 2) << " m/s\n";
+      Table t({"STEP", "LOCATION", "VIEWPOINT (m)", "DISTANCE (m)", "TIME (s)", "VALUE", "COST"});
+      for (int i = 0; i < response.steps_size(); ++i) {
+        const auto& s = response.steps(i);
+        t.AddRow({std::to_string(i + 1), s.location_name(),
+                  "(" + Fixed(s.viewpoint().x(), 2) + ", " + Fixed(s.viewpoint().y(), 2) + ")",
+                  Fixed(s.distance_m(), 2), Fixed(s.travel_time_s(), 1),
+                  Fixed(s.location_value(), 2), Fixed(s.cost(), 2)});
+      }
+      t.Print(std::cout);
+      for (const auto& o : response.omitted()) {
+        std::cout << "omitted: " << o.location_name() << " (" << o.reason() << ")\n";
+      }
+      if (!output_.empty()) {
+        v1::GetMapRequest get;
+        get.set_map(response.map_id());
+        v1::Map m;
+        status = v1::MapService::NewStub(Channel())->GetMap(context().get(), get, &m);
+        if (!status.ok()) return Fail(status, server_);
+        v1::GetMapImageRequest get_image;
+        get_image.set_map(response.map_id());
+        v1::MapImage image;
+        status = v1::MapService::NewStub(Channel())->GetMapImage(context().get(), get_image, &image);
+        if (!status.ok()) return Fail(status, server_);
+        std::vector<v1::Location> locations;
+        v1::ListLocationsRequest list;
+        list.set_map(response.map_id());
+        list.set_page_size(1000);
+        do {
+          v1::ListLocationsResponse page;
+          status = v1::LocationService::NewStub(Channel())->ListLocations(context().get(), list, &page);
+          if (!status.ok()) return Fail(status, server_);
+          locations.insert(locations.end(), page.locations().begin(), page.locations().end());
+          list.set_page_token(page.next_page_token());
+        } while (!list.page_token().empty());
+        const std::string error = DrawPlan(m, image, locations, response, request.start(), output_);
+        if (!error.empty()) {
+          std::cerr << "seekctl: " << error << "\n";
+          return 2;
+        }
+        std::cout << "wrote " << output_ << "\n";
+      }
       return 0;
     };
   });

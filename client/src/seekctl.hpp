@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <grpcpp/grpcpp.h>
@@ -28,6 +29,11 @@ class Seekctl {
   // Arguments shared by the subcommands.
   std::string name_, file_, image_, map_, id_, object_, category_, location_, output_;
   bool force_ = false, replace_ = false;
+  std::vector<std::string> objects_;
+  std::vector<double> start_, band_;
+  std::string cost_ = "normal", distance_ = "euclidean", nearest_by_ = "euclidean";
+  double radius_ = 0, speed_ = 0, weight_ = 0;
+  std::uint64_t seed_ = 0;
 };
 
 }  // namespace seekd::client

@@ -9,6 +9,8 @@
 #include "seekd/v1/locations.pb.h"
 #include "seekd/v1/maps.pb.h"
 #include "seekd/v1/objects.pb.h"
+#include "seekd/v1/search.pb.h"
+#include "planning.hpp"
 
 namespace seekd::server {
 
@@ -18,10 +20,13 @@ void ToProto(const storage::LocationRecord& in, v1::Location* out);
 void ToProto(const storage::ObjectRecord& in, v1::Object* out);
 void ToProto(const storage::PriorRecord& in, v1::Prior* out);
 v1::PriorCategory ToProto(PriorCategory category);
+void ToProto(const PlanRequest& request, const PlanOutcome& in, v1::SearchPlan* out);
 
 // Proto -> domain (from_proto.cpp). INVALID_ARGUMENT for an unspecified or unknown category.
 [[nodiscard]] Result<PriorCategory> FromProto(v1::PriorCategory category, std::string_view object);
 [[nodiscard]] Result<maps::LocationSpec> FromProto(const v1::Location& in);
+// Fills defaults for zero fields. INVALID_ARGUMENT for an unknown enum value.
+[[nodiscard]] Result<PlanRequest> FromProto(const v1::PlanSearchRequest& in);
 
 // Page tokens are opaque to clients: "p<row>" here.
 std::string MakePageToken(std::optional<std::int64_t> after_row);

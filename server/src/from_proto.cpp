@@ -52,3 +52,50 @@ Result<storage::PageRequest> PageFromProto(int page_size, const std::string& tok
 }
 
 }  // namespace seekd::server
+
+namespace seekd::server {
+namespace {
+
+Result<DistanceKind> DistanceFromProto(v1::DistanceKind kind, std::string_view field) {
+  switch (kind) {
+    case v1::DISTANCE_KIND_UNSPECIFIED:
+    case v1::EUCLIDEAN: return DistanceKind::kEuclidean;
+    case v1::PATH: return DistanceKind::kPath;
+    default: break;
+  }
+  return Status::InvalidArgument(std::string(field) + " must be EUCLIDEAN or PATH");
+}
+
+}  // namespace
+
+Result<PlanRequest> FromProto(const v1::PlanSearchRequest& in) {
+  PlanRequest r;
+  r.map = in.map();
+  r.targets.assign(in.targets().begin(), in.targets().end());
+  r.start = {in.start().x(), in.start().y()};
+  switch (in.cost_function()) {
+    case v1::COST_FUNCTION_UNSPECIFIED:
+    case v1::NORMAL: r.cost = planner::CostFunction::kNormal; break;
+    case v1::WEIGHTED: r.cost = planner::CostFunction::kWeighted; break;
+    case v1::QUADRATIC: r.cost = planner::CostFunction::kQuadratic; break;
+    default: return Status::InvalidArgument("cost_function must be NORMAL, WEIGHTED or QUADRATIC");
+  }
+  auto distance = DistanceFromProto(in.distance(), "distance");
+  if (!distance.ok()) return distance.status();
+  r.distance = *distance;
+  const v1::PlanParameters& p = in.parameters();
+  auto nearest = DistanceFromProto(p.nearest_by(), "parameters.nearest_by");
+  if (!nearest.ok()) return nearest.status();
+  r.nearest_by = *nearest;
+  if (p.robot_radius_m() != 0) r.costmap.robot_radius_m = p.robot_radius_m();
+  r.costmap.unknown_is_blocked = !p.unknown_is_free();
+  if (p.thresh_min_m() != 0) r.viewpoints.thresh_min_m = p.thresh_min_m();
+  if (p.thresh_max_m() != 0) r.viewpoints.thresh_max_m = p.thresh_max_m();
+  if (p.candidates_per_location() != 0) r.viewpoints.candidates = p.candidates_per_location();
+  if (p.speed_mps() != 0) r.speed_mps = p.speed_mps();
+  if (p.weight() != 0) r.weight = p.weight();
+  if (p.seed() != 0) r.seed = p.seed();
+  return r;
+}
+
+}  // namespace seekd::server

@@ -18,6 +18,7 @@ struct Server::Impl {
   std::unique_ptr<MapServiceImpl> maps;
   std::unique_ptr<LocationServiceImpl> locations;
   std::unique_ptr<ObjectServiceImpl> objects;
+  std::unique_ptr<SearchServiceImpl> searches;
   std::unique_ptr<grpc::Server> grpc_server;
   int port = 0;
   std::once_flag shutdown_once;
@@ -35,6 +36,7 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   impl->maps = std::make_unique<MapServiceImpl>(*impl->db, options.import_limits);
   impl->locations = std::make_unique<LocationServiceImpl>(*impl->db);
   impl->objects = std::make_unique<ObjectServiceImpl>(*impl->db);
+  impl->searches = std::make_unique<SearchServiceImpl>(*impl->db);
 
   // Keep the health proto's descriptor linked in, so reflection can describe the service.
   (void)grpc::health::v1::HealthCheckRequest::descriptor();
@@ -48,6 +50,7 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   builder.RegisterService(impl->maps.get());
   builder.RegisterService(impl->locations.get());
   builder.RegisterService(impl->objects.get());
+  builder.RegisterService(impl->searches.get());
   impl->grpc_server = builder.BuildAndStart();
   if (!impl->grpc_server || impl->port == 0) {
     return Status::Unavailable("cannot listen on '" + options.listen +

@@ -6,6 +6,8 @@
 #include "seekd/v1/locations.grpc.pb.h"
 #include "seekd/v1/maps.grpc.pb.h"
 #include "seekd/v1/objects.grpc.pb.h"
+#include "seekd/v1/search.grpc.pb.h"
+#include "planning.hpp"
 
 namespace seekd::server {
 
@@ -66,6 +68,18 @@ class ObjectServiceImpl final : public v1::ObjectService::Service {
 
  private:
   storage::Database& db_;
+};
+
+class SearchServiceImpl final : public v1::SearchService::Service {
+ public:
+  explicit SearchServiceImpl(storage::Database& db) : db_(db) {}
+
+  grpc::Status PlanSearch(grpc::ServerContext*, const v1::PlanSearchRequest*,
+                          v1::SearchPlan*) override;
+
+ private:
+  storage::Database& db_;
+  CostmapCache costmaps_;
 };
 
 }  // namespace seekd::server

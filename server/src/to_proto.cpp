@@ -70,3 +70,65 @@ std::string MakePageToken(std::optional<std::int64_t> after_row) {
 }
 
 }  // namespace seekd::server
+
+namespace seekd::server {
+namespace {
+
+void SetPoint(const Eigen::Vector2d& in, v1::Point2D* out) {
+  out->set_x(in.x());
+  out->set_y(in.y());
+}
+
+v1::DistanceKind DistanceToProto(DistanceKind kind) {
+  return kind == DistanceKind::kPath ? v1::PATH : v1::EUCLIDEAN;
+}
+
+}  // namespace
+
+void ToProto(const PlanRequest& request, const PlanOutcome& in, v1::SearchPlan* out) {
+  out->set_map_id(in.map.id);
+  for (const auto& t : in.targets) out->add_targets(t);
+  switch (request.cost) {
+    case planner::CostFunction::kNormal: out->set_cost_function(v1::NORMAL); break;
+    case planner::CostFunction::kWeighted: out->set_cost_function(v1::WEIGHTED); break;
+    case planner::CostFunction::kQuadratic: out->set_cost_function(v1::QUADRATIC); break;
+  }
+  out->set_distance(DistanceToProto(request.distance));
+  for (const auto& step : in.plan.steps) {
+    const auto& location = in.locations[step.location];
+    auto* s = out->add_steps();
+    s->set_location_id(location.id);
+    s->set_location_name(location.spec.name);
+    SetPoint(step.viewpoint, s->mutable_viewpoint());
+    s->set_distance_m(step.distance_m);
+    s->set_travel_time_s(step.travel_time_s);
+    s->set_location_value(step.prob);
+    s->set_cost(step.cost);
+    for (const auto& p : step.route) SetPoint(p, s->add_route());
+  }
+  for (const auto& omitted : in.plan.omitted) {
+    auto* o = out->add_omitted();
+    o->set_location_id(in.locations[omitted.location].id);
+    o->set_location_name(in.locations[omitted.location].spec.name);
+    o->set_reason(std::string(planner::ToString(omitted.reason)));
+  }
+  out->set_total_distance_m(in.plan.total_distance_m);
+  out->set_total_time_s(in.plan.total_time_s);
+  for (size_t i = 0; i < in.locations.size(); ++i) {
+    auto* c = out->add_candidates();
+    c->set_location_id(in.locations[i].id);
+    for (const auto& v : in.candidates[i]) SetPoint(v, c->add_viewpoints());
+  }
+  auto* p = out->mutable_parameters();
+  p->set_robot_radius_m(request.costmap.robot_radius_m);
+  p->set_thresh_min_m(request.viewpoints.thresh_min_m);
+  p->set_thresh_max_m(request.viewpoints.thresh_max_m);
+  p->set_candidates_per_location(request.viewpoints.candidates);
+  p->set_speed_mps(request.speed_mps);
+  p->set_weight(request.weight);
+  p->set_seed(request.seed);
+  p->set_nearest_by(DistanceToProto(request.nearest_by));
+  p->set_unknown_is_free(!request.costmap.unknown_is_blocked);
+}
+
+}  // namespace seekd::server

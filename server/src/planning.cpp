@@ -1,0 +1,170 @@
+#include "planning.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "seekd/planner/path_oracle.hpp"
+#include "seekd/storage/repositories.hpp"
+
+namespace seekd::server {
+namespace {
+
+std::string Fmt(const Eigen::Vector2d& p) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "(%.2f, %.2f)", p.x(), p.y());
+  return buf;
+}
+
+// A location's viewpoints depend on the seed and the location's id only, so adding a location
+// does not move the others' viewpoints.
+std::uint64_t LocationSeed(std::uint64_t seed, const std::string& location_id) {
+  std::uint64_t h = 1469598103934665603ull ^ seed;
+  for (char c : location_id) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  return h;
+}
+
+}  // namespace
+
+std::shared_ptr<const maps::Costmap> CostmapCache::Get(
+    const std::string& map_id, const maps::CostmapOptions& options,
+    const std::function<Result<maps::OccupancyGrid>()>& load, Status* status) {
+  char key_buf[128];
+  std::snprintf(key_buf, sizeof key_buf, "%s|%.6f|%d|%d", map_id.c_str(), options.robot_radius_m,
+                options.unknown_is_blocked ? 1 : 0, options.occupied_at_least);
+  const std::string key = key_buf;
+  {
+    std::scoped_lock lock(mutex_);
+    if (auto it = entries_.find(key); it != entries_.end()) {
+      order_.erase(std::find(order_.begin(), order_.end(), key));
+      order_.push_back(key);
+      return it->second;
+    }
+  }
+  auto grid = load();
+  if (!grid.ok()) {
+    *status = grid.status();
+    return nullptr;
+  }
+  auto costmap = std::make_shared<const maps::Costmap>(*grid, options);
+  std::scoped_lock lock(mutex_);
+  if (!entries_.count(key)) {
+    entries_[key] = costmap;
+    order_.push_back(key);
+    while (order_.size() > capacity_) {
+      entries_.erase(order_.front());
+      order_.erase(order_.begin());
+    }
+  }
+  return costmap;
+}
+
+Status ValidatePlanRequest(const PlanRequest& r) {
+  if (r.map.empty()) return Status::InvalidArgument("map must name a map (id or name)");
+  if (r.targets.empty()) return Status::InvalidArgument("targets must name at least one object");
+  if (!std::isfinite(r.start.x()) || !std::isfinite(r.start.y())) {
+    return Status::InvalidArgument("start must have finite coordinates");
+  }
+  auto in_range = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
+  if (!in_range(r.costmap.robot_radius_m, 0, 2)) {
+    return Status::InvalidArgument("robot_radius_m must lie in [0, 2] m");
+  }
+  if (!in_range(r.viewpoints.thresh_min_m, 0, 10) || !in_range(r.viewpoints.thresh_max_m, 0, 10) ||
+      r.viewpoints.thresh_min_m >= r.viewpoints.thresh_max_m) {
+    return Status::InvalidArgument("need 0 <= thresh_min_m < thresh_max_m <= 10 m, got " +
+                                   std::to_string(r.viewpoints.thresh_min_m) + " and " +
+                                   std::to_string(r.viewpoints.thresh_max_m));
+  }
+  if (r.viewpoints.candidates < 1 || r.viewpoints.candidates > 1000) {
+    return Status::InvalidArgument("candidates_per_location must lie in [1, 1000]");
+  }
+  if (!in_range(r.speed_mps, 1e-3, 10)) return Status::InvalidArgument("speed_mps must lie in (0, 10] m/s");
+  if (!in_range(r.weight, 1e-6, 100)) return Status::InvalidArgument("weight must lie in (0, 100]");
+  return Status::Ok();
+}
+
+Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache, const PlanRequest& request) {
+  SEEKD_RETURN_IF_ERROR(ValidatePlanRequest(request));
+  PlanOutcome out;
+  storage::MapRepository map_repo(db);
+  auto map = map_repo.Get(request.map);
+  if (!map.ok()) return map.status();
+  out.map = *map;
+
+  storage::ObjectRepository objects(db);
+  std::set<std::string> seen;
+  for (const auto& t : request.targets) {
+    auto object = objects.Get(t);
+    if (!object.ok()) {
+      return Status::InvalidArgument("unknown target object '" + t +
+                                     "' (seekctl object list shows the known ones)");
+    }
+    if (!seen.insert(object->name).second) {
+      return Status::InvalidArgument("target '" + object->name + "' is named twice");
+    }
+    out.targets.push_back(object->name);
+  }
+
+  if (!map->info.Contains(request.start)) {
+    return Status::InvalidArgument("start " + Fmt(request.start) + " lies outside map '" +
+                                   map->name + "'");
+  }
+  Status load_status;
+  auto costmap = cache.Get(map->id, request.costmap,
+                           [&] { return map_repo.LoadGrid(map->id); }, &load_status);
+  if (!costmap) return load_status;
+  const auto start_cell = costmap->CellAt(request.start);
+  if (!start_cell || !costmap->IsFree(*start_cell)) {
+    return Status::FailedPrecondition(
+        "start " + Fmt(request.start) + " is inside an obstacle or closer than the robot radius (" +
+        std::to_string(request.costmap.robot_radius_m) + " m) to one");
+  }
+  const std::int32_t component = costmap->Components()[costmap->Index(*start_cell)];
+
+  auto locations = storage::LocationRepository(db).ListAll(map->id);
+  if (!locations.ok()) return locations.status();
+  out.locations = std::move(locations).value();
+  if (out.locations.empty()) {
+    return Status::FailedPrecondition("map '" + map->name + "' has no locations to search");
+  }
+
+  std::vector<planner::PlanInput> inputs;
+  for (const auto& location : out.locations) {
+    planner::PlanInput input;
+    input.id = location.id;
+    input.name = location.spec.name;
+    for (const auto& target : out.targets) {
+      const auto it = location.spec.priors.find(target);
+      // No prior for a target on a location: it is not ruled out, so it counts as unlikely.
+      input.target_categories.push_back(it == location.spec.priors.end() ? PriorCategory::kUnlikely
+                                                                         : it->second);
+    }
+    std::mt19937_64 rng(LocationSeed(request.seed, location.id));
+    input.viewpoints =
+        maps::GenerateViewpoints(location.spec.polygon, *costmap, component, request.viewpoints, rng);
+    out.candidates.push_back(input.viewpoints);
+    inputs.push_back(std::move(input));
+  }
+
+  planner::GreedyOptions options;
+  options.cost = request.cost;
+  options.weight = request.weight;
+  options.speed_mps = request.speed_mps;
+  planner::EuclideanOracle euclidean;
+  planner::PathOracle path(*costmap);
+  planner::DistanceOracle& distance =
+      request.distance == DistanceKind::kPath ? static_cast<planner::DistanceOracle&>(path) : euclidean;
+  planner::DistanceOracle& nearest =
+      request.nearest_by == DistanceKind::kPath ? static_cast<planner::DistanceOracle&>(path) : euclidean;
+  out.plan = planner::PlanGreedy(inputs, request.start, options, distance, nearest);
+
+  const bool any_viewpoint = std::any_of(out.candidates.begin(), out.candidates.end(),
+                                         [](const auto& c) { return !c.empty(); });
+  if (out.plan.steps.empty() && !any_viewpoint) {
+    return Status::FailedPrecondition("no location of map '" + map->name +
+                                      "' can be reached from start " + Fmt(request.start));
+  }
+  return out;
+}
+
+}  // namespace seekd::server

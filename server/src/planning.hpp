@@ -1,0 +1,68 @@
+#pragma once
+// PlanSearch's work, apart from gRPC: load the map and locations, build (or reuse) the costmap,
+// generate viewpoints and order the locations.
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "seekd/core/status.hpp"
+#include "seekd/maps/costmap.hpp"
+#include "seekd/maps/viewpoints.hpp"
+#include "seekd/planner/greedy.hpp"
+#include "seekd/storage/database.hpp"
+#include "seekd/storage/records.hpp"
+
+namespace seekd::server {
+
+enum class DistanceKind { kEuclidean, kPath };
+
+struct PlanRequest {
+  std::string map;                   // id or name
+  std::vector<std::string> targets;  // object names or ids
+  Eigen::Vector2d start{0, 0};       // m
+  planner::CostFunction cost = planner::CostFunction::kNormal;
+  DistanceKind distance = DistanceKind::kEuclidean;
+  DistanceKind nearest_by = DistanceKind::kEuclidean;
+  maps::CostmapOptions costmap;
+  maps::ViewpointOptions viewpoints;
+  double speed_mps = 0.3;
+  double weight = 0.6;
+  std::uint64_t seed = 1;
+};
+
+struct PlanOutcome {
+  storage::MapRecord map;
+  std::vector<std::string> targets;  // object names
+  std::vector<storage::LocationRecord> locations;
+  std::vector<std::vector<Eigen::Vector2d>> candidates;  // per location
+  planner::Plan plan;
+};
+
+// Costmaps of immutable maps, kept for reuse by (map, robot radius, unknown handling).
+class CostmapCache {
+ public:
+  explicit CostmapCache(size_t capacity = 8) : capacity_(capacity) {}
+  std::shared_ptr<const maps::Costmap> Get(const std::string& map_id,
+                                           const maps::CostmapOptions& options,
+                                           const std::function<Result<maps::OccupancyGrid>()>& load,
+                                           Status* status);
+
+ private:
+  size_t capacity_;
+  std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<const maps::Costmap>> entries_;
+  std::vector<std::string> order_;  // least recently used first
+};
+
+// Checks every parameter; INVALID_ARGUMENT naming the first one out of range.
+[[nodiscard]] Status ValidatePlanRequest(const PlanRequest& request);
+
+// NOT_FOUND for an unknown map; INVALID_ARGUMENT for an unknown object or a start off the map;
+// FAILED_PRECONDITION for a start in an obstacle or one that reaches no location.
+[[nodiscard]] Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
+                                           const PlanRequest& request);
+
+}  // namespace seekd::server
