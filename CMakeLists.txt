@@ -40,6 +40,10 @@ add_subdirectory(storage)
 add_subdirectory(server)
 add_subdirectory(client)
 
+if(SEEKD_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
 if(SEEKD_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

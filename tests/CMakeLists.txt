@@ -17,13 +17,17 @@ endfunction()
 
 seekd_test(maps_test
   SOURCES maps/occupancy_grid_test.cpp maps/polygon_test.cpp maps/geojson_test.cpp
+    maps/costmap_test.cpp
   LIBS seekd_maps OpenCV::imgcodecs)
+seekd_test(planner_test
+  SOURCES planner/greedy_test.cpp
+  LIBS seekd_planner)
 seekd_test(storage_test
   SOURCES storage/repositories_test.cpp
   LIBS seekd_storage)
 seekd_test(server_test
-  SOURCES server/catalogue_service_test.cpp
-  LIBS seekd_server nlohmann_json::nlohmann_json)
+  SOURCES server/catalogue_service_test.cpp server/plan_service_test.cpp
+  LIBS seekd_server seekd_planner nlohmann_json::nlohmann_json)
 
 # The reflection path, as grpcurl uses it, from Python's grpcio against the real binary.
 find_program(SEEKD_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)

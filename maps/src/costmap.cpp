@@ -1,5 +1,6 @@
 #include "seekd/maps/costmap.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <opencv2/imgproc.hpp>
@@ -33,6 +34,16 @@ Costmap::Costmap(const OccupancyGrid& grid, const CostmapOptions& options) : inf
       free_[i] = (obstacle_[i] == 0 && clearance_m_[i] >= options.robot_radius_m) ? 1 : 0;
     }
   }
+  cv::Mat mask(height(), width(), CV_8UC1, free_.data());
+  cv::Mat labels;
+  cv::connectedComponents(mask, labels, 8, CV_32S);
+  components_.assign(labels.begin<std::int32_t>(), labels.end<std::int32_t>());
+  const size_t padded_width = static_cast<size_t>(width()) + 2;
+  padded_free_.assign(padded_width * (height() + 2), 0);
+  for (int row = 0; row < height(); ++row) {
+    std::copy_n(free_.begin() + static_cast<long>(row) * width(), width(),
+                padded_free_.begin() + static_cast<long>((row + 1) * padded_width + 1));
+  }
 }
 
 std::optional<Cell> Costmap::CellAt(const Eigen::Vector2d& p_map) const {
@@ -40,15 +51,6 @@ std::optional<Cell> Costmap::CellAt(const Eigen::Vector2d& p_map) const {
   const Cell c{static_cast<int>(std::floor(g.x())), static_cast<int>(std::floor(g.y()))};
   if (!InBounds(c)) return std::nullopt;
   return c;
-}
-
-const std::vector<std::int32_t>& Costmap::Components() const {
-  if (!components_.empty()) return components_;
-  cv::Mat mask(height(), width(), CV_8UC1, const_cast<std::uint8_t*>(free_.data()));
-  cv::Mat labels;
-  cv::connectedComponents(mask, labels, 8, CV_32S);
-  components_.assign(labels.begin<std::int32_t>(), labels.end<std::int32_t>());
-  return components_;
 }
 
 }  // namespace seekd::maps

@@ -10,7 +10,7 @@
 #include "seekd/v1/maps.pb.h"
 #include "seekd/v1/objects.pb.h"
 #include "seekd/v1/search.pb.h"
-#include "planning.hpp"
+#include "seekd/server/planning.hpp"
 
 namespace seekd::server {
 

@@ -1,4 +1,4 @@
-#include "planning.hpp"
+#include "seekd/server/planning.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -7,7 +7,7 @@
 #include "seekd/v1/maps.grpc.pb.h"
 #include "seekd/v1/objects.grpc.pb.h"
 #include "seekd/v1/search.grpc.pb.h"
-#include "planning.hpp"
+#include "seekd/server/planning.hpp"
 
 namespace seekd::server {
 

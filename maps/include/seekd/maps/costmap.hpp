@@ -53,14 +53,21 @@ class Costmap {
 
   // Labels of the 8-connected components of free space (0 for blocked cells), so that
   // "reachable from the start" is one comparison.
-  const std::vector<std::int32_t>& Components() const;
+  const std::vector<std::int32_t>& Components() const { return components_; }
+
+  // The free mask with a blocked one-cell border: (width + 2) x (height + 2), row-major, so
+  // that path searches need no bounds checks. Cell (col, row) is at (row + 1) * (width + 2) +
+  // col + 1.
+  const std::vector<std::uint8_t>& PaddedFree() const { return padded_free_; }
 
  private:
+  // Everything is computed in the constructor: a Costmap is immutable and shared across threads.
   GridInfo info_;
   std::vector<std::uint8_t> free_;
   std::vector<std::uint8_t> obstacle_;
   std::vector<float> clearance_m_;
-  mutable std::vector<std::int32_t> components_;
+  std::vector<std::int32_t> components_;
+  std::vector<std::uint8_t> padded_free_;
 };
 
 }  // namespace seekd::maps

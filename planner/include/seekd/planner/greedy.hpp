@@ -14,12 +14,29 @@
 
 namespace seekd::planner {
 
-// Distances from one point to many, m; nullopt where a target cannot be reached.
+// For one group of points (a location's viewpoints): the nearest one from where the robot is.
+struct GroupNearest {
+  std::optional<size_t> point;  // index into the points; nullopt when none was found
+  double distance_m = 0;
+  bool pruned = false;  // left out because it provably cannot maximise bonus - distance
+};
+
+// Distances from one point to many, m.
 class DistanceOracle {
  public:
   virtual ~DistanceOracle() = default;
+  // nullopt where a point cannot be reached.
   virtual std::vector<std::optional<double>> From(const Eigen::Vector2d& from,
                                                   const std::vector<Eigen::Vector2d>& to) = 0;
+  // Per group g (points[k] belongs to group_of[k] < groups), the nearest point. With `bonus`
+  // (one value per group), the oracle may stop early and mark pruned every group it has not
+  // reached that provably cannot maximise bonus[g] - distance; an unpruned group with no point
+  // is unreachable. The default measures everything with From().
+  virtual std::vector<GroupNearest> NearestPerGroup(const Eigen::Vector2d& from,
+                                                    const std::vector<Eigen::Vector2d>& points,
+                                                    const std::vector<size_t>& group_of,
+                                                    size_t groups,
+                                                    const std::vector<double>* bonus);
   // The route between two points, for display; by default the straight segment.
   virtual std::vector<Eigen::Vector2d> Route(const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
     return {from, to};
