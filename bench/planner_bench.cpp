@@ -10,7 +10,11 @@
 #include "seekd/maps/geojson.hpp"
 #include "seekd/maps/path_distance.hpp"
 #include "seekd/maps/viewpoints.hpp"
+#include <grpcpp/grpcpp.h>
+
 #include "seekd/server/planning.hpp"
+#include "seekd/server/server.hpp"
+#include "seekd/v1/search.grpc.pb.h"
 #include "seekd/storage/repositories.hpp"
 
 namespace {
@@ -201,6 +205,33 @@ BENCHMARK(BM_PlanSearch100Locations2000Cells)
     ->Args({1, 0})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
+
+// The whole call: a real server on loopback, a client stub, protobuf both ways.
+void BM_PlanSearchArenaGrpc(benchmark::State& state) {
+  PlanFixture f(false);
+  const auto db_path = f.path;
+  f.db.reset();  // the server opens the file itself
+  server::ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  options.db_path = db_path;
+  auto srv = server::Server::Start(options).value();
+  auto stub = v1::SearchService::NewStub(grpc::CreateChannel(
+      "127.0.0.1:" + std::to_string(srv->port()), grpc::InsecureChannelCredentials()));
+  v1::PlanSearchRequest request;
+  request.set_map("home");
+  request.add_targets("glasses");
+  request.add_targets("keys");
+  request.mutable_start()->set_x(8.5);
+  request.mutable_start()->set_y(6.5);
+  request.set_distance(state.range(0) ? v1::PATH : v1::EUCLIDEAN);
+  for (auto _ : state) {
+    grpc::ClientContext ctx;
+    v1::SearchPlan plan;
+    if (!stub->PlanSearch(&ctx, request, &plan).ok()) state.SkipWithError("PlanSearch failed");
+  }
+  srv->Shutdown();
+}
+BENCHMARK(BM_PlanSearchArenaGrpc)->ArgName("path")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -41,36 +41,43 @@ std::vector<GroupNearest> PathOracle::NearestPerGroup(const Eigen::Vector2d& fro
   }
   size_t next = 0;
   size_t reached = 0;
+  double farthest_reached = 0;  // m
   bool have_best = false;
   double best = 0;
   bool stopped_by_bound = false;
   maps::SearchHooks hooks;
   hooks.on_target = [&](size_t k, double d) {
     GroupNearest& g = out[group_of[k]];
-    if (g.point) return false;  // the group's nearest point came first
+    if (g.point) {
+      // Ties go to the lower index, as in the unpruned measure.
+      if (d == g.distance_m && k < *g.point) g.point = k;
+      return false;
+    }
     g.point = k;
     g.distance_m = d;
+    farthest_reached = d;
     ++reached;
     if (bonus != nullptr) {
       const double value = (*bonus)[group_of[k]] - d;
       if (!have_best || value > best) best = value;
       have_best = true;
     }
-    return reached == groups;
+    return false;
   };
-  if (bonus != nullptr) {
-    hooks.on_radius = [&](double radius) {
-      if (!have_best) return false;
-      while (next < by_bonus.size() && out[by_bonus[next]].point) ++next;
-      if (next == by_bonus.size()) return false;
-      // Every unreached group is at least `radius` away: its value is at most bonus - radius.
-      if (best > (*bonus)[by_bonus[next]] - radius) {
-        stopped_by_bound = true;
-        return true;
-      }
-      return false;
-    };
-  }
+  // Stops are decided only once the search has moved past the distance of every group reached,
+  // so that points tied with a group's nearest are all seen.
+  hooks.on_radius = [&](double radius) {
+    if (reached == 0 || radius <= farthest_reached) return false;
+    if (reached == groups) return true;
+    if (bonus == nullptr) return false;
+    while (next < by_bonus.size() && out[by_bonus[next]].point) ++next;
+    // Every unreached group is at least `radius` away: its value is at most bonus - radius.
+    if (best > (*bonus)[by_bonus[next]] - radius) {
+      stopped_by_bound = true;
+      return true;
+    }
+    return false;
+  };
   Search(from, points, hooks);
   if (stopped_by_bound) {
     for (auto& g : out) g.pruned = !g.point;

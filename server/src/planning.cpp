@@ -16,11 +16,11 @@ std::string Fmt(const Eigen::Vector2d& p) {
   return buf;
 }
 
-// A location's viewpoints depend on the seed and the location's id only, so adding a location
-// does not move the others' viewpoints.
-std::uint64_t LocationSeed(std::uint64_t seed, const std::string& location_id) {
+// A location's viewpoints depend on the seed and the location's name only (FNV-1a), so adding
+// a location, or exporting and re-importing them, does not move its viewpoints.
+std::uint64_t LocationSeed(std::uint64_t seed, const std::string& location_name) {
   std::uint64_t h = 1469598103934665603ull ^ seed;
-  for (char c : location_id) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  for (char c : location_name) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
   return h;
 }
 
@@ -139,7 +139,7 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache, const P
       input.target_categories.push_back(it == location.spec.priors.end() ? PriorCategory::kUnlikely
                                                                          : it->second);
     }
-    std::mt19937_64 rng(LocationSeed(request.seed, location.id));
+    std::mt19937_64 rng(LocationSeed(request.seed, location.spec.name));
     input.viewpoints =
         maps::GenerateViewpoints(location.spec.polygon, *costmap, component, request.viewpoints, rng);
     out.candidates.push_back(input.viewpoints);

@@ -460,3 +460,20 @@ TEST_F(CatalogueServiceTest, ForcedMapDeleteRemovesItsLocations) {
 
 }  // namespace
 }  // namespace seekd::testing
+
+namespace seekd::testing {
+namespace {
+
+// gRPC would share a taken port silently (SO_REUSEPORT); seekd must refuse to start instead.
+TEST_F(CatalogueServiceTest, SecondServerOnTheSamePortFailsToStart) {
+  server::ServerOptions options;
+  options.listen = "127.0.0.1:" + std::to_string(server->port());
+  options.db_path = dir.path() / "other.db";
+  auto second = server::Server::Start(options);
+  ASSERT_FALSE(second.ok());
+  EXPECT_EQ(second.status().code(), StatusCode::kUnavailable);
+  EXPECT_NE(second.status().message().find("cannot listen"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace seekd::testing
