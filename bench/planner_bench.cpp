@@ -1,6 +1,7 @@
 // Benchmarks for the planner's pieces and for PlanSearch, on the reference arena and on a
 // synthetic 2000 x 2000-cell home with 100 locations. Run: build/bench/planner_bench
 #include <benchmark/benchmark.h>
+#include <grpcpp/grpcpp.h>
 
 #include <filesystem>
 #include <fstream>
@@ -10,12 +11,10 @@
 #include "seekd/maps/geojson.hpp"
 #include "seekd/maps/path_distance.hpp"
 #include "seekd/maps/viewpoints.hpp"
-#include <grpcpp/grpcpp.h>
-
 #include "seekd/server/planning.hpp"
 #include "seekd/server/server.hpp"
-#include "seekd/v1/search.grpc.pb.h"
 #include "seekd/storage/repositories.hpp"
+#include "seekd/v1/search.grpc.pb.h"
 
 namespace {
 
@@ -127,11 +126,13 @@ BENCHMARK(BM_DistanceMatrixArena)->Unit(benchmark::kMicrosecond);
 
 void BM_DistanceMatrixLarge(benchmark::State& state) {
   const LargeHome home = MakeLargeHome();
-  auto yaml = maps::ParseMapYaml("resolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  auto yaml = maps::ParseMapYaml(
+      "resolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
   maps::ImportLimits limits;
   const maps::Costmap costmap(*maps::DecodeMapImage(*yaml, home.pgm, limits));
   std::vector<Eigen::Vector2d> points;
-  for (int i = 0; i < state.range(0); ++i) points.emplace_back(4 + (i % 10) * 10, 4 + (i / 10) * 10);
+  for (int i = 0; i < state.range(0); ++i)
+    points.emplace_back(4 + (i % 10) * 10, 4 + (i / 10) * 10);
   for (auto _ : state) benchmark::DoNotOptimize(maps::DistanceMatrix(costmap, points));
 }
 BENCHMARK(BM_DistanceMatrixLarge)->Arg(10)->Unit(benchmark::kMillisecond)->Iterations(3);
@@ -149,7 +150,8 @@ struct PlanFixture {
     std::vector<maps::LocationSpec> specs;
     if (large) {
       LargeHome home = MakeLargeHome();
-      map.yaml_text = "resolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+      map.yaml_text =
+          "resolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
       map.image = std::move(home.pgm);
       specs = std::move(home.locations);
       request.start = {2.0, 2.0};
@@ -177,7 +179,8 @@ struct PlanFixture {
 
 void BM_PlanSearchArena(benchmark::State& state) {
   PlanFixture f(false);
-  f.request.distance = state.range(0) ? server::DistanceKind::kPath : server::DistanceKind::kEuclidean;
+  f.request.distance =
+      state.range(0) ? server::DistanceKind::kPath : server::DistanceKind::kEuclidean;
   server::CostmapCache cache;
   for (auto _ : state) benchmark::DoNotOptimize(server::MakePlan(*f.db, cache, f.request).value());
 }
@@ -185,7 +188,8 @@ BENCHMARK(BM_PlanSearchArena)->ArgName("path")->Arg(0)->Arg(1)->Unit(benchmark::
 
 void BM_PlanSearch100Locations2000Cells(benchmark::State& state) {
   PlanFixture f(true);
-  f.request.distance = state.range(0) ? server::DistanceKind::kPath : server::DistanceKind::kEuclidean;
+  f.request.distance =
+      state.range(0) ? server::DistanceKind::kPath : server::DistanceKind::kEuclidean;
   auto cache = std::make_unique<server::CostmapCache>();
   const bool cold = state.range(1) != 0;
   if (!cold) (void)server::MakePlan(*f.db, *cache, f.request).value();  // warm the cache

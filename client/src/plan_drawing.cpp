@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -13,8 +12,8 @@
 namespace seekd::client {
 namespace {
 
-const cv::Scalar kPalette[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44},  {40, 39, 214},
-                               {189, 103, 148}, {75, 86, 140}, {194, 119, 227}, {34, 189, 188}};
+const cv::Scalar kPalette[] = {{180, 119, 31},  {14, 127, 255}, {44, 160, 44},   {40, 39, 214},
+                               {189, 103, 148}, {75, 86, 140},  {194, 119, 227}, {34, 189, 188}};
 
 }  // namespace
 
@@ -24,7 +23,8 @@ std::string DrawPlan(const v1::Map& map, const v1::MapImage& image,
   const std::vector<std::uint8_t> bytes(image.image_data().begin(), image.image_data().end());
   cv::Mat grey = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
   if (grey.empty()) return "the map image does not decode";
-  const int scale = std::max(1, static_cast<int>(std::lround(900.0 / std::max(grey.cols, grey.rows))));
+  const int scale =
+      std::max(1, static_cast<int>(std::lround(900.0 / std::max(grey.cols, grey.rows))));
   cv::Mat base;
   cv::resize(grey, base, {}, scale, scale, cv::INTER_NEAREST);
   // Lighten the map so that the drawing stands out.
@@ -32,7 +32,8 @@ std::string DrawPlan(const v1::Map& map, const v1::MapImage& image,
   cv::Mat canvas;
   cv::cvtColor(base, canvas, cv::COLOR_GRAY2BGR);
   const int header = 56;
-  cv::copyMakeBorder(canvas, canvas, header, 0, 0, 0, cv::BORDER_CONSTANT, cv::Scalar(255, 255, 255));
+  cv::copyMakeBorder(canvas, canvas, header, 0, 0, 0, cv::BORDER_CONSTANT,
+                     cv::Scalar(255, 255, 255));
 
   const double res = map.resolution();
   auto px = [&](double x, double y) {
@@ -62,7 +63,8 @@ std::string DrawPlan(const v1::Map& map, const v1::MapImage& image,
   // Candidate viewpoints.
   for (const auto& c : plan.candidates()) {
     const cv::Scalar colour = kPalette[colour_of[c.location_id()] % 8];
-    for (const auto& v : c.viewpoints()) cv::circle(canvas, px(v.x(), v.y()), 2, colour, -1, cv::LINE_AA);
+    for (const auto& v : c.viewpoints())
+      cv::circle(canvas, px(v.x(), v.y()), 2, colour, -1, cv::LINE_AA);
   }
   // The route.
   for (const auto& step : plan.steps()) {
@@ -119,10 +121,12 @@ std::string DrawPlan(const v1::Map& map, const v1::MapImage& image,
   std::string title = map.name() + ": " + targets;
   std::string subtitle = "cost " + cost + ", distance " + distance + ": " +
                          std::to_string(plan.steps_size()) + " steps, " +
-                         Fixed(plan.total_distance_m(), 2) + " m, " + Fixed(plan.total_time_s(), 1) +
-                         " s";
-  std::transform(subtitle.begin(), subtitle.end(), subtitle.begin(), [](char c) { return std::tolower(c); });
-  cv::putText(canvas, title, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+                         Fixed(plan.total_distance_m(), 2) + " m, " +
+                         Fixed(plan.total_time_s(), 1) + " s";
+  std::transform(subtitle.begin(), subtitle.end(), subtitle.begin(),
+                 [](char c) { return std::tolower(c); });
+  cv::putText(canvas, title, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1,
+              cv::LINE_AA);
   cv::putText(canvas, subtitle, {10, 44}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(60, 60, 60), 1,
               cv::LINE_AA);
   if (!cv::imwrite(path, canvas)) return "cannot write '" + path + "'";

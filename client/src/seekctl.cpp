@@ -1,18 +1,18 @@
 #include "seekctl.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 
-#include <yaml-cpp/yaml.h>
-
+#include "plan_drawing.hpp"
 #include "seekd/v1/locations.grpc.pb.h"
 #include "seekd/v1/maps.grpc.pb.h"
 #include "seekd/v1/objects.grpc.pb.h"
 #include "seekd/v1/search.grpc.pb.h"
-#include "plan_drawing.hpp"
 #include "table.hpp"
 
 namespace seekd::client {
@@ -21,11 +21,23 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string CodeName(grpc::StatusCode code) {
-  static const char* kNames[] = {"OK", "CANCELLED", "UNKNOWN", "INVALID_ARGUMENT",
-                                 "DEADLINE_EXCEEDED", "NOT_FOUND", "ALREADY_EXISTS",
-                                 "PERMISSION_DENIED", "RESOURCE_EXHAUSTED", "FAILED_PRECONDITION",
-                                 "ABORTED", "OUT_OF_RANGE", "UNIMPLEMENTED", "INTERNAL",
-                                 "UNAVAILABLE", "DATA_LOSS", "UNAUTHENTICATED"};
+  static const char* kNames[] = {"OK",
+                                 "CANCELLED",
+                                 "UNKNOWN",
+                                 "INVALID_ARGUMENT",
+                                 "DEADLINE_EXCEEDED",
+                                 "NOT_FOUND",
+                                 "ALREADY_EXISTS",
+                                 "PERMISSION_DENIED",
+                                 "RESOURCE_EXHAUSTED",
+                                 "FAILED_PRECONDITION",
+                                 "ABORTED",
+                                 "OUT_OF_RANGE",
+                                 "UNIMPLEMENTED",
+                                 "INTERNAL",
+                                 "UNAVAILABLE",
+                                 "DATA_LOSS",
+                                 "UNAUTHENTICATED"};
   const int i = static_cast<int>(code);
   return i >= 0 && i < 17 ? kNames[i] : "UNKNOWN";
 }
@@ -56,11 +68,16 @@ bool ReadFile(const std::string& path, std::string* out) {
 
 std::string CategoryWord(v1::PriorCategory c) {
   switch (c) {
-    case v1::GUARANTEED: return "guaranteed";
-    case v1::LIKELY: return "likely";
-    case v1::UNLIKELY: return "unlikely";
-    case v1::IMPOSSIBLE: return "impossible";
-    default: return "-";
+    case v1::GUARANTEED:
+      return "guaranteed";
+    case v1::LIKELY:
+      return "likely";
+    case v1::UNLIKELY:
+      return "unlikely";
+    case v1::IMPOSSIBLE:
+      return "impossible";
+    default:
+      return "-";
   }
 }
 
@@ -83,7 +100,8 @@ std::string BoundsText(const v1::Location& l) {
     y0 = std::min(y0, p.y());
     y1 = std::max(y1, p.y());
   }
-  return "[" + Fixed(x0, 2) + ", " + Fixed(y0, 2) + "]-[" + Fixed(x1, 2) + ", " + Fixed(y1, 2) + "]";
+  return "[" + Fixed(x0, 2) + ", " + Fixed(y0, 2) + "]-[" + Fixed(x1, 2) + ", " + Fixed(y1, 2) +
+         "]";
 }
 
 void PrintMaps(const std::vector<v1::Map>& maps) {
@@ -143,9 +161,12 @@ void Seekctl::Register(CLI::App& app) {
 
   CLI::App* map_import = map->add_subcommand("import", "Import a ROS map_server YAML + image");
   map_import->add_option("name", name_, "Name for the map")->required();
-  map_import->add_option("yaml", file_, "The map_server YAML file")->required()->check(CLI::ExistingFile);
-  map_import->add_option("--image", image_, "The PGM/PNG image (default: the YAML's 'image', "
-                                            "relative to the YAML file)");
+  map_import->add_option("yaml", file_, "The map_server YAML file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  map_import->add_option("--image", image_,
+                         "The PGM/PNG image (default: the YAML's 'image', "
+                         "relative to the YAML file)");
   map_import->callback([this, context] {
     command_ = [this, context] {
       v1::ImportMapRequest request;
@@ -165,7 +186,8 @@ void Seekctl::Register(CLI::App& app) {
       }
       if (!ReadFile(image, request.mutable_image_data())) return 2;
       v1::Map response;
-      auto status = v1::MapService::NewStub(Channel())->ImportMap(context().get(), request, &response);
+      auto status =
+          v1::MapService::NewStub(Channel())->ImportMap(context().get(), request, &response);
       if (!status.ok()) return Fail(status, server_);
       PrintMaps({response});
       return 0;
@@ -199,13 +221,12 @@ void Seekctl::Register(CLI::App& app) {
       v1::Map m;
       auto status = v1::MapService::NewStub(Channel())->GetMap(context().get(), request, &m);
       if (!status.ok()) return Fail(status, server_);
-      std::cout << "map " << m.id() << " '" << m.name() << "': " << m.width() << " x "
-                << m.height() << " cells at " << m.resolution() << " m (" 
-                << Fixed(m.width() * m.resolution(), 2) << " x "
-                << Fixed(m.height() * m.resolution(), 2) << " m), origin (" << m.origin().x()
-                << ", " << m.origin().y() << ", " << m.origin().yaw() << "), mode " << m.mode()
-                << "\n  cells: " << m.free_cells() << " free, " << m.occupied_cells()
-                << " occupied, " << m.unknown_cells() << " unknown\n\n";
+      std::cout << "map " << m.id() << " '" << m.name() << "': " << m.width() << " x " << m.height()
+                << " cells at " << m.resolution() << " m (" << Fixed(m.width() * m.resolution(), 2)
+                << " x " << Fixed(m.height() * m.resolution(), 2) << " m), origin ("
+                << m.origin().x() << ", " << m.origin().y() << ", " << m.origin().yaw()
+                << "), mode " << m.mode() << "\n  cells: " << m.free_cells() << " free, "
+                << m.occupied_cells() << " occupied, " << m.unknown_cells() << " unknown\n\n";
       auto stub = v1::LocationService::NewStub(Channel());
       std::vector<v1::Location> all;
       v1::ListLocationsRequest list;
@@ -232,7 +253,8 @@ void Seekctl::Register(CLI::App& app) {
       request.set_map(map_);
       request.set_force(force_);
       v1::DeleteMapResponse response;
-      auto status = v1::MapService::NewStub(Channel())->DeleteMap(context().get(), request, &response);
+      auto status =
+          v1::MapService::NewStub(Channel())->DeleteMap(context().get(), request, &response);
       if (!status.ok()) return Fail(status, server_);
       std::cout << "deleted map '" << map_ << "' and " << response.deleted_locations()
                 << " location(s)\n";
@@ -255,8 +277,8 @@ void Seekctl::Register(CLI::App& app) {
       request.set_replace_existing(replace_);
       if (!ReadFile(file_, request.mutable_geojson())) return 2;
       v1::ImportLocationsResponse response;
-      auto status =
-          v1::LocationService::NewStub(Channel())->ImportLocations(context().get(), request, &response);
+      auto status = v1::LocationService::NewStub(Channel())->ImportLocations(context().get(),
+                                                                             request, &response);
       if (!status.ok()) return Fail(status, server_);
       PrintLocations({response.locations().begin(), response.locations().end()});
       if (response.created_objects_size() > 0) {
@@ -276,8 +298,8 @@ void Seekctl::Register(CLI::App& app) {
       v1::ExportLocationsRequest request;
       request.set_map(map_);
       v1::ExportLocationsResponse response;
-      auto status =
-          v1::LocationService::NewStub(Channel())->ExportLocations(context().get(), request, &response);
+      auto status = v1::LocationService::NewStub(Channel())->ExportLocations(context().get(),
+                                                                             request, &response);
       if (!status.ok()) return Fail(status, server_);
       if (output_.empty()) {
         std::cout << response.geojson();
@@ -320,7 +342,8 @@ void Seekctl::Register(CLI::App& app) {
       v1::GetLocationRequest request;
       request.set_id(id_);
       v1::Location l;
-      auto status = v1::LocationService::NewStub(Channel())->GetLocation(context().get(), request, &l);
+      auto status =
+          v1::LocationService::NewStub(Channel())->GetLocation(context().get(), request, &l);
       if (!status.ok()) return Fail(status, server_);
       PrintLocations({l});
       std::cout << "\nvertices (m):\n";
@@ -340,8 +363,8 @@ void Seekctl::Register(CLI::App& app) {
       v1::DeleteLocationRequest request;
       request.set_id(id_);
       v1::DeleteLocationResponse response;
-      auto status =
-          v1::LocationService::NewStub(Channel())->DeleteLocation(context().get(), request, &response);
+      auto status = v1::LocationService::NewStub(Channel())->DeleteLocation(context().get(),
+                                                                            request, &response);
       if (!status.ok()) return Fail(status, server_);
       std::cout << "deleted location " << id_ << "\n";
       return 0;
@@ -375,7 +398,8 @@ void Seekctl::Register(CLI::App& app) {
       v1::CreateObjectRequest request;
       request.set_name(name_);
       v1::Object o;
-      auto status = v1::ObjectService::NewStub(Channel())->CreateObject(context().get(), request, &o);
+      auto status =
+          v1::ObjectService::NewStub(Channel())->CreateObject(context().get(), request, &o);
       if (!status.ok()) return Fail(status, server_);
       std::cout << "created object " << o.id() << " '" << o.name() << "'\n";
       return 0;
@@ -383,9 +407,12 @@ void Seekctl::Register(CLI::App& app) {
   });
 
   // ---- plan ----
-  CLI::App* plan = app.add_subcommand("plan", "Plan where and in which order to look (moves no robot)");
+  CLI::App* plan =
+      app.add_subcommand("plan", "Plan where and in which order to look (moves no robot)");
   plan->add_option("--map", map_, "Map id or name")->required();
-  plan->add_option("--objects", objects_, "Target objects, comma-separated")->required()->delimiter(',');
+  plan->add_option("--objects", objects_, "Target objects, comma-separated")
+      ->required()
+      ->delimiter(',');
   plan->add_option("--start", start_, "Start pose x,y[,yaw] in metres and radians")
       ->required()
       ->delimiter(',')
@@ -396,7 +423,8 @@ void Seekctl::Register(CLI::App& app) {
   plan->add_option("--distance", distance_, "euclidean (the paper) or path (on the costmap)")
       ->capture_default_str()
       ->check(CLI::IsMember({"euclidean", "path"}));
-  plan->add_option("--nearest-by", nearest_by_, "How a location's viewpoint is chosen: euclidean or path")
+  plan->add_option("--nearest-by", nearest_by_,
+                   "How a location's viewpoint is chosen: euclidean or path")
       ->capture_default_str()
       ->check(CLI::IsMember({"euclidean", "path"}));
   plan->add_option("--radius", radius_, "Robot radius, m (default 0.25)");
@@ -430,7 +458,8 @@ void Seekctl::Register(CLI::App& app) {
       p->set_weight(weight_);
       p->set_seed(seed_);
       v1::SearchPlan response;
-      auto status = v1::SearchService::NewStub(Channel())->PlanSearch(context().get(), request, &response);
+      auto status =
+          v1::SearchService::NewStub(Channel())->PlanSearch(context().get(), request, &response);
       if (!status.ok()) return Fail(status, server_);
 
       std::string targets;
@@ -461,7 +490,8 @@ void Seekctl::Register(CLI::App& app) {
         v1::GetMapImageRequest get_image;
         get_image.set_map(response.map_id());
         v1::MapImage image;
-        status = v1::MapService::NewStub(Channel())->GetMapImage(context().get(), get_image, &image);
+        status =
+            v1::MapService::NewStub(Channel())->GetMapImage(context().get(), get_image, &image);
         if (!status.ok()) return Fail(status, server_);
         std::vector<v1::Location> locations;
         v1::ListLocationsRequest list;
@@ -469,7 +499,8 @@ void Seekctl::Register(CLI::App& app) {
         list.set_page_size(1000);
         do {
           v1::ListLocationsResponse page;
-          status = v1::LocationService::NewStub(Channel())->ListLocations(context().get(), list, &page);
+          status =
+              v1::LocationService::NewStub(Channel())->ListLocations(context().get(), list, &page);
           if (!status.ok()) return Fail(status, server_);
           locations.insert(locations.end(), page.locations().begin(), page.locations().end());
           list.set_page_token(page.next_page_token());
@@ -500,8 +531,11 @@ void Seekctl::Register(CLI::App& app) {
       request.set_location_id(location_);
       request.set_object(object_);
       const std::map<std::string, v1::PriorCategory> words = {
-          {"guaranteed", v1::GUARANTEED}, {"likely", v1::LIKELY}, {"unlikely", v1::UNLIKELY},
-          {"impossible", v1::IMPOSSIBLE}, {"none", v1::PRIOR_CATEGORY_UNSPECIFIED}};
+          {"guaranteed", v1::GUARANTEED},
+          {"likely", v1::LIKELY},
+          {"unlikely", v1::UNLIKELY},
+          {"impossible", v1::IMPOSSIBLE},
+          {"none", v1::PRIOR_CATEGORY_UNSPECIFIED}};
       request.set_category(words.at(category_));
       v1::Prior p;
       auto status = v1::ObjectService::NewStub(Channel())->SetPrior(context().get(), request, &p);
@@ -520,7 +554,8 @@ void Seekctl::Register(CLI::App& app) {
       request.set_location_id(location_);
       request.set_object(object_);
       v1::GetPriorsResponse response;
-      auto status = v1::ObjectService::NewStub(Channel())->GetPriors(context().get(), request, &response);
+      auto status =
+          v1::ObjectService::NewStub(Channel())->GetPriors(context().get(), request, &response);
       if (!status.ok()) return Fail(status, server_);
       Table t({"MAP", "LOCATION", "NAME", "OBJECT", "CATEGORY"});
       for (const auto& p : response.priors()) {

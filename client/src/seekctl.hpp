@@ -2,13 +2,13 @@
 // seekctl's commands. Each prints readable tables on success, or the server's message on
 // stderr and a non-zero exit code on failure.
 
+#include <grpcpp/grpcpp.h>
+
+#include <CLI/CLI.hpp>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <grpcpp/grpcpp.h>
 
 namespace seekd::client {
 

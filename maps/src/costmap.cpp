@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <opencv2/imgproc.hpp>
 
 namespace seekd::maps {
@@ -18,8 +17,8 @@ Costmap::Costmap(const OccupancyGrid& grid, const CostmapOptions& options) : inf
     auto* px = open.ptr<std::uint8_t>(row);
     for (int col = 0; col < width(); ++col) {
       const std::int8_t v = grid.at(col, row);
-      const bool blocked =
-          (v == kUnknown && options.unknown_is_blocked) || (v != kUnknown && v >= options.occupied_at_least);
+      const bool blocked = (v == kUnknown && options.unknown_is_blocked) ||
+                           (v != kUnknown && v >= options.occupied_at_least);
       obstacle_[static_cast<size_t>(row) * width() + col] = blocked ? 1 : 0;
       px[col] = blocked ? 0 : 255;
     }

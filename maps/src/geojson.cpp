@@ -1,9 +1,8 @@
 #include "seekd/maps/geojson.hpp"
 
 #include <cmath>
-#include <set>
-
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "seekd/core/names.hpp"
 

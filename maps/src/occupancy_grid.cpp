@@ -1,23 +1,26 @@
 #include "seekd/maps/occupancy_grid.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <cctype>
 #include <cmath>
-#include <optional>
-#include <utility>
-#include <string>
-
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <yaml-cpp/yaml.h>
+#include <optional>
+#include <string>
+#include <utility>
 
 namespace seekd::maps {
 
 std::string_view ToString(MapMode mode) {
   switch (mode) {
-    case MapMode::kTrinary: return "trinary";
-    case MapMode::kScale: return "scale";
-    case MapMode::kRaw: return "raw";
+    case MapMode::kTrinary:
+      return "trinary";
+    case MapMode::kScale:
+      return "scale";
+    case MapMode::kRaw:
+      return "raw";
   }
   return "trinary";
 }
@@ -46,9 +49,12 @@ OccupancyGrid::OccupancyGrid(GridInfo info, std::vector<std::int8_t> cells)
 CellCounts OccupancyGrid::Counts() const {
   CellCounts counts;
   for (std::int8_t v : cells_) {
-    if (v == kFree) ++counts.free;
-    else if (v == kUnknown) ++counts.unknown;
-    else ++counts.occupied;
+    if (v == kFree)
+      ++counts.free;
+    else if (v == kUnknown)
+      ++counts.unknown;
+    else
+      ++counts.occupied;
   }
   return counts;
 }
@@ -67,8 +73,7 @@ Result<double> ReadNumber(const YAML::Node& root, const char* key) {
 
 Status CheckSize(std::uint64_t width, std::uint64_t height, const ImportLimits& limits) {
   if (width > static_cast<std::uint64_t>(limits.max_width) ||
-      height > static_cast<std::uint64_t>(limits.max_height) ||
-      width * height > limits.max_cells) {
+      height > static_cast<std::uint64_t>(limits.max_height) || width * height > limits.max_cells) {
     return Status::ResourceExhausted(
         "map image is " + std::to_string(width) + " x " + std::to_string(height) +
         " cells; the limit is " + std::to_string(limits.max_width) + " x " +
@@ -123,15 +128,18 @@ Result<MapYaml> ParseMapYaml(std::string_view yaml_text) {
     return Status::InvalidArgument(std::string("map YAML does not parse: ") + e.what());
   }
   if (!root.IsMap()) {
-    return Status::InvalidArgument("map YAML must be a mapping with resolution, origin, "
-                                   "occupied_thresh and free_thresh");
+    return Status::InvalidArgument(
+        "map YAML must be a mapping with resolution, origin, "
+        "occupied_thresh and free_thresh");
   }
   MapYaml yaml;
   auto resolution = ReadNumber(root, "resolution");
   if (!resolution.ok()) return resolution.status();
   if (!std::isfinite(*resolution) || *resolution <= 0) {
-    return Status::InvalidArgument("map YAML: resolution must be a positive finite number of "
-                                   "metres per cell, got " + root["resolution"].as<std::string>());
+    return Status::InvalidArgument(
+        "map YAML: resolution must be a positive finite number of "
+        "metres per cell, got " +
+        root["resolution"].as<std::string>());
   }
   yaml.resolution = *resolution;
 
@@ -155,10 +163,11 @@ Result<MapYaml> ParseMapYaml(std::string_view yaml_text) {
   if (!occupied.ok()) return occupied.status();
   auto free = ReadNumber(root, "free_thresh");
   if (!free.ok()) return free.status();
-  for (auto [name, v] : {std::pair{"occupied_thresh", *occupied}, std::pair{"free_thresh", *free}}) {
+  for (auto [name, v] :
+       {std::pair{"occupied_thresh", *occupied}, std::pair{"free_thresh", *free}}) {
     if (!std::isfinite(v) || v < 0 || v > 1) {
-      return Status::InvalidArgument(std::string("map YAML: ") + name + " must lie in [0, 1], got " +
-                                     std::to_string(v));
+      return Status::InvalidArgument(std::string("map YAML: ") + name +
+                                     " must lie in [0, 1], got " + std::to_string(v));
     }
   }
   if (*free >= *occupied) {
@@ -182,9 +191,12 @@ Result<MapYaml> ParseMapYaml(std::string_view yaml_text) {
   }
   if (const YAML::Node mode = root["mode"]) {
     const std::string m = mode.as<std::string>("");
-    if (m == "trinary") yaml.mode = MapMode::kTrinary;
-    else if (m == "scale") yaml.mode = MapMode::kScale;
-    else if (m == "raw") yaml.mode = MapMode::kRaw;
+    if (m == "trinary")
+      yaml.mode = MapMode::kTrinary;
+    else if (m == "scale")
+      yaml.mode = MapMode::kScale;
+    else if (m == "raw")
+      yaml.mode = MapMode::kRaw;
     else {
       return Status::InvalidArgument("map YAML: unsupported mode '" + m +
                                      "' (use trinary, scale or raw)");

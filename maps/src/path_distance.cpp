@@ -95,7 +95,8 @@ DistanceField::DistanceField(const Costmap& costmap, const Eigen::Vector2d& sour
       if (has_targets && ws_->target_[i] == gen) {
         const auto range = target_cells.equal_range(i);
         for (auto it = range.first; it != range.second; ++it) {
-          if (hooks.on_target && hooks.on_target(it->second, current * metres_per_unit_)) stop = true;
+          if (hooks.on_target && hooks.on_target(it->second, current * metres_per_unit_))
+            stop = true;
           if (--targets_left == 0) stop = true;
         }
       }
@@ -139,7 +140,8 @@ std::vector<Eigen::Vector2d> DistanceField::PathTo(const Eigen::Vector2d& p_map)
 }
 
 DistanceMatrix::DistanceMatrix(const Costmap& costmap, const std::vector<Eigen::Vector2d>& points)
-    : n_(points.size()), d_(points.size() * points.size(), std::numeric_limits<double>::infinity()) {
+    : n_(points.size()),
+      d_(points.size() * points.size(), std::numeric_limits<double>::infinity()) {
   auto workspace = std::make_shared<SearchWorkspace>(costmap);
   for (size_t i = 0; i < n_; ++i) {
     const auto cell = costmap.CellAt(points[i]);

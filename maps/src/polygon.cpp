@@ -45,8 +45,8 @@ Polygon Normalised(Polygon polygon) {
   return out;
 }
 
-bool SegmentsIntersect(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                       const Eigen::Vector2d& c, const Eigen::Vector2d& d) {
+bool SegmentsIntersect(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                       const Eigen::Vector2d& d) {
   const int o1 = Orientation(a, b, c), o2 = Orientation(a, b, d);
   const int o3 = Orientation(c, d, a), o4 = Orientation(c, d, b);
   if (o1 != o2 && o3 != o4) return true;

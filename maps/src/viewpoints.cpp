@@ -20,8 +20,8 @@ std::vector<Eigen::Vector2d> GenerateViewpoints(const Polygon& polygon, const Co
   hi.array() += options.thresh_max_m;
   const auto& components = costmap.Components();
   std::vector<Eigen::Vector2d> kept;
-  for (int attempt = 0; attempt < options.max_attempts &&
-                        static_cast<int>(kept.size()) < options.candidates;
+  for (int attempt = 0;
+       attempt < options.max_attempts && static_cast<int>(kept.size()) < options.candidates;
        ++attempt) {
     const Eigen::Vector2d p(UniformReal(rng, lo.x(), hi.x()), UniformReal(rng, lo.y(), hi.y()));
     if (ContainsEvenOdd(polygon, p)) continue;

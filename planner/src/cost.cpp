@@ -4,9 +4,12 @@ namespace seekd::planner {
 
 std::string_view ToString(CostFunction f) {
   switch (f) {
-    case CostFunction::kNormal: return "normal";
-    case CostFunction::kWeighted: return "weighted";
-    case CostFunction::kQuadratic: return "quadratic";
+    case CostFunction::kNormal:
+      return "normal";
+    case CostFunction::kWeighted:
+      return "weighted";
+    case CostFunction::kQuadratic:
+      return "quadratic";
   }
   return "normal";
 }

@@ -6,9 +6,12 @@ namespace seekd::planner {
 
 std::string_view ToString(OmitReason r) {
   switch (r) {
-    case OmitReason::kAllImpossible: return "every target is impossible there";
-    case OmitReason::kNoViewpoint: return "no free viewpoint within the distance band";
-    case OmitReason::kUnreachable: return "no viewpoint reachable from the robot";
+    case OmitReason::kAllImpossible:
+      return "every target is impossible there";
+    case OmitReason::kNoViewpoint:
+      return "no free viewpoint within the distance band";
+    case OmitReason::kUnreachable:
+      return "no viewpoint reachable from the robot";
   }
   return "unknown";
 }
@@ -21,10 +24,9 @@ std::vector<std::optional<double>> EuclideanOracle::From(const Eigen::Vector2d& 
   return out;
 }
 
-std::vector<GroupNearest> DistanceOracle::NearestPerGroup(const Eigen::Vector2d& from,
-                                                         const std::vector<Eigen::Vector2d>& points,
-                                                         const std::vector<size_t>& group_of,
-                                                         size_t groups, const std::vector<double>*) {
+std::vector<GroupNearest> DistanceOracle::NearestPerGroup(
+    const Eigen::Vector2d& from, const std::vector<Eigen::Vector2d>& points,
+    const std::vector<size_t>& group_of, size_t groups, const std::vector<double>*) {
   const auto d = From(from, points);
   std::vector<GroupNearest> out(groups);
   for (size_t k = 0; k < points.size(); ++k) {
@@ -73,7 +75,8 @@ Plan PlanGreedy(const std::vector<PlanInput>& inputs, const Eigen::Vector2d& sta
       near = distance.NearestPerGroup(current, candidates, owner, remaining.size(), &bonus);
     } else {
       // pos_i by one measure, d by the other: measure only the chosen viewpoints.
-      const auto pos = nearest.NearestPerGroup(current, candidates, owner, remaining.size(), nullptr);
+      const auto pos =
+          nearest.NearestPerGroup(current, candidates, owner, remaining.size(), nullptr);
       std::vector<Eigen::Vector2d> chosen_points;
       std::vector<size_t> chosen_group, point_of;
       for (size_t r = 0; r < remaining.size(); ++r) {
@@ -82,8 +85,8 @@ Plan PlanGreedy(const std::vector<PlanInput>& inputs, const Eigen::Vector2d& sta
         chosen_group.push_back(r);
         point_of.push_back(*pos[r].point);
       }
-      const auto measured = distance.NearestPerGroup(current, chosen_points, chosen_group,
-                                                     remaining.size(), &bonus);
+      const auto measured =
+          distance.NearestPerGroup(current, chosen_points, chosen_group, remaining.size(), &bonus);
       near.assign(remaining.size(), {});
       for (size_t r = 0; r < remaining.size(); ++r) {
         near[r] = measured[r];

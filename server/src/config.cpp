@@ -12,7 +12,8 @@ Result<FileConfig> LoadConfig(const std::filesystem::path& path) {
   try {
     root = YAML::LoadFile(path.string());
   } catch (const YAML::Exception& e) {
-    return Status::InvalidArgument("config file '" + path.string() + "' does not parse: " + e.what());
+    return Status::InvalidArgument("config file '" + path.string() +
+                                   "' does not parse: " + e.what());
   }
   FileConfig config;
   if (root.IsNull()) return config;
@@ -22,9 +23,12 @@ Result<FileConfig> LoadConfig(const std::filesystem::path& path) {
   for (const auto& entry : root) {
     const std::string key = entry.first.as<std::string>();
     std::optional<std::string>* field = nullptr;
-    if (key == "listen") field = &config.listen;
-    else if (key == "db") field = &config.db;
-    else if (key == "log_level") field = &config.log_level;
+    if (key == "listen")
+      field = &config.listen;
+    else if (key == "db")
+      field = &config.db;
+    else if (key == "log_level")
+      field = &config.log_level;
     else {
       return Status::InvalidArgument("config file '" + path.string() + "': unknown key '" + key +
                                      "' (known: listen, db, log_level)");

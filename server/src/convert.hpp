@@ -5,12 +5,12 @@
 #include <optional>
 
 #include "seekd/core/status.hpp"
+#include "seekd/server/planning.hpp"
 #include "seekd/storage/records.hpp"
 #include "seekd/v1/locations.pb.h"
 #include "seekd/v1/maps.pb.h"
 #include "seekd/v1/objects.pb.h"
 #include "seekd/v1/search.pb.h"
-#include "seekd/server/planning.hpp"
 
 namespace seekd::server {
 

@@ -6,11 +6,16 @@ namespace seekd::server {
 
 Result<PriorCategory> FromProto(v1::PriorCategory category, std::string_view object) {
   switch (category) {
-    case v1::GUARANTEED: return PriorCategory::kGuaranteed;
-    case v1::LIKELY: return PriorCategory::kLikely;
-    case v1::UNLIKELY: return PriorCategory::kUnlikely;
-    case v1::IMPOSSIBLE: return PriorCategory::kImpossible;
-    default: break;
+    case v1::GUARANTEED:
+      return PriorCategory::kGuaranteed;
+    case v1::LIKELY:
+      return PriorCategory::kLikely;
+    case v1::UNLIKELY:
+      return PriorCategory::kUnlikely;
+    case v1::IMPOSSIBLE:
+      return PriorCategory::kImpossible;
+    default:
+      break;
   }
   return Status::InvalidArgument("prior for '" + std::string(object) +
                                  "' needs a category: GUARANTEED, LIKELY, UNLIKELY or IMPOSSIBLE");
@@ -59,9 +64,12 @@ namespace {
 Result<DistanceKind> DistanceFromProto(v1::DistanceKind kind, std::string_view field) {
   switch (kind) {
     case v1::DISTANCE_KIND_UNSPECIFIED:
-    case v1::EUCLIDEAN: return DistanceKind::kEuclidean;
-    case v1::PATH: return DistanceKind::kPath;
-    default: break;
+    case v1::EUCLIDEAN:
+      return DistanceKind::kEuclidean;
+    case v1::PATH:
+      return DistanceKind::kPath;
+    default:
+      break;
   }
   return Status::InvalidArgument(std::string(field) + " must be EUCLIDEAN or PATH");
 }
@@ -75,10 +83,17 @@ Result<PlanRequest> FromProto(const v1::PlanSearchRequest& in) {
   r.start = {in.start().x(), in.start().y()};
   switch (in.cost_function()) {
     case v1::COST_FUNCTION_UNSPECIFIED:
-    case v1::NORMAL: r.cost = planner::CostFunction::kNormal; break;
-    case v1::WEIGHTED: r.cost = planner::CostFunction::kWeighted; break;
-    case v1::QUADRATIC: r.cost = planner::CostFunction::kQuadratic; break;
-    default: return Status::InvalidArgument("cost_function must be NORMAL, WEIGHTED or QUADRATIC");
+    case v1::NORMAL:
+      r.cost = planner::CostFunction::kNormal;
+      break;
+    case v1::WEIGHTED:
+      r.cost = planner::CostFunction::kWeighted;
+      break;
+    case v1::QUADRATIC:
+      r.cost = planner::CostFunction::kQuadratic;
+      break;
+    default:
+      return Status::InvalidArgument("cost_function must be NORMAL, WEIGHTED or QUADRATIC");
   }
   auto distance = DistanceFromProto(in.distance(), "distance");
   if (!distance.ok()) return distance.status();

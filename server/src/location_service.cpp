@@ -9,7 +9,8 @@ namespace seekd::server {
 namespace {
 
 // Validates a spec against its map's grid.
-Status ValidateOnMap(storage::Database& db, std::string_view map_id, const maps::LocationSpec& spec) {
+Status ValidateOnMap(storage::Database& db, std::string_view map_id,
+                     const maps::LocationSpec& spec) {
   auto map = storage::MapRepository(db).Get(map_id);
   if (!map.ok()) return map.status();
   return maps::ValidateLocationSpec(spec, &map->info);

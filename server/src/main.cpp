@@ -1,11 +1,11 @@
 // seekd: the object-search server.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
 #include <thread>
-
-#include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
 
 #include "seekd/server/config.hpp"
 #include "seekd/server/server.hpp"
@@ -16,8 +16,9 @@ int main(int argc, char** argv) {
   std::string db;
   std::string config_path;
   std::string log_level;
-  app.add_option("--listen", listen, "Address to serve gRPC on, host:port (default 127.0.0.1:50051; "
-                                     "port 0 picks a free port)");
+  app.add_option("--listen", listen,
+                 "Address to serve gRPC on, host:port (default 127.0.0.1:50051; "
+                 "port 0 picks a free port)");
   app.add_option("--db", db, "SQLite database file (default var/seekd.db)");
   app.add_option("--config", config_path, "YAML configuration file (keys: listen, db, log_level)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error (default info)");

@@ -10,7 +10,8 @@ namespace seekd::server {
 namespace {
 
 Status RequireReference(const std::string& value, std::string_view field) {
-  if (value.empty()) return Status::InvalidArgument(std::string(field) + " must name a map (id or name)");
+  if (value.empty())
+    return Status::InvalidArgument(std::string(field) + " must name a map (id or name)");
   return Status::Ok();
 }
 

@@ -65,7 +65,9 @@ Status ValidatePlanRequest(const PlanRequest& r) {
   if (!std::isfinite(r.start.x()) || !std::isfinite(r.start.y())) {
     return Status::InvalidArgument("start must have finite coordinates");
   }
-  auto in_range = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
+  auto in_range = [](double v, double lo, double hi) {
+    return std::isfinite(v) && v >= lo && v <= hi;
+  };
   if (!in_range(r.costmap.robot_radius_m, 0, 2)) {
     return Status::InvalidArgument("robot_radius_m must lie in [0, 2] m");
   }
@@ -78,12 +80,14 @@ Status ValidatePlanRequest(const PlanRequest& r) {
   if (r.viewpoints.candidates < 1 || r.viewpoints.candidates > 1000) {
     return Status::InvalidArgument("candidates_per_location must lie in [1, 1000]");
   }
-  if (!in_range(r.speed_mps, 1e-3, 10)) return Status::InvalidArgument("speed_mps must lie in (0, 10] m/s");
+  if (!in_range(r.speed_mps, 1e-3, 10))
+    return Status::InvalidArgument("speed_mps must lie in (0, 10] m/s");
   if (!in_range(r.weight, 1e-6, 100)) return Status::InvalidArgument("weight must lie in (0, 100]");
   return Status::Ok();
 }
 
-Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache, const PlanRequest& request) {
+Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
+                             const PlanRequest& request) {
   SEEKD_RETURN_IF_ERROR(ValidatePlanRequest(request));
   PlanOutcome out;
   storage::MapRepository map_repo(db);
@@ -110,8 +114,8 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache, const P
                                    map->name + "'");
   }
   Status load_status;
-  auto costmap = cache.Get(map->id, request.costmap,
-                           [&] { return map_repo.LoadGrid(map->id); }, &load_status);
+  auto costmap = cache.Get(
+      map->id, request.costmap, [&] { return map_repo.LoadGrid(map->id); }, &load_status);
   if (!costmap) return load_status;
   const auto start_cell = costmap->CellAt(request.start);
   if (!start_cell || !costmap->IsFree(*start_cell)) {
@@ -140,8 +144,8 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache, const P
                                                                          : it->second);
     }
     std::mt19937_64 rng(LocationSeed(request.seed, location.spec.name));
-    input.viewpoints =
-        maps::GenerateViewpoints(location.spec.polygon, *costmap, component, request.viewpoints, rng);
+    input.viewpoints = maps::GenerateViewpoints(location.spec.polygon, *costmap, component,
+                                                request.viewpoints, rng);
     out.candidates.push_back(input.viewpoints);
     inputs.push_back(std::move(input));
   }
@@ -152,10 +156,12 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache, const P
   options.speed_mps = request.speed_mps;
   planner::EuclideanOracle euclidean;
   planner::PathOracle path(*costmap);
-  planner::DistanceOracle& distance =
-      request.distance == DistanceKind::kPath ? static_cast<planner::DistanceOracle&>(path) : euclidean;
-  planner::DistanceOracle& nearest =
-      request.nearest_by == DistanceKind::kPath ? static_cast<planner::DistanceOracle&>(path) : euclidean;
+  planner::DistanceOracle& distance = request.distance == DistanceKind::kPath
+                                          ? static_cast<planner::DistanceOracle&>(path)
+                                          : euclidean;
+  planner::DistanceOracle& nearest = request.nearest_by == DistanceKind::kPath
+                                         ? static_cast<planner::DistanceOracle&>(path)
+                                         : euclidean;
   out.plan = planner::PlanGreedy(inputs, request.start, options, distance, nearest);
 
   const bool any_viewpoint = std::any_of(out.candidates.begin(), out.candidates.end(),

@@ -1,6 +1,6 @@
-#include <chrono>
-
 #include <spdlog/spdlog.h>
+
+#include <chrono>
 
 #include "convert.hpp"
 #include "services.hpp"
@@ -19,10 +19,10 @@ grpc::Status SearchServiceImpl::PlanSearch(grpc::ServerContext*,
   ToProto(*plan_request, *outcome, response);
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
-  spdlog::info("plan made: map={} targets={} cost={} steps={} omitted={} distance={:.2f} m in {:.1f} ms",
-               outcome->map.id, fmt::join(outcome->targets, ","),
-               planner::ToString(plan_request->cost), outcome->plan.steps.size(),
-               outcome->plan.omitted.size(), outcome->plan.total_distance_m, ms);
+  spdlog::info(
+      "plan made: map={} targets={} cost={} steps={} omitted={} distance={:.2f} m in {:.1f} ms",
+      outcome->map.id, fmt::join(outcome->targets, ","), planner::ToString(plan_request->cost),
+      outcome->plan.steps.size(), outcome->plan.omitted.size(), outcome->plan.total_distance_m, ms);
   return grpc::Status::OK;
 }
 

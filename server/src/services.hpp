@@ -2,12 +2,12 @@
 // The gRPC services over storage. Each handler validates its request fully before it writes.
 
 #include "seekd/maps/occupancy_grid.hpp"
+#include "seekd/server/planning.hpp"
 #include "seekd/storage/database.hpp"
 #include "seekd/v1/locations.grpc.pb.h"
 #include "seekd/v1/maps.grpc.pb.h"
 #include "seekd/v1/objects.grpc.pb.h"
 #include "seekd/v1/search.grpc.pb.h"
-#include "seekd/server/planning.hpp"
 
 namespace seekd::server {
 

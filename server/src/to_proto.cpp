@@ -6,10 +6,14 @@ namespace seekd::server {
 
 v1::PriorCategory ToProto(PriorCategory category) {
   switch (category) {
-    case PriorCategory::kGuaranteed: return v1::GUARANTEED;
-    case PriorCategory::kLikely: return v1::LIKELY;
-    case PriorCategory::kUnlikely: return v1::UNLIKELY;
-    case PriorCategory::kImpossible: return v1::IMPOSSIBLE;
+    case PriorCategory::kGuaranteed:
+      return v1::GUARANTEED;
+    case PriorCategory::kLikely:
+      return v1::LIKELY;
+    case PriorCategory::kUnlikely:
+      return v1::UNLIKELY;
+    case PriorCategory::kImpossible:
+      return v1::IMPOSSIBLE;
   }
   return v1::PRIOR_CATEGORY_UNSPECIFIED;
 }
@@ -89,9 +93,15 @@ void ToProto(const PlanRequest& request, const PlanOutcome& in, v1::SearchPlan* 
   out->set_map_id(in.map.id);
   for (const auto& t : in.targets) out->add_targets(t);
   switch (request.cost) {
-    case planner::CostFunction::kNormal: out->set_cost_function(v1::NORMAL); break;
-    case planner::CostFunction::kWeighted: out->set_cost_function(v1::WEIGHTED); break;
-    case planner::CostFunction::kQuadratic: out->set_cost_function(v1::QUADRATIC); break;
+    case planner::CostFunction::kNormal:
+      out->set_cost_function(v1::NORMAL);
+      break;
+    case planner::CostFunction::kWeighted:
+      out->set_cost_function(v1::WEIGHTED);
+      break;
+    case planner::CostFunction::kQuadratic:
+      out->set_cost_function(v1::QUADRATIC);
+      break;
   }
   out->set_distance(DistanceToProto(request.distance));
   for (const auto& step : in.plan.steps) {

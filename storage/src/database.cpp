@@ -1,8 +1,7 @@
 #include "seekd/storage/database.hpp"
 
-#include <sqlite3.h>
-
 #include <spdlog/spdlog.h>
+#include <sqlite3.h>
 
 namespace seekd::storage {
 namespace {
@@ -46,8 +45,8 @@ Statement& Statement::Bind(int index, double value) {
 }
 
 Statement& Statement::Bind(int index, std::string_view text) {
-  if (sqlite3_bind_text64(stmt_, index, text.data(), text.size(), SQLITE_TRANSIENT,
-                          SQLITE_UTF8) != SQLITE_OK &&
+  if (sqlite3_bind_text64(stmt_, index, text.data(), text.size(), SQLITE_TRANSIENT, SQLITE_UTF8) !=
+          SQLITE_OK &&
       bind_error_.ok()) {
     bind_error_ = SqliteError(db_, "bind");
   }
@@ -129,9 +128,9 @@ Result<std::unique_ptr<Database>> Database::Open(const std::filesystem::path& pa
   std::error_code ec;
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
   sqlite3* handle = nullptr;
-  const int rc = sqlite3_open_v2(path.c_str(), &handle,
-                                 SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
-                                 nullptr);
+  const int rc =
+      sqlite3_open_v2(path.c_str(), &handle,
+                      SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr);
   if (rc != SQLITE_OK) {
     std::string message = handle ? sqlite3_errmsg(handle) : "out of memory";
     sqlite3_close(handle);
@@ -139,8 +138,8 @@ Result<std::unique_ptr<Database>> Database::Open(const std::filesystem::path& pa
   }
   std::unique_ptr<Database> db(new Database(handle, path));
   sqlite3_busy_timeout(handle, 5000);
-  for (const char* pragma : {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=FULL",
-                             "PRAGMA foreign_keys=ON"}) {
+  for (const char* pragma :
+       {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=FULL", "PRAGMA foreign_keys=ON"}) {
     auto st = db->Prepare(pragma);
     if (!st.ok()) return st.status().WithPrefix("cannot configure database");
     auto row = st->Step();
@@ -193,9 +192,9 @@ Result<std::vector<int>> Database::AppliedMigrations() {
 }
 
 Status Database::Migrate(const std::vector<Migration>& migrations) {
-  SEEKD_RETURN_IF_ERROR(Exec(
-      "CREATE TABLE IF NOT EXISTS schema_migrations ("
-      " version INTEGER PRIMARY KEY, name TEXT NOT NULL, applied_at TEXT NOT NULL)"));
+  SEEKD_RETURN_IF_ERROR(
+      Exec("CREATE TABLE IF NOT EXISTS schema_migrations ("
+           " version INTEGER PRIMARY KEY, name TEXT NOT NULL, applied_at TEXT NOT NULL)"));
   auto applied = AppliedMigrations();
   if (!applied.ok()) return applied.status();
   const int current = applied->empty() ? 0 : applied->back();

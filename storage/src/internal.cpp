@@ -3,8 +3,8 @@
 namespace seekd::storage::internal {
 namespace {
 
-Result<std::int64_t> ResolveByIdOrName(Database& db, std::string_view kind,
-                                       std::string_view table, std::string_view reference) {
+Result<std::int64_t> ResolveByIdOrName(Database& db, std::string_view kind, std::string_view table,
+                                       std::string_view reference) {
   if (auto row = ParseId(kind, reference)) {
     auto st = db.Prepare("SELECT id FROM " + std::string(table) + " WHERE id = ?");
     if (!st.ok()) return st.status();

@@ -1,7 +1,6 @@
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "internal.hpp"
 #include "seekd/storage/repositories.hpp"
@@ -55,7 +54,8 @@ Result<std::vector<LocationRecord>> ReadLocations(Database& db, Statement& st,
     r.spec.polygon = PolygonFromJson(row.ColumnText(4));
     out.push_back(std::move(r));
   }));
-  for (size_t i = 0; i < out.size(); ++i) SEEKD_RETURN_IF_ERROR(LoadPriors(db, ids[i], out[i].spec));
+  for (size_t i = 0; i < out.size(); ++i)
+    SEEKD_RETURN_IF_ERROR(LoadPriors(db, ids[i], out[i].spec));
   if (rows != nullptr) *rows = std::move(ids);
   return out;
 }
@@ -104,10 +104,13 @@ Status WritePriors(Database& db, std::int64_t location_row, const maps::Location
 Result<std::int64_t> Insert(Database& db, std::int64_t map_row, const maps::LocationSpec& spec,
                             std::vector<std::string>* created) {
   SEEKD_RETURN_IF_ERROR(CheckNameFree(db, map_row, spec.name, 0));
-  auto st = db.Prepare(
-      "INSERT INTO locations(map_id, name, height_m, polygon) VALUES (?, ?, ?, ?)");
+  auto st =
+      db.Prepare("INSERT INTO locations(map_id, name, height_m, polygon) VALUES (?, ?, ?, ?)");
   if (!st.ok()) return st.status();
-  st->Bind(1, map_row).Bind(2, spec.name).Bind(3, spec.height_m).Bind(4, PolygonToJson(spec.polygon));
+  st->Bind(1, map_row)
+      .Bind(2, spec.name)
+      .Bind(3, spec.height_m)
+      .Bind(4, PolygonToJson(spec.polygon));
   SEEKD_RETURN_IF_ERROR(st->Run());
   const std::int64_t row = db.LastInsertId();
   SEEKD_RETURN_IF_ERROR(WritePriors(db, row, spec, created));

@@ -1,9 +1,8 @@
 #include <cstring>
 #include <string>
 
-#include "seekd/storage/repositories.hpp"
-
 #include "internal.hpp"
+#include "seekd/storage/repositories.hpp"
 
 namespace seekd::storage {
 namespace {
@@ -144,7 +143,8 @@ Result<maps::OccupancyGrid> MapRepository::LoadGrid(std::string_view map_id) {
   if (!found.ok()) return found.status();
   const std::string blob = st->ColumnBlob(0);
   if (blob.size() != static_cast<size_t>(record->info.width) * record->info.height) {
-    return Status(StatusCode::kDataLoss, "stored grid of map '" + record->id + "' has the wrong size");
+    return Status(StatusCode::kDataLoss,
+                  "stored grid of map '" + record->id + "' has the wrong size");
   }
   std::vector<std::int8_t> cells(blob.size());
   std::memcpy(cells.data(), blob.data(), blob.size());

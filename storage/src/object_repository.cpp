@@ -89,7 +89,8 @@ Result<int> ObjectRepository::Delete(std::string_view reference, bool force) {
                                       std::string(reference) +
                                       "'; clear them first or pass force to delete them too");
   }
-  for (const char* sql : {"DELETE FROM priors WHERE object_id = ?", "DELETE FROM objects WHERE id = ?"}) {
+  for (const char* sql :
+       {"DELETE FROM priors WHERE object_id = ?", "DELETE FROM objects WHERE id = ?"}) {
     auto st = db_.Prepare(sql);
     if (!st.ok()) return st.status();
     st->Bind(1, *row);
@@ -108,17 +109,20 @@ Result<PriorRecord> ObjectRepository::SetPrior(std::string_view location_id,
   if (!location_row.ok()) return location_row.status();
   auto object_row = ResolveObject(db_, object);
   if (!object_row.ok()) return object_row.status();
-  auto st = category ? db_.Prepare(
-                           "INSERT INTO priors(location_id, object_id, category) VALUES (?, ?, ?) "
-                           "ON CONFLICT(location_id, object_id) DO UPDATE SET category = excluded.category")
-                     : db_.Prepare("DELETE FROM priors WHERE location_id = ? AND object_id = ?");
+  auto st =
+      category
+          ? db_.Prepare(
+                "INSERT INTO priors(location_id, object_id, category) VALUES (?, ?, ?) "
+                "ON CONFLICT(location_id, object_id) DO UPDATE SET category = excluded.category")
+          : db_.Prepare("DELETE FROM priors WHERE location_id = ? AND object_id = ?");
   if (!st.ok()) return st.status();
   st->Bind(1, *location_row).Bind(2, *object_row);
   if (category) st->Bind(3, ToString(*category));
   SEEKD_RETURN_IF_ERROR(st->Run());
 
   auto info = db_.Prepare(
-      "SELECT l.id, l.name, l.map_id, o.name FROM locations l, objects o WHERE l.id = ? AND o.id = ?");
+      "SELECT l.id, l.name, l.map_id, o.name FROM locations l, objects o WHERE l.id = ? AND o.id = "
+      "?");
   if (!info.ok()) return info.status();
   info->Bind(1, *location_row).Bind(2, *object_row);
   if (auto r = info->Step(); !r.ok()) return r.status();
@@ -152,7 +156,8 @@ Result<std::vector<PriorRecord>> ObjectRepository::GetPriors(std::string_view lo
   if (!st.ok()) return st.status();
   st->Bind(1, location_row).Bind(2, object_row);
   std::vector<PriorRecord> out;
-  SEEKD_RETURN_IF_ERROR(ForEachRow(*st, [&](const Statement& row) { out.push_back(ReadPrior(row)); }));
+  SEEKD_RETURN_IF_ERROR(
+      ForEachRow(*st, [&](const Statement& row) { out.push_back(ReadPrior(row)); }));
   return out;
 }
 

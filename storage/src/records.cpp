@@ -9,8 +9,7 @@ std::string FormatId(std::string_view kind, std::int64_t row) {
 }
 
 std::optional<std::int64_t> ParseId(std::string_view kind, std::string_view id) {
-  if (id.size() <= kind.size() + 1 || id.substr(0, kind.size()) != kind ||
-      id[kind.size()] != '-') {
+  if (id.size() <= kind.size() + 1 || id.substr(0, kind.size()) != kind || id[kind.size()] != '-') {
     return std::nullopt;
   }
   const std::string_view digits = id.substr(kind.size() + 1);

@@ -81,7 +81,8 @@ TEST(GeoJsonTest, RejectsEachKindOfBadFeature) {
       {Collection(Feature("", kSquare)), "must not be empty"},
       {Collection(Feature("a", kSquare) + "," + Feature("a", kSquare)), "earlier feature"},
       {Collection(R"({"type": "Feature", "geometry": {"type": "Point", "coordinates": [1, 1]},
-                    "properties": {"name": "p"}})"), "must be a Polygon"},
+                    "properties": {"name": "p"}})"),
+       "must be a Polygon"},
       {Collection(Feature("x", kSquare + ", " + kSquare)), "holes"},
   };
   for (const auto& [text, part] : cases) {

@@ -40,18 +40,23 @@ TEST(ParseMapYamlTest, RejectsEachBadField) {
     std::string expected_message_part;
   };
   const std::vector<Case> cases = {
-      {"origin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n", "missing field 'resolution'"},
+      {"origin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n",
+       "missing field 'resolution'"},
       {"resolution: 0.05\noccupied_thresh: 0.65\nfree_thresh: 0.2\n", "missing field 'origin'"},
-      {"resolution: 0.05\norigin: [0, 0, 0]\nfree_thresh: 0.2\n", "missing field 'occupied_thresh'"},
+      {"resolution: 0.05\norigin: [0, 0, 0]\nfree_thresh: 0.2\n",
+       "missing field 'occupied_thresh'"},
       {"resolution: 0\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n", "positive"},
       {"resolution: -1\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n", "positive"},
       {"resolution: .nan\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n", "finite"},
-      {"resolution: abc\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n", "not a number"},
-      {"resolution: 0.05\norigin: [0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n", "[x, y, yaw]"},
+      {"resolution: abc\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n",
+       "not a number"},
+      {"resolution: 0.05\norigin: [0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n",
+       "[x, y, yaw]"},
       {"resolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 1.5\nfree_thresh: 0.2\n", "[0, 1]"},
       {"resolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: -0.1\n", "[0, 1]"},
       {"resolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.3\nfree_thresh: 0.3\n", "below"},
-      {"resolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\nmode: fancy\n",
+      {"resolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\nmode: "
+       "fancy\n",
        "unsupported mode"},
       {"[1, 2, 3]", "mapping"},
       {"resolution: [unclosed", "does not parse"},
@@ -113,7 +118,8 @@ TEST(DecodeMapImageTest, ReadsPngLikePgm) {
   ASSERT_TRUE(yaml.ok());
   cv::Mat image(2, 3, CV_8UC1);
   const int values[] = {0, 255, 205, 255, 255, 0};
-  for (int i = 0; i < 6; ++i) image.at<std::uint8_t>(i / 3, i % 3) = static_cast<std::uint8_t>(values[i]);
+  for (int i = 0; i < 6; ++i)
+    image.at<std::uint8_t>(i / 3, i % 3) = static_cast<std::uint8_t>(values[i]);
   std::vector<std::uint8_t> png;
   ASSERT_TRUE(cv::imencode(".png", image, png));
   auto from_png = DecodeMapImage(*yaml, std::string(png.begin(), png.end()));

@@ -110,9 +110,9 @@ TEST(PolygonTest, EvenOddContainment) {
 
 TEST(PolygonTest, PointSegmentDistanceClampsTheProjection) {
   const Eigen::Vector2d v(0, 0), w(4, 0);
-  EXPECT_DOUBLE_EQ(PointSegmentDistance({2, 3}, v, w), 3.0);   // t = 0.5: perpendicular
-  EXPECT_DOUBLE_EQ(PointSegmentDistance({-3, 4}, v, w), 5.0);  // t < 0: to v, 3-4-5
-  EXPECT_DOUBLE_EQ(PointSegmentDistance({7, 4}, v, w), 5.0);   // t > 1: to w
+  EXPECT_DOUBLE_EQ(PointSegmentDistance({2, 3}, v, w), 3.0);             // t = 0.5: perpendicular
+  EXPECT_DOUBLE_EQ(PointSegmentDistance({-3, 4}, v, w), 5.0);            // t < 0: to v, 3-4-5
+  EXPECT_DOUBLE_EQ(PointSegmentDistance({7, 4}, v, w), 5.0);             // t > 1: to w
   EXPECT_DOUBLE_EQ(PointSegmentDistance({1, 1}, v, v), std::sqrt(2.0));  // degenerate
 }
 

@@ -39,7 +39,8 @@ RandomHome MakeHome(std::uint64_t seed, int n) {
   std::vector<std::int8_t> cells(static_cast<size_t>(size) * size, maps::kFree);
   auto block = [&](int c0, int r0, int c1, int r1) {
     for (int r = std::max(0, r0); r < std::min(size, r1); ++r) {
-      for (int c = std::max(0, c0); c < std::min(size, c1); ++c) cells[static_cast<size_t>(r) * size + c] = maps::kOccupied;
+      for (int c = std::max(0, c0); c < std::min(size, c1); ++c)
+        cells[static_cast<size_t>(r) * size + c] = maps::kOccupied;
     }
   };
   block(0, 0, size, 1);

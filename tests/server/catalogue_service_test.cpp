@@ -1,9 +1,8 @@
 // Service tests for the map, location and object APIs against a real server on loopback.
+#include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
 
 #include <functional>
-
-#include <google/protobuf/util/message_differencer.h>
 #include <nlohmann/json.hpp>
 
 #include "grpc/health/v1/health.grpc.pb.h"
@@ -121,7 +120,8 @@ TEST_F(CatalogueServiceTest, ExportThenReimportGivesEqualLocations) {
   ASSERT_EQ(a["features"].size(), reference["features"].size());
   for (size_t i = 0; i < reference["features"].size(); ++i) {
     EXPECT_EQ(a["features"][i]["geometry"], reference["features"][i]["geometry"]);
-    EXPECT_EQ(a["features"][i]["properties"]["priors"], reference["features"][i]["properties"]["priors"]);
+    EXPECT_EQ(a["features"][i]["properties"]["priors"],
+              reference["features"][i]["properties"]["priors"]);
   }
 }
 
@@ -163,7 +163,8 @@ TEST_F(CatalogueServiceTest, LocationCrudAndPriors) {
   v1::GetLocationRequest get;
   get.set_id(shelf.id());
   v1::Location gone;
-  EXPECT_EQ(locations->GetLocation(Ctx().get(), get, &gone).error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_EQ(locations->GetLocation(Ctx().get(), get, &gone).error_code(),
+            grpc::StatusCode::NOT_FOUND);
 }
 
 TEST_F(CatalogueServiceTest, PagesThroughLocations) {
@@ -231,14 +232,23 @@ std::vector<BadRequest> BadRequests() {
       {"map YAML missing resolution", C::INVALID_ARGUMENT,
        import_with("m", "origin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\n", "")},
       {"map resolution <= 0", C::INVALID_ARGUMENT,
-       import_with("m", "resolution: -0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\n", "")},
+       import_with(
+           "m", "resolution: -0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",
+           "")},
       {"map resolution NaN", C::INVALID_ARGUMENT,
-       import_with("m", "resolution: .nan\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\n", "")},
+       import_with(
+           "m", "resolution: .nan\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",
+           "")},
       {"map threshold outside [0, 1]", C::INVALID_ARGUMENT,
-       import_with("m", "resolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 1.65\nfree_thresh: 0.196\n", "")},
+       import_with(
+           "m", "resolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 1.65\nfree_thresh: 0.196\n",
+           "")},
       {"map free >= occupied", C::INVALID_ARGUMENT,
-       import_with("m", "resolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.5\nfree_thresh: 0.6\n", "")},
-      {"map unsupported mode", C::INVALID_ARGUMENT, import_with("m", good_yaml + "mode: colour\n", "")},
+       import_with("m",
+                   "resolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.5\nfree_thresh: 0.6\n",
+                   "")},
+      {"map unsupported mode", C::INVALID_ARGUMENT,
+       import_with("m", good_yaml + "mode: colour\n", "")},
       {"map image that does not decode", C::INVALID_ARGUMENT, import_with("m", "", "GIF89a..")},
       {"map image over the size limit", C::RESOURCE_EXHAUSTED,
        import_with("m", "", "P5\n5000 10\n255\n\x01\x02\x03")},
@@ -283,35 +293,39 @@ std::vector<BadRequest> BadRequests() {
          v1::DeleteMapResponse out;
          return t.maps->DeleteMap(ServerTest::Ctx().get(), r, &out);
        }},
-      {"polygon with 2 vertices", C::INVALID_ARGUMENT,
-       create_location([](v1::Location& l) { l.mutable_polygon()->RemoveLast(); l.mutable_polygon()->RemoveLast(); })},
+      {"polygon with 2 vertices", C::INVALID_ARGUMENT, create_location([](v1::Location& l) {
+         l.mutable_polygon()->RemoveLast();
+         l.mutable_polygon()->RemoveLast();
+       })},
       {"polygon with NaN", C::INVALID_ARGUMENT,
        create_location([](v1::Location& l) { l.mutable_polygon(1)->set_x(std::nan("")); })},
       {"self-intersecting polygon", C::INVALID_ARGUMENT,
        create_location([](v1::Location& l) { l.mutable_polygon()->SwapElements(1, 2); })},
       {"polygon outside the map", C::INVALID_ARGUMENT,
        create_location([](v1::Location& l) { l.mutable_polygon(2)->set_x(12.0); })},
-      {"zero-area polygon", C::INVALID_ARGUMENT,
-       create_location([](v1::Location& l) {
+      {"zero-area polygon", C::INVALID_ARGUMENT, create_location([](v1::Location& l) {
          for (auto& p : *l.mutable_polygon()) p.set_y(5.0);
        })},
       {"location name taken on the map", C::ALREADY_EXISTS,
        create_location([](v1::Location& l) { l.set_name("bar"); })},
       {"location on an unknown map", C::NOT_FOUND,
        create_location([](v1::Location& l) { l.set_map_id("attic"); })},
-      {"prior with no category", C::INVALID_ARGUMENT,
-       create_location([](v1::Location& l) { (*l.mutable_priors())["cup"] = v1::PRIOR_CATEGORY_UNSPECIFIED; })},
+      {"prior with no category", C::INVALID_ARGUMENT, create_location([](v1::Location& l) {
+         (*l.mutable_priors())["cup"] = v1::PRIOR_CATEGORY_UNSPECIFIED;
+       })},
       {"negative height", C::INVALID_ARGUMENT,
        create_location([](v1::Location& l) { l.set_height_m(-1); })},
       {"GeoJSON with one bad feature", C::INVALID_ARGUMENT,
        import_locations(R"({"type": "FeatureCollection", "features": [)" + feature_ok + "," +
                         feature_bad + "]}")},
       {"GeoJSON with an unknown category word", C::INVALID_ARGUMENT,
-       import_locations(R"({"type": "FeatureCollection", "features": [{"type": "Feature", "geometry": {"type": "Polygon", "coordinates": [[[4, 5], [4.5, 5], [4.5, 5.5]]]}, "properties": {"name": "x", "priors": {"keys": "often"}}}]})")},
+       import_locations(
+           R"({"type": "FeatureCollection", "features": [{"type": "Feature", "geometry": {"type": "Polygon", "coordinates": [[[4, 5], [4.5, 5], [4.5, 5.5]]]}, "properties": {"name": "x", "priors": {"keys": "often"}}}]})")},
       {"GeoJSON that is not JSON", C::INVALID_ARGUMENT, import_locations("{feature")},
       {"GeoJSON feature named like an existing location", C::ALREADY_EXISTS,
-       import_locations(R"({"type": "FeatureCollection", "features": [)" + feature_ok +
-                        R"(, {"type": "Feature", "geometry": {"type": "Polygon", "coordinates": [[[5, 5], [5.5, 5], [5.5, 5.5]]]}, "properties": {"name": "bed", "priors": {"umbrella": "likely"}}}]})")},
+       import_locations(
+           R"({"type": "FeatureCollection", "features": [)" + feature_ok +
+           R"(, {"type": "Feature", "geometry": {"type": "Polygon", "coordinates": [[[5, 5], [5.5, 5], [5.5, 5.5]]]}, "properties": {"name": "bed", "priors": {"umbrella": "likely"}}}]})")},
       {"update unknown location", C::NOT_FOUND,
        [](ServerTest& t) {
          v1::UpdateLocationRequest r;
@@ -417,8 +431,9 @@ TEST_F(CatalogueServiceTest, BadRequestsGetTheirCodeAndChangeNothing) {
 TEST_F(CatalogueServiceTest, BadFeatureMessageNamesTheFeature) {
   ImportArena();
   const auto cases = BadRequests();
-  const auto it = std::find_if(cases.begin(), cases.end(),
-                               [](const BadRequest& c) { return c.what == "GeoJSON with one bad feature"; });
+  const auto it = std::find_if(cases.begin(), cases.end(), [](const BadRequest& c) {
+    return c.what == "GeoJSON with one bad feature";
+  });
   ASSERT_NE(it, cases.end());
   const grpc::Status status = it->call(*this);
   EXPECT_NE(status.error_message().find("feature 1 ('bow tie')"), std::string::npos)

@@ -40,9 +40,10 @@ struct PlanServiceTest : ServerTest {
           if (l.name() == location_name) set.set_location_id(l.id());
         }
         set.set_object(object);
-        v1::PriorCategory c;
-        EXPECT_TRUE(v1::PriorCategory_Parse(
-            [&] { std::string u = category.get<std::string>(); for (auto& ch : u) ch = std::toupper(ch); return u; }(), &c));
+        std::string word = category.get<std::string>();
+        for (auto& ch : word) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+        v1::PriorCategory c = v1::PRIOR_CATEGORY_UNSPECIFIED;
+        EXPECT_TRUE(v1::PriorCategory_Parse(word, &c)) << word;
         set.set_category(c);
         v1::Prior prior;
         EXPECT_TRUE(objects->SetPrior(Ctx().get(), set, &prior).ok());
@@ -139,8 +140,8 @@ void CheckInvariants(const v1::SearchPlan& plan, const std::vector<v1::Location>
       EXPECT_NEAR(s.distance_m(), *matrix.at(0, 1), 1e-4) << l.name();
       ASSERT_GE(s.route_size(), 2);
       for (int i = 1; i < s.route_size(); ++i) {
-        const double hop = std::hypot(s.route(i).x() - s.route(i - 1).x(),
-                                      s.route(i).y() - s.route(i - 1).y());
+        const double hop =
+            std::hypot(s.route(i).x() - s.route(i - 1).x(), s.route(i).y() - s.route(i - 1).y());
         EXPECT_LE(hop, 1.5 * 2 * grid.info().resolution);  // neighbouring cells
       }
     } else {
@@ -151,11 +152,12 @@ void CheckInvariants(const v1::SearchPlan& plan, const std::vector<v1::Location>
       for (const auto& id : remaining) {
         double nearest = 1e18;
         for (const auto& c : candidates[id]) nearest = std::min(nearest, (c - current).norm());
-        best = std::max(best, planner::Cost(f, ValueOf(*by_id.at(id), plan, f), nearest,
-                                            params.weight()));
+        best = std::max(
+            best, planner::Cost(f, ValueOf(*by_id.at(id), plan, f), nearest, params.weight()));
       }
       EXPECT_NEAR(s.cost(), best, 1e-9) << l.name();
-      EXPECT_NEAR(s.cost(), planner::Cost(f, s.location_value(), s.distance_m(), params.weight()), 1e-9);
+      EXPECT_NEAR(s.cost(), planner::Cost(f, s.location_value(), s.distance_m(), params.weight()),
+                  1e-9);
     }
     EXPECT_NEAR(s.travel_time_s(), s.distance_m() / params.speed_mps(), 1e-9);
     total += s.distance_m();
@@ -229,7 +231,8 @@ std::string BoxedInMap(ServerTest& t) {
   }
   v1::ImportMapRequest request;
   request.set_name("boxed");
-  request.set_yaml("resolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  request.set_yaml(
+      "resolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
   request.set_image_data(pgm);
   v1::Map map;
   EXPECT_TRUE(t.maps->ImportMap(ServerTest::Ctx().get(), request, &map).ok());
@@ -259,7 +262,8 @@ TEST_F(PlanServiceTest, RefusesBadRequestsWithClearStatuses) {
   const std::vector<Case> cases = {
       {"unknown object", grpc::StatusCode::INVALID_ARGUMENT,
        [](auto& r) { r.add_targets("umbrella"); }, "umbrella"},
-      {"no targets", grpc::StatusCode::INVALID_ARGUMENT, [](auto& r) { r.clear_targets(); }, "target"},
+      {"no targets", grpc::StatusCode::INVALID_ARGUMENT, [](auto& r) { r.clear_targets(); },
+       "target"},
       {"repeated target", grpc::StatusCode::INVALID_ARGUMENT,
        [](auto& r) { r.add_targets("glasses"); }, "twice"},
       {"start outside the map", grpc::StatusCode::INVALID_ARGUMENT,
@@ -267,15 +271,32 @@ TEST_F(PlanServiceTest, RefusesBadRequestsWithClearStatuses) {
       {"start not finite", grpc::StatusCode::INVALID_ARGUMENT,
        [](auto& r) { r.mutable_start()->set_y(std::nan("")); }, "finite"},
       {"start inside a wall", grpc::StatusCode::FAILED_PRECONDITION,
-       [](auto& r) { r.mutable_start()->set_x(0.02); r.mutable_start()->set_y(0.02); }, "obstacle"},
+       [](auto& r) {
+         r.mutable_start()->set_x(0.02);
+         r.mutable_start()->set_y(0.02);
+       },
+       "obstacle"},
       {"start inside furniture", grpc::StatusCode::FAILED_PRECONDITION,
-       [](auto& r) { r.mutable_start()->set_x(8.0); r.mutable_start()->set_y(1.2); }, "obstacle"},
+       [](auto& r) {
+         r.mutable_start()->set_x(8.0);
+         r.mutable_start()->set_y(1.2);
+       },
+       "obstacle"},
       {"start that reaches no location", grpc::StatusCode::FAILED_PRECONDITION,
-       [&](auto& r) { r.set_map(boxed); r.clear_targets(); r.add_targets("keys");
-                      r.mutable_start()->set_x(0.75); r.mutable_start()->set_y(0.75); }, "reached"},
+       [&](auto& r) {
+         r.set_map(boxed);
+         r.clear_targets();
+         r.add_targets("keys");
+         r.mutable_start()->set_x(0.75);
+         r.mutable_start()->set_y(0.75);
+       },
+       "reached"},
       {"unknown map", grpc::StatusCode::NOT_FOUND, [](auto& r) { r.set_map("attic"); }, "attic"},
       {"band upside down", grpc::StatusCode::INVALID_ARGUMENT,
-       [](auto& r) { r.mutable_parameters()->set_thresh_min_m(1.0); r.mutable_parameters()->set_thresh_max_m(0.5); },
+       [](auto& r) {
+         r.mutable_parameters()->set_thresh_min_m(1.0);
+         r.mutable_parameters()->set_thresh_max_m(0.5);
+       },
        "thresh_min_m"},
       {"negative radius", grpc::StatusCode::INVALID_ARGUMENT,
        [](auto& r) { r.mutable_parameters()->set_robot_radius_m(-1); }, "robot_radius_m"},

@@ -1,8 +1,8 @@
 #pragma once
 // A real seekd server on an ephemeral loopback port with a temporary SQLite file.
 
-#include <gtest/gtest.h>
 #include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
 
 #include <memory>
 

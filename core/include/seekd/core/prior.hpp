@@ -18,10 +18,14 @@ constexpr int CategoryValue(PriorCategory c) { return static_cast<int>(c); }
 
 constexpr std::string_view ToString(PriorCategory c) {
   switch (c) {
-    case PriorCategory::kImpossible: return "impossible";
-    case PriorCategory::kUnlikely: return "unlikely";
-    case PriorCategory::kLikely: return "likely";
-    case PriorCategory::kGuaranteed: return "guaranteed";
+    case PriorCategory::kImpossible:
+      return "impossible";
+    case PriorCategory::kUnlikely:
+      return "unlikely";
+    case PriorCategory::kLikely:
+      return "likely";
+    case PriorCategory::kGuaranteed:
+      return "guaranteed";
   }
   return "impossible";
 }

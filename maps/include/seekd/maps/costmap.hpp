@@ -1,20 +1,19 @@
 #pragma once
 // Where the robot fits: obstacles of the occupancy grid inflated by the robot's radius.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "seekd/maps/occupancy_grid.hpp"
 
 namespace seekd::maps {
 
 struct CostmapOptions {
-  double robot_radius_m = 0.25;     // m; cells closer than this to an obstacle are blocked
-  bool unknown_is_blocked = true;   // unknown cells count as obstacles
-  int occupied_at_least = 50;       // cell values >= this are obstacles (trinary maps use 100)
+  double robot_radius_m = 0.25;    // m; cells closer than this to an obstacle are blocked
+  bool unknown_is_blocked = true;  // unknown cells count as obstacles
+  int occupied_at_least = 50;      // cell values >= this are obstacles (trinary maps use 100)
 };
 
 struct Cell {

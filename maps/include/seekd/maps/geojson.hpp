@@ -16,8 +16,8 @@ namespace seekd::maps {
 
 struct LocationSpec {
   std::string name;
-  Polygon polygon;       // normalised: not closed
-  double height_m = 0;   // m
+  Polygon polygon;                              // normalised: not closed
+  double height_m = 0;                          // m
   std::map<std::string, PriorCategory> priors;  // object name -> category
 
   bool operator==(const LocationSpec&) const = default;
@@ -32,6 +32,7 @@ struct LocationSpec {
                                                                       const GridInfo* grid);
 
 // Writes a FeatureCollection that ParseLocationsGeoJson reads back to equal specs.
-std::string WriteLocationsGeoJson(std::string_view map_name, const std::vector<LocationSpec>& specs);
+std::string WriteLocationsGeoJson(std::string_view map_name,
+                                  const std::vector<LocationSpec>& specs);
 
 }  // namespace seekd::maps

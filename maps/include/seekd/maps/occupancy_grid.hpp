@@ -1,12 +1,11 @@
 #pragma once
 // Occupancy grids imported from ROS map_server files (YAML + PGM/PNG image).
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "seekd/core/status.hpp"
 
@@ -64,7 +63,9 @@ class OccupancyGrid {
   int width() const { return info_.width; }
   int height() const { return info_.height; }
   // Value of cell (col, row); the caller keeps indices on the grid.
-  std::int8_t at(int col, int row) const { return cells_[static_cast<size_t>(row) * width() + col]; }
+  std::int8_t at(int col, int row) const {
+    return cells_[static_cast<size_t>(row) * width() + col];
+  }
   const std::vector<std::int8_t>& cells() const { return cells_; }
   CellCounts Counts() const;
 
@@ -75,10 +76,10 @@ class OccupancyGrid {
 
 // Limits on what an import may ask of the server.
 struct ImportLimits {
-  int max_width = 8192;                        // cells
-  int max_height = 8192;                       // cells
-  std::uint64_t max_cells = 25'000'000;        // e.g. 5000 x 5000
-  std::size_t max_image_bytes = 64u << 20;     // 64 MiB
+  int max_width = 8192;                     // cells
+  int max_height = 8192;                    // cells
+  std::uint64_t max_cells = 25'000'000;     // e.g. 5000 x 5000
+  std::size_t max_image_bytes = 64u << 20;  // 64 MiB
 };
 
 // Parses and checks map_server YAML text. INVALID_ARGUMENT for a missing or malformed field, a
@@ -88,7 +89,8 @@ struct ImportLimits {
 
 // Decodes a PGM or PNG image (8-bit grey, or colour averaged to grey as map_server does) into a
 // grid. INVALID_ARGUMENT for bytes that do not decode; RESOURCE_EXHAUSTED over the limits.
-[[nodiscard]] Result<OccupancyGrid> DecodeMapImage(const MapYaml& yaml, std::string_view image_bytes,
+[[nodiscard]] Result<OccupancyGrid> DecodeMapImage(const MapYaml& yaml,
+                                                   std::string_view image_bytes,
                                                    const ImportLimits& limits = {});
 
 }  // namespace seekd::maps

@@ -4,6 +4,7 @@
 // 1.7e-6) so that the search can use a bucket queue (Dial's algorithm) instead of a heap.
 // Diagonal steps do not cut the corner of a blocked cell.
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -11,8 +12,6 @@
 #include <memory>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "seekd/maps/costmap.hpp"
 
@@ -38,9 +37,9 @@ class SearchWorkspace {
  private:
   friend class DistanceField;
   std::uint32_t NextGeneration();
-  std::vector<std::uint32_t> seen_;     // generation in which the cell got a tentative distance
-  std::vector<std::uint32_t> settled_;  // generation in which the cell was settled
-  std::vector<std::uint32_t> target_;   // generation in which the cell holds a target
+  std::vector<std::uint32_t> seen_;      // generation in which the cell got a tentative distance
+  std::vector<std::uint32_t> settled_;   // generation in which the cell was settled
+  std::vector<std::uint32_t> target_;    // generation in which the cell holds a target
   std::vector<std::uint32_t> distance_;  // units of 1/169 cell
   std::vector<std::int32_t> parent_;     // padded index of the previous cell
   std::uint32_t generation_ = 0;

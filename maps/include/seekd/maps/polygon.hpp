@@ -1,10 +1,9 @@
 #pragma once
 // Polygons in the map frame (metres): validation, area, centroid, containment, distance.
 
+#include <Eigen/Core>
 #include <random>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "seekd/core/status.hpp"
 #include "seekd/maps/occupancy_grid.hpp"
@@ -45,7 +44,7 @@ double PointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& v,
 double PointPolygonDistance(const Polygon& polygon, const Eigen::Vector2d& p);
 
 // True when the closed segments [a, b] and [c, d] share at least one point.
-bool SegmentsIntersect(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                       const Eigen::Vector2d& c, const Eigen::Vector2d& d);
+bool SegmentsIntersect(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                       const Eigen::Vector2d& d);
 
 }  // namespace seekd::maps

@@ -2,11 +2,10 @@
 // Candidate viewpoints around a location (the paper's section 2.5): points whose distance to
 // the polygon lies in [thresh_min, thresh_max], where the robot fits and that it can reach.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <random>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "seekd/maps/costmap.hpp"
 #include "seekd/maps/polygon.hpp"

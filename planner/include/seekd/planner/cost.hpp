@@ -1,9 +1,9 @@
 #pragma once
 // The paper's cost functions (eqs. 2.1, 2.5, 2.6).
 
+#include <optional>
 #include <span>
 #include <string_view>
-#include <optional>
 
 #include "seekd/core/prior.hpp"
 

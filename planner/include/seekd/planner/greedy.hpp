@@ -3,11 +3,10 @@
 // highest cost value, move to its viewpoint, recompute, until every location worth visiting is
 // ordered.
 
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "seekd/core/prior.hpp"
 #include "seekd/planner/cost.hpp"
@@ -38,7 +37,8 @@ class DistanceOracle {
                                                     size_t groups,
                                                     const std::vector<double>* bonus);
   // The route between two points, for display; by default the straight segment.
-  virtual std::vector<Eigen::Vector2d> Route(const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
+  virtual std::vector<Eigen::Vector2d> Route(const Eigen::Vector2d& from,
+                                             const Eigen::Vector2d& to) {
     return {from, to};
   }
 };
@@ -68,8 +68,8 @@ struct PlanStep {
   Eigen::Vector2d viewpoint{0, 0};
   double distance_m = 0;  // from the previous position (the start for the first step)
   double travel_time_s = 0;
-  double prob = 0;  // prob_i under the cost function
-  double cost = 0;  // the cost value that chose this step
+  double prob = 0;                     // prob_i under the cost function
+  double cost = 0;                     // the cost value that chose this step
   std::vector<Eigen::Vector2d> route;  // from the previous position to the viewpoint
 };
 

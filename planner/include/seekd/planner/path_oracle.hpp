@@ -23,7 +23,8 @@ class PathOracle final : public DistanceOracle {
                                             const std::vector<Eigen::Vector2d>& points,
                                             const std::vector<size_t>& group_of, size_t groups,
                                             const std::vector<double>* bonus) override;
-  std::vector<Eigen::Vector2d> Route(const Eigen::Vector2d& from, const Eigen::Vector2d& to) override;
+  std::vector<Eigen::Vector2d> Route(const Eigen::Vector2d& from,
+                                     const Eigen::Vector2d& to) override;
   // Cells settled by all searches so far (a measure of the work done).
   size_t settled_cells() const { return settled_cells_; }
 

@@ -85,8 +85,8 @@ class Database {
   // Opens (creating if needed) the file, sets WAL, synchronous=FULL, foreign keys on and a busy
   // timeout, then applies the migrations not yet recorded, each in its own transaction with its
   // version row. UNAVAILABLE when the file cannot be opened; INTERNAL when a migration fails.
-  [[nodiscard]] static Result<std::unique_ptr<Database>> Open(const std::filesystem::path& path,
-                                                              const std::vector<Migration>& migrations);
+  [[nodiscard]] static Result<std::unique_ptr<Database>> Open(
+      const std::filesystem::path& path, const std::vector<Migration>& migrations);
   ~Database();
   Database(const Database&) = delete;
   Database& operator=(const Database&) = delete;

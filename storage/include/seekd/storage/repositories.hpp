@@ -36,7 +36,8 @@ class LocationRepository {
   explicit LocationRepository(Database& db) : db_(db) {}
   // Creates objects named by the priors that do not exist yet. ALREADY_EXISTS for a taken name
   // on the map; NOT_FOUND for an unknown map. The spec must already be valid.
-  [[nodiscard]] Result<LocationRecord> Create(std::string_view map_id, const maps::LocationSpec& spec);
+  [[nodiscard]] Result<LocationRecord> Create(std::string_view map_id,
+                                              const maps::LocationSpec& spec);
   [[nodiscard]] Result<LocationRecord> Get(std::string_view id);
   [[nodiscard]] Result<Page<LocationRecord>> List(std::string_view map_id, const PageRequest& page);
   [[nodiscard]] Result<std::vector<LocationRecord>> ListAll(std::string_view map_id);
