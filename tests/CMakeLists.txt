@@ -20,7 +20,7 @@ seekd_test(maps_test
     maps/costmap_test.cpp
   LIBS seekd_maps OpenCV::imgcodecs)
 seekd_test(planner_test
-  SOURCES planner/greedy_test.cpp planner/path_oracle_test.cpp
+  SOURCES planner/greedy_test.cpp planner/path_oracle_test.cpp planner/strategies_test.cpp
   LIBS seekd_planner)
 seekd_test(storage_test
   SOURCES storage/repositories_test.cpp

@@ -1,0 +1,31 @@
+#pragma once
+// Looks for target objects in the robot's current view.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "seekd/core/status.hpp"
+#include "seekd/hw/robot_adapter.hpp"
+
+namespace seekd::hw {
+
+struct Detection {
+  std::string object;
+  double confidence = 0;          // [0, 1]
+  Eigen::Vector2d position{0, 0};  // m, map frame, where the detector places it
+};
+
+class Detector {
+ public:
+  using Ptr = std::shared_ptr<Detector>;
+  virtual ~Detector() = default;
+  // Looks for `targets` for at most budget_s (of the robot's time), returning what it saw; it
+  // may return early once something is detected. Empty when nothing was seen.
+  [[nodiscard]] virtual Result<std::vector<Detection>> Detect(const std::vector<std::string>& targets,
+                                                              double budget_s, Deadline deadline) = 0;
+};
+
+}  // namespace seekd::hw

@@ -1,0 +1,38 @@
+#pragma once
+// Decorators that make any adapter safe to call: each call runs on a worker thread and is
+// abandoned at its deadline (DEADLINE_EXCEEDED), and an exception becomes INTERNAL. A stalled
+// adapter therefore fails the step, never the search or the server.
+
+#include <chrono>
+
+#include "seekd/hw/detector.hpp"
+#include "seekd/hw/robot_adapter.hpp"
+
+namespace seekd::hw {
+
+class GuardedRobot final : public RobotAdapter {
+ public:
+  explicit GuardedRobot(RobotAdapter::Ptr inner) : inner_(std::move(inner)) {}
+  Result<Pose2D> GetPose(Deadline deadline) override;
+  Status NavigateTo(const Pose2D& goal, Deadline deadline, std::stop_token stop) override;
+  Status Rotate(double angle_rad, Deadline deadline) override;
+  Status DriveStraight(double distance_m, Deadline deadline) override;
+  Status ApproachSurface(double distance_m, Deadline deadline) override;
+  Result<bool> ObstructionAhead(double range_m, Deadline deadline) override;
+  Status Stop() override;
+
+ private:
+  RobotAdapter::Ptr inner_;
+};
+
+class GuardedDetector final : public Detector {
+ public:
+  explicit GuardedDetector(Detector::Ptr inner) : inner_(std::move(inner)) {}
+  Result<std::vector<Detection>> Detect(const std::vector<std::string>& targets, double budget_s,
+                                        Deadline deadline) override;
+
+ private:
+  Detector::Ptr inner_;
+};
+
+}  // namespace seekd::hw

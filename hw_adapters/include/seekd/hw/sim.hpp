@@ -1,0 +1,122 @@
+#pragma once
+// A simulated robot on an occupancy grid, on a virtual clock: unicycle kinematics with speed
+// limits, navigation along planned paths on the inflated costmap, localisation drift and
+// occasional loss (with a recovery behaviour that costs time and leaves an offset, the failure
+// the paper reports), obstruction sensing, and a camera with a field of view and a range whose
+// detector sees the scenario's ground truth with a miss and false-alarm rate. All noise is
+// seeded; with noise off every outcome is exact.
+
+#include <memory>
+#include <mutex>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "seekd/core/clock.hpp"
+#include "seekd/hw/detector.hpp"
+#include "seekd/hw/robot_adapter.hpp"
+#include "seekd/maps/costmap.hpp"
+#include "seekd/maps/polygon.hpp"
+
+namespace seekd::hw {
+
+struct SimOptions {
+  double max_linear_mps = 0.3;   // m/s
+  double max_angular_rps = 0.8;  // rad/s
+  double robot_radius_m = 0.25;  // m
+  double sensor_range_m = 1.5;   // m, for approach and obstruction sensing
+  double camera_fov_rad = 1.05;  // rad (60 degrees)
+  double camera_range_m = 2.5;   // m
+  double detect_time_s = 1.5;    // s a detection takes when an object is in view
+
+  bool noise = false;               // off: exact, deterministic outcomes
+  double drift_per_m = 0.02;        // m of localisation error (sd) per sqrt(m) driven
+  double loss_per_m = 0.01;         // probability per metre of losing localisation
+  double recovery_s = 8.0;          // s the recovery behaviour takes
+  double recovery_offset_m = 0.25;  // m (sd) of the offset a recovery leaves
+  double detect_probability = 0.85; // per look, per target in view
+  double false_alarm_rate = 0.02;   // per look
+  std::uint64_t seed = 1;
+
+  // 0: as fast as possible. k > 0: actions also take 1/k of their simulated time in wall time,
+  // so that a person can watch (10 = ten times faster than real time).
+  double time_scale = 0;
+};
+
+struct SimObject {
+  std::string name;
+  Eigen::Vector2d xy{0, 0};  // m
+};
+
+// What the simulator knows of the world: the map, the furniture (objects on it are seen over
+// it, walls block the view) and where the objects really are.
+struct SimWorld {
+  std::shared_ptr<const maps::OccupancyGrid> grid;
+  std::vector<maps::Polygon> furniture;
+  std::vector<SimObject> objects;
+};
+
+// Counters a run reports (for experiments and tests).
+struct SimStats {
+  double distance_m = 0;
+  int localisation_losses = 0;
+  int looks = 0;
+};
+
+class SimRobot;
+
+// The detector that looks through a SimRobot's camera.
+class SimDetector final : public Detector {
+ public:
+  explicit SimDetector(std::shared_ptr<SimRobot> robot) : robot_(std::move(robot)) {}
+  Result<std::vector<Detection>> Detect(const std::vector<std::string>& targets, double budget_s,
+                                        Deadline deadline) override;
+
+ private:
+  std::shared_ptr<SimRobot> robot_;
+};
+
+class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<SimRobot> {
+ public:
+  SimRobot(SimWorld world, SimOptions options, Pose2D start, std::shared_ptr<VirtualClock> clock);
+
+  Result<Pose2D> GetPose(Deadline deadline) override;
+  Status NavigateTo(const Pose2D& goal, Deadline deadline, std::stop_token stop) override;
+  Status Rotate(double angle_rad, Deadline deadline) override;
+  Status DriveStraight(double distance_m, Deadline deadline) override;
+  Status ApproachSurface(double distance_m, Deadline deadline) override;
+  Result<bool> ObstructionAhead(double range_m, Deadline deadline) override;
+  Status Stop() override;
+
+  // Puts the robot at a pose (true and believed), e.g. before a new run.
+  void Teleport(const Pose2D& pose);
+  Pose2D true_pose() const;
+  SimStats stats() const;
+  const std::shared_ptr<VirtualClock>& clock() const { return clock_; }
+  // Actions taken, e.g. "rotate -1.571", "drive 1.00", "approach 0.30", "detect", "navigate
+  // 1.00 2.00", "obstructed", in order.
+  std::vector<std::string> actions() const;
+
+ private:
+  friend class SimDetector;
+  void Spend(double dt_s);  // advances the virtual clock (and paces wall time)
+  double Normal(double sd);
+  bool FreeAt(const Eigen::Vector2d& p) const;
+  // The first distance along the ray where the inflated costmap is blocked, up to range_m.
+  double FreeRun(const Eigen::Vector2d& from, double yaw, double range_m) const;
+  Result<std::vector<Detection>> Look(const std::vector<std::string>& targets, double budget_s);
+
+  mutable std::mutex mutex_;
+  SimWorld world_;
+  SimOptions options_;
+  std::shared_ptr<VirtualClock> clock_;
+  maps::Costmap costmap_;   // inflated by the robot radius
+  maps::Costmap obstacles_; // not inflated, for surfaces and line of sight
+  Pose2D true_pose_;
+  Eigen::Vector2d offset_{0, 0};  // true position minus believed position, m
+  std::mt19937_64 rng_;
+  SimStats stats_;
+  std::vector<std::string> actions_;
+};
+
+}  // namespace seekd::hw

@@ -1,0 +1,93 @@
+#include "seekd/hw/guarded.hpp"
+
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+namespace seekd::hw {
+namespace {
+
+// Runs `call` on a detached worker; waits for it until `deadline`. The shared state outlives an
+// abandoned call, which may finish (and be ignored) later.
+template <typename R, typename F>
+R RunGuarded(Deadline deadline, const char* what, F call) {
+  struct Shared {
+    std::mutex mutex;
+    std::condition_variable done;
+    std::optional<R> result;
+  };
+  auto shared = std::make_shared<Shared>();
+  std::thread([shared, call = std::move(call), what]() mutable {
+    std::optional<R> r;
+    try {
+      r.emplace(call());
+    } catch (const std::exception& e) {
+      r.emplace(Status::Internal(std::string("adapter threw in ") + what + ": " + e.what()));
+    } catch (...) {
+      r.emplace(Status::Internal(std::string("adapter threw in ") + what));
+    }
+    std::scoped_lock lock(shared->mutex);
+    shared->result = std::move(r);
+    shared->done.notify_all();
+  }).detach();
+  std::unique_lock lock(shared->mutex);
+  if (!shared->done.wait_until(lock, deadline, [&] { return shared->result.has_value(); })) {
+    return Status(StatusCode::kDeadlineExceeded,
+                  std::string("adapter did not answer ") + what + " before its deadline");
+  }
+  return std::move(*shared->result);
+}
+
+}  // namespace
+
+Result<Pose2D> GuardedRobot::GetPose(Deadline deadline) {
+  return RunGuarded<Result<Pose2D>>(deadline, "GetPose", [inner = inner_, deadline] {
+    return inner->GetPose(deadline);
+  });
+}
+
+Status GuardedRobot::NavigateTo(const Pose2D& goal, Deadline deadline, std::stop_token stop) {
+  return RunGuarded<Status>(deadline, "NavigateTo", [inner = inner_, goal, deadline, stop] {
+    return inner->NavigateTo(goal, deadline, stop);
+  });
+}
+
+Status GuardedRobot::Rotate(double angle_rad, Deadline deadline) {
+  return RunGuarded<Status>(deadline, "Rotate", [inner = inner_, angle_rad, deadline] {
+    return inner->Rotate(angle_rad, deadline);
+  });
+}
+
+Status GuardedRobot::DriveStraight(double distance_m, Deadline deadline) {
+  return RunGuarded<Status>(deadline, "DriveStraight", [inner = inner_, distance_m, deadline] {
+    return inner->DriveStraight(distance_m, deadline);
+  });
+}
+
+Status GuardedRobot::ApproachSurface(double distance_m, Deadline deadline) {
+  return RunGuarded<Status>(deadline, "ApproachSurface", [inner = inner_, distance_m, deadline] {
+    return inner->ApproachSurface(distance_m, deadline);
+  });
+}
+
+Result<bool> GuardedRobot::ObstructionAhead(double range_m, Deadline deadline) {
+  return RunGuarded<Result<bool>>(deadline, "ObstructionAhead", [inner = inner_, range_m, deadline] {
+    return inner->ObstructionAhead(range_m, deadline);
+  });
+}
+
+Status GuardedRobot::Stop() {
+  return RunGuarded<Status>(std::chrono::steady_clock::now() + std::chrono::seconds(2), "Stop",
+                            [inner = inner_] { return inner->Stop(); });
+}
+
+Result<std::vector<Detection>> GuardedDetector::Detect(const std::vector<std::string>& targets,
+                                                       double budget_s, Deadline deadline) {
+  return RunGuarded<Result<std::vector<Detection>>>(
+      deadline, "Detect",
+      [inner = inner_, targets, budget_s, deadline] { return inner->Detect(targets, budget_s, deadline); });
+}
+
+}  // namespace seekd::hw

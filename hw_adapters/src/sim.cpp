@@ -1,0 +1,258 @@
+#include "seekd/hw/sim.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+#include "seekd/maps/path_distance.hpp"
+
+namespace seekd::hw {
+namespace {
+
+maps::CostmapOptions Inflated(double radius) {
+  maps::CostmapOptions o;
+  o.robot_radius_m = radius;
+  return o;
+}
+
+maps::CostmapOptions Raw() {
+  maps::CostmapOptions o;
+  o.robot_radius_m = 0;
+  return o;
+}
+
+std::string Format(const char* fmt, double a, double b = 0) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, fmt, a, b);
+  return buf;
+}
+
+double Wrap(double a) { return std::remainder(a, 2 * M_PI); }
+
+}  // namespace
+
+SimRobot::SimRobot(SimWorld world, SimOptions options, Pose2D start,
+                   std::shared_ptr<VirtualClock> clock)
+    : world_(std::move(world)),
+      options_(options),
+      clock_(std::move(clock)),
+      costmap_(*world_.grid, Inflated(options.robot_radius_m)),
+      obstacles_(*world_.grid, Raw()),
+      true_pose_(start),
+      rng_(options.seed) {}
+
+void SimRobot::Spend(double dt_s) {
+  clock_->Advance(dt_s);
+  if (options_.time_scale > 0 && dt_s > 0) {
+    std::this_thread::sleep_for(std::chrono::duration<double>(dt_s / options_.time_scale));
+  }
+}
+
+double SimRobot::Normal(double sd) {
+  if (!options_.noise || sd <= 0) return 0;
+  return std::normal_distribution<double>(0, sd)(rng_);
+}
+
+bool SimRobot::FreeAt(const Eigen::Vector2d& p) const {
+  const auto c = costmap_.CellAt(p);
+  return c && costmap_.IsFree(*c);
+}
+
+double SimRobot::FreeRun(const Eigen::Vector2d& from, double yaw, double range_m) const {
+  const double step = costmap_.info().resolution / 2;
+  const Eigen::Vector2d dir(std::cos(yaw), std::sin(yaw));
+  for (double s = step; s <= range_m; s += step) {
+    if (!FreeAt(from + s * dir)) return s - step;
+  }
+  return range_m;
+}
+
+void SimRobot::Teleport(const Pose2D& pose) {
+  std::scoped_lock lock(mutex_);
+  true_pose_ = pose;
+  offset_.setZero();
+}
+
+Pose2D SimRobot::true_pose() const {
+  std::scoped_lock lock(mutex_);
+  return true_pose_;
+}
+
+SimStats SimRobot::stats() const {
+  std::scoped_lock lock(mutex_);
+  return stats_;
+}
+
+std::vector<std::string> SimRobot::actions() const {
+  std::scoped_lock lock(mutex_);
+  return actions_;
+}
+
+Result<Pose2D> SimRobot::GetPose(Deadline) {
+  std::scoped_lock lock(mutex_);
+  Pose2D believed = true_pose_;
+  believed.x -= offset_.x();
+  believed.y -= offset_.y();
+  return believed;
+}
+
+Status SimRobot::NavigateTo(const Pose2D& goal, Deadline, std::stop_token stop) {
+  std::scoped_lock lock(mutex_);
+  actions_.push_back(Format("navigate %.2f %.2f", goal.x, goal.y));
+  const Eigen::Vector2d believed = true_pose_.xy() - offset_;
+  // The navigation stack plans in the believed frame; the robot really moves by the same path
+  // shifted by the localisation offset.
+  const maps::DistanceField field(costmap_, believed, {goal.xy()});
+  const auto length = field.To(goal.xy());
+  if (!length) {
+    return Status::FailedPrecondition(Format("no path to (%.2f, %.2f)", goal.x, goal.y));
+  }
+  auto path = field.PathTo(goal.xy());
+  path.front() = believed;
+  path.back() = goal.xy();
+  // Rotate and drive along the path's corners (string-pulled to straight runs).
+  std::vector<Eigen::Vector2d> corners = {path.front()};
+  for (size_t i = 1; i + 1 < path.size(); ++i) {
+    const Eigen::Vector2d a = path[i] - path[i - 1], b = path[i + 1] - path[i];
+    if (std::abs(a.x() * b.y() - a.y() * b.x()) > 1e-9) corners.push_back(path[i]);
+  }
+  corners.push_back(path.back());
+  double yaw = true_pose_.yaw;
+  double time = 0;
+  for (size_t i = 1; i < corners.size(); ++i) {
+    if (stop.stop_requested()) return Status(StatusCode::kCancelled, "navigation cancelled");
+    const Eigen::Vector2d d = corners[i] - corners[i - 1];
+    if (d.norm() < 1e-9) continue;
+    const double heading = std::atan2(d.y(), d.x());
+    time += std::abs(Wrap(heading - yaw)) / options_.max_angular_rps + d.norm() / options_.max_linear_mps;
+    yaw = heading;
+  }
+  time += std::abs(Wrap(goal.yaw - yaw)) / options_.max_angular_rps;
+  stats_.distance_m += *length;
+  // Noise: drift grows with the distance; a loss costs a recovery and leaves an offset.
+  offset_ += Eigen::Vector2d(Normal(options_.drift_per_m * std::sqrt(*length)),
+                             Normal(options_.drift_per_m * std::sqrt(*length)));
+  if (options_.noise && std::bernoulli_distribution(1 - std::exp(-options_.loss_per_m * *length))(rng_)) {
+    ++stats_.localisation_losses;
+    actions_.push_back("localisation lost");
+    time += options_.recovery_s;
+    offset_ += Eigen::Vector2d(Normal(options_.recovery_offset_m), Normal(options_.recovery_offset_m));
+  }
+  const Eigen::Vector2d arrived = goal.xy() + offset_;
+  Spend(time);
+  if (!FreeAt(arrived)) {
+    // The goal shifted by the offset lies in an obstacle: the robot stops short.
+    actions_.push_back("navigation aborted");
+    return Status(StatusCode::kAborted,
+                  Format("could not reach (%.2f, %.2f): the robot is mis-localised", goal.x, goal.y));
+  }
+  true_pose_ = {arrived.x(), arrived.y(), goal.yaw};
+  return Status::Ok();
+}
+
+Status SimRobot::Rotate(double angle_rad, Deadline) {
+  std::scoped_lock lock(mutex_);
+  actions_.push_back(Format("rotate %.3f", angle_rad));
+  true_pose_.yaw = Wrap(true_pose_.yaw + angle_rad + Normal(0.02));
+  Spend(std::abs(angle_rad) / options_.max_angular_rps);
+  return Status::Ok();
+}
+
+Status SimRobot::DriveStraight(double distance_m, Deadline) {
+  std::scoped_lock lock(mutex_);
+  actions_.push_back(Format("drive %.2f", distance_m));
+  const double free = FreeRun(true_pose_.xy(), true_pose_.yaw, distance_m);
+  const double moved = std::min(free, distance_m);
+  true_pose_.x += moved * std::cos(true_pose_.yaw);
+  true_pose_.y += moved * std::sin(true_pose_.yaw);
+  stats_.distance_m += moved;
+  offset_ += Eigen::Vector2d(Normal(options_.drift_per_m * std::sqrt(moved)),
+                             Normal(options_.drift_per_m * std::sqrt(moved)));
+  Spend(moved / options_.max_linear_mps);
+  if (moved + 1e-9 < distance_m) {
+    actions_.push_back("obstructed");
+    return Status(StatusCode::kAborted, Format("obstructed after %.2f m", moved));
+  }
+  return Status::Ok();
+}
+
+Status SimRobot::ApproachSurface(double distance_m, Deadline) {
+  std::scoped_lock lock(mutex_);
+  actions_.push_back(Format("approach %.2f", distance_m));
+  // The surface is the first obstacle cell along the heading.
+  const double step = obstacles_.info().resolution / 2;
+  const Eigen::Vector2d dir(std::cos(true_pose_.yaw), std::sin(true_pose_.yaw));
+  const double reach = options_.robot_radius_m + options_.sensor_range_m;
+  double surface = -1;
+  for (double s = step; s <= reach; s += step) {
+    const auto c = obstacles_.CellAt(true_pose_.xy() + s * dir);
+    if (!c || obstacles_.IsObstacle(*c)) {
+      surface = s;
+      break;
+    }
+  }
+  if (surface < 0) return Status::FailedPrecondition("no surface within sensor range ahead");
+  // Move so that the robot's front is distance_m from the surface, as far as it fits.
+  const double wanted = surface - options_.robot_radius_m - distance_m;
+  double moved = wanted;
+  if (wanted > 0) moved = std::min(wanted, FreeRun(true_pose_.xy(), true_pose_.yaw, wanted));
+  true_pose_.x += moved * dir.x();
+  true_pose_.y += moved * dir.y();
+  stats_.distance_m += std::abs(moved);
+  Spend(std::abs(moved) / options_.max_linear_mps);
+  return Status::Ok();
+}
+
+Result<bool> SimRobot::ObstructionAhead(double range_m, Deadline) {
+  std::scoped_lock lock(mutex_);
+  return FreeRun(true_pose_.xy(), true_pose_.yaw, range_m) + 1e-9 < range_m;
+}
+
+Status SimRobot::Stop() { return Status::Ok(); }
+
+Result<std::vector<Detection>> SimRobot::Look(const std::vector<std::string>& targets, double budget_s) {
+  std::scoped_lock lock(mutex_);
+  actions_.push_back("detect");
+  ++stats_.looks;
+  std::vector<Detection> out;
+  const Eigen::Vector2d eye = true_pose_.xy();
+  for (const auto& object : world_.objects) {
+    if (std::find(targets.begin(), targets.end(), object.name) == targets.end()) continue;
+    const Eigen::Vector2d to = object.xy - eye;
+    const double d = to.norm();
+    if (d > options_.camera_range_m) continue;
+    if (std::abs(Wrap(std::atan2(to.y(), to.x()) - true_pose_.yaw)) > options_.camera_fov_rad / 2) continue;
+    // Walls block the view; furniture does not (the objects lie on it).
+    bool blocked = false;
+    const double step = obstacles_.info().resolution / 2;
+    for (double s = step; s < d && !blocked; s += step) {
+      const Eigen::Vector2d p = eye + s * to / d;
+      const auto c = obstacles_.CellAt(p);
+      if (!c || !obstacles_.IsObstacle(*c)) continue;
+      const bool on_furniture = std::any_of(world_.furniture.begin(), world_.furniture.end(), [&](const auto& f) {
+        return maps::ContainsEvenOdd(f, p) || maps::PointPolygonDistance(f, p) < 2 * obstacles_.info().resolution;
+      });
+      blocked = !on_furniture;
+    }
+    if (blocked) continue;
+    if (options_.noise && !std::bernoulli_distribution(options_.detect_probability)(rng_)) continue;
+    out.push_back({object.name, options_.noise ? std::uniform_real_distribution<double>(0.7, 0.98)(rng_) : 0.9,
+                   object.xy + Eigen::Vector2d(Normal(0.03), Normal(0.03))});
+  }
+  if (options_.noise && !targets.empty() &&
+      std::bernoulli_distribution(options_.false_alarm_rate)(rng_)) {
+    const std::string& ghost = targets[rng_() % targets.size()];
+    out.push_back({ghost, std::uniform_real_distribution<double>(0.3, 0.5)(rng_),
+                   eye + 1.0 * Eigen::Vector2d(std::cos(true_pose_.yaw), std::sin(true_pose_.yaw))});
+  }
+  Spend(out.empty() ? budget_s : std::min(budget_s, options_.detect_time_s));
+  return out;
+}
+
+Result<std::vector<Detection>> SimDetector::Detect(const std::vector<std::string>& targets,
+                                                   double budget_s, Deadline) {
+  return robot_->Look(targets, budget_s);
+}
+
+}  // namespace seekd::hw

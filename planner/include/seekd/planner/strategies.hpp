@@ -1,0 +1,80 @@
+#pragma once
+// The paper's two ways of searching one location once the robot has reached it (section 2.5):
+// step-by-step around the furniture, and a tour of pre-computed points. Both drive the robot
+// through the adapter interfaces only; they have no threads and no clock of their own.
+
+#include <functional>
+#include <optional>
+#include <random>
+#include <stop_token>
+#include <string>
+#include <vector>
+
+#include "seekd/hw/detector.hpp"
+#include "seekd/hw/robot_adapter.hpp"
+#include "seekd/maps/costmap.hpp"
+#include "seekd/maps/polygon.hpp"
+#include "seekd/maps/viewpoints.hpp"
+
+namespace seekd::planner {
+
+enum class Strategy { kStepByStep, kPrecomputedPoints };
+std::string_view ToString(Strategy s);
+std::optional<Strategy> ParseStrategy(std::string_view word);
+
+// Every number is a parameter with the paper's value as default.
+struct StrategyOptions {
+  double approach_distance_m = 0.30;  // approach the surface to 30 cm
+  double detect_timeout_s = 6.0;      // detect for up to 6 s
+  double turn_rad = M_PI / 2;         // turn 90 degrees (right first, left after a return)
+  double step_m = 1.0;                // drive 100 cm
+  double lap_radius_m = 2.0;          // a lap is done within 2 m of the start...
+  int min_stops_for_lap = 4;          // ...after at least four stops
+  int max_stops = 40;                 // safety bound, not in the paper
+  int precomputed_points = 8;         // eight random points around the location
+  maps::ViewpointOptions points_band; // where those points may lie
+};
+
+// What the strategy tells the executor as it goes.
+struct StrategyEvent {
+  enum class Kind {
+    kLooked,          // a detection attempt; detections may be empty
+    kPointReached,    // a pre-computed point was reached
+    kPointSkipped,    // a pre-computed point could not be reached
+    kObstructed,      // step-by-step met an obstruction
+    kReturnedToStart, // step-by-step went back to the location's start point
+  };
+  Kind kind = Kind::kLooked;
+  hw::Pose2D pose;
+  std::vector<hw::Detection> detections;
+  std::string message;
+};
+
+struct StrategyContext {
+  std::string location_name;
+  maps::Polygon polygon;
+  std::vector<std::string> targets;  // objects looked for
+  hw::RobotAdapter& robot;
+  hw::Detector& detector;
+  const maps::Costmap& costmap;      // for the pre-computed points
+  std::mt19937_64& rng;
+  std::stop_token stop;
+  // Wall-clock deadline for a robot call expected to take `expected_s` of robot time.
+  std::function<hw::Deadline(double expected_s)> deadline;
+  std::function<void(const StrategyEvent&)> emit;
+  // True when the search may end the location early (stop_when_found and all found).
+  std::function<bool()> done = [] { return false; };
+};
+
+struct StrategyReport {
+  int looks = 0;
+  int points_skipped = 0;
+  std::string ended_because;  // why the strategy finished, for the event log
+  Status status;              // CANCELLED, or the adapter failure that ended it
+};
+
+StrategyReport SearchStepByStep(StrategyContext& ctx, const StrategyOptions& options);
+StrategyReport SearchPrecomputedPoints(StrategyContext& ctx, const StrategyOptions& options);
+StrategyReport SearchLocation(Strategy strategy, StrategyContext& ctx, const StrategyOptions& options);
+
+}  // namespace seekd::planner

@@ -1,0 +1,183 @@
+#include "seekd/planner/strategies.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace seekd::planner {
+namespace {
+
+double Wrap(double a) { return std::remainder(a, 2 * M_PI); }
+
+bool Fatal(const Status& s) {
+  return s.code() == StatusCode::kCancelled || s.code() == StatusCode::kDeadlineExceeded ||
+         s.code() == StatusCode::kUnavailable || s.code() == StatusCode::kInternal;
+}
+
+// Turns to face the polygon's centroid.
+Status FaceCentre(StrategyContext& ctx, const Eigen::Vector2d& centre) {
+  auto pose = ctx.robot.GetPose(ctx.deadline(0));
+  if (!pose.ok()) return pose.status();
+  const Eigen::Vector2d to = centre - pose->xy();
+  const double turn = Wrap(std::atan2(to.y(), to.x()) - pose->yaw);
+  return ctx.robot.Rotate(turn, ctx.deadline(std::abs(turn) / 0.3));
+}
+
+// Faces the centre, approaches the surface and looks: the paper's "search point".
+Status LookFromHere(StrategyContext& ctx, const Eigen::Vector2d& centre,
+                    const StrategyOptions& options, StrategyReport& report) {
+  if (ctx.stop.stop_requested()) return Status(StatusCode::kCancelled, "search cancelled");
+  SEEKD_RETURN_IF_ERROR(FaceCentre(ctx, centre));
+  const Status approach = ctx.robot.ApproachSurface(options.approach_distance_m, ctx.deadline(10));
+  if (Fatal(approach)) return approach;
+  auto seen = ctx.detector.Detect(ctx.targets, options.detect_timeout_s,
+                                  ctx.deadline(options.detect_timeout_s));
+  if (!seen.ok()) return seen.status();
+  ++report.looks;
+  auto pose = ctx.robot.GetPose(ctx.deadline(0));
+  if (!pose.ok()) return pose.status();
+  ctx.emit({StrategyEvent::Kind::kLooked, *pose, *seen,
+            approach.ok() ? "" : "no surface to approach: " + approach.message()});
+  return Status::Ok();
+}
+
+}  // namespace
+
+std::string_view ToString(Strategy s) {
+  return s == Strategy::kStepByStep ? "step-by-step" : "precomputed-points";
+}
+
+std::optional<Strategy> ParseStrategy(std::string_view word) {
+  if (word == "step-by-step") return Strategy::kStepByStep;
+  if (word == "precomputed-points") return Strategy::kPrecomputedPoints;
+  return std::nullopt;
+}
+
+StrategyReport SearchStepByStep(StrategyContext& ctx, const StrategyOptions& options) {
+  StrategyReport report;
+  const Eigen::Vector2d centre = maps::Centroid(ctx.polygon);
+  auto start = ctx.robot.GetPose(ctx.deadline(0));
+  if (!start.ok()) {
+    report.status = start.status();
+    return report;
+  }
+  double direction = -1;  // right first
+  int returns = 0;
+  int stops = 0;  // since the last return to the start
+  for (int total = 0; total < options.max_stops; ++total) {
+    if (Status s = LookFromHere(ctx, centre, options, report); !s.ok()) {
+      report.status = s;
+      report.ended_because = "stopped: " + s.message();
+      return report;
+    }
+    ++stops;
+    if (ctx.done()) {
+      report.ended_because = "every target found";
+      return report;
+    }
+    auto pose = ctx.robot.GetPose(ctx.deadline(0));
+    if (!pose.ok()) {
+      report.status = pose.status();
+      return report;
+    }
+    if (stops >= options.min_stops_for_lap && (pose->xy() - start->xy()).norm() <= options.lap_radius_m) {
+      report.ended_because = "lap done: within " + std::to_string(options.lap_radius_m).substr(0, 4) +
+                             " m of the start after " + std::to_string(stops) + " stops";
+      return report;
+    }
+    if (Status s = ctx.robot.Rotate(direction * options.turn_rad, ctx.deadline(options.turn_rad / 0.3)); !s.ok()) {
+      report.status = s;
+      return report;
+    }
+    auto blocked = ctx.robot.ObstructionAhead(options.step_m, ctx.deadline(0));
+    if (!blocked.ok()) {
+      report.status = blocked.status();
+      return report;
+    }
+    bool obstructed = *blocked;
+    if (!obstructed) {
+      const Status drive = ctx.robot.DriveStraight(options.step_m, ctx.deadline(options.step_m / 0.1));
+      if (Fatal(drive)) {
+        report.status = drive;
+        return report;
+      }
+      obstructed = drive.code() == StatusCode::kAborted;
+    }
+    if (!obstructed) continue;
+    auto here = ctx.robot.GetPose(ctx.deadline(0));
+    ctx.emit({StrategyEvent::Kind::kObstructed, here.ok() ? *here : *start, {}, "obstruction ahead"});
+    if (returns == 1) {
+      report.ended_because = "sent to the start a second time";
+      return report;
+    }
+    const Status back = ctx.robot.NavigateTo(*start, ctx.deadline(60), ctx.stop);
+    if (!back.ok()) {
+      report.status = Fatal(back) ? back : Status::Ok();
+      report.ended_because = "could not return to the start: " + back.message();
+      return report;
+    }
+    ++returns;
+    direction = +1;  // go round the other way
+    stops = 0;       // the position counter is reset on return
+    ctx.emit({StrategyEvent::Kind::kReturnedToStart, *start, {}, "back at the start, turning left now"});
+  }
+  report.ended_because = "stop limit reached";
+  return report;
+}
+
+StrategyReport SearchPrecomputedPoints(StrategyContext& ctx, const StrategyOptions& options) {
+  StrategyReport report;
+  const Eigen::Vector2d centre = maps::Centroid(ctx.polygon);
+  maps::ViewpointOptions band = options.points_band;
+  band.candidates = options.precomputed_points;
+  auto points = maps::GenerateViewpoints(ctx.polygon, ctx.costmap, -1, band, ctx.rng);
+  auto angle = [&](const Eigen::Vector2d& p) { return std::atan2(p.y() - centre.y(), p.x() - centre.x()); };
+  std::sort(points.begin(), points.end(), [&](const auto& a, const auto& b) { return angle(a) < angle(b); });
+  // Start the tour at the point nearest the robot.
+  auto pose = ctx.robot.GetPose(ctx.deadline(0));
+  if (!pose.ok()) {
+    report.status = pose.status();
+    return report;
+  }
+  if (!points.empty()) {
+    const auto nearest = std::min_element(points.begin(), points.end(), [&](const auto& a, const auto& b) {
+      return (a - pose->xy()).norm() < (b - pose->xy()).norm();
+    });
+    std::rotate(points.begin(), nearest, points.end());
+  }
+  for (const auto& p : points) {
+    if (ctx.stop.stop_requested()) {
+      report.status = Status(StatusCode::kCancelled, "search cancelled");
+      return report;
+    }
+    hw::Pose2D goal{p.x(), p.y(), angle(p) + M_PI};
+    const Status nav = ctx.robot.NavigateTo(goal, ctx.deadline(60), ctx.stop);
+    if (Fatal(nav)) {
+      report.status = nav;
+      return report;
+    }
+    if (!nav.ok()) {
+      ++report.points_skipped;
+      ctx.emit({StrategyEvent::Kind::kPointSkipped, goal, {}, nav.message()});
+      continue;
+    }
+    ctx.emit({StrategyEvent::Kind::kPointReached, goal, {}, ""});
+    if (Status s = LookFromHere(ctx, centre, options, report); !s.ok()) {
+      report.status = s;
+      return report;
+    }
+    if (ctx.done()) {
+      report.ended_because = "every target found";
+      return report;
+    }
+  }
+  report.ended_because = std::to_string(points.size() - report.points_skipped) + " of " +
+                         std::to_string(points.size()) + " points searched";
+  return report;
+}
+
+StrategyReport SearchLocation(Strategy strategy, StrategyContext& ctx, const StrategyOptions& options) {
+  return strategy == Strategy::kStepByStep ? SearchStepByStep(ctx, options)
+                                           : SearchPrecomputedPoints(ctx, options);
+}
+
+}  // namespace seekd::planner

@@ -1,0 +1,155 @@
+// The paper's two strategies on the simulator with noise off: each test asserts the sequence of
+// robot actions that the rules imply.
+#include "seekd/planner/strategies.hpp"
+
+#include <gtest/gtest.h>
+
+#include "grid_builder.hpp"
+#include "seekd/hw/sim.hpp"
+
+namespace seekd::planner {
+namespace {
+
+using seekd::testing::GridBuilder;
+
+struct Rig {
+  Rig(std::shared_ptr<const maps::OccupancyGrid> grid, maps::Polygon table, hw::Pose2D start,
+      std::vector<hw::SimObject> objects = {})
+      : polygon(table),
+        clock(std::make_shared<VirtualClock>()),
+        robot(std::make_shared<hw::SimRobot>(hw::SimWorld{grid, {table}, std::move(objects)},
+                                             hw::SimOptions{}, start, clock)),
+        detector(robot),
+        costmap(*grid) {}
+
+  StrategyReport Run(Strategy strategy, const StrategyOptions& options = {}) {
+    StrategyContext ctx{"table", polygon, {"keys", "phone"}, *robot, detector, costmap, rng, {},
+                        [](double) { return std::chrono::steady_clock::now() + std::chrono::seconds(5); },
+                        [this](const StrategyEvent& e) { events.push_back(e); }};
+    return SearchLocation(strategy, ctx, options);
+  }
+
+  int Count(const std::string& action) const {
+    const auto a = robot->actions();
+    return static_cast<int>(std::count(a.begin(), a.end(), action));
+  }
+
+  maps::Polygon polygon;
+  std::shared_ptr<VirtualClock> clock;
+  std::shared_ptr<hw::SimRobot> robot;
+  hw::SimDetector detector;
+  maps::Costmap costmap;
+  std::mt19937_64 rng{5};
+  std::vector<StrategyEvent> events;
+};
+
+TEST(StepByStepTest, FullLapEndsWithinTwoMetresAfterFourStops) {
+  // A 1.2 x 0.8 m table in the middle of an empty 6 x 6 m room; the robot starts 0.8 m below it,
+  // facing it.
+  GridBuilder b(6, 6);
+  const maps::Polygon table = b.Table(2.4, 2.6, 3.6, 3.4);
+  Rig rig(b.Build(), table, {3.0, 1.8, M_PI / 2}, {{"keys", {3.5, 3.3}}});
+  const StrategyReport report = rig.Run(Strategy::kStepByStep);
+  ASSERT_TRUE(report.status.ok()) << report.status.ToString();
+  EXPECT_NE(report.ended_because.find("lap done"), std::string::npos) << report.ended_because;
+  const auto actions = rig.robot->actions();
+  // Stop 1: face the centre (already facing it), approach to 0.30 m, look; then turn right and
+  // drive 1 m.
+  ASSERT_GE(actions.size(), 5u);
+  EXPECT_EQ(actions[1], "approach 0.30");
+  EXPECT_EQ(actions[2], "detect");
+  EXPECT_EQ(actions[3], "rotate -1.571");
+  EXPECT_EQ(actions[4], "drive 1.00");
+  // The lap ends at the first stop, from the fourth on, within 2 m of the start (the arrival
+  // point (3.0, 1.8)): here the stops go round the east side, stops 4-6 lie 2.1 m away on the
+  // far side and stop 7 is back within 2 m.
+  std::vector<Eigen::Vector2d> stops;
+  for (const auto& e : rig.events) {
+    if (e.kind == StrategyEvent::Kind::kLooked) stops.push_back(e.pose.xy());
+  }
+  ASSERT_EQ(static_cast<int>(stops.size()), report.looks);
+  ASSERT_GE(stops.size(), 4u);
+  const Eigen::Vector2d start(3.0, 1.8);
+  for (size_t k = 3; k + 1 < stops.size(); ++k) EXPECT_GT((stops[k] - start).norm(), 2.0) << k;
+  EXPECT_LE((stops.back() - start).norm(), 2.0);
+  EXPECT_EQ(report.looks, 7);
+  EXPECT_EQ(rig.Count("detect"), 7);
+  EXPECT_EQ(rig.Count("rotate -1.571"), 6);  // one right turn after every stop but the last
+  EXPECT_EQ(rig.Count("obstructed"), 0);
+  // The keys (at the table's top-right corner) are seen on the way round.
+  bool seen = false;
+  for (const auto& e : rig.events) {
+    for (const auto& d : e.detections) seen = seen || d.object == "keys";
+  }
+  EXPECT_TRUE(seen);
+  // Six empty looks of 6 s and at least one hit of 1.5 s, plus the driving.
+  EXPECT_GT(rig.clock->NowS(), 6 * 6.0 + 1.5);
+}
+
+TEST(StepByStepTest, ObstructionSendsItBackToTurnLeftThenEnds) {
+  // The table stands against the right-hand wall: going right (clockwise seen from above, the
+  // robot is below the table facing up, so right is east) runs into the wall.
+  GridBuilder b(5, 5);
+  const maps::Polygon table = b.Table(3.6, 2.0, 4.95, 3.0);
+  Rig rig(b.Build(), table, {4.0, 1.3, M_PI / 2});
+  const StrategyReport report = rig.Run(Strategy::kStepByStep);
+  ASSERT_TRUE(report.status.ok()) << report.status.ToString();
+  EXPECT_EQ(report.ended_because, "sent to the start a second time");
+  const auto actions = rig.robot->actions();
+  // First obstruction, then back to the start with the navigation stack, then turns to the left.
+  const auto back = std::find(actions.begin(), actions.end(), "navigate 4.00 1.30");
+  ASSERT_NE(back, actions.end());
+  EXPECT_TRUE(std::find(actions.begin(), back, "rotate -1.571") != back);  // right before the return
+  EXPECT_TRUE(std::find(back, actions.end(), "rotate 1.571") != actions.end());   // left after it
+  EXPECT_EQ(std::count(back, actions.end(), std::string("rotate -1.571")), 0);
+  int obstructions = 0, returns = 0;
+  for (const auto& e : rig.events) {
+    obstructions += e.kind == StrategyEvent::Kind::kObstructed;
+    returns += e.kind == StrategyEvent::Kind::kReturnedToStart;
+  }
+  EXPECT_EQ(obstructions, 2);
+  EXPECT_EQ(returns, 1);
+}
+
+TEST(PrecomputedPointsTest, VisitsEightPointsSortedByAngleFromTheNearest) {
+  GridBuilder b(6, 6);
+  const maps::Polygon table = b.Table(2.4, 2.6, 3.6, 3.4);
+  Rig rig(b.Build(), table, {3.0, 1.8, M_PI / 2}, {{"phone", {2.5, 2.7}}});
+  const StrategyReport report = rig.Run(Strategy::kPrecomputedPoints);
+  ASSERT_TRUE(report.status.ok());
+  EXPECT_EQ(report.points_skipped, 0);
+  EXPECT_EQ(report.looks, 8);
+  // The navigation goals, in order, go round the centre by increasing angle (once round).
+  std::vector<double> angles;
+  for (const auto& a : rig.robot->actions()) {
+    double x, y;
+    if (std::sscanf(a.c_str(), "navigate %lf %lf", &x, &y) == 2) angles.push_back(std::atan2(y - 3.0, x - 3.0));
+  }
+  ASSERT_EQ(angles.size(), 8u);
+  int wraps = 0;
+  for (size_t i = 1; i < angles.size(); ++i) wraps += angles[i] < angles[i - 1];
+  EXPECT_LE(wraps, 1);  // sorted, starting anywhere on the circle
+  // Each point: navigate, face the centre, approach, look.
+  EXPECT_EQ(rig.Count("approach 0.30"), 8);
+  EXPECT_EQ(rig.Count("detect"), 8);
+}
+
+TEST(PrecomputedPointsTest, SkipsPointsItCannotReach) {
+  // A closed box of free space beside the table holds band points that cannot be reached.
+  GridBuilder b(6, 6);
+  const maps::Polygon table = b.Table(2.4, 2.6, 3.6, 3.4);
+  b.Block(3.7, 2.2, 3.75, 3.8).Block(4.8, 2.2, 4.85, 3.8).Block(3.7, 2.2, 4.85, 2.25).Block(3.7, 3.75, 4.85, 3.8);
+  Rig rig(b.Build(), table, {3.0, 1.8, M_PI / 2});
+  StrategyOptions options;
+  options.precomputed_points = 24;  // enough that some fall in the box
+  const StrategyReport report = rig.Run(Strategy::kPrecomputedPoints, options);
+  ASSERT_TRUE(report.status.ok());
+  EXPECT_GT(report.points_skipped, 0);
+  int skipped_events = 0;
+  for (const auto& e : rig.events) skipped_events += e.kind == StrategyEvent::Kind::kPointSkipped;
+  EXPECT_EQ(skipped_events, report.points_skipped);
+  EXPECT_EQ(report.looks, 24 - report.points_skipped);
+}
+
+}  // namespace
+}  // namespace seekd::planner
