@@ -1,3 +1,4 @@
-add_executable(seekctl src/main.cpp src/seekctl.cpp src/table.cpp src/plan_drawing.cpp)
+add_executable(seekctl src/main.cpp src/seekctl.cpp src/table.cpp src/plan_drawing.cpp
+  src/search_commands.cpp)
 target_link_libraries(seekctl PRIVATE seekd_proto seekd_warnings gRPC::grpc++ CLI11::CLI11 yaml-cpp
   OpenCV::imgcodecs OpenCV::imgproc)

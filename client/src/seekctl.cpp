@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "plan_drawing.hpp"
+#include "search_commands.hpp"
 #include "seekd/v1/locations.grpc.pb.h"
 #include "seekd/v1/maps.grpc.pb.h"
 #include "seekd/v1/objects.grpc.pb.h"
@@ -515,6 +516,8 @@ void Seekctl::Register(CLI::App& app) {
       return 0;
     };
   });
+
+  RegisterSearchCommands(app, [this] { return Channel(); }, server_, timeout_s_, command_);
 
   // ---- prior ----
   CLI::App* prior = app.add_subcommand("prior", "Object priors per location");

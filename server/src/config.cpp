@@ -22,6 +22,12 @@ Result<FileConfig> LoadConfig(const std::filesystem::path& path) {
   }
   for (const auto& entry : root) {
     const std::string key = entry.first.as<std::string>();
+    if (key == "robots") {
+      auto robots = ParseRobots(entry.second);
+      if (!robots.ok()) return robots.status().WithPrefix("config file '" + path.string() + "'");
+      config.robots = std::move(robots).value();
+      continue;
+    }
     std::optional<std::string>* field = nullptr;
     if (key == "listen")
       field = &config.listen;
@@ -31,7 +37,7 @@ Result<FileConfig> LoadConfig(const std::filesystem::path& path) {
       field = &config.log_level;
     else {
       return Status::InvalidArgument("config file '" + path.string() + "': unknown key '" + key +
-                                     "' (known: listen, db, log_level)");
+                                     "' (known: listen, db, log_level, robots)");
     }
     if (!entry.second.IsScalar()) {
       return Status::InvalidArgument("config file '" + path.string() + "': '" + key +

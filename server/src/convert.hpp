@@ -11,6 +11,10 @@
 #include "seekd/v1/maps.pb.h"
 #include "seekd/v1/objects.pb.h"
 #include "seekd/v1/search.pb.h"
+#include "seekd/v1/robots.pb.h"
+#include "seekd/server/robots.hpp"
+#include "seekd/storage/search_repository.hpp"
+#include "executor.hpp"
 
 namespace seekd::server {
 
@@ -21,12 +25,15 @@ void ToProto(const storage::ObjectRecord& in, v1::Object* out);
 void ToProto(const storage::PriorRecord& in, v1::Prior* out);
 v1::PriorCategory ToProto(PriorCategory category);
 void ToProto(const PlanRequest& request, const PlanOutcome& in, v1::SearchPlan* out);
+void ToProto(const storage::SearchRecord& in, v1::Search* out);
+void ToProto(const RobotStatus& in, v1::Robot* out);
 
 // Proto -> domain (from_proto.cpp). INVALID_ARGUMENT for an unspecified or unknown category.
 [[nodiscard]] Result<PriorCategory> FromProto(v1::PriorCategory category, std::string_view object);
 [[nodiscard]] Result<maps::LocationSpec> FromProto(const v1::Location& in);
 // Fills defaults for zero fields. INVALID_ARGUMENT for an unknown enum value.
 [[nodiscard]] Result<PlanRequest> FromProto(const v1::PlanSearchRequest& in);
+[[nodiscard]] Result<StartRequest> FromProto(const v1::StartSearchRequest& in);
 
 // Page tokens are opaque to clients: "p<row>" here.
 std::string MakePageToken(std::optional<std::int64_t> after_row);

@@ -114,3 +114,31 @@ Result<PlanRequest> FromProto(const v1::PlanSearchRequest& in) {
 }
 
 }  // namespace seekd::server
+
+namespace seekd::server {
+
+Result<StartRequest> FromProto(const v1::StartSearchRequest& in) {
+  v1::PlanSearchRequest plan;
+  plan.set_map(in.map());
+  *plan.mutable_targets() = in.targets();
+  *plan.mutable_start() = in.start();
+  plan.set_cost_function(in.cost_function());
+  plan.set_distance(in.distance());
+  *plan.mutable_parameters() = in.parameters();
+  auto plan_request = FromProto(plan);
+  if (!plan_request.ok()) return plan_request.status();
+  StartRequest r;
+  r.plan = std::move(plan_request).value();
+  r.has_start = in.has_start();
+  r.robot = in.robot();
+  switch (in.strategy()) {
+    case v1::STRATEGY_UNSPECIFIED:
+    case v1::STEP_BY_STEP: r.strategy = planner::Strategy::kStepByStep; break;
+    case v1::PRECOMPUTED_POINTS: r.strategy = planner::Strategy::kPrecomputedPoints; break;
+    default: return Status::InvalidArgument("strategy must be STEP_BY_STEP or PRECOMPUTED_POINTS");
+  }
+  r.stop_when_found = in.stop_when_found();
+  return r;
+}
+
+}  // namespace seekd::server

@@ -127,10 +127,13 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
 
   auto locations = storage::LocationRepository(db).ListAll(map->id);
   if (!locations.ok()) return locations.status();
-  out.locations = std::move(locations).value();
-  if (out.locations.empty()) {
+  if (locations->empty()) {
     return Status::FailedPrecondition("map '" + map->name + "' has no locations to search");
   }
+  for (auto& location : *locations) {
+    if (!request.exclude_location_ids.count(location.id)) out.locations.push_back(std::move(location));
+  }
+  out.costmap = costmap;
 
   std::vector<planner::PlanInput> inputs;
   for (const auto& location : out.locations) {
@@ -166,7 +169,7 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
 
   const bool any_viewpoint = std::any_of(out.candidates.begin(), out.candidates.end(),
                                          [](const auto& c) { return !c.empty(); });
-  if (out.plan.steps.empty() && !any_viewpoint) {
+  if (out.plan.steps.empty() && !any_viewpoint && !out.locations.empty()) {
     return Status::FailedPrecondition("no location of map '" + map->name +
                                       "' can be reached from start " + Fmt(request.start));
   }

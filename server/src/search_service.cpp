@@ -27,3 +27,92 @@ grpc::Status SearchServiceImpl::PlanSearch(grpc::ServerContext*,
 }
 
 }  // namespace seekd::server
+
+namespace seekd::server {
+
+grpc::Status SearchServiceImpl::StartSearch(grpc::ServerContext*, const v1::StartSearchRequest* request,
+                                            v1::Search* response) {
+  auto start = FromProto(*request);
+  if (!start.ok()) return ToGrpc(start.status());
+  auto search = executor_.Start(*start);
+  if (!search.ok()) return ToGrpc(search.status());
+  ToProto(*search, response);
+  return grpc::Status::OK;
+}
+
+grpc::Status SearchServiceImpl::GetSearch(grpc::ServerContext*, const v1::GetSearchRequest* request,
+                                          v1::Search* response) {
+  auto search = storage::SearchRepository(db_).Get(request->id());
+  if (!search.ok()) return ToGrpc(search.status());
+  ToProto(*search, response);
+  return grpc::Status::OK;
+}
+
+grpc::Status SearchServiceImpl::ListSearches(grpc::ServerContext*, const v1::ListSearchesRequest* request,
+                                             v1::ListSearchesResponse* response) {
+  auto page = PageFromProto(request->page_size(), request->page_token());
+  if (!page.ok()) return ToGrpc(page.status());
+  std::optional<storage::SearchState> state;
+  if (request->state() != v1::SEARCH_STATE_UNSPECIFIED) {
+    state = storage::ParseSearchState(v1::SearchState_Name(request->state()));
+    if (!state) return ToGrpc(Status::InvalidArgument("state is not a search state"));
+  }
+  auto searches = storage::SearchRepository(db_).List(state, *page);
+  if (!searches.ok()) return ToGrpc(searches.status());
+  for (const auto& s : searches->items) ToProto(s, response->add_searches());
+  response->set_next_page_token(MakePageToken(searches->next_after_row));
+  return grpc::Status::OK;
+}
+
+grpc::Status SearchServiceImpl::CancelSearch(grpc::ServerContext*, const v1::CancelSearchRequest* request,
+                                             v1::Search* response) {
+  auto search = executor_.Cancel(request->id());
+  if (!search.ok()) return ToGrpc(search.status());
+  ToProto(*search, response);
+  return grpc::Status::OK;
+}
+
+grpc::Status SearchServiceImpl::WatchSearch(grpc::ServerContext* context,
+                                            const v1::WatchSearchRequest* request,
+                                            grpc::ServerWriter<v1::SearchEvent>* writer) {
+  if (request->after_sequence() < 0) {
+    return ToGrpc(Status::InvalidArgument("after_sequence must not be negative"));
+  }
+  storage::SearchRepository searches(db_);
+  auto search = searches.Get(request->id());
+  if (!search.ok()) return ToGrpc(search.status());
+  std::int64_t last = request->after_sequence();
+  while (!context->IsCancelled()) {
+    // Stored events first; new ones are stored before they are announced, so reading the store
+    // after each wake-up gives every event once, in order.
+    auto events = log_.After(search->id, last, 256);
+    if (!events.ok()) return ToGrpc(events.status());
+    for (const auto& e : *events) {
+      if (!writer->Write(e)) return grpc::Status(grpc::StatusCode::CANCELLED, "the watcher went away");
+      last = e.sequence();
+      if (e.kind() == v1::SearchEvent::FINISHED) return grpc::Status::OK;
+    }
+    if (events->empty()) {
+      auto now = searches.Get(search->id);
+      if (now.ok() && storage::IsFinal(now->state) && now->last_sequence <= last) return grpc::Status::OK;
+      log_.WaitForNewer(search->id, last, std::chrono::milliseconds(200));
+    }
+  }
+  return grpc::Status(grpc::StatusCode::CANCELLED, "the watcher went away");
+}
+
+grpc::Status RobotServiceImpl::ListRobots(grpc::ServerContext*, const v1::ListRobotsRequest*,
+                                          v1::ListRobotsResponse* response) {
+  for (const auto& r : robots_.List()) ToProto(r, response->add_robots());
+  return grpc::Status::OK;
+}
+
+grpc::Status RobotServiceImpl::GetRobot(grpc::ServerContext*, const v1::GetRobotRequest* request,
+                                        v1::Robot* response) {
+  auto robot = robots_.Get(request->id());
+  if (!robot.ok()) return ToGrpc(robot.status());
+  ToProto(*robot, response);
+  return grpc::Status::OK;
+}
+
+}  // namespace seekd::server

@@ -9,6 +9,7 @@
 
 #include "grpc/health/v1/health.pb.h"
 #include "seekd/storage/repositories.hpp"
+#include "seekd/storage/search_repository.hpp"
 #include "services.hpp"
 
 namespace seekd::server {
@@ -18,7 +19,12 @@ struct Server::Impl {
   std::unique_ptr<MapServiceImpl> maps;
   std::unique_ptr<LocationServiceImpl> locations;
   std::unique_ptr<ObjectServiceImpl> objects;
+  std::unique_ptr<CostmapCache> costmaps;
+  std::unique_ptr<RobotRegistry> robots;
+  std::unique_ptr<EventLog> events;
+  std::unique_ptr<SearchExecutor> executor;
   std::unique_ptr<SearchServiceImpl> searches;
+  std::unique_ptr<RobotServiceImpl> robot_service;
   std::unique_ptr<grpc::Server> grpc_server;
   int port = 0;
   std::once_flag shutdown_once;
@@ -36,7 +42,23 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   impl->maps = std::make_unique<MapServiceImpl>(*impl->db, options.import_limits);
   impl->locations = std::make_unique<LocationServiceImpl>(*impl->db);
   impl->objects = std::make_unique<ObjectServiceImpl>(*impl->db);
-  impl->searches = std::make_unique<SearchServiceImpl>(*impl->db);
+  // Searches that were running when the server last stopped cannot resume.
+  auto interrupted = storage::SearchRepository(*impl->db).InterruptUnfinished();
+  if (!interrupted.ok()) return interrupted.status();
+  for (const auto& id : *interrupted) spdlog::warn("search {}: INTERRUPTED (the server had stopped)", id);
+  impl->costmaps = std::make_unique<CostmapCache>();
+  impl->robots = std::make_unique<RobotRegistry>(*impl->db);
+  for (const auto& robot : options.robots) {
+    if (Status s = impl->robots->AddConfigured(robot); !s.ok()) return s;
+    spdlog::info("robot {}: {} adapter configured", robot.id, robot.adapter);
+  }
+  if (options.add_robots) {
+    if (Status s = options.add_robots(*impl->robots); !s.ok()) return s;
+  }
+  impl->events = std::make_unique<EventLog>(*impl->db);
+  impl->executor = std::make_unique<SearchExecutor>(*impl->db, *impl->costmaps, *impl->robots, *impl->events);
+  impl->searches = std::make_unique<SearchServiceImpl>(*impl->db, *impl->costmaps, *impl->executor, *impl->events);
+  impl->robot_service = std::make_unique<RobotServiceImpl>(*impl->robots);
 
   // Keep the health proto's descriptor linked in, so reflection can describe the service.
   (void)grpc::health::v1::HealthCheckRequest::descriptor();
@@ -54,6 +76,7 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   builder.RegisterService(impl->locations.get());
   builder.RegisterService(impl->objects.get());
   builder.RegisterService(impl->searches.get());
+  builder.RegisterService(impl->robot_service.get());
   impl->grpc_server = builder.BuildAndStart();
   if (!impl->grpc_server || impl->port == 0) {
     return Status::Unavailable("cannot listen on '" + options.listen +
@@ -68,6 +91,8 @@ int Server::port() const { return impl_->port; }
 
 void Server::Shutdown(std::chrono::milliseconds grace) {
   std::call_once(impl_->shutdown_once, [&] {
+    // Running searches end INTERRUPTED first, so that their watchers get a FINISHED event.
+    if (impl_->executor) impl_->executor->Shutdown();
     if (impl_->grpc_server) {
       impl_->grpc_server->Shutdown(std::chrono::system_clock::now() + grace);
       impl_->grpc_server->Wait();

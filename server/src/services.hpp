@@ -3,6 +3,9 @@
 
 #include "seekd/maps/occupancy_grid.hpp"
 #include "seekd/server/planning.hpp"
+#include "seekd/server/robots.hpp"
+#include "seekd/v1/robots.grpc.pb.h"
+#include "executor.hpp"
 #include "seekd/storage/database.hpp"
 #include "seekd/v1/locations.grpc.pb.h"
 #include "seekd/v1/maps.grpc.pb.h"
@@ -72,14 +75,36 @@ class ObjectServiceImpl final : public v1::ObjectService::Service {
 
 class SearchServiceImpl final : public v1::SearchService::Service {
  public:
-  explicit SearchServiceImpl(storage::Database& db) : db_(db) {}
+  SearchServiceImpl(storage::Database& db, CostmapCache& costmaps, SearchExecutor& executor,
+                    EventLog& log)
+      : db_(db), costmaps_(costmaps), executor_(executor), log_(log) {}
 
   grpc::Status PlanSearch(grpc::ServerContext*, const v1::PlanSearchRequest*,
                           v1::SearchPlan*) override;
+  grpc::Status StartSearch(grpc::ServerContext*, const v1::StartSearchRequest*, v1::Search*) override;
+  grpc::Status GetSearch(grpc::ServerContext*, const v1::GetSearchRequest*, v1::Search*) override;
+  grpc::Status ListSearches(grpc::ServerContext*, const v1::ListSearchesRequest*,
+                            v1::ListSearchesResponse*) override;
+  grpc::Status CancelSearch(grpc::ServerContext*, const v1::CancelSearchRequest*, v1::Search*) override;
+  grpc::Status WatchSearch(grpc::ServerContext*, const v1::WatchSearchRequest*,
+                           grpc::ServerWriter<v1::SearchEvent>*) override;
 
  private:
   storage::Database& db_;
-  CostmapCache costmaps_;
+  CostmapCache& costmaps_;
+  SearchExecutor& executor_;
+  EventLog& log_;
+};
+
+class RobotServiceImpl final : public v1::RobotService::Service {
+ public:
+  explicit RobotServiceImpl(RobotRegistry& robots) : robots_(robots) {}
+  grpc::Status ListRobots(grpc::ServerContext*, const v1::ListRobotsRequest*,
+                          v1::ListRobotsResponse*) override;
+  grpc::Status GetRobot(grpc::ServerContext*, const v1::GetRobotRequest*, v1::Robot*) override;
+
+ private:
+  RobotRegistry& robots_;
 };
 
 }  // namespace seekd::server

@@ -142,3 +142,38 @@ void ToProto(const PlanRequest& request, const PlanOutcome& in, v1::SearchPlan* 
 }
 
 }  // namespace seekd::server
+
+namespace seekd::server {
+
+void ToProto(const storage::SearchRecord& in, v1::Search* out) {
+  out->set_id(in.id);
+  out->set_map_id(in.map_id);
+  out->set_robot_id(in.robot_id);
+  for (const auto& t : in.targets) out->add_targets(t);
+  out->set_strategy(in.strategy == "precomputed-points" ? v1::PRECOMPUTED_POINTS : v1::STEP_BY_STEP);
+  const auto cost = planner::ParseCostFunction(in.cost_function).value_or(planner::CostFunction::kNormal);
+  out->set_cost_function(static_cast<v1::CostFunction>(static_cast<int>(cost) + 1));
+  out->set_state(static_cast<v1::SearchState>(static_cast<int>(in.state) + 1));
+  for (const auto& f : in.found) out->add_found(f);
+  out->set_message(in.message);
+  google::protobuf::Timestamp ts;
+  if (google::protobuf::util::TimeUtil::FromString(in.created_at, &ts)) *out->mutable_create_time() = ts;
+  if (!in.finished_at.empty() && google::protobuf::util::TimeUtil::FromString(in.finished_at, &ts)) {
+    *out->mutable_finish_time() = ts;
+  }
+  out->set_last_sequence(in.last_sequence);
+}
+
+void ToProto(const RobotStatus& in, v1::Robot* out) {
+  out->set_id(in.id);
+  out->set_adapter(in.adapter);
+  out->set_state(in.current_search.empty() ? v1::IDLE : v1::BUSY);
+  out->set_current_search(in.current_search);
+  if (in.pose) {
+    out->mutable_pose()->set_x(in.pose->x);
+    out->mutable_pose()->set_y(in.pose->y);
+    out->mutable_pose()->set_yaw(in.pose->yaw);
+  }
+}
+
+}  // namespace seekd::server

@@ -173,11 +173,21 @@ Result<int> MapRepository::Delete(std::string_view reference, bool force) {
   count->Bind(1, *row);
   if (auto r = count->Step(); !r.ok()) return r.status();
   const int locations = static_cast<int>(count->ColumnInt(0));
-  if (locations > 0 && !force) {
+  auto searches_count = db_.Prepare("SELECT COUNT(*) FROM searches WHERE map_id = ?");
+  if (!searches_count.ok()) return searches_count.status();
+  searches_count->Bind(1, *row);
+  if (auto r = searches_count->Step(); !r.ok()) return r.status();
+  const int searches = static_cast<int>(searches_count->ColumnInt(0));
+  if ((locations > 0 || searches > 0) && !force) {
     return Status::FailedPrecondition(
-        std::to_string(locations) + " location(s) refer to map '" + std::string(reference) +
+        std::to_string(locations) + " location(s) and " + std::to_string(searches) +
+        " search(es) refer to map '" + std::string(reference) +
         "'; delete them first or pass force to delete them with the map");
   }
+  auto del_searches = db_.Prepare("DELETE FROM searches WHERE map_id = ?");
+  if (!del_searches.ok()) return del_searches.status();
+  del_searches->Bind(1, *row);
+  SEEKD_RETURN_IF_ERROR(del_searches->Run());
   auto del_locations = db_.Prepare("DELETE FROM locations WHERE map_id = ?");
   if (!del_locations.ok()) return del_locations.status();
   del_locations->Bind(1, *row);

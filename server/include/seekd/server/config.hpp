@@ -6,6 +6,8 @@
 #include <string>
 
 #include "seekd/core/status.hpp"
+#include "seekd/server/robots.hpp"
+#include <vector>
 
 namespace seekd::server {
 
@@ -13,6 +15,7 @@ struct FileConfig {
   std::optional<std::string> listen;
   std::optional<std::string> db;
   std::optional<std::string> log_level;
+  std::vector<RobotConfig> robots;
 };
 
 // INVALID_ARGUMENT for a file that does not parse or has a key seekd does not know; NOT_FOUND

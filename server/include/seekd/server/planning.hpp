@@ -5,6 +5,8 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -31,6 +33,8 @@ struct PlanRequest {
   double speed_mps = 0.3;
   double weight = 0.6;
   std::uint64_t seed = 1;
+  // Locations already visited, left out of the plan (replanning during a search).
+  std::set<std::string> exclude_location_ids;
 };
 
 struct PlanOutcome {
@@ -39,6 +43,7 @@ struct PlanOutcome {
   std::vector<storage::LocationRecord> locations;
   std::vector<std::vector<Eigen::Vector2d>> candidates;  // per location
   planner::Plan plan;
+  std::shared_ptr<const maps::Costmap> costmap;
 };
 
 // Costmaps of immutable maps, kept for reuse by (map, robot radius, unknown handling).

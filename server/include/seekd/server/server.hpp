@@ -8,6 +8,9 @@
 
 #include "seekd/core/status.hpp"
 #include "seekd/maps/occupancy_grid.hpp"
+#include "seekd/server/robots.hpp"
+#include <functional>
+#include <vector>
 
 namespace seekd::server {
 
@@ -18,6 +21,10 @@ struct ServerOptions {
   maps::ImportLimits import_limits;
   // Largest request the server accepts, bytes (a map image travels in one message).
   int max_message_bytes = 80 << 20;
+  // Robots from the configuration file.
+  std::vector<RobotConfig> robots;
+  // Adds ready-made robots (tests hand in mock adapters here).
+  std::function<Status(RobotRegistry&)> add_robots;
 };
 
 class Server {

@@ -23,7 +23,8 @@ class MapRepository {
   [[nodiscard]] Result<Page<MapRecord>> List(const PageRequest& page);
   [[nodiscard]] Result<maps::OccupancyGrid> LoadGrid(std::string_view map_id);
   [[nodiscard]] Result<MapSource> LoadSource(std::string_view map_id);
-  // FAILED_PRECONDITION while locations refer to the map, unless force (then they go too).
+  // FAILED_PRECONDITION while locations or searches refer to the map, unless force (then they
+  // go too, searches with their events).
   // Returns the number of locations deleted.
   [[nodiscard]] Result<int> Delete(std::string_view reference, bool force);
 

@@ -1,0 +1,278 @@
+#include "search_commands.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <iostream>
+#include <map>
+
+#include "seekd/v1/robots.grpc.pb.h"
+#include "seekd/v1/search.grpc.pb.h"
+#include "table.hpp"
+
+namespace seekd::client {
+namespace {
+
+std::string Lower(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string Join(const google::protobuf::RepeatedPtrField<std::string>& items) {
+  std::string out;
+  for (const auto& i : items) out += (out.empty() ? "" : ", ") + i;
+  return out.empty() ? "-" : out;
+}
+
+int Fail(const grpc::Status& status, const std::string& server) {
+  if (status.error_code() == grpc::StatusCode::UNAVAILABLE) {
+    std::cerr << "seekctl: cannot reach seekd at " << server << ": " << status.error_message() << "\n";
+    return 3;
+  }
+  static const char* kNames[] = {"OK", "CANCELLED", "UNKNOWN", "INVALID_ARGUMENT", "DEADLINE_EXCEEDED",
+                                 "NOT_FOUND", "ALREADY_EXISTS", "PERMISSION_DENIED", "RESOURCE_EXHAUSTED",
+                                 "FAILED_PRECONDITION", "ABORTED", "OUT_OF_RANGE", "UNIMPLEMENTED",
+                                 "INTERNAL", "UNAVAILABLE", "DATA_LOSS", "UNAUTHENTICATED"};
+  const int code = static_cast<int>(status.error_code());
+  std::cerr << "seekctl: " << (code >= 0 && code < 17 ? kNames[code] : "UNKNOWN") << ": "
+            << status.error_message() << "\n";
+  return 1;
+}
+
+void PrintSearches(const std::vector<v1::Search>& searches) {
+  Table t({"ID", "STATE", "ROBOT", "MAP", "TARGETS", "FOUND", "STRATEGY", "COST"});
+  for (const auto& s : searches) {
+    t.AddRow({s.id(), v1::SearchState_Name(s.state()), s.robot_id(), s.map_id(), Join(s.targets()),
+              Join(s.found()), Lower(v1::Strategy_Name(s.strategy())), Lower(v1::CostFunction_Name(s.cost_function()))});
+  }
+  t.Print(std::cout);
+}
+
+std::string EventLine(const v1::SearchEvent& e) {
+  std::string line = "#" + std::to_string(e.sequence()) + " " + Fixed(e.elapsed_s(), 1) + " s " +
+                     Lower(v1::SearchEvent::Kind_Name(e.kind()));
+  if (!e.location_name().empty()) line += " " + e.location_name();
+  for (const auto& d : e.detections()) {
+    line += " [" + d.object() + " " + Fixed(d.confidence(), 2) + (d.accepted() ? "" : " rejected") + "]";
+  }
+  if (e.order_size() > 0) line += " order: " + Join(e.order());
+  if (e.kind() == v1::SearchEvent::STATE_CHANGED || e.kind() == v1::SearchEvent::FINISHED) {
+    line += " " + v1::SearchState_Name(e.state());
+  }
+  if (!e.message().empty()) line += " (" + e.message() + ")";
+  return line;
+}
+
+// Follows a search's events: a live progress line on a terminal, one line per event otherwise;
+// then a summary. Returns 0 when the search succeeded or was exhausted.
+int Watch(v1::SearchService::Stub& stub, const std::string& id, std::int64_t after, bool verbose,
+          const std::string& server) {
+  grpc::ClientContext ctx;
+  v1::WatchSearchRequest request;
+  request.set_id(id);
+  request.set_after_sequence(after);
+  auto reader = stub.WatchSearch(&ctx, request);
+  const bool tty = isatty(STDOUT_FILENO) && !verbose;
+  v1::SearchEvent e, last;
+  int targets = 0;
+  bool got_any = false;
+  while (reader->Read(&e)) {
+    got_any = true;
+    last = e;
+    if (tty) {
+      const int width = 24;
+      const int total = std::max(1, e.locations_total());
+      const int filled = width * e.locations_done() / total;
+      std::string where = e.location_name().empty() ? "" : " " + Lower(v1::SearchEvent::Kind_Name(e.kind())) +
+                                                               " " + e.location_name();
+      std::cout << "\r\033[K[" << std::string(filled, '#') << std::string(width - filled, '.') << "] "
+                << e.locations_done() << "/" << e.locations_total() << " locations  "
+                << Fixed(e.elapsed_s(), 1) << " s  found: " << Join(e.found()) << where << std::flush;
+      if (e.kind() == v1::SearchEvent::DETECTION) {
+        for (const auto& d : e.detections()) {
+          if (d.accepted()) std::cout << "\r\033[K  saw " << d.object() << " at " << e.location_name() << "\n";
+        }
+      }
+    } else {
+      std::cout << EventLine(e) << "\n";
+    }
+    (void)targets;
+  }
+  const grpc::Status status = reader->Finish();
+  if (tty) std::cout << "\n";
+  if (!status.ok()) return Fail(status, server);
+  v1::GetSearchRequest get;
+  get.set_id(id);
+  v1::Search search;
+  grpc::ClientContext get_ctx;
+  if (auto s = stub.GetSearch(&get_ctx, get, &search); !s.ok()) return Fail(s, server);
+  std::cout << "search " << search.id() << " " << v1::SearchState_Name(search.state()) << ": found "
+            << search.found_size() << " of " << search.targets_size() << " (" << Join(search.found())
+            << ") in " << Fixed(got_any ? last.elapsed_s() : 0, 1) << " s of robot time, "
+            << (got_any ? last.locations_done() : 0) << " location(s) searched";
+  if (!search.message().empty()) std::cout << "; " << search.message();
+  std::cout << "\n";
+  return search.state() == v1::SUCCEEDED || search.state() == v1::EXHAUSTED ? 0 : 4;
+}
+
+struct SearchArgs {
+  std::string map = "arena", robot = "sim-1", strategy = "step-by-step", cost = "normal",
+              distance = "euclidean", id, state;
+  std::vector<std::string> objects;
+  std::vector<double> start;
+  bool stop_when_found = false, watch = false, verbose = false;
+  std::int64_t after = 0;
+};
+
+}  // namespace
+
+void RegisterSearchCommands(CLI::App& app, std::function<std::shared_ptr<grpc::Channel>()> channel,
+                            const std::string& server, const double& timeout_s,
+                            std::function<int()>& command) {
+  auto args = std::make_shared<SearchArgs>();
+  auto ctx = [&timeout_s] {
+    auto c = std::make_unique<grpc::ClientContext>();
+    c->set_deadline(std::chrono::system_clock::now() +
+                    std::chrono::milliseconds(static_cast<long>(timeout_s * 1000)));
+    return c;
+  };
+  CLI::App* search = app.add_subcommand("search", "Searches: start, watch, list, show, cancel");
+  search->require_subcommand(1);
+
+  CLI::App* start = search->add_subcommand("start", "Start a search on a robot");
+  start->add_option("--map", args->map, "Map id or name")->capture_default_str();
+  start->add_option("--objects", args->objects, "Target objects, comma-separated")->required()->delimiter(',');
+  start->add_option("--robot", args->robot, "Robot id")->capture_default_str();
+  start->add_option("--strategy", args->strategy, "step-by-step or precomputed-points")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"step-by-step", "precomputed-points"}));
+  start->add_option("--cost", args->cost, "normal, weighted or quadratic")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"normal", "weighted", "quadratic"}));
+  start->add_option("--distance", args->distance, "euclidean or path")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"euclidean", "path"}));
+  start->add_option("--start", args->start, "Start pose x,y[,yaw] (default: the robot's pose)")
+      ->delimiter(',')
+      ->expected(2, 3);
+  start->add_flag("--stop-when-found", args->stop_when_found, "End once every target is found");
+  start->add_flag("--watch", args->watch, "Follow the search live until it ends");
+  start->add_flag("-v,--verbose", args->verbose, "With --watch: one line per event");
+  start->callback([=, &command, &server] {
+    command = [=, &server] {
+      v1::StartSearchRequest request;
+      request.set_map(args->map);
+      for (const auto& o : args->objects) request.add_targets(o);
+      request.set_robot(args->robot);
+      request.set_strategy(args->strategy == "precomputed-points" ? v1::PRECOMPUTED_POINTS : v1::STEP_BY_STEP);
+      const std::map<std::string, v1::CostFunction> costs = {
+          {"normal", v1::NORMAL}, {"weighted", v1::WEIGHTED}, {"quadratic", v1::QUADRATIC}};
+      request.set_cost_function(costs.at(args->cost));
+      request.set_distance(args->distance == "path" ? v1::PATH : v1::EUCLIDEAN);
+      if (args->start.size() >= 2) {
+        request.mutable_start()->set_x(args->start[0]);
+        request.mutable_start()->set_y(args->start[1]);
+        if (args->start.size() > 2) request.mutable_start()->set_yaw(args->start[2]);
+      }
+      request.set_stop_when_found(args->stop_when_found);
+      auto stub = v1::SearchService::NewStub(channel());
+      v1::Search s;
+      if (auto status = stub->StartSearch(ctx().get(), request, &s); !status.ok()) return Fail(status, server);
+      std::cout << "started " << s.id() << " on " << s.robot_id() << ": " << Join(s.targets()) << "\n";
+      if (!args->watch) return 0;
+      return Watch(*stub, s.id(), 0, args->verbose, server);
+    };
+  });
+
+  CLI::App* watch = search->add_subcommand("watch", "Follow a search live (or replay a finished one)");
+  watch->add_option("id", args->id, "Search id")->required();
+  watch->add_option("--after", args->after, "Only events after this sequence number");
+  watch->add_flag("-v,--verbose", args->verbose, "One line per event");
+  watch->callback([=, &command, &server] {
+    command = [=, &server] {
+      auto stub = v1::SearchService::NewStub(channel());
+      return Watch(*stub, args->id, args->after, args->verbose, server);
+    };
+  });
+
+  CLI::App* list = search->add_subcommand("list", "List searches, newest first");
+  list->add_option("--state", args->state, "Only this state, e.g. RUNNING");
+  list->callback([=, &command, &server] {
+    command = [=, &server] {
+      v1::ListSearchesRequest request;
+      if (!args->state.empty()) {
+        v1::SearchState state;
+        std::string upper = args->state;
+        for (auto& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+        if (!v1::SearchState_Parse(upper, &state)) {
+          std::cerr << "seekctl: unknown state '" << args->state << "'\n";
+          return 2;
+        }
+        request.set_state(state);
+      }
+      auto stub = v1::SearchService::NewStub(channel());
+      std::vector<v1::Search> all;
+      do {
+        v1::ListSearchesResponse response;
+        if (auto s = stub->ListSearches(ctx().get(), request, &response); !s.ok()) return Fail(s, server);
+        all.insert(all.end(), response.searches().begin(), response.searches().end());
+        request.set_page_token(response.next_page_token());
+      } while (!request.page_token().empty());
+      PrintSearches(all);
+      return 0;
+    };
+  });
+
+  CLI::App* show = search->add_subcommand("show", "Show a search and its events");
+  show->add_option("id", args->id, "Search id")->required();
+  show->callback([=, &command, &server] {
+    command = [=, &server] {
+      auto stub = v1::SearchService::NewStub(channel());
+      v1::GetSearchRequest get;
+      get.set_id(args->id);
+      v1::Search s;
+      if (auto status = stub->GetSearch(ctx().get(), get, &s); !status.ok()) return Fail(status, server);
+      PrintSearches({s});
+      if (!s.message().empty()) std::cout << s.message() << "\n";
+      std::cout << "\n";
+      return Watch(*stub, s.id(), 0, true, server);
+    };
+  });
+
+  CLI::App* cancel = search->add_subcommand("cancel", "Cancel a running search");
+  cancel->add_option("id", args->id, "Search id")->required();
+  cancel->callback([=, &command, &server] {
+    command = [=, &server] {
+      v1::CancelSearchRequest request;
+      request.set_id(args->id);
+      v1::Search s;
+      auto stub = v1::SearchService::NewStub(channel());
+      if (auto status = stub->CancelSearch(ctx().get(), request, &s); !status.ok()) return Fail(status, server);
+      std::cout << "cancel requested for " << s.id() << " (" << v1::SearchState_Name(s.state()) << ")\n";
+      return 0;
+    };
+  });
+
+  CLI::App* robot = app.add_subcommand("robot", "Robots declared in the server's configuration");
+  robot->require_subcommand(1);
+  CLI::App* robots = robot->add_subcommand("list", "List robots with their state and pose");
+  robots->callback([=, &command, &server] {
+    command = [=, &server] {
+      v1::ListRobotsResponse response;
+      auto stub = v1::RobotService::NewStub(channel());
+      if (auto s = stub->ListRobots(ctx().get(), {}, &response); !s.ok()) return Fail(s, server);
+      Table t({"ID", "ADAPTER", "STATE", "SEARCH", "POSE (m, m, rad)"});
+      for (const auto& r : response.robots()) {
+        t.AddRow({r.id(), r.adapter(), v1::RobotState_Name(r.state()),
+                  r.current_search().empty() ? "-" : r.current_search(),
+                  r.has_pose() ? "(" + Fixed(r.pose().x(), 2) + ", " + Fixed(r.pose().y(), 2) + ", " +
+                                     Fixed(r.pose().yaw(), 2) + ")"
+                               : "-"});
+      }
+      t.Print(std::cout);
+      return 0;
+    };
+  });
+}
+
+}  // namespace seekd::client

@@ -1,0 +1,87 @@
+#pragma once
+// The robots a server drives: declared in its configuration (id, adapter type, parameters) or
+// handed in ready-made (tests). A simulated robot is placed on the map of the search it runs.
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "seekd/core/clock.hpp"
+#include "seekd/hw/detector.hpp"
+#include "seekd/hw/robot_adapter.hpp"
+#include "seekd/hw/sim.hpp"
+#include "seekd/storage/database.hpp"
+
+namespace seekd::server {
+
+struct RobotConfig {
+  std::string id;
+  std::string adapter;  // "sim"
+  hw::SimOptions sim;
+  std::optional<hw::Pose2D> start;     // where the simulated robot is put on a new map
+  std::vector<hw::SimObject> objects;  // the simulator's ground truth
+  double call_timeout_s = 30;          // wall seconds allowed per adapter call, on top of its
+                                       // expected duration
+};
+
+// Parses the `robots:` list of the configuration file. INVALID_ARGUMENT naming the robot and
+// the field for an unknown adapter type, a duplicate id or a bad parameter.
+[[nodiscard]] Result<std::vector<RobotConfig>> ParseRobots(const YAML::Node& robots);
+
+// A robot ready to run a search: guarded adapters and the clock its time is measured on.
+struct ActiveRobot {
+  std::string id;
+  hw::RobotAdapter::Ptr robot;  // guarded: every call has a deadline
+  hw::Detector::Ptr detector;   // guarded
+  Clock::Ptr clock;
+  double call_timeout_s = 30;
+  std::shared_ptr<hw::SimRobot> sim;  // set for simulated robots (stats, placement)
+};
+
+struct RobotStatus {
+  std::string id;
+  std::string adapter;
+  std::string current_search;  // empty when idle
+  std::optional<hw::Pose2D> pose;
+};
+
+class RobotRegistry {
+ public:
+  explicit RobotRegistry(storage::Database& db) : db_(db) {}
+
+  // INVALID_ARGUMENT for a duplicate id.
+  [[nodiscard]] Status AddConfigured(const RobotConfig& config);
+  [[nodiscard]] Status AddReady(const std::string& id, const std::string& adapter,
+                                hw::RobotAdapter::Ptr robot, hw::Detector::Ptr detector,
+                                Clock::Ptr clock, double call_timeout_s = 30);
+
+  // Reserves the robot for a search on `map_id` (building a simulated robot for that map if
+  // needed). NOT_FOUND for an unknown robot, FAILED_PRECONDITION when it is busy.
+  [[nodiscard]] Result<ActiveRobot> Acquire(const std::string& robot_id, const std::string& map_id,
+                                            const std::string& search_id);
+  void Release(const std::string& robot_id);
+
+  std::vector<RobotStatus> List();
+  [[nodiscard]] Result<RobotStatus> Get(const std::string& robot_id);
+
+ private:
+  struct Entry {
+    std::string adapter;
+    std::optional<RobotConfig> config;  // for configured robots
+    ActiveRobot active;                 // built (for sim: on active_map)
+    std::string active_map;
+    std::string busy_with;
+  };
+  RobotStatus StatusOf(const std::string& id, Entry& e);
+
+  storage::Database& db_;
+  std::mutex mutex_;
+  std::map<std::string, Entry> robots_;
+};
+
+}  // namespace seekd::server

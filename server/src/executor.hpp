@@ -1,0 +1,87 @@
+#pragma once
+// Runs searches: one search = one robot following a plan, searching each location with a
+// strategy, replanning after each. Every event is written to SQLite before any watcher hears
+// of it.
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <string>
+#include <thread>
+
+#include "seekd/planner/strategies.hpp"
+#include "seekd/server/planning.hpp"
+#include "seekd/server/robots.hpp"
+#include "seekd/storage/search_repository.hpp"
+#include "seekd/v1/search.pb.h"
+
+namespace seekd::server {
+
+// The append-only logs of all searches, with a wake-up for watchers.
+class EventLog {
+ public:
+  explicit EventLog(storage::Database& db) : db_(db) {}
+  // Stores the event (its sequence is assigned here) and wakes the watchers.
+  [[nodiscard]] Result<std::int64_t> Append(const std::string& search_id, v1::SearchEvent event);
+  // Stored events after `after`, at most `limit`.
+  [[nodiscard]] Result<std::vector<v1::SearchEvent>> After(const std::string& search_id,
+                                                           std::int64_t after, int limit);
+  // Waits until an event after `after` may exist for the search, or the timeout passes.
+  void WaitForNewer(const std::string& search_id, std::int64_t after,
+                    std::chrono::milliseconds timeout);
+
+ private:
+  storage::Database& db_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::map<std::string, std::int64_t> last_;
+};
+
+struct StartRequest {
+  PlanRequest plan;  // map, targets, start, cost, distance, parameters
+  bool has_start = false;
+  std::string robot;
+  planner::Strategy strategy = planner::Strategy::kStepByStep;
+  planner::StrategyOptions strategy_options;
+  bool stop_when_found = false;
+  double min_confidence = 0.5;  // detections at or above count as found
+};
+
+class SearchExecutor {
+ public:
+  SearchExecutor(storage::Database& db, CostmapCache& costmaps, RobotRegistry& robots, EventLog& log)
+      : db_(db), costmaps_(costmaps), robots_(robots), log_(log) {}
+  ~SearchExecutor() { Shutdown(); }
+
+  // Validates, stores the search (PENDING) and starts it. Errors as StartSearch's.
+  [[nodiscard]] Result<storage::SearchRecord> Start(const StartRequest& request);
+  // Asks a running search to stop. NOT_FOUND for an unknown search.
+  [[nodiscard]] Result<storage::SearchRecord> Cancel(const std::string& id);
+  // Stops every running search; they end INTERRUPTED. Safe to call twice.
+  void Shutdown();
+
+ private:
+  struct Running {
+    std::jthread thread;
+    std::atomic<bool> done{false};
+    std::atomic<bool> interrupted{false};
+  };
+  void Run(std::stop_token stop, std::string id, StartRequest request, ActiveRobot robot,
+           Running* running);
+  void Reap();  // joins the threads of finished searches
+
+  storage::Database& db_;
+  CostmapCache& costmaps_;
+  RobotRegistry& robots_;
+  EventLog& log_;
+  std::mutex mutex_;
+  std::map<std::string, std::unique_ptr<Running>> running_;
+  bool shut_down_ = false;
+};
+
+}  // namespace seekd::server

@@ -1,0 +1,80 @@
+#pragma once
+// Searches and their numbered event logs. Events are appended in their own transaction before
+// anyone is told of them, so what a watcher saw is always on disk.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "seekd/storage/database.hpp"
+#include "seekd/storage/records.hpp"
+
+namespace seekd::storage {
+
+enum class SearchState { kPending, kPlanning, kRunning, kSucceeded, kExhausted, kCancelled, kFailed, kInterrupted };
+std::string_view ToString(SearchState s);
+std::optional<SearchState> ParseSearchState(std::string_view word);
+bool IsFinal(SearchState s);
+
+struct SearchRecord {
+  std::string id;  // "search-N"
+  std::string map_id;
+  std::string robot_id;
+  std::vector<std::string> targets;
+  std::string strategy;
+  std::string cost_function;
+  std::string request_json;
+  SearchState state = SearchState::kPending;
+  std::vector<std::string> found;
+  std::string message;
+  std::string created_at;
+  std::string finished_at;
+  std::int64_t last_sequence = 0;
+};
+
+struct NewSearch {
+  std::string map_id;
+  std::string robot_id;
+  std::vector<std::string> targets;
+  std::string strategy;
+  std::string cost_function;
+  std::string request_json;
+};
+
+// One entry of a search's log. `payload_json` carries the kind's fields.
+struct SearchEventRecord {
+  std::int64_t sequence = 0;
+  std::string kind;
+  std::string payload_json;
+  std::string created_at;
+};
+
+class SearchRepository {
+ public:
+  explicit SearchRepository(Database& db) : db_(db) {}
+  // NOT_FOUND for an unknown map.
+  [[nodiscard]] Result<SearchRecord> Create(const NewSearch& search);
+  [[nodiscard]] Result<SearchRecord> Get(std::string_view id);
+  // Newest first; `state` filters when set.
+  [[nodiscard]] Result<Page<SearchRecord>> List(std::optional<SearchState> state, const PageRequest& page);
+  // Sets the state (and, for a final state, finished_at), the objects found and a message.
+  [[nodiscard]] Status Update(std::string_view id, SearchState state,
+                              const std::vector<std::string>& found, const std::string& message);
+  // Appends the next event; returns its sequence number.
+  [[nodiscard]] Result<std::int64_t> AppendEvent(std::string_view id, const std::string& kind,
+                                                 const std::string& payload_json);
+  // Events with sequence > after, in order, at most `limit`.
+  [[nodiscard]] Result<std::vector<SearchEventRecord>> EventsAfter(std::string_view id,
+                                                                   std::int64_t after, int limit);
+  // Marks every search left PENDING, PLANNING or RUNNING as INTERRUPTED, with an event each;
+  // returns their ids. For start-up after a stop or a crash.
+  [[nodiscard]] Result<std::vector<std::string>> InterruptUnfinished();
+  // Searches that refer to the map.
+  [[nodiscard]] Result<int> CountForMap(std::string_view map_id);
+
+ private:
+  Database& db_;
+};
+
+}  // namespace seekd::storage

@@ -1,0 +1,243 @@
+#include "seekd/storage/search_repository.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "internal.hpp"
+
+namespace seekd::storage {
+namespace {
+
+using internal::ForEachRow;
+
+constexpr const char* kColumns =
+    "s.id, s.map_id, s.robot_id, s.targets, s.strategy, s.cost_function, s.request, s.state, "
+    "s.found, s.message, s.created_at, COALESCE(s.finished_at, ''), "
+    "(SELECT COALESCE(MAX(e.sequence), 0) FROM search_events e WHERE e.search_id = s.id)";
+
+std::vector<std::string> StringsFromJson(const std::string& text) {
+  std::vector<std::string> out;
+  const auto j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_array()) {
+    for (const auto& v : j) {
+      if (v.is_string()) out.push_back(v.get<std::string>());
+    }
+  }
+  return out;
+}
+
+SearchRecord Read(const Statement& st) {
+  SearchRecord r;
+  r.id = FormatId("search", st.ColumnInt(0));
+  r.map_id = FormatId("map", st.ColumnInt(1));
+  r.robot_id = st.ColumnText(2);
+  r.targets = StringsFromJson(st.ColumnText(3));
+  r.strategy = st.ColumnText(4);
+  r.cost_function = st.ColumnText(5);
+  r.request_json = st.ColumnText(6);
+  r.state = ParseSearchState(st.ColumnText(7)).value_or(SearchState::kFailed);
+  r.found = StringsFromJson(st.ColumnText(8));
+  r.message = st.ColumnText(9);
+  r.created_at = st.ColumnText(10);
+  r.finished_at = st.ColumnText(11);
+  r.last_sequence = st.ColumnInt(12);
+  return r;
+}
+
+Result<std::int64_t> Resolve(std::string_view id) {
+  const auto row = ParseId("search", id);
+  if (!row) return Status::NotFound("no search '" + std::string(id) + "'");
+  return *row;
+}
+
+Result<SearchRecord> GetByRow(Database& db, std::int64_t row) {
+  auto st = db.Prepare(std::string("SELECT ") + kColumns + " FROM searches s WHERE s.id = ?");
+  if (!st.ok()) return st.status();
+  st->Bind(1, row);
+  auto found = st->Step();
+  if (!found.ok()) return found.status();
+  if (!*found) return Status::NotFound("no search '" + FormatId("search", row) + "'");
+  return Read(*st);
+}
+
+Result<std::int64_t> Append(Database& db, std::int64_t row, const std::string& kind,
+                            const std::string& payload) {
+  auto st = db.Prepare(
+      "INSERT INTO search_events(search_id, sequence, kind, payload, created_at) VALUES (?1, "
+      "(SELECT COALESCE(MAX(sequence), 0) + 1 FROM search_events WHERE search_id = ?1), ?2, ?3, "
+      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))");
+  if (!st.ok()) return st.status();
+  st->Bind(1, row).Bind(2, kind).Bind(3, payload);
+  SEEKD_RETURN_IF_ERROR(st->Run());
+  auto seq = db.Prepare("SELECT MAX(sequence) FROM search_events WHERE search_id = ?");
+  if (!seq.ok()) return seq.status();
+  seq->Bind(1, row);
+  if (auto r = seq->Step(); !r.ok()) return r.status();
+  return seq->ColumnInt(0);
+}
+
+}  // namespace
+
+std::string_view ToString(SearchState s) {
+  switch (s) {
+    case SearchState::kPending: return "PENDING";
+    case SearchState::kPlanning: return "PLANNING";
+    case SearchState::kRunning: return "RUNNING";
+    case SearchState::kSucceeded: return "SUCCEEDED";
+    case SearchState::kExhausted: return "EXHAUSTED";
+    case SearchState::kCancelled: return "CANCELLED";
+    case SearchState::kFailed: return "FAILED";
+    case SearchState::kInterrupted: return "INTERRUPTED";
+  }
+  return "FAILED";
+}
+
+std::optional<SearchState> ParseSearchState(std::string_view w) {
+  for (auto s : {SearchState::kPending, SearchState::kPlanning, SearchState::kRunning,
+                 SearchState::kSucceeded, SearchState::kExhausted, SearchState::kCancelled,
+                 SearchState::kFailed, SearchState::kInterrupted}) {
+    if (ToString(s) == w) return s;
+  }
+  return std::nullopt;
+}
+
+bool IsFinal(SearchState s) {
+  return s != SearchState::kPending && s != SearchState::kPlanning && s != SearchState::kRunning;
+}
+
+Result<SearchRecord> SearchRepository::Create(const NewSearch& search) {
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
+  auto map_row = internal::ResolveMap(db_, search.map_id);
+  if (!map_row.ok()) return map_row.status();
+  auto st = db_.Prepare(
+      "INSERT INTO searches(map_id, robot_id, targets, strategy, cost_function, request, state, "
+      "created_at) VALUES (?, ?, ?, ?, ?, ?, 'PENDING', strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))");
+  if (!st.ok()) return st.status();
+  st->Bind(1, *map_row)
+      .Bind(2, search.robot_id)
+      .Bind(3, nlohmann::json(search.targets).dump())
+      .Bind(4, search.strategy)
+      .Bind(5, search.cost_function)
+      .Bind(6, search.request_json);
+  SEEKD_RETURN_IF_ERROR(st->Run());
+  auto record = GetByRow(db_, db_.LastInsertId());
+  if (!record.ok()) return record.status();
+  SEEKD_RETURN_IF_ERROR(tx.Commit());
+  return record;
+}
+
+Result<SearchRecord> SearchRepository::Get(std::string_view id) {
+  auto lock = db_.Lock();
+  auto row = Resolve(id);
+  if (!row.ok()) return row.status();
+  return GetByRow(db_, *row);
+}
+
+Result<Page<SearchRecord>> SearchRepository::List(std::optional<SearchState> state,
+                                                  const PageRequest& page) {
+  auto lock = db_.Lock();
+  auto st = db_.Prepare(std::string("SELECT ") + kColumns +
+                        " FROM searches s WHERE (?1 = '' OR s.state = ?1) AND (?2 = 0 OR s.id < ?2) "
+                        "ORDER BY s.id DESC LIMIT ?3");
+  if (!st.ok()) return st.status();
+  st->Bind(1, state ? ToString(*state) : std::string_view())
+      .Bind(2, page.after_row)
+      .Bind(3, static_cast<std::int64_t>(page.limit) + 1);
+  Page<SearchRecord> out;
+  std::vector<std::int64_t> rows;
+  SEEKD_RETURN_IF_ERROR(ForEachRow(*st, [&](const Statement& row) {
+    rows.push_back(row.ColumnInt(0));
+    out.items.push_back(Read(row));
+  }));
+  if (static_cast<int>(out.items.size()) > page.limit) {
+    out.items.resize(page.limit);
+    out.next_after_row = rows[page.limit - 1];
+  }
+  return out;
+}
+
+Status SearchRepository::Update(std::string_view id, SearchState state,
+                                const std::vector<std::string>& found, const std::string& message) {
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
+  auto row = Resolve(id);
+  if (!row.ok()) return row.status();
+  auto st = db_.Prepare(
+      "UPDATE searches SET state = ?, found = ?, message = ?, finished_at = CASE WHEN ? THEN "
+      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now') ELSE finished_at END WHERE id = ?");
+  if (!st.ok()) return st.status();
+  st->Bind(1, ToString(state))
+      .Bind(2, nlohmann::json(found).dump())
+      .Bind(3, message)
+      .Bind(4, static_cast<std::int64_t>(IsFinal(state)))
+      .Bind(5, *row);
+  SEEKD_RETURN_IF_ERROR(st->Run());
+  if (db_.Changes() == 0) return Status::NotFound("no search '" + std::string(id) + "'");
+  return tx.Commit();
+}
+
+Result<std::int64_t> SearchRepository::AppendEvent(std::string_view id, const std::string& kind,
+                                                   const std::string& payload_json) {
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
+  auto row = Resolve(id);
+  if (!row.ok()) return row.status();
+  auto seq = Append(db_, *row, kind, payload_json);
+  if (!seq.ok()) return seq.status();
+  SEEKD_RETURN_IF_ERROR(tx.Commit());
+  return seq;
+}
+
+Result<std::vector<SearchEventRecord>> SearchRepository::EventsAfter(std::string_view id,
+                                                                     std::int64_t after, int limit) {
+  auto lock = db_.Lock();
+  auto row = Resolve(id);
+  if (!row.ok()) return row.status();
+  auto st = db_.Prepare(
+      "SELECT sequence, kind, payload, created_at FROM search_events WHERE search_id = ? AND "
+      "sequence > ? ORDER BY sequence LIMIT ?");
+  if (!st.ok()) return st.status();
+  st->Bind(1, *row).Bind(2, after).Bind(3, static_cast<std::int64_t>(limit));
+  std::vector<SearchEventRecord> out;
+  SEEKD_RETURN_IF_ERROR(ForEachRow(*st, [&](const Statement& r) {
+    out.push_back({r.ColumnInt(0), r.ColumnText(1), r.ColumnText(2), r.ColumnText(3)});
+  }));
+  return out;
+}
+
+Result<std::vector<std::string>> SearchRepository::InterruptUnfinished() {
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
+  auto st = db_.Prepare("SELECT id FROM searches WHERE state IN ('PENDING', 'PLANNING', 'RUNNING')");
+  if (!st.ok()) return st.status();
+  std::vector<std::int64_t> rows;
+  SEEKD_RETURN_IF_ERROR(ForEachRow(*st, [&](const Statement& r) { rows.push_back(r.ColumnInt(0)); }));
+  std::vector<std::string> ids;
+  for (std::int64_t row : rows) {
+    auto up = db_.Prepare(
+        "UPDATE searches SET state = 'INTERRUPTED', message = 'the server stopped while the search "
+        "ran', finished_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ?");
+    if (!up.ok()) return up.status();
+    up->Bind(1, row);
+    SEEKD_RETURN_IF_ERROR(up->Run());
+    auto seq = Append(db_, row, "FINISHED",
+                      R"({"kind": "FINISHED", "state": "INTERRUPTED", "message": "the server stopped while the search ran"})");
+    if (!seq.ok()) return seq.status();
+    ids.push_back(FormatId("search", row));
+  }
+  SEEKD_RETURN_IF_ERROR(tx.Commit());
+  return ids;
+}
+
+Result<int> SearchRepository::CountForMap(std::string_view map_id) {
+  auto lock = db_.Lock();
+  auto map_row = internal::ResolveMap(db_, map_id);
+  if (!map_row.ok()) return map_row.status();
+  auto st = db_.Prepare("SELECT COUNT(*) FROM searches WHERE map_id = ?");
+  if (!st.ok()) return st.status();
+  st->Bind(1, *map_row);
+  if (auto r = st->Step(); !r.ok()) return r.status();
+  return static_cast<int>(st->ColumnInt(0));
+}
+
+}  // namespace seekd::storage
