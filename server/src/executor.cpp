@@ -25,20 +25,41 @@ void SetPose(const hw::Pose2D& p, v1::Pose2D* out) {
 
 }  // namespace
 
-Result<std::int64_t> EventLog::Append(const std::string& search_id, v1::SearchEvent event) {
+std::string EventLog::ToJson(const std::string& search_id, v1::SearchEvent& event) {
   event.set_search_id(search_id);
   event.clear_sequence();
   *event.mutable_time() = google::protobuf::util::TimeUtil::GetCurrentTime();
   std::string json;
   google::protobuf::util::MessageToJsonString(event, &json);
+  return json;
+}
+
+void EventLog::Notify(const std::string& search_id, std::int64_t seq) {
+  {
+    std::scoped_lock lock(mutex_);
+    last_[search_id] = seq;
+  }
+  changed_.notify_all();
+}
+
+Result<std::int64_t> EventLog::Append(const std::string& search_id, v1::SearchEvent event) {
+  const std::string json = ToJson(search_id, event);
   auto seq = storage::SearchRepository(db_).AppendEvent(
       search_id, v1::SearchEvent::Kind_Name(event.kind()), json);
   if (!seq.ok()) return seq.status();
-  {
-    std::scoped_lock lock(mutex_);
-    last_[search_id] = *seq;
-  }
-  changed_.notify_all();
+  Notify(search_id, *seq);
+  return seq;
+}
+
+Result<std::int64_t> EventLog::AppendWithState(const std::string& search_id, v1::SearchEvent event,
+                                               storage::SearchState state,
+                                               const std::vector<std::string>& found,
+                                               const std::string& message) {
+  const std::string json = ToJson(search_id, event);
+  auto seq = storage::SearchRepository(db_).UpdateWithEvent(
+      search_id, state, found, message, v1::SearchEvent::Kind_Name(event.kind()), json);
+  if (!seq.ok()) return seq.status();
+  Notify(search_id, *seq);
   return seq;
 }
 
@@ -166,14 +187,14 @@ void SearchExecutor::Shutdown() {
 
 void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest request,
                          ActiveRobot robot, Running* running) {
-  storage::SearchRepository searches(db_);
   const double t0 = robot.clock->NowS();
   std::set<std::string> found;
   int done = 0, total = 0;
   hw::Pose2D pose;
   auto deadline = [&](double expected_s) {
     return std::chrono::steady_clock::now() +
-           std::chrono::milliseconds(static_cast<long>((robot.call_timeout_s + expected_s) * 1000));
+           std::chrono::milliseconds(
+               static_cast<long>((robot.call_timeout_s + robot.wall_per_robot_s * expected_s) * 1000));
   };
   auto event = [&](v1::SearchEvent::Kind kind) {
     v1::SearchEvent e;
@@ -191,13 +212,13 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
   };
   auto set_state = [&](storage::SearchState state, const std::string& message) {
     std::vector<std::string> found_list(found.begin(), found.end());
-    if (Status s = searches.Update(id, state, found_list, message); !s.ok()) {
-      spdlog::error("search {}: cannot store state {}: {}", id, storage::ToString(state), s.message());
-    }
     v1::SearchEvent e = event(storage::IsFinal(state) ? v1::SearchEvent::FINISHED : v1::SearchEvent::STATE_CHANGED);
     e.set_state(StateToProto(state));
     e.set_message(message);
-    emit(std::move(e));
+    auto seq = log_.AppendWithState(id, std::move(e), state, found_list, message);
+    if (!seq.ok()) {
+      spdlog::error("search {}: cannot store state {}: {}", id, storage::ToString(state), seq.status().message());
+    }
   };
   auto refresh_pose = [&] {
     auto p = robot.robot->GetPose(deadline(0));

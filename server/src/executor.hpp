@@ -28,6 +28,11 @@ class EventLog {
   explicit EventLog(storage::Database& db) : db_(db) {}
   // Stores the event (its sequence is assigned here) and wakes the watchers.
   [[nodiscard]] Result<std::int64_t> Append(const std::string& search_id, v1::SearchEvent event);
+  // Stores a state change and the event announcing it in one transaction, then wakes watchers.
+  [[nodiscard]] Result<std::int64_t> AppendWithState(const std::string& search_id,
+                                                     v1::SearchEvent event, storage::SearchState state,
+                                                     const std::vector<std::string>& found,
+                                                     const std::string& message);
   // Stored events after `after`, at most `limit`.
   [[nodiscard]] Result<std::vector<v1::SearchEvent>> After(const std::string& search_id,
                                                            std::int64_t after, int limit);
@@ -36,6 +41,9 @@ class EventLog {
                     std::chrono::milliseconds timeout);
 
  private:
+  std::string ToJson(const std::string& search_id, v1::SearchEvent& event);
+  void Notify(const std::string& search_id, std::int64_t seq);
+
   storage::Database& db_;
   std::mutex mutex_;
   std::condition_variable changed_;

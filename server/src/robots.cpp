@@ -115,14 +115,14 @@ Status RobotRegistry::AddConfigured(const RobotConfig& config) {
 
 Status RobotRegistry::AddReady(const std::string& id, const std::string& adapter,
                                hw::RobotAdapter::Ptr robot, hw::Detector::Ptr detector,
-                               Clock::Ptr clock, double call_timeout_s) {
+                               Clock::Ptr clock, double call_timeout_s, double wall_per_robot_s) {
   std::scoped_lock lock(mutex_);
   if (robots_.count(id)) return Status::InvalidArgument("robot '" + id + "' exists");
   Entry e;
   e.adapter = adapter;
   e.active = {id, std::make_shared<hw::GuardedRobot>(std::move(robot)),
               std::make_shared<hw::GuardedDetector>(std::move(detector)), std::move(clock),
-              call_timeout_s, nullptr};
+              call_timeout_s, wall_per_robot_s, nullptr};
   robots_[id] = std::move(e);
   return Status::Ok();
 }
@@ -156,6 +156,7 @@ Result<ActiveRobot> RobotRegistry::Acquire(const std::string& robot_id, const st
     e.active.detector = std::make_shared<hw::GuardedDetector>(std::make_shared<hw::SimDetector>(sim));
     e.active.clock = clock;
     e.active.sim = sim;
+    e.active.wall_per_robot_s = e.config->sim.time_scale > 0 ? 2.0 / e.config->sim.time_scale : 0.0;
     e.active_map = map_id;
     spdlog::info("robot {}: simulated robot placed on map {}", robot_id, map_id);
   }

@@ -156,13 +156,11 @@ Result<Page<SearchRecord>> SearchRepository::List(std::optional<SearchState> sta
   return out;
 }
 
-Status SearchRepository::Update(std::string_view id, SearchState state,
-                                const std::vector<std::string>& found, const std::string& message) {
-  Transaction tx(db_);
-  SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto row = Resolve(id);
-  if (!row.ok()) return row.status();
-  auto st = db_.Prepare(
+namespace {
+
+Status UpdateRow(Database& db, std::int64_t row, SearchState state,
+                 const std::vector<std::string>& found, const std::string& message) {
+  auto st = db.Prepare(
       "UPDATE searches SET state = ?, found = ?, message = ?, finished_at = CASE WHEN ? THEN "
       "strftime('%Y-%m-%dT%H:%M:%fZ', 'now') ELSE finished_at END WHERE id = ?");
   if (!st.ok()) return st.status();
@@ -170,10 +168,38 @@ Status SearchRepository::Update(std::string_view id, SearchState state,
       .Bind(2, nlohmann::json(found).dump())
       .Bind(3, message)
       .Bind(4, static_cast<std::int64_t>(IsFinal(state)))
-      .Bind(5, *row);
+      .Bind(5, row);
   SEEKD_RETURN_IF_ERROR(st->Run());
-  if (db_.Changes() == 0) return Status::NotFound("no search '" + std::string(id) + "'");
+  if (db.Changes() == 0) return Status::NotFound("no search '" + FormatId("search", row) + "'");
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status SearchRepository::Update(std::string_view id, SearchState state,
+                                const std::vector<std::string>& found, const std::string& message) {
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
+  auto row = Resolve(id);
+  if (!row.ok()) return row.status();
+  SEEKD_RETURN_IF_ERROR(UpdateRow(db_, *row, state, found, message));
   return tx.Commit();
+}
+
+Result<std::int64_t> SearchRepository::UpdateWithEvent(std::string_view id, SearchState state,
+                                                       const std::vector<std::string>& found,
+                                                       const std::string& message,
+                                                       const std::string& kind,
+                                                       const std::string& payload_json) {
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
+  auto row = Resolve(id);
+  if (!row.ok()) return row.status();
+  SEEKD_RETURN_IF_ERROR(UpdateRow(db_, *row, state, found, message));
+  auto seq = Append(db_, *row, kind, payload_json);
+  if (!seq.ok()) return seq.status();
+  SEEKD_RETURN_IF_ERROR(tx.Commit());
+  return seq;
 }
 
 Result<std::int64_t> SearchRepository::AppendEvent(std::string_view id, const std::string& kind,

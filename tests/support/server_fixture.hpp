@@ -24,6 +24,7 @@ struct ServerTest : ::testing::Test {
     options.db_path = dir.path() / "seekd.db";
     options.import_limits.max_width = 4000;
     options.import_limits.max_height = 4000;
+    ConfigureOptions(options);
     auto started = server::Server::Start(options);
     ASSERT_TRUE(started.ok()) << started.status().ToString();
     server = std::move(started).value();
@@ -33,6 +34,9 @@ struct ServerTest : ::testing::Test {
     locations = v1::LocationService::NewStub(channel);
     objects = v1::ObjectService::NewStub(channel);
   }
+
+  // Tests adjust the server's options here (robots, limits).
+  virtual void ConfigureOptions(server::ServerOptions&) {}
 
   void StopServer() {
     maps.reset();

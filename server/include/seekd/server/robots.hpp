@@ -40,6 +40,9 @@ struct ActiveRobot {
   hw::Detector::Ptr detector;   // guarded
   Clock::Ptr clock;
   double call_timeout_s = 30;
+  // Wall seconds allowed per second of expected robot time, on top of call_timeout_s: 1.5 for
+  // a real robot, 2 / time_scale for a paced simulator, 0 when robot time costs no wall time.
+  double wall_per_robot_s = 1.5;
   std::shared_ptr<hw::SimRobot> sim;  // set for simulated robots (stats, placement)
 };
 
@@ -58,7 +61,8 @@ class RobotRegistry {
   [[nodiscard]] Status AddConfigured(const RobotConfig& config);
   [[nodiscard]] Status AddReady(const std::string& id, const std::string& adapter,
                                 hw::RobotAdapter::Ptr robot, hw::Detector::Ptr detector,
-                                Clock::Ptr clock, double call_timeout_s = 30);
+                                Clock::Ptr clock, double call_timeout_s = 30,
+                                double wall_per_robot_s = 1.5);
 
   // Reserves the robot for a search on `map_id` (building a simulated robot for that map if
   // needed). NOT_FOUND for an unknown robot, FAILED_PRECONDITION when it is busy.

@@ -61,6 +61,13 @@ class SearchRepository {
   // Sets the state (and, for a final state, finished_at), the objects found and a message.
   [[nodiscard]] Status Update(std::string_view id, SearchState state,
                               const std::vector<std::string>& found, const std::string& message);
+  // The same, and appends the event that announces it, in one transaction (a reader never sees
+  // the new state without its event). Returns the event's sequence number.
+  [[nodiscard]] Result<std::int64_t> UpdateWithEvent(std::string_view id, SearchState state,
+                                                     const std::vector<std::string>& found,
+                                                     const std::string& message,
+                                                     const std::string& kind,
+                                                     const std::string& payload_json);
   // Appends the next event; returns its sequence number.
   [[nodiscard]] Result<std::int64_t> AppendEvent(std::string_view id, const std::string& kind,
                                                  const std::string& payload_json);

@@ -1,0 +1,340 @@
+// Search execution over gRPC with the mock adapter at the hardware boundary: scripted searches
+// end to end, adapter failures, cancellation, watchers, a busy robot and restarts.
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "seekd/hw/mock.hpp"
+#include "seekd/storage/repositories.hpp"
+#include "seekd/storage/search_repository.hpp"
+#include "seekd/v1/robots.grpc.pb.h"
+#include "seekd/v1/search.grpc.pb.h"
+#include "server_fixture.hpp"
+
+namespace seekd::testing {
+namespace {
+
+struct SearchServiceTest : ServerTest {
+  void SetUp() override {
+    robot = std::make_shared<hw::MockRobot>(hw::Pose2D{8.5, 6.5, 0});
+    detector = std::make_shared<hw::MockDetector>();
+    // The glasses lie on the side table; the mock sees them from within 1.5 m.
+    detector->PlaceObject(robot, "glasses", {0.55, 3.65}, 1.5);
+    ServerTest::SetUp();
+    search = v1::SearchService::NewStub(channel);
+    ImportArena();
+  }
+
+  void ConfigureOptions(server::ServerOptions& options) override {
+    options.add_robots = [this](server::RobotRegistry& registry) {
+      return registry.AddReady("mock-1", "mock", robot, detector, std::make_shared<SteadyClock>(),
+                               call_timeout_s, /*wall_per_robot_s=*/0.0);
+    };
+  }
+
+  v1::StartSearchRequest Request(std::vector<std::string> targets = {"glasses", "keys"}) {
+    v1::StartSearchRequest r;
+    r.set_map("arena");
+    for (const auto& t : targets) r.add_targets(t);
+    r.set_robot("mock-1");
+    r.mutable_start()->set_x(8.5);
+    r.mutable_start()->set_y(6.5);
+    return r;
+  }
+
+  v1::Search Start(const v1::StartSearchRequest& request) {
+    v1::Search s;
+    const grpc::Status status = search->StartSearch(Ctx().get(), request, &s);
+    EXPECT_TRUE(status.ok()) << status.error_message();
+    return s;
+  }
+
+  // Reads a watch stream to its end (or until `max` events).
+  std::vector<v1::SearchEvent> Watch(const std::string& id, std::int64_t after = 0, size_t max = 100000) {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+    v1::WatchSearchRequest request;
+    request.set_id(id);
+    request.set_after_sequence(after);
+    auto reader = search->WatchSearch(&ctx, request);
+    std::vector<v1::SearchEvent> events;
+    v1::SearchEvent e;
+    while (events.size() < max && reader->Read(&e)) events.push_back(e);
+    if (events.size() >= max) ctx.TryCancel();
+    reader->Finish();
+    return events;
+  }
+
+  v1::Search Get(const std::string& id) {
+    v1::GetSearchRequest r;
+    r.set_id(id);
+    v1::Search s;
+    EXPECT_TRUE(search->GetSearch(Ctx().get(), r, &s).ok());
+    return s;
+  }
+
+  static int Count(const std::vector<v1::SearchEvent>& events, v1::SearchEvent::Kind kind) {
+    return static_cast<int>(std::count_if(events.begin(), events.end(),
+                                          [&](const auto& e) { return e.kind() == kind; }));
+  }
+
+  static void ExpectContiguous(const std::vector<v1::SearchEvent>& events, std::int64_t first = 1) {
+    for (size_t i = 0; i < events.size(); ++i) {
+      EXPECT_EQ(events[i].sequence(), first + static_cast<std::int64_t>(i));
+    }
+  }
+
+  std::shared_ptr<hw::MockRobot> robot;
+  std::shared_ptr<hw::MockDetector> detector;
+  double call_timeout_s = 5;
+  std::unique_ptr<v1::SearchService::Stub> search;
+};
+
+TEST_F(SearchServiceTest, ScriptedSearchRunsEndToEnd) {
+  const v1::Search started = Start(Request());
+  EXPECT_EQ(started.state(), v1::PENDING);
+  const auto events = Watch(started.id());
+  ASSERT_FALSE(events.empty());
+  ExpectContiguous(events);
+  EXPECT_EQ(events.back().kind(), v1::SearchEvent::FINISHED);
+  EXPECT_EQ(Count(events, v1::SearchEvent::PLAN_MADE), 1);
+  EXPECT_EQ(Count(events, v1::SearchEvent::NAVIGATING), 5);
+  EXPECT_EQ(Count(events, v1::SearchEvent::ARRIVED), 5);
+  EXPECT_EQ(Count(events, v1::SearchEvent::LOCATION_DONE), 5);
+  EXPECT_EQ(Count(events, v1::SearchEvent::REPLANNED), 4);
+  EXPECT_GE(Count(events, v1::SearchEvent::DETECTION), 1);
+  // The states go PLANNING, RUNNING, then EXHAUSTED (the keys are nowhere to be seen).
+  std::vector<v1::SearchState> states;
+  for (const auto& e : events) {
+    if (e.kind() == v1::SearchEvent::STATE_CHANGED || e.kind() == v1::SearchEvent::FINISHED) states.push_back(e.state());
+  }
+  EXPECT_EQ(states, (std::vector<v1::SearchState>{v1::PLANNING, v1::RUNNING, v1::EXHAUSTED}));
+  const v1::Search done = Get(started.id());
+  EXPECT_EQ(done.state(), v1::EXHAUSTED);
+  EXPECT_EQ(std::vector<std::string>(done.found().begin(), done.found().end()),
+            std::vector<std::string>{"glasses"});
+  EXPECT_EQ(done.last_sequence(), events.back().sequence());
+  // The robot was driven: the first call goes to the first viewpoint of the plan.
+  const auto calls = robot->calls();
+  ASSERT_FALSE(calls.empty());
+  EXPECT_EQ(calls.front().rfind("navigate", 0), 0u);
+}
+
+TEST_F(SearchServiceTest, StopWhenFoundEndsAsSucceeded) {
+  v1::StartSearchRequest request = Request({"glasses"});
+  request.set_stop_when_found(true);
+  const auto events = Watch(Start(request).id());
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().state(), v1::SUCCEEDED);
+  EXPECT_LT(Count(events, v1::SearchEvent::LOCATION_DONE), 5);
+}
+
+TEST_F(SearchServiceTest, FailedNavigationSkipsTheViewpointAndGoesOn) {
+  robot->Script("navigate", {{Status(StatusCode::kAborted, "blocked by a chair"), 0}});
+  const auto events = Watch(Start(Request()).id());
+  ASSERT_EQ(Count(events, v1::SearchEvent::VIEWPOINT_SKIPPED), 1);
+  const auto skipped = std::find_if(events.begin(), events.end(), [](const auto& e) {
+    return e.kind() == v1::SearchEvent::VIEWPOINT_SKIPPED;
+  });
+  EXPECT_NE(skipped->message().find("blocked by a chair"), std::string::npos);
+  EXPECT_EQ(Count(events, v1::SearchEvent::LOCATION_DONE), 5);
+  EXPECT_EQ(Count(events, v1::SearchEvent::ARRIVED), 4);
+  EXPECT_EQ(events.back().kind(), v1::SearchEvent::FINISHED);
+}
+
+struct StallingSearchServiceTest : SearchServiceTest {
+  StallingSearchServiceTest() { call_timeout_s = 0.2; }
+};
+
+TEST_F(StallingSearchServiceTest, AnAdapterThatStallsFailsTheStepNotTheSearch) {
+  robot->Script("navigate", {{Status::Ok(), 2.0}});  // answers after 2 s; the deadline is 0.2 s
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto events = Watch(Start(Request()).id());
+  const auto skipped = std::find_if(events.begin(), events.end(), [](const auto& e) {
+    return e.kind() == v1::SearchEvent::VIEWPOINT_SKIPPED;
+  });
+  ASSERT_NE(skipped, events.end());
+  EXPECT_NE(skipped->message().find("DEADLINE_EXCEEDED"), std::string::npos) << skipped->message();
+  EXPECT_EQ(Count(events, v1::SearchEvent::LOCATION_DONE), 5);
+  EXPECT_EQ(events.back().kind(), v1::SearchEvent::FINISHED);
+  // The search did not wait for the stalled call.
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(60));
+}
+
+TEST_F(SearchServiceTest, CancelStopsARunningSearch) {
+  // Slow every look down so that the search is still running when the cancel arrives.
+  std::vector<hw::ScriptedOutcome> slow(200, {Status::Ok(), 0.02});
+  robot->Script("approach", slow);
+  const v1::Search started = Start(Request());
+  const auto first = Watch(started.id(), 0, 6);  // up to the first arrival or so
+  ASSERT_EQ(first.size(), 6u);
+  v1::CancelSearchRequest cancel;
+  cancel.set_id(started.id());
+  v1::Search response;
+  ASSERT_TRUE(search->CancelSearch(Ctx().get(), cancel, &response).ok());
+  const auto rest = Watch(started.id(), first.back().sequence());
+  ASSERT_FALSE(rest.empty());
+  EXPECT_EQ(rest.back().kind(), v1::SearchEvent::FINISHED);
+  EXPECT_EQ(rest.back().state(), v1::CANCELLED);
+  EXPECT_EQ(Get(started.id()).state(), v1::CANCELLED);
+  EXPECT_LT(Count(rest, v1::SearchEvent::LOCATION_DONE), 5);
+}
+
+TEST_F(SearchServiceTest, TwoWatchersReceiveIdenticalSequences) {
+  std::vector<hw::ScriptedOutcome> slow(100, {Status::Ok(), 0.005});
+  robot->Script("drive", slow);
+  const v1::Search started = Start(Request());
+  std::vector<v1::SearchEvent> a, b;
+  std::thread ta([&] { a = Watch(started.id()); });
+  std::thread tb([&] { b = Watch(started.id()); });
+  ta.join();
+  tb.join();
+  ASSERT_FALSE(a.empty());
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].SerializeAsString(), b[i].SerializeAsString()) << i;
+  ExpectContiguous(a);
+  // A late watcher replays the same log from storage.
+  const auto replay = Watch(started.id());
+  ASSERT_EQ(replay.size(), a.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(replay[i].SerializeAsString(), a[i].SerializeAsString());
+}
+
+TEST_F(SearchServiceTest, AReconnectingWatcherMissesNothing) {
+  std::vector<hw::ScriptedOutcome> slow(100, {Status::Ok(), 0.005});
+  robot->Script("drive", slow);
+  const v1::Search started = Start(Request());
+  const auto first = Watch(started.id(), 0, 7);
+  ASSERT_EQ(first.size(), 7u);
+  const auto second = Watch(started.id(), first.back().sequence());
+  ASSERT_FALSE(second.empty());
+  std::vector<v1::SearchEvent> all = first;
+  all.insert(all.end(), second.begin(), second.end());
+  ExpectContiguous(all);
+  EXPECT_EQ(all.back().kind(), v1::SearchEvent::FINISHED);
+  EXPECT_EQ(all.size(), Watch(started.id()).size());
+}
+
+TEST_F(SearchServiceTest, ASecondSearchOnABusyRobotIsRefused) {
+  std::vector<hw::ScriptedOutcome> slow(200, {Status::Ok(), 0.02});
+  robot->Script("approach", slow);
+  const v1::Search first = Start(Request());
+  v1::Search second;
+  const grpc::Status status = search->StartSearch(Ctx().get(), Request(), &second);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_NE(status.error_message().find("busy"), std::string::npos);
+  v1::ListSearchesResponse list;
+  ASSERT_TRUE(search->ListSearches(Ctx().get(), {}, &list).ok());
+  EXPECT_EQ(list.searches_size(), 1);  // the refused one was not stored
+  v1::CancelSearchRequest cancel;
+  cancel.set_id(first.id());
+  v1::Search cancelled;
+  ASSERT_TRUE(search->CancelSearch(Ctx().get(), cancel, &cancelled).ok());
+  Watch(first.id());
+  // Free again: a new search starts.
+  v1::Search third;
+  EXPECT_TRUE(search->StartSearch(Ctx().get(), Request(), &third).ok());
+  Watch(third.id());
+}
+
+TEST_F(SearchServiceTest, BadStartRequestsAreRefusedAndStoreNothing) {
+  struct Case {
+    std::string what;
+    grpc::StatusCode code;
+    std::function<void(v1::StartSearchRequest&)> edit;
+  };
+  const std::vector<Case> cases = {
+      {"unknown robot", grpc::StatusCode::NOT_FOUND, [](auto& r) { r.set_robot("r2d2"); }},
+      {"no robot", grpc::StatusCode::INVALID_ARGUMENT, [](auto& r) { r.clear_robot(); }},
+      {"unknown object", grpc::StatusCode::INVALID_ARGUMENT, [](auto& r) { r.add_targets("umbrella"); }},
+      {"no targets", grpc::StatusCode::INVALID_ARGUMENT, [](auto& r) { r.clear_targets(); }},
+      {"unknown map", grpc::StatusCode::NOT_FOUND, [](auto& r) { r.set_map("attic"); }},
+      {"start off the map", grpc::StatusCode::INVALID_ARGUMENT, [](auto& r) { r.mutable_start()->set_x(40); }},
+      {"unknown strategy", grpc::StatusCode::INVALID_ARGUMENT,
+       [](auto& r) { r.set_strategy(static_cast<v1::Strategy>(9)); }},
+  };
+  for (const auto& c : cases) {
+    v1::StartSearchRequest request = Request();
+    c.edit(request);
+    v1::Search s;
+    EXPECT_EQ(search->StartSearch(Ctx().get(), request, &s).error_code(), c.code) << c.what;
+  }
+  v1::ListSearchesResponse list;
+  ASSERT_TRUE(search->ListSearches(Ctx().get(), {}, &list).ok());
+  EXPECT_EQ(list.searches_size(), 0);
+  v1::GetSearchRequest get;
+  get.set_id("search-77");
+  v1::Search none;
+  EXPECT_EQ(search->GetSearch(Ctx().get(), get, &none).error_code(), grpc::StatusCode::NOT_FOUND);
+}
+
+TEST_F(SearchServiceTest, ASearchRunningAtShutdownIsInterruptedAfterTheRestart) {
+  std::vector<hw::ScriptedOutcome> slow(400, {Status::Ok(), 0.02});
+  robot->Script("approach", slow);
+  const v1::Search started = Start(Request());
+  const auto before = Watch(started.id(), 0, 5);
+  ASSERT_EQ(before.size(), 5u);
+  StopServer();
+  StartServer();
+  search = v1::SearchService::NewStub(channel);
+  const v1::Search after = Get(started.id());
+  EXPECT_EQ(after.state(), v1::INTERRUPTED);
+  const auto events = Watch(started.id());
+  ASSERT_GE(events.size(), before.size());
+  for (size_t i = 0; i < before.size(); ++i) EXPECT_EQ(events[i].SerializeAsString(), before[i].SerializeAsString());
+  EXPECT_EQ(events.back().kind(), v1::SearchEvent::FINISHED);
+  EXPECT_EQ(events.back().state(), v1::INTERRUPTED);
+  ExpectContiguous(events);
+}
+
+TEST_F(SearchServiceTest, ASearchLeftRunningByACrashIsInterruptedAtStart) {
+  // A crash leaves a RUNNING row behind; write one straight into the database, then restart.
+  StopServer();
+  {
+    auto db = storage::Database::Open(dir.path() / "seekd.db", storage::SeekdMigrations()).value();
+    storage::SearchRepository repo(*db);
+    auto s = repo.Create({"arena", "mock-1", {"keys"}, "step-by-step", "normal", "{}"}).value();
+    ASSERT_TRUE(repo.Update(s.id, storage::SearchState::kRunning, {}, "").ok());
+    ASSERT_TRUE(repo.AppendEvent(s.id, "STATE_CHANGED", R"({"kind": "STATE_CHANGED", "state": "RUNNING"})").ok());
+  }
+  StartServer();
+  search = v1::SearchService::NewStub(channel);
+  const v1::Search s = Get("search-1");
+  EXPECT_EQ(s.state(), v1::INTERRUPTED);
+  const auto events = Watch("search-1");
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[0].state(), v1::RUNNING);
+  EXPECT_EQ(events[1].kind(), v1::SearchEvent::FINISHED);
+  EXPECT_EQ(events[1].state(), v1::INTERRUPTED);
+}
+
+TEST_F(SearchServiceTest, RobotsAreListedWithTheirState) {
+  auto robots = v1::RobotService::NewStub(channel);
+  v1::ListRobotsResponse list;
+  ASSERT_TRUE(robots->ListRobots(Ctx().get(), {}, &list).ok());
+  ASSERT_EQ(list.robots_size(), 1);
+  EXPECT_EQ(list.robots(0).id(), "mock-1");
+  EXPECT_EQ(list.robots(0).state(), v1::IDLE);
+  EXPECT_DOUBLE_EQ(list.robots(0).pose().x(), 8.5);
+  v1::GetRobotRequest get;
+  get.set_id("nobody");
+  v1::Robot r;
+  EXPECT_EQ(robots->GetRobot(Ctx().get(), get, &r).error_code(), grpc::StatusCode::NOT_FOUND);
+}
+
+TEST_F(SearchServiceTest, AMapWithSearchesIsDeletedOnlyWhenForced) {
+  Watch(Start(Request()).id());
+  v1::DeleteMapRequest request;
+  request.set_map("arena");
+  request.set_force(false);
+  v1::DeleteMapResponse response;
+  // Locations refer to it as well; with force the searches go too.
+  EXPECT_EQ(maps->DeleteMap(Ctx().get(), request, &response).error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  request.set_force(true);
+  ASSERT_TRUE(maps->DeleteMap(Ctx().get(), request, &response).ok());
+  v1::ListSearchesResponse list;
+  ASSERT_TRUE(search->ListSearches(Ctx().get(), {}, &list).ok());
+  EXPECT_EQ(list.searches_size(), 0);
+}
+
+}  // namespace
+}  // namespace seekd::testing
