@@ -5,6 +5,7 @@
 #include <chrono>
 #include <iostream>
 #include <map>
+#include <set>
 
 #include "seekd/v1/robots.grpc.pb.h"
 #include "seekd/v1/search.grpc.pb.h"
@@ -74,7 +75,7 @@ int Watch(v1::SearchService::Stub& stub, const std::string& id, std::int64_t aft
   auto reader = stub.WatchSearch(&ctx, request);
   const bool tty = isatty(STDOUT_FILENO) && !verbose;
   v1::SearchEvent e, last;
-  int targets = 0;
+  std::set<std::string> announced;
   bool got_any = false;
   while (reader->Read(&e)) {
     got_any = true;
@@ -90,13 +91,15 @@ int Watch(v1::SearchService::Stub& stub, const std::string& id, std::int64_t aft
                 << Fixed(e.elapsed_s(), 1) << " s  found: " << Join(e.found()) << where << std::flush;
       if (e.kind() == v1::SearchEvent::DETECTION) {
         for (const auto& d : e.detections()) {
-          if (d.accepted()) std::cout << "\r\033[K  saw " << d.object() << " at " << e.location_name() << "\n";
+          if (d.accepted() && announced.insert(d.object()).second) {
+            std::cout << "\r\033[K  found " << d.object() << " at " << e.location_name() << " after "
+                      << Fixed(e.elapsed_s(), 1) << " s\n";
+          }
         }
       }
     } else {
       std::cout << EventLine(e) << "\n";
     }
-    (void)targets;
   }
   const grpc::Status status = reader->Finish();
   if (tty) std::cout << "\n";
