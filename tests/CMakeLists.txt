@@ -4,7 +4,7 @@ include(GoogleTest)
 add_library(seekd_test_support INTERFACE)
 target_include_directories(seekd_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(seekd_test_support INTERFACE
-  SEEKD_SHARED_DATA_DIR="${SEEKD_SHARED_DATA_DIR}")
+  SEEKD_SHARED_DATA_DIR="${SEEKD_SHARED_DATA_DIR}" SEEKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(seekd_test_support INTERFACE GTest::gtest GTest::gtest_main seekd_warnings)
 
 # One executable per module; tests are registered with CTest one by one.
@@ -22,12 +22,15 @@ seekd_test(maps_test
 seekd_test(planner_test
   SOURCES planner/greedy_test.cpp planner/path_oracle_test.cpp planner/strategies_test.cpp
   LIBS seekd_planner)
+seekd_test(hw_test
+  SOURCES hw/sim_test.cpp
+  LIBS seekd_hw)
 seekd_test(storage_test
   SOURCES storage/repositories_test.cpp
   LIBS seekd_storage)
 seekd_test(server_test
   SOURCES server/catalogue_service_test.cpp server/plan_service_test.cpp
-    server/search_service_test.cpp
+    server/search_service_test.cpp server/config_test.cpp
   LIBS seekd_server seekd_planner nlohmann_json::nlohmann_json)
 
 # The reflection path, as grpcurl uses it, from Python's grpcio against the real binary.

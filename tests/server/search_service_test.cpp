@@ -199,6 +199,43 @@ TEST_F(SearchServiceTest, TwoWatchersReceiveIdenticalSequences) {
   for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(replay[i].SerializeAsString(), a[i].SerializeAsString());
 }
 
+TEST_F(SearchServiceTest, ASlowWatcherSlowsNeitherTheRobotNorOtherWatchers) {
+  const v1::Search started = Start(Request());
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point slow_done, fast_done, search_done;
+  std::vector<v1::SearchEvent> slow, fast;
+  std::thread slow_thread([&] {
+    grpc::ClientContext ctx;
+    v1::WatchSearchRequest request;
+    request.set_id(started.id());
+    auto reader = search->WatchSearch(&ctx, request);
+    v1::SearchEvent e;
+    while (reader->Read(&e)) {
+      slow.push_back(e);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    reader->Finish();
+    slow_done = Clock::now();
+  });
+  std::thread fast_thread([&] {
+    fast = Watch(started.id());
+    fast_done = Clock::now();
+  });
+  while (true) {
+    const auto state = Get(started.id()).state();
+    if (state == v1::EXHAUSTED || state == v1::SUCCEEDED || state == v1::FAILED) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  search_done = Clock::now();
+  slow_thread.join();
+  fast_thread.join();
+  ASSERT_GT(fast.size(), 50u);
+  EXPECT_EQ(slow.size(), fast.size());
+  // The search and the fast watcher were done while the slow one was still reading.
+  EXPECT_LT(search_done, slow_done);
+  EXPECT_LT(fast_done, slow_done);
+}
+
 TEST_F(SearchServiceTest, AReconnectingWatcherMissesNothing) {
   std::vector<hw::ScriptedOutcome> slow(100, {Status::Ok(), 0.005});
   robot->Script("drive", slow);

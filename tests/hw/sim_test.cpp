@@ -1,0 +1,127 @@
+// The simulator: exact with noise off, seeded with noise on, and a camera that sees only what is
+// in its field of view, in range and not behind a wall.
+#include "seekd/hw/sim.hpp"
+
+#include <gtest/gtest.h>
+
+#include "grid_builder.hpp"
+#include "seekd/hw/guarded.hpp"
+#include "seekd/hw/mock.hpp"
+
+namespace seekd::hw {
+namespace {
+
+using seekd::testing::GridBuilder;
+
+Deadline Soon() { return std::chrono::steady_clock::now() + std::chrono::seconds(5); }
+
+struct SimTest : ::testing::Test {
+  std::shared_ptr<SimRobot> Make(SimOptions options, Pose2D start = {1.0, 1.0, 0}) {
+    GridBuilder b(8, 4);
+    b.Block(4.0, 0, 4.1, 3.0);  // a wall with a gap at the top
+    table = b.Table(6.0, 1.0, 7.0, 1.6);
+    return std::make_shared<SimRobot>(SimWorld{b.Build(), {table}, {{"keys", {6.5, 1.5}}}}, options,
+                                      start, std::make_shared<VirtualClock>());
+  }
+  maps::Polygon table;
+};
+
+TEST_F(SimTest, NavigationWithoutNoiseIsExact) {
+  auto robot = Make({});
+  ASSERT_TRUE(robot->NavigateTo({5.0, 1.0, 0}, Soon(), {}).ok());
+  const Pose2D p = robot->true_pose();
+  EXPECT_NEAR(p.x, 5.0, 1e-9);
+  EXPECT_NEAR(p.y, 1.0, 1e-9);
+  EXPECT_NEAR(robot->GetPose(Soon())->x, 5.0, 1e-9);
+  // Round the wall through the gap: much longer than the 4 m straight line.
+  EXPECT_GT(robot->stats().distance_m, 6.0);
+  EXPECT_GT(robot->clock()->NowS(), robot->stats().distance_m / 0.3);
+  EXPECT_EQ(robot->stats().localisation_losses, 0);
+  // No path into a wall.
+  EXPECT_EQ(robot->NavigateTo({4.05, 1.0, 0}, Soon(), {}).code(), StatusCode::kFailedPrecondition);
+}
+
+TEST_F(SimTest, DrivingIntoAWallIsObstructed) {
+  auto robot = Make({}, {3.0, 1.0, 0});
+  EXPECT_TRUE(*robot->ObstructionAhead(1.0, Soon()));
+  const Status s = robot->DriveStraight(1.0, Soon());
+  EXPECT_EQ(s.code(), StatusCode::kAborted);
+  EXPECT_LT(robot->true_pose().x, 3.8);  // stopped short of the wall (x = 4.0) by the radius
+}
+
+TEST_F(SimTest, ApproachStopsAtTheRequestedDistance) {
+  auto robot = Make({}, {5.0, 1.3, 0});  // facing the table's left side (x = 6.0)
+  ASSERT_TRUE(robot->ApproachSurface(0.3, Soon()).ok());
+  // Front of the robot (radius 0.25) 0.30 m from the surface: centre at 6.0 - 0.55, to a cell.
+  EXPECT_NEAR(robot->true_pose().x, 5.45, 0.05);
+  auto wall = Make({}, {5.0, 1.3, M_PI});  // facing the wall (x = 4.1), 0.9 m away
+  ASSERT_TRUE(wall->ApproachSurface(0.3, Soon()).ok());
+  EXPECT_NEAR(wall->true_pose().x, 4.1 + 0.55, 0.05);
+  auto open = Make({}, {2.0, 3.5, -M_PI / 2});  // facing down an empty 3 m
+  EXPECT_EQ(open->ApproachSurface(0.3, Soon()).code(), StatusCode::kFailedPrecondition);
+}
+
+TEST_F(SimTest, CameraSeesOnlyWhatIsInViewInRangeAndNotBehindAWall) {
+  auto facing = Make({}, {5.4, 1.3, 0});
+  SimDetector eye(facing);
+  auto seen = eye.Detect({"keys"}, 6.0, Soon());
+  ASSERT_EQ(seen->size(), 1u);
+  EXPECT_EQ((*seen)[0].object, "keys");
+  EXPECT_NEAR(facing->clock()->NowS(), 1.5, 1e-9);  // detect_time_s, not the whole budget
+  // Not a target: not reported.
+  EXPECT_TRUE(eye.Detect({"glasses"}, 6.0, Soon())->empty());
+  // Looking away.
+  auto away = Make({}, {5.4, 1.3, M_PI});
+  EXPECT_TRUE(SimDetector(away).Detect({"keys"}, 6.0, Soon())->empty());
+  EXPECT_NEAR(away->clock()->NowS(), 6.0, 1e-9);  // an empty look takes the whole budget
+  // Out of range (2.5 m) and behind the wall.
+  auto far = Make({}, {3.5, 1.5, 0});
+  EXPECT_TRUE(SimDetector(far).Detect({"keys"}, 6.0, Soon())->empty());
+}
+
+TEST_F(SimTest, NoiseIsSeededAndCausesLosses) {
+  SimOptions noisy;
+  noisy.noise = true;
+  noisy.loss_per_m = 0.5;  // a loss on most legs
+  noisy.seed = 42;
+  auto run = [&](std::uint64_t seed) {
+    SimOptions o = noisy;
+    o.seed = seed;
+    auto robot = Make(o);
+    for (int i = 0; i < 4; ++i) {
+      (void)robot->NavigateTo({i % 2 ? 1.0 : 3.0, 1.0 + 0.3 * i, 0}, Soon(), {});
+    }
+    return std::pair{robot->actions(), robot->stats().localisation_losses};
+  };
+  const auto a = run(42), b = run(42), c = run(7);
+  EXPECT_EQ(a.first, b.first);
+  EXPECT_EQ(a.second, b.second);
+  EXPECT_GT(a.second, 0);
+  EXPECT_TRUE(a.first != c.first || a.second != c.second);
+}
+
+// An adapter that never answers, and one that throws: the guard turns both into statuses.
+TEST(GuardedTest, StallsAndThrowsBecomeStatuses) {
+  auto stalling = std::make_shared<MockRobot>();
+  stalling->Script("rotate", {{Status::Ok(), 1.0}});
+  GuardedRobot guarded(stalling);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Status s = guarded.Rotate(1.0, std::chrono::steady_clock::now() + std::chrono::milliseconds(100));
+  EXPECT_EQ(s.code(), StatusCode::kDeadlineExceeded);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(900));
+
+  class ThrowingDetector final : public Detector {
+   public:
+    Result<std::vector<Detection>> Detect(const std::vector<std::string>&, double, Deadline) override {
+      throw std::runtime_error("camera unplugged");
+    }
+  };
+  GuardedDetector detector(std::make_shared<ThrowingDetector>());
+  auto r = detector.Detect({"keys"}, 1.0, Soon());
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kInternal);
+  EXPECT_NE(r.status().message().find("camera unplugged"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace seekd::hw
