@@ -44,9 +44,16 @@ SimRobot::SimRobot(SimWorld world, SimOptions options, Pose2D start,
 
 void SimRobot::Spend(double dt_s) {
   clock_->Advance(dt_s);
-  if (options_.time_scale > 0 && dt_s > 0) {
-    std::this_thread::sleep_for(std::chrono::duration<double>(dt_s / options_.time_scale));
+  if (options_.time_scale > 0 && dt_s > 0) pending_pause_s_ += dt_s / options_.time_scale;
+}
+
+SimRobot::Pacer::~Pacer() {
+  double pause = 0;
+  {
+    std::scoped_lock lock(robot_.mutex_);
+    std::swap(pause, robot_.pending_pause_s_);
   }
+  if (pause > 0) std::this_thread::sleep_for(std::chrono::duration<double>(pause));
 }
 
 double SimRobot::Normal(double sd) {
@@ -98,6 +105,7 @@ Result<Pose2D> SimRobot::GetPose(Deadline) {
 }
 
 Status SimRobot::NavigateTo(const Pose2D& goal, Deadline, std::stop_token stop) {
+  Pacer pace(*this);  // declared before the lock: pauses after it is released
   std::scoped_lock lock(mutex_);
   actions_.push_back(Format("navigate %.2f %.2f", goal.x, goal.y));
   const Eigen::Vector2d believed = true_pose_.xy() - offset_;
@@ -152,6 +160,7 @@ Status SimRobot::NavigateTo(const Pose2D& goal, Deadline, std::stop_token stop) 
 }
 
 Status SimRobot::Rotate(double angle_rad, Deadline) {
+  Pacer pace(*this);  // declared before the lock: pauses after it is released
   std::scoped_lock lock(mutex_);
   actions_.push_back(Format("rotate %.3f", angle_rad));
   true_pose_.yaw = Wrap(true_pose_.yaw + angle_rad + Normal(0.02));
@@ -160,6 +169,7 @@ Status SimRobot::Rotate(double angle_rad, Deadline) {
 }
 
 Status SimRobot::DriveStraight(double distance_m, Deadline) {
+  Pacer pace(*this);  // declared before the lock: pauses after it is released
   std::scoped_lock lock(mutex_);
   actions_.push_back(Format("drive %.2f", distance_m));
   const double free = FreeRun(true_pose_.xy(), true_pose_.yaw, distance_m);
@@ -178,6 +188,7 @@ Status SimRobot::DriveStraight(double distance_m, Deadline) {
 }
 
 Status SimRobot::ApproachSurface(double distance_m, Deadline) {
+  Pacer pace(*this);  // declared before the lock: pauses after it is released
   std::scoped_lock lock(mutex_);
   actions_.push_back(Format("approach %.2f", distance_m));
   // The surface is the first obstacle cell along the heading.
@@ -212,6 +223,7 @@ Result<bool> SimRobot::ObstructionAhead(double range_m, Deadline) {
 Status SimRobot::Stop() { return Status::Ok(); }
 
 Result<std::vector<Detection>> SimRobot::Look(const std::vector<std::string>& targets, double budget_s) {
+  Pacer pace(*this);  // declared before the lock: pauses after it is released
   std::scoped_lock lock(mutex_);
   actions_.push_back("detect");
   ++stats_.looks;

@@ -99,7 +99,17 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
 
  private:
   friend class SimDetector;
-  void Spend(double dt_s);  // advances the virtual clock (and paces wall time)
+  // Advances the virtual clock; the matching wall-time pause (time_scale) is taken by a Pacer
+  // after the call has released the mutex, so that GetPose answers during a paced action.
+  void Spend(double dt_s);
+  class Pacer {
+   public:
+    explicit Pacer(SimRobot& robot) : robot_(robot) {}
+    ~Pacer();
+
+   private:
+    SimRobot& robot_;
+  };
   double Normal(double sd);
   bool FreeAt(const Eigen::Vector2d& p) const;
   // The first distance along the ray where the inflated costmap is blocked, up to range_m.
@@ -117,6 +127,7 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
   std::mt19937_64 rng_;
   SimStats stats_;
   std::vector<std::string> actions_;
+  double pending_pause_s_ = 0;  // wall seconds owed by the current call
 };
 
 }  // namespace seekd::hw
