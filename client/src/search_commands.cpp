@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <iostream>
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -16,6 +17,13 @@ namespace {
 
 std::string Lower(std::string s) {
   for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// "STEP_BY_STEP" -> "step-by-step", as the command line spells it.
+std::string Word(std::string s) {
+  s = Lower(std::move(s));
+  std::replace(s.begin(), s.end(), '_', '-');
   return s;
 }
 
@@ -44,7 +52,7 @@ void PrintSearches(const std::vector<v1::Search>& searches) {
   Table t({"ID", "STATE", "ROBOT", "MAP", "TARGETS", "FOUND", "STRATEGY", "COST"});
   for (const auto& s : searches) {
     t.AddRow({s.id(), v1::SearchState_Name(s.state()), s.robot_id(), s.map_id(), Join(s.targets()),
-              Join(s.found()), Lower(v1::Strategy_Name(s.strategy())), Lower(v1::CostFunction_Name(s.cost_function()))});
+              Join(s.found()), Word(v1::Strategy_Name(s.strategy())), Lower(v1::CostFunction_Name(s.cost_function()))});
   }
   t.Print(std::cout);
 }

@@ -302,6 +302,7 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
                                    *robot.robot, *robot.detector, *plan->costmap, rng, stop, deadline,
                                    [&](const planner::StrategyEvent& se) {
                                      pose = se.pose;
+                                     bool newly_found = false;
                                      v1::SearchEvent e;
                                      switch (se.kind) {
                                        case planner::StrategyEvent::Kind::kLooked: {
@@ -316,6 +317,7 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
                                            out->set_accepted(d.confidence >= request.min_confidence);
                                            if (out->accepted() && !found.count(d.object)) {
                                              found.insert(d.object);
+                                             newly_found = true;
                                              spdlog::info("search {}: found {} at {} (confidence {:.2f})", id,
                                                           d.object, location.spec.name, d.confidence);
                                            }
@@ -334,7 +336,16 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
                                      e.set_location_id(location.id);
                                      e.set_location_name(location.spec.name);
                                      if (!se.message.empty()) e.set_message(se.message);
-                                     emit(std::move(e));
+                                     if (newly_found) {
+                                       // The search's found list changes with the event that says so.
+                                       auto seq = log_.AppendWithState(
+                                           id, std::move(e), storage::SearchState::kRunning,
+                                           std::vector<std::string>(found.begin(), found.end()), "");
+                                       if (!seq.ok()) spdlog::error("search {}: cannot store a detection: {}", id,
+                                                                    seq.status().message());
+                                     } else {
+                                       emit(std::move(e));
+                                     }
                                    },
                                    [&] { return request.stop_when_found && all_found(); }};
       const planner::StrategyReport report =

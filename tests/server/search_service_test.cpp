@@ -120,6 +120,32 @@ TEST_F(SearchServiceTest, ScriptedSearchRunsEndToEnd) {
   EXPECT_EQ(calls.front().rfind("navigate", 0), 0u);
 }
 
+TEST_F(SearchServiceTest, TheSearchShowsWhatItFoundWhileItRuns) {
+  std::vector<hw::ScriptedOutcome> slow(400, {Status::Ok(), 0.01});
+  robot->Script("approach", slow);
+  const v1::Search started = Start(Request());
+  // Read up to the first detection that finds something; the stored search shows it already.
+  grpc::ClientContext ctx;
+  v1::WatchSearchRequest request;
+  request.set_id(started.id());
+  auto reader = search->WatchSearch(&ctx, request);
+  v1::SearchEvent e;
+  bool seen = false;
+  while (!seen && reader->Read(&e)) seen = e.kind() == v1::SearchEvent::DETECTION && e.found_size() > 0;
+  ASSERT_TRUE(seen);
+  const v1::Search now = Get(started.id());
+  EXPECT_EQ(now.state(), v1::RUNNING);
+  ASSERT_EQ(now.found_size(), 1);
+  EXPECT_EQ(now.found(0), "glasses");
+  ctx.TryCancel();
+  reader->Finish();
+  v1::CancelSearchRequest cancel;
+  cancel.set_id(started.id());
+  v1::Search cancelled;
+  ASSERT_TRUE(search->CancelSearch(Ctx().get(), cancel, &cancelled).ok());
+  Watch(started.id());
+}
+
 TEST_F(SearchServiceTest, StopWhenFoundEndsAsSucceeded) {
   v1::StartSearchRequest request = Request({"glasses"});
   request.set_stop_when_found(true);
