@@ -2,12 +2,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
-#include <algorithm>
 #include <map>
 #include <set>
 
+#include "errors.hpp"
 #include "seekd/v1/robots.grpc.pb.h"
 #include "seekd/v1/search.grpc.pb.h"
 #include "table.hpp"
@@ -33,26 +34,12 @@ std::string Join(const google::protobuf::RepeatedPtrField<std::string>& items) {
   return out.empty() ? "-" : out;
 }
 
-int Fail(const grpc::Status& status, const std::string& server) {
-  if (status.error_code() == grpc::StatusCode::UNAVAILABLE) {
-    std::cerr << "seekctl: cannot reach seekd at " << server << ": " << status.error_message() << "\n";
-    return 3;
-  }
-  static const char* kNames[] = {"OK", "CANCELLED", "UNKNOWN", "INVALID_ARGUMENT", "DEADLINE_EXCEEDED",
-                                 "NOT_FOUND", "ALREADY_EXISTS", "PERMISSION_DENIED", "RESOURCE_EXHAUSTED",
-                                 "FAILED_PRECONDITION", "ABORTED", "OUT_OF_RANGE", "UNIMPLEMENTED",
-                                 "INTERNAL", "UNAVAILABLE", "DATA_LOSS", "UNAUTHENTICATED"};
-  const int code = static_cast<int>(status.error_code());
-  std::cerr << "seekctl: " << (code >= 0 && code < 17 ? kNames[code] : "UNKNOWN") << ": "
-            << status.error_message() << "\n";
-  return 1;
-}
-
 void PrintSearches(const std::vector<v1::Search>& searches) {
   Table t({"ID", "STATE", "ROBOT", "MAP", "TARGETS", "FOUND", "STRATEGY", "COST"});
   for (const auto& s : searches) {
     t.AddRow({s.id(), v1::SearchState_Name(s.state()), s.robot_id(), s.map_id(), Join(s.targets()),
-              Join(s.found()), Word(v1::Strategy_Name(s.strategy())), Lower(v1::CostFunction_Name(s.cost_function()))});
+              Join(s.found()), Word(v1::Strategy_Name(s.strategy())),
+              Lower(v1::CostFunction_Name(s.cost_function()))});
   }
   t.Print(std::cout);
 }
@@ -62,7 +49,8 @@ std::string EventLine(const v1::SearchEvent& e) {
                      Lower(v1::SearchEvent::Kind_Name(e.kind()));
   if (!e.location_name().empty()) line += " " + e.location_name();
   for (const auto& d : e.detections()) {
-    line += " [" + d.object() + " " + Fixed(d.confidence(), 2) + (d.accepted() ? "" : " rejected") + "]";
+    line += " [" + d.object() + " " + Fixed(d.confidence(), 2) + (d.accepted() ? "" : " rejected") +
+            "]";
   }
   if (e.order_size() > 0) line += " order: " + Join(e.order());
   if (e.kind() == v1::SearchEvent::STATE_CHANGED || e.kind() == v1::SearchEvent::FINISHED) {
@@ -92,16 +80,19 @@ int Watch(v1::SearchService::Stub& stub, const std::string& id, std::int64_t aft
       const int width = 24;
       const int total = std::max(1, e.locations_total());
       const int filled = width * e.locations_done() / total;
-      std::string where = e.location_name().empty() ? "" : " " + Lower(v1::SearchEvent::Kind_Name(e.kind())) +
-                                                               " " + e.location_name();
-      std::cout << "\r\033[K[" << std::string(filled, '#') << std::string(width - filled, '.') << "] "
-                << e.locations_done() << "/" << e.locations_total() << " locations  "
-                << Fixed(e.elapsed_s(), 1) << " s  found: " << Join(e.found()) << where << std::flush;
+      std::string where =
+          e.location_name().empty()
+              ? ""
+              : " " + Lower(v1::SearchEvent::Kind_Name(e.kind())) + " " + e.location_name();
+      std::cout << "\r\033[K[" << std::string(filled, '#') << std::string(width - filled, '.')
+                << "] " << e.locations_done() << "/" << e.locations_total() << " locations  "
+                << Fixed(e.elapsed_s(), 1) << " s  found: " << Join(e.found()) << where
+                << std::flush;
       if (e.kind() == v1::SearchEvent::DETECTION) {
         for (const auto& d : e.detections()) {
           if (d.accepted() && announced.insert(d.object()).second) {
-            std::cout << "\r\033[K  found " << d.object() << " at " << e.location_name() << " after "
-                      << Fixed(e.elapsed_s(), 1) << " s\n";
+            std::cout << "\r\033[K  found " << d.object() << " at " << e.location_name()
+                      << " after " << Fixed(e.elapsed_s(), 1) << " s\n";
           }
         }
       }
@@ -118,9 +109,10 @@ int Watch(v1::SearchService::Stub& stub, const std::string& id, std::int64_t aft
   grpc::ClientContext get_ctx;
   if (auto s = stub.GetSearch(&get_ctx, get, &search); !s.ok()) return Fail(s, server);
   std::cout << "search " << search.id() << " " << v1::SearchState_Name(search.state()) << ": found "
-            << search.found_size() << " of " << search.targets_size() << " (" << Join(search.found())
-            << ") in " << Fixed(got_any ? last.elapsed_s() : 0, 1) << " s of robot time, "
-            << (got_any ? last.locations_done() : 0) << " location(s) searched";
+            << search.found_size() << " of " << search.targets_size() << " ("
+            << Join(search.found()) << ") in " << Fixed(got_any ? last.elapsed_s() : 0, 1)
+            << " s of robot time, " << (got_any ? last.locations_done() : 0)
+            << " location(s) searched";
   if (!search.message().empty()) std::cout << "; " << search.message();
   std::cout << "\n";
   return search.state() == v1::SUCCEEDED || search.state() == v1::EXHAUSTED ? 0 : 4;
@@ -152,7 +144,9 @@ void RegisterSearchCommands(CLI::App& app, std::function<std::shared_ptr<grpc::C
 
   CLI::App* start = search->add_subcommand("start", "Start a search on a robot");
   start->add_option("--map", args->map, "Map id or name")->capture_default_str();
-  start->add_option("--objects", args->objects, "Target objects, comma-separated")->required()->delimiter(',');
+  start->add_option("--objects", args->objects, "Target objects, comma-separated")
+      ->required()
+      ->delimiter(',');
   start->add_option("--robot", args->robot, "Robot id")->capture_default_str();
   start->add_option("--strategy", args->strategy, "step-by-step or precomputed-points")
       ->capture_default_str()
@@ -175,7 +169,8 @@ void RegisterSearchCommands(CLI::App& app, std::function<std::shared_ptr<grpc::C
       request.set_map(args->map);
       for (const auto& o : args->objects) request.add_targets(o);
       request.set_robot(args->robot);
-      request.set_strategy(args->strategy == "precomputed-points" ? v1::PRECOMPUTED_POINTS : v1::STEP_BY_STEP);
+      request.set_strategy(args->strategy == "precomputed-points" ? v1::PRECOMPUTED_POINTS
+                                                                  : v1::STEP_BY_STEP);
       const std::map<std::string, v1::CostFunction> costs = {
           {"normal", v1::NORMAL}, {"weighted", v1::WEIGHTED}, {"quadratic", v1::QUADRATIC}};
       request.set_cost_function(costs.at(args->cost));
@@ -188,14 +183,17 @@ void RegisterSearchCommands(CLI::App& app, std::function<std::shared_ptr<grpc::C
       request.set_stop_when_found(args->stop_when_found);
       auto stub = v1::SearchService::NewStub(channel());
       v1::Search s;
-      if (auto status = stub->StartSearch(ctx().get(), request, &s); !status.ok()) return Fail(status, server);
-      std::cout << "started " << s.id() << " on " << s.robot_id() << ": " << Join(s.targets()) << "\n";
+      if (auto status = stub->StartSearch(ctx().get(), request, &s); !status.ok())
+        return Fail(status, server);
+      std::cout << "started " << s.id() << " on " << s.robot_id() << ": " << Join(s.targets())
+                << "\n";
       if (!args->watch) return 0;
       return Watch(*stub, s.id(), 0, args->verbose, server);
     };
   });
 
-  CLI::App* watch = search->add_subcommand("watch", "Follow a search live (or replay a finished one)");
+  CLI::App* watch =
+      search->add_subcommand("watch", "Follow a search live (or replay a finished one)");
   watch->add_option("id", args->id, "Search id")->required();
   watch->add_option("--after", args->after, "Only events after this sequence number");
   watch->add_flag("-v,--verbose", args->verbose, "One line per event");
@@ -225,7 +223,8 @@ void RegisterSearchCommands(CLI::App& app, std::function<std::shared_ptr<grpc::C
       std::vector<v1::Search> all;
       do {
         v1::ListSearchesResponse response;
-        if (auto s = stub->ListSearches(ctx().get(), request, &response); !s.ok()) return Fail(s, server);
+        if (auto s = stub->ListSearches(ctx().get(), request, &response); !s.ok())
+          return Fail(s, server);
         all.insert(all.end(), response.searches().begin(), response.searches().end());
         request.set_page_token(response.next_page_token());
       } while (!request.page_token().empty());
@@ -242,7 +241,8 @@ void RegisterSearchCommands(CLI::App& app, std::function<std::shared_ptr<grpc::C
       v1::GetSearchRequest get;
       get.set_id(args->id);
       v1::Search s;
-      if (auto status = stub->GetSearch(ctx().get(), get, &s); !status.ok()) return Fail(status, server);
+      if (auto status = stub->GetSearch(ctx().get(), get, &s); !status.ok())
+        return Fail(status, server);
       PrintSearches({s});
       if (!s.message().empty()) std::cout << s.message() << "\n";
       std::cout << "\n";
@@ -258,8 +258,10 @@ void RegisterSearchCommands(CLI::App& app, std::function<std::shared_ptr<grpc::C
       request.set_id(args->id);
       v1::Search s;
       auto stub = v1::SearchService::NewStub(channel());
-      if (auto status = stub->CancelSearch(ctx().get(), request, &s); !status.ok()) return Fail(status, server);
-      std::cout << "cancel requested for " << s.id() << " (" << v1::SearchState_Name(s.state()) << ")\n";
+      if (auto status = stub->CancelSearch(ctx().get(), request, &s); !status.ok())
+        return Fail(status, server);
+      std::cout << "cancel requested for " << s.id() << " (" << v1::SearchState_Name(s.state())
+                << ")\n";
       return 0;
     };
   });
@@ -276,8 +278,8 @@ void RegisterSearchCommands(CLI::App& app, std::function<std::shared_ptr<grpc::C
       for (const auto& r : response.robots()) {
         t.AddRow({r.id(), r.adapter(), v1::RobotState_Name(r.state()),
                   r.current_search().empty() ? "-" : r.current_search(),
-                  r.has_pose() ? "(" + Fixed(r.pose().x(), 2) + ", " + Fixed(r.pose().y(), 2) + ", " +
-                                     Fixed(r.pose().yaw(), 2) + ")"
+                  r.has_pose() ? "(" + Fixed(r.pose().x(), 2) + ", " + Fixed(r.pose().y(), 2) +
+                                     ", " + Fixed(r.pose().yaw(), 2) + ")"
                                : "-"});
       }
       t.Print(std::cout);

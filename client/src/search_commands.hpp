@@ -1,11 +1,11 @@
 #pragma once
 // seekctl's search and robot commands.
 
-#include <memory>
-#include <string>
+#include <grpcpp/grpcpp.h>
 
 #include <CLI/CLI.hpp>
-#include <grpcpp/grpcpp.h>
+#include <memory>
+#include <string>
 
 namespace seekd::client {
 

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "errors.hpp"
 #include "plan_drawing.hpp"
 #include "search_commands.hpp"
 #include "seekd/v1/locations.grpc.pb.h"
@@ -20,40 +21,6 @@ namespace seekd::client {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string CodeName(grpc::StatusCode code) {
-  static const char* kNames[] = {"OK",
-                                 "CANCELLED",
-                                 "UNKNOWN",
-                                 "INVALID_ARGUMENT",
-                                 "DEADLINE_EXCEEDED",
-                                 "NOT_FOUND",
-                                 "ALREADY_EXISTS",
-                                 "PERMISSION_DENIED",
-                                 "RESOURCE_EXHAUSTED",
-                                 "FAILED_PRECONDITION",
-                                 "ABORTED",
-                                 "OUT_OF_RANGE",
-                                 "UNIMPLEMENTED",
-                                 "INTERNAL",
-                                 "UNAVAILABLE",
-                                 "DATA_LOSS",
-                                 "UNAUTHENTICATED"};
-  const int i = static_cast<int>(code);
-  return i >= 0 && i < 17 ? kNames[i] : "UNKNOWN";
-}
-
-// Prints the failure and returns the exit code: 1 for a server's refusal, 3 when unreachable.
-int Fail(const grpc::Status& status, const std::string& server) {
-  if (status.error_code() == grpc::StatusCode::UNAVAILABLE) {
-    std::cerr << "seekctl: cannot reach seekd at " << server << ": " << status.error_message()
-              << "\n";
-    return 3;
-  }
-  std::cerr << "seekctl: " << CodeName(status.error_code()) << ": " << status.error_message()
-            << "\n";
-  return 1;
-}
 
 bool ReadFile(const std::string& path, std::string* out) {
   std::ifstream in(path, std::ios::binary);
@@ -517,7 +484,8 @@ void Seekctl::Register(CLI::App& app) {
     };
   });
 
-  RegisterSearchCommands(app, [this] { return Channel(); }, server_, timeout_s_, command_);
+  RegisterSearchCommands(
+      app, [this] { return Channel(); }, server_, timeout_s_, command_);
 
   // ---- prior ----
   CLI::App* prior = app.add_subcommand("prior", "Object priors per location");

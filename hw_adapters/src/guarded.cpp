@@ -43,9 +43,8 @@ R RunGuarded(Deadline deadline, const char* what, F call) {
 }  // namespace
 
 Result<Pose2D> GuardedRobot::GetPose(Deadline deadline) {
-  return RunGuarded<Result<Pose2D>>(deadline, "GetPose", [inner = inner_, deadline] {
-    return inner->GetPose(deadline);
-  });
+  return RunGuarded<Result<Pose2D>>(
+      deadline, "GetPose", [inner = inner_, deadline] { return inner->GetPose(deadline); });
 }
 
 Status GuardedRobot::NavigateTo(const Pose2D& goal, Deadline deadline, std::stop_token stop) {
@@ -73,9 +72,9 @@ Status GuardedRobot::ApproachSurface(double distance_m, Deadline deadline) {
 }
 
 Result<bool> GuardedRobot::ObstructionAhead(double range_m, Deadline deadline) {
-  return RunGuarded<Result<bool>>(deadline, "ObstructionAhead", [inner = inner_, range_m, deadline] {
-    return inner->ObstructionAhead(range_m, deadline);
-  });
+  return RunGuarded<Result<bool>>(
+      deadline, "ObstructionAhead",
+      [inner = inner_, range_m, deadline] { return inner->ObstructionAhead(range_m, deadline); });
 }
 
 Status GuardedRobot::Stop() {
@@ -86,8 +85,9 @@ Status GuardedRobot::Stop() {
 Result<std::vector<Detection>> GuardedDetector::Detect(const std::vector<std::string>& targets,
                                                        double budget_s, Deadline deadline) {
   return RunGuarded<Result<std::vector<Detection>>>(
-      deadline, "Detect",
-      [inner = inner_, targets, budget_s, deadline] { return inner->Detect(targets, budget_s, deadline); });
+      deadline, "Detect", [inner = inner_, targets, budget_s, deadline] {
+        return inner->Detect(targets, budget_s, deadline);
+      });
 }
 
 }  // namespace seekd::hw

@@ -117,8 +117,8 @@ int MockDetector::looks() const {
   return looks_;
 }
 
-Result<std::vector<Detection>> MockDetector::Detect(const std::vector<std::string>& targets,
-                                                    double, Deadline deadline) {
+Result<std::vector<Detection>> MockDetector::Detect(const std::vector<std::string>& targets, double,
+                                                    Deadline deadline) {
   std::shared_ptr<MockRobot> robot;
   std::vector<Placed> placed;
   {
@@ -138,7 +138,8 @@ Result<std::vector<Detection>> MockDetector::Detect(const std::vector<std::strin
   if (!pose.ok()) return pose.status();
   for (const auto& p : placed) {
     const bool wanted = std::find(targets.begin(), targets.end(), p.object) != targets.end();
-    if (wanted && (pose->xy() - p.where).norm() <= p.radius_m) out.push_back({p.object, 0.9, p.where});
+    if (wanted && (pose->xy() - p.where).norm() <= p.radius_m)
+      out.push_back({p.object, 0.9, p.where});
   }
   return out;
 }

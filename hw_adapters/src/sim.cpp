@@ -133,7 +133,8 @@ Status SimRobot::NavigateTo(const Pose2D& goal, Deadline, std::stop_token stop) 
     const Eigen::Vector2d d = corners[i] - corners[i - 1];
     if (d.norm() < 1e-9) continue;
     const double heading = std::atan2(d.y(), d.x());
-    time += std::abs(Wrap(heading - yaw)) / options_.max_angular_rps + d.norm() / options_.max_linear_mps;
+    time += std::abs(Wrap(heading - yaw)) / options_.max_angular_rps +
+            d.norm() / options_.max_linear_mps;
     yaw = heading;
   }
   time += std::abs(Wrap(goal.yaw - yaw)) / options_.max_angular_rps;
@@ -141,19 +142,22 @@ Status SimRobot::NavigateTo(const Pose2D& goal, Deadline, std::stop_token stop) 
   // Noise: drift grows with the distance; a loss costs a recovery and leaves an offset.
   offset_ += Eigen::Vector2d(Normal(options_.drift_per_m * std::sqrt(*length)),
                              Normal(options_.drift_per_m * std::sqrt(*length)));
-  if (options_.noise && std::bernoulli_distribution(1 - std::exp(-options_.loss_per_m * *length))(rng_)) {
+  if (options_.noise &&
+      std::bernoulli_distribution(1 - std::exp(-options_.loss_per_m * *length))(rng_)) {
     ++stats_.localisation_losses;
     actions_.push_back("localisation lost");
     time += options_.recovery_s;
-    offset_ += Eigen::Vector2d(Normal(options_.recovery_offset_m), Normal(options_.recovery_offset_m));
+    offset_ +=
+        Eigen::Vector2d(Normal(options_.recovery_offset_m), Normal(options_.recovery_offset_m));
   }
   const Eigen::Vector2d arrived = goal.xy() + offset_;
   Spend(time);
   if (!FreeAt(arrived)) {
     // The goal shifted by the offset lies in an obstacle: the robot stops short.
     actions_.push_back("navigation aborted");
-    return Status(StatusCode::kAborted,
-                  Format("could not reach (%.2f, %.2f): the robot is mis-localised", goal.x, goal.y));
+    return Status(
+        StatusCode::kAborted,
+        Format("could not reach (%.2f, %.2f): the robot is mis-localised", goal.x, goal.y));
   }
   true_pose_ = {arrived.x(), arrived.y(), goal.yaw};
   return Status::Ok();
@@ -222,7 +226,8 @@ Result<bool> SimRobot::ObstructionAhead(double range_m, Deadline) {
 
 Status SimRobot::Stop() { return Status::Ok(); }
 
-Result<std::vector<Detection>> SimRobot::Look(const std::vector<std::string>& targets, double budget_s) {
+Result<std::vector<Detection>> SimRobot::Look(const std::vector<std::string>& targets,
+                                              double budget_s) {
   Pacer pace(*this);  // declared before the lock: pauses after it is released
   std::scoped_lock lock(mutex_);
   actions_.push_back("detect");
@@ -234,7 +239,8 @@ Result<std::vector<Detection>> SimRobot::Look(const std::vector<std::string>& ta
     const Eigen::Vector2d to = object.xy - eye;
     const double d = to.norm();
     if (d > options_.camera_range_m) continue;
-    if (std::abs(Wrap(std::atan2(to.y(), to.x()) - true_pose_.yaw)) > options_.camera_fov_rad / 2) continue;
+    if (std::abs(Wrap(std::atan2(to.y(), to.x()) - true_pose_.yaw)) > options_.camera_fov_rad / 2)
+      continue;
     // Walls block the view; furniture does not (the objects lie on it).
     bool blocked = false;
     const double step = obstacles_.info().resolution / 2;
@@ -242,21 +248,25 @@ Result<std::vector<Detection>> SimRobot::Look(const std::vector<std::string>& ta
       const Eigen::Vector2d p = eye + s * to / d;
       const auto c = obstacles_.CellAt(p);
       if (!c || !obstacles_.IsObstacle(*c)) continue;
-      const bool on_furniture = std::any_of(world_.furniture.begin(), world_.furniture.end(), [&](const auto& f) {
-        return maps::ContainsEvenOdd(f, p) || maps::PointPolygonDistance(f, p) < 2 * obstacles_.info().resolution;
-      });
+      const bool on_furniture =
+          std::any_of(world_.furniture.begin(), world_.furniture.end(), [&](const auto& f) {
+            return maps::ContainsEvenOdd(f, p) ||
+                   maps::PointPolygonDistance(f, p) < 2 * obstacles_.info().resolution;
+          });
       blocked = !on_furniture;
     }
     if (blocked) continue;
     if (options_.noise && !std::bernoulli_distribution(options_.detect_probability)(rng_)) continue;
-    out.push_back({object.name, options_.noise ? std::uniform_real_distribution<double>(0.7, 0.98)(rng_) : 0.9,
+    out.push_back({object.name,
+                   options_.noise ? std::uniform_real_distribution<double>(0.7, 0.98)(rng_) : 0.9,
                    object.xy + Eigen::Vector2d(Normal(0.03), Normal(0.03))});
   }
   if (options_.noise && !targets.empty() &&
       std::bernoulli_distribution(options_.false_alarm_rate)(rng_)) {
     const std::string& ghost = targets[rng_() % targets.size()];
-    out.push_back({ghost, std::uniform_real_distribution<double>(0.3, 0.5)(rng_),
-                   eye + 1.0 * Eigen::Vector2d(std::cos(true_pose_.yaw), std::sin(true_pose_.yaw))});
+    out.push_back(
+        {ghost, std::uniform_real_distribution<double>(0.3, 0.5)(rng_),
+         eye + 1.0 * Eigen::Vector2d(std::cos(true_pose_.yaw), std::sin(true_pose_.yaw))});
   }
   Spend(out.empty() ? budget_s : std::min(budget_s, options_.detect_time_s));
   return out;

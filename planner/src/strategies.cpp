@@ -79,12 +79,16 @@ StrategyReport SearchStepByStep(StrategyContext& ctx, const StrategyOptions& opt
       report.status = pose.status();
       return report;
     }
-    if (stops >= options.min_stops_for_lap && (pose->xy() - start->xy()).norm() <= options.lap_radius_m) {
-      report.ended_because = "lap done: within " + std::to_string(options.lap_radius_m).substr(0, 4) +
+    if (stops >= options.min_stops_for_lap &&
+        (pose->xy() - start->xy()).norm() <= options.lap_radius_m) {
+      report.ended_because = "lap done: within " +
+                             std::to_string(options.lap_radius_m).substr(0, 4) +
                              " m of the start after " + std::to_string(stops) + " stops";
       return report;
     }
-    if (Status s = ctx.robot.Rotate(direction * options.turn_rad, ctx.deadline(options.turn_rad / 0.3)); !s.ok()) {
+    if (Status s =
+            ctx.robot.Rotate(direction * options.turn_rad, ctx.deadline(options.turn_rad / 0.3));
+        !s.ok()) {
       report.status = s;
       return report;
     }
@@ -95,7 +99,8 @@ StrategyReport SearchStepByStep(StrategyContext& ctx, const StrategyOptions& opt
     }
     bool obstructed = *blocked;
     if (!obstructed) {
-      const Status drive = ctx.robot.DriveStraight(options.step_m, ctx.deadline(options.step_m / 0.1));
+      const Status drive =
+          ctx.robot.DriveStraight(options.step_m, ctx.deadline(options.step_m / 0.1));
       if (Fatal(drive)) {
         report.status = drive;
         return report;
@@ -104,7 +109,8 @@ StrategyReport SearchStepByStep(StrategyContext& ctx, const StrategyOptions& opt
     }
     if (!obstructed) continue;
     auto here = ctx.robot.GetPose(ctx.deadline(0));
-    ctx.emit({StrategyEvent::Kind::kObstructed, here.ok() ? *here : *start, {}, "obstruction ahead"});
+    ctx.emit(
+        {StrategyEvent::Kind::kObstructed, here.ok() ? *here : *start, {}, "obstruction ahead"});
     if (returns == 1) {
       report.ended_because = "sent to the start a second time";
       return report;
@@ -118,7 +124,8 @@ StrategyReport SearchStepByStep(StrategyContext& ctx, const StrategyOptions& opt
     ++returns;
     direction = +1;  // go round the other way
     stops = 0;       // the position counter is reset on return
-    ctx.emit({StrategyEvent::Kind::kReturnedToStart, *start, {}, "back at the start, turning left now"});
+    ctx.emit(
+        {StrategyEvent::Kind::kReturnedToStart, *start, {}, "back at the start, turning left now"});
   }
   report.ended_because = "stop limit reached";
   return report;
@@ -130,8 +137,11 @@ StrategyReport SearchPrecomputedPoints(StrategyContext& ctx, const StrategyOptio
   maps::ViewpointOptions band = options.points_band;
   band.candidates = options.precomputed_points;
   auto points = maps::GenerateViewpoints(ctx.polygon, ctx.costmap, -1, band, ctx.rng);
-  auto angle = [&](const Eigen::Vector2d& p) { return std::atan2(p.y() - centre.y(), p.x() - centre.x()); };
-  std::sort(points.begin(), points.end(), [&](const auto& a, const auto& b) { return angle(a) < angle(b); });
+  auto angle = [&](const Eigen::Vector2d& p) {
+    return std::atan2(p.y() - centre.y(), p.x() - centre.x());
+  };
+  std::sort(points.begin(), points.end(),
+            [&](const auto& a, const auto& b) { return angle(a) < angle(b); });
   // Start the tour at the point nearest the robot.
   auto pose = ctx.robot.GetPose(ctx.deadline(0));
   if (!pose.ok()) {
@@ -139,9 +149,10 @@ StrategyReport SearchPrecomputedPoints(StrategyContext& ctx, const StrategyOptio
     return report;
   }
   if (!points.empty()) {
-    const auto nearest = std::min_element(points.begin(), points.end(), [&](const auto& a, const auto& b) {
-      return (a - pose->xy()).norm() < (b - pose->xy()).norm();
-    });
+    const auto nearest =
+        std::min_element(points.begin(), points.end(), [&](const auto& a, const auto& b) {
+          return (a - pose->xy()).norm() < (b - pose->xy()).norm();
+        });
     std::rotate(points.begin(), nearest, points.end());
   }
   for (const auto& p : points) {
@@ -175,7 +186,8 @@ StrategyReport SearchPrecomputedPoints(StrategyContext& ctx, const StrategyOptio
   return report;
 }
 
-StrategyReport SearchLocation(Strategy strategy, StrategyContext& ctx, const StrategyOptions& options) {
+StrategyReport SearchLocation(Strategy strategy, StrategyContext& ctx,
+                              const StrategyOptions& options) {
   return strategy == Strategy::kStepByStep ? SearchStepByStep(ctx, options)
                                            : SearchPrecomputedPoints(ctx, options);
 }

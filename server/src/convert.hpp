@@ -4,17 +4,17 @@
 
 #include <optional>
 
+#include "executor.hpp"
 #include "seekd/core/status.hpp"
 #include "seekd/server/planning.hpp"
+#include "seekd/server/robots.hpp"
 #include "seekd/storage/records.hpp"
+#include "seekd/storage/search_repository.hpp"
 #include "seekd/v1/locations.pb.h"
 #include "seekd/v1/maps.pb.h"
 #include "seekd/v1/objects.pb.h"
-#include "seekd/v1/search.pb.h"
 #include "seekd/v1/robots.pb.h"
-#include "seekd/server/robots.hpp"
-#include "seekd/storage/search_repository.hpp"
-#include "executor.hpp"
+#include "seekd/v1/search.pb.h"
 
 namespace seekd::server {
 

@@ -2,17 +2,19 @@
 
 #include <google/protobuf/util/json_util.h>
 #include <google/protobuf/util/time_util.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "seekd/storage/repositories.hpp"
 
 namespace seekd::server {
 namespace {
 
+// storage::SearchState and v1::SearchState list the states in the same order; the proto's 0 is
+// UNSPECIFIED.
 v1::SearchState StateToProto(storage::SearchState s) {
   return static_cast<v1::SearchState>(static_cast<int>(s) + 1);
 }
@@ -71,8 +73,8 @@ Result<std::vector<v1::SearchEvent>> EventLog::After(const std::string& search_i
   for (const auto& r : *records) {
     v1::SearchEvent e;
     if (!google::protobuf::util::JsonStringToMessage(r.payload_json, &e).ok()) {
-      return Status(StatusCode::kDataLoss, "event " + std::to_string(r.sequence) + " of " +
-                                               search_id + " does not parse");
+      return Status(StatusCode::kDataLoss,
+                    "event " + std::to_string(r.sequence) + " of " + search_id + " does not parse");
     }
     e.set_search_id(search_id);
     e.set_sequence(r.sequence);
@@ -106,37 +108,37 @@ Result<storage::SearchRecord> SearchExecutor::Start(const StartRequest& request)
   if (request.robot.empty()) return Status::InvalidArgument("robot must name a robot");
   auto map = storage::MapRepository(db_).Get(request.plan.map);
   if (!map.ok()) return map.status();
-  std::vector<std::string> targets;
-  for (const auto& t : request.plan.targets) {
-    auto object = storage::ObjectRepository(db_).Get(t);
-    if (!object.ok()) return Status::InvalidArgument("unknown target object '" + t + "'");
-    if (std::find(targets.begin(), targets.end(), object->name) != targets.end()) {
-      return Status::InvalidArgument("target '" + object->name + "' is named twice");
-    }
-    targets.push_back(object->name);
-  }
+  auto resolved_targets = ResolveTargets(db_, request.plan.targets);
+  if (!resolved_targets.ok()) return resolved_targets.status();
+  const std::vector<std::string>& targets = *resolved_targets;
   if (request.has_start && !map->info.Contains(request.plan.start)) {
     return Status::InvalidArgument("start lies outside map '" + map->name + "'");
   }
-  // Check the robot first (unknown, busy) so that a refused start stores nothing.
+  // Starts are serialised here, and a robot is only freed (never taken) elsewhere, so checking
+  // it under the lock makes a refused start store nothing.
+  std::scoped_lock lock(mutex_);
+  if (shut_down_) return Status::Unavailable("the server is shutting down");
   {
     auto robot = robots_.Get(request.robot);
     if (!robot.ok()) return robot.status();
     if (!robot->current_search.empty()) {
       return Status::FailedPrecondition("robot '" + request.robot + "' is busy with " +
-                                        robot->current_search + "; cancel it or wait for it to end");
+                                        robot->current_search +
+                                        "; cancel it or wait for it to end");
     }
   }
-  std::scoped_lock lock(mutex_);
-  if (shut_down_) return Status::Unavailable("the server is shutting down");
   Reap();
-  nlohmann::json params = {{"distance", request.plan.distance == DistanceKind::kPath ? "path" : "euclidean"},
-                           {"stop_when_found", request.stop_when_found},
-                           {"seed", request.plan.seed}};
+  nlohmann::json params = {
+      {"distance", request.plan.distance == DistanceKind::kPath ? "path" : "euclidean"},
+      {"stop_when_found", request.stop_when_found},
+      {"seed", request.plan.seed}};
   if (request.has_start) params["start"] = {request.plan.start.x(), request.plan.start.y()};
-  storage::NewSearch record{map->id, request.robot, targets,
+  storage::NewSearch record{map->id,
+                            request.robot,
+                            targets,
                             std::string(planner::ToString(request.strategy)),
-                            std::string(planner::ToString(request.plan.cost)), params.dump()};
+                            std::string(planner::ToString(request.plan.cost)),
+                            params.dump()};
   auto search = storage::SearchRepository(db_).Create(record);
   if (!search.ok()) return search.status();
   auto robot = robots_.Acquire(request.robot, map->id, search->id);
@@ -150,12 +152,11 @@ Result<storage::SearchRecord> SearchExecutor::Start(const StartRequest& request)
   resolved.plan.targets = targets;
   auto running = std::make_unique<Running>();
   Running* raw = running.get();
-  running->thread = std::jthread([this, id = search->id, resolved, active = *robot, raw](std::stop_token st) {
-    Run(st, id, resolved, active, raw);
-  });
+  running->thread = std::jthread([this, id = search->id, resolved, active = *robot,
+                                  raw](std::stop_token st) { Run(st, id, resolved, active, raw); });
   running_[search->id] = std::move(running);
-  spdlog::info("search {}: started on robot {} for {} on map {} ({}, {})", search->id, request.robot,
-               fmt::join(targets, ","), map->id, planner::ToString(request.strategy),
+  spdlog::info("search {}: started on robot {} for {} on map {} ({}, {})", search->id,
+               request.robot, fmt::join(targets, ","), map->id, planner::ToString(request.strategy),
                planner::ToString(request.plan.cost));
   return search;
 }
@@ -193,8 +194,8 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
   hw::Pose2D pose;
   auto deadline = [&](double expected_s) {
     return std::chrono::steady_clock::now() +
-           std::chrono::milliseconds(
-               static_cast<long>((robot.call_timeout_s + robot.wall_per_robot_s * expected_s) * 1000));
+           std::chrono::milliseconds(static_cast<long>(
+               (robot.call_timeout_s + robot.wall_per_robot_s * expected_s) * 1000));
   };
   auto event = [&](v1::SearchEvent::Kind kind) {
     v1::SearchEvent e;
@@ -208,16 +209,19 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
   };
   auto emit = [&](v1::SearchEvent e) {
     auto seq = log_.Append(id, std::move(e));
-    if (!seq.ok()) spdlog::error("search {}: cannot store an event: {}", id, seq.status().message());
+    if (!seq.ok())
+      spdlog::error("search {}: cannot store an event: {}", id, seq.status().message());
   };
   auto set_state = [&](storage::SearchState state, const std::string& message) {
     std::vector<std::string> found_list(found.begin(), found.end());
-    v1::SearchEvent e = event(storage::IsFinal(state) ? v1::SearchEvent::FINISHED : v1::SearchEvent::STATE_CHANGED);
+    v1::SearchEvent e =
+        event(storage::IsFinal(state) ? v1::SearchEvent::FINISHED : v1::SearchEvent::STATE_CHANGED);
     e.set_state(StateToProto(state));
     e.set_message(message);
     auto seq = log_.AppendWithState(id, std::move(e), state, found_list, message);
     if (!seq.ok()) {
-      spdlog::error("search {}: cannot store state {}: {}", id, storage::ToString(state), seq.status().message());
+      spdlog::error("search {}: cannot store state {}: {}", id, storage::ToString(state),
+                    seq.status().message());
     }
   };
   auto refresh_pose = [&] {
@@ -232,7 +236,8 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
     running->done = true;
   };
   auto stopped_state = [&] {
-    return running->interrupted ? storage::SearchState::kInterrupted : storage::SearchState::kCancelled;
+    return running->interrupted ? storage::SearchState::kInterrupted
+                                : storage::SearchState::kCancelled;
   };
 
   set_state(storage::SearchState::kPlanning, "");
@@ -264,19 +269,22 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
 
   while (!plan->plan.steps.empty()) {
     if (stop.stop_requested()) {
-      finish(stopped_state(), "stopped before " + plan->locations[plan->plan.steps[0].location].spec.name);
+      finish(stopped_state(),
+             "stopped before " + plan->locations[plan->plan.steps[0].location].spec.name);
       return;
     }
     const planner::PlanStep& step = plan->plan.steps.front();
     const storage::LocationRecord& location = plan->locations[step.location];
     request.plan.exclude_location_ids.insert(location.id);
     const Eigen::Vector2d centre = maps::Centroid(location.spec.polygon);
-    const hw::Pose2D goal{step.viewpoint.x(), step.viewpoint.y(),
-                          std::atan2(centre.y() - step.viewpoint.y(), centre.x() - step.viewpoint.x())};
+    const hw::Pose2D goal{
+        step.viewpoint.x(), step.viewpoint.y(),
+        std::atan2(centre.y() - step.viewpoint.y(), centre.x() - step.viewpoint.x())};
     v1::SearchEvent nav = event(v1::SearchEvent::NAVIGATING);
     nav.set_location_id(location.id);
     nav.set_location_name(location.spec.name);
-    nav.set_message("to (" + std::to_string(goal.x).substr(0, 5) + ", " + std::to_string(goal.y).substr(0, 5) + ")");
+    nav.set_message("to (" + std::to_string(goal.x).substr(0, 5) + ", " +
+                    std::to_string(goal.y).substr(0, 5) + ")");
     emit(std::move(nav));
     const Status reached = robot.robot->NavigateTo(goal, deadline(step.distance_m / 0.05), stop);
     refresh_pose();
@@ -291,63 +299,73 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
       skipped.set_location_name(location.spec.name);
       skipped.set_message(reached.ToString());
       emit(std::move(skipped));
-      spdlog::warn("search {}: viewpoint of {} skipped: {}", id, location.spec.name, reached.ToString());
+      spdlog::warn("search {}: viewpoint of {} skipped: {}", id, location.spec.name,
+                   reached.ToString());
       ended = "viewpoint not reached";
     } else {
       v1::SearchEvent arrived = event(v1::SearchEvent::ARRIVED);
       arrived.set_location_id(location.id);
       arrived.set_location_name(location.spec.name);
       emit(std::move(arrived));
-      planner::StrategyContext ctx{location.spec.name, location.spec.polygon, request.plan.targets,
-                                   *robot.robot, *robot.detector, *plan->costmap, rng, stop, deadline,
-                                   [&](const planner::StrategyEvent& se) {
-                                     pose = se.pose;
-                                     bool newly_found = false;
-                                     v1::SearchEvent e;
-                                     switch (se.kind) {
-                                       case planner::StrategyEvent::Kind::kLooked: {
-                                         e = event(se.detections.empty() ? v1::SearchEvent::LOOKED
-                                                                         : v1::SearchEvent::DETECTION);
-                                         for (const auto& d : se.detections) {
-                                           auto* out = e.add_detections();
-                                           out->set_object(d.object);
-                                           out->set_confidence(d.confidence);
-                                           out->mutable_position()->set_x(d.position.x());
-                                           out->mutable_position()->set_y(d.position.y());
-                                           out->set_accepted(d.confidence >= request.min_confidence);
-                                           if (out->accepted() && !found.count(d.object)) {
-                                             found.insert(d.object);
-                                             newly_found = true;
-                                             spdlog::info("search {}: found {} at {} (confidence {:.2f})", id,
-                                                          d.object, location.spec.name, d.confidence);
-                                           }
-                                         }
-                                         e.clear_found();
-                                         for (const auto& f : found) e.add_found(f);
-                                         break;
-                                       }
-                                       case planner::StrategyEvent::Kind::kPointSkipped:
-                                         e = event(v1::SearchEvent::VIEWPOINT_SKIPPED);
-                                         break;
-                                       default:
-                                         e = event(v1::SearchEvent::NOTE);
-                                         break;
-                                     }
-                                     e.set_location_id(location.id);
-                                     e.set_location_name(location.spec.name);
-                                     if (!se.message.empty()) e.set_message(se.message);
-                                     if (newly_found) {
-                                       // The search's found list changes with the event that says so.
-                                       auto seq = log_.AppendWithState(
-                                           id, std::move(e), storage::SearchState::kRunning,
-                                           std::vector<std::string>(found.begin(), found.end()), "");
-                                       if (!seq.ok()) spdlog::error("search {}: cannot store a detection: {}", id,
-                                                                    seq.status().message());
-                                     } else {
-                                       emit(std::move(e));
-                                     }
-                                   },
-                                   [&] { return request.stop_when_found && all_found(); }};
+      planner::StrategyContext ctx{
+          location.spec.name,
+          location.spec.polygon,
+          request.plan.targets,
+          *robot.robot,
+          *robot.detector,
+          *plan->costmap,
+          rng,
+          stop,
+          deadline,
+          [&](const planner::StrategyEvent& se) {
+            pose = se.pose;
+            bool newly_found = false;
+            v1::SearchEvent e;
+            switch (se.kind) {
+              case planner::StrategyEvent::Kind::kLooked: {
+                e = event(se.detections.empty() ? v1::SearchEvent::LOOKED
+                                                : v1::SearchEvent::DETECTION);
+                for (const auto& d : se.detections) {
+                  auto* out = e.add_detections();
+                  out->set_object(d.object);
+                  out->set_confidence(d.confidence);
+                  out->mutable_position()->set_x(d.position.x());
+                  out->mutable_position()->set_y(d.position.y());
+                  out->set_accepted(d.confidence >= request.min_confidence);
+                  if (out->accepted() && !found.count(d.object)) {
+                    found.insert(d.object);
+                    newly_found = true;
+                    spdlog::info("search {}: found {} at {} (confidence {:.2f})", id, d.object,
+                                 location.spec.name, d.confidence);
+                  }
+                }
+                e.clear_found();
+                for (const auto& f : found) e.add_found(f);
+                break;
+              }
+              case planner::StrategyEvent::Kind::kPointSkipped:
+                e = event(v1::SearchEvent::VIEWPOINT_SKIPPED);
+                break;
+              default:
+                e = event(v1::SearchEvent::NOTE);
+                break;
+            }
+            e.set_location_id(location.id);
+            e.set_location_name(location.spec.name);
+            if (!se.message.empty()) e.set_message(se.message);
+            if (newly_found) {
+              // The search's found list changes with the event that says so.
+              auto seq =
+                  log_.AppendWithState(id, std::move(e), storage::SearchState::kRunning,
+                                       std::vector<std::string>(found.begin(), found.end()), "");
+              if (!seq.ok())
+                spdlog::error("search {}: cannot store a detection: {}", id,
+                              seq.status().message());
+            } else {
+              emit(std::move(e));
+            }
+          },
+          [&] { return request.stop_when_found && all_found(); }};
       const planner::StrategyReport report =
           planner::SearchLocation(request.strategy, ctx, request.strategy_options);
       refresh_pose();
@@ -358,7 +376,8 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
       }
       if (!report.status.ok()) {
         ended = "step failed: " + report.status.ToString();
-        spdlog::warn("search {}: searching {} failed: {}", id, location.spec.name, report.status.ToString());
+        spdlog::warn("search {}: searching {} failed: {}", id, location.spec.name,
+                     report.status.ToString());
       }
     }
     ++done;
@@ -388,9 +407,9 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
   if (all_found()) {
     finish(storage::SearchState::kSucceeded, "found every target");
   } else {
-    finish(storage::SearchState::kExhausted,
-           "searched every location; found " + std::to_string(found.size()) + " of " +
-               std::to_string(request.plan.targets.size()));
+    finish(storage::SearchState::kExhausted, "searched every location; found " +
+                                                 std::to_string(found.size()) + " of " +
+                                                 std::to_string(request.plan.targets.size()));
   }
 }
 

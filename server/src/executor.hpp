@@ -30,7 +30,8 @@ class EventLog {
   [[nodiscard]] Result<std::int64_t> Append(const std::string& search_id, v1::SearchEvent event);
   // Stores a state change and the event announcing it in one transaction, then wakes watchers.
   [[nodiscard]] Result<std::int64_t> AppendWithState(const std::string& search_id,
-                                                     v1::SearchEvent event, storage::SearchState state,
+                                                     v1::SearchEvent event,
+                                                     storage::SearchState state,
                                                      const std::vector<std::string>& found,
                                                      const std::string& message);
   // Stored events after `after`, at most `limit`.
@@ -62,7 +63,8 @@ struct StartRequest {
 
 class SearchExecutor {
  public:
-  SearchExecutor(storage::Database& db, CostmapCache& costmaps, RobotRegistry& robots, EventLog& log)
+  SearchExecutor(storage::Database& db, CostmapCache& costmaps, RobotRegistry& robots,
+                 EventLog& log)
       : db_(db), costmaps_(costmaps), robots_(robots), log_(log) {}
   ~SearchExecutor() { Shutdown(); }
 

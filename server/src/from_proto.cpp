@@ -133,9 +133,14 @@ Result<StartRequest> FromProto(const v1::StartSearchRequest& in) {
   r.robot = in.robot();
   switch (in.strategy()) {
     case v1::STRATEGY_UNSPECIFIED:
-    case v1::STEP_BY_STEP: r.strategy = planner::Strategy::kStepByStep; break;
-    case v1::PRECOMPUTED_POINTS: r.strategy = planner::Strategy::kPrecomputedPoints; break;
-    default: return Status::InvalidArgument("strategy must be STEP_BY_STEP or PRECOMPUTED_POINTS");
+    case v1::STEP_BY_STEP:
+      r.strategy = planner::Strategy::kStepByStep;
+      break;
+    case v1::PRECOMPUTED_POINTS:
+      r.strategy = planner::Strategy::kPrecomputedPoints;
+      break;
+    default:
+      return Status::InvalidArgument("strategy must be STEP_BY_STEP or PRECOMPUTED_POINTS");
   }
   r.stop_when_found = in.stop_when_found();
   return r;

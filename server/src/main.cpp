@@ -20,7 +20,8 @@ int main(int argc, char** argv) {
                  "Address to serve gRPC on, host:port (default 127.0.0.1:50051; "
                  "port 0 picks a free port)");
   app.add_option("--db", db, "SQLite database file (default var/seekd.db)");
-  app.add_option("--config", config_path, "YAML configuration file (keys: listen, db, log_level, robots)");
+  app.add_option("--config", config_path,
+                 "YAML configuration file (keys: listen, db, log_level, robots)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error (default info)");
   CLI11_PARSE(app, argc, argv);
 

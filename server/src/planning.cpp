@@ -86,6 +86,24 @@ Status ValidatePlanRequest(const PlanRequest& r) {
   return Status::Ok();
 }
 
+Result<std::vector<std::string>> ResolveTargets(storage::Database& db,
+                                                const std::vector<std::string>& targets) {
+  storage::ObjectRepository objects(db);
+  std::vector<std::string> names;
+  for (const auto& t : targets) {
+    auto object = objects.Get(t);
+    if (!object.ok()) {
+      return Status::InvalidArgument("unknown target object '" + t +
+                                     "' (seekctl object list shows the known ones)");
+    }
+    if (std::find(names.begin(), names.end(), object->name) != names.end()) {
+      return Status::InvalidArgument("target '" + object->name + "' is named twice");
+    }
+    names.push_back(object->name);
+  }
+  return names;
+}
+
 Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
                              const PlanRequest& request) {
   SEEKD_RETURN_IF_ERROR(ValidatePlanRequest(request));
@@ -95,19 +113,9 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
   if (!map.ok()) return map.status();
   out.map = *map;
 
-  storage::ObjectRepository objects(db);
-  std::set<std::string> seen;
-  for (const auto& t : request.targets) {
-    auto object = objects.Get(t);
-    if (!object.ok()) {
-      return Status::InvalidArgument("unknown target object '" + t +
-                                     "' (seekctl object list shows the known ones)");
-    }
-    if (!seen.insert(object->name).second) {
-      return Status::InvalidArgument("target '" + object->name + "' is named twice");
-    }
-    out.targets.push_back(object->name);
-  }
+  auto targets = ResolveTargets(db, request.targets);
+  if (!targets.ok()) return targets.status();
+  out.targets = std::move(targets).value();
 
   if (!map->info.Contains(request.start)) {
     return Status::InvalidArgument("start " + Fmt(request.start) + " lies outside map '" +
@@ -131,7 +139,8 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
     return Status::FailedPrecondition("map '" + map->name + "' has no locations to search");
   }
   for (auto& location : *locations) {
-    if (!request.exclude_location_ids.count(location.id)) out.locations.push_back(std::move(location));
+    if (!request.exclude_location_ids.count(location.id))
+      out.locations.push_back(std::move(location));
   }
   out.costmap = costmap;
 

@@ -1,8 +1,8 @@
 #include "seekd/server/robots.hpp"
 
-#include <cmath>
-
 #include <spdlog/spdlog.h>
+
+#include <cmath>
 
 #include "seekd/core/names.hpp"
 #include "seekd/hw/guarded.hpp"
@@ -35,7 +35,8 @@ Result<std::vector<RobotConfig>> ParseRobots(const YAML::Node& robots) {
     const YAML::Node r = robots[i];
     RobotConfig c;
     if (!r.IsMap() || !r["id"] || !r["adapter"]) {
-      return Status::InvalidArgument("robots[" + std::to_string(i) + "] needs an id and an adapter");
+      return Status::InvalidArgument("robots[" + std::to_string(i) +
+                                     "] needs an id and an adapter");
     }
     c.id = r["id"].as<std::string>();
     const std::string where = "robot '" + c.id + "'";
@@ -59,38 +60,53 @@ Result<std::vector<RobotConfig>> ParseRobots(const YAML::Node& robots) {
         return Status::Ok();
       };
       if (key == "id" || key == "adapter") continue;
-      if (key == "noise") c.sim.noise = v.as<bool>(false);
-      else if (key == "seed") c.sim.seed = v.as<std::uint64_t>(1);
-      else if (key == "time_scale") SEEKD_RETURN_IF_ERROR(set(c.sim.time_scale, 0, 1e6));
-      else if (key == "max_linear_mps") SEEKD_RETURN_IF_ERROR(set(c.sim.max_linear_mps, 0.01, 5));
-      else if (key == "max_angular_rps") SEEKD_RETURN_IF_ERROR(set(c.sim.max_angular_rps, 0.01, 10));
-      else if (key == "robot_radius_m") SEEKD_RETURN_IF_ERROR(set(c.sim.robot_radius_m, 0.05, 2));
-      else if (key == "camera_range_m") SEEKD_RETURN_IF_ERROR(set(c.sim.camera_range_m, 0.1, 20));
+      if (key == "noise")
+        c.sim.noise = v.as<bool>(false);
+      else if (key == "seed")
+        c.sim.seed = v.as<std::uint64_t>(1);
+      else if (key == "time_scale")
+        SEEKD_RETURN_IF_ERROR(set(c.sim.time_scale, 0, 1e6));
+      else if (key == "max_linear_mps")
+        SEEKD_RETURN_IF_ERROR(set(c.sim.max_linear_mps, 0.01, 5));
+      else if (key == "max_angular_rps")
+        SEEKD_RETURN_IF_ERROR(set(c.sim.max_angular_rps, 0.01, 10));
+      else if (key == "robot_radius_m")
+        SEEKD_RETURN_IF_ERROR(set(c.sim.robot_radius_m, 0.05, 2));
+      else if (key == "camera_range_m")
+        SEEKD_RETURN_IF_ERROR(set(c.sim.camera_range_m, 0.1, 20));
       else if (key == "camera_fov_deg") {
         double deg = 60;
         SEEKD_RETURN_IF_ERROR(set(deg, 1, 360));
         c.sim.camera_fov_rad = deg * M_PI / 180;
-      } else if (key == "detect_probability") SEEKD_RETURN_IF_ERROR(set(c.sim.detect_probability, 0, 1));
-      else if (key == "false_alarm_rate") SEEKD_RETURN_IF_ERROR(set(c.sim.false_alarm_rate, 0, 1));
-      else if (key == "loss_per_m") SEEKD_RETURN_IF_ERROR(set(c.sim.loss_per_m, 0, 1));
-      else if (key == "drift_per_m") SEEKD_RETURN_IF_ERROR(set(c.sim.drift_per_m, 0, 1));
-      else if (key == "recovery_s") SEEKD_RETURN_IF_ERROR(set(c.sim.recovery_s, 0, 600));
-      else if (key == "call_timeout_s") SEEKD_RETURN_IF_ERROR(set(c.call_timeout_s, 0.01, 3600));
+      } else if (key == "detect_probability")
+        SEEKD_RETURN_IF_ERROR(set(c.sim.detect_probability, 0, 1));
+      else if (key == "false_alarm_rate")
+        SEEKD_RETURN_IF_ERROR(set(c.sim.false_alarm_rate, 0, 1));
+      else if (key == "loss_per_m")
+        SEEKD_RETURN_IF_ERROR(set(c.sim.loss_per_m, 0, 1));
+      else if (key == "drift_per_m")
+        SEEKD_RETURN_IF_ERROR(set(c.sim.drift_per_m, 0, 1));
+      else if (key == "recovery_s")
+        SEEKD_RETURN_IF_ERROR(set(c.sim.recovery_s, 0, 600));
+      else if (key == "call_timeout_s")
+        SEEKD_RETURN_IF_ERROR(set(c.call_timeout_s, 0.01, 3600));
       else if (key == "start") {
-        if (!v.IsSequence() || v.size() < 2) return Status::InvalidArgument(field + " must be [x, y, yaw]");
+        if (!v.IsSequence() || v.size() < 2)
+          return Status::InvalidArgument(field + " must be [x, y, yaw]");
         hw::Pose2D p;
         p.x = v[0].as<double>();
         p.y = v[1].as<double>();
         p.yaw = v.size() > 2 ? v[2].as<double>() : 0.0;
         c.start = p;
       } else if (key == "objects") {
-        if (!v.IsSequence()) return Status::InvalidArgument(field + " must be a list of {object, xy}");
+        if (!v.IsSequence())
+          return Status::InvalidArgument(field + " must be a list of {object, xy}");
         for (const auto& o : v) {
           if (!o["object"] || !o["xy"] || !o["xy"].IsSequence() || o["xy"].size() != 2) {
             return Status::InvalidArgument(field + " entries need object and xy: [x, y]");
           }
-          c.objects.push_back({o["object"].as<std::string>(),
-                               {o["xy"][0].as<double>(), o["xy"][1].as<double>()}});
+          c.objects.push_back(
+              {o["object"].as<std::string>(), {o["xy"][0].as<double>(), o["xy"][1].as<double>()}});
         }
       } else {
         return Status::InvalidArgument(where + ": unknown key '" + key + "'");
@@ -120,9 +136,13 @@ Status RobotRegistry::AddReady(const std::string& id, const std::string& adapter
   if (robots_.count(id)) return Status::InvalidArgument("robot '" + id + "' exists");
   Entry e;
   e.adapter = adapter;
-  e.active = {id, std::make_shared<hw::GuardedRobot>(std::move(robot)),
-              std::make_shared<hw::GuardedDetector>(std::move(detector)), std::move(clock),
-              call_timeout_s, wall_per_robot_s, nullptr};
+  e.active = {id,
+              std::make_shared<hw::GuardedRobot>(std::move(robot)),
+              std::make_shared<hw::GuardedDetector>(std::move(detector)),
+              std::move(clock),
+              call_timeout_s,
+              wall_per_robot_s,
+              nullptr};
   robots_[id] = std::move(e);
   return Status::Ok();
 }
@@ -153,7 +173,8 @@ Result<ActiveRobot> RobotRegistry::Acquire(const std::string& robot_id, const st
     const hw::Pose2D start = e.config->start.value_or(hw::Pose2D{});
     auto sim = std::make_shared<hw::SimRobot>(std::move(world), e.config->sim, start, clock);
     e.active.robot = std::make_shared<hw::GuardedRobot>(sim);
-    e.active.detector = std::make_shared<hw::GuardedDetector>(std::make_shared<hw::SimDetector>(sim));
+    e.active.detector =
+        std::make_shared<hw::GuardedDetector>(std::make_shared<hw::SimDetector>(sim));
     e.active.clock = clock;
     e.active.sim = sim;
     e.active.wall_per_robot_s = e.config->sim.time_scale > 0 ? 2.0 / e.config->sim.time_scale : 0.0;

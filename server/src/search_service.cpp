@@ -30,7 +30,8 @@ grpc::Status SearchServiceImpl::PlanSearch(grpc::ServerContext*,
 
 namespace seekd::server {
 
-grpc::Status SearchServiceImpl::StartSearch(grpc::ServerContext*, const v1::StartSearchRequest* request,
+grpc::Status SearchServiceImpl::StartSearch(grpc::ServerContext*,
+                                            const v1::StartSearchRequest* request,
                                             v1::Search* response) {
   auto start = FromProto(*request);
   if (!start.ok()) return ToGrpc(start.status());
@@ -48,7 +49,8 @@ grpc::Status SearchServiceImpl::GetSearch(grpc::ServerContext*, const v1::GetSea
   return grpc::Status::OK;
 }
 
-grpc::Status SearchServiceImpl::ListSearches(grpc::ServerContext*, const v1::ListSearchesRequest* request,
+grpc::Status SearchServiceImpl::ListSearches(grpc::ServerContext*,
+                                             const v1::ListSearchesRequest* request,
                                              v1::ListSearchesResponse* response) {
   auto page = PageFromProto(request->page_size(), request->page_token());
   if (!page.ok()) return ToGrpc(page.status());
@@ -64,7 +66,8 @@ grpc::Status SearchServiceImpl::ListSearches(grpc::ServerContext*, const v1::Lis
   return grpc::Status::OK;
 }
 
-grpc::Status SearchServiceImpl::CancelSearch(grpc::ServerContext*, const v1::CancelSearchRequest* request,
+grpc::Status SearchServiceImpl::CancelSearch(grpc::ServerContext*,
+                                             const v1::CancelSearchRequest* request,
                                              v1::Search* response) {
   auto search = executor_.Cancel(request->id());
   if (!search.ok()) return ToGrpc(search.status());
@@ -88,13 +91,15 @@ grpc::Status SearchServiceImpl::WatchSearch(grpc::ServerContext* context,
     auto events = log_.After(search->id, last, 256);
     if (!events.ok()) return ToGrpc(events.status());
     for (const auto& e : *events) {
-      if (!writer->Write(e)) return grpc::Status(grpc::StatusCode::CANCELLED, "the watcher went away");
+      if (!writer->Write(e))
+        return grpc::Status(grpc::StatusCode::CANCELLED, "the watcher went away");
       last = e.sequence();
       if (e.kind() == v1::SearchEvent::FINISHED) return grpc::Status::OK;
     }
     if (events->empty()) {
       auto now = searches.Get(search->id);
-      if (now.ok() && storage::IsFinal(now->state) && now->last_sequence <= last) return grpc::Status::OK;
+      if (now.ok() && storage::IsFinal(now->state) && now->last_sequence <= last)
+        return grpc::Status::OK;
       log_.WaitForNewer(search->id, last, std::chrono::milliseconds(200));
     }
   }

@@ -45,7 +45,8 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   // Searches that were running when the server last stopped cannot resume.
   auto interrupted = storage::SearchRepository(*impl->db).InterruptUnfinished();
   if (!interrupted.ok()) return interrupted.status();
-  for (const auto& id : *interrupted) spdlog::warn("search {}: INTERRUPTED (the server had stopped)", id);
+  for (const auto& id : *interrupted)
+    spdlog::warn("search {}: INTERRUPTED (the server had stopped)", id);
   impl->costmaps = std::make_unique<CostmapCache>();
   impl->robots = std::make_unique<RobotRegistry>(*impl->db);
   for (const auto& robot : options.robots) {
@@ -56,8 +57,10 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
     if (Status s = options.add_robots(*impl->robots); !s.ok()) return s;
   }
   impl->events = std::make_unique<EventLog>(*impl->db);
-  impl->executor = std::make_unique<SearchExecutor>(*impl->db, *impl->costmaps, *impl->robots, *impl->events);
-  impl->searches = std::make_unique<SearchServiceImpl>(*impl->db, *impl->costmaps, *impl->executor, *impl->events);
+  impl->executor =
+      std::make_unique<SearchExecutor>(*impl->db, *impl->costmaps, *impl->robots, *impl->events);
+  impl->searches = std::make_unique<SearchServiceImpl>(*impl->db, *impl->costmaps, *impl->executor,
+                                                       *impl->events);
   impl->robot_service = std::make_unique<RobotServiceImpl>(*impl->robots);
 
   // Keep the health proto's descriptor linked in, so reflection can describe the service.

@@ -1,15 +1,15 @@
 #pragma once
 // The gRPC services over storage. Each handler validates its request fully before it writes.
 
+#include "executor.hpp"
 #include "seekd/maps/occupancy_grid.hpp"
 #include "seekd/server/planning.hpp"
 #include "seekd/server/robots.hpp"
-#include "seekd/v1/robots.grpc.pb.h"
-#include "executor.hpp"
 #include "seekd/storage/database.hpp"
 #include "seekd/v1/locations.grpc.pb.h"
 #include "seekd/v1/maps.grpc.pb.h"
 #include "seekd/v1/objects.grpc.pb.h"
+#include "seekd/v1/robots.grpc.pb.h"
 #include "seekd/v1/search.grpc.pb.h"
 
 namespace seekd::server {
@@ -81,11 +81,13 @@ class SearchServiceImpl final : public v1::SearchService::Service {
 
   grpc::Status PlanSearch(grpc::ServerContext*, const v1::PlanSearchRequest*,
                           v1::SearchPlan*) override;
-  grpc::Status StartSearch(grpc::ServerContext*, const v1::StartSearchRequest*, v1::Search*) override;
+  grpc::Status StartSearch(grpc::ServerContext*, const v1::StartSearchRequest*,
+                           v1::Search*) override;
   grpc::Status GetSearch(grpc::ServerContext*, const v1::GetSearchRequest*, v1::Search*) override;
   grpc::Status ListSearches(grpc::ServerContext*, const v1::ListSearchesRequest*,
                             v1::ListSearchesResponse*) override;
-  grpc::Status CancelSearch(grpc::ServerContext*, const v1::CancelSearchRequest*, v1::Search*) override;
+  grpc::Status CancelSearch(grpc::ServerContext*, const v1::CancelSearchRequest*,
+                            v1::Search*) override;
   grpc::Status WatchSearch(grpc::ServerContext*, const v1::WatchSearchRequest*,
                            grpc::ServerWriter<v1::SearchEvent>*) override;
 

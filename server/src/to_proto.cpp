@@ -150,15 +150,19 @@ void ToProto(const storage::SearchRecord& in, v1::Search* out) {
   out->set_map_id(in.map_id);
   out->set_robot_id(in.robot_id);
   for (const auto& t : in.targets) out->add_targets(t);
-  out->set_strategy(in.strategy == "precomputed-points" ? v1::PRECOMPUTED_POINTS : v1::STEP_BY_STEP);
-  const auto cost = planner::ParseCostFunction(in.cost_function).value_or(planner::CostFunction::kNormal);
+  out->set_strategy(in.strategy == "precomputed-points" ? v1::PRECOMPUTED_POINTS
+                                                        : v1::STEP_BY_STEP);
+  const auto cost =
+      planner::ParseCostFunction(in.cost_function).value_or(planner::CostFunction::kNormal);
   out->set_cost_function(static_cast<v1::CostFunction>(static_cast<int>(cost) + 1));
   out->set_state(static_cast<v1::SearchState>(static_cast<int>(in.state) + 1));
   for (const auto& f : in.found) out->add_found(f);
   out->set_message(in.message);
   google::protobuf::Timestamp ts;
-  if (google::protobuf::util::TimeUtil::FromString(in.created_at, &ts)) *out->mutable_create_time() = ts;
-  if (!in.finished_at.empty() && google::protobuf::util::TimeUtil::FromString(in.finished_at, &ts)) {
+  if (google::protobuf::util::TimeUtil::FromString(in.created_at, &ts))
+    *out->mutable_create_time() = ts;
+  if (!in.finished_at.empty() &&
+      google::protobuf::util::TimeUtil::FromString(in.finished_at, &ts)) {
     *out->mutable_finish_time() = ts;
   }
   out->set_last_sequence(in.last_sequence);

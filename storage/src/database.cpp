@@ -46,8 +46,8 @@ Statement& Statement::Bind(int index, double value) {
 
 Statement& Statement::Bind(int index, std::string_view text) {
   // An empty view may have a null data pointer, which SQLite would bind as NULL.
-  if (sqlite3_bind_text64(stmt_, index, text.data() ? text.data() : "", text.size(), SQLITE_TRANSIENT, SQLITE_UTF8) !=
-          SQLITE_OK &&
+  if (sqlite3_bind_text64(stmt_, index, text.data() ? text.data() : "", text.size(),
+                          SQLITE_TRANSIENT, SQLITE_UTF8) != SQLITE_OK &&
       bind_error_.ok()) {
     bind_error_ = SqliteError(db_, "bind");
   }
@@ -55,8 +55,8 @@ Statement& Statement::Bind(int index, std::string_view text) {
 }
 
 Statement& Statement::BindBlob(int index, std::string_view bytes) {
-  if (sqlite3_bind_blob64(stmt_, index, bytes.data() ? bytes.data() : "", bytes.size(), SQLITE_TRANSIENT) !=
-          SQLITE_OK &&
+  if (sqlite3_bind_blob64(stmt_, index, bytes.data() ? bytes.data() : "", bytes.size(),
+                          SQLITE_TRANSIENT) != SQLITE_OK &&
       bind_error_.ok()) {
     bind_error_ = SqliteError(db_, "bind");
   }

@@ -79,14 +79,22 @@ Result<std::int64_t> Append(Database& db, std::int64_t row, const std::string& k
 
 std::string_view ToString(SearchState s) {
   switch (s) {
-    case SearchState::kPending: return "PENDING";
-    case SearchState::kPlanning: return "PLANNING";
-    case SearchState::kRunning: return "RUNNING";
-    case SearchState::kSucceeded: return "SUCCEEDED";
-    case SearchState::kExhausted: return "EXHAUSTED";
-    case SearchState::kCancelled: return "CANCELLED";
-    case SearchState::kFailed: return "FAILED";
-    case SearchState::kInterrupted: return "INTERRUPTED";
+    case SearchState::kPending:
+      return "PENDING";
+    case SearchState::kPlanning:
+      return "PLANNING";
+    case SearchState::kRunning:
+      return "RUNNING";
+    case SearchState::kSucceeded:
+      return "SUCCEEDED";
+    case SearchState::kExhausted:
+      return "EXHAUSTED";
+    case SearchState::kCancelled:
+      return "CANCELLED";
+    case SearchState::kFailed:
+      return "FAILED";
+    case SearchState::kInterrupted:
+      return "INTERRUPTED";
   }
   return "FAILED";
 }
@@ -136,9 +144,10 @@ Result<SearchRecord> SearchRepository::Get(std::string_view id) {
 Result<Page<SearchRecord>> SearchRepository::List(std::optional<SearchState> state,
                                                   const PageRequest& page) {
   auto lock = db_.Lock();
-  auto st = db_.Prepare(std::string("SELECT ") + kColumns +
-                        " FROM searches s WHERE (?1 = '' OR s.state = ?1) AND (?2 = 0 OR s.id < ?2) "
-                        "ORDER BY s.id DESC LIMIT ?3");
+  auto st =
+      db_.Prepare(std::string("SELECT ") + kColumns +
+                  " FROM searches s WHERE (?1 = '' OR s.state = ?1) AND (?2 = 0 OR s.id < ?2) "
+                  "ORDER BY s.id DESC LIMIT ?3");
   if (!st.ok()) return st.status();
   st->Bind(1, state ? ToString(*state) : std::string_view())
       .Bind(2, page.after_row)
@@ -215,7 +224,8 @@ Result<std::int64_t> SearchRepository::AppendEvent(std::string_view id, const st
 }
 
 Result<std::vector<SearchEventRecord>> SearchRepository::EventsAfter(std::string_view id,
-                                                                     std::int64_t after, int limit) {
+                                                                     std::int64_t after,
+                                                                     int limit) {
   auto lock = db_.Lock();
   auto row = Resolve(id);
   if (!row.ok()) return row.status();
@@ -234,10 +244,12 @@ Result<std::vector<SearchEventRecord>> SearchRepository::EventsAfter(std::string
 Result<std::vector<std::string>> SearchRepository::InterruptUnfinished() {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto st = db_.Prepare("SELECT id FROM searches WHERE state IN ('PENDING', 'PLANNING', 'RUNNING')");
+  auto st =
+      db_.Prepare("SELECT id FROM searches WHERE state IN ('PENDING', 'PLANNING', 'RUNNING')");
   if (!st.ok()) return st.status();
   std::vector<std::int64_t> rows;
-  SEEKD_RETURN_IF_ERROR(ForEachRow(*st, [&](const Statement& r) { rows.push_back(r.ColumnInt(0)); }));
+  SEEKD_RETURN_IF_ERROR(
+      ForEachRow(*st, [&](const Statement& r) { rows.push_back(r.ColumnInt(0)); }));
   std::vector<std::string> ids;
   for (std::int64_t row : rows) {
     auto up = db_.Prepare(
@@ -246,8 +258,9 @@ Result<std::vector<std::string>> SearchRepository::InterruptUnfinished() {
     if (!up.ok()) return up.status();
     up->Bind(1, row);
     SEEKD_RETURN_IF_ERROR(up->Run());
-    auto seq = Append(db_, row, "FINISHED",
-                      R"({"kind": "FINISHED", "state": "INTERRUPTED", "message": "the server stopped while the search ran"})");
+    auto seq = Append(
+        db_, row, "FINISHED",
+        R"({"kind": "FINISHED", "state": "INTERRUPTED", "message": "the server stopped while the search ran"})");
     if (!seq.ok()) return seq.status();
     ids.push_back(FormatId("search", row));
   }

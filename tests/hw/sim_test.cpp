@@ -106,13 +106,15 @@ TEST(GuardedTest, StallsAndThrowsBecomeStatuses) {
   stalling->Script("rotate", {{Status::Ok(), 1.0}});
   GuardedRobot guarded(stalling);
   const auto t0 = std::chrono::steady_clock::now();
-  const Status s = guarded.Rotate(1.0, std::chrono::steady_clock::now() + std::chrono::milliseconds(100));
+  const Status s =
+      guarded.Rotate(1.0, std::chrono::steady_clock::now() + std::chrono::milliseconds(100));
   EXPECT_EQ(s.code(), StatusCode::kDeadlineExceeded);
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(900));
 
   class ThrowingDetector final : public Detector {
    public:
-    Result<std::vector<Detection>> Detect(const std::vector<std::string>&, double, Deadline) override {
+    Result<std::vector<Detection>> Detect(const std::vector<std::string>&, double,
+                                          Deadline) override {
       throw std::runtime_error("camera unplugged");
     }
   };

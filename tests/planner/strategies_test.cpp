@@ -23,9 +23,17 @@ struct Rig {
         costmap(*grid) {}
 
   StrategyReport Run(Strategy strategy, const StrategyOptions& options = {}) {
-    StrategyContext ctx{"table", polygon, {"keys", "phone"}, *robot, detector, costmap, rng, {},
-                        [](double) { return std::chrono::steady_clock::now() + std::chrono::seconds(5); },
-                        [this](const StrategyEvent& e) { events.push_back(e); }};
+    StrategyContext ctx{
+        "table",
+        polygon,
+        {"keys", "phone"},
+        *robot,
+        detector,
+        costmap,
+        rng,
+        {},
+        [](double) { return std::chrono::steady_clock::now() + std::chrono::seconds(5); },
+        [this](const StrategyEvent& e) { events.push_back(e); }};
     return SearchLocation(strategy, ctx, options);
   }
 
@@ -99,8 +107,9 @@ TEST(StepByStepTest, ObstructionSendsItBackToTurnLeftThenEnds) {
   // First obstruction, then back to the start with the navigation stack, then turns to the left.
   const auto back = std::find(actions.begin(), actions.end(), "navigate 4.00 1.30");
   ASSERT_NE(back, actions.end());
-  EXPECT_TRUE(std::find(actions.begin(), back, "rotate -1.571") != back);  // right before the return
-  EXPECT_TRUE(std::find(back, actions.end(), "rotate 1.571") != actions.end());   // left after it
+  EXPECT_TRUE(std::find(actions.begin(), back, "rotate -1.571") !=
+              back);  // right before the return
+  EXPECT_TRUE(std::find(back, actions.end(), "rotate 1.571") != actions.end());  // left after it
   EXPECT_EQ(std::count(back, actions.end(), std::string("rotate -1.571")), 0);
   int obstructions = 0, returns = 0;
   for (const auto& e : rig.events) {
@@ -123,7 +132,8 @@ TEST(PrecomputedPointsTest, VisitsEightPointsSortedByAngleFromTheNearest) {
   std::vector<double> angles;
   for (const auto& a : rig.robot->actions()) {
     double x, y;
-    if (std::sscanf(a.c_str(), "navigate %lf %lf", &x, &y) == 2) angles.push_back(std::atan2(y - 3.0, x - 3.0));
+    if (std::sscanf(a.c_str(), "navigate %lf %lf", &x, &y) == 2)
+      angles.push_back(std::atan2(y - 3.0, x - 3.0));
   }
   ASSERT_EQ(angles.size(), 8u);
   int wraps = 0;
@@ -138,7 +148,10 @@ TEST(PrecomputedPointsTest, SkipsPointsItCannotReach) {
   // A closed box of free space beside the table holds band points that cannot be reached.
   GridBuilder b(6, 6);
   const maps::Polygon table = b.Table(2.4, 2.6, 3.6, 3.4);
-  b.Block(3.7, 2.2, 3.75, 3.8).Block(4.8, 2.2, 4.85, 3.8).Block(3.7, 2.2, 4.85, 2.25).Block(3.7, 3.75, 4.85, 3.8);
+  b.Block(3.7, 2.2, 3.75, 3.8)
+      .Block(4.8, 2.2, 4.85, 3.8)
+      .Block(3.7, 2.2, 4.85, 2.25)
+      .Block(3.7, 3.75, 4.85, 3.8);
   Rig rig(b.Build(), table, {3.0, 1.8, M_PI / 2});
   StrategyOptions options;
   options.precomputed_points = 24;  // enough that some fall in the box

@@ -50,7 +50,8 @@ struct SearchServiceTest : ServerTest {
   }
 
   // Reads a watch stream to its end (or until `max` events).
-  std::vector<v1::SearchEvent> Watch(const std::string& id, std::int64_t after = 0, size_t max = 100000) {
+  std::vector<v1::SearchEvent> Watch(const std::string& id, std::int64_t after = 0,
+                                     size_t max = 100000) {
     grpc::ClientContext ctx;
     ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
     v1::WatchSearchRequest request;
@@ -106,7 +107,8 @@ TEST_F(SearchServiceTest, ScriptedSearchRunsEndToEnd) {
   // The states go PLANNING, RUNNING, then EXHAUSTED (the keys are nowhere to be seen).
   std::vector<v1::SearchState> states;
   for (const auto& e : events) {
-    if (e.kind() == v1::SearchEvent::STATE_CHANGED || e.kind() == v1::SearchEvent::FINISHED) states.push_back(e.state());
+    if (e.kind() == v1::SearchEvent::STATE_CHANGED || e.kind() == v1::SearchEvent::FINISHED)
+      states.push_back(e.state());
   }
   EXPECT_EQ(states, (std::vector<v1::SearchState>{v1::PLANNING, v1::RUNNING, v1::EXHAUSTED}));
   const v1::Search done = Get(started.id());
@@ -131,7 +133,8 @@ TEST_F(SearchServiceTest, TheSearchShowsWhatItFoundWhileItRuns) {
   auto reader = search->WatchSearch(&ctx, request);
   v1::SearchEvent e;
   bool seen = false;
-  while (!seen && reader->Read(&e)) seen = e.kind() == v1::SearchEvent::DETECTION && e.found_size() > 0;
+  while (!seen && reader->Read(&e))
+    seen = e.kind() == v1::SearchEvent::DETECTION && e.found_size() > 0;
   ASSERT_TRUE(seen);
   const v1::Search now = Get(started.id());
   EXPECT_EQ(now.state(), v1::RUNNING);
@@ -217,12 +220,14 @@ TEST_F(SearchServiceTest, TwoWatchersReceiveIdenticalSequences) {
   tb.join();
   ASSERT_FALSE(a.empty());
   ASSERT_EQ(a.size(), b.size());
-  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].SerializeAsString(), b[i].SerializeAsString()) << i;
+  for (size_t i = 0; i < a.size(); ++i)
+    EXPECT_EQ(a[i].SerializeAsString(), b[i].SerializeAsString()) << i;
   ExpectContiguous(a);
   // A late watcher replays the same log from storage.
   const auto replay = Watch(started.id());
   ASSERT_EQ(replay.size(), a.size());
-  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(replay[i].SerializeAsString(), a[i].SerializeAsString());
+  for (size_t i = 0; i < a.size(); ++i)
+    EXPECT_EQ(replay[i].SerializeAsString(), a[i].SerializeAsString());
 }
 
 TEST_F(SearchServiceTest, ASlowWatcherSlowsNeitherTheRobotNorOtherWatchers) {
@@ -308,10 +313,12 @@ TEST_F(SearchServiceTest, BadStartRequestsAreRefusedAndStoreNothing) {
   const std::vector<Case> cases = {
       {"unknown robot", grpc::StatusCode::NOT_FOUND, [](auto& r) { r.set_robot("r2d2"); }},
       {"no robot", grpc::StatusCode::INVALID_ARGUMENT, [](auto& r) { r.clear_robot(); }},
-      {"unknown object", grpc::StatusCode::INVALID_ARGUMENT, [](auto& r) { r.add_targets("umbrella"); }},
+      {"unknown object", grpc::StatusCode::INVALID_ARGUMENT,
+       [](auto& r) { r.add_targets("umbrella"); }},
       {"no targets", grpc::StatusCode::INVALID_ARGUMENT, [](auto& r) { r.clear_targets(); }},
       {"unknown map", grpc::StatusCode::NOT_FOUND, [](auto& r) { r.set_map("attic"); }},
-      {"start off the map", grpc::StatusCode::INVALID_ARGUMENT, [](auto& r) { r.mutable_start()->set_x(40); }},
+      {"start off the map", grpc::StatusCode::INVALID_ARGUMENT,
+       [](auto& r) { r.mutable_start()->set_x(40); }},
       {"unknown strategy", grpc::StatusCode::INVALID_ARGUMENT,
        [](auto& r) { r.set_strategy(static_cast<v1::Strategy>(9)); }},
   };
@@ -343,7 +350,8 @@ TEST_F(SearchServiceTest, ASearchRunningAtShutdownIsInterruptedAfterTheRestart) 
   EXPECT_EQ(after.state(), v1::INTERRUPTED);
   const auto events = Watch(started.id());
   ASSERT_GE(events.size(), before.size());
-  for (size_t i = 0; i < before.size(); ++i) EXPECT_EQ(events[i].SerializeAsString(), before[i].SerializeAsString());
+  for (size_t i = 0; i < before.size(); ++i)
+    EXPECT_EQ(events[i].SerializeAsString(), before[i].SerializeAsString());
   EXPECT_EQ(events.back().kind(), v1::SearchEvent::FINISHED);
   EXPECT_EQ(events.back().state(), v1::INTERRUPTED);
   ExpectContiguous(events);
@@ -357,7 +365,9 @@ TEST_F(SearchServiceTest, ASearchLeftRunningByACrashIsInterruptedAtStart) {
     storage::SearchRepository repo(*db);
     auto s = repo.Create({"arena", "mock-1", {"keys"}, "step-by-step", "normal", "{}"}).value();
     ASSERT_TRUE(repo.Update(s.id, storage::SearchState::kRunning, {}, "").ok());
-    ASSERT_TRUE(repo.AppendEvent(s.id, "STATE_CHANGED", R"({"kind": "STATE_CHANGED", "state": "RUNNING"})").ok());
+    ASSERT_TRUE(
+        repo.AppendEvent(s.id, "STATE_CHANGED", R"({"kind": "STATE_CHANGED", "state": "RUNNING"})")
+            .ok());
   }
   StartServer();
   search = v1::SearchService::NewStub(channel);
@@ -391,7 +401,8 @@ TEST_F(SearchServiceTest, AMapWithSearchesIsDeletedOnlyWhenForced) {
   request.set_force(false);
   v1::DeleteMapResponse response;
   // Locations refer to it as well; with force the searches go too.
-  EXPECT_EQ(maps->DeleteMap(Ctx().get(), request, &response).error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_EQ(maps->DeleteMap(Ctx().get(), request, &response).error_code(),
+            grpc::StatusCode::FAILED_PRECONDITION);
   request.set_force(true);
   ASSERT_TRUE(maps->DeleteMap(Ctx().get(), request, &response).ok());
   v1::ListSearchesResponse list;

@@ -23,10 +23,12 @@ class GridBuilder {
   }
   // Marks [x0, x1) x [y0, y1) occupied.
   GridBuilder& Block(double x0, double y0, double x1, double y1) {
-    for (int r = static_cast<int>(y0 / res_ + 1e-9); r < static_cast<int>(y1 / res_ - 1e-9) + 1; ++r) {
-      for (int c = static_cast<int>(x0 / res_ + 1e-9); c < static_cast<int>(x1 / res_ - 1e-9) + 1; ++c) {
-        if (r >= 0 && c >= 0 && r < info_.height && c < info_.width &&
-            (c + 0.5) * res_ > x0 && (c + 0.5) * res_ < x1 && (r + 0.5) * res_ > y0 && (r + 0.5) * res_ < y1) {
+    for (int r = static_cast<int>(y0 / res_ + 1e-9); r < static_cast<int>(y1 / res_ - 1e-9) + 1;
+         ++r) {
+      for (int c = static_cast<int>(x0 / res_ + 1e-9); c < static_cast<int>(x1 / res_ - 1e-9) + 1;
+           ++c) {
+        if (r >= 0 && c >= 0 && r < info_.height && c < info_.width && (c + 0.5) * res_ > x0 &&
+            (c + 0.5) * res_ < x1 && (r + 0.5) * res_ > y0 && (r + 0.5) * res_ < y1) {
           cells_[static_cast<size_t>(r) * info_.width + c] = maps::kOccupied;
         }
       }

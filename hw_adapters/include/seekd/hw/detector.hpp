@@ -1,11 +1,10 @@
 #pragma once
 // Looks for target objects in the robot's current view.
 
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "seekd/core/status.hpp"
 #include "seekd/hw/robot_adapter.hpp"
@@ -14,7 +13,7 @@ namespace seekd::hw {
 
 struct Detection {
   std::string object;
-  double confidence = 0;          // [0, 1]
+  double confidence = 0;           // [0, 1]
   Eigen::Vector2d position{0, 0};  // m, map frame, where the detector places it
 };
 
@@ -24,8 +23,8 @@ class Detector {
   virtual ~Detector() = default;
   // Looks for `targets` for at most budget_s (of the robot's time), returning what it saw; it
   // may return early once something is detected. Empty when nothing was seen.
-  [[nodiscard]] virtual Result<std::vector<Detection>> Detect(const std::vector<std::string>& targets,
-                                                              double budget_s, Deadline deadline) = 0;
+  [[nodiscard]] virtual Result<std::vector<Detection>> Detect(
+      const std::vector<std::string>& targets, double budget_s, Deadline deadline) = 0;
 };
 
 }  // namespace seekd::hw

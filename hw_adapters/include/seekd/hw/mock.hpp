@@ -14,8 +14,8 @@
 namespace seekd::hw {
 
 struct ScriptedOutcome {
-  Status status;        // what the call returns
-  double stall_s = 0;   // wall seconds to block before returning (to test deadlines)
+  Status status;       // what the call returns
+  double stall_s = 0;  // wall seconds to block before returning (to test deadlines)
 };
 
 class MockRobot final : public RobotAdapter {
@@ -48,7 +48,8 @@ class MockDetector final : public Detector {
  public:
   // Each Detect call returns the next scripted list (empty when none is left).
   void Script(std::vector<std::vector<Detection>> looks);
-  // Or: detect `object` on every look made within `radius_m` of `where`, using `robot` for the pose.
+  // Or: detect `object` on every look made within `radius_m` of `where`, using `robot` for the
+  // pose.
   void PlaceObject(std::shared_ptr<MockRobot> robot, std::string object, Eigen::Vector2d where,
                    double radius_m);
   int looks() const;

@@ -9,13 +9,12 @@
 // FAILED_PRECONDITION (e.g. no path). Implementations must not throw; GuardedRobot turns a
 // throw into INTERNAL all the same.
 
+#include <Eigen/Core>
 #include <chrono>
 #include <memory>
 #include <stop_token>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "seekd/core/status.hpp"
 

@@ -29,13 +29,13 @@ struct SimOptions {
   double camera_range_m = 2.5;   // m
   double detect_time_s = 1.5;    // s a detection takes when an object is in view
 
-  bool noise = false;               // off: exact, deterministic outcomes
-  double drift_per_m = 0.02;        // m of localisation error (sd) per sqrt(m) driven
-  double loss_per_m = 0.01;         // probability per metre of losing localisation
-  double recovery_s = 8.0;          // s the recovery behaviour takes
-  double recovery_offset_m = 0.25;  // m (sd) of the offset a recovery leaves
-  double detect_probability = 0.85; // per look, per target in view
-  double false_alarm_rate = 0.02;   // per look
+  bool noise = false;                // off: exact, deterministic outcomes
+  double drift_per_m = 0.02;         // m of localisation error (sd) per sqrt(m) driven
+  double loss_per_m = 0.01;          // probability per metre of losing localisation
+  double recovery_s = 8.0;           // s the recovery behaviour takes
+  double recovery_offset_m = 0.25;   // m (sd) of the offset a recovery leaves
+  double detect_probability = 0.85;  // per look, per target in view
+  double false_alarm_rate = 0.02;    // per look
   std::uint64_t seed = 1;
 
   // 0: as fast as possible. k > 0: actions also take 1/k of their simulated time in wall time,
@@ -120,8 +120,8 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
   SimWorld world_;
   SimOptions options_;
   std::shared_ptr<VirtualClock> clock_;
-  maps::Costmap costmap_;   // inflated by the robot radius
-  maps::Costmap obstacles_; // not inflated, for surfaces and line of sight
+  maps::Costmap costmap_;    // inflated by the robot radius
+  maps::Costmap obstacles_;  // not inflated, for surfaces and line of sight
   Pose2D true_pose_;
   Eigen::Vector2d offset_{0, 0};  // true position minus believed position, m
   std::mt19937_64 rng_;

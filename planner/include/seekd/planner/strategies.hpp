@@ -24,25 +24,25 @@ std::optional<Strategy> ParseStrategy(std::string_view word);
 
 // Every number is a parameter with the paper's value as default.
 struct StrategyOptions {
-  double approach_distance_m = 0.30;  // approach the surface to 30 cm
-  double detect_timeout_s = 6.0;      // detect for up to 6 s
-  double turn_rad = M_PI / 2;         // turn 90 degrees (right first, left after a return)
-  double step_m = 1.0;                // drive 100 cm
-  double lap_radius_m = 2.0;          // a lap is done within 2 m of the start...
-  int min_stops_for_lap = 4;          // ...after at least four stops
-  int max_stops = 40;                 // safety bound, not in the paper
-  int precomputed_points = 8;         // eight random points around the location
-  maps::ViewpointOptions points_band; // where those points may lie
+  double approach_distance_m = 0.30;   // approach the surface to 30 cm
+  double detect_timeout_s = 6.0;       // detect for up to 6 s
+  double turn_rad = M_PI / 2;          // turn 90 degrees (right first, left after a return)
+  double step_m = 1.0;                 // drive 100 cm
+  double lap_radius_m = 2.0;           // a lap is done within 2 m of the start...
+  int min_stops_for_lap = 4;           // ...after at least four stops
+  int max_stops = 40;                  // safety bound, not in the paper
+  int precomputed_points = 8;          // eight random points around the location
+  maps::ViewpointOptions points_band;  // where those points may lie
 };
 
 // What the strategy tells the executor as it goes.
 struct StrategyEvent {
   enum class Kind {
-    kLooked,          // a detection attempt; detections may be empty
-    kPointReached,    // a pre-computed point was reached
-    kPointSkipped,    // a pre-computed point could not be reached
-    kObstructed,      // step-by-step met an obstruction
-    kReturnedToStart, // step-by-step went back to the location's start point
+    kLooked,           // a detection attempt; detections may be empty
+    kPointReached,     // a pre-computed point was reached
+    kPointSkipped,     // a pre-computed point could not be reached
+    kObstructed,       // step-by-step met an obstruction
+    kReturnedToStart,  // step-by-step went back to the location's start point
   };
   Kind kind = Kind::kLooked;
   hw::Pose2D pose;
@@ -56,7 +56,7 @@ struct StrategyContext {
   std::vector<std::string> targets;  // objects looked for
   hw::RobotAdapter& robot;
   hw::Detector& detector;
-  const maps::Costmap& costmap;      // for the pre-computed points
+  const maps::Costmap& costmap;  // for the pre-computed points
   std::mt19937_64& rng;
   std::stop_token stop;
   // Wall-clock deadline for a robot call expected to take `expected_s` of robot time.
@@ -75,6 +75,7 @@ struct StrategyReport {
 
 StrategyReport SearchStepByStep(StrategyContext& ctx, const StrategyOptions& options);
 StrategyReport SearchPrecomputedPoints(StrategyContext& ctx, const StrategyOptions& options);
-StrategyReport SearchLocation(Strategy strategy, StrategyContext& ctx, const StrategyOptions& options);
+StrategyReport SearchLocation(Strategy strategy, StrategyContext& ctx,
+                              const StrategyOptions& options);
 
 }  // namespace seekd::planner

@@ -4,10 +4,10 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "seekd/core/status.hpp"
 #include "seekd/server/robots.hpp"
-#include <vector>
 
 namespace seekd::server {
 

@@ -2,11 +2,11 @@
 // PlanSearch's work, apart from gRPC: load the map and locations, build (or reuse) the costmap,
 // generate viewpoints and order the locations.
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <set>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -64,6 +64,10 @@ class CostmapCache {
 
 // Checks every parameter; INVALID_ARGUMENT naming the first one out of range.
 [[nodiscard]] Status ValidatePlanRequest(const PlanRequest& request);
+
+// Object names or ids -> names. INVALID_ARGUMENT for an unknown or repeated object.
+[[nodiscard]] Result<std::vector<std::string>> ResolveTargets(
+    storage::Database& db, const std::vector<std::string>& targets);
 
 // NOT_FOUND for an unknown map; INVALID_ARGUMENT for an unknown object or a start off the map;
 // FAILED_PRECONDITION for a start in an obstacle or one that reaches no location.

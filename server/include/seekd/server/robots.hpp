@@ -2,14 +2,14 @@
 // The robots a server drives: declared in its configuration (id, adapter type, parameters) or
 // handed in ready-made (tests). A simulated robot is placed on the map of the search it runs.
 
+#include <yaml-cpp/yaml.h>
+
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 #include "seekd/core/clock.hpp"
 #include "seekd/hw/detector.hpp"

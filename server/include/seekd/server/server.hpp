@@ -3,14 +3,14 @@
 
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "seekd/core/status.hpp"
 #include "seekd/maps/occupancy_grid.hpp"
 #include "seekd/server/robots.hpp"
-#include <functional>
-#include <vector>
 
 namespace seekd::server {
 

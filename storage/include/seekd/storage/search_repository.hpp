@@ -12,7 +12,16 @@
 
 namespace seekd::storage {
 
-enum class SearchState { kPending, kPlanning, kRunning, kSucceeded, kExhausted, kCancelled, kFailed, kInterrupted };
+enum class SearchState {
+  kPending,
+  kPlanning,
+  kRunning,
+  kSucceeded,
+  kExhausted,
+  kCancelled,
+  kFailed,
+  kInterrupted
+};
 std::string_view ToString(SearchState s);
 std::optional<SearchState> ParseSearchState(std::string_view word);
 bool IsFinal(SearchState s);
@@ -57,7 +66,8 @@ class SearchRepository {
   [[nodiscard]] Result<SearchRecord> Create(const NewSearch& search);
   [[nodiscard]] Result<SearchRecord> Get(std::string_view id);
   // Newest first; `state` filters when set.
-  [[nodiscard]] Result<Page<SearchRecord>> List(std::optional<SearchState> state, const PageRequest& page);
+  [[nodiscard]] Result<Page<SearchRecord>> List(std::optional<SearchState> state,
+                                                const PageRequest& page);
   // Sets the state (and, for a final state, finished_at), the objects found and a message.
   [[nodiscard]] Status Update(std::string_view id, SearchState state,
                               const std::vector<std::string>& found, const std::string& message);

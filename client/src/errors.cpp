@@ -1,0 +1,36 @@
+#include "errors.hpp"
+
+#include <iostream>
+
+namespace seekd::client {
+
+int Fail(const grpc::Status& status, const std::string& server) {
+  if (status.error_code() == grpc::StatusCode::UNAVAILABLE) {
+    std::cerr << "seekctl: cannot reach seekd at " << server << ": " << status.error_message()
+              << "\n";
+    return 3;
+  }
+  static const char* kNames[] = {"OK",
+                                 "CANCELLED",
+                                 "UNKNOWN",
+                                 "INVALID_ARGUMENT",
+                                 "DEADLINE_EXCEEDED",
+                                 "NOT_FOUND",
+                                 "ALREADY_EXISTS",
+                                 "PERMISSION_DENIED",
+                                 "RESOURCE_EXHAUSTED",
+                                 "FAILED_PRECONDITION",
+                                 "ABORTED",
+                                 "OUT_OF_RANGE",
+                                 "UNIMPLEMENTED",
+                                 "INTERNAL",
+                                 "UNAVAILABLE",
+                                 "DATA_LOSS",
+                                 "UNAUTHENTICATED"};
+  const int code = static_cast<int>(status.error_code());
+  std::cerr << "seekctl: " << (code >= 0 && code < 17 ? kNames[code] : "UNKNOWN") << ": "
+            << status.error_message() << "\n";
+  return 1;
+}
+
+}  // namespace seekd::client

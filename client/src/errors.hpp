@@ -1,0 +1,14 @@
+#pragma once
+// How seekctl reports a failed call.
+
+#include <grpcpp/support/status.h>
+
+#include <string>
+
+namespace seekd::client {
+
+// Prints the server's status and message on stderr; returns the exit code: 3 when seekd cannot
+// be reached, 1 for any refusal.
+int Fail(const grpc::Status& status, const std::string& server);
+
+}  // namespace seekd::client
