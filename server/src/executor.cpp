@@ -229,10 +229,12 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
     if (p.ok()) pose = *p;
   };
   auto finish = [&](storage::SearchState state, const std::string& message) {
+    // Free the robot before announcing the end: a client that starts the next search as soon
+    // as it sees FINISHED must find the robot idle. This thread does not touch it again.
+    robots_.Release(robot.id);
     set_state(state, message);
     spdlog::info("search {}: {} ({}), found {} of {}", id, storage::ToString(state), message,
                  found.size(), request.plan.targets.size());
-    robots_.Release(robot.id);
     running->done = true;
   };
   auto stopped_state = [&] {

@@ -123,7 +123,7 @@ TEST_F(SearchServiceTest, ScriptedSearchRunsEndToEnd) {
 }
 
 TEST_F(SearchServiceTest, TheSearchShowsWhatItFoundWhileItRuns) {
-  std::vector<hw::ScriptedOutcome> slow(400, {Status::Ok(), 0.01});
+  std::vector<hw::ScriptedOutcome> slow(400, {Status::Ok(), 0.05});
   robot->Script("approach", slow);
   const v1::Search started = Start(Request());
   // Read up to the first detection that finds something; the stored search shows it already.
@@ -191,9 +191,8 @@ TEST_F(StallingSearchServiceTest, AnAdapterThatStallsFailsTheStepNotTheSearch) {
 }
 
 TEST_F(SearchServiceTest, CancelStopsARunningSearch) {
-  // Slow every look down so that the search is still running when the cancel arrives.
-  std::vector<hw::ScriptedOutcome> slow(200, {Status::Ok(), 0.02});
-  robot->Script("approach", slow);
+  // The first approaches take a second each: the search is surely running when the cancel comes.
+  robot->Script("approach", {{Status::Ok(), 1.0}, {Status::Ok(), 1.0}, {Status::Ok(), 1.0}});
   const v1::Search started = Start(Request());
   const auto first = Watch(started.id(), 0, 6);  // up to the first arrival or so
   ASSERT_EQ(first.size(), 6u);
@@ -283,8 +282,7 @@ TEST_F(SearchServiceTest, AReconnectingWatcherMissesNothing) {
 }
 
 TEST_F(SearchServiceTest, ASecondSearchOnABusyRobotIsRefused) {
-  std::vector<hw::ScriptedOutcome> slow(200, {Status::Ok(), 0.02});
-  robot->Script("approach", slow);
+  robot->Script("approach", {{Status::Ok(), 1.0}, {Status::Ok(), 1.0}});
   const v1::Search first = Start(Request());
   v1::Search second;
   const grpc::Status status = search->StartSearch(Ctx().get(), Request(), &second);
@@ -338,8 +336,8 @@ TEST_F(SearchServiceTest, BadStartRequestsAreRefusedAndStoreNothing) {
 }
 
 TEST_F(SearchServiceTest, ASearchRunningAtShutdownIsInterruptedAfterTheRestart) {
-  std::vector<hw::ScriptedOutcome> slow(400, {Status::Ok(), 0.02});
-  robot->Script("approach", slow);
+  // The first approach (after event 5, ARRIVED) takes seconds: the server stops meanwhile.
+  robot->Script("approach", {{Status::Ok(), 2.0}});
   const v1::Search started = Start(Request());
   const auto before = Watch(started.id(), 0, 5);
   ASSERT_EQ(before.size(), 5u);
