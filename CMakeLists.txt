@@ -40,6 +40,7 @@ add_subdirectory(planner)
 add_subdirectory(storage)
 add_subdirectory(server)
 add_subdirectory(client)
+add_subdirectory(experiments)
 
 if(SEEKD_BUILD_BENCH)
   add_subdirectory(bench)

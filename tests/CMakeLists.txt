@@ -25,6 +25,9 @@ seekd_test(planner_test
 seekd_test(hw_test
   SOURCES hw/sim_test.cpp
   LIBS seekd_hw)
+seekd_test(experiments_test
+  SOURCES experiments/statistics_test.cpp
+  LIBS seekd_experiments)
 seekd_test(storage_test
   SOURCES storage/repositories_test.cpp
   LIBS seekd_storage)
