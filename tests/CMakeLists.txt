@@ -26,8 +26,8 @@ seekd_test(hw_test
   SOURCES hw/sim_test.cpp
   LIBS seekd_hw)
 seekd_test(experiments_test
-  SOURCES experiments/statistics_test.cpp
-  LIBS seekd_experiments)
+  SOURCES experiments/statistics_test.cpp experiments/box_plot_test.cpp
+  LIBS seekd_experiments OpenCV::imgcodecs OpenCV::imgproc)
 seekd_test(storage_test
   SOURCES storage/repositories_test.cpp
   LIBS seekd_storage)
