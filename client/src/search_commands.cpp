@@ -148,9 +148,9 @@ void RegisterSearchCommands(CLI::App& app, std::function<std::shared_ptr<grpc::C
       ->required()
       ->delimiter(',');
   start->add_option("--robot", args->robot, "Robot id")->capture_default_str();
-  start->add_option("--strategy", args->strategy, "step-by-step or precomputed-points")
+  start->add_option("--strategy", args->strategy, "step-by-step, precomputed-points or visit-only")
       ->capture_default_str()
-      ->check(CLI::IsMember({"step-by-step", "precomputed-points"}));
+      ->check(CLI::IsMember({"step-by-step", "precomputed-points", "visit-only"}));
   start->add_option("--cost", args->cost, "normal, weighted or quadratic")
       ->capture_default_str()
       ->check(CLI::IsMember({"normal", "weighted", "quadratic"}));

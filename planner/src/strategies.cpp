@@ -43,12 +43,18 @@ Status LookFromHere(StrategyContext& ctx, const Eigen::Vector2d& centre,
 }  // namespace
 
 std::string_view ToString(Strategy s) {
-  return s == Strategy::kStepByStep ? "step-by-step" : "precomputed-points";
+  switch (s) {
+    case Strategy::kStepByStep: return "step-by-step";
+    case Strategy::kPrecomputedPoints: return "precomputed-points";
+    case Strategy::kVisitOnly: return "visit-only";
+  }
+  return "step-by-step";
 }
 
 std::optional<Strategy> ParseStrategy(std::string_view word) {
   if (word == "step-by-step") return Strategy::kStepByStep;
   if (word == "precomputed-points") return Strategy::kPrecomputedPoints;
+  if (word == "visit-only") return Strategy::kVisitOnly;
   return std::nullopt;
 }
 

@@ -199,6 +199,12 @@ RobotStatus RobotRegistry::StatusOf(const std::string& id, Entry& e) {
   return s;
 }
 
+std::shared_ptr<hw::SimRobot> RobotRegistry::SimOf(const std::string& robot_id) {
+  std::scoped_lock lock(mutex_);
+  auto it = robots_.find(robot_id);
+  return it == robots_.end() ? nullptr : it->second.active.sim;
+}
+
 std::vector<RobotStatus> RobotRegistry::List() {
   std::scoped_lock lock(mutex_);
   std::vector<RobotStatus> out;

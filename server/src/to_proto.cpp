@@ -1,6 +1,7 @@
 #include <google/protobuf/util/time_util.h>
 
 #include "convert.hpp"
+#include "seekd/planner/strategies.hpp"
 
 namespace seekd::server {
 

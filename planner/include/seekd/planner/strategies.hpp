@@ -18,7 +18,9 @@
 
 namespace seekd::planner {
 
-enum class Strategy { kStepByStep, kPrecomputedPoints };
+// kVisitOnly does not search at all: it is the paper's experiment 2, where the search of each
+// location is skipped and only the navigation between locations is measured.
+enum class Strategy { kStepByStep, kPrecomputedPoints, kVisitOnly };
 std::string_view ToString(Strategy s);
 std::optional<Strategy> ParseStrategy(std::string_view word);
 

@@ -70,6 +70,10 @@ class RobotRegistry {
                                             const std::string& search_id);
   void Release(const std::string& robot_id);
 
+  // The simulator behind a configured robot once placed on a map (for its counters); null
+  // otherwise.
+  std::shared_ptr<hw::SimRobot> SimOf(const std::string& robot_id);
+
   std::vector<RobotStatus> List();
   [[nodiscard]] Result<RobotStatus> Get(const std::string& robot_id);
 
