@@ -1,4 +1,13 @@
-# The experiments' pieces (issue 5). For now: the statistics and the box plots the reports use.
+# The paper's experiments in simulation (issue 5): statistics, box plots and the runner.
 add_library(seekd_experiments src/statistics.cpp src/box_plot.cpp)
 target_include_directories(seekd_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(seekd_experiments PRIVATE seekd_warnings OpenCV::imgcodecs OpenCV::imgproc)
+
+# The runner drives the server's executor in-process, on the simulator's virtual clock.
+add_library(seekd_lab src/lab.cpp)
+target_include_directories(seekd_lab PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(seekd_lab PUBLIC seekd_experiments seekd_server
+  PRIVATE seekd_warnings nlohmann_json::nlohmann_json spdlog::spdlog)
+
+add_executable(seekd-lab lab/main.cpp)
+target_link_libraries(seekd-lab PRIVATE seekd_lab seekd_warnings CLI11::CLI11 spdlog::spdlog)

@@ -75,6 +75,20 @@ double SimRobot::FreeRun(const Eigen::Vector2d& from, double yaw, double range_m
   return range_m;
 }
 
+std::optional<Eigen::Vector2d> SimRobot::NearestFree(const Eigen::Vector2d& p,
+                                                     double radius_m) const {
+  const double res = costmap_.info().resolution;
+  std::optional<Eigen::Vector2d> best;
+  for (double dy = -radius_m; dy <= radius_m; dy += res) {
+    for (double dx = -radius_m; dx <= radius_m; dx += res) {
+      const Eigen::Vector2d q = p + Eigen::Vector2d(dx, dy);
+      if ((q - p).norm() <= radius_m && FreeAt(q) && (!best || (q - p).norm() < (*best - p).norm()))
+        best = q;
+    }
+  }
+  return best;
+}
+
 void SimRobot::Teleport(const Pose2D& pose) {
   std::scoped_lock lock(mutex_);
   true_pose_ = pose;
@@ -108,7 +122,15 @@ Status SimRobot::NavigateTo(const Pose2D& goal, Deadline, std::stop_token stop) 
   Pacer pace(*this);  // declared before the lock: pauses after it is released
   std::scoped_lock lock(mutex_);
   actions_.push_back(Format("navigate %.2f %.2f", goal.x, goal.y));
-  const Eigen::Vector2d believed = true_pose_.xy() - offset_;
+  Eigen::Vector2d believed = true_pose_.xy() - offset_;
+  // A robot that believes it stands in a blocked cell first steps to the nearest free cell
+  // within 0.5 m, as a navigation stack's recovery would.
+  if (!FreeAt(believed)) {
+    const auto escape = NearestFree(believed, 0.5);
+    if (!escape)
+      return Status(StatusCode::kAborted, "the robot is stuck: no free cell within 0.5 m");
+    believed = *escape;
+  }
   // The navigation stack plans in the believed frame; the robot really moves by the same path
   // shifted by the localisation offset.
   const maps::DistanceField field(costmap_, believed, {goal.xy()});
@@ -208,10 +230,15 @@ Status SimRobot::ApproachSurface(double distance_m, Deadline) {
     }
   }
   if (surface < 0) return Status::FailedPrecondition("no surface within sensor range ahead");
-  // Move so that the robot's front is distance_m from the surface, as far as it fits.
+  // Move so that the robot's front is distance_m from the surface, as far as it fits (backing
+  // away when it is too close, as far as it fits behind).
   const double wanted = surface - options_.robot_radius_m - distance_m;
-  double moved = wanted;
-  if (wanted > 0) moved = std::min(wanted, FreeRun(true_pose_.xy(), true_pose_.yaw, wanted));
+  double moved = 0;
+  if (wanted > 0) {
+    moved = std::min(wanted, FreeRun(true_pose_.xy(), true_pose_.yaw, wanted));
+  } else if (wanted < 0) {
+    moved = -std::min(-wanted, FreeRun(true_pose_.xy(), true_pose_.yaw + M_PI, -wanted));
+  }
   true_pose_.x += moved * dir.x();
   true_pose_.y += moved * dir.y();
   stats_.distance_m += std::abs(moved);

@@ -44,9 +44,12 @@ Status LookFromHere(StrategyContext& ctx, const Eigen::Vector2d& centre,
 
 std::string_view ToString(Strategy s) {
   switch (s) {
-    case Strategy::kStepByStep: return "step-by-step";
-    case Strategy::kPrecomputedPoints: return "precomputed-points";
-    case Strategy::kVisitOnly: return "visit-only";
+    case Strategy::kStepByStep:
+      return "step-by-step";
+    case Strategy::kPrecomputedPoints:
+      return "precomputed-points";
+    case Strategy::kVisitOnly:
+      return "visit-only";
   }
   return "step-by-step";
 }
@@ -194,8 +197,17 @@ StrategyReport SearchPrecomputedPoints(StrategyContext& ctx, const StrategyOptio
 
 StrategyReport SearchLocation(Strategy strategy, StrategyContext& ctx,
                               const StrategyOptions& options) {
-  return strategy == Strategy::kStepByStep ? SearchStepByStep(ctx, options)
-                                           : SearchPrecomputedPoints(ctx, options);
+  switch (strategy) {
+    case Strategy::kStepByStep:
+      return SearchStepByStep(ctx, options);
+    case Strategy::kPrecomputedPoints:
+      return SearchPrecomputedPoints(ctx, options);
+    case Strategy::kVisitOnly:
+      break;
+  }
+  StrategyReport report;
+  report.ended_because = "visited (searching skipped)";
+  return report;
 }
 
 }  // namespace seekd::planner

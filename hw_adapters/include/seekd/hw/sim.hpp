@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -112,6 +113,7 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
   };
   double Normal(double sd);
   bool FreeAt(const Eigen::Vector2d& p) const;
+  std::optional<Eigen::Vector2d> NearestFree(const Eigen::Vector2d& p, double radius_m) const;
   // The first distance along the ray where the inflated costmap is blocked, up to range_m.
   double FreeRun(const Eigen::Vector2d& from, double yaw, double range_m) const;
   Result<std::vector<Detection>> Look(const std::vector<std::string>& targets, double budget_s);

@@ -1,0 +1,70 @@
+#pragma once
+// The paper's experiments rerun in simulation on the code path that serves real searches: the
+// scenario's map and furniture go into a SQLite database, a simulated robot per run (noise on,
+// seeded) goes into the robot registry, and the search executor runs each search on the
+// simulator's virtual clock.
+//
+// Experiment 1 (a file with "strategies", e.g. hallway-scenarios.json): every scenario, both
+// strategies, `repetitions` runs each; measured: search duration and objects found.
+// Experiment 2 (a file with "cost_functions", e.g. arena-scenarios.json): every configuration,
+// each cost function, with the search at each location skipped (visit-only); a location's objects
+// count as found when it is reached; measured: navigation time until every location holding a
+// target has been reached.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "seekd/core/status.hpp"
+
+namespace seekd::experiments {
+
+struct LabOptions {
+  std::filesystem::path scenarios;  // a scenario file of ../shared/data
+  int repetitions = 30;
+  std::uint64_t seed = 1;
+  bool noise = true;
+};
+
+enum class Experiment { kStrategies, kCostFunctions };
+
+// One run: a row of the CSV.
+struct RunRow {
+  std::string scenario;
+  std::string variant;  // strategy or cost function
+  int repetition = 0;
+  std::uint64_t seed = 0;
+  double duration_s = 0;  // experiment 1: search time; 2: navigation time to the last target
+  int objects_found = 0;
+  int targets = 0;
+  int locations_visited = 0;
+  int viewpoints_skipped = 0;
+  int localisation_losses = 0;
+  double distance_m = 0;
+  std::string state;  // the search's final state
+};
+
+struct LabResult {
+  Experiment experiment = Experiment::kStrategies;
+  std::vector<std::string> variants;  // in the file's order
+  std::vector<RunRow> rows;
+};
+
+// Runs every (scenario, variant, repetition). INVALID_ARGUMENT for a file that is not a
+// scenario file; NOT_FOUND when its map or annotations are missing. Runs with the same
+// scenario and repetition share their seed across variants, so they are paired.
+[[nodiscard]] Result<LabResult> RunExperiment(const LabOptions& options);
+
+std::string ToCsv(const std::vector<RunRow>& rows);
+
+// Median/IQR tables per variant and two-sided Wilcoxon signed-rank tests between variants
+// (runs are paired by scenario and repetition), with p-values and effect sizes, in Markdown.
+std::string Report(const LabResult& result, const LabOptions& options);
+
+// The box plots: experiment 1 writes duration.png and objects.png (the paper's figures 2 and
+// 3), experiment 2 navigation.png (figure 4). Returns the files written.
+[[nodiscard]] Result<std::vector<std::filesystem::path>> WritePlots(
+    const LabResult& result, const std::filesystem::path& dir);
+
+}  // namespace seekd::experiments

@@ -1,0 +1,91 @@
+// The experiment runner on a tiny configuration: the rows it should write, the same CSV for the
+// same seed, and figures that decode.
+#include "seekd/experiments/lab.hpp"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "test_support.hpp"
+
+namespace seekd::experiments {
+namespace {
+
+using seekd::testing::SharedData;
+
+TEST(LabTest, StrategiesExperimentWritesARowPerRunAndIsReproducible) {
+  LabOptions options;
+  options.scenarios = SharedData("hallway-scenarios.json");
+  options.repetitions = 2;
+  options.seed = 5;
+  auto a = RunExperiment(options);
+  ASSERT_TRUE(a.ok()) << a.status().ToString();
+  EXPECT_EQ(a->experiment, Experiment::kStrategies);
+  EXPECT_EQ(a->variants, (std::vector<std::string>{"step-by-step", "precomputed-points"}));
+  ASSERT_EQ(a->rows.size(), 6u * 2 * 2);  // six scenarios, two strategies, two repetitions
+  for (const auto& r : a->rows) {
+    EXPECT_GT(r.duration_s, 0) << r.scenario;
+    EXPECT_LE(r.objects_found, r.targets);
+    EXPECT_EQ(r.locations_visited, 1);  // the hallway has one table
+    EXPECT_TRUE(r.state == "SUCCEEDED" || r.state == "EXHAUSTED") << r.state;
+    EXPECT_GT(r.distance_m, 0);
+  }
+  // Paired: both strategies of a (scenario, repetition) share the seed.
+  EXPECT_EQ(a->rows[0].seed, a->rows[2].seed);
+  const std::string csv = ToCsv(a->rows);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 24);
+  auto b = RunExperiment(options);
+  ASSERT_TRUE(b.ok());
+  EXPECT_EQ(ToCsv(b->rows), csv);
+  options.seed = 6;
+  auto c = RunExperiment(options);
+  ASSERT_TRUE(c.ok());
+  EXPECT_NE(ToCsv(c->rows), csv);
+
+  seekd::testing::TempDir dir;
+  auto plots = WritePlots(*a, dir.path());
+  ASSERT_TRUE(plots.ok()) << plots.status().ToString();
+  ASSERT_EQ(plots->size(), 2u);
+  for (const auto& p : *plots) EXPECT_FALSE(cv::imread(p.string()).empty()) << p;
+  const std::string report = Report(*a, options);
+  EXPECT_NE(report.find("step-by-step vs precomputed-points"), std::string::npos);
+  EXPECT_NE(report.find("median"), std::string::npos);
+}
+
+TEST(LabTest, CostFunctionsExperimentMeasuresNavigationToTheTargets) {
+  LabOptions options;
+  options.scenarios = SharedData("arena-scenarios.json");
+  options.repetitions = 2;
+  options.noise = false;  // exact: every target location is reached
+  auto result = RunExperiment(options);
+  ASSERT_TRUE(result.ok()) << result.status().ToString();
+  EXPECT_EQ(result->experiment, Experiment::kCostFunctions);
+  ASSERT_EQ(result->rows.size(), 3u * 3 * 2);
+  for (const auto& r : result->rows) {
+    EXPECT_EQ(r.objects_found, r.targets) << r.scenario << " " << r.variant;
+    EXPECT_EQ(r.locations_visited, 5);
+    EXPECT_EQ(r.viewpoints_skipped, 0);
+    EXPECT_EQ(r.localisation_losses, 0);
+    EXPECT_GT(r.duration_s, 0);
+  }
+  // Repetitions differ by their seed (the viewpoints are sampled anew), a rerun not at all.
+  auto again = RunExperiment(options);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(ToCsv(again->rows), ToCsv(result->rows));
+  seekd::testing::TempDir dir;
+  auto plots = WritePlots(*result, dir.path());
+  ASSERT_TRUE(plots.ok());
+  ASSERT_EQ(plots->size(), 1u);
+  EXPECT_FALSE(cv::imread(plots->front().string()).empty());
+}
+
+TEST(LabTest, RefusesAFileThatIsNotAScenarioFile) {
+  LabOptions options;
+  options.scenarios = SharedData("arena.geojson");
+  auto result = RunExperiment(options);
+  ASSERT_FALSE(result.ok());
+  EXPECT_EQ(result.status().code(), StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace seekd::experiments
