@@ -11,7 +11,7 @@
 #include <sstream>
 #include <thread>
 
-#include "../../server/src/executor.hpp"
+#include "seekd/server/executor.hpp"
 #include "seekd/experiments/box_plot.hpp"
 #include "seekd/experiments/statistics.hpp"
 #include "seekd/maps/geojson.hpp"

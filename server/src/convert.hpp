@@ -4,7 +4,7 @@
 
 #include <optional>
 
-#include "executor.hpp"
+#include "seekd/server/executor.hpp"
 #include "seekd/core/status.hpp"
 #include "seekd/server/planning.hpp"
 #include "seekd/server/robots.hpp"

@@ -1,4 +1,4 @@
-#include "executor.hpp"
+#include "seekd/server/executor.hpp"
 
 #include <google/protobuf/util/json_util.h>
 #include <google/protobuf/util/time_util.h>

@@ -1,7 +1,7 @@
 #pragma once
 // The gRPC services over storage. Each handler validates its request fully before it writes.
 
-#include "executor.hpp"
+#include "seekd/server/executor.hpp"
 #include "seekd/maps/occupancy_grid.hpp"
 #include "seekd/server/planning.hpp"
 #include "seekd/server/robots.hpp"
