@@ -103,6 +103,23 @@ std::shared_ptr<grpc::Channel> Seekctl::Channel() {
   return grpc::CreateCustomChannel(server_, grpc::InsecureChannelCredentials(), args);
 }
 
+grpc::Status Seekctl::ListAllLocations(const std::string& map, std::vector<v1::Location>* out) {
+  auto stub = v1::LocationService::NewStub(Channel());
+  v1::ListLocationsRequest request;
+  request.set_map(map);
+  request.set_page_size(1000);
+  do {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() +
+                     std::chrono::milliseconds(static_cast<long>(timeout_s_ * 1000)));
+    v1::ListLocationsResponse page;
+    if (auto status = stub->ListLocations(&ctx, request, &page); !status.ok()) return status;
+    out->insert(out->end(), page.locations().begin(), page.locations().end());
+    request.set_page_token(page.next_page_token());
+  } while (!request.page_token().empty());
+  return grpc::Status::OK;
+}
+
 int Seekctl::Run() {
   if (!command_) {
     std::cerr << "seekctl: name a command; see seekctl --help\n";
@@ -195,17 +212,9 @@ void Seekctl::Register(CLI::App& app) {
                 << m.origin().x() << ", " << m.origin().y() << ", " << m.origin().yaw()
                 << "), mode " << m.mode() << "\n  cells: " << m.free_cells() << " free, "
                 << m.occupied_cells() << " occupied, " << m.unknown_cells() << " unknown\n\n";
-      auto stub = v1::LocationService::NewStub(Channel());
       std::vector<v1::Location> all;
-      v1::ListLocationsRequest list;
-      list.set_map(m.id());
-      do {
-        v1::ListLocationsResponse response;
-        status = stub->ListLocations(context().get(), list, &response);
-        if (!status.ok()) return Fail(status, server_);
-        all.insert(all.end(), response.locations().begin(), response.locations().end());
-        list.set_page_token(response.next_page_token());
-      } while (!list.page_token().empty());
+      status = ListAllLocations(m.id(), &all);
+      if (!status.ok()) return Fail(status, server_);
       std::cout << all.size() << " location(s):\n";
       PrintLocations(all);
       return 0;
@@ -287,17 +296,8 @@ void Seekctl::Register(CLI::App& app) {
   loc_list->add_option("map", map_, "Map id or name")->required();
   loc_list->callback([this, context] {
     command_ = [this, context] {
-      auto stub = v1::LocationService::NewStub(Channel());
       std::vector<v1::Location> all;
-      v1::ListLocationsRequest request;
-      request.set_map(map_);
-      do {
-        v1::ListLocationsResponse response;
-        auto status = stub->ListLocations(context().get(), request, &response);
-        if (!status.ok()) return Fail(status, server_);
-        all.insert(all.end(), response.locations().begin(), response.locations().end());
-        request.set_page_token(response.next_page_token());
-      } while (!request.page_token().empty());
+      if (auto status = ListAllLocations(map_, &all); !status.ok()) return Fail(status, server_);
       PrintLocations(all);
       return 0;
     };
@@ -462,17 +462,8 @@ void Seekctl::Register(CLI::App& app) {
             v1::MapService::NewStub(Channel())->GetMapImage(context().get(), get_image, &image);
         if (!status.ok()) return Fail(status, server_);
         std::vector<v1::Location> locations;
-        v1::ListLocationsRequest list;
-        list.set_map(response.map_id());
-        list.set_page_size(1000);
-        do {
-          v1::ListLocationsResponse page;
-          status =
-              v1::LocationService::NewStub(Channel())->ListLocations(context().get(), list, &page);
-          if (!status.ok()) return Fail(status, server_);
-          locations.insert(locations.end(), page.locations().begin(), page.locations().end());
-          list.set_page_token(page.next_page_token());
-        } while (!list.page_token().empty());
+        status = ListAllLocations(response.map_id(), &locations);
+        if (!status.ok()) return Fail(status, server_);
         const std::string error = DrawPlan(m, image, locations, response, request.start(), output_);
         if (!error.empty()) {
           std::cerr << "seekctl: " << error << "\n";

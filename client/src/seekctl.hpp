@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "seekd/v1/locations.pb.h"
+
 namespace seekd::client {
 
 class Seekctl {
@@ -21,6 +23,8 @@ class Seekctl {
 
  private:
   std::shared_ptr<grpc::Channel> Channel();
+  // Every location of a map, through all pages.
+  grpc::Status ListAllLocations(const std::string& map, std::vector<v1::Location>* out);
 
   std::string server_ = "localhost:50051";
   double timeout_s_ = 30;
