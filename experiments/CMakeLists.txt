@@ -3,10 +3,16 @@ add_library(seekd_experiments src/statistics.cpp src/box_plot.cpp)
 target_include_directories(seekd_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(seekd_experiments PRIVATE seekd_warnings OpenCV::imgcodecs OpenCV::imgproc)
 
+# Random homes (no gRPC, no SQLite): for the home study and the planner benchmarks.
+add_library(seekd_homes src/home_generator.cpp src/home_export.cpp)
+target_include_directories(seekd_homes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(seekd_homes PUBLIC seekd_maps
+  PRIVATE seekd_warnings nlohmann_json::nlohmann_json OpenCV::imgcodecs OpenCV::imgproc)
+
 # The runner drives the server's executor in-process, on the simulator's virtual clock.
 add_library(seekd_lab src/lab.cpp)
 target_include_directories(seekd_lab PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(seekd_lab PUBLIC seekd_experiments seekd_server
+target_link_libraries(seekd_lab PUBLIC seekd_experiments seekd_homes seekd_server
   PRIVATE seekd_warnings nlohmann_json::nlohmann_json spdlog::spdlog)
 
 add_executable(seekd-lab lab/main.cpp)

@@ -29,8 +29,8 @@ seekd_test(experiments_test
   SOURCES experiments/statistics_test.cpp experiments/box_plot_test.cpp
   LIBS seekd_experiments OpenCV::imgcodecs OpenCV::imgproc)
 seekd_test(lab_test
-  SOURCES experiments/lab_test.cpp
-  LIBS seekd_lab OpenCV::imgcodecs)
+  SOURCES experiments/lab_test.cpp experiments/home_generator_test.cpp
+  LIBS seekd_lab seekd_homes OpenCV::imgcodecs)
 seekd_test(storage_test
   SOURCES storage/repositories_test.cpp
   LIBS seekd_storage)

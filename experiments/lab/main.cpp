@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "seekd/experiments/home_generator.hpp"
 #include "seekd/experiments/lab.hpp"
 
 int main(int argc, char** argv) {
@@ -15,21 +16,67 @@ int main(int argc, char** argv) {
   seekd::experiments::LabOptions options;
   std::string out = "out";
   bool quiet_noise = false;
-  app.add_option("--scenarios", options.scenarios,
-                 "Scenario file (e.g. ../shared/data/hallway-scenarios.json)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  app.add_option("--repetitions", options.repetitions, "Runs per (scenario, variant)")
+  auto* scenarios = app.add_option("--scenarios", options.scenarios,
+                                   "Scenario file (e.g. ../shared/data/hallway-scenarios.json)")
+                        ->check(CLI::ExistingFile);
+  auto* homes = app.add_option("--homes", options.homes,
+                               "Instead of a scenario file: experiment 2 on this many generated "
+                               "homes per layout")
+                    ->check(CLI::Range(1, 100000));
+  scenarios->excludes(homes);
+  app.add_option("--layouts", options.layouts,
+                 "Home layouts for --homes: small, medium, large, hall")
+      ->delimiter(',')
+      ->capture_default_str();
+  app.add_option("--threads", options.threads, "Homes run in parallel (0: one per core)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 256));
+  app.add_option("--repetitions", options.repetitions,
+                 "Runs per (scenario, variant); default 30, 1 with --homes")
       ->capture_default_str()
       ->check(CLI::Range(1, 10000));
   app.add_option("--seed", options.seed, "Base seed")->capture_default_str();
   app.add_option("--out", out, "Folder for runs.csv, report.md and the PNGs")
       ->capture_default_str();
   app.add_flag("--no-noise", quiet_noise, "Turn the simulator's noise off");
+  std::string export_dir;
+  app.add_option("--export-homes", export_dir,
+                 "With --homes: write each generated home (map, GeoJSON, scenario file, picture) "
+                 "into this folder instead of running the study");
   CLI11_PARSE(app, argc, argv);
+  if (options.homes == 0 && options.scenarios.empty()) {
+    std::cerr << "seekd-lab: give --scenarios FILE or --homes N (see --help)\n";
+    return 2;
+  }
+  // A home study runs each home once per cost function unless told otherwise.
+  if (options.homes > 0 && app.count("--repetitions") == 0) options.repetitions = 1;
   options.noise = !quiet_noise;
   spdlog::set_level(std::getenv("SEEKD_LAB_LOG") ? spdlog::level::info : spdlog::level::err);
 
+  if (!export_dir.empty()) {
+    if (options.homes == 0) {
+      std::cerr << "seekd-lab: --export-homes needs --homes N\n";
+      return 2;
+    }
+    for (const auto& layout : options.layouts) {
+      for (int i = 0; i < options.homes; ++i) {
+        auto home = seekd::experiments::StudyHome(layout, i, options.seed);
+        if (!home.ok()) {
+          std::cerr << "seekd-lab: " << home.status().ToString() << "\n";
+          return 1;
+        }
+        auto files = seekd::experiments::ExportHome(*home, export_dir);
+        if (!files.ok()) {
+          std::cerr << "seekd-lab: " << files.status().ToString() << "\n";
+          return 1;
+        }
+        std::cout << home->name << ": " << home->locations.size() << " locations, targets";
+        for (const auto& t : home->targets) std::cout << " " << t;
+        std::cout << " -> " << export_dir << "/" << home->name << "-scenarios.json\n";
+      }
+    }
+    return 0;
+  }
   auto result = seekd::experiments::RunExperiment(options);
   if (!result.ok()) {
     std::cerr << "seekd-lab: " << result.status().ToString() << "\n";

@@ -3,18 +3,21 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <thread>
 
-#include "seekd/server/executor.hpp"
 #include "seekd/experiments/box_plot.hpp"
+#include "seekd/experiments/home_generator.hpp"
 #include "seekd/experiments/statistics.hpp"
 #include "seekd/maps/geojson.hpp"
+#include "seekd/server/executor.hpp"
 #include "seekd/storage/repositories.hpp"
 
 namespace seekd::experiments {
@@ -62,48 +65,223 @@ struct Scenario {
   std::map<std::string, std::map<std::string, std::string>> priors_override;
 };
 
-}  // namespace
+// One home: its map and furniture, and the scenarios to run in it.
+struct Home {
+  std::string group;
+  std::string yaml_text, image;
+  maps::MapYaml yaml;
+  maps::OccupancyGrid grid;
+  std::vector<maps::LocationSpec> specs;
+  std::vector<Scenario> scenarios;
+  size_t first_index = 0;  // of its first scenario among all, for the seeds
+};
 
-Result<LabResult> RunExperiment(const LabOptions& options) {
+struct Settings {
+  Experiment experiment = Experiment::kStrategies;
+  std::vector<std::string> variants;
+  planner::StrategyOptions strategy_options;
+  double speed_mps = 0.3;
+  int repetitions = 1;
+  bool noise = true;
+  std::uint64_t seed = 1;
+};
+
+// In experiment 2 the search stops once every location holding a target has been reached:
+// the listener hears each stored event on the search's own thread and cancels it there, so
+// where it stops does not depend on timing.
+struct StopAtTargets {
+  std::mutex mutex;
+  std::set<std::string> remaining;  // location names of the current search
+  server::SearchExecutor* executor = nullptr;
+
+  void Hear(const std::string& search_id, const v1::SearchEvent& e) {
+    if (e.kind() != v1::SearchEvent::ARRIVED) return;
+    std::unique_lock lock(mutex);
+    if (remaining.erase(e.location_name()) && remaining.empty()) {
+      lock.unlock();
+      (void)executor->Cancel(search_id);
+    }
+  }
+};
+
+// Runs every (scenario, variant, repetition) of one home on its own database and executor.
+Status RunHome(const Home& home, const Settings& settings, std::vector<RunRow>& rows) {
+  auto db = storage::Database::Open(":memory:", storage::SeekdMigrations());
+  if (!db.ok()) return db.status();
+  storage::NewMap new_map{"home", home.yaml_text, home.image, home.yaml, home.grid};
+  auto map = storage::MapRepository(**db).Create(new_map);
+  if (!map.ok()) return map.status();
+
+  server::CostmapCache costmaps;
+  server::RobotRegistry robots(**db);
+  server::EventLog log(**db);
+  server::SearchExecutor executor(**db, costmaps, robots, log);
+  StopAtTargets stopper;
+  stopper.executor = &executor;
+  const bool visit_only = settings.experiment == Experiment::kCostFunctions;
+  if (visit_only) {
+    log.SetListener([&](const std::string& id, const v1::SearchEvent& e) { stopper.Hear(id, e); });
+  }
+  storage::LocationRepository locations(**db);
+  storage::ObjectRepository objects(**db);
+  storage::SearchRepository searches(**db);
+
+  for (size_t si = 0; si < home.scenarios.size(); ++si) {
+    const Scenario& sc = home.scenarios[si];
+    // Fresh furniture and priors for each scenario, then its overrides.
+    auto imported = locations.Import(map->id, home.specs, /*replace_existing=*/true);
+    if (!imported.ok()) return imported.status();
+    for (const auto& [location, priors] : sc.priors_override) {
+      const auto it = std::find_if(imported->locations.begin(), imported->locations.end(),
+                                   [&](const auto& l) { return l.spec.name == location; });
+      if (it == imported->locations.end()) {
+        return Status::InvalidArgument(sc.name + ": priors_override names unknown location '" +
+                                       location + "'");
+      }
+      for (const auto& [object, category] : priors) {
+        auto c = ParsePriorCategory(category);
+        if (!c) return Status::InvalidArgument(sc.name + ": unknown category '" + category + "'");
+        if (!objects.Get(object).ok()) (void)objects.Create(object);
+        auto set = objects.SetPrior(it->id, object, *c);
+        if (!set.ok()) return set.status();
+      }
+    }
+    std::set<std::string> target_locations;
+    for (const auto& t : sc.targets) {
+      if (sc.truth_location.count(t)) target_locations.insert(sc.truth_location.at(t));
+    }
+    for (const std::string& variant : settings.variants) {
+      for (int rep = 0; rep < settings.repetitions; ++rep) {
+        const std::uint64_t seed = RunSeed(settings.seed, home.first_index + si, rep);
+        server::RobotConfig robot;
+        robot.id = "lab-" + std::to_string(si) + "-" + variant + "-" + std::to_string(rep);
+        robot.adapter = "sim";
+        robot.sim.noise = settings.noise;
+        robot.sim.seed = seed;
+        robot.sim.max_linear_mps = settings.speed_mps;
+        robot.start = sc.start;
+        robot.objects = sc.truth;
+        SEEKD_RETURN_IF_ERROR(robots.AddConfigured(robot));
+
+        server::StartRequest start;
+        start.plan.map = map->id;
+        start.plan.targets = sc.targets;
+        start.plan.start = sc.start.xy();
+        start.plan.seed = seed;
+        start.plan.speed_mps = settings.speed_mps;
+        start.has_start = true;
+        start.robot = robot.id;
+        start.strategy_options = settings.strategy_options;
+        if (visit_only) {
+          start.strategy = planner::Strategy::kVisitOnly;
+          start.plan.cost = *planner::ParseCostFunction(variant);
+          std::scoped_lock lock(stopper.mutex);
+          stopper.remaining = target_locations;
+        } else {
+          start.strategy = *planner::ParseStrategy(variant);
+        }
+        auto search = executor.Start(start);
+        if (!search.ok()) return search.status().WithPrefix(sc.name + " " + variant);
+        storage::SearchRecord record;
+        while (true) {
+          auto now = searches.Get(search->id);
+          if (!now.ok()) return now.status();
+          if (storage::IsFinal(now->state)) {
+            record = *now;
+            break;
+          }
+          std::this_thread::sleep_for(std::chrono::microseconds(200));
+        }
+        auto events = log.After(search->id, 0, 100000);
+        if (!events.ok()) return events.status();
+
+        RunRow row;
+        row.group = home.group;
+        row.scenario = sc.name;
+        row.variant = variant;
+        row.repetition = rep;
+        row.seed = seed;
+        row.targets = static_cast<int>(sc.targets.size());
+        row.state = std::string(storage::ToString(record.state));
+        std::set<std::string> reached;
+        double last_target_reached = -1;
+        for (const auto& e : *events) {
+          if (e.kind() == v1::SearchEvent::PLAN_MADE) {
+            for (const auto& name : e.order())
+              row.first_plan += (row.first_plan.empty() ? "" : "|") + name;
+          }
+          if (visit_only ? e.kind() == v1::SearchEvent::ARRIVED
+                         : e.kind() == v1::SearchEvent::LOCATION_DONE)
+            ++row.locations_visited;
+          if (e.kind() == v1::SearchEvent::VIEWPOINT_SKIPPED) ++row.viewpoints_skipped;
+          if (e.kind() == v1::SearchEvent::ARRIVED && target_locations.count(e.location_name()) &&
+              reached.insert(e.location_name()).second &&
+              reached.size() == target_locations.size()) {
+            last_target_reached = e.elapsed_s();
+          }
+          if (e.kind() == v1::SearchEvent::FINISHED) row.duration_s = e.elapsed_s();
+        }
+        if (!visit_only) {
+          row.objects_found = static_cast<int>(record.found.size());
+        } else {
+          for (const auto& t : sc.targets) {
+            if (sc.truth_location.count(t) && reached.count(sc.truth_location.at(t)))
+              ++row.objects_found;
+          }
+          // Navigation time until the last location holding a target was reached (the whole
+          // run when one never was).
+          if (last_target_reached >= 0) row.duration_s = last_target_reached;
+        }
+        if (auto sim = robots.SimOf(robot.id)) {
+          const hw::SimStats stats = sim->stats();
+          row.localisation_losses = stats.localisation_losses;
+          row.distance_m = stats.distance_m;
+        }
+        rows.push_back(std::move(row));
+      }
+    }
+  }
+  return Status::Ok();
+}
+
+Result<Home> LoadScenarioFile(const LabOptions& options, Settings& settings) {
   auto text = Read(options.scenarios);
   if (!text.ok()) return text.status();
   const json file = json::parse(*text, nullptr, false);
   if (!file.is_object() || !file.contains("map") || !file.contains("annotations")) {
     return Status::InvalidArgument("'" + options.scenarios.string() + "' is not a scenario file");
   }
-  LabResult result;
-  result.experiment =
+  settings.experiment =
       file.contains("strategies") ? Experiment::kStrategies : Experiment::kCostFunctions;
   const json& variants =
-      result.experiment == Experiment::kStrategies ? file["strategies"] : file["cost_functions"];
-  for (const auto& v : variants) result.variants.push_back(v.get<std::string>());
+      settings.experiment == Experiment::kStrategies ? file["strategies"] : file["cost_functions"];
+  for (const auto& v : variants) settings.variants.push_back(v.get<std::string>());
 
-  // The home: map and furniture into an in-memory database, as a client would import them.
+  // The home: map and furniture, as a client would import them.
+  Home home;
   const auto dir = options.scenarios.parent_path();
   auto yaml_text = Read(dir / file["map"].get<std::string>());
   if (!yaml_text.ok()) return yaml_text.status();
+  home.yaml_text = *yaml_text;
   auto yaml = maps::ParseMapYaml(*yaml_text);
   if (!yaml.ok()) return yaml.status();
+  home.yaml = *yaml;
   std::string image_name = file["map"].get<std::string>();
   image_name = image_name.substr(0, image_name.rfind('.')) + ".pgm";
   auto image = Read(dir / image_name);
   if (!image.ok()) return image.status();
+  home.image = *image;
   auto grid = maps::DecodeMapImage(*yaml, *image);
   if (!grid.ok()) return grid.status();
+  home.grid = std::move(*grid);
   auto geojson = Read(dir / file["annotations"].get<std::string>());
   if (!geojson.ok()) return geojson.status();
-  auto specs = maps::ParseLocationsGeoJson(*geojson, &grid->info());
+  auto specs = maps::ParseLocationsGeoJson(*geojson, &home.grid.info());
   if (!specs.ok()) return specs.status();
+  home.specs = std::move(*specs);
 
-  auto db = storage::Database::Open(":memory:", storage::SeekdMigrations());
-  if (!db.ok()) return db.status();
-  storage::NewMap new_map{"home", *yaml_text, *image, *yaml, *grid};
-  auto map = storage::MapRepository(**db).Create(new_map);
-  if (!map.ok()) return map.status();
-
-  std::vector<Scenario> scenarios;
   const json& list =
-      result.experiment == Experiment::kStrategies ? file["scenarios"] : file["configurations"];
+      settings.experiment == Experiment::kStrategies ? file["scenarios"] : file["configurations"];
   for (const auto& s : list) {
     Scenario sc;
     sc.name = s["name"].get<std::string>();
@@ -122,203 +300,233 @@ Result<LabResult> RunExperiment(const LabOptions& options) {
         }
       }
     }
-    scenarios.push_back(std::move(sc));
+    home.scenarios.push_back(std::move(sc));
   }
 
-  planner::StrategyOptions strategy_options;
   if (file.contains("strategy_parameters")) {
+    planner::StrategyOptions& so = settings.strategy_options;
     const json& p = file["strategy_parameters"];
-    strategy_options.approach_distance_m =
-        p.value("approach_distance_m", strategy_options.approach_distance_m);
-    strategy_options.detect_timeout_s =
-        p.value("detect_timeout_s", strategy_options.detect_timeout_s);
-    strategy_options.turn_rad = p.value("turn_deg", 90.0) * M_PI / 180;
-    strategy_options.step_m = p.value("step_m", strategy_options.step_m);
-    strategy_options.lap_radius_m = p.value("lap_radius_m", strategy_options.lap_radius_m);
-    strategy_options.min_stops_for_lap =
-        p.value("min_stops_for_lap", strategy_options.min_stops_for_lap);
-    strategy_options.precomputed_points =
-        p.value("precomputed_points", strategy_options.precomputed_points);
+    so.approach_distance_m = p.value("approach_distance_m", so.approach_distance_m);
+    so.detect_timeout_s = p.value("detect_timeout_s", so.detect_timeout_s);
+    so.turn_rad = p.value("turn_deg", 90.0) * M_PI / 180;
+    so.step_m = p.value("step_m", so.step_m);
+    so.lap_radius_m = p.value("lap_radius_m", so.lap_radius_m);
+    so.min_stops_for_lap = p.value("min_stops_for_lap", so.min_stops_for_lap);
+    so.precomputed_points = p.value("precomputed_points", so.precomputed_points);
   }
-  const double speed = file.value("speed_mps", 0.3);
+  settings.speed_mps = file.value("speed_mps", 0.3);
+  return home;
+}
 
-  server::CostmapCache costmaps;
-  server::RobotRegistry robots(**db);
-  server::EventLog log(**db);
-  server::SearchExecutor executor(**db, costmaps, robots, log);
-  storage::LocationRepository locations(**db);
-  storage::ObjectRepository objects(**db);
-  storage::SearchRepository searches(**db);
+}  // namespace
 
-  for (size_t si = 0; si < scenarios.size(); ++si) {
-    const Scenario& sc = scenarios[si];
-    // Fresh furniture and priors for each scenario, then its overrides.
-    auto imported = locations.Import(map->id, *specs, /*replace_existing=*/true);
-    if (!imported.ok()) return imported.status();
-    for (const auto& [location, priors] : sc.priors_override) {
-      const auto it = std::find_if(imported->locations.begin(), imported->locations.end(),
-                                   [&](const auto& l) { return l.spec.name == location; });
-      if (it == imported->locations.end()) {
-        return Status::InvalidArgument(sc.name + ": priors_override names unknown location '" +
-                                       location + "'");
-      }
-      for (const auto& [object, category] : priors) {
-        auto c = ParsePriorCategory(category);
-        if (!c) return Status::InvalidArgument(sc.name + ": unknown category '" + category + "'");
-        if (!objects.Get(object).ok()) (void)objects.Create(object);
-        auto set = objects.SetPrior(it->id, object, *c);
-        if (!set.ok()) return set.status();
-      }
+Result<GeneratedHome> StudyHome(const std::string& layout, int index, std::uint64_t seed) {
+  auto options = HomeLayout(layout);
+  if (!options.ok()) return options.status();
+  std::uint64_t layout_seed = seed;
+  for (char c : layout) layout_seed = layout_seed * 131 + static_cast<unsigned char>(c);
+  options->seed = RunSeed(layout_seed, static_cast<size_t>(index), 0);
+  char name[64];
+  std::snprintf(name, sizeof name, "%s-%04d", layout.c_str(), index);
+  auto generated = GenerateHome(*options, name);
+  if (!generated.ok()) return generated.status().WithPrefix(name);
+  return generated;
+}
+
+namespace {
+
+// A generated home as a one-scenario home.
+Result<Home> GeneratedScenario(const std::string& layout, int index, std::uint64_t seed) {
+  auto generated = StudyHome(layout, index, seed);
+  if (!generated.ok()) return generated.status();
+  const std::string name = generated->name;
+  Home home;
+  home.group = layout;
+  home.yaml_text = std::move(generated->yaml_text);
+  home.image = std::move(generated->image);
+  home.yaml = generated->yaml;
+  home.grid = std::move(generated->grid);
+  home.specs = std::move(generated->locations);
+  Scenario sc;
+  sc.name = name;
+  sc.targets = generated->targets;
+  for (const auto& t : generated->truth) {
+    sc.truth.push_back({t.object, t.xy});
+    sc.truth_location[t.object] = t.location;
+  }
+  sc.start = {generated->start.x(), generated->start.y(), generated->start.z()};
+  home.scenarios.push_back(std::move(sc));
+  return home;
+}
+
+}  // namespace
+
+Result<LabResult> RunExperiment(const LabOptions& options) {
+  Settings settings;
+  settings.repetitions = options.repetitions;
+  settings.noise = options.noise;
+  settings.seed = options.seed;
+  LabResult result;
+  if (options.homes <= 0) {
+    auto home = LoadScenarioFile(options, settings);
+    if (!home.ok()) return home.status();
+    result.experiment = settings.experiment;
+    result.variants = settings.variants;
+    result.groups = {""};
+    SEEKD_RETURN_IF_ERROR(RunHome(*home, settings, result.rows));
+    return result;
+  }
+
+  // The home study: experiment 2 on generated homes, homes spread over worker threads, each
+  // with its own database and executor; rows are gathered in home order.
+  if (options.layouts.empty()) return Status::InvalidArgument("no home layouts given");
+  for (const auto& layout : options.layouts) {
+    if (auto o = HomeLayout(layout); !o.ok()) return o.status();
+  }
+  settings.experiment = Experiment::kCostFunctions;
+  settings.variants = {"normal", "weighted", "quadratic"};
+  result.experiment = settings.experiment;
+  result.variants = settings.variants;
+  result.groups = options.layouts;
+  const size_t total = options.layouts.size() * static_cast<size_t>(options.homes);
+  std::vector<std::vector<RunRow>> per_home(total);
+  std::vector<Status> errors(total);
+  std::atomic<size_t> next{0};
+  const int threads = options.threads > 0
+                          ? options.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  {
+    std::vector<std::jthread> workers;
+    for (int t = 0; t < threads; ++t) {
+      workers.emplace_back([&] {
+        for (size_t k = next++; k < total; k = next++) {
+          const std::string& layout = options.layouts[k / options.homes];
+          const int index = static_cast<int>(k % options.homes);
+          auto home = GeneratedScenario(layout, index, options.seed);
+          if (!home.ok()) {
+            errors[k] = home.status();
+            continue;
+          }
+          home->first_index = k;
+          errors[k] = RunHome(*home, settings, per_home[k]);
+        }
+      });
     }
-    for (const std::string& variant : result.variants) {
-      for (int rep = 0; rep < options.repetitions; ++rep) {
-        const std::uint64_t seed = RunSeed(options.seed, si, rep);
-        server::RobotConfig robot;
-        robot.id = "lab-" + std::to_string(si) + "-" + variant + "-" + std::to_string(rep);
-        robot.adapter = "sim";
-        robot.sim.noise = options.noise;
-        robot.sim.seed = seed;
-        robot.sim.max_linear_mps = speed;
-        robot.start = sc.start;
-        robot.objects = sc.truth;
-        SEEKD_RETURN_IF_ERROR(robots.AddConfigured(robot));
-
-        server::StartRequest start;
-        start.plan.map = map->id;
-        start.plan.targets = sc.targets;
-        start.plan.start = sc.start.xy();
-        start.plan.seed = seed;
-        start.plan.speed_mps = speed;
-        start.has_start = true;
-        start.robot = robot.id;
-        start.strategy_options = strategy_options;
-        if (result.experiment == Experiment::kStrategies) {
-          start.strategy = *planner::ParseStrategy(variant);
-        } else {
-          start.strategy = planner::Strategy::kVisitOnly;
-          start.plan.cost = *planner::ParseCostFunction(variant);
-        }
-        auto search = executor.Start(start);
-        if (!search.ok()) return search.status().WithPrefix(sc.name + " " + variant);
-        storage::SearchRecord record;
-        while (true) {
-          auto now = searches.Get(search->id);
-          if (!now.ok()) return now.status();
-          if (storage::IsFinal(now->state)) {
-            record = *now;
-            break;
-          }
-          std::this_thread::sleep_for(std::chrono::microseconds(200));
-        }
-        auto events = log.After(search->id, 0, 100000);
-        if (!events.ok()) return events.status();
-
-        RunRow row;
-        row.scenario = sc.name;
-        row.variant = variant;
-        row.repetition = rep;
-        row.seed = seed;
-        row.targets = static_cast<int>(sc.targets.size());
-        row.state = std::string(storage::ToString(record.state));
-        std::set<std::string> reached;
-        double last_target_reached = -1;
-        std::set<std::string> target_locations;
-        for (const auto& t : sc.targets) {
-          if (sc.truth_location.count(t)) target_locations.insert(sc.truth_location.at(t));
-        }
-        for (const auto& e : *events) {
-          if (e.kind() == v1::SearchEvent::LOCATION_DONE) ++row.locations_visited;
-          if (e.kind() == v1::SearchEvent::VIEWPOINT_SKIPPED) ++row.viewpoints_skipped;
-          if (e.kind() == v1::SearchEvent::ARRIVED && target_locations.count(e.location_name()) &&
-              reached.insert(e.location_name()).second &&
-              reached.size() == target_locations.size()) {
-            last_target_reached = e.elapsed_s();
-          }
-          if (e.kind() == v1::SearchEvent::FINISHED) row.duration_s = e.elapsed_s();
-        }
-        if (result.experiment == Experiment::kStrategies) {
-          row.objects_found = static_cast<int>(record.found.size());
-        } else {
-          for (const auto& t : sc.targets) {
-            if (sc.truth_location.count(t) && reached.count(sc.truth_location.at(t)))
-              ++row.objects_found;
-          }
-          // Navigation time until the last location holding a target was reached (the whole
-          // run when one never was).
-          if (last_target_reached >= 0) row.duration_s = last_target_reached;
-        }
-        if (auto sim = robots.SimOf(robot.id)) {
-          const hw::SimStats stats = sim->stats();
-          row.localisation_losses = stats.localisation_losses;
-          row.distance_m = stats.distance_m;
-        }
-        result.rows.push_back(std::move(row));
-      }
-    }
+  }
+  for (const auto& e : errors) SEEKD_RETURN_IF_ERROR(e);
+  for (auto& rows : per_home) {
+    for (auto& r : rows) result.rows.push_back(std::move(r));
   }
   return result;
 }
 
 std::string ToCsv(const std::vector<RunRow>& rows) {
   std::string out =
-      "scenario,variant,repetition,seed,duration_s,objects_found,targets,locations_visited,"
-      "viewpoints_skipped,localisation_losses,distance_m,state\n";
+      "group,scenario,variant,repetition,seed,duration_s,objects_found,targets,locations_visited,"
+      "viewpoints_skipped,localisation_losses,distance_m,state,first_plan\n";
   for (const auto& r : rows) {
-    out += r.scenario + "," + r.variant + "," + std::to_string(r.repetition) + "," +
+    out += r.group + "," + r.scenario + "," + r.variant + "," + std::to_string(r.repetition) + "," +
            std::to_string(r.seed) + "," + Fixed(r.duration_s, 3) + "," +
            std::to_string(r.objects_found) + "," + std::to_string(r.targets) + "," +
            std::to_string(r.locations_visited) + "," + std::to_string(r.viewpoints_skipped) + "," +
            std::to_string(r.localisation_losses) + "," + Fixed(r.distance_m, 3) + "," + r.state +
-           "\n";
+           "," + r.first_plan + "\n";
   }
   return out;
 }
 
 namespace {
 
-// Values of one measure per variant, ordered by (scenario, repetition) so that they pair up.
-std::map<std::string, std::vector<double>> ByVariant(const LabResult& result, bool objects) {
-  std::vector<RunRow> rows = result.rows;
+enum class Measure { kDuration, kObjects };
+
+// The rows of one group, ordered by (scenario, repetition) so that variants pair up.
+std::vector<RunRow> GroupRows(const LabResult& result, const std::string& group) {
+  std::vector<RunRow> rows;
+  for (const auto& r : result.rows)
+    if (r.group == group) rows.push_back(r);
   std::stable_sort(rows.begin(), rows.end(), [](const RunRow& a, const RunRow& b) {
     return std::tie(a.scenario, a.repetition) < std::tie(b.scenario, b.repetition);
   });
+  return rows;
+}
+
+std::map<std::string, std::vector<double>> ByVariant(const std::vector<RunRow>& rows, Measure m) {
   std::map<std::string, std::vector<double>> out;
-  for (const auto& r : rows) out[r.variant].push_back(objects ? r.objects_found : r.duration_s);
+  for (const auto& r : rows)
+    out[r.variant].push_back(m == Measure::kObjects ? r.objects_found : r.duration_s);
   return out;
 }
 
-std::string SummaryTable(const LabResult& result, bool objects, const std::string& unit) {
-  const auto values = ByVariant(result, objects);
+std::string SummaryTable(const LabResult& result, const std::vector<RunRow>& rows, Measure m,
+                         const std::string& unit) {
+  const auto values = ByVariant(rows, m);
   std::string out = "| variant | n | median " + unit + " | IQR " + unit +
-                    " | min | max |\n| --- | --- | --- | --- | --- | --- |\n";
+                    " | mean | min | max |\n| --- | --- | --- | --- | --- | --- | --- |\n";
   for (const auto& v : result.variants) {
     const Summary s = Summarise(values.count(v) ? values.at(v) : std::vector<double>{});
     out += "| " + v + " | " + std::to_string(s.n) + " | " + Fixed(s.median, 1) + " | " +
-           Fixed(s.q1, 1) + "-" + Fixed(s.q3, 1) + " | " + Fixed(s.min, 1) + " | " +
-           Fixed(s.max, 1) + " |\n";
+           Fixed(s.q1, 1) + "-" + Fixed(s.q3, 1) + " | " + Fixed(s.mean, 1) + " | " +
+           Fixed(s.min, 1) + " | " + Fixed(s.max, 1) + " |\n";
   }
   return out;
 }
 
-std::string TestTable(const LabResult& result, bool objects) {
-  const auto values = ByVariant(result, objects);
+std::string TestTable(const LabResult& result, const std::vector<RunRow>& rows, Measure m) {
+  const auto values = ByVariant(rows, m);
+  std::map<std::string, std::vector<std::string>> plans;
+  for (const auto& r : rows) plans[r.variant].push_back(r.first_plan);
   std::string out =
-      "| comparison | W+ | pairs | p (two-sided) | effect size (rank-biserial) | exact |\n"
-      "| --- | --- | --- | --- | --- | --- |\n";
+      "| comparison | W+ | pairs differing | p (two-sided) | effect size (rank-biserial) | exact "
+      "| same first plan |\n| --- | --- | --- | --- | --- | --- | --- |\n";
   for (size_t i = 0; i < result.variants.size(); ++i) {
     for (size_t j = i + 1; j < result.variants.size(); ++j) {
-      const auto& a = values.at(result.variants[i]);
-      const auto& b = values.at(result.variants[j]);
+      const std::string& va = result.variants[i];
+      const std::string& vb = result.variants[j];
+      if (!values.count(va) || !values.count(vb)) continue;
+      const auto& a = values.at(va);
+      const auto& b = values.at(vb);
       if (a.size() != b.size()) continue;
       const RankTest t = WilcoxonSignedRank(a, b);
-      out += "| " + result.variants[i] + " vs " + result.variants[j] + " | " +
-             Fixed(t.statistic, 1) + " | " + std::to_string(t.n) + " | " + P(t.p_value) + " | " +
+      size_t same = 0;
+      for (size_t k = 0; k < a.size(); ++k) same += plans[va][k] == plans[vb][k];
+      out += "| " + va + " vs " + vb + " | " + Fixed(t.statistic, 1) + " | " + std::to_string(t.n) +
+             " of " + std::to_string(a.size()) + " | " + P(t.p_value) + " | " +
              Fixed(t.effect_size, 2) + " | " +
              (t.n == 0  ? "-"
               : t.exact ? "yes"
                         : "normal approx.") +
-             " |\n";
+             " | " + Fixed(a.empty() ? 0 : 100.0 * same / a.size(), 0) + "% |\n";
     }
+  }
+  return out;
+}
+
+// What happened on the way: visits, skipped viewpoints, localisation losses, distance.
+std::string RunTable(const LabResult& result, const std::vector<RunRow>& rows) {
+  std::string out =
+      "| variant | locations visited (median) | viewpoints skipped (total) | runs with a skip "
+      "| localisation losses (total) | runs with a loss | distance driven (median m) | not "
+      "finished as expected |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& v : result.variants) {
+    std::vector<double> visited, distance;
+    int skipped = 0, with_skip = 0, losses = 0, with_loss = 0, odd = 0;
+    for (const auto& r : rows) {
+      if (r.variant != v) continue;
+      visited.push_back(r.locations_visited);
+      distance.push_back(r.distance_m);
+      skipped += r.viewpoints_skipped;
+      with_skip += r.viewpoints_skipped > 0;
+      losses += r.localisation_losses;
+      with_loss += r.localisation_losses > 0;
+      const bool expected = result.experiment == Experiment::kStrategies
+                                ? r.state == "SUCCEEDED" || r.state == "EXHAUSTED"
+                                : r.objects_found == r.targets;
+      odd += !expected;
+    }
+    out += "| " + v + " | " + Fixed(Summarise(visited).median, 1) + " | " +
+           std::to_string(skipped) + " | " + std::to_string(with_skip) + " | " +
+           std::to_string(losses) + " | " + std::to_string(with_loss) + " | " +
+           Fixed(Summarise(distance).median, 1) + " | " + std::to_string(odd) + " |\n";
   }
   return out;
 }
@@ -328,22 +536,46 @@ std::string TestTable(const LabResult& result, bool objects) {
 std::string Report(const LabResult& result, const LabOptions& options) {
   std::string out;
   const bool strategies = result.experiment == Experiment::kStrategies;
-  out +=
-      strategies ? "# Experiment 1: search strategies\n\n" : "# Experiment 2: cost functions\n\n";
-  out += "Scenario file `" + options.scenarios.filename().string() + "`, " +
-         std::to_string(options.repetitions) + " repetitions per cell, seed " +
-         std::to_string(options.seed) + ", simulator noise " + (options.noise ? "on" : "off") +
-         ", " + std::to_string(result.rows.size()) +
-         " runs. Runs of the same scenario and repetition share their seed across variants, so the "
-         "tests are paired (Wilcoxon signed-rank, two-sided).\n\n";
-  if (strategies) {
-    out += "## Search duration (robot time)\n\n" + SummaryTable(result, false, "(s)") + "\n" +
-           TestTable(result, false);
-    out +=
-        "\n## Objects found\n\n" + SummaryTable(result, true, "") + "\n" + TestTable(result, true);
+  const bool study = options.homes > 0;
+  out += strategies ? "# Experiment 1: search strategies\n\n"
+         : study    ? "# Experiment 2 on generated homes: cost functions\n\n"
+                    : "# Experiment 2: cost functions\n\n";
+  if (study) {
+    out += std::to_string(options.homes) + " generated homes per layout, " +
+           std::to_string(options.repetitions) + " run(s) per (home, cost function), seed " +
+           std::to_string(options.seed);
   } else {
-    out += "## Navigation time until every location holding a target was reached\n\n" +
-           SummaryTable(result, false, "(s)") + "\n" + TestTable(result, false);
+    out += "Scenario file `" + options.scenarios.filename().string() + "`, " +
+           std::to_string(options.repetitions) + " repetitions per cell, seed " +
+           std::to_string(options.seed);
+  }
+  out += ", simulator noise " + std::string(options.noise ? "on" : "off") + ", " +
+         std::to_string(result.rows.size()) +
+         " runs. Runs of the same scenario and repetition share their seed across variants, so the "
+         "tests are paired (Wilcoxon signed-rank, two-sided; pairs with equal values drop out, as "
+         "in R).\n";
+  if (!strategies) {
+    out +=
+        "\nNavigation time: until every location holding a target was reached (the search is "
+        "stopped there; `visit-only`, as in the paper). \"Same first plan\": the share of pairs "
+        "whose first visiting order is identical.\n";
+  }
+  for (const auto& group : result.groups) {
+    const std::vector<RunRow> rows = GroupRows(result, group);
+    const std::string h = group.empty() ? "## " : "### ";
+    if (!group.empty()) out += "\n## Layout `" + group + "`\n";
+    if (strategies) {
+      out += "\n" + h + "Search duration (robot time)\n\n" +
+             SummaryTable(result, rows, Measure::kDuration, "(s)") + "\n" +
+             TestTable(result, rows, Measure::kDuration);
+      out += "\n" + h + "Objects found\n\n" + SummaryTable(result, rows, Measure::kObjects, "") +
+             "\n" + TestTable(result, rows, Measure::kObjects);
+    } else {
+      out += "\n" + h + "Navigation time until every location holding a target was reached\n\n" +
+             SummaryTable(result, rows, Measure::kDuration, "(s)") + "\n" +
+             TestTable(result, rows, Measure::kDuration);
+    }
+    out += "\n" + h + "On the way\n\n" + RunTable(result, rows);
   }
   return out;
 }
@@ -351,27 +583,35 @@ std::string Report(const LabResult& result, const LabOptions& options) {
 Result<std::vector<std::filesystem::path>> WritePlots(const LabResult& result,
                                                       const std::filesystem::path& dir) {
   std::vector<std::filesystem::path> written;
-  auto plot = [&](bool objects, const std::string& name, const std::string& title,
+  // One figure per measure and group (layout), e.g. navigation.png or navigation-large.png.
+  auto plot = [&](Measure m, const std::string& stem, const std::string& title,
                   const std::string& label) -> Status {
-    const auto values = ByVariant(result, objects);
-    std::vector<BoxGroup> groups;
-    for (const auto& v : result.variants)
-      groups.push_back({v, values.count(v) ? values.at(v) : std::vector<double>{}});
-    const auto path = dir / name;
-    const std::string error = DrawBoxPlot(groups, {title, label, 640, 480}, path.string());
-    if (!error.empty()) return Status::Internal(error);
-    written.push_back(path);
+    for (const auto& g : result.groups) {
+      const auto values = ByVariant(GroupRows(result, g), m);
+      std::vector<BoxGroup> groups;
+      for (const auto& v : result.variants)
+        groups.push_back({v, values.count(v) ? values.at(v) : std::vector<double>{}});
+      const auto path = dir / (g.empty() ? stem + ".png" : stem + "-" + g + ".png");
+      const std::string error =
+          DrawBoxPlot(groups, {g.empty() ? title : title + ", " + g + " homes", label, 640, 480},
+                      path.string());
+      if (!error.empty()) return Status::Internal(error);
+      written.push_back(path);
+    }
     return Status::Ok();
   };
   if (result.experiment == Experiment::kStrategies) {
-    SEEKD_RETURN_IF_ERROR(plot(false, "duration.png",
+    SEEKD_RETURN_IF_ERROR(plot(Measure::kDuration, "duration",
                                "Search duration per strategy (paper, fig. 2)", "duration (s)"));
-    SEEKD_RETURN_IF_ERROR(
-        plot(true, "objects.png", "Objects found per strategy (paper, fig. 3)", "objects found"));
-  } else {
-    SEEKD_RETURN_IF_ERROR(plot(false, "navigation.png",
+    SEEKD_RETURN_IF_ERROR(plot(Measure::kObjects, "objects",
+                               "Objects found per strategy (paper, fig. 3)", "objects found"));
+  } else if (result.groups.size() == 1 && result.groups[0].empty()) {
+    SEEKD_RETURN_IF_ERROR(plot(Measure::kDuration, "navigation",
                                "Navigation time per cost function (paper, fig. 4)",
                                "navigation time (s)"));
+  } else {
+    SEEKD_RETURN_IF_ERROR(plot(Measure::kDuration, "navigation",
+                               "Navigation time per cost function", "navigation time (s)"));
   }
   return written;
 }

@@ -133,7 +133,8 @@ Status SimRobot::NavigateTo(const Pose2D& goal, Deadline, std::stop_token stop) 
   }
   // The navigation stack plans in the believed frame; the robot really moves by the same path
   // shifted by the localisation offset.
-  const maps::DistanceField field(costmap_, believed, {goal.xy()});
+  if (!workspace_) workspace_ = std::make_shared<maps::SearchWorkspace>(costmap_);
+  const maps::DistanceField field(costmap_, believed, {goal.xy()}, {}, workspace_);
   const auto length = field.To(goal.xy());
   if (!length) {
     return Status::FailedPrecondition(Format("no path to (%.2f, %.2f)", goal.x, goal.y));

@@ -50,6 +50,7 @@ Result<std::int64_t> EventLog::Append(const std::string& search_id, v1::SearchEv
       search_id, v1::SearchEvent::Kind_Name(event.kind()), json);
   if (!seq.ok()) return seq.status();
   Notify(search_id, *seq);
+  if (listener_) listener_(search_id, event);
   return seq;
 }
 
@@ -62,6 +63,7 @@ Result<std::int64_t> EventLog::AppendWithState(const std::string& search_id, v1:
       search_id, state, found, message, v1::SearchEvent::Kind_Name(event.kind()), json);
   if (!seq.ok()) return seq.status();
   Notify(search_id, *seq);
+  if (listener_) listener_(search_id, event);
   return seq;
 }
 

@@ -63,7 +63,12 @@ TEST(LabTest, CostFunctionsExperimentMeasuresNavigationToTheTargets) {
   ASSERT_EQ(result->rows.size(), 3u * 3 * 2);
   for (const auto& r : result->rows) {
     EXPECT_EQ(r.objects_found, r.targets) << r.scenario << " " << r.variant;
-    EXPECT_EQ(r.locations_visited, 5);
+    // Stopped once the last location holding a target was reached: never past the arena's
+    // five pieces, and the first plan names them all.
+    EXPECT_EQ(r.state, "CANCELLED");
+    EXPECT_GE(r.locations_visited, 1);
+    EXPECT_LE(r.locations_visited, 5);
+    EXPECT_EQ(std::count(r.first_plan.begin(), r.first_plan.end(), '|'), 4) << r.first_plan;
     EXPECT_EQ(r.viewpoints_skipped, 0);
     EXPECT_EQ(r.localisation_losses, 0);
     EXPECT_GT(r.duration_s, 0);
@@ -77,6 +82,72 @@ TEST(LabTest, CostFunctionsExperimentMeasuresNavigationToTheTargets) {
   ASSERT_TRUE(plots.ok());
   ASSERT_EQ(plots->size(), 1u);
   EXPECT_FALSE(cv::imread(plots->front().string()).empty());
+}
+
+TEST(LabTest, HomeStudyRunsEachGeneratedHomeOncePerCostFunctionWhateverTheThreads) {
+  LabOptions options;
+  options.homes = 2;
+  options.layouts = {"small", "medium"};
+  options.repetitions = 1;
+  options.threads = 1;
+  auto one = RunExperiment(options);
+  ASSERT_TRUE(one.ok()) << one.status().ToString();
+  EXPECT_EQ(one->experiment, Experiment::kCostFunctions);
+  EXPECT_EQ(one->groups, options.layouts);
+  ASSERT_EQ(one->rows.size(), 2u * 2 * 3);
+  for (const auto& r : one->rows) {
+    EXPECT_TRUE(r.group == "small" || r.group == "medium") << r.group;
+    EXPECT_EQ(r.scenario.rfind(r.group + "-", 0), 0u) << r.scenario;
+    EXPECT_GT(r.duration_s, 0) << r.scenario;
+    EXPECT_GE(r.locations_visited, 1);
+    EXPECT_FALSE(r.first_plan.empty());
+  }
+  // Paired: the three cost functions of one home share the seed; homes differ.
+  EXPECT_EQ(one->rows[0].seed, one->rows[2].seed);
+  EXPECT_NE(one->rows[0].seed, one->rows[3].seed);
+  options.threads = 2;
+  auto two = RunExperiment(options);
+  ASSERT_TRUE(two.ok());
+  EXPECT_EQ(ToCsv(two->rows), ToCsv(one->rows));
+
+  const std::string report = Report(*one, options);
+  EXPECT_NE(report.find("## Layout `medium`"), std::string::npos);
+  EXPECT_NE(report.find("normal vs quadratic"), std::string::npos);
+  seekd::testing::TempDir dir;
+  auto plots = WritePlots(*one, dir.path());
+  ASSERT_TRUE(plots.ok());
+  ASSERT_EQ(plots->size(), 2u);  // one per layout
+  EXPECT_EQ(plots->back().filename(), "navigation-medium.png");
+  for (const auto& p : *plots) EXPECT_FALSE(cv::imread(p.string()).empty()) << p;
+}
+
+TEST(LabTest, AnExportedHomeRunsAsAScenarioFileWithTheSameResult) {
+  // The exported files go through the same import as the shared data.
+  auto home = StudyHome("small", 3, 9);
+  ASSERT_TRUE(home.ok()) << home.status().ToString();
+  seekd::testing::TempDir dir;
+  auto files = ExportHome(*home, dir.path().string());
+  ASSERT_TRUE(files.ok()) << files.status().ToString();
+  EXPECT_EQ(files->size(), 5u);
+  EXPECT_FALSE(cv::imread((dir.path() / "small-0003.png").string()).empty());
+  LabOptions options;
+  options.scenarios = dir.path() / "small-0003-scenarios.json";
+  options.repetitions = 1;
+  options.noise = false;
+  auto result = RunExperiment(options);
+  ASSERT_TRUE(result.ok()) << result.status().ToString();
+  ASSERT_EQ(result->rows.size(), 3u);
+  for (const auto& r : result->rows) EXPECT_EQ(r.objects_found, r.targets) << r.variant;
+}
+
+TEST(LabTest, RefusesAnUnknownLayout) {
+  LabOptions options;
+  options.homes = 1;
+  options.layouts = {"castle"};
+  auto result = RunExperiment(options);
+  ASSERT_FALSE(result.ok());
+  EXPECT_EQ(result.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(result.status().message().find("castle"), std::string::npos);
 }
 
 TEST(LabTest, RefusesAFileThatIsNotAScenarioFile) {

@@ -9,7 +9,9 @@
 // Experiment 2 (a file with "cost_functions", e.g. arena-scenarios.json): every configuration,
 // each cost function, with the search at each location skipped (visit-only); a location's objects
 // count as found when it is reached; measured: navigation time until every location holding a
-// target has been reached.
+// target has been reached; the search is stopped there.
+// The home study (`homes` > 0, no scenario file): experiment 2 on that many generated homes of
+// each layout (see home_generator.hpp), one run per (home, cost function, repetition).
 
 #include <cstdint>
 #include <filesystem>
@@ -17,6 +19,7 @@
 #include <vector>
 
 #include "seekd/core/status.hpp"
+#include "seekd/experiments/home_generator.hpp"
 
 namespace seekd::experiments {
 
@@ -25,12 +28,17 @@ struct LabOptions {
   int repetitions = 30;
   std::uint64_t seed = 1;
   bool noise = true;
+  // The home study, instead of a scenario file: generated homes per layout.
+  int homes = 0;
+  std::vector<std::string> layouts = {"small", "large", "hall"};
+  int threads = 0;  // homes run in parallel; 0: one per core
 };
 
 enum class Experiment { kStrategies, kCostFunctions };
 
 // One run: a row of the CSV.
 struct RunRow {
+  std::string group;  // the home layout in the study; empty for a scenario file
   std::string scenario;
   std::string variant;  // strategy or cost function
   int repetition = 0;
@@ -42,19 +50,26 @@ struct RunRow {
   int viewpoints_skipped = 0;
   int localisation_losses = 0;
   double distance_m = 0;
-  std::string state;  // the search's final state
+  std::string state;  // the search's final state (experiment 2: CANCELLED once all were reached)
+  std::string first_plan;  // the first plan's order, location names joined by '|'
 };
 
 struct LabResult {
   Experiment experiment = Experiment::kStrategies;
+  std::vector<std::string> groups;    // the study's layouts; one empty group otherwise
   std::vector<std::string> variants;  // in the file's order
   std::vector<RunRow> rows;
 };
 
 // Runs every (scenario, variant, repetition). INVALID_ARGUMENT for a file that is not a
-// scenario file; NOT_FOUND when its map or annotations are missing. Runs with the same
-// scenario and repetition share their seed across variants, so they are paired.
+// scenario file or an unknown layout; NOT_FOUND when its map or annotations are missing. Runs
+// with the same scenario and repetition share their seed across variants, so they are paired.
+// The rows come in the same order whatever the number of threads.
 [[nodiscard]] Result<LabResult> RunExperiment(const LabOptions& options);
+
+// The study's home number `index` of a layout for a base seed, as RunExperiment generates it.
+[[nodiscard]] Result<GeneratedHome> StudyHome(const std::string& layout, int index,
+                                              std::uint64_t seed);
 
 std::string ToCsv(const std::vector<RunRow>& rows);
 

@@ -17,6 +17,7 @@
 #include "seekd/hw/detector.hpp"
 #include "seekd/hw/robot_adapter.hpp"
 #include "seekd/maps/costmap.hpp"
+#include "seekd/maps/path_distance.hpp"
 #include "seekd/maps/polygon.hpp"
 
 namespace seekd::hw {
@@ -123,6 +124,8 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
   SimOptions options_;
   std::shared_ptr<VirtualClock> clock_;
   maps::Costmap costmap_;    // inflated by the robot radius
+  // Reused by every navigation (under mutex_), so a search costs what it visits, not the map.
+  std::shared_ptr<maps::SearchWorkspace> workspace_;
   maps::Costmap obstacles_;  // not inflated, for surfaces and line of sight
   Pose2D true_pose_;
   Eigen::Vector2d offset_{0, 0};  // true position minus believed position, m

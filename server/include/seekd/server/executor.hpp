@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -41,6 +42,12 @@ class EventLog {
   void WaitForNewer(const std::string& search_id, std::int64_t after,
                     std::chrono::milliseconds timeout);
 
+  // An in-process observer (seekd-lab) hears each event once it is stored, on the thread that
+  // stored it, before that thread goes on. Set it before any search starts; it must not append
+  // events itself.
+  using Listener = std::function<void(const std::string& search_id, const v1::SearchEvent& event)>;
+  void SetListener(Listener listener) { listener_ = std::move(listener); }
+
  private:
   std::string ToJson(const std::string& search_id, v1::SearchEvent& event);
   void Notify(const std::string& search_id, std::int64_t seq);
@@ -49,6 +56,7 @@ class EventLog {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::map<std::string, std::int64_t> last_;
+  Listener listener_;
 };
 
 struct StartRequest {
