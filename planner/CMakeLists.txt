@@ -1,5 +1,7 @@
 add_library(seekd_planner
+  src/belief.cpp
   src/cost.cpp
+  src/expected_time.cpp
   src/greedy.cpp
   src/path_oracle.cpp
   src/strategies.cpp
