@@ -21,6 +21,7 @@ seekd_test(maps_test
   LIBS seekd_maps OpenCV::imgcodecs)
 seekd_test(planner_test
   SOURCES planner/greedy_test.cpp planner/path_oracle_test.cpp planner/strategies_test.cpp
+    planner/expected_time_test.cpp
   LIBS seekd_planner)
 seekd_test(hw_test
   SOURCES hw/sim_test.cpp
