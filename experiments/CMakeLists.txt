@@ -9,6 +9,12 @@ target_include_directories(seekd_homes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_link_libraries(seekd_homes PUBLIC seekd_maps
   PRIVATE seekd_warnings nlohmann_json::nlohmann_json OpenCV::imgcodecs OpenCV::imgproc)
 
+# The paper's greedy orders against the expected-time optimum on generated homes (issue 6).
+add_library(seekd_planner_study src/planner_study.cpp)
+target_include_directories(seekd_planner_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(seekd_planner_study PUBLIC seekd_homes seekd_planner seekd_experiments
+  PRIVATE seekd_warnings)
+
 # The runner drives the server's executor in-process, on the simulator's virtual clock.
 add_library(seekd_lab src/lab.cpp)
 target_include_directories(seekd_lab PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -16,4 +22,4 @@ target_link_libraries(seekd_lab PUBLIC seekd_experiments seekd_homes seekd_serve
   PRIVATE seekd_warnings nlohmann_json::nlohmann_json spdlog::spdlog)
 
 add_executable(seekd-lab lab/main.cpp)
-target_link_libraries(seekd-lab PRIVATE seekd_lab seekd_warnings CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(seekd-lab PRIVATE seekd_lab seekd_planner_study seekd_warnings CLI11::CLI11 spdlog::spdlog)

@@ -31,7 +31,8 @@ seekd_test(experiments_test
   LIBS seekd_experiments OpenCV::imgcodecs OpenCV::imgproc)
 seekd_test(lab_test
   SOURCES experiments/lab_test.cpp experiments/home_generator_test.cpp
-  LIBS seekd_lab seekd_homes OpenCV::imgcodecs)
+    experiments/planner_study_test.cpp
+  LIBS seekd_lab seekd_homes seekd_planner_study OpenCV::imgcodecs)
 seekd_test(storage_test
   SOURCES storage/repositories_test.cpp
   LIBS seekd_storage)

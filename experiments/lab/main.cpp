@@ -10,6 +10,7 @@
 
 #include "seekd/experiments/home_generator.hpp"
 #include "seekd/experiments/lab.hpp"
+#include "seekd/experiments/planner_study.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"seekd-lab: the paper's experiments in simulation"};
@@ -39,11 +40,33 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "Folder for runs.csv, report.md and the PNGs")
       ->capture_default_str();
   app.add_flag("--no-noise", quiet_noise, "Turn the simulator's noise off");
+  int planner_study = 0;
+  app.add_option("--planner-study", planner_study,
+                 "Instead: score the paper's greedy orders and the expected-time planner on this "
+                 "many generated homes (5-14 locations) against the optimum")
+      ->check(CLI::Range(1, 100000));
   std::string export_dir;
   app.add_option("--export-homes", export_dir,
                  "With --homes: write each generated home (map, GeoJSON, scenario file, picture) "
                  "into this folder instead of running the study");
   CLI11_PARSE(app, argc, argv);
+  if (planner_study > 0) {
+    seekd::experiments::PlannerStudyOptions study_options;
+    study_options.homes = planner_study;
+    study_options.seed = options.seed;
+    auto study = seekd::experiments::RunPlannerStudy(study_options);
+    if (!study.ok()) {
+      std::cerr << "seekd-lab: " << study.status().ToString() << "\n";
+      return 1;
+    }
+    std::filesystem::create_directories(out);
+    std::ofstream(std::filesystem::path(out) / "planners.csv")
+        << seekd::experiments::PlannerStudyCsv(*study);
+    const std::string report = seekd::experiments::PlannerStudyReport(*study, study_options);
+    std::ofstream(std::filesystem::path(out) / "planners.md") << report;
+    std::cout << report << "\nwrote " << out << "/planners.csv, " << out << "/planners.md\n";
+    return 0;
+  }
   if (options.homes == 0 && options.scenarios.empty()) {
     std::cerr << "seekd-lab: give --scenarios FILE or --homes N (see --help)\n";
     return 2;

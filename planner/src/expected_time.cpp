@@ -286,11 +286,10 @@ TimedOrder TimeBudgetOrder(const TimeInstance& in, double budget_s, int exact_ma
   return result;
 }
 
-ExpectedTimePlan PlanExpectedTime(const std::vector<ExpectedTimeInput>& inputs,
-                                  const Eigen::Vector2d& start, const ExpectedTimeOptions& options,
-                                  DistanceOracle& distance) {
-  ExpectedTimePlan out;
-  const size_t targets = inputs.empty() ? 0 : inputs.front().target_probabilities.size();
+BuiltInstance BuildTimeInstance(const std::vector<ExpectedTimeInput>& inputs,
+                                const Eigen::Vector2d& start, double speed_mps,
+                                DistanceOracle& distance) {
+  BuiltInstance out;
   // Locations with some probability and a viewpoint; the rest are left out with the reason.
   std::vector<size_t> kept;
   std::vector<Eigen::Vector2d> points;
@@ -300,11 +299,11 @@ ExpectedTimePlan PlanExpectedTime(const std::vector<ExpectedTimeInput>& inputs,
     const double p =
         std::accumulate(in.target_probabilities.begin(), in.target_probabilities.end(), 0.0);
     if (p <= 0) {
-      out.plan.omitted.push_back({i, OmitReason::kAllImpossible});
+      out.omitted.push_back({i, OmitReason::kAllImpossible});
       continue;
     }
     if (in.viewpoints.empty()) {
-      out.plan.omitted.push_back({i, OmitReason::kNoViewpoint});
+      out.omitted.push_back({i, OmitReason::kNoViewpoint});
       continue;
     }
     for (const auto& v : in.viewpoints) {
@@ -314,34 +313,48 @@ ExpectedTimePlan PlanExpectedTime(const std::vector<ExpectedTimeInput>& inputs,
     kept.push_back(i);
   }
   const auto nearest = distance.NearestPerGroup(start, points, group_of, kept.size(), nullptr);
-  std::vector<size_t> planned;  // input indices
-  std::vector<Eigen::Vector2d> where = {start};
+  out.where = {start};
   for (size_t g = 0; g < kept.size(); ++g) {
     if (!nearest[g].point) {
-      out.plan.omitted.push_back({kept[g], OmitReason::kUnreachable});
+      out.omitted.push_back({kept[g], OmitReason::kUnreachable});
       continue;
     }
-    planned.push_back(kept[g]);
-    where.push_back(points[*nearest[g].point]);
+    out.planned.push_back(kept[g]);
+    out.where.push_back(points[*nearest[g].point]);
   }
-  const size_t n = planned.size();
-  TimeInstance instance;
+  const size_t n = out.planned.size();
+  TimeInstance& instance = out.instance;
   instance.travel_s.assign((n + 1) * (n + 1), kInf);
-  std::vector<double> metres((n + 1) * (n + 1), kInf);
+  out.metres.assign((n + 1) * (n + 1), kInf);
   for (size_t a = 0; a <= n; ++a) {
-    const auto d = distance.From(where[a], where);
+    const auto d = distance.From(out.where[a], out.where);
     for (size_t b = 0; b <= n; ++b) {
       if (d[b]) {
-        metres[a * (n + 1) + b] = *d[b];
-        instance.travel_s[a * (n + 1) + b] = *d[b] / options.speed_mps;
+        out.metres[a * (n + 1) + b] = *d[b];
+        instance.travel_s[a * (n + 1) + b] = *d[b] / speed_mps;
       }
     }
   }
-  for (size_t i : planned) {
+  for (size_t i : out.planned) {
     const auto& tp = inputs[i].target_probabilities;
     instance.probability.push_back(std::accumulate(tp.begin(), tp.end(), 0.0));
     instance.search_s.push_back(inputs[i].search_s);
   }
+  return out;
+}
+
+ExpectedTimePlan PlanExpectedTime(const std::vector<ExpectedTimeInput>& inputs,
+                                  const Eigen::Vector2d& start, const ExpectedTimeOptions& options,
+                                  DistanceOracle& distance) {
+  ExpectedTimePlan out;
+  const size_t targets = inputs.empty() ? 0 : inputs.front().target_probabilities.size();
+  BuiltInstance built = BuildTimeInstance(inputs, start, options.speed_mps, distance);
+  out.plan.omitted = built.omitted;
+  const TimeInstance& instance = built.instance;
+  const std::vector<size_t>& planned = built.planned;
+  const std::vector<Eigen::Vector2d>& where = built.where;
+  const std::vector<double>& metres = built.metres;
+  const size_t n = planned.size();
 
   TimedOrder order;
   if (options.mode == ExpectedTimeMode::kTimeBudget) {

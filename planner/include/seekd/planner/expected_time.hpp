@@ -95,9 +95,22 @@ struct ExpectedTimePlan {
   bool optimal = false;
 };
 
-// Each location is represented by its candidate viewpoint nearest to `start` under `distance`;
-// travel times come from `distance` between those points (path lengths with a path oracle)
-// divided by the speed.
+// The instance behind a plan: each location with some probability and a viewpoint is
+// represented by its candidate viewpoint nearest to `start` under `distance`; travel times come
+// from `distance` between those points (path lengths with a path oracle) over the speed.
+struct BuiltInstance {
+  TimeInstance instance;               // location k of the instance is inputs[planned[k]]
+  std::vector<size_t> planned;         // input indices
+  std::vector<Eigen::Vector2d> where;  // the start, then each planned location's viewpoint
+  std::vector<double> metres;          // (n + 1) x (n + 1) distances, +inf when unreachable
+  std::vector<OmittedLocation> omitted;
+};
+BuiltInstance BuildTimeInstance(const std::vector<ExpectedTimeInput>& inputs,
+                                const Eigen::Vector2d& start, double speed_mps,
+                                DistanceOracle& distance);
+
+// Solves the instance built from the inputs: exact up to options.exact_max locations, else the
+// heuristic; or the time-budget mode.
 ExpectedTimePlan PlanExpectedTime(const std::vector<ExpectedTimeInput>& inputs,
                                   const Eigen::Vector2d& start, const ExpectedTimeOptions& options,
                                   DistanceOracle& distance);

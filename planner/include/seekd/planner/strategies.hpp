@@ -75,6 +75,15 @@ struct StrategyReport {
   Status status;              // CANCELLED, or the adapter failure that ended it
 };
 
+// How long searching a location is expected to take, s, for the expected-time planner:
+// step-by-step walks a loop around the polygon at the approach distance (perimeter + 2 pi d),
+// stopping every step_m (at least min_stops_for_lap, at most max_stops times) to turn and
+// detect; pre-computed points makes its stops on a loop through the middle of the band;
+// visit-only takes no time. `speed_mps` and `angular_rps` are the robot's.
+double EstimateSearchSeconds(Strategy strategy, const StrategyOptions& options,
+                             const maps::Polygon& polygon, double speed_mps,
+                             double angular_rps = 0.8);
+
 StrategyReport SearchStepByStep(StrategyContext& ctx, const StrategyOptions& options);
 StrategyReport SearchPrecomputedPoints(StrategyContext& ctx, const StrategyOptions& options);
 StrategyReport SearchLocation(Strategy strategy, StrategyContext& ctx,
