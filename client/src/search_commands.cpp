@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 
+#include "choices.hpp"
 #include "errors.hpp"
 #include "seekd/v1/robots.grpc.pb.h"
 #include "seekd/v1/search.grpc.pb.h"
@@ -150,10 +151,10 @@ void RegisterSearchCommands(CLI::App& app, std::function<std::shared_ptr<grpc::C
   start->add_option("--robot", args->robot, "Robot id")->capture_default_str();
   start->add_option("--strategy", args->strategy, "step-by-step, precomputed-points or visit-only")
       ->capture_default_str()
-      ->check(CLI::IsMember({"step-by-step", "precomputed-points", "visit-only"}));
-  start->add_option("--cost", args->cost, "normal, weighted or quadratic")
+      ->check(CLI::IsMember(Words(Strategies())));
+  start->add_option("--cost", args->cost, kCostHelp)
       ->capture_default_str()
-      ->check(CLI::IsMember({"normal", "weighted", "quadratic"}));
+      ->check(CLI::IsMember(Words(CostFunctions())));
   start->add_option("--distance", args->distance, "euclidean or path")
       ->capture_default_str()
       ->check(CLI::IsMember({"euclidean", "path"}));
@@ -169,11 +170,8 @@ void RegisterSearchCommands(CLI::App& app, std::function<std::shared_ptr<grpc::C
       request.set_map(args->map);
       for (const auto& o : args->objects) request.add_targets(o);
       request.set_robot(args->robot);
-      request.set_strategy(args->strategy == "precomputed-points" ? v1::PRECOMPUTED_POINTS
-                                                                  : v1::STEP_BY_STEP);
-      const std::map<std::string, v1::CostFunction> costs = {
-          {"normal", v1::NORMAL}, {"weighted", v1::WEIGHTED}, {"quadratic", v1::QUADRATIC}};
-      request.set_cost_function(costs.at(args->cost));
+      request.set_strategy(Strategies().at(args->strategy));
+      request.set_cost_function(CostFunctions().at(args->cost));
       request.set_distance(args->distance == "path" ? v1::PATH : v1::EUCLIDEAN);
       if (args->start.size() >= 2) {
         request.mutable_start()->set_x(args->start[0]);

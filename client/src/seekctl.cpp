@@ -8,6 +8,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "choices.hpp"
 #include "errors.hpp"
 #include "plan_drawing.hpp"
 #include "search_commands.hpp"
@@ -385,9 +386,16 @@ void Seekctl::Register(CLI::App& app) {
       ->required()
       ->delimiter(',')
       ->expected(2, 3);
-  plan->add_option("--cost", cost_, "normal, weighted or quadratic")
+  plan->add_option("--cost", cost_, kCostHelp)
       ->capture_default_str()
-      ->check(CLI::IsMember({"normal", "weighted", "quadratic"}));
+      ->check(CLI::IsMember(Words(CostFunctions())));
+  plan->add_option("--strategy", strategy_,
+                   "expected_time: the strategy whose search times the plan assumes")
+      ->capture_default_str()
+      ->check(CLI::IsMember(Words(Strategies())));
+  plan->add_option("--budget", budget_s_,
+                   "expected_time: plan to find the most within this many seconds (default: "
+                   "minimise the expected time)");
   plan->add_option("--distance", distance_, "euclidean (the paper) or path (on the costmap)")
       ->capture_default_str()
       ->check(CLI::IsMember({"euclidean", "path"}));
@@ -411,11 +419,11 @@ void Seekctl::Register(CLI::App& app) {
       request.mutable_start()->set_x(start_[0]);
       request.mutable_start()->set_y(start_[1]);
       if (start_.size() > 2) request.mutable_start()->set_yaw(start_[2]);
-      const std::map<std::string, v1::CostFunction> costs = {
-          {"normal", v1::NORMAL}, {"weighted", v1::WEIGHTED}, {"quadratic", v1::QUADRATIC}};
-      request.set_cost_function(costs.at(cost_));
+      request.set_cost_function(CostFunctions().at(cost_));
+      request.set_strategy(Strategies().at(strategy_));
       request.set_distance(distance_ == "path" ? v1::PATH : v1::EUCLIDEAN);
       auto* p = request.mutable_parameters();
+      p->set_time_budget_s(budget_s_);
       p->set_nearest_by(nearest_by_ == "path" ? v1::PATH : v1::EUCLIDEAN);
       p->set_robot_radius_m(radius_);
       if (band_.size() == 2) {
@@ -448,6 +456,22 @@ void Seekctl::Register(CLI::App& app) {
       t.Print(std::cout);
       for (const auto& o : response.omitted()) {
         std::cout << "omitted: " << o.location_name() << " (" << o.reason() << ")\n";
+      }
+      if (response.cost_function() == v1::EXPECTED_TIME) {
+        // VALUE is the probability summed over the targets, COST the expected end of that search.
+        for (const auto& e : response.expected()) {
+          std::cout << "expected time to find " << e.object() << ": "
+                    << Fixed(e.expected_time_s(), 1) << " s (on a planned location with p "
+                    << Fixed(e.probability(), 2) << ")\n";
+        }
+        std::cout << "expected total: " << Fixed(response.expected_time_s(), 1) << " s"
+                  << (response.optimal() ? " (optimal)" : " (heuristic)");
+        if (response.parameters().time_budget_s() > 0) {
+          std::cout << "; probability found within "
+                    << Fixed(response.parameters().time_budget_s(), 0)
+                    << " s: " << Fixed(response.within_budget(), 2);
+        }
+        std::cout << "\n";
       }
       if (!output_.empty()) {
         v1::GetMapRequest get;

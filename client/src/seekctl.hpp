@@ -36,7 +36,8 @@ class Seekctl {
   std::vector<std::string> objects_;
   std::vector<double> start_, band_;
   std::string cost_ = "normal", distance_ = "euclidean", nearest_by_ = "euclidean";
-  double radius_ = 0, speed_ = 0, weight_ = 0;
+  double radius_ = 0, speed_ = 0, weight_ = 0, budget_s_ = 0;
+  std::string strategy_ = "step-by-step";
   std::uint64_t seed_ = 0;
 };
 

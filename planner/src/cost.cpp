@@ -10,6 +10,8 @@ std::string_view ToString(CostFunction f) {
       return "weighted";
     case CostFunction::kQuadratic:
       return "quadratic";
+    case CostFunction::kExpectedTime:
+      return "expected_time";
   }
   return "normal";
 }
@@ -18,6 +20,7 @@ std::optional<CostFunction> ParseCostFunction(std::string_view word) {
   if (word == "normal") return CostFunction::kNormal;
   if (word == "weighted") return CostFunction::kWeighted;
   if (word == "quadratic") return CostFunction::kQuadratic;
+  if (word == "expected_time" || word == "expected-time") return CostFunction::kExpectedTime;
   return std::nullopt;
 }
 

@@ -250,6 +250,8 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
   }
   refresh_pose();
   request.plan.start = pose.xy();
+  request.plan.strategy = request.strategy;
+  request.plan.strategy_options = request.strategy_options;
   auto plan = MakePlan(db_, costmaps_, request.plan);
   if (!plan.ok()) {
     finish(storage::SearchState::kFailed, plan.status().message());
@@ -270,6 +272,12 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
   set_state(storage::SearchState::kRunning, "");
   std::mt19937_64 rng(request.plan.seed * 2654435761u + 17);
   auto all_found = [&] { return found.size() == request.plan.targets.size(); };
+  // The expected-time planner's belief: P(target k at location), updated by Bayes' rule after
+  // each search, with a second search of a location where a weak detection was made.
+  const bool bayes = request.plan.cost == planner::CostFunction::kExpectedTime;
+  std::map<std::string, std::vector<double>> belief = plan->probabilities;
+  std::set<std::string> weak;       // targets reported below min_confidence at this location
+  std::set<std::string> revisited;  // location ids searched a second time
 
   while (!plan->plan.steps.empty()) {
     if (stop.stop_requested()) {
@@ -297,6 +305,7 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
       return;
     }
     std::string ended;
+    weak.clear();
     if (!reached.ok()) {
       v1::SearchEvent skipped = event(v1::SearchEvent::VIEWPOINT_SKIPPED);
       skipped.set_location_id(location.id);
@@ -336,6 +345,7 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
                   out->mutable_position()->set_x(d.position.x());
                   out->mutable_position()->set_y(d.position.y());
                   out->set_accepted(d.confidence >= request.min_confidence);
+                  if (!out->accepted()) weak.insert(d.object);
                   if (out->accepted() && !found.count(d.object)) {
                     found.insert(d.object);
                     newly_found = true;
@@ -391,6 +401,37 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
     location_done.set_message(ended);
     emit(std::move(location_done));
     if (request.stop_when_found && all_found()) break;
+    if (bayes && reached.ok() && belief.count(location.id)) {
+      std::vector<std::string> ids;
+      for (const auto& [lid, p] : belief) ids.push_back(lid);
+      const size_t j =
+          static_cast<size_t>(std::find(ids.begin(), ids.end(), location.id) - ids.begin());
+      bool search_again = false;
+      for (size_t t = 0; t < request.plan.targets.size(); ++t) {
+        const std::string& target = request.plan.targets[t];
+        std::vector<double> column;
+        for (const auto& lid : ids) column.push_back(belief[lid][t]);
+        if (found.count(target)) {
+          std::fill(column.begin(), column.end(), 0.0);  // nothing left to find
+        } else {
+          planner::Belief b(std::move(column));
+          if (weak.count(target)) {
+            b.Detection(j, request.plan.detector);
+            search_again = true;
+          } else {
+            b.Miss(j, request.plan.detector);
+          }
+          column = b.p();
+        }
+        for (size_t i = 0; i < ids.size(); ++i) belief[ids[i]][t] = column[i];
+      }
+      if (search_again && revisited.insert(location.id).second) {
+        request.plan.exclude_location_ids.erase(location.id);
+        spdlog::info("search {}: weak detection at {}; it may be searched again", id,
+                     location.spec.name);
+      }
+      request.plan.belief = belief;
+    }
     // Replan the rest from where the robot is, with the same cost function.
     request.plan.start = pose.xy();
     auto next = MakePlan(db_, costmaps_, request.plan);

@@ -74,6 +74,21 @@ Result<DistanceKind> DistanceFromProto(v1::DistanceKind kind, std::string_view f
   return Status::InvalidArgument(std::string(field) + " must be EUCLIDEAN or PATH");
 }
 
+Result<planner::Strategy> StrategyFromProto(v1::Strategy strategy) {
+  switch (strategy) {
+    case v1::STRATEGY_UNSPECIFIED:
+    case v1::STEP_BY_STEP:
+      return planner::Strategy::kStepByStep;
+    case v1::PRECOMPUTED_POINTS:
+      return planner::Strategy::kPrecomputedPoints;
+    case v1::VISIT_ONLY:
+      return planner::Strategy::kVisitOnly;
+    default:
+      break;
+  }
+  return Status::InvalidArgument("strategy must be STEP_BY_STEP, PRECOMPUTED_POINTS or VISIT_ONLY");
+}
+
 }  // namespace
 
 Result<PlanRequest> FromProto(const v1::PlanSearchRequest& in) {
@@ -92,9 +107,16 @@ Result<PlanRequest> FromProto(const v1::PlanSearchRequest& in) {
     case v1::QUADRATIC:
       r.cost = planner::CostFunction::kQuadratic;
       break;
+    case v1::EXPECTED_TIME:
+      r.cost = planner::CostFunction::kExpectedTime;
+      break;
     default:
-      return Status::InvalidArgument("cost_function must be NORMAL, WEIGHTED or QUADRATIC");
+      return Status::InvalidArgument(
+          "cost_function must be NORMAL, WEIGHTED, QUADRATIC or EXPECTED_TIME");
   }
+  auto strategy = StrategyFromProto(in.strategy());
+  if (!strategy.ok()) return strategy.status();
+  r.strategy = *strategy;
   auto distance = DistanceFromProto(in.distance(), "distance");
   if (!distance.ok()) return distance.status();
   r.distance = *distance;
@@ -110,6 +132,14 @@ Result<PlanRequest> FromProto(const v1::PlanSearchRequest& in) {
   if (p.speed_mps() != 0) r.speed_mps = p.speed_mps();
   if (p.weight() != 0) r.weight = p.weight();
   if (p.seed() != 0) r.seed = p.seed();
+  if (p.time_budget_s() != 0) r.time_budget_s = p.time_budget_s();
+  if (p.detection_probability() != 0) r.detector.detection = p.detection_probability();
+  if (p.false_alarm_rate() != 0) r.detector.false_alarm = p.false_alarm_rate();
+  const v1::CategoryProbabilities& c = p.probabilities();
+  if (c.unlikely() != 0) r.probabilities.unlikely = c.unlikely();
+  if (c.likely() != 0) r.probabilities.likely = c.likely();
+  if (c.guaranteed() != 0) r.probabilities.guaranteed = c.guaranteed();
+  if (c.elsewhere() != 0) r.probabilities.elsewhere = c.elsewhere();
   return r;
 }
 
@@ -125,23 +155,14 @@ Result<StartRequest> FromProto(const v1::StartSearchRequest& in) {
   plan.set_cost_function(in.cost_function());
   plan.set_distance(in.distance());
   *plan.mutable_parameters() = in.parameters();
+  plan.set_strategy(in.strategy());
   auto plan_request = FromProto(plan);
   if (!plan_request.ok()) return plan_request.status();
   StartRequest r;
   r.plan = std::move(plan_request).value();
   r.has_start = in.has_start();
   r.robot = in.robot();
-  switch (in.strategy()) {
-    case v1::STRATEGY_UNSPECIFIED:
-    case v1::STEP_BY_STEP:
-      r.strategy = planner::Strategy::kStepByStep;
-      break;
-    case v1::PRECOMPUTED_POINTS:
-      r.strategy = planner::Strategy::kPrecomputedPoints;
-      break;
-    default:
-      return Status::InvalidArgument("strategy must be STEP_BY_STEP or PRECOMPUTED_POINTS");
-  }
+  r.strategy = r.plan.strategy;
   r.stop_when_found = in.stop_when_found();
   return r;
 }

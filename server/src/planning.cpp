@@ -83,6 +83,12 @@ Status ValidatePlanRequest(const PlanRequest& r) {
   if (!in_range(r.speed_mps, 1e-3, 10))
     return Status::InvalidArgument("speed_mps must lie in (0, 10] m/s");
   if (!in_range(r.weight, 1e-6, 100)) return Status::InvalidArgument("weight must lie in (0, 100]");
+  if (r.cost == planner::CostFunction::kExpectedTime) {
+    SEEKD_RETURN_IF_ERROR(r.probabilities.Validate().WithPrefix("parameters.probabilities"));
+    SEEKD_RETURN_IF_ERROR(r.detector.Validate().WithPrefix("parameters"));
+    if (!in_range(r.time_budget_s, 0, 1e6))
+      return Status::InvalidArgument("time_budget_s must lie in [0, 1000000] s");
+  }
   return Status::Ok();
 }
 
@@ -138,6 +144,23 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
   if (locations->empty()) {
     return Status::FailedPrecondition("map '" + map->name + "' has no locations to search");
   }
+  // P(target at location) over the whole map, for the expected-time planner.
+  const bool expected_time = request.cost == planner::CostFunction::kExpectedTime;
+  if (expected_time) {
+    for (size_t t = 0; t < out.targets.size(); ++t) {
+      std::vector<PriorCategory> column;
+      for (const auto& location : *locations) {
+        const auto it = location.spec.priors.find(out.targets[t]);
+        column.push_back(it == location.spec.priors.end() ? PriorCategory::kUnlikely : it->second);
+      }
+      const auto p = planner::LocationProbabilities(column, request.probabilities);
+      for (size_t i = 0; i < locations->size(); ++i)
+        out.probabilities[(*locations)[i].id].push_back(p[i]);
+    }
+    for (const auto& [id, p] : request.belief) {
+      if (p.size() == out.targets.size() && out.probabilities.count(id)) out.probabilities[id] = p;
+    }
+  }
   for (auto& location : *locations) {
     if (!request.exclude_location_ids.count(location.id))
       out.locations.push_back(std::move(location));
@@ -174,7 +197,31 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
   planner::DistanceOracle& nearest = request.nearest_by == DistanceKind::kPath
                                          ? static_cast<planner::DistanceOracle&>(path)
                                          : euclidean;
-  out.plan = planner::PlanGreedy(inputs, request.start, options, distance, nearest);
+  if (expected_time) {
+    // Travel along paths, whatever `distance` says: the model is about time.
+    std::vector<planner::ExpectedTimeInput> timed;
+    for (size_t i = 0; i < inputs.size(); ++i) {
+      planner::ExpectedTimeInput in;
+      in.id = inputs[i].id;
+      in.name = inputs[i].name;
+      in.target_probabilities = out.probabilities.at(in.id);
+      in.viewpoints = inputs[i].viewpoints;
+      in.search_s =
+          planner::EstimateSearchSeconds(request.strategy, request.strategy_options,
+                                         out.locations[i].spec.polygon, request.speed_mps);
+      timed.push_back(std::move(in));
+    }
+    planner::ExpectedTimeOptions et;
+    et.speed_mps = request.speed_mps;
+    if (request.time_budget_s > 0) {
+      et.mode = planner::ExpectedTimeMode::kTimeBudget;
+      et.time_budget_s = request.time_budget_s;
+    }
+    out.expected = planner::PlanExpectedTime(timed, request.start, et, path);
+    out.plan = out.expected->plan;
+  } else {
+    out.plan = planner::PlanGreedy(inputs, request.start, options, distance, nearest);
+  }
 
   const bool any_viewpoint = std::any_of(out.candidates.begin(), out.candidates.end(),
                                          [](const auto& c) { return !c.empty(); });

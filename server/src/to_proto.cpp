@@ -103,6 +103,9 @@ void ToProto(const PlanRequest& request, const PlanOutcome& in, v1::SearchPlan* 
     case planner::CostFunction::kQuadratic:
       out->set_cost_function(v1::QUADRATIC);
       break;
+    case planner::CostFunction::kExpectedTime:
+      out->set_cost_function(v1::EXPECTED_TIME);
+      break;
   }
   out->set_distance(DistanceToProto(request.distance));
   for (const auto& step : in.plan.steps) {
@@ -140,6 +143,25 @@ void ToProto(const PlanRequest& request, const PlanOutcome& in, v1::SearchPlan* 
   p->set_seed(request.seed);
   p->set_nearest_by(DistanceToProto(request.nearest_by));
   p->set_unknown_is_free(!request.costmap.unknown_is_blocked);
+  if (in.expected) {
+    p->set_time_budget_s(request.time_budget_s);
+    p->set_detection_probability(request.detector.detection);
+    p->set_false_alarm_rate(request.detector.false_alarm);
+    auto* c = p->mutable_probabilities();
+    c->set_unlikely(request.probabilities.unlikely);
+    c->set_likely(request.probabilities.likely);
+    c->set_guaranteed(request.probabilities.guaranteed);
+    c->set_elsewhere(request.probabilities.elsewhere);
+    for (size_t t = 0; t < in.targets.size(); ++t) {
+      auto* e = out->add_expected();
+      e->set_object(in.targets[t]);
+      e->set_expected_time_s(in.expected->target_expected_s[t]);
+      e->set_probability(in.expected->target_found[t]);
+    }
+    out->set_expected_time_s(in.expected->expected_s);
+    out->set_within_budget(in.expected->within_budget);
+    out->set_optimal(in.expected->optimal);
+  }
 }
 
 }  // namespace seekd::server

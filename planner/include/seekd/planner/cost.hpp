@@ -13,8 +13,12 @@ enum class CostFunction {
   kNormal,     // cost_i = prob_i - d                   (eq. 2.1)
   kWeighted,   // cost_i = w * prob_i - d, w = 0.6      (eq. 2.5)
   kQuadratic,  // cost_i = prob_i - d with value_o = (c_o / 4)^2 * 4   (eq. 2.6)
+  // Not a greedy cost: the expected-time planner (expected_time.hpp) orders the locations.
+  // Its ObjectValue is the category, as for kNormal.
+  kExpectedTime,
 };
 std::string_view ToString(CostFunction f);
+// "normal", "weighted", "quadratic", "expected_time" (or "expected-time").
 std::optional<CostFunction> ParseCostFunction(std::string_view word);
 
 // The value of one object's category under the function: c for normal and weighted,

@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -13,7 +14,10 @@
 #include "seekd/core/status.hpp"
 #include "seekd/maps/costmap.hpp"
 #include "seekd/maps/viewpoints.hpp"
+#include "seekd/planner/belief.hpp"
+#include "seekd/planner/expected_time.hpp"
 #include "seekd/planner/greedy.hpp"
+#include "seekd/planner/strategies.hpp"
 #include "seekd/storage/database.hpp"
 #include "seekd/storage/records.hpp"
 
@@ -35,6 +39,15 @@ struct PlanRequest {
   std::uint64_t seed = 1;
   // Locations already visited, left out of the plan (replanning during a search).
   std::set<std::string> exclude_location_ids;
+  // kExpectedTime only:
+  planner::ProbabilityTable probabilities;
+  planner::DetectorModel detector;  // for the belief updates of a search
+  double time_budget_s = 0;         // > 0: maximise the probability found within it
+  planner::Strategy strategy = planner::Strategy::kStepByStep;  // for the search durations
+  planner::StrategyOptions strategy_options;
+  // The belief during a search: location id -> P(target k there), in the targets' order. When
+  // empty, the priors through `probabilities`.
+  std::map<std::string, std::vector<double>> belief;
 };
 
 struct PlanOutcome {
@@ -44,6 +57,10 @@ struct PlanOutcome {
   std::vector<std::vector<Eigen::Vector2d>> candidates;  // per location
   planner::Plan plan;
   std::shared_ptr<const maps::Costmap> costmap;
+  // kExpectedTime: the expectations, and P(target k at location) for every location of the map
+  // (visited ones too), by location id.
+  std::optional<planner::ExpectedTimePlan> expected;
+  std::map<std::string, std::vector<double>> probabilities;
 };
 
 // Costmaps of immutable maps, kept for reuse by (map, robot radius, unknown handling).

@@ -1,0 +1,163 @@
+// The expected-time planner over gRPC on the reference arena: PlanSearch reports the
+// expectations it minimises, refuses bad models, and a search with it runs end to end on the
+// simulator (noise off), updating its belief as it goes.
+#include <gtest/gtest.h>
+
+#include "seekd/v1/search.grpc.pb.h"
+#include "server_fixture.hpp"
+
+namespace seekd::testing {
+namespace {
+
+struct ExpectedTimeServiceTest : ServerTest {
+  void SetUp() override {
+    ServerTest::SetUp();
+    search = v1::SearchService::NewStub(channel);
+    ImportArena();
+  }
+
+  void ConfigureOptions(server::ServerOptions& options) override {
+    options.add_robots = [](server::RobotRegistry& registry) {
+      server::RobotConfig robot;
+      robot.id = "sim-1";
+      robot.adapter = "sim";
+      robot.sim.noise = false;
+      robot.start = hw::Pose2D{8.5, 6.5, 3.14159};
+      // Where arena-scenarios.json's first configuration puts them.
+      robot.objects = {{"glasses", {0.55, 3.65}}, {"keys", {7.2, 3.3}}};
+      return registry.AddConfigured(robot);
+    };
+  }
+
+  v1::PlanSearchRequest Plan() {
+    v1::PlanSearchRequest r;
+    r.set_map("arena");
+    r.add_targets("glasses");
+    r.add_targets("keys");
+    r.mutable_start()->set_x(8.5);
+    r.mutable_start()->set_y(6.5);
+    r.set_cost_function(v1::EXPECTED_TIME);
+    return r;
+  }
+
+  std::unique_ptr<v1::SearchService::Stub> search;
+};
+
+TEST_F(ExpectedTimeServiceTest, PlanReportsTheExpectedTimeItMinimises) {
+  v1::SearchPlan plan;
+  auto status = search->PlanSearch(Ctx().get(), Plan(), &plan);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_EQ(plan.cost_function(), v1::EXPECTED_TIME);
+  ASSERT_GT(plan.steps_size(), 1);
+  EXPECT_TRUE(plan.optimal());  // the arena has fewer than 16 locations
+  // location_value = P_i, cost = C_i; the objective is their product summed.
+  double objective = 0, previous = 0, probability = 0;
+  for (const auto& s : plan.steps()) {
+    EXPECT_GT(s.location_value(), 0) << s.location_name();
+    EXPECT_GT(s.cost(), previous) << s.location_name();
+    previous = s.cost();
+    objective += s.location_value() * s.cost();
+    probability += s.location_value();
+  }
+  EXPECT_NEAR(plan.expected_time_s(), objective, 1e-6 * objective);
+  // Each target is somewhere on the arena's locations: probability 1 each.
+  EXPECT_NEAR(probability, 2.0, 1e-9);
+  ASSERT_EQ(plan.expected_size(), 2);
+  double per_target = 0;
+  for (const auto& e : plan.expected()) {
+    EXPECT_NEAR(e.probability(), 1.0, 1e-9) << e.object();
+    EXPECT_GT(e.expected_time_s(), 0);
+    EXPECT_LE(e.expected_time_s(), previous);
+    per_target += e.expected_time_s() * e.probability();
+  }
+  EXPECT_NEAR(per_target, plan.expected_time_s(), 1e-6 * objective);
+  EXPECT_DOUBLE_EQ(plan.parameters().probabilities().likely(), 0.6);
+
+  // A time budget: the probability found within it grows with the budget, up to both targets.
+  double last = -1;
+  for (double budget : {30.0, 120.0, 600.0, 100000.0}) {
+    auto r = Plan();
+    r.mutable_parameters()->set_time_budget_s(budget);
+    v1::SearchPlan b;
+    ASSERT_TRUE(search->PlanSearch(Ctx().get(), r, &b).ok());
+    EXPECT_GE(b.within_budget(), last - 1e-12) << budget;
+    last = b.within_budget();
+  }
+  EXPECT_NEAR(last, 2.0, 1e-9);
+
+  // Visit-only searches take no time: the plan changes to the travel alone, and is quicker.
+  auto visit = Plan();
+  visit.set_strategy(v1::VISIT_ONLY);
+  v1::SearchPlan v;
+  ASSERT_TRUE(search->PlanSearch(Ctx().get(), visit, &v).ok());
+  EXPECT_LT(v.expected_time_s(), plan.expected_time_s());
+}
+
+TEST_F(ExpectedTimeServiceTest, RefusesAModelThatMakesNoSense) {
+  struct Case {
+    const char* what;
+    std::function<void(v1::PlanParameters*)> set;
+  };
+  const std::vector<Case> cases = {
+      {"likely above 1", [](auto* p) { p->mutable_probabilities()->set_likely(2); }},
+      {"unlikely above likely", [](auto* p) { p->mutable_probabilities()->set_unlikely(0.9); }},
+      {"elsewhere 1", [](auto* p) { p->mutable_probabilities()->set_elsewhere(1); }},
+      {"false alarms above detection",
+       [](auto* p) {
+         p->set_detection_probability(0.3);
+         p->set_false_alarm_rate(0.4);
+       }},
+      {"negative budget", [](auto* p) { p->set_time_budget_s(-5); }},
+  };
+  for (const auto& c : cases) {
+    auto r = Plan();
+    c.set(r.mutable_parameters());
+    v1::SearchPlan plan;
+    const auto status = search->PlanSearch(Ctx().get(), r, &plan);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << c.what;
+    EXPECT_FALSE(status.error_message().empty()) << c.what;
+  }
+}
+
+TEST_F(ExpectedTimeServiceTest, SearchRunsEndToEndOnTheSimulator) {
+  v1::StartSearchRequest r;
+  r.set_map("arena");
+  r.add_targets("glasses");
+  r.add_targets("keys");
+  r.set_robot("sim-1");
+  r.set_cost_function(v1::EXPECTED_TIME);
+  r.set_stop_when_found(true);
+  r.mutable_start()->set_x(8.5);
+  r.mutable_start()->set_y(6.5);
+  v1::Search started;
+  auto status = search->StartSearch(Ctx().get(), r, &started);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_EQ(started.cost_function(), v1::EXPECTED_TIME);
+
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+  v1::WatchSearchRequest watch;
+  watch.set_id(started.id());
+  auto reader = search->WatchSearch(&ctx, watch);
+  std::vector<v1::SearchEvent> events;
+  v1::SearchEvent e;
+  while (reader->Read(&e)) events.push_back(e);
+  ASSERT_TRUE(reader->Finish().ok());
+  ASSERT_FALSE(events.empty());
+  const auto& last = events.back();
+  EXPECT_EQ(last.kind(), v1::SearchEvent::FINISHED);
+  EXPECT_EQ(last.state(), v1::SUCCEEDED) << last.message();
+  EXPECT_EQ(last.found_size(), 2);
+  // It replanned after the locations it searched (with the updated belief).
+  const auto replans = std::count_if(events.begin(), events.end(), [](const auto& ev) {
+    return ev.kind() == v1::SearchEvent::REPLANNED;
+  });
+  const auto done = std::count_if(events.begin(), events.end(), [](const auto& ev) {
+    return ev.kind() == v1::SearchEvent::LOCATION_DONE;
+  });
+  EXPECT_GE(done, 2);
+  EXPECT_GE(replans, done - 1);
+}
+
+}  // namespace
+}  // namespace seekd::testing
