@@ -3,3 +3,6 @@ add_executable(planner_bench planner_bench.cpp)
 target_compile_definitions(planner_bench PRIVATE SEEKD_SHARED_DATA_DIR="${SEEKD_SHARED_DATA_DIR}")
 target_link_libraries(planner_bench PRIVATE seekd_server seekd_planner seekd_storage seekd_maps
   seekd_warnings benchmark::benchmark)
+
+add_executable(expected_time_bench expected_time_bench.cpp)
+target_link_libraries(expected_time_bench PRIVATE seekd_planner seekd_warnings benchmark::benchmark)

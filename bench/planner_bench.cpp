@@ -186,6 +186,22 @@ void BM_PlanSearchArena(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanSearchArena)->ArgName("path")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// The expected-time planner through MakePlan: viewpoints, the path matrix, the exact programme
+// (arena) or the heuristic (100 locations on 2000 x 2000 cells).
+void BM_PlanSearchExpectedTime(benchmark::State& state) {
+  PlanFixture f(state.range(0) != 0);
+  f.request.cost = planner::CostFunction::kExpectedTime;
+  server::CostmapCache cache;
+  (void)server::MakePlan(*f.db, cache, f.request).value();  // warm the cache
+  for (auto _ : state) benchmark::DoNotOptimize(server::MakePlan(*f.db, cache, f.request).value());
+}
+BENCHMARK(BM_PlanSearchExpectedTime)
+    ->ArgName("large")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+
 void BM_PlanSearch100Locations2000Cells(benchmark::State& state) {
   PlanFixture f(true);
   f.request.distance =

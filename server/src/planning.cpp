@@ -1,5 +1,7 @@
 #include "seekd/server/planning.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -198,7 +200,7 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
                                          ? static_cast<planner::DistanceOracle&>(path)
                                          : euclidean;
   if (expected_time) {
-    // Travel along paths, whatever `distance` says: the model is about time.
+    // Travel along paths, whatever `distance` says: the model is about time (see below).
     std::vector<planner::ExpectedTimeInput> timed;
     for (size_t i = 0; i < inputs.size(); ++i) {
       planner::ExpectedTimeInput in;
@@ -217,7 +219,17 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
       et.mode = planner::ExpectedTimeMode::kTimeBudget;
       et.time_budget_s = request.time_budget_s;
     }
-    out.expected = planner::PlanExpectedTime(timed, request.start, et, path);
+    // One path search per location: on maps too large for that (more than 50 M cells searched
+    // in all, e.g. 100 locations on 2000 x 2000 cells) travel is estimated in straight lines.
+    const double cells = static_cast<double>(costmap->width()) * costmap->height();
+    const bool by_path = (static_cast<double>(timed.size()) + 1) * cells <= 5e7;
+    if (!by_path) {
+      spdlog::info("plan on {}: {} locations on {:.0f} cells, travel times in straight lines",
+                   map->id, timed.size(), cells);
+    }
+    out.expected = planner::PlanExpectedTime(
+        timed, request.start, et,
+        by_path ? static_cast<planner::DistanceOracle&>(path) : euclidean);
     out.plan = out.expected->plan;
   } else {
     out.plan = planner::PlanGreedy(inputs, request.start, options, distance, nearest);
