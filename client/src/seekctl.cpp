@@ -440,8 +440,11 @@ void Seekctl::Register(CLI::App& app) {
 
       std::string targets;
       for (const auto& t : response.targets()) targets += (targets.empty() ? "" : ", ") + t;
+      std::string distance = v1::DistanceKind_Name(response.distance());
+      for (auto& ch : distance)
+        ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
       std::cout << "plan on " << map_ << " for " << targets << " (cost " << cost_ << ", distance "
-                << distance_ << "): " << response.steps_size() << " steps, "
+                << distance << "): " << response.steps_size() << " steps, "
                 << Fixed(response.total_distance_m(), 2) << " m, "
                 << Fixed(response.total_time_s(), 1) << " s at "
                 << Fixed(response.parameters().speed_mps(), 2) << " m/s\n";

@@ -29,6 +29,10 @@ int main(int argc, char** argv) {
                  "Home layouts for --homes: small, medium, large, hall")
       ->delimiter(',')
       ->capture_default_str();
+  app.add_option("--variants", options.variants,
+                 "Cost functions for --homes: normal, weighted, quadratic, expected_time")
+      ->delimiter(',')
+      ->capture_default_str();
   app.add_option("--threads", options.threads, "Homes run in parallel (0: one per core)")
       ->capture_default_str()
       ->check(CLI::Range(0, 256));

@@ -384,7 +384,11 @@ Result<LabResult> RunExperiment(const LabOptions& options) {
     if (auto o = HomeLayout(layout); !o.ok()) return o.status();
   }
   settings.experiment = Experiment::kCostFunctions;
-  settings.variants = {"normal", "weighted", "quadratic"};
+  for (const auto& v : options.variants) {
+    if (!planner::ParseCostFunction(v))
+      return Status::InvalidArgument("unknown cost function '" + v + "'");
+  }
+  settings.variants = options.variants;
   result.experiment = settings.experiment;
   result.variants = settings.variants;
   result.groups = options.layouts;

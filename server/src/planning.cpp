@@ -227,6 +227,7 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
       spdlog::info("plan on {}: {} locations on {:.0f} cells, travel times in straight lines",
                    map->id, timed.size(), cells);
     }
+    out.expected_by_path = by_path;
     out.expected = planner::PlanExpectedTime(
         timed, request.start, et,
         by_path ? static_cast<planner::DistanceOracle&>(path) : euclidean);

@@ -107,7 +107,9 @@ void ToProto(const PlanRequest& request, const PlanOutcome& in, v1::SearchPlan* 
       out->set_cost_function(v1::EXPECTED_TIME);
       break;
   }
-  out->set_distance(DistanceToProto(request.distance));
+  // The expected-time planner measures travel along paths whatever was asked (see planning.cpp).
+  out->set_distance(in.expected ? (in.expected_by_path ? v1::PATH : v1::EUCLIDEAN)
+                                : DistanceToProto(request.distance));
   for (const auto& step : in.plan.steps) {
     const auto& location = in.locations[step.location];
     auto* s = out->add_steps();

@@ -32,6 +32,8 @@ struct LabOptions {
   int homes = 0;
   std::vector<std::string> layouts = {"small", "large", "hall"};
   int threads = 0;  // homes run in parallel; 0: one per core
+  // The study's cost functions (any of normal, weighted, quadratic, expected_time).
+  std::vector<std::string> variants = {"normal", "weighted", "quadratic"};
 };
 
 enum class Experiment { kStrategies, kCostFunctions };

@@ -60,6 +60,7 @@ struct PlanOutcome {
   // kExpectedTime: the expectations, and P(target k at location) for every location of the map
   // (visited ones too), by location id.
   std::optional<planner::ExpectedTimePlan> expected;
+  bool expected_by_path = true;  // travel measured along paths (else straight lines)
   std::map<std::string, std::vector<double>> probabilities;
 };
 
