@@ -17,11 +17,6 @@
 namespace seekd::client {
 namespace {
 
-std::string Lower(std::string s) {
-  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 // "STEP_BY_STEP" -> "step-by-step", as the command line spells it.
 std::string Word(std::string s) {
   s = Lower(std::move(s));

@@ -440,9 +440,7 @@ void Seekctl::Register(CLI::App& app) {
 
       std::string targets;
       for (const auto& t : response.targets()) targets += (targets.empty() ? "" : ", ") + t;
-      std::string distance = v1::DistanceKind_Name(response.distance());
-      for (auto& ch : distance)
-        ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+      const std::string distance = Lower(v1::DistanceKind_Name(response.distance()));
       std::cout << "plan on " << map_ << " for " << targets << " (cost " << cost_ << ", distance "
                 << distance << "): " << response.steps_size() << " steps, "
                 << Fixed(response.total_distance_m(), 2) << " m, "

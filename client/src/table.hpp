@@ -22,4 +22,7 @@ class Table {
 // Fixed-point text with `digits` decimals.
 std::string Fixed(double value, int digits);
 
+// Lower-case ASCII, for enum names ("EXPECTED_TIME" -> "expected_time").
+std::string Lower(std::string s);
+
 }  // namespace seekd::client

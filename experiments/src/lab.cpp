@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "seekd/experiments/box_plot.hpp"
+#include "seekd/experiments/format.hpp"
 #include "seekd/experiments/home_generator.hpp"
 #include "seekd/experiments/statistics.hpp"
 #include "seekd/maps/geojson.hpp"
@@ -42,12 +43,6 @@ std::uint64_t RunSeed(std::uint64_t seed, size_t scenario, int repetition) {
     h ^= h >> 29;
   }
   return h % 1000000007ull + 1;
-}
-
-std::string Fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
 }
 
 std::string P(double p) {

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <random>
 
+#include "seekd/experiments/format.hpp"
 #include "seekd/experiments/home_generator.hpp"
 #include "seekd/experiments/statistics.hpp"
 #include "seekd/maps/costmap.hpp"
@@ -55,12 +56,6 @@ std::vector<size_t> GreedyOrder(const planner::BuiltInstance& built,
 
 double Ms(std::chrono::steady_clock::duration d) {
   return std::chrono::duration<double, std::milli>(d).count();
-}
-
-std::string F(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
 }
 
 }  // namespace
@@ -154,9 +149,9 @@ std::string PlannerStudyCsv(const PlannerStudy& study) {
       "exact_ms\n";
   for (const auto& r : study.rows) {
     out += r.home + "," + std::to_string(r.locations) + "," + std::to_string(r.targets) + "," +
-           F(r.normal_euclidean, 3) + "," + F(r.normal, 3) + "," + F(r.weighted, 3) + "," +
-           F(r.quadratic, 3) + "," + F(r.heuristic, 3) + "," + F(r.optimum, 3) + "," +
-           F(r.heuristic_ms, 3) + "," + F(r.exact_ms, 3) + "\n";
+           Fixed(r.normal_euclidean, 3) + "," + Fixed(r.normal, 3) + "," + Fixed(r.weighted, 3) +
+           "," + Fixed(r.quadratic, 3) + "," + Fixed(r.heuristic, 3) + "," + Fixed(r.optimum, 3) +
+           "," + Fixed(r.heuristic_ms, 3) + "," + Fixed(r.exact_ms, 3) + "\n";
   }
   return out;
 }
@@ -171,7 +166,7 @@ std::string PlannerStudyReport(const PlannerStudy& study, const PlannerStudyOpti
          "expected-time model: P(target at location) from the default table (guaranteed 1.0, "
          "likely 0.6, unlikely 0.2, normalised per target), step-by-step search durations, "
          "travel along costmap paths at " +
-         F(options.speed_mps, 1) +
+         Fixed(options.speed_mps, 1) +
          " m/s; the greedy rule uses the same path distances. Ratio = expected time / optimum "
          "(the exact subset programme).\n\n";
   out +=
@@ -187,9 +182,9 @@ std::string PlannerStudyReport(const PlannerStudy& study, const PlannerStudyOpti
       optimal += q <= 1.001;
     }
     const Summary s = Summarise(ratio);
-    out += "| " + name + " | " + F(s.mean, 4) + " | " + F(Quantile(ratio, 0.9), 4) + " | " +
-           F(s.max, 4) + " | " + F(100.0 * optimal / std::max<size_t>(1, ratio.size()), 1) +
-           " % | " + F(Summarise(value).mean, 1) + " |\n";
+    out += "| " + name + " | " + Fixed(s.mean, 4) + " | " + Fixed(Quantile(ratio, 0.9), 4) + " | " +
+           Fixed(s.max, 4) + " | " + Fixed(100.0 * optimal / std::max<size_t>(1, ratio.size()), 1) +
+           " % | " + Fixed(Summarise(value).mean, 1) + " |\n";
   };
   line("normal (paper), straight-line d",
        [](const PlannerStudyRow& r) { return r.normal_euclidean; });
@@ -206,15 +201,16 @@ std::string PlannerStudyReport(const PlannerStudy& study, const PlannerStudyOpti
     heuristic_ms.push_back(r.heuristic_ms);
   }
   out += "\nAgainst `normal` (path distances): `normal` takes " +
-         F(100 * Summarise(slower).mean, 1) +
+         Fixed(100 * Summarise(slower).mean, 1) +
          " % longer than the expected-time planner on average; put the other way, the "
          "expected-time planner saves " +
-         F(100 * Summarise(lead).mean, 1) + " % of `normal`'s expected time on average (median " +
-         F(100 * Summarise(lead).median, 1) + " %, p90 " + F(100 * Quantile(lead, 0.9), 1) +
-         " %). Planning time per home: exact median " + F(Summarise(exact_ms).median, 3) +
-         " ms (max " + F(Summarise(exact_ms).max, 3) + " ms), heuristic median " +
-         F(Summarise(heuristic_ms).median, 3) + " ms (max " + F(Summarise(heuristic_ms).max, 3) +
-         " ms).\n";
+         Fixed(100 * Summarise(lead).mean, 1) +
+         " % of `normal`'s expected time on average (median " +
+         Fixed(100 * Summarise(lead).median, 1) + " %, p90 " + Fixed(100 * Quantile(lead, 0.9), 1) +
+         " %). Planning time per home: exact median " + Fixed(Summarise(exact_ms).median, 3) +
+         " ms (max " + Fixed(Summarise(exact_ms).max, 3) + " ms), heuristic median " +
+         Fixed(Summarise(heuristic_ms).median, 3) + " ms (max " +
+         Fixed(Summarise(heuristic_ms).max, 3) + " ms).\n";
   return out;
 }
 

@@ -20,11 +20,32 @@ std::vector<size_t> Candidates(const TimeInstance& in) {
   return out;
 }
 
-double Elapsed(const HeuristicOptions& o, double t0) {
-  if (o.clock) return o.clock->NowS() - t0;
-  return SteadyClock().NowS() - t0;
-}
 double Now(const HeuristicOptions& o) { return o.clock ? o.clock->NowS() : SteadyClock().NowS(); }
+
+// P(S) for every subset S of the candidates `loc` (bit a = loc[a]).
+std::vector<double> SubsetMass(const TimeInstance& in, const std::vector<size_t>& loc) {
+  const size_t full = (size_t{1} << loc.size()) - 1;
+  std::vector<double> mass(full + 1, 0.0);
+  for (size_t s = 1; s <= full; ++s) {
+    mass[s] = mass[s & (s - 1)] + in.probability[loc[std::countr_zero(s)]];
+  }
+  return mass;
+}
+
+// The order a subset programme chose, from its parent table ((set, last) -> previous last).
+std::vector<size_t> Reconstruct(const std::vector<std::uint8_t>& parent,
+                                const std::vector<size_t>& loc, size_t set, size_t last) {
+  const size_t m = loc.size();
+  std::vector<size_t> order;
+  while (set) {
+    order.push_back(loc[last]);
+    const std::uint8_t p = parent[set * m + last];
+    set &= ~(size_t{1} << last);
+    last = p;
+  }
+  std::reverse(order.begin(), order.end());
+  return order;
+}
 
 // Probability per unit time from the current position (start = 0, location i = i + 1).
 std::vector<size_t> RatioRule(const TimeInstance& in, std::vector<size_t> left, size_t from) {
@@ -58,7 +79,7 @@ void LocalSearch(const TimeInstance& in, std::vector<size_t>& order, double& obj
   const size_t n = order.size();
   if (n < 2) return;
   std::vector<size_t> trial(n);
-  auto out_of_time = [&] { return Elapsed(options, t0) > options.budget_s; };
+  auto out_of_time = [&] { return Now(options) - t0 > options.budget_s; };
   for (int pass = 0; pass < options.max_passes; ++pass) {
     bool improved = false;
     for (size_t len = 1; len <= 3 && len < n; ++len) {
@@ -130,10 +151,7 @@ Result<TimedOrder> ExactExpectedTimeOrder(const TimeInstance& in, int max_n) {
   result.optimal = true;
   if (m == 0) return result;
   const size_t full = (size_t{1} << m) - 1;
-  std::vector<double> mass(full + 1, 0.0);  // P(S)
-  for (size_t s = 1; s <= full; ++s) {
-    mass[s] = mass[s & (s - 1)] + in.probability[loc[std::countr_zero(s)]];
-  }
+  const std::vector<double> mass = SubsetMass(in, loc);
   const double total = mass[full];
   std::vector<double> f((full + 1) * m, kInf);
   std::vector<std::uint8_t> parent((full + 1) * m, 0xff);
@@ -177,15 +195,7 @@ Result<TimedOrder> ExactExpectedTimeOrder(const TimeInstance& in, int max_n) {
     h.optimal = false;
     return h;
   }
-  std::vector<size_t> order;
-  for (size_t set = full; set;) {
-    order.push_back(loc[last]);
-    const std::uint8_t p = parent[set * m + last];
-    set &= ~(size_t{1} << last);
-    last = p;
-  }
-  std::reverse(order.begin(), order.end());
-  result.order = std::move(order);
+  result.order = Reconstruct(parent, loc, full, last);
   result.objective = ExpectedTimeObjective(in, result.order);
   return result;
 }
@@ -210,12 +220,11 @@ TimedOrder TimeBudgetOrder(const TimeInstance& in, double budget_s, int exact_ma
     std::vector<std::uint8_t> parent((full + 1) * m, 0xff);
     for (size_t j = 0; j < m; ++j)
       g[(size_t{1} << j) * m + j] = in.travel(0, loc[j] + 1) + in.search_s[loc[j]];
+    const std::vector<double> masses = SubsetMass(in, loc);
     size_t best_set = 0, best_last = 0;
     double best_mass = 0, best_time = kInf;
     for (size_t set = 1; set <= full; ++set) {
-      double mass = 0;
-      for (size_t a = 0; a < m; ++a)
-        if (set & (size_t{1} << a)) mass += in.probability[loc[a]];
+      const double mass = masses[set];
       for (size_t last = 0; last < m; ++last) {
         const double base = g[set * m + last];
         if (!(base <= budget_s)) continue;
@@ -236,13 +245,7 @@ TimedOrder TimeBudgetOrder(const TimeInstance& in, double budget_s, int exact_ma
         }
       }
     }
-    for (size_t set = best_set, last = best_last; set;) {
-      chosen.push_back(loc[last]);
-      const std::uint8_t p = parent[set * m + last];
-      set &= ~(size_t{1} << last);
-      last = p;
-    }
-    std::reverse(chosen.begin(), chosen.end());
+    chosen = Reconstruct(parent, loc, best_set, best_last);
   } else if (m > 0) {
     // The expected-time order's prefix within the budget, then cheapest insertions of the rest
     // while the budget allows, most probable first.
