@@ -13,8 +13,8 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 option(SEEKD_BUILD_TESTS "Build the tests" ON)
 option(SEEKD_BUILD_BENCH "Build the Google Benchmark targets" ON)
 
-# Tests and experiments read the reference homes from the shared folder beside the repository.
-set(SEEKD_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data"
+# Tests, benchmarks and experiments read the reference homes from the repository's data/.
+set(SEEKD_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data"
     CACHE PATH "Folder with the reference maps, annotations and scenarios")
 
 find_package(Threads REQUIRED)

@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(planner_bench planner_bench.cpp)
-target_compile_definitions(planner_bench PRIVATE SEEKD_SHARED_DATA_DIR="${SEEKD_SHARED_DATA_DIR}")
+target_compile_definitions(planner_bench PRIVATE SEEKD_DATA_DIR="${SEEKD_DATA_DIR}")
 target_link_libraries(planner_bench PRIVATE seekd_server seekd_planner seekd_storage seekd_maps
   seekd_warnings benchmark::benchmark)
 

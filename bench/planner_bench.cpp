@@ -21,7 +21,7 @@ namespace {
 using namespace seekd;
 
 std::string ReadFile(const std::string& name) {
-  std::ifstream in(std::filesystem::path(SEEKD_SHARED_DATA_DIR) / name, std::ios::binary);
+  std::ifstream in(std::filesystem::path(SEEKD_DATA_DIR) / name, std::ios::binary);
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();

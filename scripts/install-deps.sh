@@ -1,19 +1,17 @@
 #!/usr/bin/env bash
-# Installs the Debian packages seekd needs to build, test and run.
-# Idempotent and quiet: when everything is present it prints nothing and exits 0.
+# Installs the Debian packages seekd needs: `install-deps.sh [build|test]...` takes the lists in
+# scripts/deps/ (default: build and test). Idempotent and quiet: when everything is present it
+# prints nothing and exits 0.
 set -euo pipefail
+deps="$(dirname "$0")/deps"
+lists=("$@")
+[ ${#lists[@]} -eq 0 ] && lists=(build test)
 
-packages=(
-  build-essential cmake pkg-config ninja-build
-  libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler grpc-proto
-  libeigen3-dev
-  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
-  libsqlite3-dev sqlite3
-  libspdlog-dev libfmt-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
-  nlohmann-json3-dev libyaml-cpp-dev libcli11-dev
-  python3 python3-grpcio python3-protobuf
-)
+packages=()
+for list in "${lists[@]}"; do
+  [ -f "$deps/$list.txt" ] || { echo "install-deps.sh: no list '$list' in $deps" >&2; exit 2; }
+  while read -r p; do packages+=("$p"); done < <(sed -e 's/#.*//' -e '/^[[:space:]]*$/d' "$deps/$list.txt")
+done
 
 missing=()
 for p in "${packages[@]}"; do

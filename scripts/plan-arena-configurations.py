@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Plans the three arena configurations of ../shared/data/arena-scenarios.json with each cost
+"""Plans the three arena configurations of data/arena-scenarios.json with each cost
 function, through seekctl against a running seekd that holds the map 'arena' (scripts/run.sh).
 Each configuration starts from the annotation file's priors and applies its overrides.
 
@@ -17,8 +17,7 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--server", default="localhost:50051")
     parser.add_argument("--distance", default="euclidean", choices=["euclidean", "path"])
-    parser.add_argument("--scenarios", default=os.path.join(ROOT, "..", "shared", "data",
-                                                             "arena-scenarios.json"))
+    parser.add_argument("--scenarios", default=os.path.join(ROOT, "data", "arena-scenarios.json"))
     args = parser.parse_args()
     seekctl = [os.path.join(ROOT, "build", "client", "seekctl"), "--server", args.server]
 

@@ -4,7 +4,7 @@ include(GoogleTest)
 add_library(seekd_test_support INTERFACE)
 target_include_directories(seekd_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(seekd_test_support INTERFACE
-  SEEKD_SHARED_DATA_DIR="${SEEKD_SHARED_DATA_DIR}" SEEKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  SEEKD_DATA_DIR="${SEEKD_DATA_DIR}" SEEKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(seekd_test_support INTERFACE GTest::gtest GTest::gtest_main seekd_warnings)
 
 # One executable per module; tests are registered with CTest one by one.
@@ -47,6 +47,23 @@ if(SEEKD_PYTHON)
   add_test(NAME reflection_and_cli_test
     COMMAND ${SEEKD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/server/reflection_test.py
       --seekd $<TARGET_FILE:seekd> --seekctl $<TARGET_FILE:seekctl>
-      --data ${SEEKD_SHARED_DATA_DIR} --grpc-proto ${SEEKD_GRPC_PROTO_DIR})
+      --data ${SEEKD_DATA_DIR} --grpc-proto ${SEEKD_GRPC_PROTO_DIR})
   set_tests_properties(reflection_and_cli_test PROPERTIES TIMEOUT 120)
+endif()
+
+# The container image and compose stack, end to end (scripts/container-test.sh). Slow (it builds
+# the image), so it runs alone and carries the label 'slow': `scripts/test.sh --quick` leaves
+# it out. Skipped, with the reason printed, where no container engine can be set up.
+add_test(NAME container_test
+  COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/container-test.sh $<TARGET_FILE:seekctl>)
+set_tests_properties(container_test PROPERTIES
+  TIMEOUT 2400 RUN_SERIAL TRUE SKIP_RETURN_CODE 77 LABELS slow)
+
+# The systemd unit parses and names only what systemd knows (systemd-analyze verify).
+find_program(SEEKD_SYSTEMD_ANALYZE systemd-analyze)
+if(SEEKD_SYSTEMD_ANALYZE)
+  add_test(NAME systemd_unit_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/systemd_unit_test.sh
+      ${SEEKD_SYSTEMD_ANALYZE} ${CMAKE_SOURCE_DIR}/packaging/systemd/seekd.service
+      $<TARGET_FILE:seekd>)
 endif()

@@ -10,6 +10,7 @@
 
 #include "choices.hpp"
 #include "errors.hpp"
+#include "health_command.hpp"
 #include "plan_drawing.hpp"
 #include "search_commands.hpp"
 #include "seekd/v1/locations.grpc.pb.h"
@@ -501,6 +502,8 @@ void Seekctl::Register(CLI::App& app) {
   });
 
   RegisterSearchCommands(
+      app, [this] { return Channel(); }, server_, timeout_s_, command_);
+  RegisterHealthCommand(
       app, [this] { return Channel(); }, server_, timeout_s_, command_);
 
   // ---- prior ----

@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   std::string out = "out";
   bool quiet_noise = false;
   auto* scenarios = app.add_option("--scenarios", options.scenarios,
-                                   "Scenario file (e.g. ../shared/data/hallway-scenarios.json)")
+                                   "Scenario file (e.g. data/hallway-scenarios.json)")
                         ->check(CLI::ExistingFile);
   auto* homes = app.add_option("--homes", options.homes,
                                "Instead of a scenario file: experiment 2 on this many generated "

@@ -94,6 +94,9 @@ int Server::port() const { return impl_->port; }
 
 void Server::Shutdown(std::chrono::milliseconds grace) {
   std::call_once(impl_->shutdown_once, [&] {
+    // Health checks see NOT_SERVING from the first moment of the shutdown.
+    if (impl_->grpc_server && impl_->grpc_server->GetHealthCheckService())
+      impl_->grpc_server->GetHealthCheckService()->Shutdown();
     // Running searches end INTERRUPTED first, so that their watchers get a FINISHED event.
     if (impl_->executor) impl_->executor->Shutdown();
     if (impl_->grpc_server) {

@@ -11,11 +11,11 @@
 namespace seekd::experiments {
 namespace {
 
-using seekd::testing::SharedData;
+using seekd::testing::ReferenceData;
 
 TEST(LabTest, StrategiesExperimentWritesARowPerRunAndIsReproducible) {
   LabOptions options;
-  options.scenarios = SharedData("hallway-scenarios.json");
+  options.scenarios = ReferenceData("hallway-scenarios.json");
   options.repetitions = 2;
   options.seed = 5;
   auto a = RunExperiment(options);
@@ -54,7 +54,7 @@ TEST(LabTest, StrategiesExperimentWritesARowPerRunAndIsReproducible) {
 
 TEST(LabTest, CostFunctionsExperimentMeasuresNavigationToTheTargets) {
   LabOptions options;
-  options.scenarios = SharedData("arena-scenarios.json");
+  options.scenarios = ReferenceData("arena-scenarios.json");
   options.repetitions = 2;
   options.noise = false;  // exact: every target location is reached
   auto result = RunExperiment(options);
@@ -152,7 +152,7 @@ TEST(LabTest, RefusesAnUnknownLayout) {
 
 TEST(LabTest, RefusesAFileThatIsNotAScenarioFile) {
   LabOptions options;
-  options.scenarios = SharedData("arena.geojson");
+  options.scenarios = ReferenceData("arena.geojson");
   auto result = RunExperiment(options);
   ASSERT_FALSE(result.ok());
   EXPECT_EQ(result.status().code(), StatusCode::kInvalidArgument);

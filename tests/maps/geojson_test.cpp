@@ -8,7 +8,7 @@ namespace seekd::maps {
 namespace {
 
 using seekd::testing::ReadFile;
-using seekd::testing::SharedData;
+using seekd::testing::ReferenceData;
 
 GridInfo ArenaGrid() {
   GridInfo g;
@@ -33,7 +33,7 @@ const std::string kSquare = "[[1, 1], [2, 1], [2, 2], [1, 2], [1, 1]]";
 
 TEST(GeoJsonTest, ParsesTheReferenceArena) {
   const GridInfo grid = ArenaGrid();
-  auto specs = ParseLocationsGeoJson(ReadFile(SharedData("arena.geojson")), &grid);
+  auto specs = ParseLocationsGeoJson(ReadFile(ReferenceData("arena.geojson")), &grid);
   ASSERT_TRUE(specs.ok()) << specs.status().ToString();
   ASSERT_EQ(specs->size(), 5u);
   const LocationSpec& bar = (*specs)[0];
@@ -47,7 +47,7 @@ TEST(GeoJsonTest, ParsesTheReferenceArena) {
 
 TEST(GeoJsonTest, WriteThenParseGivesEqualSpecs) {
   const GridInfo grid = ArenaGrid();
-  auto specs = ParseLocationsGeoJson(ReadFile(SharedData("arena.geojson")), &grid);
+  auto specs = ParseLocationsGeoJson(ReadFile(ReferenceData("arena.geojson")), &grid);
   ASSERT_TRUE(specs.ok());
   (*specs)[0].polygon[0] = {6.8000000000000007, 3.0000000000000004};  // awkward doubles
   const std::string text = WriteLocationsGeoJson("arena", *specs);

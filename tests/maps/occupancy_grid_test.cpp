@@ -11,7 +11,7 @@ namespace seekd::maps {
 namespace {
 
 using seekd::testing::ReadFile;
-using seekd::testing::SharedData;
+using seekd::testing::ReferenceData;
 
 constexpr const char* kYaml =
     "image: x.pgm\nresolution: 0.1\norigin: [1.0, 2.0, 0.0]\nnegate: 0\n"
@@ -25,7 +25,7 @@ std::string SmallPgm() {
 }
 
 TEST(ParseMapYamlTest, ReadsTheReferenceArena) {
-  auto yaml = ParseMapYaml(ReadFile(SharedData("arena.yaml")));
+  auto yaml = ParseMapYaml(ReadFile(ReferenceData("arena.yaml")));
   ASSERT_TRUE(yaml.ok()) << yaml.status().ToString();
   EXPECT_DOUBLE_EQ(yaml->resolution, 0.05);
   EXPECT_DOUBLE_EQ(yaml->occupied_thresh, 0.65);
@@ -153,17 +153,17 @@ TEST(DecodeMapImageTest, RejectsImagesOverTheLimitFromTheHeader) {
 
 TEST(DecodeMapImageTest, ImportsTheReferenceMaps) {
   for (const std::string name : {"arena", "hallway"}) {
-    auto yaml = ParseMapYaml(ReadFile(SharedData(name + ".yaml")));
+    auto yaml = ParseMapYaml(ReadFile(ReferenceData(name + ".yaml")));
     ASSERT_TRUE(yaml.ok()) << name;
-    auto grid = DecodeMapImage(*yaml, ReadFile(SharedData(name + ".pgm")));
+    auto grid = DecodeMapImage(*yaml, ReadFile(ReferenceData(name + ".pgm")));
     ASSERT_TRUE(grid.ok()) << name << ": " << grid.status().ToString();
     const CellCounts counts = grid->Counts();
     EXPECT_EQ(counts.free + counts.occupied + counts.unknown,
               static_cast<std::uint64_t>(grid->width()) * grid->height());
     EXPECT_GT(counts.free, counts.occupied) << name;
   }
-  auto yaml = ParseMapYaml(ReadFile(SharedData("arena.yaml")));
-  auto arena = DecodeMapImage(*yaml, ReadFile(SharedData("arena.pgm")));
+  auto yaml = ParseMapYaml(ReadFile(ReferenceData("arena.yaml")));
+  auto arena = DecodeMapImage(*yaml, ReadFile(ReferenceData("arena.pgm")));
   ASSERT_TRUE(arena.ok());
   EXPECT_EQ(arena->width(), 200);
   EXPECT_EQ(arena->height(), 160);

@@ -89,7 +89,7 @@ TEST_F(CatalogueServiceTest, ImportsTheArenaAndReadsItBack) {
   v1::GetMapImageRequest image_request;
   image_request.set_map("arena");
   ASSERT_TRUE(maps->GetMapImage(Ctx().get(), image_request, &image).ok());
-  EXPECT_EQ(image.image_data(), ReadFile(SharedData("arena.pgm")));
+  EXPECT_EQ(image.image_data(), ReadFile(ReferenceData("arena.pgm")));
 }
 
 TEST_F(CatalogueServiceTest, ExportThenReimportGivesEqualLocations) {
@@ -116,7 +116,7 @@ TEST_F(CatalogueServiceTest, ExportThenReimportGivesEqualLocations) {
   const auto b = nlohmann::json::parse(again.geojson());
   EXPECT_EQ(a["features"], b["features"]);
   // And the export matches the reference file feature for feature.
-  const auto reference = nlohmann::json::parse(ReadFile(SharedData("arena.geojson")));
+  const auto reference = nlohmann::json::parse(ReadFile(ReferenceData("arena.geojson")));
   ASSERT_EQ(a["features"].size(), reference["features"].size());
   for (size_t i = 0; i < reference["features"].size(); ++i) {
     EXPECT_EQ(a["features"][i]["geometry"], reference["features"][i]["geometry"]);

@@ -1,5 +1,5 @@
 // PlanSearch over gRPC on the reference arena: the three configurations of
-// ../shared/data/arena-scenarios.json, each cost function and distance kind, checked against the
+// data/arena-scenarios.json, each cost function and distance kind, checked against the
 // plan's invariants; then the requests it must refuse.
 #include <gtest/gtest.h>
 
@@ -20,16 +20,16 @@ struct PlanServiceTest : ServerTest {
     ServerTest::SetUp();
     search = v1::SearchService::NewStub(channel);
     ImportArena();
-    auto yaml = maps::ParseMapYaml(ReadFile(SharedData("arena.yaml")));
-    grid = maps::DecodeMapImage(*yaml, ReadFile(SharedData("arena.pgm"))).value();
-    scenarios = nlohmann::json::parse(ReadFile(SharedData("arena-scenarios.json")));
+    auto yaml = maps::ParseMapYaml(ReadFile(ReferenceData("arena.yaml")));
+    grid = maps::DecodeMapImage(*yaml, ReadFile(ReferenceData("arena.pgm"))).value();
+    scenarios = nlohmann::json::parse(ReadFile(ReferenceData("arena-scenarios.json")));
   }
 
   // Resets the arena's priors from the annotation file, then applies a configuration's overrides.
   std::vector<v1::Location> ApplyConfiguration(const nlohmann::json& config) {
     v1::ImportLocationsRequest reset;
     reset.set_map("arena");
-    reset.set_geojson(ReadFile(SharedData("arena.geojson")));
+    reset.set_geojson(ReadFile(ReferenceData("arena.geojson")));
     reset.set_replace_existing(true);
     v1::ImportLocationsResponse imported;
     EXPECT_TRUE(locations->ImportLocations(Ctx().get(), reset, &imported).ok());

@@ -3,8 +3,8 @@
 
 Starts seekd on a free loopback port with a fresh SQLite file, imports the arena with seekctl,
 then uses gRPC server reflection (the path grpcurl takes) to list the services, fetch their
-descriptors and call ListMaps with messages built from those descriptors alone. Ends with
-SIGTERM and checks for a clean exit.
+descriptors and call ListMaps with messages built from those descriptors alone; checks
+`seekctl health`. Ends with SIGTERM and checks for a clean exit.
 """
 import argparse
 import importlib.util
@@ -154,10 +154,18 @@ def run(args, work):
         check(check_call(hreq(), timeout=10).status == 1, "health is not SERVING")
         channel.close()
 
+        # seekctl health is what container health checks run: 0 only when SERVING.
+        r = seekctl("health")
+        check(r.returncode == 0 and r.stdout.strip() == "SERVING", f"seekctl health: {r}")
+        r = seekctl("health", "--service", "seekd.v1.NoSuchService")
+        check(r.returncode == 1 and "NOT_FOUND" in r.stderr, f"unknown service: {r}")
+
         server.send_signal(signal.SIGTERM)
         rest = server.communicate(timeout=20)[0]
         check(server.returncode == 0, f"seekd exited with {server.returncode}")
         check("database closed" in rest, f"no clean shutdown in the log: {rest}")
+        r = seekctl("--timeout", "1", "health")
+        check(r.returncode == 3 and "cannot reach seekd" in r.stderr, f"health when down: {r}")
     finally:
         if server.poll() is None:
             server.kill()

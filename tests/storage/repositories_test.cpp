@@ -8,14 +8,14 @@ namespace seekd::storage {
 namespace {
 
 using seekd::testing::ReadFile;
-using seekd::testing::SharedData;
+using seekd::testing::ReferenceData;
 using seekd::testing::TempDir;
 
 NewMap ArenaMap(const std::string& name = "arena") {
   NewMap map;
   map.name = name;
-  map.yaml_text = ReadFile(SharedData("arena.yaml"));
-  map.image = ReadFile(SharedData("arena.pgm"));
+  map.yaml_text = ReadFile(ReferenceData("arena.yaml"));
+  map.image = ReadFile(ReferenceData("arena.pgm"));
   map.yaml = maps::ParseMapYaml(map.yaml_text).value();
   map.grid = maps::DecodeMapImage(map.yaml, map.image).value();
   return map;
@@ -25,7 +25,7 @@ std::vector<maps::LocationSpec> ArenaLocations() {
   maps::GridInfo grid;
   grid.width = 200;
   grid.height = 160;
-  return maps::ParseLocationsGeoJson(ReadFile(SharedData("arena.geojson")), &grid).value();
+  return maps::ParseLocationsGeoJson(ReadFile(ReferenceData("arena.geojson")), &grid).value();
 }
 
 struct RepositoriesTest : ::testing::Test {

@@ -57,8 +57,8 @@ struct ServerTest : ::testing::Test {
   v1::ImportMapRequest ArenaImport(const std::string& name = "arena") {
     v1::ImportMapRequest request;
     request.set_name(name);
-    request.set_yaml(ReadFile(SharedData("arena.yaml")));
-    request.set_image_data(ReadFile(SharedData("arena.pgm")));
+    request.set_yaml(ReadFile(ReferenceData("arena.yaml")));
+    request.set_image_data(ReadFile(ReferenceData("arena.pgm")));
     return request;
   }
 
@@ -69,7 +69,7 @@ struct ServerTest : ::testing::Test {
     ASSERT_TRUE(status.ok()) << status.error_message();
     v1::ImportLocationsRequest request;
     request.set_map("arena");
-    request.set_geojson(ReadFile(SharedData("arena.geojson")));
+    request.set_geojson(ReadFile(ReferenceData("arena.geojson")));
     v1::ImportLocationsResponse response;
     status = locations->ImportLocations(Ctx().get(), request, &response);
     ASSERT_TRUE(status.ok()) << status.error_message();

@@ -9,9 +9,9 @@
 
 namespace seekd::testing {
 
-// The shared reference data (maps, annotations, scenarios).
-inline std::filesystem::path SharedData(const std::string& file) {
-  return std::filesystem::path(SEEKD_SHARED_DATA_DIR) / file;
+// The reference data in the repository's data/ (maps, annotations, scenarios).
+inline std::filesystem::path ReferenceData(const std::string& file) {
+  return std::filesystem::path(SEEKD_DATA_DIR) / file;
 }
 
 inline std::string ReadFile(const std::filesystem::path& path) {

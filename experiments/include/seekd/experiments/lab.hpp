@@ -24,7 +24,7 @@
 namespace seekd::experiments {
 
 struct LabOptions {
-  std::filesystem::path scenarios;  // a scenario file of ../shared/data
+  std::filesystem::path scenarios;  // a scenario file, e.g. data/arena-scenarios.json
   int repetitions = 30;
   std::uint64_t seed = 1;
   bool noise = true;

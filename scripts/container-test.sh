@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# The container check (docs/deployment.md): builds docker/Dockerfile, starts docker/compose.yaml
+# under a project name of its own on a free loopback port, waits for health, imports the arena
+# and runs a short simulated search from the host with seekctl, restarts the container and checks
+# that the map and the search are still there (the volume), then stops it with SIGTERM and
+# checks that seekd exited cleanly within 5 s. Prints its measurements; removes what it made.
+#   usage: container-test.sh SEEKCTL
+# Exit 0: passed; 77: skipped (no container engine here; the reason is printed); else failed.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SEEKCTL=$(realpath "${1:?usage: container-test.sh SEEKCTL}")
+
+if ! engine=$(bash scripts/container-engine.sh 2>&1); then
+  echo "SKIPPED: no container engine: $engine"
+  exit 77
+fi
+echo "$engine"
+
+project="seekd-test-$$"
+port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+image="localhost/seekd:test"
+export SEEKD_PORT=$port SEEKD_IMAGE=$image
+compose=(podman-compose -f docker/compose.yaml -p "$project")
+ctl=("$SEEKCTL" --server "127.0.0.1:$port" --timeout 5)
+work=$(mktemp -d /tmp/seekd-container-test.XXXXXX)
+cleanup() {
+  "${compose[@]}" down -v -t 0 >/dev/null 2>&1 || true
+  rm -rf "$work"
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; podman logs "$container" 2>&1 | tail -20 || true; exit 1; }
+now() { date +%s.%N; }
+since() { python3 -c "import sys; print(f'{float(sys.argv[2]) - float(sys.argv[1]):.1f}')" "$1" "$(now)"; }
+
+wait_healthy() {  # the host's seekctl asks through the published port, as a client would
+  for _ in $(seq 1 100); do
+    "${ctl[@]}" health >/dev/null 2>&1 && return 0
+    sleep 0.2
+  done
+  fail "seekd did not become healthy within 20 s"
+}
+
+t0=$(now)
+podman build -q --format docker -t "$image" -f docker/Dockerfile . >"$work/build.log" 2>&1 \
+  || { tail -30 "$work/build.log"; echo "FAIL: image build"; exit 1; }
+echo "image build: $(since "$t0") s"
+size=$(podman image inspect --format '{{.Size}}' "$image")
+echo "image size: $((size / 1000000)) MB"
+[ "$size" -lt 250000000 ] || fail "the runtime image is $((size / 1000000)) MB (target < 250 MB)"
+
+t0=$(now)
+"${compose[@]}" up -d >"$work/up.log" 2>&1 || { cat "$work/up.log"; echo "FAIL: compose up"; exit 1; }
+container=$(podman ps -q --filter "label=io.podman.compose.project=$project" | head -1)
+[ -n "$container" ] || fail "compose started no container"
+wait_healthy
+echo "start to healthy: $(since "$t0") s"
+podman healthcheck run "$container" >/dev/null || fail "the image's HEALTHCHECK does not pass"
+[ "$(podman exec "$container" id -u)" != 0 ] || fail "seekd runs as root in the container"
+
+"${ctl[@]}" map import arena data/arena.yaml >/dev/null || fail "map import"
+"${ctl[@]}" location import arena data/arena.geojson >/dev/null || fail "location import"
+"${ctl[@]}" --timeout 120 search start --map arena --objects glasses --robot sim-1 \
+  --stop-when-found --watch >"$work/search.txt" 2>&1 || { cat "$work/search.txt"; fail "search"; }
+grep -q SUCCEEDED "$work/search.txt" || { cat "$work/search.txt"; fail "the search did not succeed"; }
+search=$("${ctl[@]}" search list | awk 'NR == 2 {print $1}')
+
+podman restart -t 10 "$container" >/dev/null || fail "restart"
+wait_healthy
+"${ctl[@]}" map show arena | grep -q "5 location(s)" || fail "the map is gone after a restart"
+"${ctl[@]}" search show "$search" | grep -q SUCCEEDED || fail "search $search is gone after a restart"
+echo "after restart: map arena and search $search are still there"
+
+t0=$(now)
+podman stop -t 10 "$container" >/dev/null || fail "stop"
+stop_s=$(since "$t0")
+echo "SIGTERM to exit: $stop_s s"
+code=$(podman inspect --format '{{.State.ExitCode}}' "$container")
+[ "$code" = 0 ] || fail "seekd exited with $code on SIGTERM"
+podman logs "$container" 2>&1 | grep -q "database closed" || fail "no clean shutdown in the log"
+python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) < 5 else 1)" "$stop_s" \
+  || fail "the stop took $stop_s s (limit 5 s)"
+echo "container test: 1 passed, 0 failed"
