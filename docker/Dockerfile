@@ -19,7 +19,9 @@ RUN cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release \
 
 FROM debian:bookworm-slim
 COPY --from=builder /out/runtime-packages.txt /tmp/
-# tini runs as PID 1: it forwards SIGTERM to seekd and reaps what PID 1 must reap.
+# tini runs as PID 1: it forwards SIGTERM to seekd and reaps what PID 1 must reap. Packages
+# come without their manuals and translations (their copyright files stay), as in Debian's slim.
+COPY docker/dpkg-slim.cfg /etc/dpkg/dpkg.cfg.d/seekd-slim
 RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends tini \
       $(cat /tmp/runtime-packages.txt) >/dev/null \

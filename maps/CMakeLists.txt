@@ -1,5 +1,6 @@
 add_library(seekd_maps
   src/occupancy_grid.cpp
+  src/image_codec.cpp
   src/polygon.cpp
   src/geojson.cpp
   src/costmap.cpp
@@ -9,4 +10,4 @@ add_library(seekd_maps
 target_include_directories(seekd_maps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(seekd_maps
   PUBLIC seekd_core Eigen3::Eigen
-  PRIVATE seekd_warnings OpenCV::imgcodecs OpenCV::imgproc yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE seekd_warnings PNG::PNG OpenCV::imgproc yaml-cpp nlohmann_json::nlohmann_json)

@@ -16,7 +16,8 @@ function(seekd_test name)
 endfunction()
 
 seekd_test(maps_test
-  SOURCES maps/occupancy_grid_test.cpp maps/polygon_test.cpp maps/geojson_test.cpp
+  SOURCES maps/occupancy_grid_test.cpp maps/image_codec_test.cpp maps/polygon_test.cpp
+    maps/geojson_test.cpp
     maps/costmap_test.cpp
   LIBS seekd_maps OpenCV::imgcodecs)
 seekd_test(planner_test

@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <fstream>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "seekd/maps/image_codec.hpp"
 #include "table.hpp"
 
 namespace seekd::client {
@@ -15,13 +16,43 @@ namespace {
 const cv::Scalar kPalette[] = {{180, 119, 31},  {14, 127, 255}, {44, 160, 44},   {40, 39, 214},
                                {189, 103, 148}, {75, 86, 140},  {194, 119, 227}, {34, 189, 188}};
 
+// The map image as one grey channel (seekd stores maps as PGM or PNG).
+cv::Mat DecodeGrey(const std::string& bytes) {
+  auto image = maps::DecodeImage(bytes);
+  if (!image.ok()) return {};
+  static constexpr int kToGrey[] = {-1, -1, cv::COLOR_RGB2GRAY, cv::COLOR_RGBA2GRAY};
+  cv::Mat decoded(image->height, image->width, CV_8UC(image->channels), image->pixels.data());
+  cv::Mat grey;
+  if (image->channels == 1) {
+    grey = decoded.clone();
+  } else if (image->channels == 2) {
+    cv::extractChannel(decoded, grey, 0);
+  } else {
+    cv::cvtColor(decoded, grey, kToGrey[image->channels]);
+  }
+  return grey;
+}
+
+// Writes a BGR picture as a PNG file; an error message, or "" on success.
+std::string WritePng(const cv::Mat& bgr, const std::string& path) {
+  cv::Mat rgb;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  maps::Image8 image{rgb.cols, rgb.rows, 3, std::vector<std::uint8_t>(rgb.datastart, rgb.dataend)};
+  auto png = maps::EncodePng(image);
+  if (!png.ok()) return png.status().message();
+  std::ofstream out(path, std::ios::binary);
+  if (!out.write(png->data(), static_cast<std::streamsize>(png->size()))) {
+    return "cannot write '" + path + "'";
+  }
+  return "";
+}
+
 }  // namespace
 
 std::string DrawPlan(const v1::Map& map, const v1::MapImage& image,
                      const std::vector<v1::Location>& locations, const v1::SearchPlan& plan,
                      const v1::Pose2D& start, const std::string& path) {
-  const std::vector<std::uint8_t> bytes(image.image_data().begin(), image.image_data().end());
-  cv::Mat grey = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
+  cv::Mat grey = DecodeGrey(image.image_data());
   if (grey.empty()) return "the map image does not decode";
   const int scale =
       std::max(1, static_cast<int>(std::lround(900.0 / std::max(grey.cols, grey.rows))));
@@ -129,8 +160,7 @@ std::string DrawPlan(const v1::Map& map, const v1::MapImage& image,
               cv::LINE_AA);
   cv::putText(canvas, subtitle, {10, 44}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(60, 60, 60), 1,
               cv::LINE_AA);
-  if (!cv::imwrite(path, canvas)) return "cannot write '" + path + "'";
-  return "";
+  return WritePng(canvas, path);
 }
 
 }  // namespace seekd::client

@@ -4,12 +4,11 @@
 
 #include <cctype>
 #include <cmath>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <optional>
 #include <string>
 #include <utility>
+
+#include "seekd/maps/image_codec.hpp"
 
 namespace seekd::maps {
 
@@ -82,40 +81,16 @@ Status CheckSize(std::uint64_t width, std::uint64_t height, const ImportLimits& 
   return Status::Ok();
 }
 
-// Width and height from a PNG's IHDR chunk or a binary/ASCII PGM header; nullopt otherwise.
-std::optional<std::pair<std::uint64_t, std::uint64_t>> PeekImageSize(std::string_view bytes) {
-  static constexpr std::string_view kPngSignature("\x89PNG\r\n\x1a\n", 8);
-  if (bytes.size() >= 24 && bytes.substr(0, 8) == kPngSignature) {
-    auto be32 = [&](size_t at) {
-      std::uint64_t v = 0;
-      for (size_t i = 0; i < 4; ++i) v = (v << 8) | static_cast<std::uint8_t>(bytes[at + i]);
-      return v;
-    };
-    return std::pair{be32(16), be32(20)};
+// One grey sample per pixel: map_server averages the colour channels (alpha is not part of the
+// average) and takes the grey of grey + alpha.
+std::vector<std::uint8_t> ToGrey(const Image8& image) {
+  const std::size_t n = static_cast<std::size_t>(image.width) * image.height;
+  std::vector<std::uint8_t> grey(n);
+  const std::uint8_t* px = image.pixels.data();
+  for (std::size_t i = 0; i < n; ++i, px += image.channels) {
+    grey[i] = image.channels >= 3 ? static_cast<std::uint8_t>((px[0] + px[1] + px[2]) / 3) : px[0];
   }
-  if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '2')) {
-    std::uint64_t numbers[2];
-    int found = 0;
-    size_t i = 2;
-    while (i < bytes.size() && found < 2) {
-      const char ch = bytes[i];
-      if (ch == '#') {
-        while (i < bytes.size() && bytes[i] != '\n') ++i;
-      } else if (std::isdigit(static_cast<unsigned char>(ch))) {
-        std::uint64_t v = 0;
-        while (i < bytes.size() && std::isdigit(static_cast<unsigned char>(bytes[i])) &&
-               v < (1ull << 40)) {
-          v = v * 10 + static_cast<std::uint64_t>(bytes[i] - '0');
-          ++i;
-        }
-        numbers[found++] = v;
-      } else {
-        ++i;
-      }
-    }
-    if (found == 2) return std::pair{numbers[0], numbers[1]};
-  }
-  return std::nullopt;
+  return grey;
 }
 
 }  // namespace
@@ -213,56 +188,28 @@ Result<OccupancyGrid> DecodeMapImage(const MapYaml& yaml, std::string_view image
                                      " bytes; the limit is " +
                                      std::to_string(limits.max_image_bytes));
   }
-  // Refuse an oversized image from its header, before its pixels are decoded.
-  if (auto size = PeekImageSize(image_bytes)) {
-    SEEKD_RETURN_IF_ERROR(CheckSize(size->first, size->second, limits));
-  }
-  const cv::Mat raw(1, static_cast<int>(image_bytes.size()), CV_8UC1,
-                    const_cast<char*>(image_bytes.data()));
-  cv::Mat image;
-  try {
-    image = cv::imdecode(raw, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception&) {
-    image.release();
-  }
-  if (image.empty()) {
-    return Status::InvalidArgument("map image does not decode (expected a PGM or PNG file)");
-  }
-  SEEKD_RETURN_IF_ERROR(CheckSize(image.cols, image.rows, limits));
-  if (image.depth() != CV_8U) {
-    return Status::InvalidArgument("map image must have 8 bits per channel");
-  }
-  cv::Mat grey;
-  if (image.channels() == 1) {
-    grey = image;
-  } else if (image.channels() == 3 || image.channels() == 4) {
-    // map_server averages the colour channels (alpha is not part of the average).
-    cv::Mat channels[4];
-    cv::split(image, channels);
-    cv::Mat sum;
-    cv::add(channels[0], 0, sum, cv::noArray(), CV_32S);
-    cv::add(sum, channels[1], sum, cv::noArray(), CV_32S);
-    cv::add(sum, channels[2], sum, cv::noArray(), CV_32S);
-    sum.convertTo(grey, CV_8U, 1.0 / 3.0);
-  } else {
-    cv::Mat channels[2];
-    cv::split(image, channels);
-    grey = channels[0];
-  }
+  // Refuse anything but PGM and PNG, and an oversized image, from the header alone.
+  auto header = ReadImageHeader(image_bytes);
+  if (!header.ok()) return header.status();
+  SEEKD_RETURN_IF_ERROR(CheckSize(header->width, header->height, limits));
+  auto decoded = DecodeImage(image_bytes);
+  if (!decoded.ok()) return decoded.status();
+  const std::vector<std::uint8_t> grey = ToGrey(*decoded);
+  const int cols = decoded->width, rows = decoded->height;
 
   GridInfo info;
   info.resolution = yaml.resolution;
   info.origin_x = yaml.origin.x();
   info.origin_y = yaml.origin.y();
   info.origin_yaw = yaml.origin.z();
-  info.width = grey.cols;
-  info.height = grey.rows;
+  info.width = cols;
+  info.height = rows;
 
-  std::vector<std::int8_t> cells(static_cast<size_t>(grey.cols) * grey.rows);
-  for (int r = 0; r < grey.rows; ++r) {
-    const std::uint8_t* px = grey.ptr<std::uint8_t>(r);
-    const int row = grey.rows - 1 - r;  // the image's top row is the map's far edge
-    for (int c = 0; c < grey.cols; ++c) {
+  std::vector<std::int8_t> cells(static_cast<size_t>(cols) * rows);
+  for (int r = 0; r < rows; ++r) {
+    const std::uint8_t* px = grey.data() + static_cast<size_t>(r) * cols;
+    const int row = rows - 1 - r;  // the image's top row is the map's far edge
+    for (int c = 0; c < cols; ++c) {
       const int value = px[c];
       std::int8_t cell;
       if (yaml.mode == MapMode::kRaw) {
@@ -280,7 +227,7 @@ Result<OccupancyGrid> DecodeMapImage(const MapYaml& yaml, std::string_view image
           cell = static_cast<std::int8_t>(1 + std::lround(98 * ratio));
         }
       }
-      cells[static_cast<size_t>(row) * grey.cols + c] = cell;
+      cells[static_cast<size_t>(row) * cols + c] = cell;
     }
   }
   return OccupancyGrid(info, std::move(cells));

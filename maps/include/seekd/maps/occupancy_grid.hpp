@@ -88,7 +88,9 @@ struct ImportLimits {
 [[nodiscard]] Result<MapYaml> ParseMapYaml(std::string_view yaml_text);
 
 // Decodes a PGM or PNG image (8-bit grey, or colour averaged to grey as map_server does) into a
-// grid. INVALID_ARGUMENT for bytes that do not decode; RESOURCE_EXHAUSTED over the limits.
+// grid (image_codec.hpp). INVALID_ARGUMENT for any other format, checked by its magic bytes, and
+// for bytes that do not decode; RESOURCE_EXHAUSTED over the limits, checked from the header
+// before any pixel is decoded.
 [[nodiscard]] Result<OccupancyGrid> DecodeMapImage(const MapYaml& yaml,
                                                    std::string_view image_bytes,
                                                    const ImportLimits& limits = {});
