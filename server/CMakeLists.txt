@@ -1,5 +1,6 @@
 add_library(seekd_server
   src/server.cpp
+  src/instance_lock.cpp
   src/config.cpp
   src/status_mapping.cpp
   src/to_proto.cpp

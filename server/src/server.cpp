@@ -8,6 +8,7 @@
 #include <mutex>
 
 #include "grpc/health/v1/health.pb.h"
+#include "seekd/server/instance_lock.hpp"
 #include "seekd/storage/repositories.hpp"
 #include "seekd/storage/search_repository.hpp"
 #include "services.hpp"
@@ -15,6 +16,7 @@
 namespace seekd::server {
 
 struct Server::Impl {
+  std::unique_ptr<InstanceLock> lock;  // released last, after the database is closed
   std::unique_ptr<storage::Database> db;
   std::unique_ptr<MapServiceImpl> maps;
   std::unique_ptr<LocationServiceImpl> locations;
@@ -36,6 +38,9 @@ Server::~Server() { Shutdown(std::chrono::milliseconds(0)); }
 
 Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   auto impl = std::make_unique<Impl>();
+  auto lock = InstanceLock::Acquire(options.db_path);
+  if (!lock.ok()) return lock.status();
+  impl->lock = std::move(lock).value();
   auto db = storage::Database::Open(options.db_path, storage::SeekdMigrations());
   if (!db.ok()) return db.status();
   impl->db = std::move(db).value();
