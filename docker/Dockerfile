@@ -1,10 +1,13 @@
 # seekd's container image. Build from the repository root:
-#   podman build --format docker -t seekd:dev -f docker/Dockerfile .   (or docker build ...)
-# The builder installs the packages of scripts/deps/build.txt (the list the install script
-# uses) and builds seekd and seekctl in Release; the runtime stage installs only the packages
-# that hold the libraries those two executables load (scripts/runtime-packages.sh).
+#   podman build --format docker -t localhost/seekd:dev -f docker/Dockerfile .   (or docker build)
+# The builder installs the packages of scripts/deps/build.txt (the list scripts/install-deps.sh
+# uses) and builds seekd and seekctl in Release. The runtime stage is the same base plus exactly
+# the shared libraries those two executables load (scripts/runtime-libs.sh), tini, the
+# configuration and the reference homes.
 
 FROM debian:bookworm-slim AS builder
+# What the base already has, so that only the libraries beyond it travel to the runtime stage.
+RUN dpkg-query -W -f='${Package}\n' | sort > /base-packages.txt
 COPY scripts/install-deps.sh /src/scripts/
 COPY scripts/deps/ /src/scripts/deps/
 RUN bash /src/scripts/install-deps.sh build && rm -rf /var/lib/apt/lists/*
@@ -15,20 +18,22 @@ RUN cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release \
  && mkdir -p /out/bin \
  && cp /build/server/seekd /build/client/seekctl /out/bin/ \
  && strip /out/bin/seekd /out/bin/seekctl \
- && bash /src/scripts/runtime-packages.sh /out/bin/seekd /out/bin/seekctl > /out/runtime-packages.txt
+ && bash /src/scripts/runtime-libs.sh /base-packages.txt /out/runtime /out/bin/seekd /out/bin/seekctl
 
 FROM debian:bookworm-slim
-COPY --from=builder /out/runtime-packages.txt /tmp/
-# tini runs as PID 1: it forwards SIGTERM to seekd and reaps what PID 1 must reap. Packages
-# come without their manuals and translations (their copyright files stay), as in Debian's slim.
-COPY docker/dpkg-slim.cfg /etc/dpkg/dpkg.cfg.d/seekd-slim
+# tini runs as PID 1: it hands SIGTERM to seekd and reaps what PID 1 must reap.
 RUN apt-get update -qq \
- && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends tini \
-      $(cat /tmp/runtime-packages.txt) >/dev/null \
- && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin /tmp/runtime-packages.txt \
+ && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends tini >/dev/null \
+ && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin \
  && useradd --system --uid 10001 --user-group --home-dir /var/lib/seekd --shell /usr/sbin/nologin seekd \
  && install -d -o seekd -g seekd -m 0750 /var/lib/seekd
+COPY --from=builder /out/runtime/lib/ /usr/local/lib/seekd/
+COPY --from=builder /out/runtime/doc/ /usr/share/doc/
+COPY --from=builder /out/runtime/packages.txt /usr/share/doc/seekd/runtime-packages.txt
 COPY --from=builder /out/bin/ /usr/local/bin/
+# The libraries are found through ld.so's cache; the build fails here if one is missing.
+RUN echo /usr/local/lib/seekd > /etc/ld.so.conf.d/seekd.conf && ldconfig \
+ && ! ldd /usr/local/bin/seekd /usr/local/bin/seekctl | grep "not found"
 COPY docker/seekd.yaml /etc/seekd/seekd.yaml
 COPY data/ /usr/share/seekd/data/
 USER seekd

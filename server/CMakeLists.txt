@@ -3,6 +3,7 @@ add_library(seekd_server
   src/instance_lock.cpp
   src/config.cpp
   src/status_mapping.cpp
+  src/status_guard.cpp
   src/to_proto.cpp
   src/from_proto.cpp
   src/map_service.cpp

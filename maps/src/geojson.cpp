@@ -11,8 +11,16 @@ namespace {
 
 using nlohmann::json;
 
+// An object's "type" member when it is a string, "" otherwise (json::value would throw on a
+// number or null there, and an exception must not reach the caller).
+std::string TypeOf(const json& object) {
+  if (!object.is_object()) return "";
+  const auto type = object.find("type");
+  return type != object.end() && type->is_string() ? type->get<std::string>() : "";
+}
+
 Result<LocationSpec> ParseFeature(const json& feature) {
-  if (!feature.is_object() || feature.value("type", "") != "Feature") {
+  if (!feature.is_object() || TypeOf(feature) != "Feature") {
     return Status::InvalidArgument("is not a GeoJSON Feature object");
   }
   LocationSpec spec;
@@ -52,9 +60,9 @@ Result<LocationSpec> ParseFeature(const json& feature) {
   if (geometry == feature.end() || !geometry->is_object()) {
     return Status::InvalidArgument("has no geometry");
   }
-  if (geometry->value("type", "") != "Polygon") {
+  if (const std::string type = TypeOf(*geometry); type != "Polygon") {
     return Status::InvalidArgument("geometry must be a Polygon, got '" +
-                                   geometry->value("type", std::string("none")) + "'");
+                                   (type.empty() ? std::string("none") : type) + "'");
   }
   const auto coords = geometry->find("coordinates");
   if (coords == geometry->end() || !coords->is_array() || coords->empty()) {
@@ -94,7 +102,7 @@ Result<std::vector<LocationSpec>> ParseLocationsGeoJson(std::string_view text,
                                                         const GridInfo* grid) {
   const json root = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (root.is_discarded()) return Status::InvalidArgument("GeoJSON does not parse as JSON");
-  if (!root.is_object() || root.value("type", "") != "FeatureCollection") {
+  if (!root.is_object() || TypeOf(root) != "FeatureCollection") {
     return Status::InvalidArgument("GeoJSON must be a FeatureCollection");
   }
   const auto features = root.find("features");

@@ -12,6 +12,7 @@
 #include "seekd/storage/repositories.hpp"
 #include "seekd/storage/search_repository.hpp"
 #include "services.hpp"
+#include "status_guard.hpp"
 
 namespace seekd::server {
 
@@ -80,6 +81,9 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   builder.SetMaxReceiveMessageSize(options.max_message_bytes);
   builder.SetMaxSendMessageSize(options.max_message_bytes);
+  std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> guards;
+  guards.push_back(MakeStatusGuardFactory());
+  builder.experimental().SetInterceptorCreators(std::move(guards));
   builder.RegisterService(impl->maps.get());
   builder.RegisterService(impl->locations.get());
   builder.RegisterService(impl->objects.get());

@@ -69,6 +69,27 @@ TEST(GeoJsonTest, NamesTheBadFeatureAndWhy) {
   EXPECT_NE(specs.status().message().find("self-intersecting"), std::string::npos);
 }
 
+// Regression (issue 11, item 7): a "type" of the wrong JSON kind threw out of the parser, and
+// the server answered UNKNOWN.
+TEST(GeoJsonTest, ATypeOfTheWrongKindIsAnErrorNotAnException) {
+  const GridInfo grid = ArenaGrid();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"({"type": 1})", "FeatureCollection"},
+      {R"({"type": null, "features": []})", "FeatureCollection"},
+      {Collection(R"({"type": 7})"), "feature 0"},
+      {Collection(R"({"type": "Feature", "geometry": {"type": []}, "properties": {"name": "p"}})"),
+       "got 'none'"},
+  };
+  for (const auto& [text, part] : cases) {
+    Result<std::vector<LocationSpec>> specs = Status::Internal("not run");
+    ASSERT_NO_THROW(specs = ParseLocationsGeoJson(text, &grid)) << text;
+    ASSERT_FALSE(specs.ok()) << text;
+    EXPECT_EQ(specs.status().code(), StatusCode::kInvalidArgument);
+    EXPECT_NE(specs.status().message().find(part), std::string::npos)
+        << text << " -> " << specs.status().message();
+  }
+}
+
 TEST(GeoJsonTest, RejectsEachKindOfBadFeature) {
   const GridInfo grid = ArenaGrid();
   const std::vector<std::pair<std::string, std::string>> cases = {

@@ -1,0 +1,58 @@
+#include "status_guard.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <string>
+
+namespace seekd::server {
+namespace {
+
+using grpc::experimental::InterceptionHookPoints;
+
+class StatusGuard final : public grpc::experimental::Interceptor {
+ public:
+  explicit StatusGuard(grpc::experimental::ServerRpcInfo* info) : method_(info->method()) {}
+
+  void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
+    if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::PRE_SEND_STATUS)) {
+      Guard(methods);
+    }
+    methods->Proceed();
+  }
+
+ private:
+  void Guard(grpc::experimental::InterceptorBatchMethods* methods) {
+    grpc::Status status = methods->GetSendStatus();
+    if (status.error_code() == grpc::StatusCode::UNKNOWN) {
+      spdlog::error("{}: an exception escaped the handler ({}); answered INTERNAL", method_,
+                    status.error_message());
+      status = grpc::Status(grpc::StatusCode::INTERNAL,
+                            std::string("seekd failed inside ") + method_ +
+                                "; this is a bug: the server log has the details");
+      methods->ModifySendStatus(status);
+      return;
+    }
+    if (status.error_message().size() > kMaxStatusMessageBytes) {
+      std::string cut = status.error_message().substr(0, kMaxStatusMessageBytes - 3) + "...";
+      methods->ModifySendStatus(grpc::Status(status.error_code(), cut, status.error_details()));
+    }
+  }
+
+  const char* method_;
+};
+
+class StatusGuardFactory final : public grpc::experimental::ServerInterceptorFactoryInterface {
+ public:
+  grpc::experimental::Interceptor* CreateServerInterceptor(
+      grpc::experimental::ServerRpcInfo* info) override {
+    return new StatusGuard(info);
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface> MakeStatusGuardFactory() {
+  return std::make_unique<StatusGuardFactory>();
+}
+
+}  // namespace seekd::server
