@@ -17,8 +17,8 @@ Result<PriorCategory> FromProto(v1::PriorCategory category, std::string_view obj
     default:
       break;
   }
-  return Status::InvalidArgument("prior for '" + std::string(object) +
-                                 "' needs a category: GUARANTEED, LIKELY, UNLIKELY or IMPOSSIBLE");
+  return Status::InvalidArgument("prior for " + Quoted(object) +
+                                 " needs a category: GUARANTEED, LIKELY, UNLIKELY or IMPOSSIBLE");
 }
 
 Result<maps::LocationSpec> FromProto(const v1::Location& in) {

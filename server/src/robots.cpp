@@ -152,7 +152,7 @@ Result<ActiveRobot> RobotRegistry::Acquire(const std::string& robot_id, const st
   std::scoped_lock lock(mutex_);
   auto it = robots_.find(robot_id);
   if (it == robots_.end()) {
-    return Status::NotFound("no robot '" + robot_id + "' (seekctl robot list shows them)");
+    return Status::NotFound("no robot " + Quoted(robot_id) + " (seekctl robot list shows them)");
   }
   Entry& e = it->second;
   if (!e.busy_with.empty()) {
@@ -215,7 +215,7 @@ std::vector<RobotStatus> RobotRegistry::List() {
 Result<RobotStatus> RobotRegistry::Get(const std::string& robot_id) {
   std::scoped_lock lock(mutex_);
   auto it = robots_.find(robot_id);
-  if (it == robots_.end()) return Status::NotFound("no robot '" + robot_id + "'");
+  if (it == robots_.end()) return Status::NotFound("no robot " + Quoted(robot_id));
   return StatusOf(robot_id, it->second);
 }
 

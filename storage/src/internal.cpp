@@ -20,7 +20,7 @@ Result<std::int64_t> ResolveByIdOrName(Database& db, std::string_view kind, std:
   if (!found.ok()) return found.status();
   if (!*found) {
     const std::string what = kind == "map" ? "map" : "object";
-    return Status::NotFound("no " + what + " '" + std::string(reference) + "'");
+    return Status::NotFound("no " + what + " " + Quoted(reference));
   }
   return st->ColumnInt(0);
 }
@@ -45,7 +45,7 @@ Result<std::int64_t> ResolveLocation(Database& db, std::string_view id) {
     if (!found.ok()) return found.status();
     if (*found) return *row;
   }
-  return Status::NotFound("no location '" + std::string(id) + "'");
+  return Status::NotFound("no location " + Quoted(id));
 }
 
 Result<std::int64_t> EnsureObject(Database& db, const std::string& name,

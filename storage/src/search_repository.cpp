@@ -45,7 +45,7 @@ SearchRecord Read(const Statement& st) {
 
 Result<std::int64_t> Resolve(std::string_view id) {
   const auto row = ParseId("search", id);
-  if (!row) return Status::NotFound("no search '" + std::string(id) + "'");
+  if (!row) return Status::NotFound("no search " + Quoted(id));
   return *row;
 }
 

@@ -151,7 +151,8 @@ TEST_F(EveryMethodTest, NoMethodAnswersUnknownOrAnOverlongMessage) {
         ++calls;
         EXPECT_NE(status.error_code(), grpc::StatusCode::UNKNOWN)
             << method->full_name() << ": " << status.error_message();
-        EXPECT_LE(status.error_message().size(), 512u) << method->full_name();
+        // The 10,000-character values are quoted by a short prefix, well under the guard's cut.
+        EXPECT_LE(status.error_message().size(), 400u) << method->full_name();
       }
     }
   }

@@ -70,6 +70,14 @@ class [[nodiscard]] Status {
   std::string message_;
 };
 
+// A value a client sent, quoted for an error message: in full up to `max_bytes`, else its first
+// bytes and its length, so that a message never grows with the input.
+inline std::string Quoted(std::string_view value, std::size_t max_bytes = 64) {
+  if (value.size() <= max_bytes) return "'" + std::string(value) + "'";
+  return "'" + std::string(value.substr(0, max_bytes)) + "...' (" + std::to_string(value.size()) +
+         " bytes)";
+}
+
 // A value or the Status that explains why there is none.
 template <typename T>
 class [[nodiscard]] Result {
