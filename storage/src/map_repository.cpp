@@ -173,6 +173,21 @@ Result<int> MapRepository::Delete(std::string_view reference, bool force) {
   count->Bind(1, *row);
   if (auto r = count->Step(); !r.ok()) return r.status();
   const int locations = static_cast<int>(count->ColumnInt(0));
+  // Even force never deletes a search that still drives a robot: the robot would stay owned by
+  // a search that no longer exists.
+  auto live = db_.Prepare(
+      "SELECT id FROM searches WHERE map_id = ? AND state IN ('PENDING', 'PLANNING', 'RUNNING') "
+      "ORDER BY id LIMIT 1");
+  if (!live.ok()) return live.status();
+  live->Bind(1, *row);
+  auto has_live = live->Step();
+  if (!has_live.ok()) return has_live.status();
+  if (*has_live) {
+    const std::string id = FormatId("search", live->ColumnInt(0));
+    return Status::FailedPrecondition("search " + id + " is running on map " + Quoted(reference) +
+                                      "; cancel it first (seekctl search cancel " + id +
+                                      "), then delete the map");
+  }
   auto searches_count = db_.Prepare("SELECT COUNT(*) FROM searches WHERE map_id = ?");
   if (!searches_count.ok()) return searches_count.status();
   searches_count->Bind(1, *row);
@@ -181,8 +196,8 @@ Result<int> MapRepository::Delete(std::string_view reference, bool force) {
   if ((locations > 0 || searches > 0) && !force) {
     return Status::FailedPrecondition(
         std::to_string(locations) + " location(s) and " + std::to_string(searches) +
-        " search(es) refer to map '" + std::string(reference) +
-        "'; delete them first or pass force to delete them with the map");
+        " search(es) refer to map " + Quoted(reference) +
+        "; delete them first or pass force to delete them with the map");
   }
   auto del_searches = db_.Prepare("DELETE FROM searches WHERE map_id = ?");
   if (!del_searches.ok()) return del_searches.status();

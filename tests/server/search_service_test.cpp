@@ -408,5 +408,27 @@ TEST_F(SearchServiceTest, AMapWithSearchesIsDeletedOnlyWhenForced) {
   EXPECT_EQ(list.searches_size(), 0);
 }
 
+// Regression (issue 11, item 3): DeleteMap with force deleted a running search and its events,
+// and left the robot busy on a search that no longer existed.
+TEST_F(SearchServiceTest, DeleteMapRefusesWhileASearchRunsOnTheMapEvenWithForce) {
+  robot->Script("approach", {{Status::Ok(), 1.0}, {Status::Ok(), 1.0}});
+  const v1::Search running = Start(Request());
+  v1::DeleteMapRequest request;
+  request.set_map("arena");
+  request.set_force(true);
+  v1::DeleteMapResponse response;
+  const grpc::Status refused = maps->DeleteMap(Ctx().get(), request, &response);
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_NE(refused.error_message().find(running.id()), std::string::npos)
+      << refused.error_message();
+  EXPECT_EQ(Get(running.id()).map_id(), running.map_id());  // still there
+  v1::CancelSearchRequest cancel;
+  cancel.set_id(running.id());
+  v1::Search cancelled;
+  ASSERT_TRUE(search->CancelSearch(Ctx().get(), cancel, &cancelled).ok());
+  Watch(running.id());
+  EXPECT_TRUE(maps->DeleteMap(Ctx().get(), request, &response).ok());
+}
+
 }  // namespace
 }  // namespace seekd::testing
