@@ -22,6 +22,7 @@ image="localhost/seekd:test"
 export SEEKD_PORT=$port SEEKD_IMAGE=$image
 compose=(podman-compose -f docker/compose.yaml -p "$project")
 ctl=("$SEEKCTL" --server "127.0.0.1:$port" --timeout 5)
+watch=("$SEEKCTL" --server "127.0.0.1:$port" --timeout 120)
 work=$(mktemp -d /tmp/seekd-container-test.XXXXXX)
 cleanup() {
   "${compose[@]}" down -v -t 0 >/dev/null 2>&1 || true
@@ -59,7 +60,7 @@ podman healthcheck run "$container" >/dev/null || fail "the image's HEALTHCHECK 
 
 "${ctl[@]}" map import arena data/arena.yaml >/dev/null || fail "map import"
 "${ctl[@]}" location import arena data/arena.geojson >/dev/null || fail "location import"
-"${ctl[@]}" --timeout 120 search start --map arena --objects glasses --robot sim-1 \
+"${watch[@]}" search start --map arena --objects glasses --robot sim-1 \
   --stop-when-found --watch >"$work/search.txt" 2>&1 || { cat "$work/search.txt"; fail "search"; }
 grep -q SUCCEEDED "$work/search.txt" || { cat "$work/search.txt"; fail "the search did not succeed"; }
 search=$("${ctl[@]}" search list | awk 'NR == 2 {print $1}')

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 
@@ -93,9 +94,41 @@ std::vector<std::uint8_t> ToGrey(const Image8& image) {
   return grey;
 }
 
+// A key given twice is an error: yaml-cpp would keep the first silently.
+Status CheckUniqueKeys(const YAML::Node& root) {
+  std::set<std::string> keys;
+  for (const auto& entry : root) {
+    const std::string key = entry.first.as<std::string>("");
+    if (!keys.insert(key).second) {
+      return Status::InvalidArgument("map YAML: the key " + Quoted(key) + " appears twice");
+    }
+  }
+  return Status::Ok();
+}
+
+// Values a real map has; anything else is a mistake that would make every geometry meaningless.
+Status CheckBounds(const MapYaml& yaml) {
+  if (yaml.resolution < kMinResolution || yaml.resolution > kMaxResolution) {
+    return Status::InvalidArgument("map YAML: resolution must lie in [" +
+                                   std::to_string(kMinResolution) + ", " +
+                                   std::to_string(kMaxResolution) + "] m per cell");
+  }
+  if (std::abs(yaml.origin.x()) > kMaxOriginOffset || std::abs(yaml.origin.y()) > kMaxOriginOffset ||
+      std::abs(yaml.origin.z()) > kMaxOriginYaw) {
+    return Status::InvalidArgument("map YAML: origin x and y must lie within 100 km of 0 and yaw "
+                                   "within 100 rad");
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 Result<MapYaml> ParseMapYaml(std::string_view yaml_text) {
+  if (yaml_text.size() > kMaxYamlBytes) {
+    return Status::InvalidArgument("map YAML is " + std::to_string(yaml_text.size()) +
+                                   " bytes; a map_server YAML is a few lines (limit " +
+                                   std::to_string(kMaxYamlBytes) + " bytes)");
+  }
   YAML::Node root;
   try {
     root = YAML::Load(std::string(yaml_text));
@@ -107,6 +140,7 @@ Result<MapYaml> ParseMapYaml(std::string_view yaml_text) {
         "map YAML must be a mapping with resolution, origin, "
         "occupied_thresh and free_thresh");
   }
+  SEEKD_RETURN_IF_ERROR(CheckUniqueKeys(root));
   MapYaml yaml;
   auto resolution = ReadNumber(root, "resolution");
   if (!resolution.ok()) return resolution.status();
@@ -173,10 +207,11 @@ Result<MapYaml> ParseMapYaml(std::string_view yaml_text) {
     else if (m == "raw")
       yaml.mode = MapMode::kRaw;
     else {
-      return Status::InvalidArgument("map YAML: unsupported mode '" + m +
-                                     "' (use trinary, scale or raw)");
+      return Status::InvalidArgument("map YAML: unsupported mode " + Quoted(m) +
+                                     " (use trinary, scale or raw)");
     }
   }
+  SEEKD_RETURN_IF_ERROR(CheckBounds(yaml));
   return yaml;
 }
 

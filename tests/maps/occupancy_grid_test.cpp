@@ -60,6 +60,19 @@ TEST(ParseMapYamlTest, RejectsEachBadField) {
        "unsupported mode"},
       {"[1, 2, 3]", "mapping"},
       {"resolution: [unclosed", "does not parse"},
+      // Absurd values and shapes (issue 11, item 9).
+      {"resolution: 1e308\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n",
+       "m per cell"},
+      {"resolution: 1e-300\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n",
+       "m per cell"},
+      {"resolution: 0.05\norigin: [1e300, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n",
+       "100 km"},
+      {"resolution: 0.05\norigin: [0, 0, -1e9]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n",
+       "100 rad"},
+      {"resolution: 0.05\nresolution: 0.1\norigin: [0, 0, 0]\noccupied_thresh: 0.65\n"
+       "free_thresh: 0.2\n",
+       "'resolution' appears twice"},
+      {std::string(kYaml) + "# " + std::string(20000, 'x') + "\n", "a few lines"},
   };
   for (const auto& c : cases) {
     auto yaml = ParseMapYaml(c.yaml);

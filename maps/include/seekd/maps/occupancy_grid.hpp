@@ -82,9 +82,17 @@ struct ImportLimits {
   std::size_t max_image_bytes = 64u << 20;  // 64 MiB
 };
 
+// Bounds on a map YAML (documented in the README's API section).
+inline constexpr std::size_t kMaxYamlBytes = 16 * 1024;
+inline constexpr double kMinResolution = 0.001;       // m per cell
+inline constexpr double kMaxResolution = 10.0;        // m per cell
+inline constexpr double kMaxOriginOffset = 100'000;   // m
+inline constexpr double kMaxOriginYaw = 100;          // rad
+
 // Parses and checks map_server YAML text. INVALID_ARGUMENT for a missing or malformed field, a
 // resolution that is not a positive finite number, thresholds outside [0, 1] or free >= occupied,
-// or a mode other than trinary, scale or raw.
+// or a mode other than trinary, scale or raw; for text over kMaxYamlBytes, a key given twice, a
+// resolution outside [kMinResolution, kMaxResolution] or an origin beyond the bounds above.
 [[nodiscard]] Result<MapYaml> ParseMapYaml(std::string_view yaml_text);
 
 // Decodes a PGM or PNG image (8-bit grey, or colour averaged to grey as map_server does) into a
