@@ -134,7 +134,9 @@ Result<storage::SearchRecord> SearchExecutor::Start(const StartRequest& request)
       {"distance", request.plan.distance == DistanceKind::kPath ? "path" : "euclidean"},
       {"stop_when_found", request.stop_when_found},
       {"seed", request.plan.seed}};
-  if (request.has_start) params["start"] = {request.plan.start.x(), request.plan.start.y()};
+  if (request.has_start) {
+    params["start"] = {request.plan.start.x(), request.plan.start.y(), request.start_yaw};
+  }
   storage::NewSearch record{map->id,
                             request.robot,
                             targets,
@@ -246,7 +248,7 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
 
   set_state(storage::SearchState::kPlanning, "");
   if (request.has_start && robot.sim) {
-    robot.sim->Teleport({request.plan.start.x(), request.plan.start.y(), 0});
+    robot.sim->Teleport({request.plan.start.x(), request.plan.start.y(), request.start_yaw});
   }
   refresh_pose();
   request.plan.start = pose.xy();

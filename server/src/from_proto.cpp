@@ -1,3 +1,4 @@
+#include <cmath>
 #include <charconv>
 
 #include "convert.hpp"
@@ -161,6 +162,10 @@ Result<StartRequest> FromProto(const v1::StartSearchRequest& in) {
   StartRequest r;
   r.plan = std::move(plan_request).value();
   r.has_start = in.has_start();
+  r.start_yaw = in.start().yaw();
+  if (!std::isfinite(r.start_yaw)) {
+    return Status::InvalidArgument("start.yaw must be a finite number of radians");
+  }
   r.robot = in.robot();
   r.strategy = r.plan.strategy;
   r.stop_when_found = in.stop_when_found();

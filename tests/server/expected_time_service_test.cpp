@@ -1,6 +1,7 @@
 // The expected-time planner over gRPC on the reference arena: PlanSearch reports the
 // expectations it minimises, refuses bad models, and a search with it runs end to end on the
 // simulator (noise off), updating its belief as it goes.
+#include <limits>
 #include <gtest/gtest.h>
 
 #include "seekd/v1/search.grpc.pb.h"
@@ -157,6 +158,39 @@ TEST_F(ExpectedTimeServiceTest, SearchRunsEndToEndOnTheSimulator) {
   });
   EXPECT_GE(done, 2);
   EXPECT_GE(replans, done - 1);
+}
+
+// Regression (issue 11, item 10): StartSearch placed a simulated robot at start.x, start.y with
+// yaw 0, whatever start.yaw said.
+TEST_F(ExpectedTimeServiceTest, AStartPoseKeepsItsYaw) {
+  v1::StartSearchRequest r;
+  r.set_map("arena");
+  r.add_targets("glasses");
+  r.set_robot("sim-1");
+  r.set_stop_when_found(true);
+  r.mutable_start()->set_x(8.5);
+  r.mutable_start()->set_y(6.5);
+  r.mutable_start()->set_yaw(1.25);
+  v1::Search started;
+  ASSERT_TRUE(search->StartSearch(Ctx().get(), r, &started).ok());
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+  v1::WatchSearchRequest watch;
+  watch.set_id(started.id());
+  auto reader = search->WatchSearch(&ctx, watch);
+  std::vector<v1::SearchEvent> events;
+  for (v1::SearchEvent e; reader->Read(&e);) events.push_back(e);
+  ASSERT_TRUE(reader->Finish().ok());
+  ASSERT_FALSE(events.empty());
+  // The pose reported with the plan, before the robot moves, is where it was placed.
+  const auto posed = std::find_if(events.begin(), events.end(), [](const auto& e) {
+    return e.kind() == v1::SearchEvent::PLAN_MADE;
+  });
+  ASSERT_NE(posed, events.end());
+  EXPECT_NEAR(posed->robot_pose().yaw(), 1.25, 1e-9) << posed->DebugString();
+  r.mutable_start()->set_yaw(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(search->StartSearch(Ctx().get(), r, &started).error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
 }
 
 }  // namespace

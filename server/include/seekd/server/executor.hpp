@@ -62,6 +62,7 @@ class EventLog {
 struct StartRequest {
   PlanRequest plan;  // map, targets, start, cost, distance, parameters
   bool has_start = false;
+  double start_yaw = 0;  // rad, the heading the robot is placed with when has_start
   std::string robot;
   planner::Strategy strategy = planner::Strategy::kStepByStep;
   planner::StrategyOptions strategy_options;
