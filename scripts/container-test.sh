@@ -55,7 +55,7 @@ container=$(podman ps -q --filter "label=io.podman.compose.project=$project" | h
 [ -n "$container" ] || fail "compose started no container"
 wait_healthy
 echo "start to healthy: $(since "$t0") s"
-podman healthcheck run "$container" >/dev/null || fail "the image's HEALTHCHECK does not pass"
+podman healthcheck run "$container" >/dev/null 2>&1 || fail "the image's HEALTHCHECK does not pass"
 [ "$(podman exec "$container" id -u)" != 0 ] || fail "seekd runs as root in the container"
 
 "${ctl[@]}" map import arena data/arena.yaml >/dev/null || fail "map import"
@@ -65,14 +65,14 @@ podman healthcheck run "$container" >/dev/null || fail "the image's HEALTHCHECK 
 grep -q SUCCEEDED "$work/search.txt" || { cat "$work/search.txt"; fail "the search did not succeed"; }
 search=$("${ctl[@]}" search list | awk 'NR == 2 {print $1}')
 
-podman restart -t 10 "$container" >/dev/null || fail "restart"
+podman restart -t 10 "$container" >/dev/null 2>&1 || fail "restart"
 wait_healthy
 "${ctl[@]}" map show arena | grep -q "5 location(s)" || fail "the map is gone after a restart"
 "${ctl[@]}" search show "$search" | grep -q SUCCEEDED || fail "search $search is gone after a restart"
 echo "after restart: map arena and search $search are still there"
 
 t0=$(now)
-podman stop -t 10 "$container" >/dev/null || fail "stop"
+podman stop -t 10 "$container" >/dev/null 2>&1 || fail "stop"
 stop_s=$(since "$t0")
 echo "SIGTERM to exit: $stop_s s"
 code=$(podman inspect --format '{{.State.ExitCode}}' "$container")

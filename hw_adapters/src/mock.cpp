@@ -28,17 +28,19 @@ std::vector<std::string> MockRobot::calls() const {
 
 ScriptedOutcome MockRobot::Next(const std::string& kind, std::string call) {
   ScriptedOutcome outcome;
-  {
-    std::scoped_lock lock(mutex_);
-    calls_.push_back(std::move(call));
-    auto& q = script_[kind];
-    if (!q.empty()) {
-      outcome = q.front();
-      q.pop_front();
-    }
+  std::unique_lock lock(mutex_);
+  calls_.push_back(std::move(call));
+  auto& q = script_[kind];
+  if (!q.empty()) {
+    outcome = q.front();
+    q.pop_front();
   }
   if (outcome.stall_s > 0) {
-    std::this_thread::sleep_for(std::chrono::duration<double>(outcome.stall_s));
+    const std::uint64_t stops = stops_;
+    if (stopped_.wait_for(lock, std::chrono::duration<double>(outcome.stall_s),
+                          [&] { return stops_ != stops; })) {
+      outcome.status = Status(StatusCode::kCancelled, "stopped");
+    }
   }
   return outcome;
 }
@@ -95,8 +97,12 @@ Result<bool> MockRobot::ObstructionAhead(double range_m, Deadline) {
 }
 
 Status MockRobot::Stop() {
-  std::scoped_lock lock(mutex_);
-  calls_.push_back("stop");
+  {
+    std::scoped_lock lock(mutex_);
+    calls_.push_back("stop");
+    ++stops_;
+  }
+  stopped_.notify_all();
   return Status::Ok();
 }
 

@@ -47,13 +47,19 @@ void SimRobot::Spend(double dt_s) {
   if (options_.time_scale > 0 && dt_s > 0) pending_pause_s_ += dt_s / options_.time_scale;
 }
 
+SimRobot::Pacer::Pacer(SimRobot& robot) : robot_(robot) {
+  std::scoped_lock lock(robot_.mutex_);
+  stops_at_start_ = robot_.stops_;
+}
+
 SimRobot::Pacer::~Pacer() {
+  std::unique_lock lock(robot_.mutex_);
   double pause = 0;
-  {
-    std::scoped_lock lock(robot_.mutex_);
-    std::swap(pause, robot_.pending_pause_s_);
-  }
-  if (pause > 0) std::this_thread::sleep_for(std::chrono::duration<double>(pause));
+  std::swap(pause, robot_.pending_pause_s_);
+  if (pause <= 0) return;
+  // Waiting releases the mutex, so the pose can be read during the pause.
+  robot_.stopped_.wait_for(lock, std::chrono::duration<double>(pause),
+                           [&] { return robot_.stops_ != stops_at_start_; });
 }
 
 double SimRobot::Normal(double sd) {
@@ -252,7 +258,15 @@ Result<bool> SimRobot::ObstructionAhead(double range_m, Deadline) {
   return FreeRun(true_pose_.xy(), true_pose_.yaw, range_m) + 1e-9 < range_m;
 }
 
-Status SimRobot::Stop() { return Status::Ok(); }
+Status SimRobot::Stop() {
+  {
+    std::scoped_lock lock(mutex_);
+    ++stops_;
+    actions_.push_back("stop");
+  }
+  stopped_.notify_all();
+  return Status::Ok();
+}
 
 Result<std::vector<Detection>> SimRobot::Look(const std::vector<std::string>& targets,
                                               double budget_s) {

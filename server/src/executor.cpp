@@ -192,6 +192,14 @@ void SearchExecutor::Shutdown() {
 
 void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest request,
                          ActiveRobot robot, Running* running) {
+  // A cancel or a shutdown stops the robot at once, from the thread that asks, whatever step is
+  // under way; the step then returns and the loop below ends the search.
+  std::stop_callback stop_robot(stop, [&robot, &id] {
+    spdlog::info("search {}: stop requested; telling robot {} to stop", id, robot.id);
+    if (Status s = robot.robot->Stop(); !s.ok()) {
+      spdlog::error("search {}: robot {} did not take the stop: {}", id, robot.id, s.message());
+    }
+  });
   const double t0 = robot.clock->NowS();
   std::set<std::string> found;
   int done = 0, total = 0;

@@ -208,6 +208,36 @@ TEST_F(SearchServiceTest, CancelStopsARunningSearch) {
   EXPECT_LT(Count(rest, v1::SearchEvent::LOCATION_DONE), 5);
 }
 
+// Regression (issue 11, item 4): a cancel never told the robot to stop; the search waited for
+// the motion under way to end by itself.
+TEST_F(SearchServiceTest, CancelTellsTheRobotToStopDuringAMotion) {
+  // The first approach would take 30 s of wall time (past the 5 s call deadline).
+  robot->Script("approach", {{Status::Ok(), 30.0}});
+  const v1::Search started = Start(Request());
+  std::vector<v1::SearchEvent> seen;
+  while (Count(seen, v1::SearchEvent::ARRIVED) == 0) {
+    const auto more = Watch(started.id(), seen.empty() ? 0 : seen.back().sequence(), 1);
+    ASSERT_FALSE(more.empty());
+    seen.insert(seen.end(), more.begin(), more.end());
+  }
+  // Arrived at the first viewpoint: the approach is under way (or about to be).
+  while (robot->calls().back().rfind("approach", 0) != 0) std::this_thread::yield();
+  v1::CancelSearchRequest cancel;
+  cancel.set_id(started.id());
+  v1::Search response;
+  ASSERT_TRUE(search->CancelSearch(Ctx().get(), cancel, &response).ok());
+  const auto rest = Watch(started.id(), seen.back().sequence());
+  ASSERT_FALSE(rest.empty());
+  EXPECT_EQ(rest.back().state(), v1::CANCELLED);
+  const auto calls = robot->calls();
+  const auto approach = std::find_if(calls.begin(), calls.end(),
+                                     [](const auto& c) { return c.rfind("approach", 0) == 0; });
+  ASSERT_NE(approach, calls.end());
+  // The stop came during the approach: nothing moved the robot between them.
+  ASSERT_NE(approach + 1, calls.end());
+  EXPECT_EQ(*(approach + 1), "stop");
+}
+
 TEST_F(SearchServiceTest, TwoWatchersReceiveIdenticalSequences) {
   std::vector<hw::ScriptedOutcome> slow(100, {Status::Ok(), 0.005});
   robot->Script("drive", slow);

@@ -2,6 +2,8 @@
 // Scripted adapters for service tests: each call takes the next scripted outcome for its kind
 // (OK when none is left) and is logged, so tests can assert the sequence of robot actions.
 
+#include <condition_variable>
+#include <cstdint>
 #include <deque>
 #include <map>
 #include <mutex>
@@ -15,7 +17,8 @@ namespace seekd::hw {
 
 struct ScriptedOutcome {
   Status status;       // what the call returns
-  double stall_s = 0;  // wall seconds to block before returning (to test deadlines)
+  double stall_s = 0;  // wall seconds to block before returning (to test deadlines); a Stop()
+                       // ends the stall, and the call then returns CANCELLED, as a robot would
 };
 
 class MockRobot final : public RobotAdapter {
@@ -39,6 +42,8 @@ class MockRobot final : public RobotAdapter {
  private:
   ScriptedOutcome Next(const std::string& kind, std::string call);
   mutable std::mutex mutex_;
+  std::condition_variable stopped_;
+  std::uint64_t stops_ = 0;
   Pose2D pose_;
   std::map<std::string, std::deque<ScriptedOutcome>> script_;
   std::vector<std::string> calls_;

@@ -6,6 +6,8 @@
 // detector sees the scenario's ground truth with a miss and false-alarm rate. All noise is
 // seeded; with noise off every outcome is exact.
 
+#include <condition_variable>
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -102,15 +104,18 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
  private:
   friend class SimDetector;
   // Advances the virtual clock; the matching wall-time pause (time_scale) is taken by a Pacer
-  // after the call has released the mutex, so that GetPose answers during a paced action.
+  // after the call has released the mutex, so that GetPose answers during a paced action. A
+  // motion is atomic in robot time; Stop() cuts its wall-time pause short, so that a cancel
+  // acts at once rather than when the paced motion would have ended.
   void Spend(double dt_s);
   class Pacer {
    public:
-    explicit Pacer(SimRobot& robot) : robot_(robot) {}
+    explicit Pacer(SimRobot& robot);
     ~Pacer();
 
    private:
     SimRobot& robot_;
+    std::uint64_t stops_at_start_;
   };
   double Normal(double sd);
   bool FreeAt(const Eigen::Vector2d& p) const;
@@ -133,6 +138,8 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
   SimStats stats_;
   std::vector<std::string> actions_;
   double pending_pause_s_ = 0;  // wall seconds owed by the current call
+  std::uint64_t stops_ = 0;      // Stop() calls so far; a Pacer ends its pause when it changes
+  std::condition_variable stopped_;
 };
 
 }  // namespace seekd::hw
