@@ -108,7 +108,8 @@ Result<Image8> DecodePgm(std::string_view b, const PgmHeader& h) {
   } else {
     for (std::size_t i = 0; i < n; ++i) {
       std::uint64_t v = 0;
-      if (!ReadPgmNumber(b, pos, v)) return Status::InvalidArgument("map image: the PGM is truncated");
+      if (!ReadPgmNumber(b, pos, v))
+        return Status::InvalidArgument("map image: the PGM is truncated");
       image.pixels[i] = static_cast<std::uint8_t>(std::min<std::uint64_t>(v, 255));
     }
   }
@@ -131,8 +132,10 @@ Result<Image8> DecodePng(std::string_view b) {
   }
   // Keep the file's channels (a palette becomes RGB or RGBA), 8 bits each.
   png.format &= ~(PNG_FORMAT_FLAG_COLORMAP | PNG_FORMAT_FLAG_LINEAR);
-  Image8 image{static_cast<int>(png.width), static_cast<int>(png.height),
-               static_cast<int>(PNG_IMAGE_SAMPLE_CHANNELS(png.format)), {}};
+  Image8 image{static_cast<int>(png.width),
+               static_cast<int>(png.height),
+               static_cast<int>(PNG_IMAGE_SAMPLE_CHANNELS(png.format)),
+               {}};
   image.pixels.resize(PNG_IMAGE_SIZE(png));
   if (!png_image_finish_read(&png, nullptr, image.pixels.data(), 0, nullptr)) {
     return Status::InvalidArgument(std::string("map image: the PNG does not decode: ") +
@@ -157,9 +160,8 @@ Result<Image8> DecodeImage(std::string_view bytes) {
   auto header = ReadImageHeader(bytes);
   if (!header.ok()) return header.status();
   if (header->width > (1u << 20) || header->height > (1u << 20)) {
-    return Status::InvalidArgument("map image: the header claims " +
-                                   std::to_string(header->width) + " x " +
-                                   std::to_string(header->height) + " pixels");
+    return Status::InvalidArgument("map image: the header claims " + std::to_string(header->width) +
+                                   " x " + std::to_string(header->height) + " pixels");
   }
   if (header->format == ImageFormat::kPng) return DecodePng(bytes);
   auto pgm = ParsePgmHeader(bytes);

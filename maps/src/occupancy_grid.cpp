@@ -113,10 +113,11 @@ Status CheckBounds(const MapYaml& yaml) {
                                    std::to_string(kMinResolution) + ", " +
                                    std::to_string(kMaxResolution) + "] m per cell");
   }
-  if (std::abs(yaml.origin.x()) > kMaxOriginOffset || std::abs(yaml.origin.y()) > kMaxOriginOffset ||
-      std::abs(yaml.origin.z()) > kMaxOriginYaw) {
-    return Status::InvalidArgument("map YAML: origin x and y must lie within 100 km of 0 and yaw "
-                                   "within 100 rad");
+  if (std::abs(yaml.origin.x()) > kMaxOriginOffset ||
+      std::abs(yaml.origin.y()) > kMaxOriginOffset || std::abs(yaml.origin.z()) > kMaxOriginYaw) {
+    return Status::InvalidArgument(
+        "map YAML: origin x and y must lie within 100 km of 0 and yaw "
+        "within 100 rad");
   }
   return Status::Ok();
 }

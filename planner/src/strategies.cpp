@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 namespace seekd::planner {
 namespace {
@@ -13,11 +14,14 @@ bool Fatal(const Status& s) {
          s.code() == StatusCode::kUnavailable || s.code() == StatusCode::kInternal;
 }
 
-// What a motion returned, unless a stop was requested meanwhile: then CANCELLED, so that no new
-// motion starts after a cancel (the robot was told to stop; the motion may have been cut short).
-Status Continue(const StrategyContext& ctx, Status last) {
+// Runs one motion unless a stop was requested, and reports CANCELLED when one came during it:
+// no motion starts after a cancel (the robot was told to stop; the motion may have been cut
+// short).
+Status Move(const StrategyContext& ctx, const std::function<Status()>& motion) {
   if (ctx.stop.stop_requested()) return Status(StatusCode::kCancelled, "search cancelled");
-  return last;
+  Status s = motion();
+  if (ctx.stop.stop_requested()) return Status(StatusCode::kCancelled, "search cancelled");
+  return s;
 }
 
 // Turns to face the polygon's centroid.
@@ -33,9 +37,10 @@ Status FaceCentre(StrategyContext& ctx, const Eigen::Vector2d& centre) {
 Status LookFromHere(StrategyContext& ctx, const Eigen::Vector2d& centre,
                     const StrategyOptions& options, StrategyReport& report) {
   if (ctx.stop.stop_requested()) return Status(StatusCode::kCancelled, "search cancelled");
-  SEEKD_RETURN_IF_ERROR(Continue(ctx, FaceCentre(ctx, centre)));
-  const Status approach =
-      Continue(ctx, ctx.robot.ApproachSurface(options.approach_distance_m, ctx.deadline(10)));
+  SEEKD_RETURN_IF_ERROR(Move(ctx, [&] { return FaceCentre(ctx, centre); }));
+  const Status approach = Move(ctx, [&] {
+    return ctx.robot.ApproachSurface(options.approach_distance_m, ctx.deadline(10));
+  });
   if (Fatal(approach)) return approach;
   auto seen = ctx.detector.Detect(ctx.targets, options.detect_timeout_s,
                                   ctx.deadline(options.detect_timeout_s));
@@ -103,8 +108,11 @@ StrategyReport SearchStepByStep(StrategyContext& ctx, const StrategyOptions& opt
                              " m of the start after " + std::to_string(stops) + " stops";
       return report;
     }
-    if (Status s = Continue(ctx, ctx.robot.Rotate(direction * options.turn_rad,
-                                                  ctx.deadline(options.turn_rad / 0.3)));
+    if (Status s = Move(ctx,
+                        [&] {
+                          return ctx.robot.Rotate(direction * options.turn_rad,
+                                                  ctx.deadline(options.turn_rad / 0.3));
+                        });
         !s.ok()) {
       report.status = s;
       return report;
@@ -116,8 +124,9 @@ StrategyReport SearchStepByStep(StrategyContext& ctx, const StrategyOptions& opt
     }
     bool obstructed = *blocked;
     if (!obstructed) {
-      const Status drive = Continue(
-          ctx, ctx.robot.DriveStraight(options.step_m, ctx.deadline(options.step_m / 0.1)));
+      const Status drive = Move(ctx, [&] {
+        return ctx.robot.DriveStraight(options.step_m, ctx.deadline(options.step_m / 0.1));
+      });
       if (Fatal(drive)) {
         report.status = drive;
         return report;

@@ -30,19 +30,18 @@ Result<std::unique_ptr<InstanceLock>> InstanceLock::Acquire(const std::filesyste
   const std::string lock_path = db_path.string() + ".lock";
   const int fd = open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0640);
   if (fd < 0) {
-    return Status::Unavailable("cannot create the lock file '" + lock_path +
-                               "': " + std::strerror(errno) +
-                               (errno == EROFS || errno == EACCES
-                                    ? " (the database folder must be writable by seekd)"
-                                    : ""));
+    return Status::Unavailable(
+        "cannot create the lock file '" + lock_path + "': " + std::strerror(errno) +
+        (errno == EROFS || errno == EACCES ? " (the database folder must be writable by seekd)"
+                                           : ""));
   }
   if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
     const std::string holder = ReadHolder(fd);
     close(fd);
-    return Status::FailedPrecondition(
-        "the database '" + db_path.string() + "' is in use by another seekd" +
-        (holder.empty() ? "" : " (pid " + holder + ")") +
-        "; stop that server first, or give this one another --db");
+    return Status::FailedPrecondition("the database '" + db_path.string() +
+                                      "' is in use by another seekd" +
+                                      (holder.empty() ? "" : " (pid " + holder + ")") +
+                                      "; stop that server first, or give this one another --db");
   }
   const std::string pid = std::to_string(getpid()) + "\n";
   if (ftruncate(fd, 0) != 0 || pwrite(fd, pid.data(), pid.size(), 0) < 0) {

@@ -64,8 +64,8 @@ TEST(ImageCodecTest, NamesTheFormatsItRefusesWithoutDecoding) {
   // A TIFF header claiming 30000 x 30000 pixels, as in a decompression bomb: refused by name.
   const std::string tiff("II*\0\x08\0\0\0", 8);
   const std::pair<std::string, std::string> cases[] = {
-      {tiff, "TIFF"}, {"\xFF\xD8\xFF\xE0 jfif", "JPEG"},  {"BM\x36\0\0\0", "BMP"},
-      {"GIF89a", "GIF"}, {"P6\n2 2\n255\n", "PPM"},       {"hello", "unknown format"}};
+      {tiff, "TIFF"},    {"\xFF\xD8\xFF\xE0 jfif", "JPEG"}, {"BM\x36\0\0\0", "BMP"},
+      {"GIF89a", "GIF"}, {"P6\n2 2\n255\n", "PPM"},         {"hello", "unknown format"}};
   for (const auto& [bytes, name] : cases) {
     auto header = ReadImageHeader(bytes);
     ASSERT_FALSE(header.ok()) << name;

@@ -22,16 +22,17 @@ struct Rig {
         detector(robot),
         costmap(*grid) {}
 
-  StrategyReport Run(Strategy strategy, const StrategyOptions& options = {}) {
+  StrategyReport Run(Strategy strategy, const StrategyOptions& options = {},
+                     hw::Detector* with_detector = nullptr, std::stop_token stop = {}) {
     StrategyContext ctx{
         "table",
         polygon,
         {"keys", "phone"},
         *robot,
-        detector,
+        with_detector ? *with_detector : detector,
         costmap,
         rng,
-        {},
+        stop,
         [](double) { return std::chrono::steady_clock::now() + std::chrono::seconds(5); },
         [this](const StrategyEvent& e) { events.push_back(e); }};
     return SearchLocation(strategy, ctx, options);
@@ -118,6 +119,38 @@ TEST(StepByStepTest, ObstructionSendsItBackToTurnLeftThenEnds) {
   }
   EXPECT_EQ(obstructions, 2);
   EXPECT_EQ(returns, 1);
+}
+
+// A detector that asks for a stop while it looks, as a cancel arriving mid-detection would.
+class StoppingDetector final : public hw::Detector {
+ public:
+  StoppingDetector(hw::Detector& inner, std::stop_source& source)
+      : inner_(inner), source_(source) {}
+  Result<std::vector<hw::Detection>> Detect(const std::vector<std::string>& targets,
+                                            double budget_s, hw::Deadline deadline) override {
+    source_.request_stop();
+    return inner_.Detect(targets, budget_s, deadline);
+  }
+
+ private:
+  hw::Detector& inner_;
+  std::stop_source& source_;
+};
+
+// Regression (issue 11, item 4): after a stop requested during a detection, the strategy still
+// turned and drove on to its next stop before it noticed.
+TEST(StepByStepTest, NoMotionStartsAfterAStopIsRequested) {
+  GridBuilder b(6, 6);
+  const maps::Polygon table = b.Table(2.4, 2.6, 3.6, 3.4);
+  Rig rig(b.Build(), table, {3.0, 1.8, M_PI / 2});
+  std::stop_source source;
+  StoppingDetector stopping(rig.detector, source);
+  const StrategyReport report = rig.Run(Strategy::kStepByStep, {}, &stopping, source.get_token());
+  EXPECT_EQ(report.status.code(), StatusCode::kCancelled);
+  const auto actions = rig.robot->actions();
+  const auto detect = std::find(actions.begin(), actions.end(), "detect");
+  ASSERT_NE(detect, actions.end());
+  EXPECT_EQ(detect + 1, actions.end()) << "a motion came after the stop: " << *(detect + 1);
 }
 
 TEST(PrecomputedPointsTest, VisitsEightPointsSortedByAngleFromTheNearest) {

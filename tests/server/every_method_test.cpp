@@ -78,9 +78,9 @@ void Fill(pb::Message& m, const Hostility& h, int depth) {
 // Every service declared in the API's files.
 std::vector<const pb::ServiceDescriptor*> Services() {
   std::vector<const pb::ServiceDescriptor*> services;
-  for (const char* file : {"seekd/v1/common.proto", "seekd/v1/maps.proto",
-                           "seekd/v1/locations.proto", "seekd/v1/objects.proto",
-                           "seekd/v1/search.proto", "seekd/v1/robots.proto"}) {
+  for (const char* file :
+       {"seekd/v1/common.proto", "seekd/v1/maps.proto", "seekd/v1/locations.proto",
+        "seekd/v1/objects.proto", "seekd/v1/search.proto", "seekd/v1/robots.proto"}) {
     const pb::FileDescriptor* f = pb::DescriptorPool::generated_pool()->FindFileByName(file);
     EXPECT_NE(f, nullptr) << file;
     for (int i = 0; f && i < f->service_count(); ++i) services.push_back(f->service(i));
@@ -164,7 +164,8 @@ TEST_F(EveryMethodTest, ImportLocationsNamesATypeOfTheWrongKind) {
   v1::Map map;
   ASSERT_TRUE(maps->ImportMap(Ctx().get(), ArenaImport(), &map).ok());
   for (const char* body : {R"({"type": 1})", R"({"type": "FeatureCollection", "features": [
-                            {"type": 7}]})", R"({"type": null})"}) {
+                            {"type": 7}]})",
+                           R"({"type": null})"}) {
     v1::ImportLocationsRequest request;
     request.set_map("arena");
     request.set_geojson(body);

@@ -1,8 +1,9 @@
 // The expected-time planner over gRPC on the reference arena: PlanSearch reports the
 // expectations it minimises, refuses bad models, and a search with it runs end to end on the
 // simulator (noise off), updating its belief as it goes.
-#include <limits>
 #include <gtest/gtest.h>
+
+#include <limits>
 
 #include "seekd/v1/search.grpc.pb.h"
 #include "server_fixture.hpp"

@@ -128,7 +128,7 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
   SimWorld world_;
   SimOptions options_;
   std::shared_ptr<VirtualClock> clock_;
-  maps::Costmap costmap_;    // inflated by the robot radius
+  maps::Costmap costmap_;  // inflated by the robot radius
   // Reused by every navigation (under mutex_), so a search costs what it visits, not the map.
   std::shared_ptr<maps::SearchWorkspace> workspace_;
   maps::Costmap obstacles_;  // not inflated, for surfaces and line of sight
@@ -138,7 +138,7 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
   SimStats stats_;
   std::vector<std::string> actions_;
   double pending_pause_s_ = 0;  // wall seconds owed by the current call
-  std::uint64_t stops_ = 0;      // Stop() calls so far; a Pacer ends its pause when it changes
+  std::uint64_t stops_ = 0;     // Stop() calls so far; a Pacer ends its pause when it changes
   std::condition_variable stopped_;
 };
 

@@ -84,10 +84,10 @@ struct ImportLimits {
 
 // Bounds on a map YAML (documented in the README's API section).
 inline constexpr std::size_t kMaxYamlBytes = 16 * 1024;
-inline constexpr double kMinResolution = 0.001;       // m per cell
-inline constexpr double kMaxResolution = 10.0;        // m per cell
-inline constexpr double kMaxOriginOffset = 100'000;   // m
-inline constexpr double kMaxOriginYaw = 100;          // rad
+inline constexpr double kMinResolution = 0.001;      // m per cell
+inline constexpr double kMaxResolution = 10.0;       // m per cell
+inline constexpr double kMaxOriginOffset = 100'000;  // m
+inline constexpr double kMaxOriginYaw = 100;         // rad
 
 // Parses and checks map_server YAML text. INVALID_ARGUMENT for a missing or malformed field, a
 // resolution that is not a positive finite number, thresholds outside [0, 1] or free >= occupied,
