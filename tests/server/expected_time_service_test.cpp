@@ -42,6 +42,19 @@ struct ExpectedTimeServiceTest : ServerTest {
     return r;
   }
 
+  // Every event of a search, up to its end; empty if the stream fails.
+  std::vector<v1::SearchEvent> WatchToEnd(const std::string& id) {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+    v1::WatchSearchRequest watch;
+    watch.set_id(id);
+    auto reader = search->WatchSearch(&ctx, watch);
+    std::vector<v1::SearchEvent> events;
+    for (v1::SearchEvent e; reader->Read(&e);) events.push_back(e);
+    if (!reader->Finish().ok()) events.clear();
+    return events;
+  }
+
   std::unique_ptr<v1::SearchService::Stub> search;
 };
 
@@ -136,15 +149,7 @@ TEST_F(ExpectedTimeServiceTest, SearchRunsEndToEndOnTheSimulator) {
   ASSERT_TRUE(status.ok()) << status.error_message();
   EXPECT_EQ(started.cost_function(), v1::EXPECTED_TIME);
 
-  grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
-  v1::WatchSearchRequest watch;
-  watch.set_id(started.id());
-  auto reader = search->WatchSearch(&ctx, watch);
-  std::vector<v1::SearchEvent> events;
-  v1::SearchEvent e;
-  while (reader->Read(&e)) events.push_back(e);
-  ASSERT_TRUE(reader->Finish().ok());
+  const std::vector<v1::SearchEvent> events = WatchToEnd(started.id());
   ASSERT_FALSE(events.empty());
   const auto& last = events.back();
   EXPECT_EQ(last.kind(), v1::SearchEvent::FINISHED);
@@ -174,14 +179,7 @@ TEST_F(ExpectedTimeServiceTest, AStartPoseKeepsItsYaw) {
   r.mutable_start()->set_yaw(1.25);
   v1::Search started;
   ASSERT_TRUE(search->StartSearch(Ctx().get(), r, &started).ok());
-  grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
-  v1::WatchSearchRequest watch;
-  watch.set_id(started.id());
-  auto reader = search->WatchSearch(&ctx, watch);
-  std::vector<v1::SearchEvent> events;
-  for (v1::SearchEvent e; reader->Read(&e);) events.push_back(e);
-  ASSERT_TRUE(reader->Finish().ok());
+  const std::vector<v1::SearchEvent> events = WatchToEnd(started.id());
   ASSERT_FALSE(events.empty());
   // The pose reported with the plan, before the robot moves, is where it was placed.
   const auto posed = std::find_if(events.begin(), events.end(), [](const auto& e) {
