@@ -241,26 +241,58 @@ Result<std::vector<SearchEventRecord>> SearchRepository::EventsAfter(std::string
   return out;
 }
 
+namespace {
+
+constexpr const char* kStoppedMessage = "the server stopped while the search ran";
+
+// The FINISHED event for a search the server left running: what its last stored event knew
+// (robot time, pose, progress; as protobuf JSON), the found list of its row, and the time now.
+Result<std::string> InterruptedEvent(Database& db, std::int64_t row, const std::string& found) {
+  auto st = db.Prepare(
+      "SELECT (SELECT payload FROM search_events WHERE search_id = ?1 ORDER BY sequence DESC "
+      "LIMIT 1), strftime('%Y-%m-%dT%H:%M:%fZ', 'now')");
+  if (!st.ok()) return st.status();
+  st->Bind(1, row);
+  if (auto r = st->Step(); !r.ok()) return r.status();
+  nlohmann::json last = nlohmann::json::parse(st->ColumnText(0), nullptr, false);
+  nlohmann::json event = nlohmann::json::object();
+  if (last.is_object()) {
+    for (const char* kept :
+         {"searchId", "elapsedS", "robotPose", "locationsDone", "locationsTotal"}) {
+      if (last.contains(kept)) event[kept] = last[kept];
+    }
+  }
+  event["kind"] = "FINISHED";
+  event["state"] = "INTERRUPTED";
+  event["message"] = kStoppedMessage;
+  const nlohmann::json found_list = nlohmann::json::parse(found, nullptr, false);
+  event["found"] = found_list.is_array() ? found_list : nlohmann::json::array();
+  event["time"] = st->ColumnText(1);
+  return event.dump();
+}
+
+}  // namespace
+
 Result<std::vector<std::string>> SearchRepository::InterruptUnfinished() {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto st =
-      db_.Prepare("SELECT id FROM searches WHERE state IN ('PENDING', 'PLANNING', 'RUNNING')");
+  auto st = db_.Prepare(
+      "SELECT id, found FROM searches WHERE state IN ('PENDING', 'PLANNING', 'RUNNING')");
   if (!st.ok()) return st.status();
-  std::vector<std::int64_t> rows;
-  SEEKD_RETURN_IF_ERROR(
-      ForEachRow(*st, [&](const Statement& r) { rows.push_back(r.ColumnInt(0)); }));
+  std::vector<std::pair<std::int64_t, std::string>> rows;
+  SEEKD_RETURN_IF_ERROR(ForEachRow(
+      *st, [&](const Statement& r) { rows.emplace_back(r.ColumnInt(0), r.ColumnText(1)); }));
   std::vector<std::string> ids;
-  for (std::int64_t row : rows) {
+  for (const auto& [row, found] : rows) {
     auto up = db_.Prepare(
-        "UPDATE searches SET state = 'INTERRUPTED', message = 'the server stopped while the search "
-        "ran', finished_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ?");
+        "UPDATE searches SET state = 'INTERRUPTED', message = ?2, "
+        "finished_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ?1");
     if (!up.ok()) return up.status();
-    up->Bind(1, row);
+    up->Bind(1, row).Bind(2, std::string_view(kStoppedMessage));
     SEEKD_RETURN_IF_ERROR(up->Run());
-    auto seq = Append(
-        db_, row, "FINISHED",
-        R"({"kind": "FINISHED", "state": "INTERRUPTED", "message": "the server stopped while the search ran"})");
+    auto event = InterruptedEvent(db_, row, found);
+    if (!event.ok()) return event.status();
+    auto seq = Append(db_, row, "FINISHED", *event);
     if (!seq.ok()) return seq.status();
     ids.push_back(FormatId("search", row));
   }

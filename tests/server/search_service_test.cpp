@@ -392,20 +392,33 @@ TEST_F(SearchServiceTest, ASearchLeftRunningByACrashIsInterruptedAtStart) {
     auto db = storage::Database::Open(dir.path() / "seekd.db", storage::SeekdMigrations()).value();
     storage::SearchRepository repo(*db);
     auto s = repo.Create({"arena", "mock-1", {"keys"}, "step-by-step", "normal", "{}"}).value();
-    ASSERT_TRUE(repo.Update(s.id, storage::SearchState::kRunning, {}, "").ok());
+    ASSERT_TRUE(repo.Update(s.id, storage::SearchState::kRunning, {"keys"}, "").ok());
     ASSERT_TRUE(
         repo.AppendEvent(s.id, "STATE_CHANGED", R"({"kind": "STATE_CHANGED", "state": "RUNNING"})")
             .ok());
+    ASSERT_TRUE(repo.AppendEvent(s.id, "DETECTION",
+                                 R"({"kind": "DETECTION", "elapsedS": 42.5, "locationsDone": 2,
+                                     "locationsTotal": 5, "robotPose": {"x": 1.5, "y": 2.5},
+                                     "found": ["keys"]})")
+                    .ok());
   }
   StartServer();
   search = v1::SearchService::NewStub(channel);
   const v1::Search s = Get("search-1");
   EXPECT_EQ(s.state(), v1::INTERRUPTED);
   const auto events = Watch("search-1");
-  ASSERT_EQ(events.size(), 2u);
+  ASSERT_EQ(events.size(), 3u);
   EXPECT_EQ(events[0].state(), v1::RUNNING);
-  EXPECT_EQ(events[1].kind(), v1::SearchEvent::FINISHED);
-  EXPECT_EQ(events[1].state(), v1::INTERRUPTED);
+  const v1::SearchEvent& finished = events[2];
+  EXPECT_EQ(finished.kind(), v1::SearchEvent::FINISHED);
+  EXPECT_EQ(finished.state(), v1::INTERRUPTED);
+  // Regression (issue 11, item 10): this event said found: [] with no time or progress.
+  ASSERT_EQ(finished.found_size(), 1);
+  EXPECT_EQ(finished.found(0), "keys");
+  EXPECT_DOUBLE_EQ(finished.elapsed_s(), 42.5);
+  EXPECT_EQ(finished.locations_done(), 2);
+  EXPECT_DOUBLE_EQ(finished.robot_pose().x(), 1.5);
+  EXPECT_GT(finished.time().seconds(), 1'700'000'000);
 }
 
 TEST_F(SearchServiceTest, RobotsAreListedWithTheirState) {
