@@ -10,6 +10,11 @@ namespace {
 
 constexpr std::string_view kPngSignature("\x89PNG\r\n\x1a\n", 8);
 constexpr std::uint64_t kNumberCap = 1ull << 40;  // larger numbers are refused as sizes anyway
+constexpr std::uint64_t kMaxSide = 1u << 20;      // pixels; DecodeImage's own backstop
+
+bool IsPgm(std::string_view b) {
+  return b.size() >= 3 && b[0] == 'P' && (b[1] == '5' || b[1] == '2');
+}
 
 // Names a format that seekd does not read, from its magic bytes, for the error message.
 std::string_view OtherFormatName(std::string_view b) {
@@ -97,7 +102,10 @@ Result<ImageHeader> ReadPngHeader(std::string_view b) {
   return ImageHeader{ImageFormat::kPng, be32(16), be32(20)};
 }
 
-Result<Image8> DecodePgm(std::string_view b, const PgmHeader& h) {
+Result<Image8> DecodePgm(std::string_view b) {
+  auto header = ParsePgmHeader(b);
+  if (!header.ok()) return header.status();
+  const PgmHeader& h = *header;
   Image8 image{static_cast<int>(h.width), static_cast<int>(h.height), 1, {}};
   const std::size_t n = static_cast<std::size_t>(h.width * h.height);
   image.pixels.resize(n);
@@ -148,7 +156,7 @@ Result<Image8> DecodePng(std::string_view b) {
 
 Result<ImageHeader> ReadImageHeader(std::string_view bytes) {
   if (bytes.substr(0, kPngSignature.size()) == kPngSignature) return ReadPngHeader(bytes);
-  if (bytes.size() >= 3 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '2')) {
+  if (IsPgm(bytes)) {
     auto h = ParsePgmHeader(bytes);
     if (!h.ok()) return h.status();
     return ImageHeader{ImageFormat::kPgm, h->width, h->height};
@@ -159,14 +167,12 @@ Result<ImageHeader> ReadImageHeader(std::string_view bytes) {
 Result<Image8> DecodeImage(std::string_view bytes) {
   auto header = ReadImageHeader(bytes);
   if (!header.ok()) return header.status();
-  if (header->width > (1u << 20) || header->height > (1u << 20)) {
+  if (header->width > kMaxSide || header->height > kMaxSide) {
     return Status::InvalidArgument("map image: the header claims " + std::to_string(header->width) +
                                    " x " + std::to_string(header->height) + " pixels");
   }
   if (header->format == ImageFormat::kPng) return DecodePng(bytes);
-  auto pgm = ParsePgmHeader(bytes);
-  if (!pgm.ok()) return pgm.status();
-  return DecodePgm(bytes, *pgm);
+  return DecodePgm(bytes);
 }
 
 Result<std::string> EncodePng(const Image8& image) {
