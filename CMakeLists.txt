@@ -12,6 +12,21 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 
 option(SEEKD_BUILD_TESTS "Build the tests" ON)
 option(SEEKD_BUILD_BENCH "Build the Google Benchmark targets" ON)
+option(SEEKD_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+# Sanitizers for the whole build, e.g. "address,undefined" or "thread" (scripts/sanitize.sh).
+set(SEEKD_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target")
+
+if(SEEKD_SANITIZE)
+  add_compile_options(-fsanitize=${SEEKD_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${SEEKD_SANITIZE})
+endif()
+if(SEEKD_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SEEKD_BUILD_FUZZERS needs clang (e.g. CXX=clang++-14)")
+  endif()
+  # Every library gets libFuzzer's coverage; only the fuzz targets link its main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Tests, benchmarks and experiments read the reference homes from the repository's data/.
 set(SEEKD_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -50,4 +65,8 @@ endif()
 if(SEEKD_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(SEEKD_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

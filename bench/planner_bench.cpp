@@ -94,6 +94,23 @@ void BM_PointPolygonDistance(benchmark::State& state) {
 }
 BENCHMARK(BM_PointPolygonDistance)->Arg(4)->Arg(32);
 
+// Self-intersection check of a dense circle (1 m radius) with range(0) vertices: the sweep is
+// O(n log n). 10,000 is the accepted maximum; 100,000 is the size that took 88 s before.
+void BM_FindSelfContactCircle(benchmark::State& state) {
+  maps::Polygon polygon;
+  for (int i = 0; i < state.range(0); ++i) {
+    const double a = 2 * M_PI * i / state.range(0);
+    polygon.emplace_back(std::cos(a), std::sin(a));
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(maps::FindSelfContact(polygon));
+  state.SetComplexityN(state.range(0));
+}
+BENCHMARK(BM_FindSelfContactCircle)
+    ->RangeMultiplier(10)
+    ->Range(100, 100'000)
+    ->Unit(benchmark::kMillisecond)
+    ->Complexity(benchmark::oNLogN);
+
 void BM_ViewpointsArenaLocation(benchmark::State& state) {
   const maps::Costmap costmap(ArenaGrid());
   const auto locations = ArenaLocations();

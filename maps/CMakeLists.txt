@@ -2,6 +2,7 @@ add_library(seekd_maps
   src/occupancy_grid.cpp
   src/image_codec.cpp
   src/polygon.cpp
+  src/self_contact.cpp
   src/geojson.cpp
   src/costmap.cpp
   src/path_distance.cpp

@@ -73,6 +73,11 @@ Result<LocationSpec> ParseFeature(const json& feature) {
   }
   const json& ring = (*coords)[0];
   if (!ring.is_array()) return Status::InvalidArgument("Polygon ring must be an array");
+  if (ring.size() > kMaxPolygonVertices + 1) {  // + 1: the ring repeats its first position
+    return Status::InvalidArgument("Polygon ring has " + std::to_string(ring.size()) +
+                                   " positions; at most " + std::to_string(kMaxPolygonVertices) +
+                                   " vertices are accepted");
+  }
   Polygon polygon;
   for (const auto& position : ring) {
     if (!position.is_array() || position.size() < 2 || !position[0].is_number() ||
@@ -99,7 +104,8 @@ Status ValidateLocationSpec(const LocationSpec& spec, const GridInfo* grid) {
 }
 
 Result<std::vector<LocationSpec>> ParseLocationsGeoJson(std::string_view text,
-                                                        const GridInfo* grid) {
+                                                        const GridInfo* grid,
+                                                        const StopRequested& stop) {
   const json root = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (root.is_discarded()) return Status::InvalidArgument("GeoJSON does not parse as JSON");
   if (!root.is_object() || TypeOf(root) != "FeatureCollection") {
@@ -112,6 +118,10 @@ Result<std::vector<LocationSpec>> ParseLocationsGeoJson(std::string_view text,
   std::vector<LocationSpec> specs;
   std::set<std::string> names;
   for (size_t i = 0; i < features->size(); ++i) {
+    if (stop && stop()) {
+      return Status(StatusCode::kCancelled, "import stopped at feature " + std::to_string(i) +
+                                                ": the call was cancelled or its deadline passed");
+    }
     const json& f = (*features)[i];
     std::string label = "feature " + std::to_string(i);
     if (f.is_object() && f.contains("properties") && f["properties"].is_object() &&

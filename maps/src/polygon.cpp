@@ -11,22 +11,6 @@ namespace {
 
 constexpr double kMinArea = 1e-6;  // m^2: below this a polygon counts as having no area
 
-double Cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-}
-
-int Orientation(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  const double c = Cross(o, a, b);
-  const double scale = std::max({1.0, (a - o).squaredNorm(), (b - o).squaredNorm()});
-  if (std::abs(c) <= 1e-12 * scale) return 0;
-  return c > 0 ? 1 : -1;
-}
-
-bool OnSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& p) {
-  return p.x() >= std::min(a.x(), b.x()) - 1e-12 && p.x() <= std::max(a.x(), b.x()) + 1e-12 &&
-         p.y() >= std::min(a.y(), b.y()) - 1e-12 && p.y() <= std::max(a.y(), b.y()) + 1e-12;
-}
-
 std::string Fmt(const Eigen::Vector2d& p) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "(%.3f, %.3f)", p.x(), p.y());
@@ -45,70 +29,61 @@ Polygon Normalised(Polygon polygon) {
   return out;
 }
 
-bool SegmentsIntersect(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
-                       const Eigen::Vector2d& d) {
-  const int o1 = Orientation(a, b, c), o2 = Orientation(a, b, d);
-  const int o3 = Orientation(c, d, a), o4 = Orientation(c, d, b);
-  if (o1 != o2 && o3 != o4) return true;
-  if (o1 == 0 && OnSegment(a, b, c)) return true;
-  if (o2 == 0 && OnSegment(a, b, d)) return true;
-  if (o3 == 0 && OnSegment(c, d, a)) return true;
-  if (o4 == 0 && OnSegment(c, d, b)) return true;
-  return false;
-}
+namespace {
 
-Status ValidatePolygon(const Polygon& polygon, const GridInfo* grid) {
+Status CheckVertices(const Polygon& polygon, const GridInfo* grid) {
+  if (polygon.size() > kMaxPolygonVertices) {
+    return Status::InvalidArgument("polygon has " + std::to_string(polygon.size()) +
+                                   " vertices; at most " + std::to_string(kMaxPolygonVertices) +
+                                   " are accepted");
+  }
   for (size_t i = 0; i < polygon.size(); ++i) {
-    if (!std::isfinite(polygon[i].x()) || !std::isfinite(polygon[i].y())) {
+    const Eigen::Vector2d& v = polygon[i];
+    if (!std::isfinite(v.x()) || !std::isfinite(v.y())) {
       return Status::InvalidArgument("polygon vertex " + std::to_string(i) +
                                      " has a non-finite coordinate");
+    }
+    if (std::abs(v.x()) > kMaxPolygonCoordinate || std::abs(v.y()) > kMaxPolygonCoordinate) {
+      return Status::InvalidArgument("polygon vertex " + std::to_string(i) +
+                                     " is more than 100 km from the map's origin");
+    }
+    if (grid != nullptr && !grid->Contains(v)) {
+      return Status::InvalidArgument("polygon vertex " + std::to_string(i) + " " + Fmt(v) +
+                                     " lies outside the map");
     }
   }
   if (polygon.size() < 3) {
     return Status::InvalidArgument("polygon needs at least 3 distinct vertices, got " +
                                    std::to_string(polygon.size()));
   }
-  if (grid != nullptr) {
-    for (size_t i = 0; i < polygon.size(); ++i) {
-      if (!grid->Contains(polygon[i])) {
-        return Status::InvalidArgument("polygon vertex " + std::to_string(i) + " " +
-                                       Fmt(polygon[i]) + " lies outside the map");
-      }
-    }
+  return Status::Ok();
+}
+
+std::string Describe(const Polygon& polygon, const EdgeContact& c) {
+  const size_t n = polygon.size();
+  if (c.repeated_vertex) {
+    return "polygon is self-intersecting: vertices " + std::to_string(c.first) + " and " +
+           std::to_string(c.second) + " are the same point " + Fmt(polygon[c.first]);
   }
-  bool collinear = true;
-  for (size_t i = 2; i < polygon.size() && collinear; ++i) {
-    collinear = Orientation(polygon[0], polygon[1], polygon[i]) == 0;
+  if ((c.first + 1) % n == c.second || (c.second + 1) % n == c.first) {
+    return "polygon is self-intersecting: edges " + std::to_string(c.first) + " and " +
+           std::to_string(c.second) + " overlap";
   }
-  if (collinear) {
+  const auto edge = [&](size_t i) {
+    return "edge " + std::to_string(i) + " " + Fmt(polygon[i]) + "-" + Fmt(polygon[(i + 1) % n]);
+  };
+  return "polygon is self-intersecting: " + edge(c.first) + " meets " + edge(c.second);
+}
+
+}  // namespace
+
+Status ValidatePolygon(const Polygon& polygon, const GridInfo* grid) {
+  if (Status s = CheckVertices(polygon, grid); !s.ok()) return s;
+  if (AllCollinear(polygon)) {
     return Status::InvalidArgument("polygon has zero area (its vertices are collinear)");
   }
-  const size_t n = polygon.size();
-  for (size_t i = 0; i < n; ++i) {
-    const auto& a = polygon[i];
-    const auto& b = polygon[(i + 1) % n];
-    for (size_t j = i + 1; j < n; ++j) {
-      const auto& c = polygon[j];
-      const auto& d = polygon[(j + 1) % n];
-      const bool neighbours = j == i + 1 || (i == 0 && j == n - 1);
-      if (neighbours) {
-        // Neighbours share one vertex; they must not fold back onto each other.
-        const Eigen::Vector2d& shared = (j == i + 1) ? b : a;
-        const Eigen::Vector2d& p = (j == i + 1) ? a : b;
-        const Eigen::Vector2d& q = (j == i + 1) ? d : c;
-        if (Orientation(shared, p, q) == 0 && (p - shared).dot(q - shared) > 0) {
-          return Status::InvalidArgument("polygon is self-intersecting: edges " +
-                                         std::to_string(i) + " and " + std::to_string(j) +
-                                         " overlap");
-        }
-        continue;
-      }
-      if (SegmentsIntersect(a, b, c, d)) {
-        return Status::InvalidArgument("polygon is self-intersecting: edge " + std::to_string(i) +
-                                       " " + Fmt(a) + "-" + Fmt(b) + " meets edge " +
-                                       std::to_string(j) + " " + Fmt(c) + "-" + Fmt(d));
-      }
-    }
+  if (const auto contact = FindSelfContact(polygon)) {
+    return Status::InvalidArgument(Describe(polygon, *contact));
   }
   if (std::abs(SignedArea(polygon)) < kMinArea) {
     return Status::InvalidArgument("polygon has zero area (below 1e-6 m^2)");

@@ -16,6 +16,11 @@ Status ValidateOnMap(storage::Database& db, std::string_view map_id,
   return maps::ValidateLocationSpec(spec, &map->info);
 }
 
+// True once the client cancelled the call or its deadline passed.
+bool CallIsOver(const grpc::ServerContext& context) {
+  return context.IsCancelled() || context.deadline() < std::chrono::system_clock::now();
+}
+
 }  // namespace
 
 grpc::Status LocationServiceImpl::CreateLocation(grpc::ServerContext*,
@@ -102,7 +107,7 @@ grpc::Status LocationServiceImpl::DeleteLocation(grpc::ServerContext*,
   return grpc::Status::OK;
 }
 
-grpc::Status LocationServiceImpl::ImportLocations(grpc::ServerContext*,
+grpc::Status LocationServiceImpl::ImportLocations(grpc::ServerContext* context,
                                                   const v1::ImportLocationsRequest* request,
                                                   v1::ImportLocationsResponse* response) {
   if (request->map().empty()) {
@@ -110,8 +115,12 @@ grpc::Status LocationServiceImpl::ImportLocations(grpc::ServerContext*,
   }
   auto map = storage::MapRepository(db_).Get(request->map());
   if (!map.ok()) return ToGrpc(map.status());
-  auto specs = maps::ParseLocationsGeoJson(request->geojson(), &map->info);
+  auto specs = maps::ParseLocationsGeoJson(request->geojson(), &map->info,
+                                           [context] { return CallIsOver(*context); });
   if (!specs.ok()) return ToGrpc(specs.status());
+  if (CallIsOver(*context)) {  // the client has gone: store nothing it will not hear about
+    return ToGrpc(Status(StatusCode::kCancelled, "import cancelled; nothing was stored"));
+  }
   auto result =
       storage::LocationRepository(db_).Import(map->id, *specs, request->replace_existing());
   if (!result.ok()) return ToGrpc(result.status());

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 namespace seekd::maps {
 namespace {
@@ -124,6 +125,89 @@ TEST(PolygonTest, PointPolygonDistanceIsTheMinimumOverAllEdges) {
   EXPECT_DOUBLE_EQ(PointSegmentDistance(p, Square()[0], Square()[1]), 2.5);
   // Inside the L's notch, (1.5, 1.5) is 0.5 m from both inner edges.
   EXPECT_DOUBLE_EQ(PointPolygonDistance(LShape(), {1.5, 1.5}), 0.5);
+}
+
+Polygon Circle(int vertices, double radius) {
+  Polygon p;
+  for (int i = 0; i < vertices; ++i) {
+    const double a = 2 * M_PI * i / vertices;
+    p.emplace_back(radius * std::cos(a), radius * std::sin(a));
+  }
+  return p;
+}
+
+TEST(PolygonTest, AcceptsADenseCircle) {
+  // Neighbouring edges of a 10,000-vertex circle turn by 0.036 degrees: a tolerance-based
+  // orientation calls many of them collinear.
+  EXPECT_TRUE(ValidatePolygon(Circle(static_cast<int>(kMaxPolygonVertices), 1.0)).ok());
+  EXPECT_FALSE(FindSelfContact(Circle(100'000, 1.0)).has_value());
+  EXPECT_FALSE(FindSelfContact(Circle(100'000, 0.05)).has_value());
+}
+
+TEST(PolygonTest, RefusesMoreVerticesThanTheLimitByName) {
+  const Status s = ValidatePolygon(Circle(static_cast<int>(kMaxPolygonVertices) + 1, 1.0));
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("at most 10000"), std::string::npos) << s.message();
+}
+
+TEST(PolygonTest, RefusesCoordinatesFarFromTheOrigin) {
+  const Status s = ValidatePolygon({{0, 0}, {1e300, 0}, {1, 1}});
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("100 km"), std::string::npos) << s.message();
+}
+
+TEST(PolygonTest, RefusesAVertexVisitedTwice) {
+  // A figure of eight through (1, 1): two triangles sharing one vertex.
+  const Status s = ValidatePolygon({{0, 0}, {1, 1}, {2, 0}, {2, 2}, {1, 1}, {0, 2}});
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("same point"), std::string::npos) << s.message();
+}
+
+TEST(PolygonTest, RefusesNeighboursThatFoldBack) {
+  const Status s = ValidatePolygon({{0, 0}, {2, 0}, {1, 0}, {1, 1}});
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("overlap"), std::string::npos) << s.message();
+}
+
+// The O(n^2) definition: a pair of non-neighbouring edges meets, or neighbours overlap.
+bool BruteForceSelfContact(const Polygon& p) {
+  const size_t n = p.size();
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = i + 1; j < n; ++j) {
+      const Eigen::Vector2d &a = p[i], &b = p[(i + 1) % n], &c = p[j], &d = p[(j + 1) % n];
+      const bool next = j == i + 1, prev = i == 0 && j == n - 1;
+      if (!next && !prev) {
+        if (SegmentsIntersect(a, b, c, d)) return true;
+        continue;
+      }
+      // Neighbours meet at their shared vertex; anything more is an overlap.
+      const Eigen::Vector2d& shared = next ? b : a;
+      const Eigen::Vector2d& u = next ? a : b;
+      const Eigen::Vector2d& w = next ? d : c;
+      const double cross = (u - shared).x() * (w - shared).y() - (u - shared).y() * (w - shared).x();
+      if (cross == 0 && (u - shared).dot(w - shared) > 0) return true;
+    }
+  }
+  return false;
+}
+
+TEST(PolygonTest, SweepAgreesWithTheBruteForceDefinition) {
+  // Small integer coordinates: many collinear, touching and vertical edges, all exact in double.
+  std::mt19937_64 rng(7);
+  int simple = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const int n = 3 + static_cast<int>(rng() % 8);
+    const int span = 2 + static_cast<int>(rng() % 5);
+    std::uniform_int_distribution<int> coordinate(0, span);
+    Polygon p;
+    for (int i = 0; i < n; ++i) p.emplace_back(coordinate(rng), coordinate(rng));
+    p = Normalised(std::move(p));
+    if (p.size() < 3) continue;
+    const bool expected = BruteForceSelfContact(p);
+    simple += expected ? 0 : 1;
+    ASSERT_EQ(FindSelfContact(p).has_value(), expected) << ::testing::PrintToString(p);
+  }
+  EXPECT_GT(simple, 1000);  // both answers are exercised
 }
 
 TEST(PolygonTest, SegmentsIntersectHandlesCollinearOverlap) {

@@ -2,8 +2,10 @@
 #include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "server_fixture.hpp"
@@ -471,6 +473,62 @@ TEST_F(CatalogueServiceTest, ForcedMapDeleteRemovesItsLocations) {
   v1::GetPriorsResponse priors;
   ASSERT_TRUE(objects->GetPriors(Ctx().get(), {}, &priors).ok());
   EXPECT_EQ(priors.priors_size(), 0);
+}
+
+// A FeatureCollection of `count` small squares on the arena (10 x 8 m), names "box <i>".
+std::string ManySquares(int count) {
+  nlohmann::json features = nlohmann::json::array();
+  for (int i = 0; i < count; ++i) {
+    const double x = 0.5 + (i % 80) * 0.1, y = 0.5 + (i / 80 % 60) * 0.1;
+    nlohmann::json ring = {{x, y}, {x + 0.05, y}, {x + 0.05, y + 0.05}, {x, y + 0.05}, {x, y}};
+    features.push_back({{"type", "Feature"},
+                        {"properties", {{"name", "box " + std::to_string(i)}, {"height_m", 0.5}}},
+                        {"geometry", {{"type", "Polygon"}, {"coordinates", {ring}}}}});
+  }
+  return nlohmann::json{{"type", "FeatureCollection"}, {"features", features}}.dump();
+}
+
+// The server stops an import its client no longer waits for, and stores none of it.
+TEST_F(CatalogueServiceTest, AnImportPastItsDeadlineStoresNothing) {
+  v1::Map map;
+  ASSERT_TRUE(maps->ImportMap(Ctx().get(), ArenaImport(), &map).ok());
+  v1::ImportLocationsRequest request;
+  request.set_map("arena");
+  request.set_geojson(ManySquares(4000));
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(5));
+  v1::ImportLocationsResponse response;
+  ASSERT_EQ(locations->ImportLocations(&ctx, request, &response).error_code(),
+            grpc::StatusCode::DEADLINE_EXCEEDED);
+  // Let the handler finish whatever it would still do, then look.
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  v1::GetMapRequest get;
+  get.set_map("arena");
+  ASSERT_TRUE(maps->GetMap(Ctx().get(), get, &map).ok());
+  EXPECT_EQ(map.location_count(), 0u);
+}
+
+TEST_F(CatalogueServiceTest, APolygonOverTheVertexLimitIsRefusedByName) {
+  v1::Map map;
+  ASSERT_TRUE(maps->ImportMap(Ctx().get(), ArenaImport(), &map).ok());
+  nlohmann::json ring = nlohmann::json::array();
+  for (int i = 0; i <= 100'000; ++i) {
+    const double a = 2 * M_PI * i / 100'000;
+    ring.push_back({5 + std::cos(a), 4 + std::sin(a)});
+  }
+  const nlohmann::json collection = {
+      {"type", "FeatureCollection"},
+      {"features", {{{"type", "Feature"},
+                     {"properties", {{"name", "round table"}}},
+                     {"geometry", {{"type", "Polygon"}, {"coordinates", {ring}}}}}}}};
+  v1::ImportLocationsRequest request;
+  request.set_map("arena");
+  request.set_geojson(collection.dump());
+  v1::ImportLocationsResponse response;
+  const grpc::Status status = locations->ImportLocations(Ctx().get(), request, &response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(status.error_message().find("at most 10000 vertices"), std::string::npos)
+      << status.error_message();
 }
 
 }  // namespace

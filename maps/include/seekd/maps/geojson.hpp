@@ -3,6 +3,7 @@
 // are {"name": str, "height_m": number, "priors": {object: category}}, coordinates in metres
 // in the map frame.
 
+#include <functional>
 #include <map>
 #include <string>
 #include <string_view>
@@ -26,10 +27,14 @@ struct LocationSpec {
 // Checks one location: its name, polygon (on `grid` when given), height and priors.
 [[nodiscard]] Status ValidateLocationSpec(const LocationSpec& spec, const GridInfo* grid);
 
+// Asked between features: true stops the parse (the caller has gone or its deadline passed).
+using StopRequested = std::function<bool()>;
+
 // Parses and validates every feature. INVALID_ARGUMENT naming the first bad feature by index
-// and name ("feature 2 ('bar'): polygon is self-intersecting ...") or a duplicate name.
-[[nodiscard]] Result<std::vector<LocationSpec>> ParseLocationsGeoJson(std::string_view text,
-                                                                      const GridInfo* grid);
+// and name ("feature 2 ('bar'): polygon is self-intersecting ...") or a duplicate name;
+// CANCELLED as soon as `stop` says so.
+[[nodiscard]] Result<std::vector<LocationSpec>> ParseLocationsGeoJson(
+    std::string_view text, const GridInfo* grid, const StopRequested& stop = {});
 
 // Writes a FeatureCollection that ParseLocationsGeoJson reads back to equal specs.
 std::string WriteLocationsGeoJson(std::string_view map_name,

@@ -2,6 +2,8 @@
 // Polygons in the map frame (metres): validation, area, centroid, containment, distance.
 
 #include <Eigen/Core>
+#include <cstddef>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -16,10 +18,31 @@ using Polygon = std::vector<Eigen::Vector2d>;
 // Removes a closing vertex equal to the first and consecutive duplicate vertices.
 Polygon Normalised(Polygon polygon);
 
-// Checks a normalised polygon: at least 3 distinct vertices, finite coordinates, non-zero area,
-// no two edges crossing or touching except neighbours at their shared vertex, and (when `grid`
-// is given) every vertex on the map. INVALID_ARGUMENT with the reason otherwise.
+// Input limits (docs/reliability.md): a polygon has at most this many vertices, each within
+// this distance of the map frame's origin on both axes.
+inline constexpr std::size_t kMaxPolygonVertices = 10'000;
+inline constexpr double kMaxPolygonCoordinate = 1e5;  // m
+
+// Checks a normalised polygon: 3 to kMaxPolygonVertices distinct vertices, finite coordinates
+// within kMaxPolygonCoordinate, non-zero area, no two edges crossing or touching except
+// neighbours at their shared vertex, and (when `grid` is given) every vertex on the map.
+// INVALID_ARGUMENT with the reason otherwise. O(n log n) and exact (FindSelfContact).
 [[nodiscard]] Status ValidatePolygon(const Polygon& polygon, const GridInfo* grid = nullptr);
+
+// Two edges of a polygon that meet where they should not (edge i runs from vertex i to i + 1).
+// `repeated_vertex`: `first` and `second` are then vertices, the same point visited twice.
+struct EdgeContact {
+  std::size_t first = 0, second = 0;
+  bool repeated_vertex = false;
+};
+
+// The first contact found between non-neighbouring edges, a vertex visited twice, or
+// neighbouring edges folding back onto each other; nullopt for a simple polygon. A sweep,
+// O(n log n), exact on coordinates snapped to 1 nm (|coordinates| <= kMaxPolygonCoordinate).
+std::optional<EdgeContact> FindSelfContact(const Polygon& polygon);
+
+// True when every vertex lies on the line through the first two (exact, as FindSelfContact).
+bool AllCollinear(const Polygon& polygon);
 
 // Signed area by the shoelace formula, m^2: positive for counter-clockwise vertices.
 double SignedArea(const Polygon& polygon);
@@ -43,7 +66,8 @@ double PointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& v,
 // algorithm 2.1 returns after the first edge; this does not.)
 double PointPolygonDistance(const Polygon& polygon, const Eigen::Vector2d& p);
 
-// True when the closed segments [a, b] and [c, d] share at least one point.
+// True when the closed segments [a, b] and [c, d] share at least one point (exact, as
+// FindSelfContact).
 bool SegmentsIntersect(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
                        const Eigen::Vector2d& d);
 
