@@ -40,7 +40,7 @@ seekd_test(storage_test
 seekd_test(server_test
   SOURCES server/catalogue_service_test.cpp server/plan_service_test.cpp
     server/search_service_test.cpp server/config_test.cpp server/expected_time_service_test.cpp
-    server/instance_lock_test.cpp server/every_method_test.cpp
+    server/instance_lock_test.cpp server/every_method_test.cpp server/disk_full_test.cpp
   LIBS seekd_server seekd_planner nlohmann_json::nlohmann_json)
 
 # The reflection path, as grpcurl uses it, from Python's grpcio against the real binary.

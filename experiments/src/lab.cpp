@@ -127,8 +127,9 @@ Status RunHome(const Home& home, const Settings& settings, std::vector<RunRow>& 
     auto imported = locations.Import(map->id, home.specs, /*replace_existing=*/true);
     if (!imported.ok()) return imported.status();
     for (const auto& [location, priors] : sc.priors_override) {
+      const std::string& wanted = location;  // a structured binding cannot be captured (clang 14)
       const auto it = std::find_if(imported->locations.begin(), imported->locations.end(),
-                                   [&](const auto& l) { return l.spec.name == location; });
+                                   [&](const auto& l) { return l.spec.name == wanted; });
       if (it == imported->locations.end()) {
         return Status::InvalidArgument(sc.name + ": priors_override names unknown location '" +
                                        location + "'");

@@ -3,6 +3,17 @@
 #include <yaml-cpp/yaml.h>
 
 namespace seekd::server {
+namespace {
+
+Result<double> ParseSizeCap(const YAML::Node& node) {
+  double mb = 0;
+  if (!node.IsScalar() || !YAML::convert<double>::decode(node, mb) || !(mb >= 1 && mb <= 1e7)) {
+    return Status::InvalidArgument("'db_max_mb' must be a number of MiB from 1 to 10000000");
+  }
+  return mb;
+}
+
+}  // namespace
 
 Result<FileConfig> LoadConfig(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) {
@@ -28,6 +39,12 @@ Result<FileConfig> LoadConfig(const std::filesystem::path& path) {
       config.robots = std::move(robots).value();
       continue;
     }
+    if (key == "db_max_mb") {
+      auto cap = ParseSizeCap(entry.second);
+      if (!cap.ok()) return cap.status().WithPrefix("config file '" + path.string() + "'");
+      config.db_max_mb = *cap;
+      continue;
+    }
     std::optional<std::string>* field = nullptr;
     if (key == "listen")
       field = &config.listen;
@@ -37,7 +54,7 @@ Result<FileConfig> LoadConfig(const std::filesystem::path& path) {
       field = &config.log_level;
     else {
       return Status::InvalidArgument("config file '" + path.string() + "': unknown key '" + key +
-                                     "' (known: listen, db, log_level, robots)");
+                                     "' (known: listen, db, db_max_mb, log_level, robots)");
     }
     if (!entry.second.IsScalar()) {
       return Status::InvalidArgument("config file '" + path.string() + "': '" + key +

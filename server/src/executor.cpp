@@ -90,8 +90,28 @@ void EventLog::WaitForNewer(const std::string& search_id, std::int64_t after,
   std::unique_lock lock(mutex_);
   changed_.wait_for(lock, timeout, [&] {
     auto it = last_.find(search_id);
-    return it != last_.end() && it->second > after;
+    return (it != last_.end() && it->second > after) || halted_.count(search_id) > 0;
   });
+}
+
+void EventLog::Halt(const std::string& search_id, Status why) {
+  {
+    std::scoped_lock lock(mutex_);
+    halted_.emplace(search_id, std::move(why));
+  }
+  changed_.notify_all();
+}
+
+void EventLog::ClearHalt(const std::string& search_id) {
+  std::scoped_lock lock(mutex_);
+  halted_.erase(search_id);
+}
+
+std::optional<Status> EventLog::Halted(const std::string& search_id) {
+  std::scoped_lock lock(mutex_);
+  auto it = halted_.find(search_id);
+  if (it == halted_.end()) return std::nullopt;
+  return it->second;
 }
 
 void SearchExecutor::Reap() {
@@ -192,14 +212,19 @@ void SearchExecutor::Shutdown() {
 
 void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest request,
                          ActiveRobot robot, Running* running) {
-  // A cancel or a shutdown stops the robot at once, from the thread that asks, whatever step is
-  // under way; the step then returns and the loop below ends the search.
-  std::stop_callback stop_robot(stop, [&robot, &id] {
+  // A cancel, a shutdown or an event that cannot be stored stops the robot at once, from the
+  // thread that asks, whatever step is under way; the step then returns and the loop below
+  // ends the search. `halt` is what the robot and the strategies obey.
+  std::stop_source halt;
+  std::stop_callback forward(stop, [&halt] { halt.request_stop(); });
+  Status storage_failure;  // set once, by the first event that could not be stored
+  std::stop_callback stop_robot(halt.get_token(), [&robot, &id] {
     spdlog::info("search {}: stop requested; telling robot {} to stop", id, robot.id);
     if (Status s = robot.robot->Stop(); !s.ok()) {
       spdlog::error("search {}: robot {} did not take the stop: {}", id, robot.id, s.message());
     }
   });
+  const std::stop_token halted = halt.get_token();
   const double t0 = robot.clock->NowS();
   std::set<std::string> found;
   int done = 0, total = 0;
@@ -219,34 +244,66 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
     for (const auto& f : found) e.add_found(f);
     return e;
   };
-  auto emit = [&](v1::SearchEvent e) {
-    auto seq = log_.Append(id, std::move(e));
-    if (!seq.ok())
-      spdlog::error("search {}: cannot store an event: {}", id, seq.status().message());
+  // No motion that is not recorded: the first event that cannot be stored halts the search.
+  auto stored = [&](const Result<std::int64_t>& seq, std::string_view what) {
+    if (seq.ok() || !storage_failure.ok()) return;
+    spdlog::error("search {}: cannot store {}; stopping the search: {}", id, what,
+                  seq.status().message());
+    storage_failure = seq.status();
+    log_.Halt(id, Status::Unavailable("search " + id +
+                                      " stopped: its events cannot be stored (" +
+                                      seq.status().message() +
+                                      "); its final state is stored once there is space"));
+    halt.request_stop();
   };
+  auto emit = [&](v1::SearchEvent e) { stored(log_.Append(id, std::move(e)), "an event"); };
   auto set_state = [&](storage::SearchState state, const std::string& message) {
     std::vector<std::string> found_list(found.begin(), found.end());
     v1::SearchEvent e =
         event(storage::IsFinal(state) ? v1::SearchEvent::FINISHED : v1::SearchEvent::STATE_CHANGED);
     e.set_state(StateToProto(state));
     e.set_message(message);
-    auto seq = log_.AppendWithState(id, std::move(e), state, found_list, message);
-    if (!seq.ok()) {
-      spdlog::error("search {}: cannot store state {}: {}", id, storage::ToString(state),
-                    seq.status().message());
+    stored(log_.AppendWithState(id, std::move(e), state, found_list, message), "a state change");
+  };
+  // The final state is retried until it is stored; at a shutdown the next start writes it
+  // (INTERRUPTED, from the stored events).
+  auto store_final = [&](storage::SearchState state, const std::string& message) -> bool {
+    std::vector<std::string> found_list(found.begin(), found.end());
+    for (int attempt = 0;; ++attempt) {
+      v1::SearchEvent e = event(v1::SearchEvent::FINISHED);
+      e.set_state(StateToProto(state));
+      e.set_message(message);
+      auto seq = log_.AppendWithState(id, std::move(e), state, found_list, message);
+      if (seq.ok()) break;
+      if (attempt == 0) {
+        spdlog::error("search {}: cannot store its final state {}; retrying: {}", id,
+                      storage::ToString(state), seq.status().message());
+      }
+      if (running->interrupted) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(250));
     }
+    log_.ClearHalt(id);
+    return true;
   };
   auto refresh_pose = [&] {
     auto p = robot.robot->GetPose(deadline(0));
     if (p.ok()) pose = *p;
   };
-  auto finish = [&](storage::SearchState state, const std::string& message) {
+  auto finish = [&](storage::SearchState state, std::string message) {
     // Free the robot before announcing the end: a client that starts the next search as soon
     // as it sees FINISHED must find the robot idle. This thread does not touch it again.
     robots_.Release(robot.id);
-    set_state(state, message);
-    spdlog::info("search {}: {} ({}), found {} of {}", id, storage::ToString(state), message,
-                 found.size(), request.plan.targets.size());
+    if (!storage_failure.ok()) {
+      state = storage::SearchState::kFailed;
+      message = "stopped: events could not be stored (" + storage_failure.message() + ")";
+    }
+    if (store_final(state, message)) {
+      spdlog::info("search {}: {} ({}), found {} of {}", id, storage::ToString(state), message,
+                   found.size(), request.plan.targets.size());
+    } else {
+      spdlog::warn("search {}: final state {} not stored before the shutdown; the next start "
+                   "records it as INTERRUPTED", id, storage::ToString(state));
+    }
     running->done = true;
   };
   auto stopped_state = [&] {
@@ -290,7 +347,7 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
   std::set<std::string> revisited;  // location ids searched a second time
 
   while (!plan->plan.steps.empty()) {
-    if (stop.stop_requested()) {
+    if (halted.stop_requested()) {
       finish(stopped_state(),
              "stopped before " + plan->locations[plan->plan.steps[0].location].spec.name);
       return;
@@ -308,9 +365,9 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
     nav.set_message("to (" + std::to_string(goal.x).substr(0, 5) + ", " +
                     std::to_string(goal.y).substr(0, 5) + ")");
     emit(std::move(nav));
-    const Status reached = robot.robot->NavigateTo(goal, deadline(step.distance_m / 0.05), stop);
+    const Status reached = robot.robot->NavigateTo(goal, deadline(step.distance_m / 0.05), halted);
     refresh_pose();
-    if (stop.stop_requested()) {
+    if (halted.stop_requested()) {
       finish(stopped_state(), "stopped on the way to " + location.spec.name);
       return;
     }
@@ -338,7 +395,7 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
           *robot.detector,
           *plan->costmap,
           rng,
-          stop,
+          halted,
           deadline,
           [&](const planner::StrategyEvent& se) {
             pose = se.pose;
@@ -379,12 +436,10 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
             if (!se.message.empty()) e.set_message(se.message);
             if (newly_found) {
               // The search's found list changes with the event that says so.
-              auto seq =
-                  log_.AppendWithState(id, std::move(e), storage::SearchState::kRunning,
-                                       std::vector<std::string>(found.begin(), found.end()), "");
-              if (!seq.ok())
-                spdlog::error("search {}: cannot store a detection: {}", id,
-                              seq.status().message());
+              stored(log_.AppendWithState(id, std::move(e), storage::SearchState::kRunning,
+                                          std::vector<std::string>(found.begin(), found.end()),
+                                          ""),
+                     "a detection");
             } else {
               emit(std::move(e));
             }
@@ -394,7 +449,7 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
           planner::SearchLocation(request.strategy, ctx, request.strategy_options);
       refresh_pose();
       ended = report.ended_because;
-      if (report.status.code() == StatusCode::kCancelled || stop.stop_requested()) {
+      if (report.status.code() == StatusCode::kCancelled || halted.stop_requested()) {
         finish(stopped_state(), "stopped while searching " + location.spec.name);
         return;
       }

@@ -100,6 +100,8 @@ grpc::Status SearchServiceImpl::WatchSearch(grpc::ServerContext* context,
       auto now = searches.Get(search->id);
       if (now.ok() && storage::IsFinal(now->state) && now->last_sequence <= last)
         return grpc::Status::OK;
+      // Every stored event is sent; a search that can store no more ends its watchers.
+      if (auto halted = log_.Halted(search->id)) return ToGrpc(*halted);
       log_.WaitForNewer(search->id, last, std::chrono::milliseconds(200));
     }
   }

@@ -3,12 +3,22 @@
 #include <spdlog/spdlog.h>
 #include <sqlite3.h>
 
+#include <algorithm>
+#include <cerrno>
+
 namespace seekd::storage {
 namespace {
 
 Status SqliteError(sqlite3* db, std::string_view what) {
   const int code = sqlite3_extended_errcode(db);
   std::string message = std::string(what) + ": " + sqlite3_errmsg(db);
+  // A full disk (or the configured size cap): nothing was written; retry once space is freed.
+  if ((code & 0xff) == SQLITE_FULL || sqlite3_system_errno(db) == ENOSPC) {
+    return Status::ResourceExhausted("disk full: the database cannot grow (" + message + ")");
+  }
+  if ((code & 0xff) == SQLITE_READONLY) {
+    return Status::FailedPrecondition("the database is read-only (" + message + ")");
+  }
   if (code == SQLITE_CONSTRAINT_UNIQUE || code == SQLITE_CONSTRAINT_PRIMARYKEY) {
     return Status::AlreadyExists(message);
   }
@@ -110,7 +120,8 @@ Transaction::Transaction(Database& db) : db_(db), lock_(db.mutex_) {
 }
 
 Transaction::~Transaction() {
-  if (!done_) {
+  // SQLite ends a transaction itself on some errors (SQLITE_FULL among them).
+  if (!done_ && sqlite3_get_autocommit(db_.db_) == 0) {
     if (sqlite3_exec(db_.db_, "ROLLBACK", nullptr, nullptr, nullptr) != SQLITE_OK) {
       spdlog::error("storage: rollback failed: {}", sqlite3_errmsg(db_.db_));
     }
@@ -125,7 +136,8 @@ Status Transaction::Commit() {
 }
 
 Result<std::unique_ptr<Database>> Database::Open(const std::filesystem::path& path,
-                                                 const std::vector<Migration>& migrations) {
+                                                 const std::vector<Migration>& migrations,
+                                                 std::int64_t max_bytes) {
   std::error_code ec;
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
   sqlite3* handle = nullptr;
@@ -150,7 +162,24 @@ Result<std::unique_ptr<Database>> Database::Open(const std::filesystem::path& pa
     }
   }
   if (Status s = db->Migrate(migrations); !s.ok()) return s;
+  if (max_bytes > 0) SEEKD_RETURN_IF_ERROR(db->CapSize(max_bytes));
   return db;
+}
+
+Status Database::CapSize(std::int64_t max_bytes) {
+  auto page_size = Prepare("PRAGMA page_size");
+  if (!page_size.ok()) return page_size.status();
+  auto row = page_size->Step();
+  if (!row.ok()) return row.status();
+  const std::int64_t pages = std::max<std::int64_t>(1, max_bytes / page_size->ColumnInt(0));
+  // SQLite keeps the cap at or above the current size: a database over it cannot grow at all.
+  auto cap = Prepare("PRAGMA max_page_count = " + std::to_string(pages));
+  if (!cap.ok()) return cap.status();
+  row = cap->Step();
+  if (!row.ok()) return row.status();
+  spdlog::info("storage: database size capped at {} pages ({} bytes)", cap->ColumnInt(0),
+               cap->ColumnInt(0) * page_size->ColumnInt(0));
+  return Status::Ok();
 }
 
 Database::~Database() { sqlite3_close_v2(db_); }

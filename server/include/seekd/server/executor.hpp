@@ -38,9 +38,17 @@ class EventLog {
   // Stored events after `after`, at most `limit`.
   [[nodiscard]] Result<std::vector<v1::SearchEvent>> After(const std::string& search_id,
                                                            std::int64_t after, int limit);
-  // Waits until an event after `after` may exist for the search, or the timeout passes.
+  // Waits until an event after `after` may exist for the search, or the timeout passes (or
+  // the search is halted).
   void WaitForNewer(const std::string& search_id, std::int64_t after,
                     std::chrono::milliseconds timeout);
+
+  // A search whose events can no longer be stored (a full disk): it is stopped, and its
+  // watchers end with `why` once they have every stored event. Cleared when the search's
+  // final state is finally stored.
+  void Halt(const std::string& search_id, Status why);
+  void ClearHalt(const std::string& search_id);
+  std::optional<Status> Halted(const std::string& search_id);
 
   // An in-process observer (seekd-lab) hears each event once it is stored, on the thread that
   // stored it, before that thread goes on. Set it before any search starts; it must not append
@@ -56,6 +64,7 @@ class EventLog {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::map<std::string, std::int64_t> last_;
+  std::map<std::string, Status> halted_;
   Listener listener_;
 };
 

@@ -2,6 +2,7 @@
 // The seekd gRPC server: storage, services, reflection and health in one object.
 
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -18,6 +19,8 @@ struct ServerOptions {
   // host:port; port 0 picks a free one (see Server::port()).
   std::string listen = "127.0.0.1:50051";
   std::filesystem::path db_path = "var/seekd.db";
+  // Cap on the database's size, bytes (0: none). Reaching it acts as a full disk does.
+  std::int64_t db_max_bytes = 0;
   maps::ImportLimits import_limits;
   // Largest request the server accepts, bytes (a map image travels in one message).
   int max_message_bytes = 80 << 20;

@@ -85,8 +85,12 @@ class Database {
   // Opens (creating if needed) the file, sets WAL, synchronous=FULL, foreign keys on and a busy
   // timeout, then applies the migrations not yet recorded, each in its own transaction with its
   // version row. UNAVAILABLE when the file cannot be opened; INTERNAL when a migration fails.
+  // `max_bytes` > 0 caps the database's size (PRAGMA max_page_count): a write that would pass
+  // it fails as one on a full disk does. Any write failing for want of space is
+  // RESOURCE_EXHAUSTED "disk full: ..."; one to a read-only file is FAILED_PRECONDITION.
   [[nodiscard]] static Result<std::unique_ptr<Database>> Open(
-      const std::filesystem::path& path, const std::vector<Migration>& migrations);
+      const std::filesystem::path& path, const std::vector<Migration>& migrations,
+      std::int64_t max_bytes = 0);
   ~Database();
   Database(const Database&) = delete;
   Database& operator=(const Database&) = delete;
@@ -106,6 +110,7 @@ class Database {
  private:
   Database(sqlite3* db, std::filesystem::path path) : db_(db), path_(std::move(path)) {}
   Status Migrate(const std::vector<Migration>& migrations);
+  Status CapSize(std::int64_t max_bytes);
 
   friend class Statement;
   friend class Transaction;
