@@ -41,7 +41,8 @@ Result<std::vector<std::string>> ExportHome(const GeneratedHome& home, const std
     configuration["truth"].push_back(
         {{"object", t.object}, {"location", t.location}, {"xy", {t.xy.x(), t.xy.y()}}});
   }
-  scenario["configurations"] = {configuration};
+  // An array of one: under clang a plain {configuration} is the object itself.
+  scenario["configurations"] = nlohmann::ordered_json::array({configuration});
   SEEKD_RETURN_IF_ERROR(write(home.name + "-scenarios.json", scenario.dump(1) + "\n"));
 
   // The picture, 1 px per cell, y up.

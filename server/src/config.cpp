@@ -2,6 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <fstream>
+#include <sstream>
+
 namespace seekd::server {
 namespace {
 
@@ -13,35 +16,22 @@ Result<double> ParseSizeCap(const YAML::Node& node) {
   return mb;
 }
 
-}  // namespace
-
-Result<FileConfig> LoadConfig(const std::filesystem::path& path) {
-  if (!std::filesystem::exists(path)) {
-    return Status::NotFound("config file '" + path.string() + "' does not exist");
-  }
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path.string());
-  } catch (const YAML::Exception& e) {
-    return Status::InvalidArgument("config file '" + path.string() +
-                                   "' does not parse: " + e.what());
-  }
+Result<FileConfig> ParseConfigNode(const YAML::Node& root, const std::string& origin) {
   FileConfig config;
   if (root.IsNull()) return config;
-  if (!root.IsMap()) {
-    return Status::InvalidArgument("config file '" + path.string() + "' must be a YAML mapping");
-  }
+  if (!root.IsMap()) return Status::InvalidArgument(origin + " must be a YAML mapping");
   for (const auto& entry : root) {
+    if (!entry.first.IsScalar()) return Status::InvalidArgument(origin + ": a key is not a name");
     const std::string key = entry.first.as<std::string>();
     if (key == "robots") {
       auto robots = ParseRobots(entry.second);
-      if (!robots.ok()) return robots.status().WithPrefix("config file '" + path.string() + "'");
+      if (!robots.ok()) return robots.status().WithPrefix(origin);
       config.robots = std::move(robots).value();
       continue;
     }
     if (key == "db_max_mb") {
       auto cap = ParseSizeCap(entry.second);
-      if (!cap.ok()) return cap.status().WithPrefix("config file '" + path.string() + "'");
+      if (!cap.ok()) return cap.status().WithPrefix(origin);
       config.db_max_mb = *cap;
       continue;
     }
@@ -53,16 +43,35 @@ Result<FileConfig> LoadConfig(const std::filesystem::path& path) {
     else if (key == "log_level")
       field = &config.log_level;
     else {
-      return Status::InvalidArgument("config file '" + path.string() + "': unknown key '" + key +
-                                     "' (known: listen, db, db_max_mb, log_level, robots)");
+      return Status::InvalidArgument(origin + ": unknown key " + Quoted(key) +
+                                     " (known: listen, db, db_max_mb, log_level, robots)");
     }
     if (!entry.second.IsScalar()) {
-      return Status::InvalidArgument("config file '" + path.string() + "': '" + key +
-                                     "' must be a string");
+      return Status::InvalidArgument(origin + ": '" + key + "' must be a string");
     }
     *field = entry.second.as<std::string>();
   }
   return config;
+}
+
+}  // namespace
+
+Result<FileConfig> ParseConfig(std::string_view text, const std::string& origin) {
+  try {
+    return ParseConfigNode(YAML::Load(std::string(text)), origin);
+  } catch (const YAML::Exception& e) {
+    return Status::InvalidArgument(origin + " does not parse: " + e.what());
+  }
+}
+
+Result<FileConfig> LoadConfig(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!std::filesystem::exists(path) || !in) {
+    return Status::NotFound("config file '" + path.string() + "' does not exist");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseConfig(text.str(), "config file '" + path.string() + "'");
 }
 
 }  // namespace seekd::server

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "seekd/core/status.hpp"
@@ -22,5 +23,7 @@ struct FileConfig {
 // INVALID_ARGUMENT for a file that does not parse or has a key seekd does not know; NOT_FOUND
 // when the file is missing.
 [[nodiscard]] Result<FileConfig> LoadConfig(const std::filesystem::path& path);
+// The same from text; `origin` names it in messages ("config file 'x.yaml'").
+[[nodiscard]] Result<FileConfig> ParseConfig(std::string_view text, const std::string& origin);
 
 }  // namespace seekd::server

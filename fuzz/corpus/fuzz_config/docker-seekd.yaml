@@ -1,0 +1,20 @@
+# seekd in a container: gRPC on every interface of the container (publish the port with care:
+# seekd has no authentication yet), the database on the volume mounted at /var/lib/seekd, one
+# simulated robot in the reference home 'arena' (import it with seekctl, see docs/deployment.md).
+listen: 0.0.0.0:50051
+db: /var/lib/seekd/seekd.db
+log_level: info
+robots:
+  - id: sim-1
+    adapter: sim
+    start: [8.5, 6.5, 3.14159]   # the arena scenarios' start pose (m, m, rad)
+    time_scale: 20               # 20 x faster than real time
+    noise: false
+    seed: 1
+    objects:
+      - {object: glasses, xy: [0.55, 3.65]}   # side table
+      - {object: keys, xy: [7.2, 3.3]}        # bar
+      - {object: remote, xy: [2.6, 1.9]}      # living room table
+      - {object: cup, xy: [8.6, 1.1]}         # kitchen table
+      - {object: phone, xy: [1.0, 7.5]}       # bed
+      - {object: medicine, xy: [2.0, 6.3]}    # bed
