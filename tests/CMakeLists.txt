@@ -52,10 +52,11 @@ if(SEEKD_PYTHON)
       --data ${SEEKD_DATA_DIR} --grpc-proto ${SEEKD_GRPC_PROTO_DIR})
   set_tests_properties(reflection_and_cli_test PROPERTIES TIMEOUT 120)
   # Faults injected into the real binary: 20 kill -9 rounds, a second server on the database,
-  # a full tmpfs (skipped with the reason where tmpfs cannot be mounted). About a minute.
+  # seekctl watching across a shutdown, a full tmpfs (skipped with the reason where tmpfs cannot be mounted). About a minute.
   add_test(NAME fault_test
     COMMAND ${SEEKD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/faults/fault_test.py
-      --seekd $<TARGET_FILE:seekd> --data ${SEEKD_DATA_DIR} --proto ${CMAKE_SOURCE_DIR}/proto
+      --seekd $<TARGET_FILE:seekd> --seekctl $<TARGET_FILE:seekctl> --data ${SEEKD_DATA_DIR}
+      --proto ${CMAKE_SOURCE_DIR}/proto
       --rounds 20)
   set_tests_properties(fault_test PROPERTIES TIMEOUT 600 LABELS slow)
 endif()

@@ -56,6 +56,32 @@ std::string EventLine(const v1::SearchEvent& e) {
   return line;
 }
 
+// The line that ends a watch, from the stored search; from the FINISHED event alone when the
+// server cannot be asked any more (it has just shut down). 0 for SUCCEEDED or EXHAUSTED, else 4.
+int PrintSummary(v1::SearchService::Stub& stub, const std::string& id,
+                 const v1::SearchEvent* last, const std::string& server) {
+  v1::GetSearchRequest get;
+  get.set_id(id);
+  v1::Search search;
+  grpc::ClientContext get_ctx;
+  get_ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+  const grpc::Status got = stub.GetSearch(&get_ctx, get, &search);
+  const bool finished = last != nullptr && last->kind() == v1::SearchEvent::FINISHED;
+  if (!got.ok() && !finished) return Fail(got, server);
+  const v1::SearchState state = got.ok() ? search.state() : last->state();
+  const auto& found = got.ok() ? search.found() : last->found();
+  std::cout << "search " << id << " " << v1::SearchState_Name(state) << ": found "
+            << found.size();
+  if (got.ok()) std::cout << " of " << search.targets_size();
+  std::cout << " (" << Join(found) << ") in " << Fixed(last ? last->elapsed_s() : 0, 1)
+            << " s of robot time, " << (last ? last->locations_done() : 0)
+            << " location(s) searched";
+  const std::string& message = got.ok() ? search.message() : last->message();
+  if (!message.empty()) std::cout << "; " << message;
+  std::cout << "\n";
+  return state == v1::SUCCEEDED || state == v1::EXHAUSTED ? 0 : 4;
+}
+
 // Follows a search's events: a live progress line on a terminal, one line per event otherwise;
 // then a summary. Returns 0 when the search succeeded or was exhausted.
 int Watch(v1::SearchService::Stub& stub, const std::string& id, std::int64_t after, bool verbose,
@@ -99,19 +125,7 @@ int Watch(v1::SearchService::Stub& stub, const std::string& id, std::int64_t aft
   const grpc::Status status = reader->Finish();
   if (tty) std::cout << "\n";
   if (!status.ok()) return Fail(status, server);
-  v1::GetSearchRequest get;
-  get.set_id(id);
-  v1::Search search;
-  grpc::ClientContext get_ctx;
-  if (auto s = stub.GetSearch(&get_ctx, get, &search); !s.ok()) return Fail(s, server);
-  std::cout << "search " << search.id() << " " << v1::SearchState_Name(search.state()) << ": found "
-            << search.found_size() << " of " << search.targets_size() << " ("
-            << Join(search.found()) << ") in " << Fixed(got_any ? last.elapsed_s() : 0, 1)
-            << " s of robot time, " << (got_any ? last.locations_done() : 0)
-            << " location(s) searched";
-  if (!search.message().empty()) std::cout << "; " << search.message();
-  std::cout << "\n";
-  return search.state() == v1::SUCCEEDED || search.state() == v1::EXHAUSTED ? 0 : 4;
+  return PrintSummary(stub, id, got_any ? &last : nullptr, server);
 }
 
 struct SearchArgs {

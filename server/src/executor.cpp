@@ -30,7 +30,10 @@ void SetPose(const hw::Pose2D& p, v1::Pose2D* out) {
 std::string EventLog::ToJson(const std::string& search_id, v1::SearchEvent& event) {
   event.set_search_id(search_id);
   event.clear_sequence();
-  *event.mutable_time() = google::protobuf::util::TimeUtil::GetCurrentTime();
+  // Not TimeUtil::GetCurrentTime(): in protobuf 3.21 it has whole seconds only.
+  const auto now = std::chrono::system_clock::now().time_since_epoch();
+  *event.mutable_time() = google::protobuf::util::TimeUtil::NanosecondsToTimestamp(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(now).count());
   std::string json;
   google::protobuf::util::MessageToJsonString(event, &json);
   return json;

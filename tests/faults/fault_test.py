@@ -6,12 +6,15 @@
              search is INTERRUPTED with its found list, PRAGMA integrity_check is ok and the
              robot takes a new search.
   two        a second seekd on the same database file is refused, naming the first's pid.
+  shutdown   `seekctl search watch` while seekd shuts down (SIGTERM) prints the summary from
+             the FINISHED event and exits 4 (INTERRUPTED), not a connection error.
   disk-full  the database on a small tmpfs that fills during a search: the watcher ends with
              UNAVAILABLE "disk full", the robot stops, and once space is freed the final state
              is stored without a restart. Skipped (with the reason) where tmpfs cannot be
              mounted.
 
-usage: fault_test.py --seekd BIN --data DIR --proto DIR [--cases crash,two,disk-full]
+usage: fault_test.py --seekd BIN --seekctl BIN --data DIR --proto DIR
+                     [--cases crash,two,shutdown,disk-full]
                      [--rounds N] [--seed S]
 """
 import argparse
@@ -222,6 +225,21 @@ def case_two(args, m, work):
     print("two: the second seekd was refused, naming the first")
 
 
+def case_shutdown(args, m, work):
+    seekd = Seekd(args.seekd, os.path.join(work, "shutdown.db"), work, time_scale=2)
+    import_arena(seekd, m, args.data)
+    search_id = start_search(seekd, m)
+    watch = subprocess.Popen([args.seekctl, "--server", f"127.0.0.1:{seekd.port}", "search",
+                              "watch", search_id], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+    time.sleep(1.0)
+    seekd.stop()
+    out, err = watch.communicate(timeout=20)
+    check(watch.returncode == 4 and f"search {search_id} INTERRUPTED: found" in out,
+          f"seekctl watch across a shutdown: exit {watch.returncode}, {out!r} {err!r}")
+    print("shutdown: seekctl printed the summary and exited 4")
+
+
 def case_disk_full(args, m, work):
     mount = os.path.join(work, "small")
     os.makedirs(mount)
@@ -290,9 +308,10 @@ def disk_full(args, m, work, mount):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--seekd", required=True)
+    parser.add_argument("--seekctl", required=True)
     parser.add_argument("--data", required=True)
     parser.add_argument("--proto", required=True)
-    parser.add_argument("--cases", default="crash,two,disk-full")
+    parser.add_argument("--cases", default="crash,two,shutdown,disk-full")
     parser.add_argument("--rounds", type=int, default=20)
     parser.add_argument("--seed", type=int, default=int(time.time()))
     args = parser.parse_args()
@@ -300,7 +319,8 @@ def main():
     work = tempfile.mkdtemp(prefix="seekd-faults-")
     try:
         m = load_messages(args.proto, work)
-        cases = {"crash": case_crash, "two": case_two, "disk-full": case_disk_full}
+        cases = {"crash": case_crash, "two": case_two, "shutdown": case_shutdown,
+                 "disk-full": case_disk_full}
         for name in args.cases.split(","):
             cases[name](args, m, work)
     finally:

@@ -1,5 +1,6 @@
 // Search execution over gRPC with the mock adapter at the hardware boundary: scripted searches
 // end to end, adapter failures, cancellation, watchers, a busy robot and restarts.
+#include <google/protobuf/util/time_util.h>
 #include <gtest/gtest.h>
 
 #include <thread>
@@ -98,6 +99,16 @@ TEST_F(SearchServiceTest, ScriptedSearchRunsEndToEnd) {
   ASSERT_FALSE(events.empty());
   ExpectContiguous(events);
   EXPECT_EQ(events.back().kind(), v1::SearchEvent::FINISHED);
+  // Event times keep their fraction of a second, and never go back.
+  int with_fraction = 0;
+  for (size_t i = 0; i < events.size(); ++i) {
+    with_fraction += events[i].time().nanos() != 0 ? 1 : 0;
+    if (i > 0) {
+      EXPECT_LE(google::protobuf::util::TimeUtil::TimestampToNanoseconds(events[i - 1].time()),
+                google::protobuf::util::TimeUtil::TimestampToNanoseconds(events[i].time()));
+    }
+  }
+  EXPECT_GT(with_fraction, 0);
   EXPECT_EQ(Count(events, v1::SearchEvent::PLAN_MADE), 1);
   EXPECT_EQ(Count(events, v1::SearchEvent::NAVIGATING), 5);
   EXPECT_EQ(Count(events, v1::SearchEvent::ARRIVED), 5);
