@@ -48,7 +48,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (polygon.size() < 3) return 0;
   // At scale 1 the coordinates are small integers and the brute force is exact in double;
   // elsewhere only the validation runs.
-  if (data[0] % 8 == 4 && seekd::maps::FindSelfContact(polygon).has_value() != BruteForce(polygon)) {
+  if (data[0] % 8 == 4 &&
+      seekd::maps::FindSelfContact(polygon).has_value() != BruteForce(polygon)) {
     __builtin_trap();
   }
   return 0;

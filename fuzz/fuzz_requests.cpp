@@ -52,9 +52,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size < 1 || size > 64 * 1024) return -1;
   const std::string bytes(reinterpret_cast<const char*>(data) + 1, size - 1);
   switch (data[0] % 3) {
-    case 0: Location(bytes); break;
-    case 1: Plan(bytes); break;
-    default: Start(bytes); break;
+    case 0:
+      Location(bytes);
+      break;
+    case 1:
+      Plan(bytes);
+      break;
+    default:
+      Start(bytes);
+      break;
   }
   return 0;
 }

@@ -58,8 +58,8 @@ std::string EventLine(const v1::SearchEvent& e) {
 
 // The line that ends a watch, from the stored search; from the FINISHED event alone when the
 // server cannot be asked any more (it has just shut down). 0 for SUCCEEDED or EXHAUSTED, else 4.
-int PrintSummary(v1::SearchService::Stub& stub, const std::string& id,
-                 const v1::SearchEvent* last, const std::string& server) {
+int PrintSummary(v1::SearchService::Stub& stub, const std::string& id, const v1::SearchEvent* last,
+                 const std::string& server) {
   v1::GetSearchRequest get;
   get.set_id(id);
   v1::Search search;
@@ -70,8 +70,7 @@ int PrintSummary(v1::SearchService::Stub& stub, const std::string& id,
   if (!got.ok() && !finished) return Fail(got, server);
   const v1::SearchState state = got.ok() ? search.state() : last->state();
   const auto& found = got.ok() ? search.found() : last->found();
-  std::cout << "search " << id << " " << v1::SearchState_Name(state) << ": found "
-            << found.size();
+  std::cout << "search " << id << " " << v1::SearchState_Name(state) << ": found " << found.size();
   if (got.ok()) std::cout << " of " << search.targets_size();
   std::cout << " (" << Join(found) << ") in " << Fixed(last ? last->elapsed_s() : 0, 1)
             << " s of robot time, " << (last ? last->locations_done() : 0)

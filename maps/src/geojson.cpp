@@ -103,8 +103,7 @@ Status ValidateLocationSpec(const LocationSpec& spec, const GridInfo* grid) {
   return ValidatePolygon(spec.polygon, grid);
 }
 
-Result<std::vector<LocationSpec>> ParseLocationsGeoJson(std::string_view text,
-                                                        const GridInfo* grid,
+Result<std::vector<LocationSpec>> ParseLocationsGeoJson(std::string_view text, const GridInfo* grid,
                                                         const StopRequested& stop) {
   const json root = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (root.is_discarded()) return Status::InvalidArgument("GeoJSON does not parse as JSON");

@@ -1,12 +1,12 @@
 // Exact self-intersection test for a polygon's boundary: a Shamos-Hoey sweep, O(n log n), on
 // coordinates snapped to whole nanometres so that every orientation is computed exactly in
 // 128-bit integers (no tolerance, so a dense but simple polygon is never refused).
-#include "seekd/maps/polygon.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <set>
+
+#include "seekd/maps/polygon.hpp"
 
 namespace seekd::maps {
 namespace {
@@ -29,8 +29,8 @@ Point Snap(const Eigen::Vector2d& v) {
 
 // +1 when b is left of o->a, -1 right, 0 on the line. Exact: |coordinates| < 2^47.
 int Orient(const Point& o, const Point& a, const Point& b) {
-  const Wide c = static_cast<Wide>(a.x - o.x) * (b.y - o.y) -
-                     static_cast<Wide>(a.y - o.y) * (b.x - o.x);
+  const Wide c =
+      static_cast<Wide>(a.x - o.x) * (b.y - o.y) - static_cast<Wide>(a.y - o.y) * (b.x - o.x);
   return (c > 0) - (c < 0);
 }
 
@@ -151,9 +151,8 @@ std::optional<EdgeContact> FindSelfContact(const Polygon& polygon) {
   // A vertex visited twice: its two pairs of edges meet there.
   std::vector<std::size_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return v[a] < v[b] || (v[a] == v[b] && a < b);
-  });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return v[a] < v[b] || (v[a] == v[b] && a < b); });
   for (std::size_t k = 1; k < n; ++k) {
     if (v[order[k]] == v[order[k - 1]]) return EdgeContact{order[k - 1], order[k], true};
   }

@@ -253,8 +253,7 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
     spdlog::error("search {}: cannot store {}; stopping the search: {}", id, what,
                   seq.status().message());
     storage_failure = seq.status();
-    log_.Halt(id, Status::Unavailable("search " + id +
-                                      " stopped: its events cannot be stored (" +
+    log_.Halt(id, Status::Unavailable("search " + id + " stopped: its events cannot be stored (" +
                                       seq.status().message() +
                                       "); its final state is stored once there is space"));
     halt.request_stop();
@@ -304,8 +303,10 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
       spdlog::info("search {}: {} ({}), found {} of {}", id, storage::ToString(state), message,
                    found.size(), request.plan.targets.size());
     } else {
-      spdlog::warn("search {}: final state {} not stored before the shutdown; the next start "
-                   "records it as INTERRUPTED", id, storage::ToString(state));
+      spdlog::warn(
+          "search {}: final state {} not stored before the shutdown; the next start "
+          "records it as INTERRUPTED",
+          id, storage::ToString(state));
     }
     running->done = true;
   };
@@ -440,8 +441,7 @@ void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest requ
             if (newly_found) {
               // The search's found list changes with the event that says so.
               stored(log_.AppendWithState(id, std::move(e), storage::SearchState::kRunning,
-                                          std::vector<std::string>(found.begin(), found.end()),
-                                          ""),
+                                          std::vector<std::string>(found.begin(), found.end()), ""),
                      "a detection");
             } else {
               emit(std::move(e));

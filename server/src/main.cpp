@@ -35,7 +35,8 @@ int main(int argc, char** argv) {
     }
     if (config->listen) options.listen = *config->listen;
     if (config->db) options.db_path = *config->db;
-    if (config->db_max_mb) options.db_max_bytes = static_cast<std::int64_t>(*config->db_max_mb * (1 << 20));
+    if (config->db_max_mb)
+      options.db_max_bytes = static_cast<std::int64_t>(*config->db_max_mb * (1 << 20));
     if (config->log_level) level = *config->log_level;
     options.robots = config->robots;
   }

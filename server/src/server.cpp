@@ -42,8 +42,8 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   auto lock = InstanceLock::Acquire(options.db_path);
   if (!lock.ok()) return lock.status();
   impl->lock = std::move(lock).value();
-  auto db = storage::Database::Open(options.db_path, storage::SeekdMigrations(),
-                                    options.db_max_bytes);
+  auto db =
+      storage::Database::Open(options.db_path, storage::SeekdMigrations(), options.db_max_bytes);
   if (!db.ok()) return db.status();
   impl->db = std::move(db).value();
   impl->maps = std::make_unique<MapServiceImpl>(*impl->db, options.import_limits);

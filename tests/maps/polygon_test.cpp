@@ -184,7 +184,8 @@ bool BruteForceSelfContact(const Polygon& p) {
       const Eigen::Vector2d& shared = next ? b : a;
       const Eigen::Vector2d& u = next ? a : b;
       const Eigen::Vector2d& w = next ? d : c;
-      const double cross = (u - shared).x() * (w - shared).y() - (u - shared).y() * (w - shared).x();
+      const double cross =
+          (u - shared).x() * (w - shared).y() - (u - shared).y() * (w - shared).x();
       if (cross == 0 && (u - shared).dot(w - shared) > 0) return true;
     }
   }

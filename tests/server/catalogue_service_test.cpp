@@ -518,9 +518,10 @@ TEST_F(CatalogueServiceTest, APolygonOverTheVertexLimitIsRefusedByName) {
   }
   const nlohmann::json collection = {
       {"type", "FeatureCollection"},
-      {"features", {{{"type", "Feature"},
-                     {"properties", {{"name", "round table"}}},
-                     {"geometry", {{"type", "Polygon"}, {"coordinates", {ring}}}}}}}};
+      {"features",
+       {{{"type", "Feature"},
+         {"properties", {{"name", "round table"}}},
+         {"geometry", {{"type", "Polygon"}, {"coordinates", {ring}}}}}}}};
   v1::ImportLocationsRequest request;
   request.set_map("arena");
   request.set_geojson(collection.dump());

@@ -29,8 +29,8 @@ struct DiskFullTest : ServerTest {
   // Restarts the server with room for only a few more pages than the database has now.
   void RestartNearlyFull() {
     StopServer();  // closing the last connection checkpoints the WAL into the file
-    cap_bytes = static_cast<std::int64_t>(std::filesystem::file_size(dir.path() / "seekd.db")) +
-                3 * 4096;
+    cap_bytes =
+        static_cast<std::int64_t>(std::filesystem::file_size(dir.path() / "seekd.db")) + 3 * 4096;
     Restart();
   }
 
