@@ -42,6 +42,10 @@ seekd_test(server_test
     server/search_service_test.cpp server/config_test.cpp server/expected_time_service_test.cpp
     server/instance_lock_test.cpp server/every_method_test.cpp server/disk_full_test.cpp
   LIBS seekd_server seekd_planner nlohmann_json::nlohmann_json)
+# The executor and event log on their own threads, without gRPC (also run under TSan).
+seekd_test(executor_test
+  SOURCES server/executor_test.cpp
+  LIBS seekd_server)
 
 # The reflection path, as grpcurl uses it, from Python's grpcio against the real binary.
 find_program(SEEKD_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)

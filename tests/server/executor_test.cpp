@@ -1,0 +1,181 @@
+// The search executor and its event log without gRPC in between, on the simulator and a real
+// SQLite file: watchers on other threads, cancels, shutdowns and a database that cannot grow.
+// scripts/sanitize.sh runs these under ThreadSanitizer (gRPC itself, built without TSan,
+// cannot be checked that way).
+#include "seekd/server/executor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "seekd/maps/geojson.hpp"
+#include "seekd/storage/repositories.hpp"
+#include "test_support.hpp"
+
+namespace seekd::server {
+namespace {
+
+using seekd::testing::ReadFile;
+using seekd::testing::ReferenceData;
+
+// A watcher as WatchSearch is one: stored events after the last seen, then wait.
+struct Watcher {
+  std::vector<v1::SearchEvent> events;
+  std::optional<Status> halted;
+
+  void Follow(EventLog& log, const std::string& id) {
+    std::int64_t last = 0;
+    for (int rounds = 0; rounds < 20000; ++rounds) {
+      auto batch = log.After(id, last, 64);
+      ASSERT_TRUE(batch.ok()) << batch.status().ToString();
+      for (const auto& e : *batch) {
+        events.push_back(e);
+        last = e.sequence();
+        if (e.kind() == v1::SearchEvent::FINISHED) return;
+      }
+      if (batch->empty()) {
+        if ((halted = log.Halted(id))) return;
+        log.WaitForNewer(id, last, std::chrono::milliseconds(50));
+      }
+    }
+    FAIL() << "the search did not end";
+  }
+};
+
+class ExecutorTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_NO_FATAL_FAILURE(Open(0));
+    const std::string yaml_text = ReadFile(ReferenceData("arena.yaml"));
+    const std::string image = ReadFile(ReferenceData("arena.pgm"));
+    auto yaml = maps::ParseMapYaml(yaml_text).value();
+    auto grid = maps::DecodeMapImage(yaml, image).value();
+    auto specs =
+        maps::ParseLocationsGeoJson(ReadFile(ReferenceData("arena.geojson")), &grid.info()).value();
+    auto map = storage::MapRepository(*db).Create({"arena", yaml_text, image, yaml, grid});
+    ASSERT_TRUE(map.ok()) << map.status().ToString();
+    ASSERT_TRUE(storage::LocationRepository(*db).Import(map->id, specs, false).ok());
+  }
+
+  void TearDown() override { Close(); }
+
+  void Open(std::int64_t max_bytes) {
+    auto opened =
+        storage::Database::Open(dir.path() / "seekd.db", storage::SeekdMigrations(), max_bytes);
+    ASSERT_TRUE(opened.ok()) << opened.status().ToString();
+    db = std::move(opened).value();
+    robots = std::make_unique<RobotRegistry>(*db);
+    RobotConfig robot;
+    robot.id = "sim-1";
+    robot.adapter = "sim";
+    robot.sim.noise = false;
+    robot.sim.time_scale = time_scale;
+    robot.start = hw::Pose2D{8.5, 6.5, 3.14159};
+    robot.objects = {{"glasses", {0.55, 3.65}}, {"keys", {7.2, 3.3}}};
+    ASSERT_TRUE(robots->AddConfigured(robot).ok());
+    log = std::make_unique<EventLog>(*db);
+    executor = std::make_unique<SearchExecutor>(*db, costmaps, *robots, *log);
+  }
+
+  void Close() {
+    executor.reset();
+    log.reset();
+    robots.reset();
+    db.reset();
+  }
+
+  std::string Start() {
+    StartRequest request;
+    request.plan.map = "arena";
+    request.plan.targets = {"glasses", "keys"};
+    request.robot = "sim-1";
+    request.has_start = true;  // each search from the same pose
+    request.plan.start = {8.5, 6.5};
+    request.start_yaw = 3.14159;
+    auto search = executor->Start(request);
+    EXPECT_TRUE(search.ok()) << search.status().ToString();
+    return search.ok() ? search->id : "";
+  }
+
+  // Follows a search with `n` watchers on their own threads while `meanwhile` runs.
+  std::vector<Watcher> WatchWith(const std::string& id, int n,
+                                 const std::function<void()>& meanwhile = {}) {
+    std::vector<Watcher> watchers(n);
+    std::vector<std::thread> threads;
+    for (auto& w : watchers) threads.emplace_back([&, id] { w.Follow(*log, id); });
+    if (meanwhile) meanwhile();
+    for (auto& t : threads) t.join();
+    return watchers;
+  }
+
+  static void ExpectSameAndContiguous(const std::vector<Watcher>& watchers) {
+    for (const auto& w : watchers) {
+      ASSERT_EQ(w.events.size(), watchers[0].events.size());
+      for (size_t i = 0; i < w.events.size(); ++i) {
+        EXPECT_EQ(w.events[i].sequence(), static_cast<std::int64_t>(i + 1));
+        EXPECT_EQ(w.events[i].kind(), watchers[0].events[i].kind());
+      }
+    }
+  }
+
+  double time_scale = 0;  // as fast as the machine goes
+  seekd::testing::TempDir dir;
+  std::unique_ptr<storage::Database> db;
+  CostmapCache costmaps;
+  std::unique_ptr<RobotRegistry> robots;
+  std::unique_ptr<EventLog> log;
+  std::unique_ptr<SearchExecutor> executor;
+};
+
+TEST_F(ExecutorTest, ConcurrentWatchersSeeEverySearchEventOnceInOrder) {
+  for (int round = 0; round < 3; ++round) {
+    const std::string id = Start();
+    const auto watchers = WatchWith(id, 4);
+    ExpectSameAndContiguous(watchers);
+    ASSERT_FALSE(watchers[0].events.empty());
+    EXPECT_EQ(watchers[0].events.back().state(), v1::SUCCEEDED);
+  }
+}
+
+TEST_F(ExecutorTest, ACancelFromAnotherThreadEndsTheSearchForEveryWatcher) {
+  Close();
+  time_scale = 20;  // paced, so the cancel lands mid-search
+  ASSERT_NO_FATAL_FAILURE(Open(0));
+  const std::string id = Start();
+  const auto watchers = WatchWith(id, 3, [&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    EXPECT_TRUE(executor->Cancel(id).ok());
+  });
+  ExpectSameAndContiguous(watchers);
+  EXPECT_EQ(watchers[0].events.back().state(), v1::CANCELLED);
+}
+
+TEST_F(ExecutorTest, AShutdownInterruptsARunningSearchForEveryWatcher) {
+  Close();
+  time_scale = 20;
+  ASSERT_NO_FATAL_FAILURE(Open(0));
+  const std::string id = Start();
+  const auto watchers = WatchWith(id, 3, [&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    executor->Shutdown();
+  });
+  ExpectSameAndContiguous(watchers);
+  EXPECT_EQ(watchers[0].events.back().state(), v1::INTERRUPTED);
+}
+
+TEST_F(ExecutorTest, ASearchThatCannotStoreEventsHaltsItsWatchers) {
+  const auto path = dir.path() / "seekd.db";
+  Close();  // checkpoints the WAL into the file
+  ASSERT_NO_FATAL_FAILURE(
+      Open(static_cast<std::int64_t>(std::filesystem::file_size(path)) + 3 * 4096));
+  const std::string id = Start();
+  const auto watchers = WatchWith(id, 3);
+  for (const auto& w : watchers) {
+    ASSERT_TRUE(w.halted.has_value());
+    EXPECT_EQ(w.halted->code(), StatusCode::kUnavailable);
+    EXPECT_NE(w.halted->message().find("disk full"), std::string::npos) << w.halted->message();
+  }
+}
+
+}  // namespace
+}  // namespace seekd::server
