@@ -23,7 +23,7 @@ std::string_view OtherFormatName(std::string_view b) {
   if (starts("\xFF\xD8\xFF")) return "JPEG";
   if (starts("BM")) return "BMP";
   if (starts("GIF8")) return "GIF";
-  if (starts("RIFF") && b.substr(8, 4) == "WEBP") return "WebP";
+  if (starts("RIFF") && b.size() >= 12 && b.substr(8, 4) == "WEBP") return "WebP";
   if (starts("P1") || starts("P4")) return "PBM";
   if (starts("P3") || starts("P6")) return "PPM (colour)";
   return "";

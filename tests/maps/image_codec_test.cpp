@@ -65,7 +65,10 @@ TEST(ImageCodecTest, NamesTheFormatsItRefusesWithoutDecoding) {
   const std::string tiff("II*\0\x08\0\0\0", 8);
   const std::pair<std::string, std::string> cases[] = {
       {tiff, "TIFF"},    {"\xFF\xD8\xFF\xE0 jfif", "JPEG"}, {"BM\x36\0\0\0", "BMP"},
-      {"GIF89a", "GIF"}, {"P6\n2 2\n255\n", "PPM"},         {"hello", "unknown format"}};
+      {"GIF89a", "GIF"}, {"P6\n2 2\n255\n", "PPM"},         {"hello", "unknown format"},
+      {std::string("RIFF\0\0\0\0WEBPVP8 ", 16), "WebP"},
+      // Found by fuzz_map_import: a RIFF header shorter than 12 bytes threw out_of_range.
+      {std::string("RIFF\0d\x82", 7), "unknown format"}};
   for (const auto& [bytes, name] : cases) {
     auto header = ReadImageHeader(bytes);
     ASSERT_FALSE(header.ok()) << name;
