@@ -13,6 +13,7 @@ add_library(seekd_server
   src/planning.cpp
   src/robots.cpp
   src/executor.cpp
+  src/search_run.cpp
 )
 target_include_directories(seekd_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(seekd_server

@@ -215,7 +215,10 @@ Status RunHome(const Home& home, const Settings& settings, std::vector<RunRow>& 
               reached.size() == target_locations.size()) {
             last_target_reached = e.elapsed_s();
           }
-          if (e.kind() == v1::SearchEvent::FINISHED) row.duration_s = e.elapsed_s();
+          if (e.kind() == v1::SearchEvent::FINISHED) {
+            row.duration_s = e.elapsed_s();
+            row.not_searched = e.unsearched_size();
+          }
         }
         if (!visit_only) {
           row.objects_found = static_cast<int>(record.found.size());
@@ -423,14 +426,14 @@ Result<LabResult> RunExperiment(const LabOptions& options) {
 std::string ToCsv(const std::vector<RunRow>& rows) {
   std::string out =
       "group,scenario,variant,repetition,seed,duration_s,objects_found,targets,locations_visited,"
-      "viewpoints_skipped,localisation_losses,distance_m,state,first_plan\n";
+      "viewpoints_skipped,localisation_losses,distance_m,state,first_plan,not_searched\n";
   for (const auto& r : rows) {
     out += r.group + "," + r.scenario + "," + r.variant + "," + std::to_string(r.repetition) + "," +
            std::to_string(r.seed) + "," + Fixed(r.duration_s, 3) + "," +
            std::to_string(r.objects_found) + "," + std::to_string(r.targets) + "," +
            std::to_string(r.locations_visited) + "," + std::to_string(r.viewpoints_skipped) + "," +
            std::to_string(r.localisation_losses) + "," + Fixed(r.distance_m, 3) + "," + r.state +
-           "," + r.first_plan + "\n";
+           "," + r.first_plan + "," + std::to_string(r.not_searched) + "\n";
   }
   return out;
 }
@@ -506,10 +509,11 @@ std::string RunTable(const LabResult& result, const std::vector<RunRow>& rows) {
   std::string out =
       "| variant | locations visited (median) | viewpoints skipped (total) | runs with a skip "
       "| localisation losses (total) | runs with a loss | distance driven (median m) | not "
-      "finished as expected |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+      "finished as expected | runs with a location not searched |\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const auto& v : result.variants) {
     std::vector<double> visited, distance;
-    int skipped = 0, with_skip = 0, losses = 0, with_loss = 0, odd = 0;
+    int skipped = 0, with_skip = 0, losses = 0, with_loss = 0, odd = 0, unsearched = 0;
     for (const auto& r : rows) {
       if (r.variant != v) continue;
       visited.push_back(r.locations_visited);
@@ -522,11 +526,13 @@ std::string RunTable(const LabResult& result, const std::vector<RunRow>& rows) {
                                 ? r.state == "SUCCEEDED" || r.state == "EXHAUSTED"
                                 : r.objects_found == r.targets;
       odd += !expected;
+      unsearched += r.not_searched > 0;
     }
     out += "| " + v + " | " + Fixed(Summarise(visited).median, 1) + " | " +
            std::to_string(skipped) + " | " + std::to_string(with_skip) + " | " +
            std::to_string(losses) + " | " + std::to_string(with_loss) + " | " +
-           Fixed(Summarise(distance).median, 1) + " | " + std::to_string(odd) + " |\n";
+           Fixed(Summarise(distance).median, 1) + " | " + std::to_string(odd) + " | " +
+           std::to_string(unsearched) + " |\n";
   }
   return out;
 }

@@ -168,7 +168,9 @@ Status SimRobot::NavigateTo(const Pose2D& goal, Deadline, std::stop_token stop) 
   }
   time += std::abs(Wrap(goal.yaw - yaw)) / options_.max_angular_rps;
   stats_.distance_m += *length;
-  // Noise: drift grows with the distance; a loss costs a recovery and leaves an offset.
+  // Noise: drift grows with the distance, and the localiser corrects part of the error on the
+  // way; a loss costs a recovery and leaves an offset.
+  offset_ *= std::exp(-options_.correction_per_m * *length);
   offset_ += Eigen::Vector2d(Normal(options_.drift_per_m * std::sqrt(*length)),
                              Normal(options_.drift_per_m * std::sqrt(*length)));
   if (options_.noise &&
@@ -197,6 +199,8 @@ Status SimRobot::Rotate(double angle_rad, Deadline) {
   std::scoped_lock lock(mutex_);
   actions_.push_back(Format("rotate %.3f", angle_rad));
   true_pose_.yaw = Wrap(true_pose_.yaw + angle_rad + Normal(0.02));
+  // A full turn in place shows the localiser the whole room: it re-localises.
+  if (std::abs(angle_rad) >= 2 * M_PI - 0.1) offset_ *= options_.relocalise_keep;
   Spend(std::abs(angle_rad) / options_.max_angular_rps);
   return Status::Ok();
 }
@@ -205,15 +209,20 @@ Status SimRobot::DriveStraight(double distance_m, Deadline) {
   Pacer pace(*this);  // declared before the lock: pauses after it is released
   std::scoped_lock lock(mutex_);
   actions_.push_back(Format("drive %.2f", distance_m));
-  const double free = FreeRun(true_pose_.xy(), true_pose_.yaw, distance_m);
-  const double moved = std::min(free, distance_m);
-  true_pose_.x += moved * std::cos(true_pose_.yaw);
-  true_pose_.y += moved * std::sin(true_pose_.yaw);
+  // Backwards (distance_m < 0) is checked for obstacles as forwards is: no motion enters a
+  // blocked cell.
+  const double heading = distance_m < 0 ? true_pose_.yaw + M_PI : true_pose_.yaw;
+  const double wanted = std::abs(distance_m);
+  const double free = FreeRun(true_pose_.xy(), heading, wanted);
+  const double moved = std::min(free, wanted);
+  true_pose_.x += moved * std::cos(heading);
+  true_pose_.y += moved * std::sin(heading);
   stats_.distance_m += moved;
+  offset_ *= std::exp(-options_.correction_per_m * moved);
   offset_ += Eigen::Vector2d(Normal(options_.drift_per_m * std::sqrt(moved)),
                              Normal(options_.drift_per_m * std::sqrt(moved)));
   Spend(moved / options_.max_linear_mps);
-  if (moved + 1e-9 < distance_m) {
+  if (moved + 1e-9 < wanted) {
     actions_.push_back("obstructed");
     return Status(StatusCode::kAborted, Format("obstructed after %.2f m", moved));
   }

@@ -34,6 +34,7 @@ void ToProto(const RobotStatus& in, v1::Robot* out);
 // Fills defaults for zero fields. INVALID_ARGUMENT for an unknown enum value.
 [[nodiscard]] Result<PlanRequest> FromProto(const v1::PlanSearchRequest& in);
 [[nodiscard]] Result<StartRequest> FromProto(const v1::StartSearchRequest& in);
+[[nodiscard]] Result<RecoveryOptions> FromProto(const v1::Recovery& in);
 
 // Page tokens are opaque to clients: "p<row>" here.
 std::string MakePageToken(std::optional<std::int64_t> after_row);

@@ -148,6 +148,24 @@ Result<PlanRequest> FromProto(const v1::PlanSearchRequest& in) {
 
 namespace seekd::server {
 
+Result<RecoveryOptions> FromProto(const v1::Recovery& in) {
+  RecoveryOptions r;
+  r.enabled = !in.disable_recoveries();
+  if (in.location_attempts() != 0) r.location_attempts = in.location_attempts();
+  if (in.retry_backoff_s() != 0) r.retry_backoff_s = in.retry_backoff_s();
+  if (in.stuck_after() != 0) r.stuck_after = in.stuck_after();
+  if (r.location_attempts < 1 || r.location_attempts > 5) {
+    return Status::InvalidArgument("recovery.location_attempts must be 1 to 5");
+  }
+  if (!std::isfinite(r.retry_backoff_s) || r.retry_backoff_s < 0 || r.retry_backoff_s > 600) {
+    return Status::InvalidArgument("recovery.retry_backoff_s must be 0 to 600 seconds");
+  }
+  if (r.stuck_after < 1 || r.stuck_after > 100) {
+    return Status::InvalidArgument("recovery.stuck_after must be 1 to 100");
+  }
+  return r;
+}
+
 Result<StartRequest> FromProto(const v1::StartSearchRequest& in) {
   v1::PlanSearchRequest plan;
   plan.set_map(in.map());
@@ -169,6 +187,9 @@ Result<StartRequest> FromProto(const v1::StartSearchRequest& in) {
   r.robot = in.robot();
   r.strategy = r.plan.strategy;
   r.stop_when_found = in.stop_when_found();
+  auto recovery = FromProto(in.recovery());
+  if (!recovery.ok()) return recovery.status();
+  r.recovery = *recovery;
   return r;
 }
 

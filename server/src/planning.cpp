@@ -12,6 +12,19 @@
 namespace seekd::server {
 namespace {
 
+void AvoidFailedViewpoints(const PlanRequest& request, const std::string& location_id,
+                           std::vector<Eigen::Vector2d>& candidates) {
+  const auto failed = request.avoid_viewpoints.find(location_id);
+  if (failed == request.avoid_viewpoints.end()) return;
+  std::vector<Eigen::Vector2d> kept;
+  for (const auto& c : candidates) {
+    const bool near_a_failure = std::any_of(failed->second.begin(), failed->second.end(),
+                                            [&](const auto& f) { return (c - f).norm() < 0.5; });
+    if (!near_a_failure) kept.push_back(c);
+  }
+  if (!kept.empty()) candidates = std::move(kept);
+}
+
 std::string Fmt(const Eigen::Vector2d& p) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "(%.2f, %.2f)", p.x(), p.y());
@@ -183,6 +196,7 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
     std::mt19937_64 rng(LocationSeed(request.seed, location.spec.name));
     input.viewpoints = maps::GenerateViewpoints(location.spec.polygon, *costmap, component,
                                                 request.viewpoints, rng);
+    AvoidFailedViewpoints(request, location.id, input.viewpoints);
     out.candidates.push_back(input.viewpoints);
     inputs.push_back(std::move(input));
   }

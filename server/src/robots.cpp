@@ -86,6 +86,10 @@ Result<std::vector<RobotConfig>> ParseRobots(const YAML::Node& robots) {
         SEEKD_RETURN_IF_ERROR(set(c.sim.loss_per_m, 0, 1));
       else if (key == "drift_per_m")
         SEEKD_RETURN_IF_ERROR(set(c.sim.drift_per_m, 0, 1));
+      else if (key == "correction_per_m")
+        SEEKD_RETURN_IF_ERROR(set(c.sim.correction_per_m, 0, 10));
+      else if (key == "relocalise_keep")
+        SEEKD_RETURN_IF_ERROR(set(c.sim.relocalise_keep, 0, 1));
       else if (key == "recovery_s")
         SEEKD_RETURN_IF_ERROR(set(c.sim.recovery_s, 0, 600));
       else if (key == "call_timeout_s")

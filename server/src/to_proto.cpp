@@ -1,5 +1,7 @@
 #include <google/protobuf/util/time_util.h>
 
+#include <nlohmann/json.hpp>
+
 #include "convert.hpp"
 #include "seekd/planner/strategies.hpp"
 
@@ -191,6 +193,17 @@ void ToProto(const storage::SearchRecord& in, v1::Search* out) {
     *out->mutable_finish_time() = ts;
   }
   out->set_last_sequence(in.last_sequence);
+  const auto unsearched = nlohmann::json::parse(in.unsearched_json, nullptr, false);
+  if (unsearched.is_array()) {
+    for (const auto& u : unsearched) {
+      if (!u.is_object()) continue;
+      auto* o = out->add_unsearched();
+      o->set_location_id(u.value("location_id", ""));
+      o->set_location_name(u.value("location_name", ""));
+      o->set_reason(u.value("reason", ""));
+      o->set_attempts(u.value("attempts", 0));
+    }
+  }
 }
 
 void ToProto(const RobotStatus& in, v1::Robot* out) {

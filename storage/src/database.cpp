@@ -228,6 +228,16 @@ Status Database::Migrate(const std::vector<Migration>& migrations) {
   auto applied = AppliedMigrations();
   if (!applied.ok()) return applied.status();
   const int current = applied->empty() ? 0 : applied->back();
+  // As SQLite prescribes for migrations that rebuild a table: foreign keys off while they run
+  // (it cannot change inside a transaction), each checked with foreign_key_check before it
+  // commits, and on again after.
+  SEEKD_RETURN_IF_ERROR(Exec("PRAGMA foreign_keys=OFF"));
+  Status migrated = ApplyMigrations(migrations, current);
+  SEEKD_RETURN_IF_ERROR(Exec("PRAGMA foreign_keys=ON"));
+  return migrated;
+}
+
+Status Database::ApplyMigrations(const std::vector<Migration>& migrations, int current) {
   for (const auto& m : migrations) {
     if (m.version <= current) continue;
     Transaction tx(*this);
@@ -235,6 +245,14 @@ Status Database::Migrate(const std::vector<Migration>& migrations) {
     if (Status s = Exec(m.sql); !s.ok()) {
       return Status::Internal("migration " + std::to_string(m.version) + " (" + m.name +
                               ") failed: " + s.message());
+    }
+    auto violations = Prepare("PRAGMA foreign_key_check");
+    if (!violations.ok()) return violations.status();
+    auto row = violations->Step();
+    if (!row.ok()) return row.status();
+    if (*row) {
+      return Status::Internal("migration " + std::to_string(m.version) + " (" + m.name +
+                              ") breaks a foreign key in table " + violations->ColumnText(0));
     }
     auto st = Prepare(
         "INSERT INTO schema_migrations(version, name, applied_at) "

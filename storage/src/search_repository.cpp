@@ -12,7 +12,8 @@ using internal::ForEachRow;
 constexpr const char* kColumns =
     "s.id, s.map_id, s.robot_id, s.targets, s.strategy, s.cost_function, s.request, s.state, "
     "s.found, s.message, s.created_at, COALESCE(s.finished_at, ''), "
-    "(SELECT COALESCE(MAX(e.sequence), 0) FROM search_events e WHERE e.search_id = s.id)";
+    "(SELECT COALESCE(MAX(e.sequence), 0) FROM search_events e WHERE e.search_id = s.id), "
+    "s.unsearched";
 
 std::vector<std::string> StringsFromJson(const std::string& text) {
   std::vector<std::string> out;
@@ -40,6 +41,7 @@ SearchRecord Read(const Statement& st) {
   r.created_at = st.ColumnText(10);
   r.finished_at = st.ColumnText(11);
   r.last_sequence = st.ColumnInt(12);
+  r.unsearched_json = st.ColumnText(13);
   return r;
 }
 
@@ -95,6 +97,8 @@ std::string_view ToString(SearchState s) {
       return "FAILED";
     case SearchState::kInterrupted:
       return "INTERRUPTED";
+    case SearchState::kIncomplete:
+      return "INCOMPLETE";
   }
   return "FAILED";
 }
@@ -102,7 +106,7 @@ std::string_view ToString(SearchState s) {
 std::optional<SearchState> ParseSearchState(std::string_view w) {
   for (auto s : {SearchState::kPending, SearchState::kPlanning, SearchState::kRunning,
                  SearchState::kSucceeded, SearchState::kExhausted, SearchState::kCancelled,
-                 SearchState::kFailed, SearchState::kInterrupted}) {
+                 SearchState::kFailed, SearchState::kInterrupted, SearchState::kIncomplete}) {
     if (ToString(s) == w) return s;
   }
   return std::nullopt;
@@ -168,16 +172,18 @@ Result<Page<SearchRecord>> SearchRepository::List(std::optional<SearchState> sta
 namespace {
 
 Status UpdateRow(Database& db, std::int64_t row, SearchState state,
-                 const std::vector<std::string>& found, const std::string& message) {
+                 const std::vector<std::string>& found, const std::string& message,
+                 const std::string& unsearched_json = "[]") {
   auto st = db.Prepare(
       "UPDATE searches SET state = ?, found = ?, message = ?, finished_at = CASE WHEN ? THEN "
-      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now') ELSE finished_at END WHERE id = ?");
+      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now') ELSE finished_at END, unsearched = ? WHERE id = ?");
   if (!st.ok()) return st.status();
   st->Bind(1, ToString(state))
       .Bind(2, nlohmann::json(found).dump())
       .Bind(3, message)
       .Bind(4, static_cast<std::int64_t>(IsFinal(state)))
-      .Bind(5, row);
+      .Bind(5, unsearched_json)
+      .Bind(6, row);
   SEEKD_RETURN_IF_ERROR(st->Run());
   if (db.Changes() == 0) return Status::NotFound("no search '" + FormatId("search", row) + "'");
   return Status::Ok();
@@ -199,12 +205,13 @@ Result<std::int64_t> SearchRepository::UpdateWithEvent(std::string_view id, Sear
                                                        const std::vector<std::string>& found,
                                                        const std::string& message,
                                                        const std::string& kind,
-                                                       const std::string& payload_json) {
+                                                       const std::string& payload_json,
+                                                       const std::string& unsearched_json) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
   auto row = Resolve(id);
   if (!row.ok()) return row.status();
-  SEEKD_RETURN_IF_ERROR(UpdateRow(db_, *row, state, found, message));
+  SEEKD_RETURN_IF_ERROR(UpdateRow(db_, *row, state, found, message, unsearched_json));
   auto seq = Append(db_, *row, kind, payload_json);
   if (!seq.ok()) return seq.status();
   SEEKD_RETURN_IF_ERROR(tx.Commit());

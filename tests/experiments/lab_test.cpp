@@ -84,6 +84,27 @@ TEST(LabTest, CostFunctionsExperimentMeasuresNavigationToTheTargets) {
   EXPECT_FALSE(cv::imread(plots->front().string()).empty());
 }
 
+// Issue 18: on large generated homes with the simulator's noise on, every search reaches every
+// location that holds a target (recoveries, retries and a bounded localisation error). Before,
+// 67-74 of 250 such runs per cost function ended without reaching them, labelled EXHAUSTED.
+// (Each run is stopped once they are reached, so it ends CANCELLED.)
+TEST(LabTest, LongNoisySearchesOnLargeHomesReachEveryTargetLocation) {
+  LabOptions options;
+  options.homes = 8;
+  options.layouts = {"large"};
+  options.repetitions = 1;
+  auto result = RunExperiment(options);
+  ASSERT_TRUE(result.ok()) << result.status().ToString();
+  ASSERT_EQ(result->rows.size(), 8u * 3);
+  int losses = 0;
+  for (const auto& r : result->rows) {
+    EXPECT_EQ(r.objects_found, r.targets) << r.scenario << " " << r.variant << " " << r.state;
+    EXPECT_EQ(r.state, "CANCELLED") << r.scenario << " " << r.variant;
+    losses += r.localisation_losses;
+  }
+  EXPECT_GT(losses, 0);  // the noise was on
+}
+
 TEST(LabTest, HomeStudyRunsEachGeneratedHomeOncePerCostFunctionWhateverTheThreads) {
   LabOptions options;
   options.homes = 2;

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "grid_builder.hpp"
 #include "seekd/hw/guarded.hpp"
 #include "seekd/hw/mock.hpp"
@@ -98,6 +101,59 @@ TEST_F(SimTest, NoiseIsSeededAndCausesLosses) {
   EXPECT_EQ(a.second, b.second);
   EXPECT_GT(a.second, 0);
   EXPECT_TRUE(a.first != c.first || a.second != c.second);
+}
+
+TEST_F(SimTest, BackingUpStopsAtAWallAsDrivingForwardDoes) {
+  auto robot = Make({}, {4.6, 1.0, 0});  // the wall (x = 4.0 - 4.1) 0.5 m behind
+  const Status s = robot->DriveStraight(-1.0, Soon());
+  EXPECT_EQ(s.code(), StatusCode::kAborted) << s.ToString();
+  EXPECT_GT(robot->true_pose().x, 4.1 + 0.2);  // stopped short of the wall by about the radius
+  EXPECT_LT(robot->true_pose().x, 4.6);
+  ASSERT_TRUE(Make({}, {3.0, 1.0, 0})->DriveStraight(-0.5, Soon()).ok());
+}
+
+// The localisation error stays bounded over a long search, as a localiser keeps it; with no
+// correction it grows as a random walk does.
+TEST_F(SimTest, TheLocalisationErrorStaysBoundedWithCorrection) {
+  auto error_after_long_drive = [&](double correction_per_m) {
+    SimOptions o;
+    o.noise = true;
+    o.loss_per_m = 0;
+    o.drift_per_m = 0.05;
+    o.correction_per_m = correction_per_m;
+    double worst = 0;
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      o.seed = seed;
+      auto robot = Make(o);
+      for (int leg = 0; leg < 200; ++leg) {  // 200 legs of 2 m, 400 m in all
+        const double x = leg % 2 ? 1.0 : 3.0;
+        (void)robot->NavigateTo({x, 1.0, 0}, Soon(), {});
+      }
+      const Pose2D truth = robot->true_pose(), believed = *robot->GetPose(Soon());
+      worst = std::max(worst, std::hypot(truth.x - believed.x, truth.y - believed.y));
+    }
+    return worst;
+  };
+  EXPECT_LT(error_after_long_drive(0.3), 0.3);
+  EXPECT_GT(error_after_long_drive(0.0), 0.5);
+}
+
+TEST_F(SimTest, AFullTurnInPlaceReLocalises) {
+  SimOptions o;
+  o.noise = true;
+  o.loss_per_m = 0;
+  o.drift_per_m = 0.5;
+  o.correction_per_m = 0;
+  auto robot = Make(o);
+  (void)robot->NavigateTo({3.0, 1.0, 0}, Soon(), {});
+  auto error = [&] {
+    const Pose2D truth = robot->true_pose(), believed = *robot->GetPose(Soon());
+    return std::hypot(truth.x - believed.x, truth.y - believed.y);
+  };
+  const double before = error();
+  ASSERT_GT(before, 0.05);
+  ASSERT_TRUE(robot->Rotate(2 * M_PI, Soon()).ok());
+  EXPECT_NEAR(error(), before * o.relocalise_keep, 1e-9);
 }
 
 // An adapter that never answers, and one that throws: the guard turns both into statuses.

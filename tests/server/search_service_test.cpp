@@ -169,17 +169,87 @@ TEST_F(SearchServiceTest, StopWhenFoundEndsAsSucceeded) {
   EXPECT_LT(Count(events, v1::SearchEvent::LOCATION_DONE), 5);
 }
 
-TEST_F(SearchServiceTest, FailedNavigationSkipsTheViewpointAndGoesOn) {
-  robot->Script("navigate", {{Status(StatusCode::kAborted, "blocked by a chair"), 0}});
+const Status kBlocked(StatusCode::kAborted, "blocked by a chair");
+
+std::vector<hw::ScriptedOutcome> Fails(int n) {
+  return std::vector<hw::ScriptedOutcome>(n, {kBlocked, 0});
+}
+
+std::vector<hw::ScriptedOutcome> Then(std::vector<hw::ScriptedOutcome> a,
+                                      const std::vector<hw::ScriptedOutcome>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+const v1::SearchEvent* First(const std::vector<v1::SearchEvent>& events, v1::SearchEvent::Kind k) {
+  for (const auto& e : events) {
+    if (e.kind() == k) return &e;
+  }
+  return nullptr;
+}
+
+TEST_F(SearchServiceTest, AFailedNavigationIsRecoveredAndTheViewpointReached) {
+  robot->Script("navigate", Fails(1));
   const auto events = Watch(Start(Request()).id());
+  ASSERT_EQ(Count(events, v1::SearchEvent::RECOVERY), 1);
+  EXPECT_NE(First(events, v1::SearchEvent::RECOVERY)->message().find("blocked by a chair"),
+            std::string::npos);
+  EXPECT_EQ(Count(events, v1::SearchEvent::VIEWPOINT_SKIPPED), 0);
+  EXPECT_EQ(Count(events, v1::SearchEvent::ARRIVED), 5);
+  EXPECT_EQ(events.back().state(), v1::EXHAUSTED);  // the keys are nowhere
+}
+
+TEST_F(SearchServiceTest, ALocationNotReachedIsRetriedOnceTheRestIsDone) {
+  // The first location: the navigation and its three recoveries fail; the rest succeed.
+  robot->Script("navigate", Fails(4));
+  const v1::Search started = Start(Request());
+  const auto events = Watch(started.id());
+  EXPECT_EQ(Count(events, v1::SearchEvent::RECOVERY), 3 + 1);  // + the retry's announcement
   ASSERT_EQ(Count(events, v1::SearchEvent::VIEWPOINT_SKIPPED), 1);
-  const auto skipped = std::find_if(events.begin(), events.end(), [](const auto& e) {
-    return e.kind() == v1::SearchEvent::VIEWPOINT_SKIPPED;
-  });
-  EXPECT_NE(skipped->message().find("blocked by a chair"), std::string::npos);
-  EXPECT_EQ(Count(events, v1::SearchEvent::LOCATION_DONE), 5);
-  EXPECT_EQ(Count(events, v1::SearchEvent::ARRIVED), 4);
-  EXPECT_EQ(events.back().kind(), v1::SearchEvent::FINISHED);
+  const std::string first = First(events, v1::SearchEvent::VIEWPOINT_SKIPPED)->location_name();
+  int arrivals_there = 0;
+  for (const auto& e : events) {
+    arrivals_there += e.kind() == v1::SearchEvent::ARRIVED && e.location_name() == first;
+  }
+  EXPECT_EQ(arrivals_there, 1);
+  EXPECT_EQ(Count(events, v1::SearchEvent::ARRIVED), 5);
+  EXPECT_EQ(events.back().state(), v1::EXHAUSTED);
+  EXPECT_EQ(Get(started.id()).unsearched_size(), 0);
+}
+
+TEST_F(SearchServiceTest, ALocationNeverReachedMakesTheSearchIncompleteNotExhausted) {
+  // The first location fails with its recoveries, the next three succeed, the fourth location
+  // (the last of the plan) too, then the retry of the first fails again.
+  robot->Script(
+      "navigate",
+      Then(Then(Fails(4), std::vector<hw::ScriptedOutcome>(4, {Status::Ok(), 0})), Fails(4)));
+  const v1::Search started = Start(Request());
+  const auto events = Watch(started.id());
+  EXPECT_EQ(Count(events, v1::SearchEvent::VIEWPOINT_SKIPPED), 2);
+  EXPECT_EQ(events.back().state(), v1::INCOMPLETE);
+  const v1::Search done = Get(started.id());
+  EXPECT_EQ(done.state(), v1::INCOMPLETE);
+  ASSERT_EQ(done.unsearched_size(), 1);
+  EXPECT_EQ(done.unsearched(0).attempts(), 2);
+  EXPECT_NE(done.unsearched(0).reason().find("blocked by a chair"), std::string::npos);
+  EXPECT_NE(done.message().find("1 location not searched: " + done.unsearched(0).location_name()),
+            std::string::npos)
+      << done.message();
+  ASSERT_EQ(events.back().unsearched_size(), 1);
+}
+
+TEST_F(SearchServiceTest, ARobotThatIsStuckEndsTheSearchNamingEveryLocationLeft) {
+  robot->Script("navigate", Fails(100));
+  const v1::Search started = Start(Request());
+  const auto events = Watch(started.id());
+  // Three locations tried (each with its recoveries), then the search ends.
+  EXPECT_EQ(Count(events, v1::SearchEvent::VIEWPOINT_SKIPPED), 3);
+  EXPECT_EQ(Count(events, v1::SearchEvent::ARRIVED), 0);
+  const v1::Search done = Get(started.id());
+  EXPECT_EQ(done.state(), v1::INCOMPLETE);
+  EXPECT_NE(done.message().find("the robot is stuck"), std::string::npos) << done.message();
+  EXPECT_EQ(done.unsearched_size(), 5);
+  EXPECT_NE(done.message().find("5 locations not searched"), std::string::npos) << done.message();
 }
 
 struct StallingSearchServiceTest : SearchServiceTest {
@@ -189,7 +259,10 @@ struct StallingSearchServiceTest : SearchServiceTest {
 TEST_F(StallingSearchServiceTest, AnAdapterThatStallsFailsTheStepNotTheSearch) {
   robot->Script("navigate", {{Status::Ok(), 2.0}});  // answers after 2 s; the deadline is 0.2 s
   const auto t0 = std::chrono::steady_clock::now();
-  const auto events = Watch(Start(Request()).id());
+  v1::StartSearchRequest request = Request();
+  request.mutable_recovery()->set_disable_recoveries(true);
+  request.mutable_recovery()->set_location_attempts(1);
+  const auto events = Watch(Start(request).id());
   const auto skipped = std::find_if(events.begin(), events.end(), [](const auto& e) {
     return e.kind() == v1::SearchEvent::VIEWPOINT_SKIPPED;
   });

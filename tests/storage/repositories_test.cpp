@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
+#include "seekd/storage/search_repository.hpp"
 #include "test_support.hpp"
 
 namespace seekd::storage {
@@ -48,6 +51,51 @@ TEST_F(RepositoriesTest, MigrationsAreRecordedAndNotReapplied) {
   auto reopened = Database::Open(dir.path() / "seekd.db", SeekdMigrations());
   ASSERT_TRUE(reopened.ok()) << reopened.status().ToString();
   EXPECT_EQ((*reopened)->AppliedMigrations()->size(), SeekdMigrations().size());
+}
+
+// Migration 3 rebuilds the searches table (a new state in its CHECK): searches made before it
+// keep their rows, events and ids, and later ids do not reuse deleted ones.
+TEST_F(RepositoriesTest, TheSearchesRebuildKeepsEverySearchAndItsEvents) {
+  db.reset();
+  std::filesystem::remove(dir.path() / "seekd.db");
+  const std::vector<Migration> before(SeekdMigrations().begin(), SeekdMigrations().begin() + 2);
+  {
+    auto old = Database::Open(dir.path() / "seekd.db", before).value();
+    ASSERT_TRUE(MapRepository(*old).Create(ArenaMap()).ok());
+    // Rows as the version 2 schema has them (today's repository writes version 3's).
+    for (int i = 1; i <= 3; ++i) {
+      ASSERT_TRUE(old->Exec("INSERT INTO searches (map_id, robot_id, targets, strategy, "
+                            "cost_function, request, state, created_at) VALUES (1, 'sim-1', "
+                            "'[\"keys\"]', 'step-by-step', 'normal', '{}', 'EXHAUSTED', 'then')")
+                      .ok());
+      ASSERT_TRUE(old->Exec("INSERT INTO search_events VALUES (" + std::to_string(i) +
+                            ", 1, 'NOTE', '{\"kind\": \"NOTE\"}', 'then')")
+                      .ok());
+    }
+    ASSERT_TRUE(old->Exec("DELETE FROM searches WHERE id = 3").ok());
+  }
+  auto opened = Database::Open(dir.path() / "seekd.db", SeekdMigrations());
+  ASSERT_TRUE(opened.ok()) << opened.status().ToString();
+  db = std::move(opened).value();
+  SearchRepository searches(*db);
+  auto kept = searches.Get("search-2");
+  ASSERT_TRUE(kept.ok());
+  EXPECT_EQ(kept->last_sequence, 1);
+  auto next = searches.Create({kept->map_id, "sim-1", {"keys"}, "step-by-step", "normal", "{}"});
+  ASSERT_TRUE(next.ok());
+  EXPECT_EQ(next->id, "search-4");
+  ASSERT_TRUE(searches
+                  .UpdateWithEvent(next->id, SearchState::kIncomplete, {},
+                                   "1 location not searched", "FINISHED", R"({"kind": "FINISHED"})",
+                                   R"([{"location_name": "bar", "attempts": 2}])")
+                  .ok());
+  EXPECT_EQ(searches.Get(next->id)->state, SearchState::kIncomplete);
+  EXPECT_NE(searches.Get(next->id)->unsearched_json.find("bar"), std::string::npos);
+  // Events still cascade with their search.
+  ASSERT_TRUE(db->Exec("DELETE FROM searches WHERE id = 1").ok());
+  auto st = db->Prepare("SELECT COUNT(*) FROM search_events WHERE search_id = 1");
+  ASSERT_TRUE(st.ok() && st->Step().value());
+  EXPECT_EQ(st->ColumnInt(0), 0);
 }
 
 TEST_F(RepositoriesTest, AFailingMigrationLeavesNoTrace) {

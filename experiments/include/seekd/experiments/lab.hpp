@@ -54,6 +54,7 @@ struct RunRow {
   double distance_m = 0;
   std::string state;  // the search's final state (experiment 2: CANCELLED once all were reached)
   std::string first_plan;  // the first plan's order, location names joined by '|'
+  int not_searched = 0;    // locations the search names as not searched (its FINISHED event)
 };
 
 struct LabResult {

@@ -33,11 +33,17 @@ struct SimOptions {
   double camera_range_m = 2.5;   // m
   double detect_time_s = 1.5;    // s a detection takes when an object is in view
 
-  bool noise = false;                // off: exact, deterministic outcomes
-  double drift_per_m = 0.02;         // m of localisation error (sd) per sqrt(m) driven
-  double loss_per_m = 0.01;          // probability per metre of losing localisation
-  double recovery_s = 8.0;           // s the recovery behaviour takes
-  double recovery_offset_m = 0.25;   // m (sd) of the offset a recovery leaves
+  bool noise = false;               // off: exact, deterministic outcomes
+  double drift_per_m = 0.02;        // m of localisation error (sd) per sqrt(m) driven
+  double loss_per_m = 0.01;         // probability per metre of losing localisation
+  double recovery_s = 8.0;          // s the recovery behaviour takes
+  double recovery_offset_m = 0.25;  // m (sd) of the offset a recovery leaves
+  // A localiser (AMCL) keeps the error bounded: each metre driven corrects this share of it
+  // against the map (the error is multiplied by exp(-correction_per_m * metres)); 0 lets it
+  // grow without bound.
+  double correction_per_m = 0.3;
+  // The share of the error left after a full turn in place, the sensors having seen the room.
+  double relocalise_keep = 0.2;
   double detect_probability = 0.85;  // per look, per target in view
   double false_alarm_rate = 0.02;    // per look
   std::uint64_t seed = 1;

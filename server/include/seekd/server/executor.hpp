@@ -34,7 +34,8 @@ class EventLog {
                                                      v1::SearchEvent event,
                                                      storage::SearchState state,
                                                      const std::vector<std::string>& found,
-                                                     const std::string& message);
+                                                     const std::string& message,
+                                                     const std::string& unsearched_json = "[]");
   // Stored events after `after`, at most `limit`.
   [[nodiscard]] Result<std::vector<v1::SearchEvent>> After(const std::string& search_id,
                                                            std::int64_t after, int limit);
@@ -68,6 +69,14 @@ class EventLog {
   Listener listener_;
 };
 
+// What a search does when the robot cannot reach a viewpoint (v1::Recovery).
+struct RecoveryOptions {
+  bool enabled = true;         // re-localise, turn, back up, retrying after each
+  int location_attempts = 2;   // tries per location, the first included
+  double retry_backoff_s = 5;  // robot seconds before the retries
+  int stuck_after = 3;         // failed navigations in a row that end the search
+};
+
 struct StartRequest {
   PlanRequest plan;  // map, targets, start, cost, distance, parameters
   bool has_start = false;
@@ -77,6 +86,7 @@ struct StartRequest {
   planner::StrategyOptions strategy_options;
   bool stop_when_found = false;
   double min_confidence = 0.5;  // detections at or above count as found
+  RecoveryOptions recovery;
 };
 
 class SearchExecutor {

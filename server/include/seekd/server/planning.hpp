@@ -39,6 +39,9 @@ struct PlanRequest {
   std::uint64_t seed = 1;
   // Locations already visited, left out of the plan (replanning during a search).
   std::set<std::string> exclude_location_ids;
+  // Viewpoints the robot failed to reach, by location id: candidates within 0.5 m of them are
+  // dropped (unless that leaves the location none), so that a retry comes from elsewhere.
+  std::map<std::string, std::vector<Eigen::Vector2d>> avoid_viewpoints;
   // kExpectedTime only:
   planner::ProbabilityTable probabilities;
   planner::DetectorModel detector;  // for the belief updates of a search

@@ -110,6 +110,7 @@ class Database {
  private:
   Database(sqlite3* db, std::filesystem::path path) : db_(db), path_(std::move(path)) {}
   Status Migrate(const std::vector<Migration>& migrations);
+  Status ApplyMigrations(const std::vector<Migration>& migrations, int current);
   Status CapSize(std::int64_t max_bytes);
 
   friend class Statement;

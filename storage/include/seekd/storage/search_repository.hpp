@@ -20,7 +20,8 @@ enum class SearchState {
   kExhausted,
   kCancelled,
   kFailed,
-  kInterrupted
+  kInterrupted,
+  kIncomplete  // not every target found, and locations left unsearched (see `unsearched`)
 };
 std::string_view ToString(SearchState s);
 std::optional<SearchState> ParseSearchState(std::string_view word);
@@ -40,6 +41,7 @@ struct SearchRecord {
   std::string created_at;
   std::string finished_at;
   std::int64_t last_sequence = 0;
+  std::string unsearched_json = "[]";  // [{location_id, location_name, reason, attempts}]
 };
 
 struct NewSearch {
@@ -73,11 +75,13 @@ class SearchRepository {
                               const std::vector<std::string>& found, const std::string& message);
   // The same, and appends the event that announces it, in one transaction (a reader never sees
   // the new state without its event). Returns the event's sequence number.
+  // `unsearched_json` replaces the row's list of locations not searched.
   [[nodiscard]] Result<std::int64_t> UpdateWithEvent(std::string_view id, SearchState state,
                                                      const std::vector<std::string>& found,
                                                      const std::string& message,
                                                      const std::string& kind,
-                                                     const std::string& payload_json);
+                                                     const std::string& payload_json,
+                                                     const std::string& unsearched_json = "[]");
   // Appends the next event; returns its sequence number.
   [[nodiscard]] Result<std::int64_t> AppendEvent(std::string_view id, const std::string& kind,
                                                  const std::string& payload_json);

@@ -1,0 +1,567 @@
+#include "search_run.hpp"
+
+#include <google/protobuf/util/time_util.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+namespace seekd::server {
+namespace {
+
+// storage::SearchState and v1::SearchState list the states in the same order; the proto's 0 is
+// UNSPECIFIED.
+v1::SearchState StateToProto(storage::SearchState s) {
+  return static_cast<v1::SearchState>(static_cast<int>(s) + 1);
+}
+
+void SetPose(const hw::Pose2D& p, v1::Pose2D* out) {
+  out->set_x(p.x);
+  out->set_y(p.y);
+  out->set_yaw(p.yaw);
+}
+
+std::string Coordinates(const hw::Pose2D& p) {
+  return "(" + std::to_string(p.x).substr(0, 5) + ", " + std::to_string(p.y).substr(0, 5) + ")";
+}
+
+// The FINISHED event's unsearched list as the search row keeps it.
+std::string UnsearchedJson(const v1::SearchEvent& e) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& u : e.unsearched()) {
+    out.push_back({{"location_id", u.location_id()},
+                   {"location_name", u.location_name()},
+                   {"reason", u.reason()},
+                   {"attempts", u.attempts()}});
+  }
+  return out.dump();
+}
+
+}  // namespace
+
+SearchRun::SearchRun(RunContext ctx, std::string id, StartRequest request, ActiveRobot robot,
+                     std::stop_token stop, const std::atomic<bool>& interrupted)
+    : ctx_(ctx),
+      id_(std::move(id)),
+      request_(std::move(request)),
+      robot_(std::move(robot)),
+      interrupted_(interrupted),
+      forward_(stop, [this] { halt_.request_stop(); }),
+      stop_robot_(halt_.get_token(),
+                  [this] {
+                    spdlog::info("search {}: stop requested; telling robot {} to stop", id_,
+                                 robot_.id);
+                    if (Status s = robot_.robot->Stop(); !s.ok()) {
+                      spdlog::error("search {}: robot {} did not take the stop: {}", id_, robot_.id,
+                                    s.message());
+                    }
+                  }),
+      rng_(request_.plan.seed * 2654435761u + 17) {}
+
+hw::Deadline SearchRun::DeadlineFor(double expected_robot_s) const {
+  return std::chrono::steady_clock::now() +
+         std::chrono::milliseconds(static_cast<long>(
+             (robot_.call_timeout_s + robot_.wall_per_robot_s * expected_robot_s) * 1000));
+}
+
+v1::SearchEvent SearchRun::Event(v1::SearchEvent::Kind kind) const {
+  v1::SearchEvent e;
+  e.set_kind(kind);
+  e.set_elapsed_s(robot_.clock->NowS() - t0_);
+  SetPose(pose_, e.mutable_robot_pose());
+  e.set_locations_done(done_);
+  e.set_locations_total(total_);
+  for (const auto& f : found_) e.add_found(f);
+  return e;
+}
+
+v1::SearchEvent SearchRun::LocationEvent(v1::SearchEvent::Kind kind,
+                                         const storage::LocationRecord& location) const {
+  v1::SearchEvent e = Event(kind);
+  e.set_location_id(location.id);
+  e.set_location_name(location.spec.name);
+  return e;
+}
+
+// No motion that is not recorded: the first event that cannot be stored halts the search.
+void SearchRun::Stored(const Result<std::int64_t>& seq, std::string_view what) {
+  if (seq.ok() || !storage_failure_.ok()) return;
+  spdlog::error("search {}: cannot store {}; stopping the search: {}", id_, what,
+                seq.status().message());
+  storage_failure_ = seq.status();
+  ctx_.log.Halt(id_,
+                Status::Unavailable("search " + id_ + " stopped: its events cannot be stored (" +
+                                    seq.status().message() +
+                                    "); its final state is stored once there is space"));
+  halt_.request_stop();
+}
+
+void SearchRun::Emit(v1::SearchEvent event) {
+  Stored(ctx_.log.Append(id_, std::move(event)), "an event");
+}
+
+void SearchRun::SetState(storage::SearchState state, const std::string& message) {
+  v1::SearchEvent e = Event(v1::SearchEvent::STATE_CHANGED);
+  e.set_state(StateToProto(state));
+  e.set_message(message);
+  std::vector<std::string> found(found_.begin(), found_.end());
+  Stored(ctx_.log.AppendWithState(id_, std::move(e), state, found, message), "a state change");
+}
+
+// The final state is retried until it is stored; at a shutdown the next start writes it
+// (INTERRUPTED, from the stored events).
+bool SearchRun::StoreFinal(storage::SearchState state, const std::string& message) {
+  const std::vector<std::string> found(found_.begin(), found_.end());
+  for (int attempt = 0;; ++attempt) {
+    v1::SearchEvent e = Event(v1::SearchEvent::FINISHED);
+    e.set_state(StateToProto(state));
+    e.set_message(message);
+    for (const auto& [lid, u] : unreached_) {
+      auto* out = e.add_unsearched();
+      out->set_location_id(lid);
+      out->set_location_name(u.name);
+      out->set_reason(u.reason);
+      out->set_attempts(u.attempts);
+    }
+    for (const auto& [lid, o] : omitted_) {
+      auto* out = e.add_unsearched();
+      out->set_location_id(lid);
+      out->set_location_name(o.first);
+      out->set_reason("left out of the plan: " + o.second);
+    }
+    const std::string unsearched = UnsearchedJson(e);
+    auto seq = ctx_.log.AppendWithState(id_, std::move(e), state, found, message, unsearched);
+    if (seq.ok()) break;
+    if (attempt == 0) {
+      spdlog::error("search {}: cannot store its final state {}; retrying: {}", id_,
+                    storage::ToString(state), seq.status().message());
+    }
+    if (interrupted_) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  }
+  ctx_.log.ClearHalt(id_);
+  return true;
+}
+
+void SearchRun::Finish(storage::SearchState state, std::string message) {
+  // Free the robot before announcing the end: a client that starts the next search as soon as
+  // it sees FINISHED must find the robot idle. This thread does not touch it again.
+  ctx_.robots.Release(robot_.id);
+  if (!storage_failure_.ok()) {
+    state = storage::SearchState::kFailed;
+    message = "stopped: events could not be stored (" + storage_failure_.message() + ")";
+  }
+  if (StoreFinal(state, message)) {
+    spdlog::info("search {}: {} ({}), found {} of {}", id_, storage::ToString(state), message,
+                 found_.size(), request_.plan.targets.size());
+  } else {
+    spdlog::warn(
+        "search {}: final state {} not stored before the shutdown; the next start records it "
+        "as INTERRUPTED",
+        id_, storage::ToString(state));
+  }
+}
+
+// SUCCEEDED when every target is found; otherwise EXHAUSTED only when every location that
+// could hold a target was searched, INCOMPLETE (naming the others) when some were not.
+void SearchRun::FinishWithOutcome() {
+  const size_t targets = request_.plan.targets.size();
+  if (found_.size() == targets) {
+    Finish(storage::SearchState::kSucceeded, "found every target");
+  } else if (unreached_.empty() && omitted_.empty()) {
+    Finish(storage::SearchState::kExhausted, "searched every location; found " +
+                                                 std::to_string(found_.size()) + " of " +
+                                                 std::to_string(targets));
+  } else {
+    Finish(storage::SearchState::kIncomplete,
+           (stuck_.empty() ? "" : stuck_ + "; ") + "found " + std::to_string(found_.size()) +
+               " of " + std::to_string(targets) + "; " + UnsearchedSummary());
+  }
+}
+
+std::string SearchRun::UnsearchedSummary() const {
+  const size_t n = unreached_.size() + omitted_.size();
+  std::string out = std::to_string(n) + (n == 1 ? " location" : " locations") + " not searched: ";
+  bool first = true;
+  auto add = [&](const std::string& name, const std::string& why) {
+    out += (first ? "" : ", ") + name + " (" + why + ")";
+    first = false;
+  };
+  for (const auto& [lid, u] : unreached_) add(u.name, u.reason);
+  for (const auto& [lid, o] : omitted_) add(o.first, o.second);
+  return out;
+}
+
+storage::SearchState SearchRun::StoppedState() const {
+  return interrupted_ ? storage::SearchState::kInterrupted : storage::SearchState::kCancelled;
+}
+
+void SearchRun::RefreshPose() {
+  auto p = robot_.robot->GetPose(DeadlineFor(0));
+  if (p.ok()) pose_ = *p;
+}
+
+void SearchRun::OrderEvent(v1::SearchEvent::Kind kind) {
+  v1::SearchEvent e = Event(kind);
+  for (const auto& s : plan_.plan.steps) e.add_order(plan_.locations[s.location].spec.name);
+  for (const auto& o : plan_.plan.omitted) {
+    const std::string& name = plan_.locations[o.location].spec.name;
+    if (!e.message().empty()) e.set_message(e.message() + "; ");
+    e.set_message(e.message() + "left out " + name + ": " +
+                  std::string(planner::ToString(o.reason)));
+  }
+  Emit(std::move(e));
+}
+
+// A location no target can be at is rightly left out of the plan; one the robot cannot get to
+// is not searched, and the outcome says so.
+void SearchRun::UpdateOmitted() {
+  omitted_.clear();
+  for (const auto& o : plan_.plan.omitted) {
+    const storage::LocationRecord& location = plan_.locations[o.location];
+    if (o.reason != planner::OmitReason::kAllImpossible && !unreached_.count(location.id)) {
+      omitted_[location.id] = {location.spec.name, std::string(planner::ToString(o.reason))};
+    }
+  }
+}
+
+void SearchRun::Execute() {
+  t0_ = robot_.clock->NowS();
+  bayes_ = request_.plan.cost == planner::CostFunction::kExpectedTime;
+  SetState(storage::SearchState::kPlanning, "");
+  if (!MakeFirstPlan()) return;
+  OrderEvent(v1::SearchEvent::PLAN_MADE);
+  SetState(storage::SearchState::kRunning, "");
+  while (true) {
+    if (plan_.plan.steps.empty()) {
+      bool ended = false;
+      if (!RetryUnreached(ended)) break;
+      if (ended) return;
+      continue;
+    }
+    if (halt_.stop_requested()) {
+      Finish(StoppedState(),
+             "stopped before " + plan_.locations[plan_.plan.steps[0].location].spec.name);
+      return;
+    }
+    const Next next = VisitNext();
+    if (next == Next::kEnded) return;
+    if (next == Next::kDone) break;
+  }
+  FinishWithOutcome();
+}
+
+bool SearchRun::MakeFirstPlan() {
+  if (request_.has_start && robot_.sim) {
+    robot_.sim->Teleport({request_.plan.start.x(), request_.plan.start.y(), request_.start_yaw});
+  }
+  RefreshPose();
+  request_.plan.start = pose_.xy();
+  request_.plan.strategy = request_.strategy;
+  request_.plan.strategy_options = request_.strategy_options;
+  auto plan = MakePlan(ctx_.db, ctx_.costmaps, request_.plan);
+  if (!plan.ok()) {
+    Finish(storage::SearchState::kFailed, plan.status().message());
+    return false;
+  }
+  plan_ = std::move(plan).value();
+  belief_ = plan_.probabilities;
+  total_ = static_cast<int>(plan_.plan.steps.size());
+  UpdateOmitted();
+  return true;
+}
+
+// Goes to the plan's first location and searches it, then replans the rest.
+SearchRun::Next SearchRun::VisitNext() {
+  const planner::PlanStep step = plan_.plan.steps.front();
+  const storage::LocationRecord location = plan_.locations[step.location];
+  request_.plan.exclude_location_ids.insert(location.id);
+  const Eigen::Vector2d centre = maps::Centroid(location.spec.polygon);
+  const hw::Pose2D goal{
+      step.viewpoint.x(), step.viewpoint.y(),
+      std::atan2(centre.y() - step.viewpoint.y(), centre.x() - step.viewpoint.x())};
+  const Status reached = Navigate(location, goal, step.distance_m);
+  if (halt_.stop_requested()) {
+    Finish(StoppedState(), "stopped on the way to " + location.spec.name);
+    return Next::kEnded;
+  }
+  reached_ = reached.ok();
+  weak_.clear();
+  std::string ended;
+  Next next = Next::kGoOn;
+  if (!reached_) {
+    Unreached& u = unreached_[location.id];
+    u.name = location.spec.name;
+    u.reason = "viewpoint not reached: " + reached.ToString();
+    u.attempts += 1;
+    u.viewpoints.push_back(step.viewpoint);
+    ended = "viewpoint not reached";
+  } else {
+    unreached_.erase(location.id);
+    Emit(LocationEvent(v1::SearchEvent::ARRIVED, location));
+    ended = SearchAt(location, next);
+    if (next == Next::kEnded) return next;
+  }
+  ++done_;
+  v1::SearchEvent location_done = LocationEvent(v1::SearchEvent::LOCATION_DONE, location);
+  location_done.set_message(ended);
+  Emit(std::move(location_done));
+  if (request_.stop_when_found && found_.size() == request_.plan.targets.size()) {
+    return Next::kDone;
+  }
+  if (!stuck_.empty()) {
+    // The search ends here; what the plan still held is named in its outcome.
+    for (const auto& s : plan_.plan.steps) {
+      const storage::LocationRecord& l = plan_.locations[s.location];
+      if (!unreached_.count(l.id))
+        unreached_[l.id] = {l.spec.name, "not tried: the robot was stuck", 0, {}};
+    }
+    return Next::kDone;
+  }
+  if (bayes_ && reached_ && belief_.count(location.id)) UpdateBelief(location);
+  last_viewpoint_ = step.viewpoint;
+  return Replan(step.viewpoint) ? Next::kGoOn : Next::kEnded;
+}
+
+// Navigates to the viewpoint; when that fails, tries the recoveries before giving up on it.
+Status SearchRun::Navigate(const storage::LocationRecord& location, const hw::Pose2D& goal,
+                           double distance_m) {
+  v1::SearchEvent nav = LocationEvent(v1::SearchEvent::NAVIGATING, location);
+  nav.set_message("to " + Coordinates(goal));
+  Emit(std::move(nav));
+  Status reached =
+      robot_.robot->NavigateTo(goal, DeadlineFor(distance_m / 0.05), halt_.get_token());
+  RefreshPose();
+  if (!reached.ok() && !halt_.stop_requested() && request_.recovery.enabled) {
+    reached = Recover(location, goal, distance_m, reached);
+  }
+  if (reached.ok()) {
+    failed_in_a_row_ = 0;
+    return reached;
+  }
+  if (halt_.stop_requested()) return reached;
+  v1::SearchEvent skipped = LocationEvent(v1::SearchEvent::VIEWPOINT_SKIPPED, location);
+  skipped.set_message(reached.ToString());
+  Emit(std::move(skipped));
+  spdlog::warn("search {}: viewpoint of {} skipped: {}", id_, location.spec.name,
+               reached.ToString());
+  if (++failed_in_a_row_ >= request_.recovery.stuck_after) {
+    stuck_ = "the robot is stuck: " + std::to_string(failed_in_a_row_) +
+             " navigations failed in a row, the last: " + reached.ToString();
+    spdlog::warn("search {}: {}", id_, stuck_);
+  }
+  return reached;
+}
+
+// The recoveries of a navigation stack (move_base, Nav2), cheapest first, each announced: wait
+// for localisation, turn in place, back up; after each the viewpoint is tried again.
+Status SearchRun::Recover(const storage::LocationRecord& location, const hw::Pose2D& goal,
+                          double distance_m, const Status& failure) {
+  struct Recovery {
+    const char* name;
+    std::function<Status()> act;
+  };
+  const Recovery recoveries[] = {
+      {"re-localising", [&] { return robot_.robot->GetPose(DeadlineFor(0)).status(); }},
+      {"turning in place", [&] { return robot_.robot->Rotate(2 * M_PI, DeadlineFor(10)); }},
+      {"backing up", [&] { return robot_.robot->DriveStraight(-0.3, DeadlineFor(2)); }},
+  };
+  Status last = failure;
+  for (const Recovery& r : recoveries) {
+    if (halt_.stop_requested()) return last;
+    v1::SearchEvent e = LocationEvent(v1::SearchEvent::RECOVERY, location);
+    e.set_message(std::string(r.name) + " after: " + last.ToString());
+    Emit(std::move(e));
+    spdlog::info("search {}: recovery for {}: {} ({})", id_, location.spec.name, r.name,
+                 last.ToString());
+    if (Status s = r.act(); !s.ok() && s.code() == StatusCode::kCancelled) return s;
+    RefreshPose();
+    if (halt_.stop_requested()) return last;
+    last = robot_.robot->NavigateTo(goal, DeadlineFor(distance_m / 0.05), halt_.get_token());
+    RefreshPose();
+    if (last.ok()) return last;
+  }
+  return last;
+}
+
+std::string SearchRun::SearchAt(const storage::LocationRecord& location, Next& next) {
+  planner::StrategyContext ctx{
+      location.spec.name,
+      location.spec.polygon,
+      request_.plan.targets,
+      *robot_.robot,
+      *robot_.detector,
+      *plan_.costmap,
+      rng_,
+      halt_.get_token(),
+      [this](double expected_s) { return DeadlineFor(expected_s); },
+      [&](const planner::StrategyEvent& se) { HearStrategy(location, se); },
+      [this] { return request_.stop_when_found && found_.size() == request_.plan.targets.size(); }};
+  const planner::StrategyReport report =
+      planner::SearchLocation(request_.strategy, ctx, request_.strategy_options);
+  RefreshPose();
+  if (report.status.code() == StatusCode::kCancelled || halt_.stop_requested()) {
+    Finish(StoppedState(), "stopped while searching " + location.spec.name);
+    next = Next::kEnded;
+    return "";
+  }
+  if (!report.status.ok()) {
+    spdlog::warn("search {}: searching {} failed: {}", id_, location.spec.name,
+                 report.status.ToString());
+    return "step failed: " + report.status.ToString();
+  }
+  return report.ended_because;
+}
+
+void SearchRun::HearStrategy(const storage::LocationRecord& location,
+                             const planner::StrategyEvent& se) {
+  pose_ = se.pose;
+  bool newly_found = false;
+  v1::SearchEvent e;
+  switch (se.kind) {
+    case planner::StrategyEvent::Kind::kLooked:
+      e = Event(se.detections.empty() ? v1::SearchEvent::LOOKED : v1::SearchEvent::DETECTION);
+      for (const auto& d : se.detections) {
+        auto* out = e.add_detections();
+        out->set_object(d.object);
+        out->set_confidence(d.confidence);
+        out->mutable_position()->set_x(d.position.x());
+        out->mutable_position()->set_y(d.position.y());
+        out->set_accepted(d.confidence >= request_.min_confidence);
+        if (!out->accepted()) weak_.insert(d.object);
+        if (out->accepted() && found_.insert(d.object).second) {
+          newly_found = true;
+          spdlog::info("search {}: found {} at {} (confidence {:.2f})", id_, d.object,
+                       location.spec.name, d.confidence);
+        }
+      }
+      e.clear_found();
+      for (const auto& f : found_) e.add_found(f);
+      break;
+    case planner::StrategyEvent::Kind::kPointSkipped:
+      e = Event(v1::SearchEvent::VIEWPOINT_SKIPPED);
+      break;
+    default:
+      e = Event(v1::SearchEvent::NOTE);
+      break;
+  }
+  e.set_location_id(location.id);
+  e.set_location_name(location.spec.name);
+  if (!se.message.empty()) e.set_message(se.message);
+  if (!newly_found) {
+    Emit(std::move(e));
+    return;
+  }
+  // The search's found list changes with the event that says so.
+  Stored(ctx_.log.AppendWithState(id_, std::move(e), storage::SearchState::kRunning,
+                                  std::vector<std::string>(found_.begin(), found_.end()), ""),
+         "a detection");
+}
+
+// Bayes' rule for each target not yet found: a miss lowers this location's probability, a weak
+// detection raises it and allows one more search of the location.
+void SearchRun::UpdateBelief(const storage::LocationRecord& location) {
+  std::vector<std::string> ids;
+  for (const auto& [lid, p] : belief_) ids.push_back(lid);
+  const size_t j =
+      static_cast<size_t>(std::find(ids.begin(), ids.end(), location.id) - ids.begin());
+  bool search_again = false;
+  for (size_t t = 0; t < request_.plan.targets.size(); ++t) {
+    const std::string& target = request_.plan.targets[t];
+    std::vector<double> column;
+    for (const auto& lid : ids) column.push_back(belief_[lid][t]);
+    if (found_.count(target)) {
+      std::fill(column.begin(), column.end(), 0.0);  // nothing left to find
+    } else {
+      planner::Belief b(std::move(column));
+      if (weak_.count(target)) {
+        b.Detection(j, request_.plan.detector);
+        search_again = true;
+      } else {
+        b.Miss(j, request_.plan.detector);
+      }
+      column = b.p();
+    }
+    for (size_t i = 0; i < ids.size(); ++i) belief_[ids[i]][t] = column[i];
+  }
+  if (search_again && revisited_.insert(location.id).second) {
+    request_.plan.exclude_location_ids.erase(location.id);
+    spdlog::info("search {}: weak detection at {}; it may be searched again", id_,
+                 location.spec.name);
+  }
+  request_.plan.belief = belief_;
+}
+
+// Replans the rest from where the robot is, with the same cost function.
+bool SearchRun::Replan(std::optional<Eigen::Vector2d> fallback_start) {
+  request_.plan.start = pose_.xy();
+  auto next = MakePlan(ctx_.db, ctx_.costmaps, request_.plan);
+  if (!next.ok() && fallback_start) {
+    // The robot may stand where the costmap says it cannot (e.g. mis-localised): plan from the
+    // last viewpoint instead.
+    request_.plan.start = *fallback_start;
+    next = MakePlan(ctx_.db, ctx_.costmaps, request_.plan);
+  }
+  if (!next.ok()) {
+    Finish(storage::SearchState::kFailed, "replanning failed: " + next.status().message());
+    return false;
+  }
+  plan_ = std::move(next).value();
+  total_ = done_ + static_cast<int>(plan_.plan.steps.size());
+  UpdateOmitted();
+  if (!plan_.plan.steps.empty()) OrderEvent(v1::SearchEvent::REPLANNED);
+  return true;
+}
+
+// Once the plan is done: the locations not reached get another attempt (after a back-off, from
+// another viewpoint when one exists) while they have attempts left. False when there is
+// nothing to retry; `ended` when the search ended meanwhile (stopped, or replanning failed).
+bool SearchRun::RetryUnreached(bool& ended) {
+  if (!stuck_.empty() ||
+      (request_.stop_when_found && found_.size() == request_.plan.targets.size())) {
+    return false;
+  }
+  std::vector<std::string> retry;
+  for (const auto& [lid, u] : unreached_) {
+    if (u.attempts < request_.recovery.location_attempts) retry.push_back(lid);
+  }
+  if (retry.empty()) return false;
+  v1::SearchEvent note = Event(v1::SearchEvent::RECOVERY);
+  note.set_message("retrying " + std::to_string(retry.size()) + " location(s) not reached, after " +
+                   std::to_string(request_.recovery.retry_backoff_s).substr(0, 4) + " s");
+  Emit(std::move(note));
+  const double wait_s = request_.recovery.retry_backoff_s * robot_.wall_per_robot_s;
+  std::condition_variable_any cv;
+  std::mutex m;
+  std::unique_lock lock(m);
+  cv.wait_for(lock, halt_.get_token(), std::chrono::duration<double>(wait_s), [] { return false; });
+  if (halt_.stop_requested()) {
+    Finish(StoppedState(), "stopped before retrying the locations not reached");
+    ended = true;
+    return true;
+  }
+  for (const auto& lid : retry) {
+    request_.plan.exclude_location_ids.erase(lid);
+    request_.plan.avoid_viewpoints[lid] = unreached_[lid].viewpoints;
+  }
+  done_ -= static_cast<int>(retry.size());  // they count as done once searched
+  ended = !Replan(last_viewpoint_);
+  // A location the plan leaves out now (unreachable from here) stays unreached.
+  for (const auto& lid : retry) {
+    const bool planned =
+        std::any_of(plan_.plan.steps.begin(), plan_.plan.steps.end(),
+                    [&](const auto& s) { return plan_.locations[s.location].id == lid; });
+    if (!planned) {
+      unreached_[lid].attempts = request_.recovery.location_attempts;
+      request_.plan.exclude_location_ids.insert(lid);
+      ++done_;
+    }
+  }
+  return true;
+}
+
+}  // namespace seekd::server

@@ -1,0 +1,111 @@
+#pragma once
+// One search on its own thread (SearchExecutor starts it): plan, then for each location drive
+// to its viewpoint (with bounded recoveries when that fails), search it with the strategy,
+// update the belief, replan from where the robot is; once the plan is done, retry the
+// locations it could not reach. Every event is stored before anyone hears of it; the first
+// that cannot be stored stops the robot.
+
+#include <atomic>
+#include <functional>
+#include <map>
+#include <optional>
+#include <set>
+#include <stop_token>
+#include <string>
+#include <vector>
+
+#include "seekd/server/executor.hpp"
+
+namespace seekd::server {
+
+// What a run borrows from its executor.
+struct RunContext {
+  storage::Database& db;
+  CostmapCache& costmaps;
+  RobotRegistry& robots;
+  EventLog& log;
+};
+
+class SearchRun {
+ public:
+  SearchRun(RunContext ctx, std::string id, StartRequest request, ActiveRobot robot,
+            std::stop_token stop, const std::atomic<bool>& interrupted);
+  SearchRun(const SearchRun&) = delete;
+  SearchRun& operator=(const SearchRun&) = delete;
+
+  // Runs the search to its end; its final state is stored, unless the server stops first.
+  void Execute();
+
+ private:
+  // A location the robot has not managed to search yet.
+  struct Unreached {
+    std::string name;
+    std::string reason;
+    int attempts = 0;
+    std::vector<Eigen::Vector2d> viewpoints;  // tried and failed
+  };
+  // After a location: go on with the plan; done (every target found, or the robot stuck: the
+  // outcome follows); ended (stopped, or replanning failed: the final state is stored).
+  enum class Next { kGoOn, kDone, kEnded };
+
+  hw::Deadline DeadlineFor(double expected_robot_s) const;
+  v1::SearchEvent Event(v1::SearchEvent::Kind kind) const;
+  v1::SearchEvent LocationEvent(v1::SearchEvent::Kind kind,
+                                const storage::LocationRecord& location) const;
+  void Stored(const Result<std::int64_t>& seq, std::string_view what);
+  void Emit(v1::SearchEvent event);
+  void SetState(storage::SearchState state, const std::string& message);
+  bool StoreFinal(storage::SearchState state, const std::string& message);
+  void Finish(storage::SearchState state, std::string message);
+  void FinishWithOutcome();
+  storage::SearchState StoppedState() const;
+  void RefreshPose();
+  void OrderEvent(v1::SearchEvent::Kind kind);
+
+  bool MakeFirstPlan();
+  Next VisitNext();
+  Status Navigate(const storage::LocationRecord& location, const hw::Pose2D& goal,
+                  double distance_m);
+  Status Recover(const storage::LocationRecord& location, const hw::Pose2D& goal, double distance_m,
+                 const Status& failure);
+  std::string SearchAt(const storage::LocationRecord& location, Next& next);
+  void HearStrategy(const storage::LocationRecord& location, const planner::StrategyEvent& se);
+  void UpdateBelief(const storage::LocationRecord& location);
+  bool Replan(std::optional<Eigen::Vector2d> fallback_start);
+  void UpdateOmitted();
+  bool RetryUnreached(bool& ended);
+  std::string UnsearchedSummary() const;
+
+  RunContext ctx_;
+  std::string id_;
+  StartRequest request_;
+  ActiveRobot robot_;
+  const std::atomic<bool>& interrupted_;
+  // A cancel or a shutdown (the thread's stop token), or an event that cannot be stored, stops
+  // the robot at once from the thread that asks; `halt_` is what the robot and strategies obey.
+  std::stop_source halt_;
+  std::stop_callback<std::function<void()>> forward_;
+  std::stop_callback<std::function<void()>> stop_robot_;
+  Status storage_failure_;
+
+  double t0_ = 0;
+  std::set<std::string> found_;
+  int done_ = 0, total_ = 0;
+  hw::Pose2D pose_;
+  PlanOutcome plan_;
+  std::mt19937_64 rng_;
+  // The expected-time planner's belief: P(target k at location), updated by Bayes' rule.
+  bool bayes_ = false;
+  std::map<std::string, std::vector<double>> belief_;
+  std::set<std::string> weak_;       // targets seen below min_confidence at this location
+  std::set<std::string> revisited_;  // location ids searched a second time
+  bool reached_ = false;             // the current location's viewpoint was reached
+  std::optional<Eigen::Vector2d> last_viewpoint_;  // of the last location visited
+  std::map<std::string, Unreached> unreached_;     // by location id
+  // Locations the planner leaves out although a target may be there: id -> (name, why).
+  std::map<std::string, std::pair<std::string, std::string>> omitted_;
+  int failed_in_a_row_ = 0;  // navigations that failed, recoveries included
+  std::string stuck_;        // set when the robot is taken to be stuck
+};
+
+}  // namespace seekd::server
