@@ -104,37 +104,42 @@ void SearchRun::Emit(v1::SearchEvent event) {
   Stored(ctx_.log.Append(id_, std::move(event)), "an event");
 }
 
-void SearchRun::SetState(storage::SearchState state, const std::string& message) {
-  v1::SearchEvent e = Event(v1::SearchEvent::STATE_CHANGED);
+v1::SearchEvent SearchRun::StateEvent(v1::SearchEvent::Kind kind, storage::SearchState state,
+                                      const std::string& message) const {
+  v1::SearchEvent e = Event(kind);
   e.set_state(StateToProto(state));
   e.set_message(message);
+  return e;
+}
+
+void SearchRun::SetState(storage::SearchState state, const std::string& message) {
   std::vector<std::string> found(found_.begin(), found_.end());
-  Stored(ctx_.log.AppendWithState(id_, std::move(e), state, found, message), "a state change");
+  Stored(ctx_.log.AppendWithState(id_, StateEvent(v1::SearchEvent::STATE_CHANGED, state, message),
+                                  state, found, message),
+         "a state change");
 }
 
 // The final state is retried until it is stored; at a shutdown the next start writes it
 // (INTERRUPTED, from the stored events).
 bool SearchRun::StoreFinal(storage::SearchState state, const std::string& message) {
   const std::vector<std::string> found(found_.begin(), found_.end());
+  v1::SearchEvent finished = StateEvent(v1::SearchEvent::FINISHED, state, message);
+  for (const auto& [lid, u] : unreached_) {
+    auto* out = finished.add_unsearched();
+    out->set_location_id(lid);
+    out->set_location_name(u.name);
+    out->set_reason(u.reason);
+    out->set_attempts(u.attempts);
+  }
+  for (const auto& [lid, o] : omitted_) {
+    auto* out = finished.add_unsearched();
+    out->set_location_id(lid);
+    out->set_location_name(o.first);
+    out->set_reason("left out of the plan: " + o.second);
+  }
+  const std::string unsearched = UnsearchedJson(finished);
   for (int attempt = 0;; ++attempt) {
-    v1::SearchEvent e = Event(v1::SearchEvent::FINISHED);
-    e.set_state(StateToProto(state));
-    e.set_message(message);
-    for (const auto& [lid, u] : unreached_) {
-      auto* out = e.add_unsearched();
-      out->set_location_id(lid);
-      out->set_location_name(u.name);
-      out->set_reason(u.reason);
-      out->set_attempts(u.attempts);
-    }
-    for (const auto& [lid, o] : omitted_) {
-      auto* out = e.add_unsearched();
-      out->set_location_id(lid);
-      out->set_location_name(o.first);
-      out->set_reason("left out of the plan: " + o.second);
-    }
-    const std::string unsearched = UnsearchedJson(e);
-    auto seq = ctx_.log.AppendWithState(id_, std::move(e), state, found, message, unsearched);
+    auto seq = ctx_.log.AppendWithState(id_, finished, state, found, message, unsearched);
     if (seq.ok()) break;
     if (attempt == 0) {
       spdlog::error("search {}: cannot store its final state {}; retrying: {}", id_,

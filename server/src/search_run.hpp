@@ -54,6 +54,8 @@ class SearchRun {
                                 const storage::LocationRecord& location) const;
   void Stored(const Result<std::int64_t>& seq, std::string_view what);
   void Emit(v1::SearchEvent event);
+  v1::SearchEvent StateEvent(v1::SearchEvent::Kind kind, storage::SearchState state,
+                             const std::string& message) const;
   void SetState(storage::SearchState state, const std::string& message);
   bool StoreFinal(storage::SearchState state, const std::string& message);
   void Finish(storage::SearchState state, std::string message);

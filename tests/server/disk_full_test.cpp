@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "arena_robot.hpp"
 #include "seekd/v1/robots.grpc.pb.h"
 #include "seekd/v1/search.grpc.pb.h"
 #include "server_fixture.hpp"
@@ -16,13 +17,7 @@ struct DiskFullTest : ServerTest {
   void ConfigureOptions(server::ServerOptions& options) override {
     options.db_max_bytes = cap_bytes;
     options.add_robots = [](server::RobotRegistry& registry) {
-      server::RobotConfig robot;
-      robot.id = "sim-1";
-      robot.adapter = "sim";
-      robot.sim.noise = false;
-      robot.start = hw::Pose2D{8.5, 6.5, 3.14159};
-      robot.objects = {{"glasses", {0.55, 3.65}}, {"keys", {7.2, 3.3}}};
-      return registry.AddConfigured(robot);
+      return registry.AddConfigured(ArenaSimRobot());
     };
   }
 

@@ -8,6 +8,7 @@
 
 #include <thread>
 
+#include "arena_robot.hpp"
 #include "seekd/maps/geojson.hpp"
 #include "seekd/storage/repositories.hpp"
 #include "test_support.hpp"
@@ -65,13 +66,8 @@ class ExecutorTest : public ::testing::Test {
     ASSERT_TRUE(opened.ok()) << opened.status().ToString();
     db = std::move(opened).value();
     robots = std::make_unique<RobotRegistry>(*db);
-    RobotConfig robot;
-    robot.id = "sim-1";
-    robot.adapter = "sim";
-    robot.sim.noise = false;
+    RobotConfig robot = seekd::testing::ArenaSimRobot();
     robot.sim.time_scale = time_scale;
-    robot.start = hw::Pose2D{8.5, 6.5, 3.14159};
-    robot.objects = {{"glasses", {0.55, 3.65}}, {"keys", {7.2, 3.3}}};
     ASSERT_TRUE(robots->AddConfigured(robot).ok());
     log = std::make_unique<EventLog>(*db);
     executor = std::make_unique<SearchExecutor>(*db, costmaps, *robots, *log);

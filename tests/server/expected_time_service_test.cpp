@@ -5,6 +5,7 @@
 
 #include <limits>
 
+#include "arena_robot.hpp"
 #include "seekd/v1/search.grpc.pb.h"
 #include "server_fixture.hpp"
 
@@ -20,14 +21,7 @@ struct ExpectedTimeServiceTest : ServerTest {
 
   void ConfigureOptions(server::ServerOptions& options) override {
     options.add_robots = [](server::RobotRegistry& registry) {
-      server::RobotConfig robot;
-      robot.id = "sim-1";
-      robot.adapter = "sim";
-      robot.sim.noise = false;
-      robot.start = hw::Pose2D{8.5, 6.5, 3.14159};
-      // Where arena-scenarios.json's first configuration puts them.
-      robot.objects = {{"glasses", {0.55, 3.65}}, {"keys", {7.2, 3.3}}};
-      return registry.AddConfigured(robot);
+      return registry.AddConfigured(ArenaSimRobot());
     };
   }
 
