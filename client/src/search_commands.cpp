@@ -75,6 +75,8 @@ int PrintSummary(v1::SearchService::Stub& stub, const std::string& id, const v1:
   std::cout << " (" << Join(found) << ") in " << Fixed(last ? last->elapsed_s() : 0, 1)
             << " s of robot time, " << (last ? last->locations_done() : 0)
             << " location(s) searched";
+  if (finished && last->recovery_s() > 0)
+    std::cout << " (" << Fixed(last->recovery_s(), 1) << " s of it in recoveries)";
   const std::string& message = got.ok() ? search.message() : last->message();
   if (!message.empty()) std::cout << "; " << message;
   std::cout << "\n";

@@ -218,6 +218,7 @@ Status RunHome(const Home& home, const Settings& settings, std::vector<RunRow>& 
           if (e.kind() == v1::SearchEvent::FINISHED) {
             row.duration_s = e.elapsed_s();
             row.not_searched = e.unsearched_size();
+            row.recovery_s = e.recovery_s();
           }
         }
         if (!visit_only) {
@@ -426,14 +427,16 @@ Result<LabResult> RunExperiment(const LabOptions& options) {
 std::string ToCsv(const std::vector<RunRow>& rows) {
   std::string out =
       "group,scenario,variant,repetition,seed,duration_s,objects_found,targets,locations_visited,"
-      "viewpoints_skipped,localisation_losses,distance_m,state,first_plan,not_searched\n";
+      "viewpoints_skipped,localisation_losses,distance_m,state,first_plan,not_searched,"
+      "recovery_s\n";
   for (const auto& r : rows) {
     out += r.group + "," + r.scenario + "," + r.variant + "," + std::to_string(r.repetition) + "," +
            std::to_string(r.seed) + "," + Fixed(r.duration_s, 3) + "," +
            std::to_string(r.objects_found) + "," + std::to_string(r.targets) + "," +
            std::to_string(r.locations_visited) + "," + std::to_string(r.viewpoints_skipped) + "," +
            std::to_string(r.localisation_losses) + "," + Fixed(r.distance_m, 3) + "," + r.state +
-           "," + r.first_plan + "," + std::to_string(r.not_searched) + "\n";
+           "," + r.first_plan + "," + std::to_string(r.not_searched) + "," +
+           Fixed(r.recovery_s, 3) + "\n";
   }
   return out;
 }
@@ -509,11 +512,14 @@ std::string RunTable(const LabResult& result, const std::vector<RunRow>& rows) {
   std::string out =
       "| variant | locations visited (median) | viewpoints skipped (total) | runs with a skip "
       "| localisation losses (total) | runs with a loss | distance driven (median m) | not "
-      "finished as expected | runs with a location not searched |\n"
-      "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+      "finished as expected | runs with a location not searched | runs with a recovery | "
+      "recovery time (total s) |\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const auto& v : result.variants) {
     std::vector<double> visited, distance;
     int skipped = 0, with_skip = 0, losses = 0, with_loss = 0, odd = 0, unsearched = 0;
+    int recovered = 0;
+    double recovery_s = 0;
     for (const auto& r : rows) {
       if (r.variant != v) continue;
       visited.push_back(r.locations_visited);
@@ -527,12 +533,15 @@ std::string RunTable(const LabResult& result, const std::vector<RunRow>& rows) {
                                 : r.objects_found == r.targets;
       odd += !expected;
       unsearched += r.not_searched > 0;
+      recovered += r.recovery_s > 0;
+      recovery_s += r.recovery_s;
     }
     out += "| " + v + " | " + Fixed(Summarise(visited).median, 1) + " | " +
            std::to_string(skipped) + " | " + std::to_string(with_skip) + " | " +
            std::to_string(losses) + " | " + std::to_string(with_loss) + " | " +
            Fixed(Summarise(distance).median, 1) + " | " + std::to_string(odd) + " | " +
-           std::to_string(unsearched) + " |\n";
+           std::to_string(unsearched) + " | " + std::to_string(recovered) + " | " +
+           Fixed(recovery_s, 1) + " |\n";
   }
   return out;
 }

@@ -53,7 +53,56 @@ Status LookFromHere(StrategyContext& ctx, const Eigen::Vector2d& centre,
   return Status::Ok();
 }
 
+// One of step-by-step's drives, unless the costmap or the obstruction sensor says the way is
+// blocked. Returns what blocked it ("" when the robot drove), or the failure that ends the
+// strategy.
+Result<std::string> DriveStep(StrategyContext& ctx, const StrategyOptions& options) {
+  auto pose = ctx.robot.GetPose(ctx.deadline(0));
+  if (!pose.ok()) return pose.status();
+  if (CostmapBlocksDrive(ctx.costmap, *pose, options.step_m)) {
+    return std::string("the costmap shows an obstacle ahead");
+  }
+  auto blocked = ctx.robot.ObstructionAhead(options.step_m, ctx.deadline(0));
+  if (!blocked.ok()) return blocked.status();
+  if (*blocked) return std::string("obstruction ahead");
+  const Status drive = Move(ctx, [&] {
+    return ctx.robot.DriveStraight(options.step_m, ctx.deadline(options.step_m / 0.1));
+  });
+  if (Fatal(drive)) return drive;
+  return std::string(drive.code() == StatusCode::kAborted ? "obstruction ahead" : "");
+}
+
+// The paper's "go back to the start position"; when that fails, the executor's recoveries
+// are tried, and a robot that still cannot get back ends the location searched only in part.
+bool ReturnToStart(StrategyContext& ctx, const hw::Pose2D& start, StrategyReport& report) {
+  Status back = ctx.robot.NavigateTo(start, ctx.deadline(60), ctx.stop);
+  if (!back.ok() && !Fatal(back) && !ctx.stop.stop_requested()) back = ctx.recover(start, back);
+  if (back.ok()) return true;
+  if (Fatal(back) || ctx.stop.stop_requested()) {
+    report.status = ctx.stop.stop_requested() ? Status(StatusCode::kCancelled, "search cancelled")
+                                              : back;
+    report.ended_because = "stopped: " + report.status.message();
+    return false;
+  }
+  report.partly = true;
+  report.ended_because = "could not return to the start: " + back.message();
+  return false;
+}
+
 }  // namespace
+
+bool CostmapBlocksDrive(const maps::Costmap& costmap, const hw::Pose2D& from, double distance_m) {
+  const auto first = costmap.CellAt(from.xy());
+  const bool start_free = first && costmap.IsFree(*first);
+  const Eigen::Vector2d direction(std::cos(from.yaw), std::sin(from.yaw));
+  const double step = costmap.info().resolution / 2;
+  for (double s = step; s < distance_m + step; s += step) {
+    const auto cell = costmap.CellAt(from.xy() + std::min(s, distance_m) * direction);
+    if (!cell) return true;
+    if (start_free ? !costmap.IsFree(*cell) : costmap.IsObstacle(*cell)) return true;
+  }
+  return false;
+}
 
 std::string_view ToString(Strategy s) {
   switch (s) {
@@ -117,36 +166,19 @@ StrategyReport SearchStepByStep(StrategyContext& ctx, const StrategyOptions& opt
       report.status = s;
       return report;
     }
-    auto blocked = ctx.robot.ObstructionAhead(options.step_m, ctx.deadline(0));
-    if (!blocked.ok()) {
-      report.status = blocked.status();
+    auto obstruction = DriveStep(ctx, options);
+    if (!obstruction.ok()) {
+      report.status = obstruction.status();
       return report;
     }
-    bool obstructed = *blocked;
-    if (!obstructed) {
-      const Status drive = Move(ctx, [&] {
-        return ctx.robot.DriveStraight(options.step_m, ctx.deadline(options.step_m / 0.1));
-      });
-      if (Fatal(drive)) {
-        report.status = drive;
-        return report;
-      }
-      obstructed = drive.code() == StatusCode::kAborted;
-    }
-    if (!obstructed) continue;
+    if (obstruction->empty()) continue;
     auto here = ctx.robot.GetPose(ctx.deadline(0));
-    ctx.emit(
-        {StrategyEvent::Kind::kObstructed, here.ok() ? *here : *start, {}, "obstruction ahead"});
+    ctx.emit({StrategyEvent::Kind::kObstructed, here.ok() ? *here : *start, {}, *obstruction});
     if (returns == 1) {
       report.ended_because = "sent to the start a second time";
       return report;
     }
-    const Status back = ctx.robot.NavigateTo(*start, ctx.deadline(60), ctx.stop);
-    if (!back.ok()) {
-      report.status = Fatal(back) ? back : Status::Ok();
-      report.ended_because = "could not return to the start: " + back.message();
-      return report;
-    }
+    if (!ReturnToStart(ctx, *start, report)) return report;
     ++returns;
     direction = +1;  // go round the other way
     stops = 0;       // the position counter is reset on return

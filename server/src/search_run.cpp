@@ -124,6 +124,7 @@ void SearchRun::SetState(storage::SearchState state, const std::string& message)
 bool SearchRun::StoreFinal(storage::SearchState state, const std::string& message) {
   const std::vector<std::string> found(found_.begin(), found_.end());
   v1::SearchEvent finished = StateEvent(v1::SearchEvent::FINISHED, state, message);
+  finished.set_recovery_s(recovery_s_);
   for (const auto& [lid, u] : unreached_) {
     auto* out = finished.add_unsearched();
     out->set_location_id(lid);
@@ -286,10 +287,9 @@ SearchRun::Next SearchRun::VisitNext() {
   const storage::LocationRecord location = plan_.locations[step.location];
   request_.plan.exclude_location_ids.insert(location.id);
   const Eigen::Vector2d centre = maps::Centroid(location.spec.polygon);
-  const hw::Pose2D goal{
-      step.viewpoint.x(), step.viewpoint.y(),
-      std::atan2(centre.y() - step.viewpoint.y(), centre.x() - step.viewpoint.x())};
-  const Status reached = Navigate(location, goal, step.distance_m);
+  hw::Pose2D goal{step.viewpoint.x(), step.viewpoint.y(),
+                  std::atan2(centre.y() - step.viewpoint.y(), centre.x() - step.viewpoint.x())};
+  const Status reached = Navigate(location, goal, step.distance_m, plan_.candidates[step.location]);
   if (halt_.stop_requested()) {
     Finish(StoppedState(), "stopped on the way to " + location.spec.name);
     return Next::kEnded;
@@ -298,18 +298,21 @@ SearchRun::Next SearchRun::VisitNext() {
   weak_.clear();
   std::string ended;
   Next next = Next::kGoOn;
-  if (!reached_) {
-    Unreached& u = unreached_[location.id];
-    u.name = location.spec.name;
-    u.reason = "viewpoint not reached: " + reached.ToString();
-    u.attempts += 1;
-    u.viewpoints.push_back(step.viewpoint);
-    ended = "viewpoint not reached";
-  } else {
+  bool partly = false;
+  if (reached_) {
     unreached_.erase(location.id);
     Emit(LocationEvent(v1::SearchEvent::ARRIVED, location));
-    ended = SearchAt(location, next);
+    ended = SearchAt(location, next, partly);
     if (next == Next::kEnded) return next;
+  }
+  if (!reached_ || partly) {
+    Unreached& u = unreached_[location.id];
+    u.name = location.spec.name;
+    u.reason = reached_ ? "searched in part: " + ended : "viewpoint not reached: " + reached.ToString();
+    u.attempts += 1;
+    u.viewpoints.push_back(step.viewpoint);
+    if ((goal.xy() - step.viewpoint).norm() > 1e-9) u.viewpoints.push_back(goal.xy());
+    if (!reached_) ended = "viewpoint not reached";
   }
   ++done_;
   v1::SearchEvent location_done = LocationEvent(v1::SearchEvent::LOCATION_DONE, location);
@@ -327,14 +330,14 @@ SearchRun::Next SearchRun::VisitNext() {
     }
     return Next::kDone;
   }
-  if (bayes_ && reached_ && belief_.count(location.id)) UpdateBelief(location);
-  last_viewpoint_ = step.viewpoint;
-  return Replan(step.viewpoint) ? Next::kGoOn : Next::kEnded;
+  if (bayes_ && reached_ && !partly && belief_.count(location.id)) UpdateBelief(location);
+  last_viewpoint_ = reached_ ? goal.xy() : step.viewpoint;
+  return Replan(*last_viewpoint_) ? Next::kGoOn : Next::kEnded;
 }
 
 // Navigates to the viewpoint; when that fails, tries the recoveries before giving up on it.
-Status SearchRun::Navigate(const storage::LocationRecord& location, const hw::Pose2D& goal,
-                           double distance_m) {
+Status SearchRun::Navigate(const storage::LocationRecord& location, hw::Pose2D& goal,
+                           double distance_m, const std::vector<Eigen::Vector2d>& alternatives) {
   v1::SearchEvent nav = LocationEvent(v1::SearchEvent::NAVIGATING, location);
   nav.set_message("to " + Coordinates(goal));
   Emit(std::move(nav));
@@ -342,7 +345,7 @@ Status SearchRun::Navigate(const storage::LocationRecord& location, const hw::Po
       robot_.robot->NavigateTo(goal, DeadlineFor(distance_m / 0.05), halt_.get_token());
   RefreshPose();
   if (!reached.ok() && !halt_.stop_requested() && request_.recovery.enabled) {
-    reached = Recover(location, goal, distance_m, reached);
+    reached = Recover(location, goal, alternatives, reached);
   }
   if (reached.ok()) {
     failed_in_a_row_ = 0;
@@ -363,37 +366,73 @@ Status SearchRun::Navigate(const storage::LocationRecord& location, const hw::Po
 }
 
 // The recoveries of a navigation stack (move_base, Nav2), cheapest first, each announced: wait
-// for localisation, turn in place, back up; after each the viewpoint is tried again.
-Status SearchRun::Recover(const storage::LocationRecord& location, const hw::Pose2D& goal,
-                          double distance_m, const Status& failure) {
+// for localisation, turn in place, back up, and then another of the location's viewpoints;
+// after each the goal is tried again. `goal` becomes the viewpoint that was reached.
+Status SearchRun::Recover(const storage::LocationRecord& location, hw::Pose2D& goal,
+                          const std::vector<Eigen::Vector2d>& alternatives,
+                          const Status& failure) {
   struct Recovery {
     const char* name;
     std::function<Status()> act;
   };
-  const Recovery recoveries[] = {
+  std::vector<Recovery> recoveries = {
       {"re-localising", [&] { return robot_.robot->GetPose(DeadlineFor(0)).status(); }},
       {"turning in place", [&] { return robot_.robot->Rotate(2 * M_PI, DeadlineFor(10)); }},
       {"backing up", [&] { return robot_.robot->DriveStraight(-0.3, DeadlineFor(2)); }},
   };
+  const std::optional<hw::Pose2D> other = OtherViewpoint(location, goal, alternatives);
+  if (other) {
+    recoveries.push_back({"trying another viewpoint", [&] {
+                            goal = *other;
+                            return Status::Ok();
+                          }});
+  }
   Status last = failure;
   for (const Recovery& r : recoveries) {
-    if (halt_.stop_requested()) return last;
+    if (halt_.stop_requested()) break;
     v1::SearchEvent e = LocationEvent(v1::SearchEvent::RECOVERY, location);
     e.set_message(std::string(r.name) + " after: " + last.ToString());
     Emit(std::move(e));
     spdlog::info("search {}: recovery for {}: {} ({})", id_, location.spec.name, r.name,
                  last.ToString());
-    if (Status s = r.act(); !s.ok() && s.code() == StatusCode::kCancelled) return s;
+    const double t = robot_.clock->NowS();
+    const Status acted = r.act();
+    recovery_s_ += robot_.clock->NowS() - t;
+    if (acted.code() == StatusCode::kCancelled) return acted;
     RefreshPose();
-    if (halt_.stop_requested()) return last;
-    last = robot_.robot->NavigateTo(goal, DeadlineFor(distance_m / 0.05), halt_.get_token());
+    if (halt_.stop_requested()) break;
+    const double t_nav = robot_.clock->NowS();
+    last = robot_.robot->NavigateTo(goal, NavigationDeadline(goal), halt_.get_token());
     RefreshPose();
-    if (last.ok()) return last;
+    if (last.ok()) break;
+    recovery_s_ += robot_.clock->NowS() - t_nav;  // a navigation that failed again is lost time
   }
   return last;
 }
 
-std::string SearchRun::SearchAt(const storage::LocationRecord& location, Next& next) {
+hw::Deadline SearchRun::NavigationDeadline(const hw::Pose2D& goal) const {
+  // Three times the straight line (paths in homes are rarely longer) at 0.05 m/s.
+  return DeadlineFor(3 * (goal.xy() - pose_.xy()).norm() / 0.05);
+}
+
+// The candidate viewpoint of the location nearest the robot that is not within 0.5 m of
+// `goal`, facing the location; nullopt when there is none.
+std::optional<hw::Pose2D> SearchRun::OtherViewpoint(
+    const storage::LocationRecord& location, const hw::Pose2D& goal,
+    const std::vector<Eigen::Vector2d>& alternatives) const {
+  const Eigen::Vector2d* best = nullptr;
+  for (const auto& c : alternatives) {
+    if ((c - goal.xy()).norm() < 0.5) continue;
+    if (!best || (c - pose_.xy()).norm() < (*best - pose_.xy()).norm()) best = &c;
+  }
+  if (!best) return std::nullopt;
+  const Eigen::Vector2d centre = maps::Centroid(location.spec.polygon);
+  return hw::Pose2D{best->x(), best->y(),
+                    std::atan2(centre.y() - best->y(), centre.x() - best->x())};
+}
+
+std::string SearchRun::SearchAt(const storage::LocationRecord& location, Next& next,
+                                bool& partly) {
   planner::StrategyContext ctx{
       location.spec.name,
       location.spec.polygon,
@@ -405,7 +444,12 @@ std::string SearchRun::SearchAt(const storage::LocationRecord& location, Next& n
       halt_.get_token(),
       [this](double expected_s) { return DeadlineFor(expected_s); },
       [&](const planner::StrategyEvent& se) { HearStrategy(location, se); },
-      [this] { return request_.stop_when_found && found_.size() == request_.plan.targets.size(); }};
+      [this] { return request_.stop_when_found && found_.size() == request_.plan.targets.size(); },
+      [&](const hw::Pose2D& goal, const Status& failure) {
+        if (!request_.recovery.enabled) return failure;
+        hw::Pose2D to = goal;  // the start point: no other viewpoint stands in for it
+        return Recover(location, to, {}, failure);
+      }};
   const planner::StrategyReport report =
       planner::SearchLocation(request_.strategy, ctx, request_.strategy_options);
   RefreshPose();
@@ -419,6 +463,7 @@ std::string SearchRun::SearchAt(const storage::LocationRecord& location, Next& n
                  report.status.ToString());
     return "step failed: " + report.status.ToString();
   }
+  partly = report.partly;
   return report.ended_because;
 }
 

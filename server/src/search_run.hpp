@@ -66,11 +66,15 @@ class SearchRun {
 
   bool MakeFirstPlan();
   Next VisitNext();
-  Status Navigate(const storage::LocationRecord& location, const hw::Pose2D& goal,
-                  double distance_m);
-  Status Recover(const storage::LocationRecord& location, const hw::Pose2D& goal, double distance_m,
-                 const Status& failure);
-  std::string SearchAt(const storage::LocationRecord& location, Next& next);
+  Status Navigate(const storage::LocationRecord& location, hw::Pose2D& goal, double distance_m,
+                  const std::vector<Eigen::Vector2d>& alternatives);
+  Status Recover(const storage::LocationRecord& location, hw::Pose2D& goal,
+                 const std::vector<Eigen::Vector2d>& alternatives, const Status& failure);
+  hw::Deadline NavigationDeadline(const hw::Pose2D& goal) const;
+  std::optional<hw::Pose2D> OtherViewpoint(const storage::LocationRecord& location,
+                                           const hw::Pose2D& goal,
+                                           const std::vector<Eigen::Vector2d>& alternatives) const;
+  std::string SearchAt(const storage::LocationRecord& location, Next& next, bool& partly);
   void HearStrategy(const storage::LocationRecord& location, const planner::StrategyEvent& se);
   void UpdateBelief(const storage::LocationRecord& location);
   bool Replan(std::optional<Eigen::Vector2d> fallback_start);
@@ -107,6 +111,8 @@ class SearchRun {
   // Locations the planner leaves out although a target may be there: id -> (name, why).
   std::map<std::string, std::pair<std::string, std::string>> omitted_;
   int failed_in_a_row_ = 0;  // navigations that failed, recoveries included
+  // Robot time lost to recoveries: their actions and the navigations after them that failed.
+  double recovery_s_ = 0;
   std::string stuck_;        // set when the robot is taken to be stuck
 };
 

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "test_support.hpp"
@@ -103,6 +105,58 @@ TEST(LabTest, LongNoisySearchesOnLargeHomesReachEveryTargetLocation) {
     losses += r.localisation_losses;
   }
   EXPECT_GT(losses, 0);  // the noise was on
+}
+
+// An experiment 1 file (both strategies) for an exported home, looking for an object that is
+// nowhere in it: every location where it may be has to be searched.
+std::filesystem::path FullSearchScenario(const std::filesystem::path& dir, const std::string& home) {
+  std::ifstream in(dir / (home + "-scenarios.json"));
+  nlohmann::json file = nlohmann::json::parse(in);
+  nlohmann::json scenario = {{"name", home},
+                             {"targets", {"glasses"}},
+                             {"truth", nlohmann::json::array()},
+                             {"start_pose", file["start_pose"]}};
+  for (const auto& t : file["configurations"][0]["truth"]) {
+    if (t["object"] != "glasses") scenario["truth"].push_back(t);
+  }
+  file.erase("configurations");
+  file.erase("cost_functions");
+  file.erase("start_pose");
+  file["strategies"] = {"step-by-step", "precomputed-points"};
+  file["scenarios"] = nlohmann::json::array({scenario});
+  const std::filesystem::path out = dir / (home + "-full.json");
+  std::ofstream(out) << file.dump(1);
+  return out;
+}
+
+// Issue 18: long searches with the simulator's noise on, each strategy searching the pieces of
+// large generated homes (about 35 each) one after the other: every one is searched, and the
+// search is EXHAUSTED, not INCOMPLETE.
+TEST(LabTest, LongNoisyFullSearchesOnLargeHomesSearchEveryLocation) {
+  seekd::testing::TempDir dir;
+  int runs = 0, losses = 0, recovered = 0;
+  for (int index = 0; index < 3; ++index) {
+    auto home = StudyHome("large", index, 1);
+    ASSERT_TRUE(home.ok()) << home.status().ToString();
+    ASSERT_TRUE(ExportHome(*home, dir.path().string()).ok());
+    LabOptions options;
+    options.scenarios = FullSearchScenario(dir.path(), home->name);
+    options.repetitions = 2;
+    auto result = RunExperiment(options);
+    ASSERT_TRUE(result.ok()) << result.status().ToString();
+    ASSERT_EQ(result->rows.size(), 2u * 2);
+    for (const auto& r : result->rows) {
+      EXPECT_EQ(r.state, "EXHAUSTED") << home->name << " " << r.variant << " " << r.repetition;
+      EXPECT_EQ(r.not_searched, 0) << home->name << " " << r.variant << " " << r.repetition;
+      EXPECT_GE(r.locations_visited, 20) << home->name;
+      ++runs;
+      losses += r.localisation_losses;
+      recovered += r.recovery_s > 0;
+    }
+  }
+  EXPECT_EQ(runs, 12);
+  EXPECT_GT(losses, 0);     // the noise was on...
+  EXPECT_GT(recovered, 0);  // ...and recoveries were needed, and timed
 }
 
 TEST(LabTest, HomeStudyRunsEachGeneratedHomeOncePerCostFunctionWhateverTheThreads) {

@@ -13,14 +13,16 @@ namespace {
 using seekd::testing::GridBuilder;
 
 struct Rig {
+  // `planned` is the map the costmap is made from, when it is not the world the robot is in.
   Rig(std::shared_ptr<const maps::OccupancyGrid> grid, maps::Polygon table, hw::Pose2D start,
-      std::vector<hw::SimObject> objects = {})
+      std::vector<hw::SimObject> objects = {},
+      std::shared_ptr<const maps::OccupancyGrid> planned = nullptr)
       : polygon(table),
         clock(std::make_shared<VirtualClock>()),
         robot(std::make_shared<hw::SimRobot>(hw::SimWorld{grid, {table}, std::move(objects)},
                                              hw::SimOptions{}, start, clock)),
         detector(robot),
-        costmap(*grid) {}
+        costmap(planned ? *planned : *grid) {}
 
   StrategyReport Run(Strategy strategy, const StrategyOptions& options = {},
                      hw::Detector* with_detector = nullptr, std::stop_token stop = {}) {
@@ -119,6 +121,46 @@ TEST(StepByStepTest, ObstructionSendsItBackToTurnLeftThenEnds) {
   }
   EXPECT_EQ(obstructions, 2);
   EXPECT_EQ(returns, 1);
+}
+
+TEST(CostmapBlocksDriveTest, ADriveIsBlockedWhereTheRobotDoesNotFit) {
+  // A 5 x 5 m room with a block from x = 2.0 to 2.5 m; the robot's radius is 0.25 m.
+  GridBuilder b(5, 5);
+  b.Block(2.0, 2.0, 2.5, 3.0);
+  const maps::Costmap costmap(*b.Build());
+  EXPECT_TRUE(CostmapBlocksDrive(costmap, {1.0, 2.5, 0}, 1.0));      // east, into the block
+  EXPECT_FALSE(CostmapBlocksDrive(costmap, {1.0, 2.5, 0}, 0.6));     // stops short of it
+  EXPECT_FALSE(CostmapBlocksDrive(costmap, {1.0, 2.5, M_PI}, 0.7));  // west, open floor
+  EXPECT_TRUE(CostmapBlocksDrive(costmap, {1.0, 2.5, M_PI}, 1.0));   // west, into the wall
+  // From a cell too close to the block (0.1 m away), moving away is allowed, into it is not.
+  EXPECT_FALSE(CostmapBlocksDrive(costmap, {1.9, 2.5, M_PI}, 0.5));
+  EXPECT_TRUE(CostmapBlocksDrive(costmap, {1.9, 2.5, 0}, 0.3));
+}
+
+TEST(StepByStepTest, TheCostmapStopsADriveTheSensorDoesNotSee) {
+  // The map the robot plans on marks a no-go strip right of the table (say a glass door) that
+  // the robot's sensor cannot see: the strategy must not drive into it.
+  GridBuilder world(6, 6);
+  const maps::Polygon table = world.Table(2.4, 2.6, 3.6, 3.4);
+  GridBuilder planned(6, 6);
+  planned.Table(2.4, 2.6, 3.6, 3.4);
+  planned.Block(3.8, 1.0, 4.0, 3.0);
+  Rig rig(world.Build(), table, {3.0, 1.8, M_PI / 2}, {}, planned.Build());
+  const StrategyReport report = rig.Run(Strategy::kStepByStep);
+  ASSERT_TRUE(report.status.ok()) << report.status.ToString();
+  ASSERT_FALSE(rig.events.empty());
+  const auto obstructed =
+      std::find_if(rig.events.begin(), rig.events.end(),
+                   [](const auto& e) { return e.kind == StrategyEvent::Kind::kObstructed; });
+  ASSERT_NE(obstructed, rig.events.end());
+  EXPECT_EQ(obstructed->message, "the costmap shows an obstacle ahead");
+  // Never inside the strip, nor within the robot's radius of it (it may go round its end).
+  for (const auto& e : rig.events) {
+    const double dx = std::max({3.8 - e.pose.x, 0.0, e.pose.x - 4.0});
+    const double dy = std::max({1.0 - e.pose.y, 0.0, e.pose.y - 3.0});
+    EXPECT_GE(std::hypot(dx, dy), 0.25 - 0.05) << e.pose.x << ", " << e.pose.y;
+  }
+  EXPECT_EQ(rig.Count("obstructed"), 0);  // the sensor never had to stop a drive
 }
 
 // A detector that asks for a stop while it looks, as a cancel arriving mid-detection would.

@@ -199,12 +199,89 @@ TEST_F(SearchServiceTest, AFailedNavigationIsRecoveredAndTheViewpointReached) {
   EXPECT_EQ(events.back().state(), v1::EXHAUSTED);  // the keys are nowhere
 }
 
-TEST_F(SearchServiceTest, ALocationNotReachedIsRetriedOnceTheRestIsDone) {
-  // The first location: the navigation and its three recoveries fail; the rest succeed.
+// The navigate calls' goals, "x y", in order.
+std::vector<std::string> NavigationGoals(const hw::MockRobot& robot) {
+  std::vector<std::string> goals;
+  for (const auto& c : robot.calls()) {
+    if (c.rfind("navigate ", 0) == 0) goals.push_back(c.substr(9));
+  }
+  return goals;
+}
+
+TEST_F(SearchServiceTest, AnotherViewpointIsTheLastRecovery) {
+  // The viewpoint cannot be reached even after re-localising, turning and backing up; another
+  // of the location's candidates can.
   robot->Script("navigate", Fails(4));
   const v1::Search started = Start(Request());
   const auto events = Watch(started.id());
-  EXPECT_EQ(Count(events, v1::SearchEvent::RECOVERY), 3 + 1);  // + the retry's announcement
+  std::vector<std::string> recoveries;
+  for (const auto& e : events) {
+    if (e.kind() == v1::SearchEvent::RECOVERY) recoveries.push_back(e.message());
+  }
+  ASSERT_EQ(recoveries.size(), 4u);
+  EXPECT_EQ(recoveries[0].rfind("re-localising", 0), 0u) << recoveries[0];
+  EXPECT_EQ(recoveries[3].rfind("trying another viewpoint", 0), 0u) << recoveries[3];
+  const auto goals = NavigationGoals(*robot);
+  ASSERT_GE(goals.size(), 5u);
+  EXPECT_EQ(goals[1], goals[0]);  // the recoveries retry the same viewpoint...
+  EXPECT_NE(goals[4], goals[0]);  // ...until another one is chosen
+  EXPECT_EQ(Count(events, v1::SearchEvent::VIEWPOINT_SKIPPED), 0);
+  EXPECT_EQ(Count(events, v1::SearchEvent::ARRIVED), 5);
+  EXPECT_EQ(events.back().state(), v1::EXHAUSTED);
+  EXPECT_EQ(events.back().unsearched_size(), 0);
+}
+
+TEST_F(SearchServiceTest, FailingToReturnToTheStartIsRecoveredThenRetried) {
+  // Step-by-step at the first location: the sensor sees an obstruction, and the way back to
+  // the location's start fails, with each recovery after it (no other viewpoint stands in for
+  // the start). That location was searched only in part: it is searched again at the end.
+  robot->Script("obstruction", {{kBlocked, 0}});
+  robot->Script("navigate", Then({{Status::Ok(), 0}}, Fails(4)));
+  const v1::Search started = Start(Request());
+  const auto events = Watch(started.id());
+  const std::string first = First(events, v1::SearchEvent::ARRIVED)->location_name();
+  int recoveries_there = 0, arrivals_there = 0;
+  const v1::SearchEvent* first_done = nullptr;
+  for (const auto& e : events) {
+    if (e.location_name() != first) continue;
+    recoveries_there += e.kind() == v1::SearchEvent::RECOVERY;
+    arrivals_there += e.kind() == v1::SearchEvent::ARRIVED;
+    if (e.kind() == v1::SearchEvent::LOCATION_DONE && !first_done) first_done = &e;
+  }
+  EXPECT_EQ(recoveries_there, 3);  // re-localising, turning in place, backing up
+  ASSERT_NE(first_done, nullptr);
+  EXPECT_NE(first_done->message().find("could not return to the start"), std::string::npos)
+      << first_done->message();
+  EXPECT_EQ(arrivals_there, 2);  // searched again once the rest was done
+  EXPECT_EQ(events.back().state(), v1::EXHAUSTED);
+  EXPECT_EQ(events.back().unsearched_size(), 0);
+}
+
+TEST_F(SearchServiceTest, ALocationSearchedOnlyInPartIsNamedAsSuch) {
+  // As above, with no second attempt: the search says which location was searched only in part.
+  robot->Script("obstruction", {{kBlocked, 0}});
+  robot->Script("navigate", Then({{Status::Ok(), 0}}, Fails(4)));
+  v1::StartSearchRequest request = Request();
+  request.mutable_recovery()->set_location_attempts(1);
+  const v1::Search started = Start(request);
+  const auto events = Watch(started.id());
+  EXPECT_EQ(Count(events, v1::SearchEvent::ARRIVED), 5);
+  const v1::Search done = Get(started.id());
+  EXPECT_EQ(done.state(), v1::INCOMPLETE);
+  ASSERT_EQ(done.unsearched_size(), 1);
+  EXPECT_EQ(done.unsearched(0).location_name(),
+            First(events, v1::SearchEvent::ARRIVED)->location_name());
+  EXPECT_EQ(done.unsearched(0).reason().rfind("searched in part: could not return to the start", 0),
+            0u)
+      << done.unsearched(0).reason();
+}
+
+TEST_F(SearchServiceTest, ALocationNotReachedIsRetriedOnceTheRestIsDone) {
+  // The first location: the navigation and its four recoveries fail; the rest succeed.
+  robot->Script("navigate", Fails(5));
+  const v1::Search started = Start(Request());
+  const auto events = Watch(started.id());
+  EXPECT_EQ(Count(events, v1::SearchEvent::RECOVERY), 4 + 1);  // + the retry's announcement
   ASSERT_EQ(Count(events, v1::SearchEvent::VIEWPOINT_SKIPPED), 1);
   const std::string first = First(events, v1::SearchEvent::VIEWPOINT_SKIPPED)->location_name();
   int arrivals_there = 0;
@@ -219,11 +296,14 @@ TEST_F(SearchServiceTest, ALocationNotReachedIsRetriedOnceTheRestIsDone) {
 
 TEST_F(SearchServiceTest, ALocationNeverReachedMakesTheSearchIncompleteNotExhausted) {
   // The first location fails with its recoveries, the next three succeed, the fourth location
-  // (the last of the plan) too, then the retry of the first fails again.
+  // (the last of the plan) too, then the retry of the first fails again. Visit-only: no
+  // navigation at a location (step-by-step may go back to its start) changes the count.
   robot->Script(
       "navigate",
-      Then(Then(Fails(4), std::vector<hw::ScriptedOutcome>(4, {Status::Ok(), 0})), Fails(4)));
-  const v1::Search started = Start(Request());
+      Then(Then(Fails(5), std::vector<hw::ScriptedOutcome>(4, {Status::Ok(), 0})), Fails(5)));
+  v1::StartSearchRequest request = Request();
+  request.set_strategy(v1::VISIT_ONLY);
+  const v1::Search started = Start(request);
   const auto events = Watch(started.id());
   EXPECT_EQ(Count(events, v1::SearchEvent::VIEWPOINT_SKIPPED), 2);
   EXPECT_EQ(events.back().state(), v1::INCOMPLETE);

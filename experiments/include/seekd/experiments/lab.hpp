@@ -55,6 +55,7 @@ struct RunRow {
   std::string state;  // the search's final state (experiment 2: CANCELLED once all were reached)
   std::string first_plan;  // the first plan's order, location names joined by '|'
   int not_searched = 0;    // locations the search names as not searched (its FINISHED event)
+  double recovery_s = 0;   // robot time spent in recoveries (its FINISHED event)
 };
 
 struct LabResult {

@@ -58,7 +58,8 @@ struct StrategyContext {
   std::vector<std::string> targets;  // objects looked for
   hw::RobotAdapter& robot;
   hw::Detector& detector;
-  const maps::Costmap& costmap;  // for the pre-computed points
+  // For the pre-computed points, and checked before each of step-by-step's drives.
+  const maps::Costmap& costmap;
   std::mt19937_64& rng;
   std::stop_token stop;
   // Wall-clock deadline for a robot call expected to take `expected_s` of robot time.
@@ -66,6 +67,10 @@ struct StrategyContext {
   std::function<void(const StrategyEvent&)> emit;
   // True when the search may end the location early (stop_when_found and all found).
   std::function<bool()> done = [] { return false; };
+  // The executor's recoveries for a navigation inside the location that failed (going back to
+  // the start): returns how the navigation to `goal` ended after them.
+  std::function<Status(const hw::Pose2D& goal, const Status& failure)> recover =
+      [](const hw::Pose2D&, const Status& failure) { return failure; };
 };
 
 struct StrategyReport {
@@ -73,6 +78,9 @@ struct StrategyReport {
   int points_skipped = 0;
   std::string ended_because;  // why the strategy finished, for the event log
   Status status;              // CANCELLED, or the adapter failure that ended it
+  // The strategy could not go on (step-by-step could not get back to its start): part of the
+  // location was not looked at; `ended_because` says why.
+  bool partly = false;
 };
 
 // How long searching a location is expected to take, s, for the expected-time planner:
@@ -83,6 +91,12 @@ struct StrategyReport {
 double EstimateSearchSeconds(Strategy strategy, const StrategyOptions& options,
                              const maps::Polygon& polygon, double speed_mps,
                              double angular_rps = 0.8);
+
+// True when the costmap shows a straight drive of `distance_m` from `from` (along its heading)
+// blocked: it would put the robot's centre in a cell where the robot does not fit. A robot that
+// already stands in such a cell (mis-localised, or close to the furniture) is held back only by
+// obstacle cells themselves. A turn in place of a round robot sweeps no new cell.
+bool CostmapBlocksDrive(const maps::Costmap& costmap, const hw::Pose2D& from, double distance_m);
 
 StrategyReport SearchStepByStep(StrategyContext& ctx, const StrategyOptions& options);
 StrategyReport SearchPrecomputedPoints(StrategyContext& ctx, const StrategyOptions& options);
