@@ -251,6 +251,7 @@ void BM_PlanSearchArenaGrpc(benchmark::State& state) {
   server::ServerOptions options;
   options.listen = "127.0.0.1:0";
   options.db_path = db_path;
+  options.anonymous = server::Role::kOperator;
   auto srv = server::Server::Start(options).value();
   auto stub = v1::SearchService::NewStub(grpc::CreateChannel(
       "127.0.0.1:" + std::to_string(srv->port()), grpc::InsecureChannelCredentials()));

@@ -2,6 +2,9 @@
 listen: 127.0.0.1:50051
 db: var/seekd.db
 log_level: info
+# The local demo: callers without a token are admin. seekd allows that on a loopback address
+# only; see docs/security.md before listening on any other.
+anonymous: admin
 robots:
   - id: sim-1
     adapter: sim

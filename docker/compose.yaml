@@ -1,6 +1,7 @@
 # seekd with its database on a named volume and its configuration from docker/seekd.yaml.
 #   podman-compose -f docker/compose.yaml up -d      (or: docker compose -f docker/compose.yaml up -d)
-# The gRPC port is published on the host's loopback only: seekd has no authentication yet.
+# The gRPC port is published on the host's loopback only: docker/seekd.yaml serves it without
+# TLS or tokens (see docs/security.md to change that).
 # SEEKD_PORT picks another host port; SEEKD_IMAGE another image tag.
 # The robot driver and the caregiver web app join this file when they exist.
 services:

@@ -1,6 +1,11 @@
-# seekd in a container: gRPC on every interface of the container (publish the port with care:
-# seekd has no authentication yet), the database on the volume mounted at /var/lib/seekd, one
-# simulated robot in the reference home 'arena' (import it with seekctl, see docs/deployment.md).
+# seekd in a container: gRPC on every interface of the container, the database on the volume
+# mounted at /var/lib/seekd, one simulated robot in the reference home 'arena' (import it with
+# seekctl, see docs/deployment.md).
+# The container's address is not loopback, so without TLS seekd refuses to start unless told
+# otherwise: this demo image serves plain text with no access control, and compose.yaml
+# publishes the port on the host's loopback only. For anything else give tls_cert and tls_key
+# (mounted files), drop the next line, and create tokens (docs/security.md).
+insecure_allow_anonymous: true
 listen: 0.0.0.0:50051
 db: /var/lib/seekd/seekd.db
 log_level: info

@@ -30,6 +30,15 @@ int Fail(const grpc::Status& status, const std::string& server) {
   const int code = static_cast<int>(status.error_code());
   std::cerr << "seekctl: " << (code >= 0 && code < 17 ? kNames[code] : "UNKNOWN") << ": "
             << status.error_message() << "\n";
+  if (status.error_code() == grpc::StatusCode::UNAUTHENTICATED) {
+    std::cerr << "seekctl: give a valid token with --token or SEEKD_TOKEN (an admin makes one "
+                 "with 'seekctl token create NAME --role ROLE')\n";
+    return 5;
+  }
+  if (status.error_code() == grpc::StatusCode::PERMISSION_DENIED) {
+    std::cerr << "seekctl: this token's role may not do that; ask an admin for one that may\n";
+    return 6;
+  }
   return 1;
 }
 

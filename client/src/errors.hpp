@@ -8,7 +8,8 @@
 namespace seekd::client {
 
 // Prints the server's status and message on stderr; returns the exit code: 3 when seekd cannot
-// be reached, 1 for any refusal.
+// be reached, 5 for UNAUTHENTICATED (no valid token), 6 for PERMISSION_DENIED (the token's role
+// is too low), 1 for any other refusal.
 int Fail(const grpc::Status& status, const std::string& server);
 
 }  // namespace seekd::client

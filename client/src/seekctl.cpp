@@ -102,7 +102,15 @@ std::shared_ptr<grpc::Channel> Seekctl::Channel() {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(80 << 20);
   args.SetMaxSendMessageSize(80 << 20);
-  return grpc::CreateCustomChannel(server_, grpc::InsecureChannelCredentials(), args);
+  if (!access_.tls_server_name.empty())
+    args.SetSslTargetNameOverride(access_.tls_server_name);
+  std::string error;
+  auto credentials = ChannelCredentials(access_, server_, error);
+  if (!credentials) {
+    std::cerr << "seekctl: " << error << "\n";
+    std::exit(2);
+  }
+  return grpc::CreateCustomChannel(server_, credentials, args);
 }
 
 grpc::Status Seekctl::ListAllLocations(const std::string& map, std::vector<v1::Location>* out) {
@@ -133,6 +141,7 @@ int Seekctl::Run() {
 void Seekctl::Register(CLI::App& app) {
   app.add_option("--server", server_, "seekd address, host:port")->capture_default_str();
   app.add_option("--timeout", timeout_s_, "Deadline per call, seconds")->capture_default_str();
+  AddAccessFlags(app, access_);
   app.require_subcommand(1);
 
   auto context = [this]() {
@@ -504,6 +513,8 @@ void Seekctl::Register(CLI::App& app) {
   RegisterSearchCommands(
       app, [this] { return Channel(); }, server_, timeout_s_, command_);
   RegisterHealthCommand(
+      app, [this] { return Channel(); }, server_, timeout_s_, command_);
+  RegisterTokenCommands(
       app, [this] { return Channel(); }, server_, timeout_s_, command_);
 
   // ---- prior ----

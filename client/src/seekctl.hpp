@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "access.hpp"
 #include "seekd/v1/locations.pb.h"
 
 namespace seekd::client {
@@ -27,6 +28,7 @@ class Seekctl {
   grpc::Status ListAllLocations(const std::string& map, std::vector<v1::Location>* out);
 
   std::string server_ = "localhost:50051";
+  AccessOptions access_;
   double timeout_s_ = 30;
   std::function<int()> command_;
 

@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "seekd/server/auth.hpp"
+
 #include <fstream>
 #include <sstream>
 
@@ -35,6 +37,13 @@ Result<FileConfig> ParseConfigNode(const YAML::Node& root, const std::string& or
       config.db_max_mb = *cap;
       continue;
     }
+    if (key == "insecure_allow_anonymous") {
+      bool value = false;
+      if (!entry.second.IsScalar() || !YAML::convert<bool>::decode(entry.second, value))
+        return Status::InvalidArgument(origin + ": 'insecure_allow_anonymous' must be true or false");
+      config.insecure_allow_anonymous = value;
+      continue;
+    }
     std::optional<std::string>* field = nullptr;
     if (key == "listen")
       field = &config.listen;
@@ -42,14 +51,27 @@ Result<FileConfig> ParseConfigNode(const YAML::Node& root, const std::string& or
       field = &config.db;
     else if (key == "log_level")
       field = &config.log_level;
+    else if (key == "tls_cert")
+      field = &config.tls_cert;
+    else if (key == "tls_key")
+      field = &config.tls_key;
+    else if (key == "tls_client_ca")
+      field = &config.tls_client_ca;
+    else if (key == "anonymous")
+      field = &config.anonymous;
     else {
-      return Status::InvalidArgument(origin + ": unknown key " + Quoted(key) +
-                                     " (known: listen, db, db_max_mb, log_level, robots)");
+      return Status::InvalidArgument(
+          origin + ": unknown key " + Quoted(key) +
+          " (known: listen, db, db_max_mb, log_level, robots, tls_cert, tls_key, tls_client_ca, "
+          "anonymous, insecure_allow_anonymous)");
     }
     if (!entry.second.IsScalar()) {
       return Status::InvalidArgument(origin + ": '" + key + "' must be a string");
     }
     *field = entry.second.as<std::string>();
+  }
+  if (config.anonymous && *config.anonymous != "none" && !ParseRole(*config.anonymous)) {
+    return Status::InvalidArgument(origin + ": 'anonymous' must be none, viewer, operator or admin");
   }
   return config;
 }

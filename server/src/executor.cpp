@@ -152,7 +152,8 @@ Result<storage::SearchRecord> SearchExecutor::Start(const StartRequest& request)
                             targets,
                             std::string(planner::ToString(request.strategy)),
                             std::string(planner::ToString(request.plan.cost)),
-                            params.dump()};
+                            params.dump(),
+                            request.started_by};
   auto search = storage::SearchRepository(db_).Create(record);
   if (!search.ok()) return search.status();
   auto robot = robots_.Acquire(request.robot, map->id, search->id);

@@ -1,4 +1,4 @@
-// seekd: the object-search server.
+// seekd: the object-search server; `seekd token create` makes an access token offline.
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -7,50 +7,102 @@
 #include <iostream>
 #include <thread>
 
+#include "seekd/server/auth.hpp"
 #include "seekd/server/config.hpp"
 #include "seekd/server/server.hpp"
+#include "seekd/storage/repositories.hpp"
 
-int main(int argc, char** argv) {
-  CLI::App app{"seekd: object-search service for home-assistance robots"};
-  std::string listen;
-  std::string db;
-  std::string config_path;
-  std::string log_level;
-  app.add_option("--listen", listen,
+namespace {
+
+struct Flags {
+  std::string listen, db, config_path, log_level;
+  std::string tls_cert, tls_key, tls_client_ca, anonymous;
+  bool insecure_allow_anonymous = false;
+};
+
+void AddServerFlags(CLI::App& app, Flags& f) {
+  app.add_option("--listen", f.listen,
                  "Address to serve gRPC on, host:port (default 127.0.0.1:50051; "
                  "port 0 picks a free port)");
-  app.add_option("--db", db, "SQLite database file (default var/seekd.db)");
-  app.add_option("--config", config_path,
-                 "YAML configuration file (keys: listen, db, log_level, robots)");
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error (default info)");
-  CLI11_PARSE(app, argc, argv);
+  app.add_option("--db", f.db, "SQLite database file (default var/seekd.db)");
+  app.add_option("--config", f.config_path,
+                 "YAML configuration file (keys: listen, db, db_max_mb, log_level, robots, "
+                 "tls_cert, tls_key, tls_client_ca, anonymous, insecure_allow_anonymous)");
+  app.add_option("--log-level", f.log_level, "trace, debug, info, warn, error (default info)");
+  app.add_option("--tls-cert", f.tls_cert, "Server certificate chain (PEM)");
+  app.add_option("--tls-key", f.tls_key, "Server private key (PEM)");
+  app.add_option("--tls-client-ca", f.tls_client_ca,
+                 "CA whose certificates clients must present (mutual TLS)");
+  app.add_option("--anonymous", f.anonymous,
+                 "Role of callers without a token: none (default), viewer, operator, admin; "
+                 "loopback addresses only");
+  app.add_flag("--insecure-allow-anonymous", f.insecure_allow_anonymous,
+               "Allow a non-loopback address without TLS (no access control at all) or with "
+               "anonymous callers");
+}
 
-  seekd::server::ServerOptions options;
-  std::string level = "info";
-  if (!config_path.empty()) {
-    auto config = seekd::server::LoadConfig(config_path);
-    if (!config.ok()) {
-      std::cerr << "seekd: " << config.status().message() << "\n";
+// The configuration file first, the flags over it. Exit code 2 and a message when invalid.
+int BuildOptions(const Flags& f, seekd::server::ServerOptions& options, std::string& level) {
+  seekd::server::FileConfig config;
+  if (!f.config_path.empty()) {
+    auto loaded = seekd::server::LoadConfig(f.config_path);
+    if (!loaded.ok()) {
+      std::cerr << "seekd: " << loaded.status().message() << "\n";
       return 2;
     }
-    if (config->listen) options.listen = *config->listen;
-    if (config->db) options.db_path = *config->db;
-    if (config->db_max_mb)
-      options.db_max_bytes = static_cast<std::int64_t>(*config->db_max_mb * (1 << 20));
-    if (config->log_level) level = *config->log_level;
-    options.robots = config->robots;
+    config = std::move(loaded).value();
   }
-  if (!listen.empty()) options.listen = listen;
-  if (!db.empty()) options.db_path = db;
-  if (!log_level.empty()) level = log_level;
-  const auto parsed_level = spdlog::level::from_str(level);
-  if (parsed_level == spdlog::level::off && level != "off") {
-    std::cerr << "seekd: unknown log level '" << level << "'\n";
+  auto pick = [](const std::string& flag, const std::optional<std::string>& file) {
+    return !flag.empty() ? flag : file.value_or("");
+  };
+  options.listen = pick(f.listen, config.listen.value_or(options.listen));
+  options.db_path = pick(f.db, config.db.value_or(options.db_path.string()));
+  if (config.db_max_mb)
+    options.db_max_bytes = static_cast<std::int64_t>(*config.db_max_mb * (1 << 20));
+  level = pick(f.log_level, config.log_level.value_or("info"));
+  options.robots = config.robots;
+  options.tls_cert = pick(f.tls_cert, config.tls_cert);
+  options.tls_key = pick(f.tls_key, config.tls_key);
+  options.tls_client_ca = pick(f.tls_client_ca, config.tls_client_ca);
+  const std::string anonymous = pick(f.anonymous, config.anonymous);
+  if (!anonymous.empty() && anonymous != "none") {
+    options.anonymous = seekd::server::ParseRole(anonymous);
+    if (!options.anonymous) {
+      std::cerr << "seekd: --anonymous must be none, viewer, operator or admin\n";
+      return 2;
+    }
+  }
+  options.insecure_allow_anonymous =
+      f.insecure_allow_anonymous || config.insecure_allow_anonymous.value_or(false);
+  return 0;
+}
+
+// `seekd token create`: the first admin token, made without a running server.
+int CreateTokenOffline(const std::string& db_path, const std::string& name,
+                       const std::string& role_name) {
+  const auto role = seekd::server::ParseRole(role_name);
+  if (!role) {
+    std::cerr << "seekd: --role must be viewer, operator or admin\n";
     return 2;
   }
-  spdlog::set_level(parsed_level);
-  spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
+  spdlog::set_level(spdlog::level::warn);  // stdout carries the token alone
+  auto db = seekd::storage::Database::Open(db_path, seekd::storage::SeekdMigrations());
+  if (!db.ok()) {
+    std::cerr << "seekd: " << db.status().message() << "\n";
+    return 1;
+  }
+  auto made = seekd::server::CreateToken(**db, name, *role);
+  if (!made.ok()) {
+    std::cerr << "seekd: " << made.status().message() << "\n";
+    return 1;
+  }
+  std::cerr << "token " << made->record.id << " '" << name << "' (" << role_name
+            << "); it is shown only now, keep it safe. A running seekd sees it after a restart.\n";
+  std::cout << made->bearer << "\n";
+  return 0;
+}
 
+int Serve(const seekd::server::ServerOptions& options) {
   // Signals are taken by one thread with sigwait; every other thread has them blocked.
   sigset_t signals;
   sigemptyset(&signals);
@@ -72,4 +124,33 @@ int main(int argc, char** argv) {
   (*server)->Wait();
   waiter.join();
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"seekd: object-search service for home-assistance robots"};
+  Flags flags;
+  AddServerFlags(app, flags);
+  auto* token = app.add_subcommand("token", "Manage access tokens offline");
+  auto* create = token->add_subcommand("create", "Make a token and print it (once)");
+  std::string token_db = "var/seekd.db", token_name, token_role;
+  create->add_option("--db", token_db, "SQLite database file")->capture_default_str();
+  create->add_option("--name", token_name, "Who or what the token is for")->required();
+  create->add_option("--role", token_role, "viewer, operator or admin")->required();
+  token->require_subcommand(1);
+  CLI11_PARSE(app, argc, argv);
+  if (create->parsed()) return CreateTokenOffline(token_db, token_name, token_role);
+
+  seekd::server::ServerOptions options;
+  std::string level;
+  if (int rc = BuildOptions(flags, options, level); rc != 0) return rc;
+  const auto parsed_level = spdlog::level::from_str(level);
+  if (parsed_level == spdlog::level::off && level != "off") {
+    std::cerr << "seekd: unknown log level '" << level << "'\n";
+    return 2;
+  }
+  spdlog::set_level(parsed_level);
+  spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
+  return Serve(options);
 }

@@ -30,11 +30,12 @@ grpc::Status SearchServiceImpl::PlanSearch(grpc::ServerContext*,
 
 namespace seekd::server {
 
-grpc::Status SearchServiceImpl::StartSearch(grpc::ServerContext*,
+grpc::Status SearchServiceImpl::StartSearch(grpc::ServerContext* context,
                                             const v1::StartSearchRequest* request,
                                             v1::Search* response) {
   auto start = FromProto(*request);
   if (!start.ok()) return ToGrpc(start.status());
+  start->started_by = CallerOf(*context).name;
   auto search = executor_.Start(*start);
   if (!search.ok()) return ToGrpc(search.status());
   ToProto(*search, response);
@@ -66,11 +67,18 @@ grpc::Status SearchServiceImpl::ListSearches(grpc::ServerContext*,
   return grpc::Status::OK;
 }
 
-grpc::Status SearchServiceImpl::CancelSearch(grpc::ServerContext*,
+grpc::Status SearchServiceImpl::CancelSearch(grpc::ServerContext* context,
                                              const v1::CancelSearchRequest* request,
                                              v1::Search* response) {
   auto search = executor_.Cancel(request->id());
   if (!search.ok()) return ToGrpc(search.status());
+  const std::string caller = CallerOf(*context).name;
+  if (!storage::IsFinal(search->state)) {
+    if (Status s = storage::SearchRepository(db_).SetCancelledBy(search->id, caller); !s.ok())
+      return ToGrpc(s);
+    spdlog::info("search {}: cancel asked by {}", search->id, caller);
+    if (search->cancelled_by.empty()) search->cancelled_by = caller;
+  }
   ToProto(*search, response);
   return grpc::Status::OK;
 }
@@ -85,7 +93,13 @@ grpc::Status SearchServiceImpl::WatchSearch(grpc::ServerContext* context,
   auto search = searches.Get(request->id());
   if (!search.ok()) return ToGrpc(search.status());
   std::int64_t last = request->after_sequence();
+  const Caller caller = CallerOf(*context);
   while (!context->IsCancelled()) {
+    if (tokens_ && tokens_->IsRevoked(caller.token_id)) {
+      spdlog::info("search {}: watcher {} ended: its token was revoked", search->id, caller.name);
+      return grpc::Status(grpc::StatusCode::UNAUTHENTICATED,
+                          "token " + Quoted(caller.name) + " has been revoked");
+    }
     // Stored events first; new ones are stored before they are announced, so reading the store
     // after each wake-up gives every event once, in order.
     auto events = log_.After(search->id, last, 256);

@@ -5,7 +5,9 @@
 #include <grpcpp/health_check_service_interface.h>
 #include <spdlog/spdlog.h>
 
+#include <fstream>
 #include <mutex>
+#include <sstream>
 
 #include "grpc/health/v1/health.pb.h"
 #include "seekd/server/instance_lock.hpp"
@@ -28,10 +30,97 @@ struct Server::Impl {
   std::unique_ptr<SearchExecutor> executor;
   std::unique_ptr<SearchServiceImpl> searches;
   std::unique_ptr<RobotServiceImpl> robot_service;
+  std::unique_ptr<TokenRegistry> tokens;
+  std::unique_ptr<TokenServiceImpl> token_service;
   std::unique_ptr<grpc::Server> grpc_server;
   int port = 0;
   std::once_flag shutdown_once;
 };
+
+namespace {
+
+Result<std::string> ReadPem(const std::filesystem::path& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::InvalidArgument(std::string(what) + " '" + path.string() +
+                                          "' cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (text.str().find("-----BEGIN ") == std::string::npos)
+    return Status::InvalidArgument(std::string(what) + " '" + path.string() + "' is not PEM");
+  return text.str();
+}
+
+Result<std::shared_ptr<grpc::ServerCredentials>> TlsCredentials(const ServerOptions& options) {
+  if (options.tls_cert.empty() != options.tls_key.empty())
+    return Status::InvalidArgument("give both --tls-cert and --tls-key, or neither");
+  auto cert = ReadPem(options.tls_cert, "the TLS certificate");
+  if (!cert.ok()) return cert.status();
+  auto key = ReadPem(options.tls_key, "the TLS key");
+  if (!key.ok()) return key.status();
+  grpc::SslServerCredentialsOptions ssl;
+  ssl.pem_key_cert_pairs.push_back({*key, *cert});
+  if (!options.tls_client_ca.empty()) {
+    auto ca = ReadPem(options.tls_client_ca, "the client CA");
+    if (!ca.ok()) return ca.status();
+    ssl.pem_root_certs = *ca;
+    ssl.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
+  }
+  return grpc::SslServerCredentials(ssl);
+}
+
+// Secure by default: a non-loopback address needs TLS and tokens unless the operator says
+// otherwise; the token check runs in every case where gRPC allows it (TLS, or local
+// credentials on loopback).
+Result<std::shared_ptr<grpc::ServerCredentials>> Credentials(const ServerOptions& options,
+                                                             TokenRegistry& tokens) {
+  const bool loopback = IsLoopback(options.listen);
+  const bool tls = !options.tls_cert.empty() || !options.tls_key.empty();
+  if (!loopback && options.anonymous && !options.insecure_allow_anonymous) {
+    return Status::FailedPrecondition(
+        "anonymous access is allowed on a loopback address only; seekd listens on " +
+        Quoted(options.listen) + " (drop 'anonymous', or add --insecure-allow-anonymous)");
+  }
+  if (!loopback && !tls) {
+    if (!options.insecure_allow_anonymous) {
+      return Status::FailedPrecondition(
+          "seekd listens on " + Quoted(options.listen) +
+          ", which is not a loopback address, without TLS: give --tls-cert and --tls-key (and "
+          "create tokens: docs/security.md), or --insecure-allow-anonymous to serve it in plain "
+          "text with no access control");
+    }
+    spdlog::warn("seekd serves {} in plain text with no access control "
+                 "(--insecure-allow-anonymous): anyone who reaches the port is admin",
+                 options.listen);
+    return grpc::InsecureServerCredentials();
+  }
+  std::shared_ptr<grpc::ServerCredentials> credentials;
+  if (tls) {
+    auto made = TlsCredentials(options);
+    if (!made.ok()) return made.status();
+    credentials = *made;
+  } else {
+    credentials = grpc::experimental::LocalServerCredentials(
+        options.listen.rfind("unix:", 0) == 0 ? UDS : LOCAL_TCP);
+  }
+  if (options.anonymous) {
+    spdlog::warn("seekd lets callers without a token act as {} ({})", ToString(*options.anonymous),
+                 options.insecure_allow_anonymous ? "--insecure-allow-anonymous" : "loopback only");
+  }
+  credentials->SetAuthMetadataProcessor(
+      std::make_shared<AuthProcessor>(tokens, options.anonymous));
+  return credentials;
+}
+
+}  // namespace
+
+bool IsLoopback(std::string_view listen) {
+  if (listen.rfind("unix:", 0) == 0) return true;
+  const auto colon = listen.rfind(':');
+  std::string_view host = listen.substr(0, colon == std::string_view::npos ? listen.size() : colon);
+  if (host.size() >= 2 && host.front() == '[' && host.back() == ']')
+    host = host.substr(1, host.size() - 2);
+  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+}
 
 Server::Server(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
@@ -66,8 +155,11 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   impl->events = std::make_unique<EventLog>(*impl->db);
   impl->executor =
       std::make_unique<SearchExecutor>(*impl->db, *impl->costmaps, *impl->robots, *impl->events);
+  impl->tokens = std::make_unique<TokenRegistry>(*impl->db);
+  if (Status s = impl->tokens->Load(); !s.ok()) return s;
+  impl->token_service = std::make_unique<TokenServiceImpl>(*impl->tokens);
   impl->searches = std::make_unique<SearchServiceImpl>(*impl->db, *impl->costmaps, *impl->executor,
-                                                       *impl->events);
+                                                       *impl->events, impl->tokens.get());
   impl->robot_service = std::make_unique<RobotServiceImpl>(*impl->robots);
 
   // Keep the health proto's descriptor linked in, so reflection can describe the service.
@@ -75,8 +167,10 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
 
+  auto credentials = Credentials(options, *impl->tokens);
+  if (!credentials.ok()) return credentials.status();
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(options.listen, grpc::InsecureServerCredentials(), &impl->port);
+  builder.AddListeningPort(options.listen, *credentials, &impl->port);
   // gRPC sets SO_REUSEPORT by default, which would let a second seekd share the port
   // silently; a taken port must be an error at start-up instead.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
@@ -84,12 +178,14 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   builder.SetMaxSendMessageSize(options.max_message_bytes);
   std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> guards;
   guards.push_back(MakeStatusGuardFactory());
+  guards.push_back(MakeAuditFactory(impl->tokens.get()));
   builder.experimental().SetInterceptorCreators(std::move(guards));
   builder.RegisterService(impl->maps.get());
   builder.RegisterService(impl->locations.get());
   builder.RegisterService(impl->objects.get());
   builder.RegisterService(impl->searches.get());
   builder.RegisterService(impl->robot_service.get());
+  builder.RegisterService(impl->token_service.get());
   impl->grpc_server = builder.BuildAndStart();
   if (!impl->grpc_server || impl->port == 0) {
     return Status::Unavailable("cannot listen on '" + options.listen +
@@ -97,6 +193,10 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   }
   spdlog::info("seekd listening on {} (port {}), database {}", options.listen, impl->port,
                impl->db->path().string());
+  spdlog::info("access: {}; {}", options.tls_cert.empty() ? "no TLS" : "TLS",
+               options.anonymous ? "callers without a token are " +
+                                       std::string(ToString(*options.anonymous))
+                                 : std::string("every call but health needs a token"));
   return std::unique_ptr<Server>(new Server(std::move(impl)));
 }
 

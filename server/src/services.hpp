@@ -1,6 +1,7 @@
 #pragma once
 // The gRPC services over storage. Each handler validates its request fully before it writes.
 
+#include "seekd/server/auth.hpp"
 #include "seekd/server/executor.hpp"
 #include "seekd/maps/occupancy_grid.hpp"
 #include "seekd/server/planning.hpp"
@@ -11,6 +12,7 @@
 #include "seekd/v1/objects.grpc.pb.h"
 #include "seekd/v1/robots.grpc.pb.h"
 #include "seekd/v1/search.grpc.pb.h"
+#include "seekd/v1/tokens.grpc.pb.h"
 
 namespace seekd::server {
 
@@ -75,9 +77,10 @@ class ObjectServiceImpl final : public v1::ObjectService::Service {
 
 class SearchServiceImpl final : public v1::SearchService::Service {
  public:
+  // `tokens` is null when seekd runs without tokens.
   SearchServiceImpl(storage::Database& db, CostmapCache& costmaps, SearchExecutor& executor,
-                    EventLog& log)
-      : db_(db), costmaps_(costmaps), executor_(executor), log_(log) {}
+                    EventLog& log, const TokenRegistry* tokens)
+      : db_(db), costmaps_(costmaps), executor_(executor), log_(log), tokens_(tokens) {}
 
   grpc::Status PlanSearch(grpc::ServerContext*, const v1::PlanSearchRequest*,
                           v1::SearchPlan*) override;
@@ -96,6 +99,7 @@ class SearchServiceImpl final : public v1::SearchService::Service {
   CostmapCache& costmaps_;
   SearchExecutor& executor_;
   EventLog& log_;
+  const TokenRegistry* tokens_;
 };
 
 class RobotServiceImpl final : public v1::RobotService::Service {
@@ -107,6 +111,20 @@ class RobotServiceImpl final : public v1::RobotService::Service {
 
  private:
   RobotRegistry& robots_;
+};
+
+class TokenServiceImpl final : public v1::TokenService::Service {
+ public:
+  explicit TokenServiceImpl(TokenRegistry& tokens) : tokens_(tokens) {}
+  grpc::Status CreateToken(grpc::ServerContext*, const v1::CreateTokenRequest*,
+                           v1::CreateTokenResponse*) override;
+  grpc::Status ListTokens(grpc::ServerContext*, const v1::ListTokensRequest*,
+                          v1::ListTokensResponse*) override;
+  grpc::Status RevokeToken(grpc::ServerContext*, const v1::RevokeTokenRequest*,
+                           v1::Token*) override;
+
+ private:
+  TokenRegistry& tokens_;
 };
 
 }  // namespace seekd::server

@@ -193,6 +193,8 @@ void ToProto(const storage::SearchRecord& in, v1::Search* out) {
     *out->mutable_finish_time() = ts;
   }
   out->set_last_sequence(in.last_sequence);
+  out->set_started_by(in.started_by);
+  out->set_cancelled_by(in.cancelled_by);
   const auto unsearched = nlohmann::json::parse(in.unsearched_json, nullptr, false);
   if (unsearched.is_array()) {
     for (const auto& u : unsearched) {

@@ -13,7 +13,7 @@ constexpr const char* kColumns =
     "s.id, s.map_id, s.robot_id, s.targets, s.strategy, s.cost_function, s.request, s.state, "
     "s.found, s.message, s.created_at, COALESCE(s.finished_at, ''), "
     "(SELECT COALESCE(MAX(e.sequence), 0) FROM search_events e WHERE e.search_id = s.id), "
-    "s.unsearched";
+    "s.unsearched, s.started_by, s.cancelled_by";
 
 std::vector<std::string> StringsFromJson(const std::string& text) {
   std::vector<std::string> out;
@@ -42,6 +42,8 @@ SearchRecord Read(const Statement& st) {
   r.finished_at = st.ColumnText(11);
   r.last_sequence = st.ColumnInt(12);
   r.unsearched_json = st.ColumnText(13);
+  r.started_by = st.ColumnText(14);
+  r.cancelled_by = st.ColumnText(15);
   return r;
 }
 
@@ -123,19 +125,33 @@ Result<SearchRecord> SearchRepository::Create(const NewSearch& search) {
   if (!map_row.ok()) return map_row.status();
   auto st = db_.Prepare(
       "INSERT INTO searches(map_id, robot_id, targets, strategy, cost_function, request, state, "
-      "created_at) VALUES (?, ?, ?, ?, ?, ?, 'PENDING', strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))");
+      "created_at, started_by) VALUES (?, ?, ?, ?, ?, ?, 'PENDING', "
+      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), ?)");
   if (!st.ok()) return st.status();
   st->Bind(1, *map_row)
       .Bind(2, search.robot_id)
       .Bind(3, nlohmann::json(search.targets).dump())
       .Bind(4, search.strategy)
       .Bind(5, search.cost_function)
-      .Bind(6, search.request_json);
+      .Bind(6, search.request_json)
+      .Bind(7, search.started_by);
   SEEKD_RETURN_IF_ERROR(st->Run());
   auto record = GetByRow(db_, db_.LastInsertId());
   if (!record.ok()) return record.status();
   SEEKD_RETURN_IF_ERROR(tx.Commit());
   return record;
+}
+
+Status SearchRepository::SetCancelledBy(std::string_view id, std::string_view caller) {
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
+  auto row = Resolve(id);
+  if (!row.ok()) return row.status();
+  auto st = db_.Prepare("UPDATE searches SET cancelled_by = ? WHERE id = ? AND cancelled_by = ''");
+  if (!st.ok()) return st.status();
+  st->Bind(1, caller).Bind(2, *row);
+  SEEKD_RETURN_IF_ERROR(st->Run());
+  return tx.Commit();
 }
 
 Result<SearchRecord> SearchRepository::Get(std::string_view id) {

@@ -76,7 +76,8 @@ class Seekd:
         self.log = open(self.log_path, "a")
         self.start_offset = self.log.tell()
         self.process = subprocess.Popen(
-            [binary, "--listen", "127.0.0.1:0", "--db", db, "--config", config],
+            [binary, "--listen", "127.0.0.1:0", "--db", db, "--config", config,
+             "--anonymous", "admin"],
             stdout=self.log, stderr=subprocess.STDOUT)
         self.port = self._wait_for_port()
         self.channel = grpc.insecure_channel(f"127.0.0.1:{self.port}")

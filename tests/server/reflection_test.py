@@ -57,8 +57,8 @@ def run(args, work):
     reflection_pb2 = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(reflection_pb2)
 
-    server = subprocess.Popen([args.seekd, "--listen", "127.0.0.1:0", "--db",
-                               os.path.join(work, "seekd.db")],
+    server = subprocess.Popen([args.seekd, "--listen", "127.0.0.1:0", "--anonymous", "admin",
+                               "--db", os.path.join(work, "seekd.db")],
                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
         port = None

@@ -24,6 +24,7 @@ struct ServerTest : ::testing::Test {
     options.db_path = dir.path() / "seekd.db";
     options.import_limits.max_width = 4000;
     options.import_limits.max_height = 4000;
+    options.anonymous = server::Role::kAdmin;  // the access tests (auth_test) set their own
     ConfigureOptions(options);
     auto started = server::Server::Start(options);
     ASSERT_TRUE(started.ok()) << started.status().ToString();

@@ -18,6 +18,13 @@ struct FileConfig {
   std::optional<double> db_max_mb;  // cap on the database's size, MiB
   std::optional<std::string> log_level;
   std::vector<RobotConfig> robots;
+  // Access (docs/security.md): PEM files, and the role of callers without a token ("none" is
+  // stored as an empty string: a token is required).
+  std::optional<std::string> tls_cert;
+  std::optional<std::string> tls_key;
+  std::optional<std::string> tls_client_ca;
+  std::optional<std::string> anonymous;
+  std::optional<bool> insecure_allow_anonymous;
 };
 
 // INVALID_ARGUMENT for a file that does not parse or has a key seekd does not know; NOT_FOUND

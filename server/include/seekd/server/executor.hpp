@@ -87,6 +87,7 @@ struct StartRequest {
   bool stop_when_found = false;
   double min_confidence = 0.5;  // detections at or above count as found
   RecoveryOptions recovery;
+  std::string started_by;  // the caller's token name, for the audit trail
 };
 
 class SearchExecutor {

@@ -6,11 +6,13 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "seekd/core/status.hpp"
 #include "seekd/maps/occupancy_grid.hpp"
+#include "seekd/server/auth.hpp"
 #include "seekd/server/robots.hpp"
 
 namespace seekd::server {
@@ -28,7 +30,22 @@ struct ServerOptions {
   std::vector<RobotConfig> robots;
   // Adds ready-made robots (tests hand in mock adapters here).
   std::function<Status(RobotRegistry&)> add_robots;
+
+  // Access (docs/security.md). TLS from PEM files: certificate and key together; with a client
+  // CA, clients must present a certificate it signed (mutual TLS).
+  std::filesystem::path tls_cert;
+  std::filesystem::path tls_key;
+  std::filesystem::path tls_client_ca;
+  // The role of a caller without a token; nullopt: every call but health needs one. Allowed on
+  // a loopback address only, unless insecure_allow_anonymous.
+  std::optional<Role> anonymous;
+  // Serve a non-loopback address without TLS (then with no token check at all: every caller is
+  // admin) or with anonymous access. Logged as a warning at every start.
+  bool insecure_allow_anonymous = false;
 };
+
+// True for 127.0.0.0/8, ::1, localhost and unix: addresses.
+bool IsLoopback(std::string_view listen);
 
 class Server {
  public:

@@ -42,6 +42,8 @@ struct SearchRecord {
   std::string finished_at;
   std::int64_t last_sequence = 0;
   std::string unsearched_json = "[]";  // [{location_id, location_name, reason, attempts}]
+  std::string started_by;    // the token's name; empty for an anonymous caller
+  std::string cancelled_by;  // the same, for the first CancelSearch
 };
 
 struct NewSearch {
@@ -51,6 +53,7 @@ struct NewSearch {
   std::string strategy;
   std::string cost_function;
   std::string request_json;
+  std::string started_by;  // the caller's token name ("" when anonymous)
 };
 
 // One entry of a search's log. `payload_json` carries the kind's fields.
@@ -67,6 +70,8 @@ class SearchRepository {
   // NOT_FOUND for an unknown map.
   [[nodiscard]] Result<SearchRecord> Create(const NewSearch& search);
   [[nodiscard]] Result<SearchRecord> Get(std::string_view id);
+  // Records who asked for the cancel (the first caller only). NOT_FOUND for an unknown search.
+  [[nodiscard]] Status SetCancelledBy(std::string_view id, std::string_view caller);
   // Newest first; `state` filters when set.
   [[nodiscard]] Result<Page<SearchRecord>> List(std::optional<SearchState> state,
                                                 const PageRequest& page);

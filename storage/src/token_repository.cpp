@@ -1,0 +1,108 @@
+#include "seekd/storage/token_repository.hpp"
+
+#include "internal.hpp"
+#include "seekd/storage/records.hpp"
+
+namespace seekd::storage {
+namespace {
+
+using internal::ForEachRow;
+
+constexpr const char* kColumns =
+    "id, name, role, secret_sha256, created_at, COALESCE(last_used_at, ''), "
+    "COALESCE(revoked_at, '')";
+
+TokenRecord Read(const Statement& st) {
+  return {FormatId("tok", st.ColumnInt(0)), st.ColumnText(1), st.ColumnText(2),
+          st.ColumnBlob(3),                 st.ColumnText(4), st.ColumnText(5),
+          st.ColumnText(6)};
+}
+
+// The row of a token given by id ("tok-N") or name; NOT_FOUND otherwise.
+Result<std::int64_t> Resolve(Database& db, std::string_view reference) {
+  auto st = db.Prepare("SELECT id FROM tokens WHERE id = ? OR name = ?");
+  if (!st.ok()) return st.status();
+  st->Bind(1, ParseId("tok", reference).value_or(-1)).Bind(2, reference);
+  auto found = st->Step();
+  if (!found.ok()) return found.status();
+  if (!*found) return Status::NotFound("no token " + Quoted(reference));
+  return st->ColumnInt(0);
+}
+
+Result<TokenRecord> GetByRow(Database& db, std::int64_t row) {
+  auto st = db.Prepare(std::string("SELECT ") + kColumns + " FROM tokens WHERE id = ?");
+  if (!st.ok()) return st.status();
+  st->Bind(1, row);
+  auto found = st->Step();
+  if (!found.ok()) return found.status();
+  if (!*found) return Status::NotFound("no token '" + FormatId("tok", row) + "'");
+  return Read(*st);
+}
+
+}  // namespace
+
+Result<TokenRecord> TokenRepository::Create(std::string_view name, std::string_view role,
+                                            std::string_view secret_sha256) {
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
+  auto taken = db_.Prepare("SELECT 1 FROM tokens WHERE name = ?");
+  if (!taken.ok()) return taken.status();
+  taken->Bind(1, name);
+  auto found = taken->Step();
+  if (!found.ok()) return found.status();
+  if (*found) return Status::AlreadyExists("a token named " + Quoted(name) + " exists");
+  auto st = db_.Prepare(
+      "INSERT INTO tokens(name, role, secret_sha256, created_at) VALUES (?, ?, ?, "
+      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))");
+  if (!st.ok()) return st.status();
+  st->Bind(1, name).Bind(2, role).BindBlob(3, secret_sha256);
+  SEEKD_RETURN_IF_ERROR(st->Run());
+  auto record = GetByRow(db_, db_.LastInsertId());
+  if (!record.ok()) return record.status();
+  SEEKD_RETURN_IF_ERROR(tx.Commit());
+  return record;
+}
+
+Result<std::vector<TokenRecord>> TokenRepository::List() {
+  auto lock = db_.Lock();
+  auto st = db_.Prepare(std::string("SELECT ") + kColumns + " FROM tokens ORDER BY id");
+  if (!st.ok()) return st.status();
+  std::vector<TokenRecord> out;
+  SEEKD_RETURN_IF_ERROR(ForEachRow(*st, [&](const Statement& row) { out.push_back(Read(row)); }));
+  return out;
+}
+
+Result<TokenRecord> TokenRepository::Revoke(std::string_view reference) {
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
+  auto row = Resolve(db_, reference);
+  if (!row.ok()) return row.status();
+  auto st = db_.Prepare(
+      "UPDATE tokens SET revoked_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') "
+      "WHERE id = ? AND revoked_at IS NULL");
+  if (!st.ok()) return st.status();
+  st->Bind(1, *row);
+  SEEKD_RETURN_IF_ERROR(st->Run());
+  auto record = GetByRow(db_, *row);
+  if (!record.ok()) return record.status();
+  SEEKD_RETURN_IF_ERROR(tx.Commit());
+  return record;
+}
+
+Status TokenRepository::Touch(const std::vector<std::string>& ids) {
+  if (ids.empty()) return Status::Ok();
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
+  for (const auto& id : ids) {
+    auto row = ParseId("tok", id);
+    if (!row) continue;
+    auto one = db_.Prepare(
+        "UPDATE tokens SET last_used_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ?");
+    if (!one.ok()) return one.status();
+    one->Bind(1, *row);
+    SEEKD_RETURN_IF_ERROR(one->Run());
+  }
+  return tx.Commit();
+}
+
+}  // namespace seekd::storage
