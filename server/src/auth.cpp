@@ -15,9 +15,6 @@ namespace {
 
 constexpr std::string_view kBearerPrefix = "seekd_";
 constexpr std::size_t kSecretBytes = 32;
-constexpr const char* kCallerName = "seekd.caller";
-constexpr const char* kCallerToken = "seekd.token_id";
-constexpr const char* kCallerRole = "seekd.role";
 
 std::string Sha256(std::string_view bytes) {
   unsigned char digest[SHA256_DIGEST_LENGTH];
@@ -56,11 +53,6 @@ bool ValidTokenName(std::string_view name) {
     return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.' ||
            c == '@';
   });
-}
-
-std::string Property(const grpc::AuthContext& context, const char* name) {
-  const auto values = context.FindPropertyValues(name);
-  return values.empty() ? "" : std::string(values.front().data(), values.front().size());
 }
 
 grpc::Status Refuse(const Status& s) {
@@ -126,18 +118,6 @@ const std::map<std::string, MethodAccess, std::less<>>& AccessTable() {
   return table;
 }
 
-Caller CallerOf(const grpc::ServerContextBase& context) {
-  Caller caller;
-  const auto auth = context.auth_context();
-  if (!auth) return caller;
-  const std::string name = Property(*auth, kCallerName);
-  if (name.empty()) return caller;
-  caller.name = name;
-  caller.token_id = Property(*auth, kCallerToken);
-  caller.role = ParseRole(Property(*auth, kCallerRole)).value_or(Role::kViewer);
-  return caller;
-}
-
 Result<NewToken> CreateToken(storage::Database& db, std::string_view name, Role role) {
   if (!ValidTokenName(name)) {
     return Status::InvalidArgument("token name " + Quoted(name) +
@@ -187,6 +167,19 @@ Result<Caller> TokenRegistry::Authenticate(std::string_view bearer) {
   }
   used_.insert(it->first);
   return Caller{it->first, it->second.name, it->second.role};
+}
+
+Caller TokenRegistry::CallerOf(const grpc::ServerContextBase& context) {
+  const auto& metadata = context.client_metadata();
+  const auto header = metadata.find("authorization");
+  constexpr std::string_view kScheme = "Bearer ";
+  if (header == metadata.end()) return Caller{"", "anonymous", anonymous_.value_or(Role::kAdmin)};
+  const std::string_view value(header->second.data(), header->second.size());
+  if (value.substr(0, kScheme.size()) == kScheme) {
+    auto caller = Authenticate(value.substr(kScheme.size()));
+    if (caller.ok()) return *caller;
+  }
+  return Caller{"", "anonymous", anonymous_.value_or(Role::kAdmin)};
 }
 
 Result<NewToken> TokenRegistry::Create(std::string_view name, Role role) {
@@ -253,7 +246,8 @@ bool FailureLimiter::Allow(std::string_view method, std::string_view why) {
 
 bool FailureLimiter::Limited() {
   std::scoped_lock lock(mutex_);
-  return count_ > per_minute_ && std::chrono::steady_clock::now() - window_ < std::chrono::minutes(1);
+  return count_ >= per_minute_ &&
+         std::chrono::steady_clock::now() - window_ < std::chrono::minutes(1);
 }
 
 Result<Caller> AuthProcessor::Identify(const InputMetadata& metadata, std::string_view method) {
@@ -284,8 +278,8 @@ Result<Caller> AuthProcessor::Identify(const InputMetadata& metadata, std::strin
   return tokens_.Authenticate(value.substr(kScheme.size()));
 }
 
-grpc::Status AuthProcessor::Process(const InputMetadata& metadata, grpc::AuthContext* context,
-                                    OutputMetadata* consumed, OutputMetadata*) {
+grpc::Status AuthProcessor::Process(const InputMetadata& metadata, grpc::AuthContext*,
+                                    OutputMetadata*, OutputMetadata*) {
   const auto path = metadata.find(":path");
   const std::string_view method =
       path == metadata.end() ? std::string_view() : std::string_view(path->second.data(),
@@ -310,13 +304,6 @@ grpc::Status AuthProcessor::Process(const InputMetadata& metadata, grpc::AuthCon
                              std::string(ToString(caller->role)) + "; " + std::string(method) +
                              " needs " + std::string(ToString(*access->second.least))));
   }
-  context->AddProperty(kCallerName, caller->name);
-  context->AddProperty(kCallerToken, caller->token_id);
-  context->AddProperty(kCallerRole, std::string(ToString(caller->role)));
-  const auto header = metadata.find("authorization");
-  if (header != metadata.end()) {
-    consumed->insert({"authorization", std::string(header->second.data(), header->second.size())});
-  }
   return grpc::Status::OK;
 }
 
@@ -339,7 +326,7 @@ class Audit final : public grpc::experimental::Interceptor {
     const auto& table = AccessTable();
     const auto access = table.find(std::string_view(info_->method()));
     if (access != table.end() && access->second.mutating) {
-      const Caller caller = CallerOf(*info_->server_context());
+      const Caller caller = tokens_ ? tokens_->CallerOf(*info_->server_context()) : Caller{};
       const grpc::Status status = methods->GetSendStatus();
       spdlog::info("audit: method={} caller={} role={} outcome={}{}", info_->method(),
                    caller.name, ToString(caller.role),

@@ -35,7 +35,7 @@ grpc::Status SearchServiceImpl::StartSearch(grpc::ServerContext* context,
                                             v1::Search* response) {
   auto start = FromProto(*request);
   if (!start.ok()) return ToGrpc(start.status());
-  start->started_by = CallerOf(*context).name;
+  start->started_by = tokens_ ? tokens_->CallerOf(*context).name : "anonymous";
   auto search = executor_.Start(*start);
   if (!search.ok()) return ToGrpc(search.status());
   ToProto(*search, response);
@@ -72,7 +72,7 @@ grpc::Status SearchServiceImpl::CancelSearch(grpc::ServerContext* context,
                                              v1::Search* response) {
   auto search = executor_.Cancel(request->id());
   if (!search.ok()) return ToGrpc(search.status());
-  const std::string caller = CallerOf(*context).name;
+  const std::string caller = tokens_ ? tokens_->CallerOf(*context).name : "anonymous";
   if (!storage::IsFinal(search->state)) {
     if (Status s = storage::SearchRepository(db_).SetCancelledBy(search->id, caller); !s.ok())
       return ToGrpc(s);
@@ -93,7 +93,7 @@ grpc::Status SearchServiceImpl::WatchSearch(grpc::ServerContext* context,
   auto search = searches.Get(request->id());
   if (!search.ok()) return ToGrpc(search.status());
   std::int64_t last = request->after_sequence();
-  const Caller caller = CallerOf(*context);
+  const Caller caller = tokens_ ? tokens_->CallerOf(*context) : Caller{};
   while (!context->IsCancelled()) {
     if (tokens_ && tokens_->IsRevoked(caller.token_id)) {
       spdlog::info("search {}: watcher {} ended: its token was revoked", search->id, caller.name);

@@ -107,7 +107,7 @@ Result<std::shared_ptr<grpc::ServerCredentials>> Credentials(const ServerOptions
                  options.insecure_allow_anonymous ? "--insecure-allow-anonymous" : "loopback only");
   }
   credentials->SetAuthMetadataProcessor(
-      std::make_shared<AuthProcessor>(tokens, options.anonymous));
+      std::make_shared<AuthProcessor>(tokens, options.anonymous, options.auth_failures_per_minute));
   return credentials;
 }
 
@@ -155,7 +155,7 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   impl->events = std::make_unique<EventLog>(*impl->db);
   impl->executor =
       std::make_unique<SearchExecutor>(*impl->db, *impl->costmaps, *impl->robots, *impl->events);
-  impl->tokens = std::make_unique<TokenRegistry>(*impl->db);
+  impl->tokens = std::make_unique<TokenRegistry>(*impl->db, options.anonymous);
   if (Status s = impl->tokens->Load(); !s.ok()) return s;
   impl->token_service = std::make_unique<TokenServiceImpl>(*impl->tokens);
   impl->searches = std::make_unique<SearchServiceImpl>(*impl->db, *impl->costmaps, *impl->executor,

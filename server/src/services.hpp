@@ -79,7 +79,7 @@ class SearchServiceImpl final : public v1::SearchService::Service {
  public:
   // `tokens` is null when seekd runs without tokens.
   SearchServiceImpl(storage::Database& db, CostmapCache& costmaps, SearchExecutor& executor,
-                    EventLog& log, const TokenRegistry* tokens)
+                    EventLog& log, TokenRegistry* tokens)
       : db_(db), costmaps_(costmaps), executor_(executor), log_(log), tokens_(tokens) {}
 
   grpc::Status PlanSearch(grpc::ServerContext*, const v1::PlanSearchRequest*,
@@ -99,7 +99,7 @@ class SearchServiceImpl final : public v1::SearchService::Service {
   CostmapCache& costmaps_;
   SearchExecutor& executor_;
   EventLog& log_;
-  const TokenRegistry* tokens_;
+  TokenRegistry* tokens_;
 };
 
 class RobotServiceImpl final : public v1::RobotService::Service {

@@ -33,7 +33,7 @@ grpc::Status TokenServiceImpl::CreateToken(grpc::ServerContext* context,
   auto made = tokens_.Create(request->name(), static_cast<Role>(request->role()));
   if (!made.ok()) return ToGrpc(made.status());
   spdlog::info("token {} ({}) created by {}", made->record.name, made->record.role,
-               CallerOf(*context).name);
+               tokens_.CallerOf(*context).name);
   ToProto(made->record, response->mutable_token());
   response->set_secret(made->bearer);
   return grpc::Status::OK;
@@ -52,7 +52,7 @@ grpc::Status TokenServiceImpl::RevokeToken(grpc::ServerContext* context,
                                            v1::Token* response) {
   auto revoked = tokens_.Revoke(request->token());
   if (!revoked.ok()) return ToGrpc(revoked.status());
-  spdlog::info("token {} revoked by {}", revoked->name, CallerOf(*context).name);
+  spdlog::info("token {} revoked by {}", revoked->name, tokens_.CallerOf(*context).name);
   ToProto(*revoked, response);
   return grpc::Status::OK;
 }

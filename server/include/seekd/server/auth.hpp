@@ -43,8 +43,6 @@ struct Caller {
   std::string name = "anonymous";
   Role role = Role::kViewer;
 };
-// From the call's auth context; anonymous when seekd runs without the check.
-Caller CallerOf(const grpc::ServerContextBase& context);
 
 struct NewToken {
   storage::TokenRecord record;
@@ -60,10 +58,16 @@ struct NewToken {
 // kept current by TokenService (so a revocation holds from the next call on).
 class TokenRegistry {
  public:
-  explicit TokenRegistry(storage::Database& db) : db_(db) {}
+  // `anonymous`: the role of callers without a token, as the check lets them in.
+  explicit TokenRegistry(storage::Database& db, std::optional<Role> anonymous = std::nullopt)
+      : db_(db), anonymous_(anonymous) {}
   [[nodiscard]] Status Load();
   // UNAUTHENTICATED for a malformed, unknown or revoked token.
   [[nodiscard]] Result<Caller> Authenticate(std::string_view bearer);
+  // Who made a call that the check let through, from its metadata (gRPC keeps auth-context
+  // properties per connection, not per call, so the check's finding cannot be handed on).
+  // Anonymous without a token, or when seekd runs with no check and the token is not valid.
+  Caller CallerOf(const grpc::ServerContextBase& context);
   [[nodiscard]] Result<NewToken> Create(std::string_view name, Role role);
   [[nodiscard]] Result<storage::TokenRecord> Revoke(std::string_view reference);
   [[nodiscard]] Result<std::vector<storage::TokenRecord>> List();
@@ -79,6 +83,7 @@ class TokenRegistry {
     bool revoked = false;
   };
   storage::Database& db_;
+  std::optional<Role> anonymous_;
   mutable std::mutex mutex_;
   std::map<std::string, Entry> by_id_;
   std::set<std::string> used_;  // since the last flush
@@ -90,7 +95,7 @@ class TokenRegistry {
 // see the peer's address, so the count is the server's, not a peer's.
 class FailureLimiter {
  public:
-  explicit FailureLimiter(int per_minute = 10) : per_minute_(per_minute) {}
+  explicit FailureLimiter(int per_minute) : per_minute_(per_minute) {}
   // Counts one failure; false when past the limit.
   bool Allow(std::string_view method, std::string_view why);
   bool Limited();
@@ -105,11 +110,11 @@ class FailureLimiter {
 
 // The check: runs in gRPC before the call reaches a handler. UNAUTHENTICATED for a missing,
 // malformed, unknown or revoked token (a missing one is the anonymous role when `anonymous` is
-// set), PERMISSION_DENIED for a role below the method's. The caller is left in the auth context.
+// set), PERMISSION_DENIED for a role below the method's.
 class AuthProcessor final : public grpc::AuthMetadataProcessor {
  public:
-  AuthProcessor(TokenRegistry& tokens, std::optional<Role> anonymous)
-      : tokens_(tokens), anonymous_(anonymous) {}
+  AuthProcessor(TokenRegistry& tokens, std::optional<Role> anonymous, int failures_per_minute)
+      : tokens_(tokens), anonymous_(anonymous), limiter_(failures_per_minute) {}
   bool IsBlocking() const override { return false; }
   grpc::Status Process(const InputMetadata& metadata, grpc::AuthContext* context,
                        OutputMetadata* consumed, OutputMetadata* response) override;

@@ -42,6 +42,8 @@ struct ServerOptions {
   // Serve a non-loopback address without TLS (then with no token check at all: every caller is
   // admin) or with anonymous access. Logged as a warning at every start.
   bool insecure_allow_anonymous = false;
+  // Failed authentications per minute past which bad tokens are refused unchecked.
+  int auth_failures_per_minute = 10;
 };
 
 // True for 127.0.0.0/8, ::1, localhost and unix: addresses.
