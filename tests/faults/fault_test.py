@@ -256,11 +256,11 @@ def case_disk_full(args, m, work):
 
 
 def fill(path):
-    with open(path, "wb") as f:
+    # Unbuffered: a buffered file would raise ENOSPC once more when it is closed.
+    with open(path, "wb", buffering=0) as f:
         try:
             while True:
                 f.write(b"\0" * 65536)
-                f.flush()
         except OSError:
             pass
 

@@ -4,7 +4,9 @@
 Starts seekd on a free loopback port with a fresh SQLite file, imports the arena with seekctl,
 then uses gRPC server reflection (the path grpcurl takes) to list the services, fetch their
 descriptors and call ListMaps with messages built from those descriptors alone; checks
-`seekctl health`. Ends with SIGTERM and checks for a clean exit.
+`seekctl health`. Ends with SIGTERM and checks for a clean exit. Then the same binaries with
+tokens required: `seekd token create` offline, seekctl with --token / SEEKD_TOKEN, and the
+exit codes for a missing token (5) and a role too low (6).
 """
 import argparse
 import importlib.util
@@ -41,6 +43,7 @@ def main():
     work = tempfile.mkdtemp(prefix="seekd-reflection-")
     try:
         run(args, work)
+        run_with_tokens(args, work)
     finally:
         shutil.rmtree(work, ignore_errors=True)
     print("1 passed, 0 failed")
@@ -170,6 +173,56 @@ def run(args, work):
         if server.poll() is None:
             server.kill()
             server.wait()
+
+
+def start_seekd(args, *argv):
+    server = subprocess.Popen([args.seekd, "--listen", "127.0.0.1:0", *argv],
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    log = []
+    for line in server.stdout:
+        log.append(line)
+        m = re.search(r"listening on .* \(port (\d+)\)", line)
+        if m:
+            return server, int(m.group(1))
+    fail("seekd did not report its port: " + "".join(log))
+
+
+def run_with_tokens(args, work):
+    db = os.path.join(work, "tokens.db")
+    made = subprocess.run([args.seekd, "token", "create", "--db", db, "--name", "first-admin",
+                           "--role", "admin"], capture_output=True, text=True, timeout=30)
+    check(made.returncode == 0, f"seekd token create: {made.stderr}")
+    admin = made.stdout.strip()
+    check(re.fullmatch(r"seekd_\d+_[0-9a-f]{64}", admin), f"not a token on stdout: {made.stdout!r}")
+    server, port = start_seekd(args, "--db", db)
+    try:
+        def seekctl(*argv, token=None):
+            env = dict(os.environ)
+            env.pop("SEEKD_TOKEN", None)
+            if token:
+                env["SEEKD_TOKEN"] = token
+            return subprocess.run([args.seekctl, "--server", f"127.0.0.1:{port}", *argv],
+                                  capture_output=True, text=True, timeout=30, env=env)
+
+        r = seekctl("map", "list")
+        check(r.returncode == 5 and "UNAUTHENTICATED" in r.stderr, f"no token: {r}")
+        r = seekctl("map", "import", "arena", os.path.join(args.data, "arena.yaml"), token=admin)
+        check(r.returncode == 0, f"import as admin (SEEKD_TOKEN): {r.stderr}")
+        r = seekctl("--token", admin, "token", "create", "kitchen-tablet", "--role", "viewer")
+        check(r.returncode == 0 and "kitchen-tablet" in r.stdout, f"token create: {r}")
+        viewer = r.stdout.strip().splitlines()[-1]
+        r = seekctl("map", "list", token=viewer)
+        check(r.returncode == 0 and "arena" in r.stdout, f"list as viewer: {r}")
+        r = seekctl("map", "delete", "arena", token=viewer)
+        check(r.returncode == 6 and "PERMISSION_DENIED" in r.stderr, f"delete as viewer: {r}")
+        r = seekctl("token", "list", token=admin)
+        check(r.returncode == 0 and viewer not in r.stdout and "kitchen-tablet" in r.stdout,
+              f"token list: {r}")
+        r = seekctl("health")
+        check(r.returncode == 0, f"health needs no token: {r}")
+    finally:
+        server.send_signal(signal.SIGTERM)
+        server.communicate(timeout=20)
 
 
 if __name__ == "__main__":
