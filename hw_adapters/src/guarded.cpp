@@ -53,6 +53,12 @@ Status GuardedRobot::NavigateTo(const Pose2D& goal, Deadline deadline, std::stop
   });
 }
 
+Status GuardedRobot::PlaceAt(const Pose2D& pose, Deadline deadline) {
+  return RunGuarded<Status>(deadline, "PlaceAt", [inner = inner_, pose, deadline] {
+    return inner->PlaceAt(pose, deadline);
+  });
+}
+
 Status GuardedRobot::Rotate(double angle_rad, Deadline deadline) {
   return RunGuarded<Status>(deadline, "Rotate", [inner = inner_, angle_rad, deadline] {
     return inner->Rotate(angle_rad, deadline);

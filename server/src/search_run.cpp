@@ -262,8 +262,13 @@ void SearchRun::Execute() {
 }
 
 bool SearchRun::MakeFirstPlan() {
-  if (request_.has_start && robot_.sim) {
-    robot_.sim->Teleport({request_.plan.start.x(), request_.plan.start.y(), request_.start_yaw});
+  if (request_.has_start) {
+    const Status placed = robot_.robot->PlaceAt(
+        {request_.plan.start.x(), request_.plan.start.y(), request_.start_yaw}, DeadlineFor(0));
+    if (!placed.ok()) {
+      spdlog::info("search {}: robot {} not placed at the start ({}); planning from its pose", id_,
+                   robot_.id, placed.message());
+    }
   }
   RefreshPose();
   request_.plan.start = pose_.xy();

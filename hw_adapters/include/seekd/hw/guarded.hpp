@@ -20,6 +20,7 @@ class GuardedRobot final : public RobotAdapter {
   Status ApproachSurface(double distance_m, Deadline deadline) override;
   Result<bool> ObstructionAhead(double range_m, Deadline deadline) override;
   Status Stop() override;
+  Status PlaceAt(const Pose2D& pose, Deadline deadline) override;
 
  private:
   RobotAdapter::Ptr inner_;

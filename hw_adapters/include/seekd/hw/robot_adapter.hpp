@@ -51,6 +51,14 @@ class RobotAdapter {
   [[nodiscard]] virtual Result<bool> ObstructionAhead(double range_m, Deadline deadline) = 0;
   // Stops any motion now.
   virtual Status Stop() = 0;
+  // Puts the robot at `pose` at once (where it is and where it believes it is): a capability of
+  // simulators that real robots lack. UNIMPLEMENTED unless overridden; a search then starts
+  // from wherever the robot is.
+  [[nodiscard]] virtual Status PlaceAt(const Pose2D& pose, Deadline deadline) {
+    (void)pose;
+    (void)deadline;
+    return Status(StatusCode::kUnimplemented, "this robot cannot be placed; it starts where it is");
+  }
 };
 
 }  // namespace seekd::hw

@@ -100,6 +100,10 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
 
   // Puts the robot at a pose (true and believed), e.g. before a new run.
   void Teleport(const Pose2D& pose);
+  Status PlaceAt(const Pose2D& pose, Deadline) override {
+    Teleport(pose);
+    return Status::Ok();
+  }
   Pose2D true_pose() const;
   SimStats stats() const;
   const std::shared_ptr<VirtualClock>& clock() const { return clock_; }

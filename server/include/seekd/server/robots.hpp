@@ -43,7 +43,7 @@ struct ActiveRobot {
   // Wall seconds allowed per second of expected robot time, on top of call_timeout_s: 1.5 for
   // a real robot, 2 / time_scale for a paced simulator, 0 when robot time costs no wall time.
   double wall_per_robot_s = 1.5;
-  std::shared_ptr<hw::SimRobot> sim;  // set for simulated robots (stats, placement)
+  std::shared_ptr<hw::SimRobot> sim;  // set for simulated robots (their statistics)
 };
 
 struct RobotStatus {
