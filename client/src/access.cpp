@@ -96,9 +96,8 @@ std::shared_ptr<grpc::ChannelCredentials> ChannelCredentials(const AccessOptions
                                                              const std::string& server,
                                                              std::string& error) {
   const bool tls = !access.tls_ca.empty() || !access.tls_cert.empty();
-  const bool printable = std::all_of(access.token.begin(), access.token.end(), [](char c) {
-    return c > ' ' && c < 127;
-  });
+  const bool printable = std::all_of(access.token.begin(), access.token.end(),
+                                     [](char c) { return c > ' ' && c < 127; });
   if (!printable) {
     error = "the token has spaces or characters a header cannot carry; pass it as printed";
     return {};

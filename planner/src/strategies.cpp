@@ -79,8 +79,8 @@ bool ReturnToStart(StrategyContext& ctx, const hw::Pose2D& start, StrategyReport
   if (!back.ok() && !Fatal(back) && !ctx.stop.stop_requested()) back = ctx.recover(start, back);
   if (back.ok()) return true;
   if (Fatal(back) || ctx.stop.stop_requested()) {
-    report.status = ctx.stop.stop_requested() ? Status(StatusCode::kCancelled, "search cancelled")
-                                              : back;
+    report.status =
+        ctx.stop.stop_requested() ? Status(StatusCode::kCancelled, "search cancelled") : back;
     report.ended_because = "stopped: " + report.status.message();
     return false;
   }

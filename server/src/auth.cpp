@@ -47,8 +47,9 @@ std::optional<std::pair<std::string, std::string>> SplitBearer(std::string_view 
   return std::make_pair("tok-" + std::string(row), std::string(secret));
 }
 
+// "anonymous" is what the audit trail calls a caller without a token.
 bool ValidTokenName(std::string_view name) {
-  if (name.empty() || name.size() > 64) return false;
+  if (name.empty() || name.size() > 64 || name == "anonymous") return false;
   return std::all_of(name.begin(), name.end(), [](char c) {
     return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.' ||
            c == '@';
@@ -121,7 +122,7 @@ const std::map<std::string, MethodAccess, std::less<>>& AccessTable() {
 Result<NewToken> CreateToken(storage::Database& db, std::string_view name, Role role) {
   if (!ValidTokenName(name)) {
     return Status::InvalidArgument("token name " + Quoted(name) +
-                                   " must be 1-64 letters, digits or - _ . @");
+                                   " must be 1-64 letters, digits or - _ . @, and not 'anonymous'");
   }
   unsigned char secret[kSecretBytes];
   if (RAND_bytes(secret, sizeof secret) != 1) {
@@ -239,8 +240,10 @@ bool FailureLimiter::Allow(std::string_view method, std::string_view why) {
     return true;
   }
   if (suppressed_++ == 0)
-    spdlog::warn("auth: more than {} failed authentications this minute; refusing bad tokens "
-                 "unchecked", per_minute_);
+    spdlog::warn(
+        "auth: more than {} failed authentications this minute; refusing bad tokens "
+        "unchecked",
+        per_minute_);
   return false;
 }
 
@@ -281,14 +284,13 @@ Result<Caller> AuthProcessor::Identify(const InputMetadata& metadata, std::strin
 grpc::Status AuthProcessor::Process(const InputMetadata& metadata, grpc::AuthContext*,
                                     OutputMetadata*, OutputMetadata*) {
   const auto path = metadata.find(":path");
-  const std::string_view method =
-      path == metadata.end() ? std::string_view() : std::string_view(path->second.data(),
-                                                                     path->second.size());
+  const std::string_view method = path == metadata.end()
+                                      ? std::string_view()
+                                      : std::string_view(path->second.data(), path->second.size());
   const auto& table = AccessTable();
   const auto access = table.find(method);
   if (access == table.end()) {
-    return grpc::Status(grpc::StatusCode::UNIMPLEMENTED,
-                        "seekd has no method " + Quoted(method));
+    return grpc::Status(grpc::StatusCode::UNIMPLEMENTED, "seekd has no method " + Quoted(method));
   }
   if (!access->second.least) return grpc::Status::OK;
   auto caller = Identify(metadata, method);
@@ -328,9 +330,8 @@ class Audit final : public grpc::experimental::Interceptor {
     if (access != table.end() && access->second.mutating) {
       const Caller caller = tokens_ ? tokens_->CallerOf(*info_->server_context()) : Caller{};
       const grpc::Status status = methods->GetSendStatus();
-      spdlog::info("audit: method={} caller={} role={} outcome={}{}", info_->method(),
-                   caller.name, ToString(caller.role),
-                   ToString(static_cast<StatusCode>(status.error_code())),
+      spdlog::info("audit: method={} caller={} role={} outcome={}{}", info_->method(), caller.name,
+                   ToString(caller.role), ToString(static_cast<StatusCode>(status.error_code())),
                    status.ok() ? "" : " message=" + Quoted(status.error_message(), 200));
     }
     if (tokens_) tokens_->FlushLastUsed();

@@ -2,10 +2,10 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "seekd/server/auth.hpp"
-
 #include <fstream>
 #include <sstream>
+
+#include "seekd/server/auth.hpp"
 
 namespace seekd::server {
 namespace {
@@ -40,7 +40,8 @@ Result<FileConfig> ParseConfigNode(const YAML::Node& root, const std::string& or
     if (key == "insecure_allow_anonymous") {
       bool value = false;
       if (!entry.second.IsScalar() || !YAML::convert<bool>::decode(entry.second, value))
-        return Status::InvalidArgument(origin + ": 'insecure_allow_anonymous' must be true or false");
+        return Status::InvalidArgument(origin +
+                                       ": 'insecure_allow_anonymous' must be true or false");
       config.insecure_allow_anonymous = value;
       continue;
     }
@@ -71,7 +72,8 @@ Result<FileConfig> ParseConfigNode(const YAML::Node& root, const std::string& or
     *field = entry.second.as<std::string>();
   }
   if (config.anonymous && *config.anonymous != "none" && !ParseRole(*config.anonymous)) {
-    return Status::InvalidArgument(origin + ": 'anonymous' must be none, viewer, operator or admin");
+    return Status::InvalidArgument(origin +
+                                   ": 'anonymous' must be none, viewer, operator or admin");
   }
   return config;
 }

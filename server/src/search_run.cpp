@@ -313,7 +313,8 @@ SearchRun::Next SearchRun::VisitNext() {
   if (!reached_ || partly) {
     Unreached& u = unreached_[location.id];
     u.name = location.spec.name;
-    u.reason = reached_ ? "searched in part: " + ended : "viewpoint not reached: " + reached.ToString();
+    u.reason =
+        reached_ ? "searched in part: " + ended : "viewpoint not reached: " + reached.ToString();
     u.attempts += 1;
     u.viewpoints.push_back(step.viewpoint);
     if ((goal.xy() - step.viewpoint).norm() > 1e-9) u.viewpoints.push_back(goal.xy());
@@ -374,8 +375,7 @@ Status SearchRun::Navigate(const storage::LocationRecord& location, hw::Pose2D& 
 // for localisation, turn in place, back up, and then another of the location's viewpoints;
 // after each the goal is tried again. `goal` becomes the viewpoint that was reached.
 Status SearchRun::Recover(const storage::LocationRecord& location, hw::Pose2D& goal,
-                          const std::vector<Eigen::Vector2d>& alternatives,
-                          const Status& failure) {
+                          const std::vector<Eigen::Vector2d>& alternatives, const Status& failure) {
   struct Recovery {
     const char* name;
     std::function<Status()> act;
@@ -436,8 +436,7 @@ std::optional<hw::Pose2D> SearchRun::OtherViewpoint(
                     std::atan2(centre.y() - best->y(), centre.x() - best->x())};
 }
 
-std::string SearchRun::SearchAt(const storage::LocationRecord& location, Next& next,
-                                bool& partly) {
+std::string SearchRun::SearchAt(const storage::LocationRecord& location, Next& next, bool& partly) {
   planner::StrategyContext ctx{
       location.spec.name,
       location.spec.polygon,

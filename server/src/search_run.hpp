@@ -113,7 +113,7 @@ class SearchRun {
   int failed_in_a_row_ = 0;  // navigations that failed, recoveries included
   // Robot time lost to recoveries: their actions and the navigations after them that failed.
   double recovery_s_ = 0;
-  std::string stuck_;        // set when the robot is taken to be stuck
+  std::string stuck_;  // set when the robot is taken to be stuck
 };
 
 }  // namespace seekd::server

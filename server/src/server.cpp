@@ -41,8 +41,8 @@ namespace {
 
 Result<std::string> ReadPem(const std::filesystem::path& path, const char* what) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::InvalidArgument(std::string(what) + " '" + path.string() +
-                                          "' cannot be read");
+  if (!in)
+    return Status::InvalidArgument(std::string(what) + " '" + path.string() + "' cannot be read");
   std::ostringstream text;
   text << in.rdbuf();
   if (text.str().find("-----BEGIN ") == std::string::npos)
@@ -88,9 +88,10 @@ Result<std::shared_ptr<grpc::ServerCredentials>> Credentials(const ServerOptions
           "create tokens: docs/security.md), or --insecure-allow-anonymous to serve it in plain "
           "text with no access control");
     }
-    spdlog::warn("seekd serves {} in plain text with no access control "
-                 "(--insecure-allow-anonymous): anyone who reaches the port is admin",
-                 options.listen);
+    spdlog::warn(
+        "seekd serves {} in plain text with no access control "
+        "(--insecure-allow-anonymous): anyone who reaches the port is admin",
+        options.listen);
     return grpc::InsecureServerCredentials();
   }
   std::shared_ptr<grpc::ServerCredentials> credentials;
@@ -194,9 +195,9 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   spdlog::info("seekd listening on {} (port {}), database {}", options.listen, impl->port,
                impl->db->path().string());
   spdlog::info("access: {}; {}", options.tls_cert.empty() ? "no TLS" : "TLS",
-               options.anonymous ? "callers without a token are " +
-                                       std::string(ToString(*options.anonymous))
-                                 : std::string("every call but health needs a token"));
+               options.anonymous
+                   ? "callers without a token are " + std::string(ToString(*options.anonymous))
+                   : std::string("every call but health needs a token"));
   return std::unique_ptr<Server>(new Server(std::move(impl)));
 }
 

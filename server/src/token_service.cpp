@@ -16,7 +16,8 @@ void SetTime(const std::string& text, google::protobuf::Timestamp* out) {
 void ToProto(const storage::TokenRecord& in, v1::Token* out) {
   out->set_id(in.id);
   out->set_name(in.name);
-  out->set_role(static_cast<v1::Role>(static_cast<int>(ParseRole(in.role).value_or(Role::kViewer))));
+  out->set_role(
+      static_cast<v1::Role>(static_cast<int>(ParseRole(in.role).value_or(Role::kViewer))));
   SetTime(in.created_at, out->mutable_create_time());
   if (!in.last_used_at.empty()) SetTime(in.last_used_at, out->mutable_last_use_time());
   if (!in.revoked_at.empty()) SetTime(in.revoked_at, out->mutable_revoke_time());

@@ -13,8 +13,12 @@ constexpr const char* kColumns =
     "COALESCE(revoked_at, '')";
 
 TokenRecord Read(const Statement& st) {
-  return {FormatId("tok", st.ColumnInt(0)), st.ColumnText(1), st.ColumnText(2),
-          st.ColumnBlob(3),                 st.ColumnText(4), st.ColumnText(5),
+  return {FormatId("tok", st.ColumnInt(0)),
+          st.ColumnText(1),
+          st.ColumnText(2),
+          st.ColumnBlob(3),
+          st.ColumnText(4),
+          st.ColumnText(5),
           st.ColumnText(6)};
 }
 

@@ -109,7 +109,8 @@ TEST(LabTest, LongNoisySearchesOnLargeHomesReachEveryTargetLocation) {
 
 // An experiment 1 file (both strategies) for an exported home, looking for an object that is
 // nowhere in it: every location where it may be has to be searched.
-std::filesystem::path FullSearchScenario(const std::filesystem::path& dir, const std::string& home) {
+std::filesystem::path FullSearchScenario(const std::filesystem::path& dir,
+                                         const std::string& home) {
   std::ifstream in(dir / (home + "-scenarios.json"));
   nlohmann::json file = nlohmann::json::parse(in);
   nlohmann::json scenario = {{"name", home},

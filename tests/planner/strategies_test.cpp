@@ -149,9 +149,9 @@ TEST(StepByStepTest, TheCostmapStopsADriveTheSensorDoesNotSee) {
   const StrategyReport report = rig.Run(Strategy::kStepByStep);
   ASSERT_TRUE(report.status.ok()) << report.status.ToString();
   ASSERT_FALSE(rig.events.empty());
-  const auto obstructed =
-      std::find_if(rig.events.begin(), rig.events.end(),
-                   [](const auto& e) { return e.kind == StrategyEvent::Kind::kObstructed; });
+  const auto obstructed = std::find_if(rig.events.begin(), rig.events.end(), [](const auto& e) {
+    return e.kind == StrategyEvent::Kind::kObstructed;
+  });
   ASSERT_NE(obstructed, rig.events.end());
   EXPECT_EQ(obstructed->message, "the costmap shows an obstacle ahead");
   // Never inside the strip, nor within the robot's radius of it (it may go round its end).

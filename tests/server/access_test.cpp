@@ -26,9 +26,12 @@ using server::Role;
 // Every service seekd defines, from the generated descriptors.
 std::vector<const google::protobuf::ServiceDescriptor*> SeekdServices() {
   const google::protobuf::FileDescriptor* files[] = {
-      v1::ImportMapRequest::descriptor()->file(),   v1::ImportLocationsRequest::descriptor()->file(),
-      v1::CreateObjectRequest::descriptor()->file(), v1::StartSearchRequest::descriptor()->file(),
-      v1::ListRobotsRequest::descriptor()->file(),  v1::CreateTokenRequest::descriptor()->file()};
+      v1::ImportMapRequest::descriptor()->file(),
+      v1::ImportLocationsRequest::descriptor()->file(),
+      v1::CreateObjectRequest::descriptor()->file(),
+      v1::StartSearchRequest::descriptor()->file(),
+      v1::ListRobotsRequest::descriptor()->file(),
+      v1::CreateTokenRequest::descriptor()->file()};
   std::vector<const google::protobuf::ServiceDescriptor*> out;
   for (const auto* f : files) {
     for (int i = 0; i < f->service_count(); ++i) out.push_back(f->service(i));
@@ -49,7 +52,8 @@ TEST(AccessTableTest, EveryMethodOfEveryServiceHasAnEntry) {
   const auto& table = server::AccessTable();
   const auto methods = SeekdMethods();
   EXPECT_GE(methods.size(), 28u);
-  for (const auto& m : methods) EXPECT_TRUE(table.count(m)) << m << " has no entry in AccessTable()";
+  for (const auto& m : methods)
+    EXPECT_TRUE(table.count(m)) << m << " has no entry in AccessTable()";
   // And no entry names a method that does not exist.
   for (const auto& [name, access] : table) {
     const bool known = std::find(methods.begin(), methods.end(), name) != methods.end() ||
@@ -145,8 +149,8 @@ struct AccessTest : ServerTest {
     request.set_map("arena");
     request.set_geojson(ReadFile(ReferenceData("arena.geojson")));
     v1::ImportLocationsResponse response;
-    status = v1::LocationService::NewStub(secure)->ImportLocations(
-        As(token[Role::kAdmin]).get(), request, &response);
+    status = v1::LocationService::NewStub(secure)->ImportLocations(As(token[Role::kAdmin]).get(),
+                                                                   request, &response);
     ASSERT_TRUE(status.ok()) << status.error_message();
   }
 
@@ -303,6 +307,9 @@ TEST_F(AccessTest, TokenServiceRefusesBadNamesAndRoles) {
   v1::CreateTokenResponse response;
   EXPECT_EQ(tokens->CreateToken(As(token[Role::kAdmin]).get(), create, &response).error_code(),
             grpc::StatusCode::INVALID_ARGUMENT);
+  create.set_name("anonymous");  // what the audit trail calls a caller without a token
+  EXPECT_EQ(tokens->CreateToken(As(token[Role::kAdmin]).get(), create, &response).error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
   create.set_name("ok");
   create.set_role(v1::ROLE_UNSPECIFIED);
   EXPECT_EQ(tokens->CreateToken(As(token[Role::kAdmin]).get(), create, &response).error_code(),
@@ -373,7 +380,9 @@ struct TlsTest : ::testing::Test {
 
   // ListMaps over a channel with these credentials; the status code.
   grpc::StatusCode ListMaps(const std::shared_ptr<grpc::ChannelCredentials>& credentials) {
-    auto channel = grpc::CreateChannel("localhost:" + std::to_string(server->port()), credentials);
+    // By address: a name would go through c-ares, which leaks a few bytes (LeakSanitizer); the
+    // server certificate names 127.0.0.1 too.
+    auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(server->port()), credentials);
     grpc::ClientContext ctx;
     ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
     v1::ListMapsResponse response;

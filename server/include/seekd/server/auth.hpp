@@ -4,10 +4,12 @@
 
 #include <grpcpp/security/auth_metadata_processor.h>
 #include <grpcpp/server_context.h>
+#include <grpcpp/support/server_interceptor.h>
 
 #include <atomic>
 #include <chrono>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <set>
@@ -18,9 +20,6 @@
 #include "seekd/core/status.hpp"
 #include "seekd/storage/database.hpp"
 #include "seekd/storage/token_repository.hpp"
-
-#include <grpcpp/support/server_interceptor.h>
-#include <memory>
 
 namespace seekd::server {
 
@@ -51,8 +50,7 @@ struct NewToken {
 
 // Makes a token with 256 random bits and stores the SHA-256 of its secret. INVALID_ARGUMENT for
 // a bad name; ALREADY_EXISTS for a name in use. Works offline (`seekd token create`).
-[[nodiscard]] Result<NewToken> CreateToken(storage::Database& db, std::string_view name,
-                                           Role role);
+[[nodiscard]] Result<NewToken> CreateToken(storage::Database& db, std::string_view name, Role role);
 
 // The tokens in memory, for a check on every call without touching SQLite: loaded at start,
 // kept current by TokenService (so a revocation holds from the next call on).
