@@ -4,11 +4,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "errors.hpp"
+#include "seekd/core/address.hpp"
 #include "seekd/v1/tokens.grpc.pb.h"
 #include "table.hpp"
 
@@ -29,38 +28,20 @@ class BearerToken final : public grpc::MetadataCredentialsPlugin {
   std::string token_;
 };
 
-bool ReadText(const std::string& path, std::string& out, std::string& error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = "cannot read '" + path + "'";
-    return false;
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  out = text.str();
-  return true;
-}
-
-bool IsLoopbackAddress(const std::string& server) {
-  const auto colon = server.rfind(':');
-  std::string host = server.substr(0, colon == std::string::npos ? server.size() : colon);
-  if (host.size() >= 2 && host.front() == '[') host = host.substr(1, host.size() - 2);
-  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0 ||
-         server.rfind("unix:", 0) == 0;
-}
-
 std::shared_ptr<grpc::ChannelCredentials> TlsCredentials(const AccessOptions& access,
                                                          std::string& error) {
   grpc::SslCredentialsOptions ssl;
-  if (!access.tls_ca.empty() && !ReadText(access.tls_ca, ssl.pem_root_certs, error)) return {};
+  error = "the TLS files cannot be read";
+  if (!access.tls_ca.empty() && !ReadFile(access.tls_ca, &ssl.pem_root_certs)) return {};
   if (access.tls_cert.empty() != access.tls_key.empty()) {
     error = "give both --tls-cert and --tls-key, or neither";
     return {};
   }
-  if (!access.tls_cert.empty() && (!ReadText(access.tls_cert, ssl.pem_cert_chain, error) ||
-                                   !ReadText(access.tls_key, ssl.pem_private_key, error))) {
+  if (!access.tls_cert.empty() && (!ReadFile(access.tls_cert, &ssl.pem_cert_chain) ||
+                                   !ReadFile(access.tls_key, &ssl.pem_private_key))) {
     return {};
   }
+  error.clear();
   return grpc::SslCredentials(ssl);
 }
 

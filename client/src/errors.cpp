@@ -1,8 +1,22 @@
 #include "errors.hpp"
 
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 namespace seekd::client {
+
+bool ReadFile(const std::string& path, std::string* out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    std::cerr << "seekctl: cannot read '" << path << "'\n";
+    return false;
+  }
+  std::ostringstream s;
+  s << in.rdbuf();
+  *out = s.str();
+  return true;
+}
 
 int Fail(const grpc::Status& status, const std::string& server) {
   if (status.error_code() == grpc::StatusCode::UNAVAILABLE) {

@@ -12,4 +12,7 @@ namespace seekd::client {
 // is too low), 1 for any other refusal.
 int Fail(const grpc::Status& status, const std::string& server);
 
+// Reads a whole file; prints "seekctl: cannot read 'PATH'" on stderr and returns false if not.
+bool ReadFile(const std::string& path, std::string* out);
+
 }  // namespace seekd::client

@@ -24,18 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool ReadFile(const std::string& path, std::string* out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    std::cerr << "seekctl: cannot read '" << path << "'\n";
-    return false;
-  }
-  std::ostringstream s;
-  s << in.rdbuf();
-  *out = s.str();
-  return true;
-}
-
 std::string CategoryWord(v1::PriorCategory c) {
   switch (c) {
     case v1::GUARANTEED:

@@ -56,6 +56,18 @@ bool ValidTokenName(std::string_view name) {
   });
 }
 
+// The token of the call's "authorization: Bearer <token>" entry: nullopt without the entry, ""
+// when the entry is not of that form. Both gRPC metadata maps (the auth hook's, the handler's).
+template <typename Metadata>
+std::optional<std::string_view> BearerToken(const Metadata& metadata) {
+  const auto header = metadata.find("authorization");
+  if (header == metadata.end()) return std::nullopt;
+  const std::string_view value(header->second.data(), header->second.size());
+  constexpr std::string_view kScheme = "Bearer ";
+  if (value.size() <= kScheme.size() || value.substr(0, kScheme.size()) != kScheme) return "";
+  return value.substr(kScheme.size());
+}
+
 grpc::Status Refuse(const Status& s) {
   return grpc::Status(static_cast<grpc::StatusCode>(s.code()), s.message());
 }
@@ -171,13 +183,8 @@ Result<Caller> TokenRegistry::Authenticate(std::string_view bearer) {
 }
 
 Caller TokenRegistry::CallerOf(const grpc::ServerContextBase& context) {
-  const auto& metadata = context.client_metadata();
-  const auto header = metadata.find("authorization");
-  constexpr std::string_view kScheme = "Bearer ";
-  if (header == metadata.end()) return Caller{"", "anonymous", anonymous_.value_or(Role::kAdmin)};
-  const std::string_view value(header->second.data(), header->second.size());
-  if (value.substr(0, kScheme.size()) == kScheme) {
-    auto caller = Authenticate(value.substr(kScheme.size()));
+  if (const auto token = BearerToken(context.client_metadata()); token && !token->empty()) {
+    auto caller = Authenticate(*token);
     if (caller.ok()) return *caller;
   }
   return Caller{"", "anonymous", anonymous_.value_or(Role::kAdmin)};
@@ -254,31 +261,27 @@ bool FailureLimiter::Limited() {
 }
 
 Result<Caller> AuthProcessor::Identify(const InputMetadata& metadata, std::string_view method) {
-  const auto header = metadata.find("authorization");
-  if (header == metadata.end()) {
+  const auto token = BearerToken(metadata);
+  if (!token) {
     if (anonymous_) return Caller{"", "anonymous", *anonymous_};
     return Status(StatusCode::kUnauthenticated,
                   std::string(method) +
                       " needs a token: send 'authorization: Bearer <token>' (seekctl --token or "
                       "SEEKD_TOKEN; an admin makes one with 'seekctl token create')");
   }
-  std::string_view value(header->second.data(), header->second.size());
-  constexpr std::string_view kScheme = "Bearer ";
-  if (value.size() <= kScheme.size() || value.substr(0, kScheme.size()) != kScheme) {
+  if (token->empty()) {
     return Status(StatusCode::kUnauthenticated,
                   "the authorization metadata must be 'Bearer <token>'");
   }
-  if (limiter_.Limited()) {
-    // Past the limit a token is checked only when it is well formed and known.
-    auto caller = tokens_.Authenticate(value.substr(kScheme.size()));
-    if (!caller.ok()) {
-      limiter_.Allow(method, caller.status().message());
-      return Status(StatusCode::kResourceExhausted,
-                    "too many failed authentications; try again in a minute");
-    }
-    return caller;
+  const bool limited = limiter_.Limited();
+  auto caller = tokens_.Authenticate(*token);
+  if (!caller.ok() && limited) {
+    // Past the limit a bad token is counted but not answered as such.
+    limiter_.Allow(method, caller.status().message());
+    return Status(StatusCode::kResourceExhausted,
+                  "too many failed authentications; try again in a minute");
   }
-  return tokens_.Authenticate(value.substr(kScheme.size()));
+  return caller;
 }
 
 grpc::Status AuthProcessor::Process(const InputMetadata& metadata, grpc::AuthContext*,
@@ -315,7 +318,7 @@ using grpc::experimental::InterceptionHookPoints;
 
 class Audit final : public grpc::experimental::Interceptor {
  public:
-  Audit(grpc::experimental::ServerRpcInfo* info, TokenRegistry* tokens)
+  Audit(grpc::experimental::ServerRpcInfo* info, TokenRegistry& tokens)
       : info_(info), tokens_(tokens) {}
 
   void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
@@ -328,35 +331,35 @@ class Audit final : public grpc::experimental::Interceptor {
     const auto& table = AccessTable();
     const auto access = table.find(std::string_view(info_->method()));
     if (access != table.end() && access->second.mutating) {
-      const Caller caller = tokens_ ? tokens_->CallerOf(*info_->server_context()) : Caller{};
+      const Caller caller = tokens_.CallerOf(*info_->server_context());
       const grpc::Status status = methods->GetSendStatus();
       spdlog::info("audit: method={} caller={} role={} outcome={}{}", info_->method(), caller.name,
                    ToString(caller.role), ToString(static_cast<StatusCode>(status.error_code())),
                    status.ok() ? "" : " message=" + Quoted(status.error_message(), 200));
     }
-    if (tokens_) tokens_->FlushLastUsed();
+    tokens_.FlushLastUsed();
   }
 
   grpc::experimental::ServerRpcInfo* info_;
-  TokenRegistry* tokens_;
+  TokenRegistry& tokens_;
 };
 
 class AuditFactory final : public grpc::experimental::ServerInterceptorFactoryInterface {
  public:
-  explicit AuditFactory(TokenRegistry* tokens) : tokens_(tokens) {}
+  explicit AuditFactory(TokenRegistry& tokens) : tokens_(tokens) {}
   grpc::experimental::Interceptor* CreateServerInterceptor(
       grpc::experimental::ServerRpcInfo* info) override {
     return new Audit(info, tokens_);
   }
 
  private:
-  TokenRegistry* tokens_;
+  TokenRegistry& tokens_;
 };
 
 }  // namespace
 
 std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface> MakeAuditFactory(
-    TokenRegistry* tokens) {
+    TokenRegistry& tokens) {
   return std::make_unique<AuditFactory>(tokens);
 }
 

@@ -35,7 +35,7 @@ grpc::Status SearchServiceImpl::StartSearch(grpc::ServerContext* context,
                                             v1::Search* response) {
   auto start = FromProto(*request);
   if (!start.ok()) return ToGrpc(start.status());
-  start->started_by = tokens_ ? tokens_->CallerOf(*context).name : "anonymous";
+  start->started_by = tokens_.CallerOf(*context).name;
   auto search = executor_.Start(*start);
   if (!search.ok()) return ToGrpc(search.status());
   ToProto(*search, response);
@@ -72,7 +72,7 @@ grpc::Status SearchServiceImpl::CancelSearch(grpc::ServerContext* context,
                                              v1::Search* response) {
   auto search = executor_.Cancel(request->id());
   if (!search.ok()) return ToGrpc(search.status());
-  const std::string caller = tokens_ ? tokens_->CallerOf(*context).name : "anonymous";
+  const std::string caller = tokens_.CallerOf(*context).name;
   if (!storage::IsFinal(search->state)) {
     if (Status s = storage::SearchRepository(db_).SetCancelledBy(search->id, caller); !s.ok())
       return ToGrpc(s);
@@ -93,9 +93,9 @@ grpc::Status SearchServiceImpl::WatchSearch(grpc::ServerContext* context,
   auto search = searches.Get(request->id());
   if (!search.ok()) return ToGrpc(search.status());
   std::int64_t last = request->after_sequence();
-  const Caller caller = tokens_ ? tokens_->CallerOf(*context) : Caller{};
+  const Caller caller = tokens_.CallerOf(*context);
   while (!context->IsCancelled()) {
-    if (tokens_ && tokens_->IsRevoked(caller.token_id)) {
+    if (tokens_.IsRevoked(caller.token_id)) {
       spdlog::info("search {}: watcher {} ended: its token was revoked", search->id, caller.name);
       return grpc::Status(grpc::StatusCode::UNAUTHENTICATED,
                           "token " + Quoted(caller.name) + " has been revoked");

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "grpc/health/v1/health.pb.h"
+#include "seekd/core/address.hpp"
 #include "seekd/server/instance_lock.hpp"
 #include "seekd/storage/repositories.hpp"
 #include "seekd/storage/search_repository.hpp"
@@ -73,7 +74,7 @@ Result<std::shared_ptr<grpc::ServerCredentials>> TlsCredentials(const ServerOpti
 // credentials on loopback).
 Result<std::shared_ptr<grpc::ServerCredentials>> Credentials(const ServerOptions& options,
                                                              TokenRegistry& tokens) {
-  const bool loopback = IsLoopback(options.listen);
+  const bool loopback = IsLoopbackAddress(options.listen);
   const bool tls = !options.tls_cert.empty() || !options.tls_key.empty();
   if (!loopback && options.anonymous && !options.insecure_allow_anonymous) {
     return Status::FailedPrecondition(
@@ -114,15 +115,6 @@ Result<std::shared_ptr<grpc::ServerCredentials>> Credentials(const ServerOptions
 
 }  // namespace
 
-bool IsLoopback(std::string_view listen) {
-  if (listen.rfind("unix:", 0) == 0) return true;
-  const auto colon = listen.rfind(':');
-  std::string_view host = listen.substr(0, colon == std::string_view::npos ? listen.size() : colon);
-  if (host.size() >= 2 && host.front() == '[' && host.back() == ']')
-    host = host.substr(1, host.size() - 2);
-  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
-}
-
 Server::Server(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
 Server::~Server() { Shutdown(std::chrono::milliseconds(0)); }
@@ -160,7 +152,7 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   if (Status s = impl->tokens->Load(); !s.ok()) return s;
   impl->token_service = std::make_unique<TokenServiceImpl>(*impl->tokens);
   impl->searches = std::make_unique<SearchServiceImpl>(*impl->db, *impl->costmaps, *impl->executor,
-                                                       *impl->events, impl->tokens.get());
+                                                       *impl->events, *impl->tokens);
   impl->robot_service = std::make_unique<RobotServiceImpl>(*impl->robots);
 
   // Keep the health proto's descriptor linked in, so reflection can describe the service.
@@ -179,7 +171,7 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   builder.SetMaxSendMessageSize(options.max_message_bytes);
   std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> guards;
   guards.push_back(MakeStatusGuardFactory());
-  guards.push_back(MakeAuditFactory(impl->tokens.get()));
+  guards.push_back(MakeAuditFactory(*impl->tokens));
   builder.experimental().SetInterceptorCreators(std::move(guards));
   builder.RegisterService(impl->maps.get());
   builder.RegisterService(impl->locations.get());

@@ -1,9 +1,9 @@
 #pragma once
 // The gRPC services over storage. Each handler validates its request fully before it writes.
 
+#include "seekd/maps/occupancy_grid.hpp"
 #include "seekd/server/auth.hpp"
 #include "seekd/server/executor.hpp"
-#include "seekd/maps/occupancy_grid.hpp"
 #include "seekd/server/planning.hpp"
 #include "seekd/server/robots.hpp"
 #include "seekd/storage/database.hpp"
@@ -77,9 +77,8 @@ class ObjectServiceImpl final : public v1::ObjectService::Service {
 
 class SearchServiceImpl final : public v1::SearchService::Service {
  public:
-  // `tokens` is null when seekd runs without tokens.
   SearchServiceImpl(storage::Database& db, CostmapCache& costmaps, SearchExecutor& executor,
-                    EventLog& log, TokenRegistry* tokens)
+                    EventLog& log, TokenRegistry& tokens)
       : db_(db), costmaps_(costmaps), executor_(executor), log_(log), tokens_(tokens) {}
 
   grpc::Status PlanSearch(grpc::ServerContext*, const v1::PlanSearchRequest*,
@@ -99,7 +98,7 @@ class SearchServiceImpl final : public v1::SearchService::Service {
   CostmapCache& costmaps_;
   SearchExecutor& executor_;
   EventLog& log_;
-  TokenRegistry* tokens_;
+  TokenRegistry& tokens_;
 };
 
 class RobotServiceImpl final : public v1::RobotService::Service {

@@ -6,6 +6,7 @@
 #include <future>
 #include <thread>
 
+#include "seekd/core/address.hpp"
 #include "seekd/hw/mock.hpp"
 #include "seekd/server/auth.hpp"
 #include "seekd/storage/repositories.hpp"
@@ -61,21 +62,25 @@ TEST(AccessTableTest, EveryMethodOfEveryServiceHasAnEntry) {
                        name == "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo";
     EXPECT_TRUE(known) << name;
     // Only health is open; what changes state needs more than a viewer.
-    if (name.rfind("/grpc.health.v1.Health/", 0) != 0) EXPECT_TRUE(access.least) << name;
-    if (access.mutating) EXPECT_GT(*access.least, Role::kViewer) << name;
+    if (name.rfind("/grpc.health.v1.Health/", 0) != 0) {
+      EXPECT_TRUE(access.least) << name;
+    }
+    if (access.mutating) {
+      EXPECT_GT(*access.least, Role::kViewer) << name;
+    }
   }
 }
 
 TEST(AccessTableTest, LoopbackAddresses) {
-  EXPECT_TRUE(server::IsLoopback("127.0.0.1:50051"));
-  EXPECT_TRUE(server::IsLoopback("127.3.4.5:1"));
-  EXPECT_TRUE(server::IsLoopback("localhost:50051"));
-  EXPECT_TRUE(server::IsLoopback("[::1]:50051"));
-  EXPECT_TRUE(server::IsLoopback("unix:/run/seekd.sock"));
-  EXPECT_FALSE(server::IsLoopback("0.0.0.0:50051"));
-  EXPECT_FALSE(server::IsLoopback("[::]:50051"));
-  EXPECT_FALSE(server::IsLoopback("192.168.1.20:50051"));
-  EXPECT_FALSE(server::IsLoopback("robot.local:50051"));
+  EXPECT_TRUE(IsLoopbackAddress("127.0.0.1:50051"));
+  EXPECT_TRUE(IsLoopbackAddress("127.3.4.5:1"));
+  EXPECT_TRUE(IsLoopbackAddress("localhost:50051"));
+  EXPECT_TRUE(IsLoopbackAddress("[::1]:50051"));
+  EXPECT_TRUE(IsLoopbackAddress("unix:/run/seekd.sock"));
+  EXPECT_FALSE(IsLoopbackAddress("0.0.0.0:50051"));
+  EXPECT_FALSE(IsLoopbackAddress("[::]:50051"));
+  EXPECT_FALSE(IsLoopbackAddress("192.168.1.20:50051"));
+  EXPECT_FALSE(IsLoopbackAddress("robot.local:50051"));
 }
 
 struct AccessTest : ServerTest {
@@ -154,6 +159,17 @@ struct AccessTest : ServerTest {
     ASSERT_TRUE(status.ok()) << status.error_message();
   }
 
+  // Starts a search for the glasses as the operator; its first navigation stalls for 30 s.
+  grpc::Status StartStalledSearch(v1::Search& started) {
+    robot->Script("navigate", {{Status::Ok(), 30.0}});
+    v1::StartSearchRequest start;
+    start.set_map("arena");
+    start.add_targets("glasses");
+    start.set_robot("mock-1");
+    return v1::SearchService::NewStub(secure)->StartSearch(As(token[Role::kOperator]).get(), start,
+                                                           &started);
+  }
+
   std::shared_ptr<hw::MockRobot> robot;
   std::shared_ptr<grpc::Channel> secure;
   std::map<Role, std::string> token;
@@ -225,14 +241,9 @@ TEST_F(AccessTest, EachRoleReachesTheMethodsItMayCall) {
 
 TEST_F(AccessTest, SearchesRecordWhoStartedAndCancelledThem) {
   ImportArenaAsAdmin();
-  robot->Script("navigate", {{Status::Ok(), 30.0}});  // the first navigation stalls
   auto search = v1::SearchService::NewStub(secure);
-  v1::StartSearchRequest start;
-  start.set_map("arena");
-  start.add_targets("glasses");
-  start.set_robot("mock-1");
   v1::Search started;
-  ASSERT_TRUE(search->StartSearch(As(token[Role::kOperator]).get(), start, &started).ok());
+  ASSERT_TRUE(StartStalledSearch(started).ok());
   EXPECT_EQ(started.started_by(), "operator-1");
   v1::CancelSearchRequest cancel;
   cancel.set_id(started.id());
@@ -248,7 +259,6 @@ TEST_F(AccessTest, SearchesRecordWhoStartedAndCancelledThem) {
 
 TEST_F(AccessTest, RevokingATokenEndsItsWatchersAndNoOneElses) {
   ImportArenaAsAdmin();
-  robot->Script("navigate", {{Status::Ok(), 30.0}});
   auto search = v1::SearchService::NewStub(secure);
   auto tokens = v1::TokenService::NewStub(secure);
   v1::CreateTokenRequest create;
@@ -256,12 +266,8 @@ TEST_F(AccessTest, RevokingATokenEndsItsWatchersAndNoOneElses) {
   create.set_role(v1::VIEWER);
   v1::CreateTokenResponse phone;
   ASSERT_TRUE(tokens->CreateToken(As(token[Role::kAdmin]).get(), create, &phone).ok());
-  v1::StartSearchRequest start;
-  start.set_map("arena");
-  start.add_targets("glasses");
-  start.set_robot("mock-1");
   v1::Search started;
-  ASSERT_TRUE(search->StartSearch(As(token[Role::kOperator]).get(), start, &started).ok());
+  ASSERT_TRUE(StartStalledSearch(started).ok());
 
   v1::WatchSearchRequest watch;
   watch.set_id(started.id());

@@ -555,7 +555,7 @@ TEST_F(SearchServiceTest, ASearchLeftRunningByACrashIsInterruptedAtStart) {
   {
     auto db = storage::Database::Open(dir.path() / "seekd.db", storage::SeekdMigrations()).value();
     storage::SearchRepository repo(*db);
-    auto s = repo.Create({"arena", "mock-1", {"keys"}, "step-by-step", "normal", "{}"}).value();
+    auto s = repo.Create({"arena", "mock-1", {"keys"}, "step-by-step", "normal", "{}", ""}).value();
     ASSERT_TRUE(repo.Update(s.id, storage::SearchState::kRunning, {"keys"}, "").ok());
     ASSERT_TRUE(
         repo.AppendEvent(s.id, "STATE_CHANGED", R"({"kind": "STATE_CHANGED", "state": "RUNNING"})")

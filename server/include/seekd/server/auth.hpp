@@ -125,8 +125,8 @@ class AuthProcessor final : public grpc::AuthMetadataProcessor {
 };
 
 // Logs every mutating call once it is answered: method, caller, role and outcome (one spdlog
-// line each, "audit: ..."); stores the tokens' last use now and then. `tokens` may be null.
+// line each, "audit: ..."); stores the tokens' last use now and then.
 std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface> MakeAuditFactory(
-    TokenRegistry* tokens);
+    TokenRegistry& tokens);
 
 }  // namespace seekd::server

@@ -46,8 +46,6 @@ struct ServerOptions {
   int auth_failures_per_minute = 10;
 };
 
-// True for 127.0.0.0/8, ::1, localhost and unix: addresses.
-bool IsLoopback(std::string_view listen);
 
 class Server {
  public:
