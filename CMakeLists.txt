@@ -56,6 +56,7 @@ add_subdirectory(hw_adapters)
 add_subdirectory(planner)
 add_subdirectory(storage)
 add_subdirectory(server)
+add_subdirectory(drivers)
 add_subdirectory(client)
 add_subdirectory(experiments)
 

@@ -6,3 +6,9 @@ add_library(seekd_hw
 target_include_directories(seekd_hw PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(seekd_hw PUBLIC seekd_core seekd_maps Eigen3::Eigen Threads::Threads
   PRIVATE seekd_warnings)
+
+# The `remote` adapter: the client of the robot driver protocol (gRPC), apart from seekd_hw so
+# that the simulator and the experiments need no gRPC.
+add_library(seekd_hw_remote src/remote.cpp)
+target_link_libraries(seekd_hw_remote PUBLIC seekd_hw seekd_driver_proto
+  PRIVATE seekd_warnings spdlog::spdlog gRPC::grpc++)

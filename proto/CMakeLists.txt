@@ -41,3 +41,10 @@ seekd_protoc(${SEEKD_GRPC_PROTO_DIR} grpc/health/v1/health.proto)
 add_library(seekd_proto STATIC ${_srcs})
 target_include_directories(seekd_proto PUBLIC ${_gen})
 target_link_libraries(seekd_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+
+# The robot driver protocol stands apart: drivers need none of the service API.
+set(_srcs)
+seekd_protoc(${CMAKE_CURRENT_SOURCE_DIR} seekd/driver/v1/driver.proto)
+add_library(seekd_driver_proto STATIC ${_srcs})
+target_include_directories(seekd_driver_proto PUBLIC ${_gen})
+target_link_libraries(seekd_driver_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)

@@ -19,7 +19,7 @@ add_library(seekd_server
 )
 target_include_directories(seekd_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(seekd_server
-  PUBLIC seekd_core seekd_maps seekd_planner seekd_hw seekd_storage seekd_proto yaml-cpp
+  PUBLIC seekd_core seekd_maps seekd_planner seekd_hw seekd_hw_remote seekd_storage seekd_proto yaml-cpp
   PRIVATE seekd_warnings gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog nlohmann_json::nlohmann_json
     OpenSSL::Crypto)
 

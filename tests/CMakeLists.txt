@@ -27,6 +27,10 @@ seekd_test(planner_test
 seekd_test(hw_test
   SOURCES hw/sim_test.cpp
   LIBS seekd_hw)
+# The robot driver protocol: the remote adapter against a driver on a loopback port.
+seekd_test(driver_test
+  SOURCES drivers/remote_test.cpp
+  LIBS seekd_driver seekd_hw_remote)
 seekd_test(experiments_test
   SOURCES experiments/statistics_test.cpp experiments/box_plot_test.cpp
   LIBS seekd_experiments OpenCV::imgcodecs OpenCV::imgproc)

@@ -3,6 +3,10 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <tuple>
 
 #include "seekd/core/names.hpp"
 #include "seekd/hw/guarded.hpp"
@@ -25,6 +29,158 @@ Result<double> Number(const YAML::Node& node, const std::string& where, double l
   return v;
 }
 
+Status Set(double& target, const YAML::Node& v, const std::string& field, double lo, double hi) {
+  auto n = Number(v, field, lo, hi);
+  if (!n.ok()) return n.status();
+  target = *n;
+  return Status::Ok();
+}
+
+Status ParsePose(const YAML::Node& v, const std::string& field, hw::Pose2D& out) {
+  if (!v.IsSequence() || v.size() < 2)
+    return Status::InvalidArgument(field + " must be [x, y, yaw]");
+  out.x = v[0].as<double>();
+  out.y = v[1].as<double>();
+  out.yaw = v.size() > 2 ? v[2].as<double>() : 0.0;
+  return Status::Ok();
+}
+
+Status ParseObjects(const YAML::Node& v, const std::string& field,
+                    std::vector<hw::SimObject>& out) {
+  if (!v.IsSequence()) return Status::InvalidArgument(field + " must be a list of {object, xy}");
+  for (const auto& o : v) {
+    if (!o["object"] || !o["xy"] || !o["xy"].IsSequence() || o["xy"].size() != 2) {
+      return Status::InvalidArgument(field + " entries need object and xy: [x, y]");
+    }
+    out.push_back(
+        {o["object"].as<std::string>(), {o["xy"][0].as<double>(), o["xy"][1].as<double>()}});
+  }
+  return Status::Ok();
+}
+
+// One key of an `adapter: sim` entry; `known` is false for a key sim does not take.
+Status ParseSimKey(const std::string& key, const YAML::Node& v, const std::string& field,
+                   RobotConfig& c, bool& known) {
+  known = true;
+  hw::SimOptions& o = c.sim;
+  if (key == "noise") {
+    o.noise = v.as<bool>(false);
+  } else if (key == "seed") {
+    o.seed = v.as<std::uint64_t>(1);
+  } else if (key == "camera_fov_deg") {
+    double deg = 60;
+    SEEKD_RETURN_IF_ERROR(Set(deg, v, field, 1, 360));
+    o.camera_fov_rad = deg * M_PI / 180;
+  } else if (key == "start") {
+    c.start.emplace();
+    return ParsePose(v, field, *c.start);
+  } else if (key == "objects") {
+    return ParseObjects(v, field, c.objects);
+  } else {
+    const std::map<std::string, std::tuple<double*, double, double>> numbers = {
+        {"time_scale", {&o.time_scale, 0, 1e6}},
+        {"max_linear_mps", {&o.max_linear_mps, 0.01, 5}},
+        {"max_angular_rps", {&o.max_angular_rps, 0.01, 10}},
+        {"robot_radius_m", {&o.robot_radius_m, 0.05, 2}},
+        {"camera_range_m", {&o.camera_range_m, 0.1, 20}},
+        {"detect_probability", {&o.detect_probability, 0, 1}},
+        {"false_alarm_rate", {&o.false_alarm_rate, 0, 1}},
+        {"loss_per_m", {&o.loss_per_m, 0, 1}},
+        {"drift_per_m", {&o.drift_per_m, 0, 1}},
+        {"correction_per_m", {&o.correction_per_m, 0, 10}},
+        {"relocalise_keep", {&o.relocalise_keep, 0, 1}},
+        {"recovery_s", {&o.recovery_s, 0, 600}},
+    };
+    auto it = numbers.find(key);
+    if (it == numbers.end()) {
+      known = false;
+      return Status::Ok();
+    }
+    const auto& [target, lo, hi] = it->second;
+    return Set(*target, v, field, lo, hi);
+  }
+  return Status::Ok();
+}
+
+Result<std::string> ReadPem(const YAML::Node& v, const std::string& field) {
+  const std::string path = v.as<std::string>();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::InvalidArgument(field + ": cannot read '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// One key of an `adapter: remote` entry; `known` is false for a key remote does not take.
+Status ParseRemoteKey(const std::string& key, const YAML::Node& v, const std::string& field,
+                      RobotConfig& c, bool& known) {
+  known = true;
+  hw::RemoteOptions& o = c.remote;
+  std::string* pem = key == "tls_ca"     ? &o.tls_ca_pem
+                     : key == "tls_cert" ? &o.tls_cert_pem
+                     : key == "tls_key"  ? &o.tls_key_pem
+                                         : nullptr;
+  if (key == "address") {
+    o.address = v.as<std::string>();
+    if (o.address.empty()) return Status::InvalidArgument(field + " must be host:port");
+  } else if (pem) {
+    auto text = ReadPem(v, field);
+    if (!text.ok()) return text.status();
+    *pem = std::move(text).value();
+  } else if (key == "tls_server_name") {
+    o.tls_server_name = v.as<std::string>();
+  } else if (key == "lease_s") {
+    return Set(o.lease_s, v, field, 0.1, 1);
+  } else if (key == "connect_timeout_s") {
+    return Set(o.connect_timeout_s, v, field, 0.1, 60);
+  } else if (key == "backoff_max_s") {
+    return Set(o.backoff_max_s, v, field, 0.1, 300);
+  } else if (key == "start") {
+    c.start.emplace();
+    return ParsePose(v, field, *c.start);
+  } else {
+    known = false;
+  }
+  return Status::Ok();
+}
+
+Result<RobotConfig> ParseRobot(const YAML::Node& r, std::size_t index) {
+  if (!r.IsMap() || !r["id"] || !r["adapter"]) {
+    return Status::InvalidArgument("robots[" + std::to_string(index) +
+                                   "] needs an id and an adapter");
+  }
+  RobotConfig c;
+  c.id = r["id"].as<std::string>();
+  const std::string where = "robot '" + c.id + "'";
+  SEEKD_RETURN_IF_ERROR(ValidateDisplayName(c.id, "robot id").WithPrefix(where));
+  c.adapter = r["adapter"].as<std::string>();
+  if (c.adapter != "sim" && c.adapter != "remote") {
+    return Status::InvalidArgument(where + ": unknown adapter type '" + c.adapter +
+                                   "' (known: sim, remote)");
+  }
+  const auto parse_key = c.adapter == "sim" ? ParseSimKey : ParseRemoteKey;
+  for (const auto& entry : r) {
+    const std::string key = entry.first.as<std::string>();
+    if (key == "id" || key == "adapter") continue;
+    const std::string field = where + ": " + key;
+    bool known = true;
+    if (key == "call_timeout_s") {
+      SEEKD_RETURN_IF_ERROR(Set(c.call_timeout_s, entry.second, field, 0.01, 3600));
+    } else {
+      SEEKD_RETURN_IF_ERROR(parse_key(key, entry.second, field, c, known));
+    }
+    if (!known) {
+      return Status::InvalidArgument(where + ": unknown key '" + key + "' for adapter " +
+                                     c.adapter);
+    }
+  }
+  if (c.adapter == "remote" && c.remote.address.empty()) {
+    return Status::InvalidArgument(where + ": adapter remote needs an address (host:port)");
+  }
+  c.remote.robot_id = c.id;
+  return c;
+}
+
 }  // namespace
 
 Result<std::vector<RobotConfig>> ParseRobots(const YAML::Node& robots) {
@@ -32,91 +188,13 @@ Result<std::vector<RobotConfig>> ParseRobots(const YAML::Node& robots) {
   if (!robots) return out;
   if (!robots.IsSequence()) return Status::InvalidArgument("robots must be a list");
   for (size_t i = 0; i < robots.size(); ++i) {
-    const YAML::Node r = robots[i];
-    RobotConfig c;
-    if (!r.IsMap() || !r["id"] || !r["adapter"]) {
-      return Status::InvalidArgument("robots[" + std::to_string(i) +
-                                     "] needs an id and an adapter");
-    }
-    c.id = r["id"].as<std::string>();
-    const std::string where = "robot '" + c.id + "'";
-    SEEKD_RETURN_IF_ERROR(ValidateDisplayName(c.id, "robot id").WithPrefix(where));
+    auto c = ParseRobot(robots[i], i);
+    if (!c.ok()) return c.status();
     for (const auto& other : out) {
-      if (other.id == c.id) return Status::InvalidArgument(where + " is declared twice");
+      if (other.id == c->id)
+        return Status::InvalidArgument("robot '" + c->id + "' is declared twice");
     }
-    c.adapter = r["adapter"].as<std::string>();
-    if (c.adapter != "sim") {
-      return Status::InvalidArgument(where + ": unknown adapter type '" + c.adapter +
-                                     "' (known: sim)");
-    }
-    for (const auto& entry : r) {
-      const std::string key = entry.first.as<std::string>();
-      const YAML::Node v = entry.second;
-      const std::string field = where + ": " + key;
-      auto set = [&](double& target, double lo, double hi) -> Status {
-        auto n = Number(v, field, lo, hi);
-        if (!n.ok()) return n.status();
-        target = *n;
-        return Status::Ok();
-      };
-      if (key == "id" || key == "adapter") continue;
-      if (key == "noise")
-        c.sim.noise = v.as<bool>(false);
-      else if (key == "seed")
-        c.sim.seed = v.as<std::uint64_t>(1);
-      else if (key == "time_scale")
-        SEEKD_RETURN_IF_ERROR(set(c.sim.time_scale, 0, 1e6));
-      else if (key == "max_linear_mps")
-        SEEKD_RETURN_IF_ERROR(set(c.sim.max_linear_mps, 0.01, 5));
-      else if (key == "max_angular_rps")
-        SEEKD_RETURN_IF_ERROR(set(c.sim.max_angular_rps, 0.01, 10));
-      else if (key == "robot_radius_m")
-        SEEKD_RETURN_IF_ERROR(set(c.sim.robot_radius_m, 0.05, 2));
-      else if (key == "camera_range_m")
-        SEEKD_RETURN_IF_ERROR(set(c.sim.camera_range_m, 0.1, 20));
-      else if (key == "camera_fov_deg") {
-        double deg = 60;
-        SEEKD_RETURN_IF_ERROR(set(deg, 1, 360));
-        c.sim.camera_fov_rad = deg * M_PI / 180;
-      } else if (key == "detect_probability")
-        SEEKD_RETURN_IF_ERROR(set(c.sim.detect_probability, 0, 1));
-      else if (key == "false_alarm_rate")
-        SEEKD_RETURN_IF_ERROR(set(c.sim.false_alarm_rate, 0, 1));
-      else if (key == "loss_per_m")
-        SEEKD_RETURN_IF_ERROR(set(c.sim.loss_per_m, 0, 1));
-      else if (key == "drift_per_m")
-        SEEKD_RETURN_IF_ERROR(set(c.sim.drift_per_m, 0, 1));
-      else if (key == "correction_per_m")
-        SEEKD_RETURN_IF_ERROR(set(c.sim.correction_per_m, 0, 10));
-      else if (key == "relocalise_keep")
-        SEEKD_RETURN_IF_ERROR(set(c.sim.relocalise_keep, 0, 1));
-      else if (key == "recovery_s")
-        SEEKD_RETURN_IF_ERROR(set(c.sim.recovery_s, 0, 600));
-      else if (key == "call_timeout_s")
-        SEEKD_RETURN_IF_ERROR(set(c.call_timeout_s, 0.01, 3600));
-      else if (key == "start") {
-        if (!v.IsSequence() || v.size() < 2)
-          return Status::InvalidArgument(field + " must be [x, y, yaw]");
-        hw::Pose2D p;
-        p.x = v[0].as<double>();
-        p.y = v[1].as<double>();
-        p.yaw = v.size() > 2 ? v[2].as<double>() : 0.0;
-        c.start = p;
-      } else if (key == "objects") {
-        if (!v.IsSequence())
-          return Status::InvalidArgument(field + " must be a list of {object, xy}");
-        for (const auto& o : v) {
-          if (!o["object"] || !o["xy"] || !o["xy"].IsSequence() || o["xy"].size() != 2) {
-            return Status::InvalidArgument(field + " entries need object and xy: [x, y]");
-          }
-          c.objects.push_back(
-              {o["object"].as<std::string>(), {o["xy"][0].as<double>(), o["xy"][1].as<double>()}});
-        }
-      } else {
-        return Status::InvalidArgument(where + ": unknown key '" + key + "'");
-      }
-    }
-    out.push_back(std::move(c));
+    out.push_back(std::move(c).value());
   }
   return out;
 }
@@ -126,9 +204,19 @@ Status RobotRegistry::AddConfigured(const RobotConfig& config) {
   if (robots_.count(config.id)) return Status::InvalidArgument("robot '" + config.id + "' exists");
   Entry e;
   e.adapter = config.adapter;
-  e.config = config;
   e.active.id = config.id;
   e.active.call_timeout_s = config.call_timeout_s;
+  if (config.adapter == "remote") {
+    // Connects in the background; the robot is UNAVAILABLE until its driver answers.
+    e.remote = std::make_shared<hw::RemoteRobot>(config.remote);
+    e.active.robot = std::make_shared<hw::GuardedRobot>(e.remote);
+    e.active.detector =
+        std::make_shared<hw::GuardedDetector>(std::make_shared<hw::RemoteDetector>(e.remote));
+    e.active.clock = e.remote->clock();
+    spdlog::info("robot {}: driven through the driver at {}", config.id, config.remote.address);
+  } else {
+    e.config = config;
+  }
   robots_[config.id] = std::move(e);
   return Status::Ok();
 }
@@ -163,6 +251,13 @@ Result<ActiveRobot> RobotRegistry::Acquire(const std::string& robot_id, const st
     return Status::FailedPrecondition("robot '" + robot_id + "' is busy with " + e.busy_with +
                                       "; cancel it or wait for it to end");
   }
+  if (e.remote) {
+    if (Status health = e.remote->Health(); !health.ok()) {
+      return Status::Unavailable("robot '" + robot_id + "' is unavailable: " + health.message());
+    }
+    const double scale = e.remote->info() ? e.remote->info()->time_scale : 1.0;
+    e.active.wall_per_robot_s = scale > 0 ? 2.0 / scale : 0.0;
+  }
   if (e.config && (e.active_map != map_id || !e.active.robot)) {
     // Place a simulated robot on this map: its world is the stored grid and furniture.
     auto grid = storage::MapRepository(db_).LoadGrid(map_id);
@@ -195,7 +290,13 @@ void RobotRegistry::Release(const std::string& robot_id) {
 }
 
 RobotStatus RobotRegistry::StatusOf(const std::string& id, Entry& e) {
-  RobotStatus s{id, e.adapter, e.busy_with, std::nullopt};
+  RobotStatus s{id, e.adapter, e.busy_with, std::nullopt, ""};
+  if (e.remote) {
+    if (Status health = e.remote->Health(); !health.ok()) {
+      s.unavailable = health.message();
+      return s;
+    }
+  }
   if (e.active.robot) {
     auto pose = e.active.robot->GetPose(std::chrono::steady_clock::now() + std::chrono::seconds(1));
     if (pose.ok()) s.pose = *pose;

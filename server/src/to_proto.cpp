@@ -211,8 +211,11 @@ void ToProto(const storage::SearchRecord& in, v1::Search* out) {
 void ToProto(const RobotStatus& in, v1::Robot* out) {
   out->set_id(in.id);
   out->set_adapter(in.adapter);
-  out->set_state(in.current_search.empty() ? v1::IDLE : v1::BUSY);
+  out->set_state(!in.current_search.empty() ? v1::BUSY
+                 : in.unavailable.empty()    ? v1::IDLE
+                                             : v1::UNAVAILABLE);
   out->set_current_search(in.current_search);
+  out->set_message(in.unavailable);
   if (in.pose) {
     out->mutable_pose()->set_x(in.pose->x);
     out->mutable_pose()->set_y(in.pose->y);

@@ -13,6 +13,7 @@
 
 #include "seekd/core/clock.hpp"
 #include "seekd/hw/detector.hpp"
+#include "seekd/hw/remote.hpp"
 #include "seekd/hw/robot_adapter.hpp"
 #include "seekd/hw/sim.hpp"
 #include "seekd/storage/database.hpp"
@@ -21,8 +22,9 @@ namespace seekd::server {
 
 struct RobotConfig {
   std::string id;
-  std::string adapter;  // "sim"
+  std::string adapter;  // "sim" or "remote"
   hw::SimOptions sim;
+  hw::RemoteOptions remote;  // for adapter remote: the driver's address, TLS, session lease
   std::optional<hw::Pose2D> start;     // where the simulated robot is put on a new map
   std::vector<hw::SimObject> objects;  // the simulator's ground truth
   double call_timeout_s = 30;          // wall seconds allowed per adapter call, on top of its
@@ -30,7 +32,8 @@ struct RobotConfig {
 };
 
 // Parses the `robots:` list of the configuration file. INVALID_ARGUMENT naming the robot and
-// the field for an unknown adapter type, a duplicate id or a bad parameter.
+// the field for an unknown adapter type, a duplicate id, a bad parameter, a key the adapter
+// does not take, or a TLS file that cannot be read.
 [[nodiscard]] Result<std::vector<RobotConfig>> ParseRobots(const YAML::Node& robots);
 
 // A robot ready to run a search: guarded adapters and the clock its time is measured on.
@@ -51,6 +54,7 @@ struct RobotStatus {
   std::string adapter;
   std::string current_search;  // empty when idle
   std::optional<hw::Pose2D> pose;
+  std::string unavailable;  // why the adapter cannot be used now; empty when it can
 };
 
 class RobotRegistry {
@@ -65,7 +69,8 @@ class RobotRegistry {
                                 double wall_per_robot_s = 1.5);
 
   // Reserves the robot for a search on `map_id` (building a simulated robot for that map if
-  // needed). NOT_FOUND for an unknown robot, FAILED_PRECONDITION when it is busy.
+  // needed). NOT_FOUND for an unknown robot, FAILED_PRECONDITION when it is busy, UNAVAILABLE
+  // (with the reason) when its driver is not connected.
   [[nodiscard]] Result<ActiveRobot> Acquire(const std::string& robot_id, const std::string& map_id,
                                             const std::string& search_id);
   void Release(const std::string& robot_id);
@@ -80,7 +85,8 @@ class RobotRegistry {
  private:
   struct Entry {
     std::string adapter;
-    std::optional<RobotConfig> config;  // for configured robots
+    std::optional<RobotConfig> config;  // for configured simulated robots
+    std::shared_ptr<hw::RemoteRobot> remote;  // for remote robots
     ActiveRobot active;                 // built (for sim: on active_map)
     std::string active_map;
     std::string busy_with;

@@ -1,0 +1,19 @@
+#pragma once
+// The world a simulator driver runs on, read from the files a user has: a ROS map_server YAML
+// (with its PGM/PNG image beside it) and the furniture as GeoJSON (seekd's location format).
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "seekd/core/status.hpp"
+#include "seekd/hw/sim.hpp"
+
+namespace seekd::driver {
+
+// INVALID_ARGUMENT naming the file for one that cannot be read or parsed.
+[[nodiscard]] Result<hw::SimWorld> LoadSimWorld(const std::filesystem::path& map_yaml,
+                                                const std::filesystem::path& furniture_geojson,
+                                                std::vector<hw::SimObject> objects);
+
+}  // namespace seekd::driver

@@ -1,0 +1,143 @@
+// seekd-sim-driver: the simulated robot served over the robot driver protocol, so that seekd
+// drives it as it would drive a real robot (`adapter: remote`).
+#include <spdlog/spdlog.h>
+#include <yaml-cpp/yaml.h>
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "seekd/driver/service.hpp"
+#include "seekd/driver/sim_world.hpp"
+#include "seekd/server/robots.hpp"
+
+namespace {
+
+struct Flags {
+  std::string listen = "127.0.0.1:50061";
+  std::string map, furniture, robot_file, id, tls_cert, tls_key, log_level = "info";
+};
+
+// The robot file holds one entry of seekd.yaml's `robots:` list (adapter sim is assumed).
+seekd::Result<seekd::server::RobotConfig> ReadRobot(const Flags& f) {
+  YAML::Node entry = YAML::Node(YAML::NodeType::Map);
+  if (!f.robot_file.empty()) {
+    try {
+      entry = YAML::LoadFile(f.robot_file);
+    } catch (const YAML::Exception& e) {
+      return seekd::Status::InvalidArgument(f.robot_file + ": " + e.what());
+    }
+    if (!entry.IsMap()) return seekd::Status::InvalidArgument(f.robot_file + " must be a mapping");
+  }
+  if (!f.id.empty()) entry["id"] = f.id;
+  if (!entry["id"]) entry["id"] = "sim";
+  if (!entry["adapter"]) entry["adapter"] = "sim";
+  YAML::Node list(YAML::NodeType::Sequence);
+  list.push_back(entry);
+  auto parsed = seekd::server::ParseRobots(list);
+  if (!parsed.ok()) return parsed.status();
+  if ((*parsed)[0].adapter != "sim") {
+    return seekd::Status::InvalidArgument(f.robot_file + ": adapter must be sim");
+  }
+  return (*parsed)[0];
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+std::shared_ptr<grpc::ServerCredentials> Credentials(const Flags& f) {
+  if (f.tls_cert.empty()) return grpc::InsecureServerCredentials();
+  grpc::SslServerCredentialsOptions ssl;
+  ssl.pem_key_cert_pairs.push_back({Slurp(f.tls_key), Slurp(f.tls_cert)});
+  return grpc::SslServerCredentials(ssl);
+}
+
+seekd::driver::DriverIdentity IdentityOf(const seekd::server::RobotConfig& robot) {
+  seekd::driver::DriverIdentity id;
+  id.robot_id = robot.id;
+  id.driver = "seekd-sim-driver 0.1.0";
+  id.capabilities = {seekd::driver::pb::PLACE_AT, seekd::driver::pb::DETECT};
+  id.footprint_radius_m = robot.sim.robot_radius_m;
+  id.camera.set_horizontal_fov_rad(robot.sim.camera_fov_rad);
+  id.camera.set_range_m(robot.sim.camera_range_m);
+  id.time_scale = robot.sim.time_scale;
+  return id;
+}
+
+int Serve(const Flags& f) {
+  auto robot = ReadRobot(f);
+  if (!robot.ok()) {
+    std::cerr << "seekd-sim-driver: " << robot.status().message() << "\n";
+    return 2;
+  }
+  auto world = seekd::driver::LoadSimWorld(f.map, f.furniture, robot->objects);
+  if (!world.ok()) {
+    std::cerr << "seekd-sim-driver: " << world.status().message() << "\n";
+    return 2;
+  }
+  auto clock = std::make_shared<seekd::VirtualClock>();
+  auto sim = std::make_shared<seekd::hw::SimRobot>(
+      std::move(world).value(), robot->sim, robot->start.value_or(seekd::hw::Pose2D{}), clock);
+  seekd::driver::DriverService service(IdentityOf(*robot), sim,
+                                       std::make_shared<seekd::hw::SimDetector>(sim), clock);
+  // Signals are taken by one thread with sigwait; every other thread has them blocked.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  grpc::ServerBuilder builder;
+  int port = 0;
+  builder.AddListeningPort(f.listen, Credentials(f), &port);
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+  builder.RegisterService(&service);
+  auto server = builder.BuildAndStart();
+  if (!server || port == 0) {
+    std::cerr << "seekd-sim-driver: cannot listen on " << f.listen << "\n";
+    return 1;
+  }
+  spdlog::info("seekd-sim-driver: robot {} listening on {} (port {})", robot->id, f.listen, port);
+  std::thread waiter([&] {
+    int signal = 0;
+    sigwait(&signals, &signal);
+    spdlog::info("seekd-sim-driver received {}, stopping", signal == SIGINT ? "SIGINT" : "SIGTERM");
+    (void)sim->Stop();
+    server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
+  });
+  server->Wait();
+  waiter.join();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"seekd-sim-driver: the simulated robot over the robot driver protocol"};
+  Flags f;
+  app.add_option("--listen", f.listen, "host:port to serve on (port 0 picks a free one)")
+      ->capture_default_str();
+  app.add_option("--map", f.map, "ROS map_server YAML of the home (its image beside it)")
+      ->required();
+  app.add_option("--furniture", f.furniture,
+                 "GeoJSON of the furniture (seekd's location format); objects on it are seen "
+                 "over it");
+  app.add_option("--robot", f.robot_file,
+                 "YAML with the robot's options: the keys of an `adapter: sim` entry in "
+                 "seekd.yaml (id, start, objects, noise, seed, time_scale, ...)");
+  app.add_option("--id", f.id, "Robot id (overrides the file's; default sim)");
+  app.add_option("--tls-cert", f.tls_cert, "Certificate chain to serve TLS with (PEM)");
+  app.add_option("--tls-key", f.tls_key, "Its private key (PEM)");
+  app.add_option("--log-level", f.log_level, "trace, debug, info, warn, error")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(spdlog::level::from_str(f.log_level));
+  return Serve(f);
+}
