@@ -45,8 +45,8 @@ seekd_test(server_test
   SOURCES server/catalogue_service_test.cpp server/plan_service_test.cpp
     server/search_service_test.cpp server/config_test.cpp server/expected_time_service_test.cpp
     server/instance_lock_test.cpp server/every_method_test.cpp server/disk_full_test.cpp
-    server/access_test.cpp
-  LIBS seekd_server seekd_planner nlohmann_json::nlohmann_json)
+    server/access_test.cpp server/remote_robot_test.cpp
+  LIBS seekd_server seekd_planner seekd_driver nlohmann_json::nlohmann_json)
 # The executor and event log on their own threads, without gRPC (also run under TSan).
 seekd_test(executor_test
   SOURCES server/executor_test.cpp

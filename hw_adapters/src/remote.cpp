@@ -84,6 +84,13 @@ struct RemoteRobot::Link {
     if (code == StatusCode::kCancelled && stop.stop_requested()) {
       return Status(code, std::string(what) + " cancelled");
     }
+    if (code == StatusCode::kUnavailable && s.error_message().find("failed to connect") == 0) {
+      // gRPC's "failed to connect to all addresses; last error: ...: Connection refused"
+      const std::string& m = s.error_message();
+      return Status(code, "driver at " + address + " is not reachable (" +
+                              m.substr(m.rfind(": ") == std::string::npos ? 0 : m.rfind(": ") + 2) +
+                              ")");
+    }
     return Status(code, "driver at " + address + ": " + what + ": " + s.error_message());
   }
 };
@@ -118,9 +125,9 @@ Status RemoteRobot::Health() const {
   return health_;
 }
 
-Status RemoteRobot::WaitReady(std::chrono::milliseconds timeout) const {
+Status RemoteRobot::WaitReady(std::chrono::milliseconds timeout, std::stop_token stop) const {
   std::unique_lock lock(mutex_);
-  changed_.wait_for(lock, timeout, [&] { return health_.ok(); });
+  changed_.wait_for(lock, stop, timeout, [&] { return health_.ok(); });
   return health_;
 }
 

@@ -133,6 +133,8 @@ Status ParseRemoteKey(const std::string& key, const YAML::Node& v, const std::st
     return Set(o.lease_s, v, field, 0.1, 1);
   } else if (key == "connect_timeout_s") {
     return Set(o.connect_timeout_s, v, field, 0.1, 60);
+  } else if (key == "reconnect_wait_s") {
+    return Set(o.reconnect_wait_s, v, field, 0, 3600);
   } else if (key == "backoff_max_s") {
     return Set(o.backoff_max_s, v, field, 0.1, 300);
   } else if (key == "start") {
@@ -213,6 +215,11 @@ Status RobotRegistry::AddConfigured(const RobotConfig& config) {
     e.active.detector =
         std::make_shared<hw::GuardedDetector>(std::make_shared<hw::RemoteDetector>(e.remote));
     e.active.clock = e.remote->clock();
+    e.active.reconnect_wait_s = config.remote.reconnect_wait_s;
+    e.active.await_driver = [remote = e.remote,
+                             wait_s = config.remote.reconnect_wait_s](std::stop_token stop) {
+      return remote->WaitReady(std::chrono::milliseconds(static_cast<long>(wait_s * 1000)), stop);
+    };
     spdlog::info("robot {}: driven through the driver at {}", config.id, config.remote.address);
   } else {
     e.config = config;

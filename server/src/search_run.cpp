@@ -350,7 +350,11 @@ Status SearchRun::Navigate(const storage::LocationRecord& location, hw::Pose2D& 
   Status reached =
       robot_.robot->NavigateTo(goal, DeadlineFor(distance_m / 0.05), halt_.get_token());
   RefreshPose();
-  if (!reached.ok() && !halt_.stop_requested() && request_.recovery.enabled) {
+  if (reached.code() == StatusCode::kUnavailable && !halt_.stop_requested()) {
+    reached = AwaitDriver(location, goal, reached);
+  }
+  if (!reached.ok() && reached.code() != StatusCode::kUnavailable && !halt_.stop_requested() &&
+      request_.recovery.enabled) {
     reached = Recover(location, goal, alternatives, reached);
   }
   if (reached.ok()) {
@@ -368,6 +372,24 @@ Status SearchRun::Navigate(const storage::LocationRecord& location, hw::Pose2D& 
              " navigations failed in a row, the last: " + reached.ToString();
     spdlog::warn("search {}: {}", id_, stuck_);
   }
+  return reached;
+}
+
+// A robot whose driver went away cannot recover by moving: wait for the driver to come back
+// (at most reconnect_wait_s) and try the goal again once.
+Status SearchRun::AwaitDriver(const storage::LocationRecord& location, const hw::Pose2D& goal,
+                              const Status& failure) {
+  if (!robot_.await_driver) return failure;
+  v1::SearchEvent e = LocationEvent(v1::SearchEvent::RECOVERY, location);
+  e.set_message("waiting up to " + std::to_string(std::lround(robot_.reconnect_wait_s)) +
+                " s for the robot's driver after: " + failure.ToString());
+  Emit(std::move(e));
+  spdlog::warn("search {}: robot {} lost its driver; waiting for it: {}", id_, robot_.id,
+               failure.message());
+  if (Status back = robot_.await_driver(halt_.get_token()); !back.ok()) return failure;
+  spdlog::info("search {}: robot {}'s driver is back", id_, robot_.id);
+  Status reached = robot_.robot->NavigateTo(goal, NavigationDeadline(goal), halt_.get_token());
+  RefreshPose();
   return reached;
 }
 
@@ -465,6 +487,7 @@ std::string SearchRun::SearchAt(const storage::LocationRecord& location, Next& n
   if (!report.status.ok()) {
     spdlog::warn("search {}: searching {} failed: {}", id_, location.spec.name,
                  report.status.ToString());
+    partly = true;  // not searched through: retried like a location not reached
     return "step failed: " + report.status.ToString();
   }
   partly = report.partly;

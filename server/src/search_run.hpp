@@ -68,6 +68,8 @@ class SearchRun {
   Next VisitNext();
   Status Navigate(const storage::LocationRecord& location, hw::Pose2D& goal, double distance_m,
                   const std::vector<Eigen::Vector2d>& alternatives);
+  Status AwaitDriver(const storage::LocationRecord& location, const hw::Pose2D& goal,
+                     const Status& failure);
   Status Recover(const storage::LocationRecord& location, hw::Pose2D& goal,
                  const std::vector<Eigen::Vector2d>& alternatives, const Status& failure);
   hw::Deadline NavigationDeadline(const hw::Pose2D& goal) const;

@@ -34,6 +34,8 @@ struct RemoteOptions {
   double backoff_min_s = 0.2;    // reconnect backoff, doubled after each failed attempt
   double backoff_max_s = 5;
   std::string client_name = "seekd";  // told to the driver when a session starts
+  // How long a search waits for a lost driver to come back before the step fails.
+  double reconnect_wait_s = 10;
 };
 
 // What seekd knows of the driver once connected.
@@ -55,8 +57,8 @@ class RemoteRobot final : public RobotAdapter {
   // OK while a session is live; otherwise UNAVAILABLE (or FAILED_PRECONDITION for a driver of
   // another robot) with the reason.
   Status Health() const;
-  // Waits up to `timeout` for a live session; returns Health() then.
-  Status WaitReady(std::chrono::milliseconds timeout) const;
+  // Waits up to `timeout` for a live session (or until `stop`); returns Health() then.
+  Status WaitReady(std::chrono::milliseconds timeout, std::stop_token stop = {}) const;
   std::optional<RemoteInfo> info() const;
   // The robot's clock as the driver last reported it.
   Clock::Ptr clock() const;

@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -47,6 +48,10 @@ struct ActiveRobot {
   // a real robot, 2 / time_scale for a paced simulator, 0 when robot time costs no wall time.
   double wall_per_robot_s = 1.5;
   std::shared_ptr<hw::SimRobot> sim;  // set for simulated robots (their statistics)
+  // For a robot behind a driver: waits (at most reconnect_wait_s, or until stopped) for a lost
+  // driver to come back; OK once it has.
+  std::function<Status(std::stop_token)> await_driver;
+  double reconnect_wait_s = 0;
 };
 
 struct RobotStatus {

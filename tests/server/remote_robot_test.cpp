@@ -1,0 +1,234 @@
+// Searches through the `remote` adapter: seekd → driver protocol → the simulator served by a
+// driver on a loopback port. The same search as the in-process simulator's, a driver that is
+// down, one that goes away mid-search, and a cancel that stops the robot.
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "arena_robot.hpp"
+#include "driver_fixture.hpp"
+#include "seekd/driver/sim_world.hpp"
+#include "seekd/v1/robots.grpc.pb.h"
+#include "seekd/v1/search.grpc.pb.h"
+#include "server_fixture.hpp"
+
+namespace seekd::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct RemoteRobotTest : ServerTest {
+  void SetUp() override {
+    StartDriver(0);
+    ServerTest::SetUp();
+    search = v1::SearchService::NewStub(channel);
+    robots = v1::RobotService::NewStub(channel);
+    ImportArena();
+  }
+
+  // The arena robot of the in-process tests, in a driver of its own.
+  void StartDriver(double time_scale) {
+    const server::RobotConfig arena = ArenaSimRobot();
+    auto world = driver::LoadSimWorld(ReferenceData("arena.yaml"), ReferenceData("arena.geojson"),
+                                      arena.objects);
+    ASSERT_TRUE(world.ok()) << world.status().ToString();
+    hw::SimOptions options = arena.sim;
+    options.time_scale = time_scale;
+    auto clock = std::make_shared<VirtualClock>();
+    sim = std::make_shared<hw::SimRobot>(std::move(world).value(), options, *arena.start, clock);
+    driver::DriverIdentity id;
+    id.robot_id = "remote-1";
+    id.driver = "sim in a test";
+    id.capabilities = {driver::pb::PLACE_AT, driver::pb::DETECT};
+    id.time_scale = time_scale;
+    driver_ =
+        std::make_unique<LoopbackDriver>(id, sim, std::make_shared<hw::SimDetector>(sim), clock);
+  }
+
+  void ConfigureOptions(server::ServerOptions& options) override {
+    options.robots.push_back(ArenaSimRobot());
+    server::RobotConfig remote;
+    remote.id = "remote-1";
+    remote.adapter = "remote";
+    remote.remote.robot_id = "remote-1";
+    remote.remote.address = driver_->address();
+    remote.remote.lease_s = 0.3;
+    remote.remote.backoff_min_s = 0.05;
+    remote.remote.backoff_max_s = 0.2;
+    remote.call_timeout_s = 5;
+    options.robots.push_back(remote);
+  }
+
+  v1::StartSearchRequest Request(const std::string& robot) const {
+    v1::StartSearchRequest r;
+    r.set_map("arena");
+    r.add_targets("glasses");
+    r.add_targets("keys");
+    r.set_robot(robot);
+    r.mutable_start()->set_x(8.5);
+    r.mutable_start()->set_y(6.5);
+    return r;
+  }
+
+  grpc::Status Start(const v1::StartSearchRequest& request, v1::Search* out) {
+    return search->StartSearch(Ctx().get(), request, out);
+  }
+
+  std::vector<v1::SearchEvent> Watch(const std::string& id) {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + 60s);
+    v1::WatchSearchRequest request;
+    request.set_id(id);
+    auto reader = search->WatchSearch(&ctx, request);
+    std::vector<v1::SearchEvent> events;
+    for (v1::SearchEvent e; reader->Read(&e);) events.push_back(e);
+    reader->Finish();
+    return events;
+  }
+
+  v1::Robot Robot(const std::string& id) {
+    v1::GetRobotRequest request;
+    request.set_id(id);
+    v1::Robot robot;
+    EXPECT_TRUE(robots->GetRobot(Ctx().get(), request, &robot).ok());
+    return robot;
+  }
+
+  bool BecomesIdle(const std::string& id) {
+    for (int i = 0; i < 500; ++i) {
+      if (Robot(id).state() == v1::IDLE) return true;
+      std::this_thread::sleep_for(10ms);
+    }
+    return false;
+  }
+
+  std::shared_ptr<hw::SimRobot> sim;
+  std::unique_ptr<LoopbackDriver> driver_;
+  std::unique_ptr<v1::SearchService::Stub> search;
+  std::unique_ptr<v1::RobotService::Stub> robots;
+};
+
+// What a watcher sees, without the ids that differ between two searches.
+std::vector<std::string> Story(const std::vector<v1::SearchEvent>& events) {
+  std::vector<std::string> out;
+  for (const auto& e : events) {
+    char line[256];
+    std::snprintf(line, sizeof line, "%d %s t=%.3f (%.2f, %.2f) found=%d %s", e.kind(),
+                  e.location_name().c_str(), e.elapsed_s(), e.robot_pose().x(), e.robot_pose().y(),
+                  e.found_size(), e.message().c_str());
+    out.push_back(line);
+  }
+  return out;
+}
+
+TEST_F(RemoteRobotTest, ASearchThroughTheDriverTellsTheSameStoryAsTheSimulatorInProcess) {
+  ASSERT_TRUE(BecomesIdle("remote-1")) << Robot("remote-1").message();
+  v1::Search local, remote;
+  ASSERT_TRUE(Start(Request("sim-1"), &local).ok());
+  const auto local_events = Watch(local.id());
+  ASSERT_TRUE(Start(Request("remote-1"), &remote).ok());
+  const auto remote_events = Watch(remote.id());
+
+  ASSERT_FALSE(remote_events.empty());
+  EXPECT_EQ(remote_events.back().state(), v1::SUCCEEDED) << remote_events.back().message();
+  EXPECT_EQ(Story(remote_events), Story(local_events));
+  // The driver's robot did the driving.
+  const auto actions = sim->actions();
+  EXPECT_GT(std::count_if(actions.begin(), actions.end(),
+                          [](const std::string& a) { return a.rfind("navigate", 0) == 0; }),
+            1);
+}
+
+TEST_F(RemoteRobotTest, ADriverThatIsDownMakesTheRobotUnavailableUntilItIsBack) {
+  driver_->Stop();
+  v1::Robot robot;
+  for (int i = 0; i < 500 && (robot = Robot("remote-1")).state() != v1::UNAVAILABLE; ++i) {
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_EQ(robot.state(), v1::UNAVAILABLE);
+  EXPECT_NE(robot.message().find("driver at " + driver_->address()), std::string::npos)
+      << robot.message();
+
+  v1::Search s;
+  const grpc::Status refused = Start(Request("remote-1"), &s);
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::UNAVAILABLE);
+  EXPECT_NE(refused.error_message().find("robot 'remote-1' is unavailable"), std::string::npos)
+      << refused.error_message();
+
+  driver_->Start();
+  ASSERT_TRUE(BecomesIdle("remote-1")) << Robot("remote-1").message();
+  ASSERT_TRUE(Start(Request("remote-1"), &s).ok());
+  EXPECT_EQ(Watch(s.id()).back().state(), v1::SUCCEEDED);
+}
+
+TEST_F(RemoteRobotTest, ADriverLostMidSearchFailsItsStepsWithTheReasonAndIsUsedAgainAfter) {
+  driver_.reset();
+  StartDriver(120);  // paced: the search takes seconds, so the driver can go away during it
+  StopServer();
+  StartServer();
+  search = v1::SearchService::NewStub(channel);
+  robots = v1::RobotService::NewStub(channel);
+  ASSERT_TRUE(BecomesIdle("remote-1"));
+
+  v1::Search s;
+  ASSERT_TRUE(Start(Request("remote-1"), &s).ok());
+  grpc::ClientContext ctx;
+  v1::WatchSearchRequest request;
+  request.set_id(s.id());
+  auto reader = search->WatchSearch(&ctx, request);
+  std::vector<v1::SearchEvent> events;
+  std::jthread restart;
+  for (v1::SearchEvent e; reader->Read(&e);) {
+    events.push_back(e);
+    if (e.kind() == v1::SearchEvent::ARRIVED && !restart.joinable()) {
+      driver_->Stop();  // the driver crashes, and is restarted half a second later
+      restart = std::jthread([this] {
+        std::this_thread::sleep_for(500ms);
+        driver_->Start();
+      });
+    }
+  }
+  reader->Finish();
+  ASSERT_FALSE(events.empty());
+  const auto& last = events.back();
+  ASSERT_EQ(last.kind(), v1::SearchEvent::FINISHED);
+  // The step the lost driver failed is explained, the search waited for the driver instead of
+  // giving up, and the location it was at is searched again: nothing is missed.
+  bool explained = false, waited = false;
+  for (const auto& e : events) {
+    explained |= e.message().find("driver at " + driver_->address() + " is not reachable") !=
+                 std::string::npos;
+    waited |= e.kind() == v1::SearchEvent::RECOVERY &&
+              e.message().find("waiting up to 10 s for the robot's driver") != std::string::npos;
+  }
+  EXPECT_TRUE(explained) << "no event names the lost driver";
+  EXPECT_TRUE(waited) << "the search did not wait for the driver";
+  EXPECT_EQ(last.state(), v1::SUCCEEDED) << last.message();
+  restart.join();
+  ASSERT_TRUE(BecomesIdle("remote-1")) << Robot("remote-1").message();
+  ASSERT_TRUE(Start(Request("remote-1"), &s).ok());
+  EXPECT_EQ(Watch(s.id()).back().state(), v1::SUCCEEDED);
+}
+
+TEST_F(RemoteRobotTest, CancellingASearchStopsTheDriversRobot) {
+  driver_.reset();
+  StartDriver(20);
+  StopServer();
+  StartServer();
+  search = v1::SearchService::NewStub(channel);
+  robots = v1::RobotService::NewStub(channel);
+  ASSERT_TRUE(BecomesIdle("remote-1"));
+  v1::Search s;
+  ASSERT_TRUE(Start(Request("remote-1"), &s).ok());
+  for (int i = 0; i < 500 && sim->actions().size() < 2; ++i) std::this_thread::sleep_for(10ms);
+  v1::CancelSearchRequest cancel;
+  cancel.set_id(s.id());
+  v1::Search cancelled;
+  ASSERT_TRUE(search->CancelSearch(Ctx().get(), cancel, &cancelled).ok());
+  EXPECT_EQ(Watch(s.id()).back().state(), v1::CANCELLED);
+  const auto actions = sim->actions();
+  EXPECT_NE(std::find(actions.begin(), actions.end(), "stop"), actions.end());
+}
+
+}  // namespace
+}  // namespace seekd::testing
