@@ -68,6 +68,14 @@ if(SEEKD_PYTHON)
       --proto ${CMAKE_SOURCE_DIR}/proto
       --rounds 20)
   set_tests_properties(fault_test PROPERTIES TIMEOUT 600 LABELS slow)
+  # Robots behind driver processes: seekd-sim-driver and the Python example driver, seekd
+  # killed and drivers killed mid-search (about 20 s).
+  add_test(NAME driver_process_test
+    COMMAND ${SEEKD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/drivers/driver_process_test.py
+      --seekd $<TARGET_FILE:seekd> --seekctl $<TARGET_FILE:seekctl>
+      --sim-driver $<TARGET_FILE:seekd-sim-driver> --data ${SEEKD_DATA_DIR}
+      --proto ${CMAKE_SOURCE_DIR}/proto --example ${CMAKE_SOURCE_DIR}/drivers/python/example_driver.py)
+  set_tests_properties(driver_process_test PROPERTIES TIMEOUT 300)
 endif()
 
 # The container image and compose stack, end to end (scripts/container-test.sh). Slow (it builds

@@ -19,7 +19,10 @@ bool ReadFile(const std::string& path, std::string* out) {
 }
 
 int Fail(const grpc::Status& status, const std::string& server) {
-  if (status.error_code() == grpc::StatusCode::UNAVAILABLE) {
+  // seekd says UNAVAILABLE of a robot whose driver is down ("robot 'x' is unavailable: ...");
+  // any other UNAVAILABLE is the connection to seekd itself.
+  if (status.error_code() == grpc::StatusCode::UNAVAILABLE &&
+      status.error_message().rfind("robot '", 0) != 0) {
     std::cerr << "seekctl: cannot reach seekd at " << server << ": " << status.error_message()
               << "\n";
     return 3;

@@ -291,6 +291,9 @@ void RegisterSearchCommands(CLI::App& app, std::function<std::shared_ptr<grpc::C
                                : "-"});
       }
       t.Print(std::cout);
+      for (const auto& r : response.robots()) {
+        if (!r.message().empty()) std::cout << r.id() << ": " << r.message() << "\n";
+      }
       return 0;
     };
   });

@@ -46,18 +46,31 @@ pb::Pose2D ToPb(const Pose2D& p) {
 
 }  // namespace
 
-// The robot's clock, as the driver's replies report it: it never goes back.
+// The robot's clock, as the driver's replies report it. It never goes back: a driver that
+// restarts with its clock at zero (a simulator) is rebased when its new session starts, so that
+// robot time goes on from where it was.
 class RemoteRobot::RemoteClock final : public Clock {
  public:
-  double NowS() const override { return now_s_.load(); }
-  void Observe(double t) {
-    double current = now_s_.load();
-    while (t > current && !now_s_.compare_exchange_weak(current, t)) {
-    }
+  double NowS() const override {
+    std::scoped_lock lock(mutex_);
+    return now_s_;
+  }
+  void Observe(double driver_s) {
+    std::scoped_lock lock(mutex_);
+    now_s_ = std::max(now_s_, driver_s + offset_s_);
+    last_driver_s_ = std::max(last_driver_s_, driver_s);
+  }
+  // The first time of a new session: a driver clock behind the last one seen restarted.
+  void Rebase(double driver_s) {
+    std::scoped_lock lock(mutex_);
+    if (driver_s < last_driver_s_) offset_s_ = now_s_ - driver_s;
+    last_driver_s_ = driver_s;
+    now_s_ = std::max(now_s_, driver_s + offset_s_);
   }
 
  private:
-  std::atomic<double> now_s_{0.0};
+  mutable std::mutex mutex_;
+  double now_s_ = 0, offset_s_ = 0, last_driver_s_ = 0;
 };
 
 struct RemoteRobot::Link {
@@ -186,7 +199,7 @@ Status RemoteRobot::Connect() {
   SEEKD_RETURN_IF_ERROR(link_->Call(&pb::RobotDriver::Stub::StartSession, request, &reply,
                                     In(options_.connect_timeout_s), "StartSession",
                                     options_.address));
-  clock_->Observe(reply.robot_time_s());
+  clock_->Rebase(reply.robot_time_s());
   RemoteInfo info{described.driver(),    false, false, false, described.footprint_radius_m(),
                   described.time_scale()};
   for (int c : described.capabilities()) {

@@ -160,6 +160,7 @@ TEST_F(RemoteAdapterTest, PosesThatAreNotPlacesAreRefused) {
 
 TEST_F(RemoteAdapterTest, ADriverThatGoesAwayMidNavigationFailsTheCallAndIsUsedAgainWhenBack) {
   robot->Script("navigate", {{Status::Ok(), 30}});
+  clock->Advance(100);
   hw::RemoteRobot remote(Options());
   ASSERT_TRUE(remote.WaitReady(5s).ok());
   auto call = std::async(std::launch::async, [&] {

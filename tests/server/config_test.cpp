@@ -40,6 +40,12 @@ TEST(ConfigTest, RefusesWhatItCannotBuild) {
       {"robots:\n  - {id: r1, adapter: sim, detect_probability: 1.5}\n", "detect_probability"},
       {"robots:\n  - {adapter: sim}\n", "needs an id"},
       {"colour: blue\n", "unknown key 'colour'"},
+      {"robots:\n  - {id: r1, adapter: remote}\n", "adapter remote needs an address"},
+      {"robots:\n  - {id: r1, adapter: remote, address: 'h:1', noise: true}\n",
+       "unknown key 'noise' for adapter remote"},
+      {"robots:\n  - {id: r1, adapter: remote, address: 'h:1', lease_s: 2}\n", "lease_s"},
+      {"robots:\n  - {id: r1, adapter: remote, address: 'h:1', tls_ca: /nonexistent.pem}\n",
+       "cannot read '/nonexistent.pem'"},
       {"listen: [1, 2\n", "does not parse"},
   };
   for (const auto& [text, part] : cases) {
@@ -49,6 +55,30 @@ TEST(ConfigTest, RefusesWhatItCannotBuild) {
     EXPECT_NE(config.status().message().find(part), std::string::npos) << config.status().message();
   }
   EXPECT_EQ(LoadConfig(dir.path() / "missing.yaml").status().code(), StatusCode::kNotFound);
+}
+
+TEST(ConfigTest, ReadsARobotBehindADriver) {
+  TempDir dir;
+  std::ofstream(dir.path() / "ca.pem") << "-----BEGIN CERTIFICATE-----\n";
+  auto config = Load(dir, "robots:\n"
+                          "  - id: kitchen-bot\n"
+                          "    adapter: remote\n"
+                          "    address: robot.local:50061\n"
+                          "    tls_ca: " + (dir.path() / "ca.pem").string() + "\n"
+                          "    tls_server_name: kitchen-bot\n"
+                          "    lease_s: 0.4\n"
+                          "    reconnect_wait_s: 30\n"
+                          "    call_timeout_s: 60\n");
+  ASSERT_TRUE(config.ok()) << config.status().ToString();
+  const RobotConfig& r = config->robots.at(0);
+  EXPECT_EQ(r.adapter, "remote");
+  EXPECT_EQ(r.remote.robot_id, "kitchen-bot");
+  EXPECT_EQ(r.remote.address, "robot.local:50061");
+  EXPECT_EQ(r.remote.tls_ca_pem, "-----BEGIN CERTIFICATE-----\n");
+  EXPECT_EQ(r.remote.tls_server_name, "kitchen-bot");
+  EXPECT_DOUBLE_EQ(r.remote.lease_s, 0.4);
+  EXPECT_DOUBLE_EQ(r.remote.reconnect_wait_s, 30);
+  EXPECT_DOUBLE_EQ(r.call_timeout_s, 60);
 }
 
 }  // namespace

@@ -25,8 +25,9 @@ class LoopbackDriver {
   }
   ~LoopbackDriver() { Stop(); }
 
-  // Serves on the port it had before (a free one the first time).
-  void Start() {
+  // Serves on the port it had before (a free one the first time), optionally on a new clock.
+  void Start(Clock::Ptr clock = nullptr) {
+    if (clock) clock_ = std::move(clock);
     service_ = std::make_unique<driver::DriverService>(identity_, robot_, detector_, clock_);
     grpc::ServerBuilder builder;
     builder.AddListeningPort("127.0.0.1:" + std::to_string(port_),

@@ -32,7 +32,7 @@ struct RemoteOptions {
   double connect_timeout_s = 2;  // per connection attempt (Describe and StartSession)
   double lease_s = 0.5;          // the session lease asked of the driver (at most 1 s)
   double backoff_min_s = 0.2;    // reconnect backoff, doubled after each failed attempt
-  double backoff_max_s = 5;
+  double backoff_max_s = 2;
   std::string client_name = "seekd";  // told to the driver when a session starts
   // How long a search waits for a lost driver to come back before the step fails.
   double reconnect_wait_s = 10;

@@ -1,0 +1,232 @@
+#!/usr/bin/env python3
+"""A complete small robot driver for seekd, in Python (grpcio): start your own from here.
+
+It serves the robot driver protocol (proto/seekd/driver/v1/driver.proto) for a pretend robot
+that moves at a set speed and sees the objects it is told about within a few metres. Replace the
+methods of `Robot` with calls to your robot's stack; `Driver` keeps the protocol's rules
+(sessions and their lease, stop on cancel, status codes) and needs no change.
+
+Stubs: generate them once from the proto, e.g.
+    protoc -I proto --python_out=stubs --grpc_python_out=stubs \
+        --plugin=protoc-gen-grpc_python=/usr/bin/grpc_python_plugin \
+        proto/seekd/driver/v1/driver.proto
+and run with PYTHONPATH=stubs. Then point seekd at it (seekd.yaml):
+    robots:
+      - {id: my-robot, adapter: remote, address: "127.0.0.1:50071"}
+"""
+import argparse
+import math
+import secrets
+import sys
+import threading
+import time
+from concurrent import futures
+
+import grpc
+
+from seekd.driver.v1 import driver_pb2 as pb
+from seekd.driver.v1 import driver_pb2_grpc as rpc
+
+MAX_LEASE_S = 1.0  # the protocol's longest lease
+
+
+class Stopped(Exception):
+    """A motion ended by Stop (or by the session's lapse)."""
+
+
+class Robot:
+    """The robot itself. Everything here is pretend: a point that moves at a set speed on its own
+    clock (virtual when time_scale is 0, else paced against the wall clock)."""
+
+    def __init__(self, pose, speed, turn_speed, time_scale, objects, see_m):
+        self.lock = threading.Lock()
+        self.pose = list(pose)  # x, y, yaw in the map frame
+        self.speed, self.turn_speed = speed, turn_speed
+        self.time_scale = time_scale
+        self.objects = objects  # name -> (x, y)
+        self.see_m = see_m
+        self.clock_s = 0.0
+        self.stopped = threading.Event()
+
+    def now(self):
+        with self.lock:
+            return self.clock_s
+
+    def _spend(self, seconds):
+        """Lets `seconds` of robot time pass; raises Stopped when stopped meanwhile."""
+        self.stopped.clear()
+        with self.lock:
+            self.clock_s += seconds
+        if self.time_scale > 0 and self.stopped.wait(seconds / self.time_scale):
+            raise Stopped()
+
+    def navigate(self, x, y, yaw):
+        self._spend(math.hypot(x - self.pose[0], y - self.pose[1]) / self.speed)
+        with self.lock:
+            self.pose = [x, y, yaw]
+
+    def rotate(self, angle):
+        self._spend(abs(angle) / self.turn_speed)
+        with self.lock:
+            self.pose[2] = math.remainder(self.pose[2] + angle, 2 * math.pi)
+
+    def drive(self, distance):
+        self._spend(abs(distance) / self.speed)
+        with self.lock:
+            self.pose[0] += distance * math.cos(self.pose[2])
+            self.pose[1] += distance * math.sin(self.pose[2])
+
+    def approach(self, distance):
+        self._spend(0.5)  # a real robot would close in on the surface its sensors see
+
+    def obstructed(self, range_m):
+        return False  # a real robot asks its laser scanner
+
+    def place(self, x, y, yaw):
+        with self.lock:
+            self.pose = [x, y, yaw]
+
+    def stop(self):
+        self.stopped.set()
+
+    def detect(self, targets, budget_s):
+        self._spend(min(budget_s, 1.0))
+        with self.lock:
+            x, y = self.pose[0], self.pose[1]
+        return [(name, xy) for name, xy in self.objects.items()
+                if name in targets and math.hypot(xy[0] - x, xy[1] - y) <= self.see_m]
+
+
+class Driver(rpc.RobotDriverServicer):
+    """The protocol's rules around a Robot."""
+
+    def __init__(self, robot, robot_id):
+        self.robot, self.robot_id = robot, robot_id
+        self.lock = threading.Lock()
+        self.session, self.lease_s, self.last_beat = "", 0.0, 0.0
+        threading.Thread(target=self._watch, daemon=True).start()
+
+    def _watch(self):
+        """Stops the robot when the session's heartbeats stop (seekd gone, network cut)."""
+        while True:
+            time.sleep(0.05)
+            with self.lock:
+                if self.session and time.monotonic() - self.last_beat > self.lease_s:
+                    print(f"session {self.session} lapsed; stopping the robot", flush=True)
+                    self.session = ""
+                    self.robot.stop()
+
+    def _check(self, session, context):
+        with self.lock:
+            live = self.session
+        if not live or session != live:
+            context.abort(grpc.StatusCode.UNAVAILABLE, "no live session: start one")
+
+    def _motion(self, request, context, act):
+        self._check(request.session, context)
+        finished = threading.Event()
+        # seekd cancelled the call (or its deadline passed): stop the robot.
+        context.add_callback(lambda: None if finished.is_set() else self.robot.stop())
+        try:
+            act()
+        except Stopped:
+            context.abort(grpc.StatusCode.CANCELLED, "stopped")
+        finally:
+            finished.set()
+        x, y, yaw = self.robot.pose
+        return pb.MotionReply(pose=pb.Pose2D(x=x, y=y, yaw=yaw), robot_time_s=self.robot.now())
+
+    def Describe(self, request, context):
+        return pb.DriverInfo(robot_id=self.robot_id, driver="example_driver.py 0.1",
+                             capabilities=[pb.PLACE_AT, pb.DETECT], footprint_radius_m=0.25,
+                             time_scale=self.robot.time_scale, robot_time_s=self.robot.now())
+
+    def StartSession(self, request, context):
+        if request.lease_ms < 50:
+            context.abort(grpc.StatusCode.INVALID_ARGUMENT, "lease_ms must be at least 50")
+        with self.lock:
+            if self.session and request.resume != self.session:
+                context.abort(grpc.StatusCode.FAILED_PRECONDITION,
+                              "the robot is driven by another session")
+            if not self.session:
+                self.session = secrets.token_hex(12)
+                self.lease_s = min(request.lease_ms / 1000, MAX_LEASE_S)
+            self.last_beat = time.monotonic()
+            return pb.SessionReply(session=self.session, lease_ms=int(self.lease_s * 1000),
+                                   robot_time_s=self.robot.now())
+
+    def Heartbeat(self, request, context):
+        self._check(request.session, context)
+        with self.lock:
+            self.last_beat = time.monotonic()
+        return pb.HeartbeatReply(robot_time_s=self.robot.now())
+
+    def GetPose(self, request, context):
+        x, y, yaw = self.robot.pose
+        return pb.PoseReply(pose=pb.Pose2D(x=x, y=y, yaw=yaw), robot_time_s=self.robot.now())
+
+    def NavigateTo(self, request, context):
+        g = request.goal
+        return self._motion(request, context, lambda: self.robot.navigate(g.x, g.y, g.yaw))
+
+    def Rotate(self, request, context):
+        return self._motion(request, context, lambda: self.robot.rotate(request.angle_rad))
+
+    def DriveStraight(self, request, context):
+        return self._motion(request, context, lambda: self.robot.drive(request.distance_m))
+
+    def ApproachSurface(self, request, context):
+        return self._motion(request, context, lambda: self.robot.approach(request.distance_m))
+
+    def PlaceAt(self, request, context):
+        p = request.pose
+        return self._motion(request, context, lambda: self.robot.place(p.x, p.y, p.yaw))
+
+    def ObstructionAhead(self, request, context):
+        return pb.ObstructionReply(obstructed=self.robot.obstructed(request.range_m),
+                                   robot_time_s=self.robot.now())
+
+    def Stop(self, request, context):
+        self.robot.stop()
+        return pb.MotionReply(robot_time_s=self.robot.now())
+
+    def Detect(self, request, context):
+        self._check(request.session, context)
+        seen = self.robot.detect(set(request.targets), request.budget_s)
+        return pb.DetectReply(
+            detections=[pb.Detection(object=name, confidence=0.9, x=xy[0], y=xy[1])
+                        for name, xy in seen],
+            robot_time_s=self.robot.now())
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--listen", default="127.0.0.1:50071", help="host:port (port 0: any)")
+    parser.add_argument("--robot-id", default="py-1")
+    parser.add_argument("--start", default="0,0,0", help="x,y,yaw")
+    parser.add_argument("--speed", type=float, default=0.3, help="m/s")
+    parser.add_argument("--turn-speed", type=float, default=0.8, help="rad/s")
+    parser.add_argument("--time-scale", type=float, default=0,
+                        help="robot seconds per wall second; 0: virtual time, no waiting")
+    parser.add_argument("--object", action="append", default=[], help="name=x,y (repeatable)")
+    parser.add_argument("--see-m", type=float, default=2.0, help="how far it sees objects, m")
+    args = parser.parse_args()
+    objects = {}
+    for spec in args.object:
+        name, xy = spec.split("=")
+        objects[name] = tuple(float(v) for v in xy.split(","))
+    robot = Robot([float(v) for v in args.start.split(",")], args.speed, args.turn_speed,
+                  args.time_scale, objects, args.see_m)
+    server = grpc.server(futures.ThreadPoolExecutor(max_workers=8))
+    rpc.add_RobotDriverServicer_to_server(Driver(robot, args.robot_id), server)
+    port = server.add_insecure_port(args.listen)
+    if port == 0:
+        sys.exit(f"cannot listen on {args.listen}")
+    server.start()
+    print(f"example driver for {args.robot_id} listening on {args.listen} (port {port})",
+          flush=True)
+    server.wait_for_termination()
+
+
+if __name__ == "__main__":
+    main()

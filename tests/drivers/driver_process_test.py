@@ -1,0 +1,183 @@
+#!/usr/bin/env python3
+"""Robots behind driver processes, end to end with the real binaries.
+
+Starts seekd-sim-driver and the Python example driver (drivers/python/example_driver.py) on free
+loopback ports, and seekd configured with `adapter: remote` robots for them (and one impostor
+whose driver serves another robot). Then, with seekctl: searches through both drivers; the
+impostor refused with the reason; the sim driver killed (-9) mid-search and restarted on the
+same port, the search ending with an explained outcome and the robot used again; and seekd
+killed (-9) mid-search, after which the driver's session lapses and it stops the robot.
+"""
+import argparse
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+
+def fail(message):
+    print(f"FAIL: {message}", file=sys.stderr)
+    sys.exit(1)
+
+
+def check(condition, message):
+    if not condition:
+        fail(message)
+
+
+class Process:
+    """A child whose combined output is collected; `port` is what it reported listening on."""
+
+    def __init__(self, argv, env=None, pattern=r"\(port (\d+)\)"):
+        self.proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                     text=True, env=env)
+        self.lines, self.port = [], None
+        for line in self.proc.stdout:
+            self.lines.append(line)
+            m = re.search(pattern, line)
+            if m:
+                self.port = int(m.group(1))
+                break
+        check(self.port, f"{argv[0]} did not report its port: {''.join(self.lines)}")
+        threading.Thread(target=self._drain, daemon=True).start()
+
+    def _drain(self):
+        for line in self.proc.stdout:
+            self.lines.append(line)
+
+    def output(self):
+        return "".join(self.lines)
+
+    def kill(self, sig=signal.SIGKILL):
+        if self.proc.poll() is None:
+            self.proc.send_signal(sig)
+        self.proc.wait(timeout=10)
+
+
+def wait_for(condition, what, timeout=15):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if condition():
+            return
+        time.sleep(0.1)
+    fail(f"timed out waiting for {what}")
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    for flag in ["--seekd", "--seekctl", "--sim-driver", "--data", "--proto", "--example"]:
+        parser.add_argument(flag, required=True)
+    args = parser.parse_args()
+    work = tempfile.mkdtemp(prefix="seekd-drivers-")
+    children = []
+    try:
+        run(args, work, children)
+    finally:
+        for c in children:
+            c.kill()
+        shutil.rmtree(work, ignore_errors=True)
+    print("1 passed, 0 failed")
+
+
+def start_sim_driver(args, work, port=0):
+    with open(os.path.join(work, "robot.yaml"), "w") as f:
+        f.write("id: sim-remote\nstart: [8.5, 6.5, 3.14159]\ntime_scale: 100\n"
+                "objects:\n  - {object: glasses, xy: [0.55, 3.65]}\n"
+                "  - {object: keys, xy: [7.2, 3.3]}\n")
+    return Process([args.sim_driver, "--listen", f"127.0.0.1:{port}",
+                    "--map", os.path.join(args.data, "arena.yaml"),
+                    "--furniture", os.path.join(args.data, "arena.geojson"),
+                    "--robot", os.path.join(work, "robot.yaml")])
+
+
+def start_example_driver(args, work):
+    stubs = os.path.join(work, "stubs")
+    os.makedirs(stubs, exist_ok=True)
+    subprocess.run(["protoc", f"-I{args.proto}", f"--python_out={stubs}",
+                    f"--grpc_python_out={stubs}",
+                    "--plugin=protoc-gen-grpc_python=/usr/bin/grpc_python_plugin",
+                    os.path.join(args.proto, "seekd/driver/v1/driver.proto")], check=True)
+    env = dict(os.environ, PYTHONPATH=stubs)
+    return Process([sys.executable, args.example, "--listen", "127.0.0.1:0", "--robot-id",
+                    "py-1", "--start", "8.5,6.5,3.14", "--object", "glasses=0.55,3.65"], env=env)
+
+
+def start_seekd(args, work, sim_port, py_port):
+    config = os.path.join(work, "seekd.yaml")
+    with open(config, "w") as f:
+        f.write("anonymous: admin\nrobots:\n"
+                f"  - {{id: sim-remote, adapter: remote, address: '127.0.0.1:{sim_port}'}}\n"
+                f"  - {{id: py-1, adapter: remote, address: '127.0.0.1:{py_port}'}}\n"
+                f"  - {{id: impostor, adapter: remote, address: '127.0.0.1:{py_port}'}}\n")
+    return Process([args.seekd, "--config", config, "--listen", "127.0.0.1:0",
+                    "--db", os.path.join(work, "seekd.db")])
+
+
+def run(args, work, children):
+    sim = start_sim_driver(args, work)
+    children.append(sim)
+    py = start_example_driver(args, work)
+    children.append(py)
+    seekd = start_seekd(args, work, sim.port, py.port)
+    children.append(seekd)
+
+    def seekctl(*argv, timeout=60):
+        return subprocess.run([args.seekctl, "--server", f"127.0.0.1:{seekd.port}", *argv],
+                              capture_output=True, text=True, timeout=timeout)
+
+    def robots():
+        return seekctl("robot", "list").stdout
+
+    check(seekctl("map", "import", "arena", os.path.join(args.data, "arena.yaml")).returncode == 0,
+          "map import")
+    check(seekctl("location", "import", "arena",
+                  os.path.join(args.data, "arena.geojson")).returncode == 0, "location import")
+    wait_for(lambda: re.search(r"sim-remote\s+remote\s+IDLE", robots()) and
+             re.search(r"py-1\s+remote\s+IDLE", robots()), "both drivers to connect")
+    listed = robots()
+    check(re.search(r"impostor\s+remote\s+UNAVAILABLE", listed) and
+          "serves robot 'py-1', not 'impostor'" in listed, f"impostor not refused: {listed}")
+
+    # A search through each driver.
+    for robot, objects in [("py-1", "glasses"), ("sim-remote", "glasses,keys")]:
+        r = seekctl("search", "start", "--objects", objects, "--robot", robot, "--start", "8.5",
+                    "6.5", "--watch")
+        check(r.returncode == 0 and "SUCCEEDED" in r.stdout,
+              f"search on {robot}: rc={r.returncode} {r.stdout[-600:]} {r.stderr}")
+
+    # The sim driver dies mid-search and is restarted on its port.
+    r = seekctl("search", "start", "--objects", "glasses,keys", "--robot", "sim-remote")
+    check(r.returncode == 0, f"start: {r.stderr}")
+    search_id = re.search(r"started (\S+)", r.stdout).group(1)
+    time.sleep(1.0)
+    sim.kill()
+    time.sleep(0.5)
+    sim = start_sim_driver(args, work, sim.port)
+    children.append(sim)
+    r = seekctl("search", "watch", search_id, timeout=120)
+    check("finished" in r.stdout, f"the search did not end: {r.stdout[-800:]} {r.stderr}")
+    shown = seekctl("search", "show", search_id).stdout
+    check("not reachable" in shown or "driver at" in shown,
+          f"no event names the lost driver: {shown[-1500:]}")
+    print("after the driver's restart:", shown)
+    wait_for(lambda: re.search(r"sim-remote\s+remote\s+IDLE", robots()), "the driver to be back")
+    r = seekctl("search", "start", "--objects", "keys", "--robot", "sim-remote", "--start", "8.5",
+                "6.5", "--watch")
+    check(r.returncode == 0 and "SUCCEEDED" in r.stdout, f"after the restart: {r.stdout[-600:]}")
+
+    # seekd dies mid-search: the driver's session lapses and it stops the robot on its own.
+    r = seekctl("search", "start", "--objects", "glasses,keys", "--robot", "sim-remote")
+    check(r.returncode == 0, f"start: {r.stderr}")
+    time.sleep(1.0)
+    seekd.kill()
+    wait_for(lambda: "ended (no heartbeat" in sim.output() and "stopping the robot" in
+             sim.output(), "the driver to stop the robot after seekd died", timeout=5)
+
+
+if __name__ == "__main__":
+    main()
