@@ -173,11 +173,16 @@ TEST_F(RemoteAdapterTest, ADriverThatGoesAwayMidNavigationFailsTheCallAndIsUsedA
   EXPECT_FALSE(s.ok());
   EXPECT_TRUE(Eventually([&] { return remote.Health().code() == StatusCode::kUnavailable; }));
 
-  driver->Start();
+  const double before = remote.clock()->NowS();
+  EXPECT_DOUBLE_EQ(before, 100);
+  auto restarted = std::make_shared<VirtualClock>();  // a restarted simulator's clock is at 0
+  driver->Start(restarted);
   ASSERT_TRUE(remote.WaitReady(5s).ok()) << remote.Health().ToString();
   EXPECT_EQ(remote.sessions(), 2);
+  restarted->Advance(5);
   EXPECT_TRUE(remote.NavigateTo({3, 1, 0}, In(2s), {}).ok());
   EXPECT_TRUE(Called(*robot, "navigate 3.00 1.00"));
+  EXPECT_NEAR(remote.clock()->NowS(), before + 5, 1e-9);  // robot time goes on from where it was
 }
 
 // The session rule, from a client that stops sending heartbeats (seekd crashed, network cut).
