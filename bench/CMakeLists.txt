@@ -11,3 +11,8 @@ add_executable(access_bench access_bench.cpp)
 target_compile_definitions(access_bench PRIVATE SEEKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(access_bench PRIVATE seekd_server seekd_storage seekd_warnings
   gRPC::grpc++ benchmark::benchmark)
+
+add_executable(driver_bench driver_bench.cpp)
+target_compile_definitions(driver_bench PRIVATE SEEKD_DATA_DIR="${SEEKD_DATA_DIR}")
+target_link_libraries(driver_bench PRIVATE seekd_server seekd_driver seekd_hw_remote
+  seekd_warnings gRPC::grpc++ benchmark::benchmark)

@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# Installs the Debian packages seekd needs: `install-deps.sh [build|test]...` takes the lists in
-# scripts/deps/ (default: build and test). Idempotent and quiet: when everything is present it
+# Installs the Debian packages seekd needs: `install-deps.sh [LIST]...` takes the lists in
+# scripts/deps/ (build, test, ros1, sanitize; default: build, test and ros1). Idempotent and quiet: when everything is present it
 # prints nothing and exits 0.
 set -euo pipefail
 deps="$(dirname "$0")/deps"
 lists=("$@")
-[ ${#lists[@]} -eq 0 ] && lists=(build test)
+[ ${#lists[@]} -eq 0 ] && lists=(build test ros1)
 
 packages=()
 for list in "${lists[@]}"; do

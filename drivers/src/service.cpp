@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <random>
 
@@ -39,24 +40,6 @@ std::string NewSessionId() {
   return buf;
 }
 
-// Stops the robot when seekd cancels the call (or its deadline passes) while the motion runs.
-class CancelWatch {
- public:
-  CancelWatch(grpc::ServerContext* context, std::stop_source& stop, hw::RobotAdapter& robot)
-      : thread_([context, &stop, &robot](std::stop_token done) {
-          while (!done.stop_requested()) {
-            if (context->IsCancelled() && !stop.stop_requested()) {
-              stop.request_stop();
-              (void)robot.Stop();
-            }
-            std::this_thread::sleep_for(std::chrono::milliseconds(20));
-          }
-        }) {}
-
- private:
-  std::jthread thread_;
-};
-
 }  // namespace
 
 grpc::Status ToGrpc(const Status& status) {
@@ -89,13 +72,21 @@ bool DriverService::Has(pb::Capability capability) const {
   return false;
 }
 
-// Checks the lease every 50 ms: a lapsed session stops the robot within lease + 50 ms.
+// Every 20 ms: a lapsed session stops the robot (within lease + 20 ms), and so does a motion
+// whose call seekd cancelled or let pass its deadline (the synchronous API has no cancel
+// callback).
 void DriverService::Watch(std::stop_token stop) {
-  while (!stop.stop_requested()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    std::scoped_lock lock(mutex_);
+  std::unique_lock lock(mutex_);
+  while (!tick_.wait_for(lock, stop, std::chrono::milliseconds(20), [] { return false; })) {
+    if (stop.stop_requested()) return;
     if (!session_.empty() && steady_clock::now() - last_heartbeat_ > lease_) {
       EndSession("no heartbeat for " + std::to_string(lease_.count()) + " ms");
+    }
+    for (auto& [motion, context] : motions_) {
+      if (context->IsCancelled() && !motion->stop_requested()) {
+        motion->request_stop();
+        (void)robot_->Stop();
+      }
     }
   }
 }
@@ -104,7 +95,7 @@ void DriverService::EndSession(const std::string& why) {
   spdlog::warn("driver {}: session {} ended ({}); stopping the robot", identity_.robot_id, session_,
                why);
   session_.clear();
-  for (auto* m : motions_) m->request_stop();
+  for (auto& m : motions_) m.first->request_stop();
   if (Status s = robot_->Stop(); !s.ok()) {
     spdlog::error("driver {}: the robot did not take the stop: {}", identity_.robot_id,
                   s.message());
@@ -125,6 +116,7 @@ Status DriverService::CheckSession(const std::string& session) {
 
 grpc::Status DriverService::Describe(grpc::ServerContext*, const pb::DescribeRequest*,
                                      pb::DriverInfo* reply) {
+  ++calls_;
   reply->set_robot_id(identity_.robot_id);
   reply->set_driver(identity_.driver);
   for (auto c : identity_.capabilities) reply->add_capabilities(c);
@@ -138,6 +130,7 @@ grpc::Status DriverService::Describe(grpc::ServerContext*, const pb::DescribeReq
 grpc::Status DriverService::StartSession(grpc::ServerContext*,
                                          const pb::StartSessionRequest* request,
                                          pb::SessionReply* reply) {
+  ++calls_;
   if (request->lease_ms() < 50) {
     return {grpc::StatusCode::INVALID_ARGUMENT, "lease_ms must be at least 50"};
   }
@@ -166,6 +159,7 @@ grpc::Status DriverService::StartSession(grpc::ServerContext*,
 
 grpc::Status DriverService::Heartbeat(grpc::ServerContext*, const pb::HeartbeatRequest* request,
                                       pb::HeartbeatReply* reply) {
+  ++calls_;
   if (Status s = CheckSession(request->session()); !s.ok()) return ToGrpc(s);
   {
     std::scoped_lock lock(mutex_);
@@ -177,6 +171,7 @@ grpc::Status DriverService::Heartbeat(grpc::ServerContext*, const pb::HeartbeatR
 
 grpc::Status DriverService::GetPose(grpc::ServerContext* context, const pb::GetPoseRequest*,
                                     pb::PoseReply* reply) {
+  ++calls_;
   auto pose = robot_->GetPose(DeadlineOf(context));
   if (!pose.ok()) return ToGrpc(pose.status());
   SetPose(*pose, reply->mutable_pose());
@@ -191,17 +186,14 @@ grpc::Status DriverService::RunMotion(grpc::ServerContext* context, const std::s
   std::stop_source stop;
   {
     std::scoped_lock lock(mutex_);
-    motions_.insert(&stop);
+    motions_[&stop] = context;
   }
-  Status result;
-  {
-    CancelWatch watch(context, stop, *robot_);
-    result = motion(DeadlineOf(context), stop.get_token());
-  }
+  const Status outcome = motion(DeadlineOf(context), stop.get_token());
   {
     std::scoped_lock lock(mutex_);
     motions_.erase(&stop);
   }
+  Status result = outcome;
   if (result.ok() && stop.stop_requested()) {
     result = Status(StatusCode::kCancelled, std::string(what) + " was stopped");
   }
@@ -219,6 +211,7 @@ grpc::Status DriverService::RunMotion(grpc::ServerContext* context, const std::s
 grpc::Status DriverService::NavigateTo(grpc::ServerContext* context,
                                        const pb::NavigateToRequest* request,
                                        pb::MotionReply* reply) {
+  ++calls_;
   if (!Finite(request->goal())) return {grpc::StatusCode::INVALID_ARGUMENT, "goal is not finite"};
   const hw::Pose2D goal = PoseOf(request->goal());
   return RunMotion(
@@ -229,6 +222,7 @@ grpc::Status DriverService::NavigateTo(grpc::ServerContext* context,
 
 grpc::Status DriverService::Rotate(grpc::ServerContext* context, const pb::RotateRequest* request,
                                    pb::MotionReply* reply) {
+  ++calls_;
   if (!std::isfinite(request->angle_rad())) {
     return {grpc::StatusCode::INVALID_ARGUMENT, "angle_rad is not finite"};
   }
@@ -241,6 +235,7 @@ grpc::Status DriverService::Rotate(grpc::ServerContext* context, const pb::Rotat
 grpc::Status DriverService::DriveStraight(grpc::ServerContext* context,
                                           const pb::DriveStraightRequest* request,
                                           pb::MotionReply* reply) {
+  ++calls_;
   if (!std::isfinite(request->distance_m())) {
     return {grpc::StatusCode::INVALID_ARGUMENT, "distance_m is not finite"};
   }
@@ -255,6 +250,7 @@ grpc::Status DriverService::DriveStraight(grpc::ServerContext* context,
 grpc::Status DriverService::ApproachSurface(grpc::ServerContext* context,
                                             const pb::ApproachSurfaceRequest* request,
                                             pb::MotionReply* reply) {
+  ++calls_;
   if (!std::isfinite(request->distance_m()) || request->distance_m() < 0) {
     return {grpc::StatusCode::INVALID_ARGUMENT, "distance_m must be a finite, positive number"};
   }
@@ -268,6 +264,7 @@ grpc::Status DriverService::ApproachSurface(grpc::ServerContext* context,
 
 grpc::Status DriverService::PlaceAt(grpc::ServerContext* context, const pb::PlaceAtRequest* request,
                                     pb::MotionReply* reply) {
+  ++calls_;
   if (!Has(pb::PLACE_AT)) {
     return {grpc::StatusCode::UNIMPLEMENTED, "this robot cannot be placed; it starts where it is"};
   }
@@ -281,6 +278,7 @@ grpc::Status DriverService::PlaceAt(grpc::ServerContext* context, const pb::Plac
 grpc::Status DriverService::ObstructionAhead(grpc::ServerContext* context,
                                              const pb::ObstructionAheadRequest* request,
                                              pb::ObstructionReply* reply) {
+  ++calls_;
   if (!std::isfinite(request->range_m()) || request->range_m() <= 0) {
     return {grpc::StatusCode::INVALID_ARGUMENT, "range_m must be a finite, positive number"};
   }
@@ -293,9 +291,10 @@ grpc::Status DriverService::ObstructionAhead(grpc::ServerContext* context,
 
 grpc::Status DriverService::Stop(grpc::ServerContext*, const pb::StopRequest*,
                                  pb::MotionReply* reply) {
+  ++calls_;
   {
     std::scoped_lock lock(mutex_);
-    for (auto* m : motions_) m->request_stop();
+    for (auto& m : motions_) m.first->request_stop();
   }
   if (Status s = robot_->Stop(); !s.ok()) return ToGrpc(s);
   reply->set_robot_time_s(clock_->NowS());
@@ -304,6 +303,7 @@ grpc::Status DriverService::Stop(grpc::ServerContext*, const pb::StopRequest*,
 
 grpc::Status DriverService::Detect(grpc::ServerContext* context, const pb::DetectRequest* request,
                                    pb::DetectReply* reply) {
+  ++calls_;
   if (!detector_ || !Has(pb::DETECT)) {
     return {grpc::StatusCode::UNIMPLEMENTED, "this driver has no detector of its own"};
   }

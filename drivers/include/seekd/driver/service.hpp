@@ -7,10 +7,12 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <functional>
+#include <map>
 #include <mutex>
-#include <set>
 #include <stop_token>
 #include <string>
 #include <thread>
@@ -45,6 +47,8 @@ class DriverService final : public pb::RobotDriver::Service {
   static constexpr std::chrono::milliseconds kMaxLease{1000};
   // The session id live now (empty when none), for tests.
   std::string session() const;
+  // Calls served so far (heartbeats included).
+  std::uint64_t calls() const { return calls_.load(); }
 
   grpc::Status Describe(grpc::ServerContext*, const pb::DescribeRequest*,
                         pb::DriverInfo* reply) override;
@@ -93,7 +97,10 @@ class DriverService final : public pb::RobotDriver::Service {
   std::string session_client_;
   std::chrono::milliseconds lease_{0};
   std::chrono::steady_clock::time_point last_heartbeat_;
-  std::set<std::stop_source*> motions_;  // running motions, stopped when the session ends
+  // Running motions and their calls: stopped when the session ends or the call is cancelled.
+  std::map<std::stop_source*, grpc::ServerContext*> motions_;
+  std::condition_variable_any tick_;
+  std::atomic<std::uint64_t> calls_{0};
   std::jthread watchdog_;
 };
 
