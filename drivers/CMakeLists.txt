@@ -9,3 +9,24 @@ target_link_libraries(seekd_driver PUBLIC seekd_hw seekd_maps seekd_driver_proto
 add_executable(seekd-sim-driver src/sim_driver_main.cpp)
 target_link_libraries(seekd-sim-driver PRIVATE seekd_driver seekd_server seekd_warnings
   spdlog::spdlog CLI11::CLI11 yaml-cpp)
+
+# The ROS 1 driver, built when Debian's ROS 1 packages are there (scripts/deps/ros1.txt), but
+# not in sanitizer builds: ROS's own libraries are not instrumented, and its test runs in the
+# main build.
+find_package(PkgConfig)
+if(PkgConfig_FOUND AND NOT SEEKD_SANITIZE)
+  pkg_check_modules(ROS1 IMPORTED_TARGET roscpp actionlib move_base_msgs tf2_ros cv_bridge
+    sensor_msgs nav_msgs geometry_msgs)
+endif()
+if(ROS1_FOUND)
+  # ROS 1's message headers need C++17; the backend keeps them apart from seekd's C++20.
+  add_library(seekd_ros1_backend STATIC ros1/ros1_backend.cpp)
+  set_target_properties(seekd_ros1_backend PROPERTIES CXX_STANDARD 17)
+  target_link_libraries(seekd_ros1_backend PRIVATE PkgConfig::ROS1 OpenCV::imgcodecs)
+  add_executable(seekd-ros1-driver ros1/main.cpp ros1/ros1_robot.cpp)
+  target_link_libraries(seekd-ros1-driver PRIVATE seekd_driver seekd_ros1_backend seekd_warnings
+    spdlog::spdlog)
+  message(STATUS "seekd-ros1-driver: building (ROS 1 found)")
+else()
+  message(STATUS "seekd-ros1-driver: not built (install scripts/deps/ros1.txt's packages)")
+endif()

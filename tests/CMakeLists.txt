@@ -76,6 +76,20 @@ if(SEEKD_PYTHON)
       --sim-driver $<TARGET_FILE:seekd-sim-driver> --data ${SEEKD_DATA_DIR}
       --proto ${CMAKE_SOURCE_DIR}/proto --example ${CMAKE_SOURCE_DIR}/drivers/python/example_driver.py)
   set_tests_properties(driver_process_test PROPERTIES TIMEOUT 300)
+  # seekd on a ROS 1 robot: rosmaster, the test robot node and seekd-ros1-driver (skipped, with
+  # the reason, where ROS 1 is not installed; scripts/install-deps.sh installs it).
+  if(TARGET seekd-ros1-driver)
+    set(_ros1_driver $<TARGET_FILE:seekd-ros1-driver>)
+  else()
+    set(_ros1_driver /nonexistent/seekd-ros1-driver)
+  endif()
+  if(NOT SEEKD_SANITIZE)
+  add_test(NAME ros1_driver_test
+    COMMAND ${SEEKD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/drivers/ros1/ros1_driver_test.py
+      --seekd $<TARGET_FILE:seekd> --seekctl $<TARGET_FILE:seekctl>
+      --ros1-driver ${_ros1_driver} --data ${SEEKD_DATA_DIR} --proto ${CMAKE_SOURCE_DIR}/proto)
+  set_tests_properties(ros1_driver_test PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+  endif()
 endif()
 
 # The container image and compose stack, end to end (scripts/container-test.sh). Slow (it builds

@@ -48,11 +48,12 @@ grpc::Status ToGrpc(const Status& status) {
 }
 
 DriverService::DriverService(DriverIdentity identity, hw::RobotAdapter::Ptr robot,
-                             hw::Detector::Ptr detector, Clock::Ptr clock)
+                             hw::Detector::Ptr detector, Clock::Ptr clock, hw::Camera::Ptr camera)
     : identity_(std::move(identity)),
       robot_(std::move(robot)),
       detector_(std::move(detector)),
       clock_(std::move(clock)),
+      camera_(std::move(camera)),
       watchdog_([this](std::stop_token stop) { Watch(stop); }) {}
 
 DriverService::~DriverService() {
@@ -322,6 +323,35 @@ grpc::Status DriverService::Detect(grpc::ServerContext* context, const pb::Detec
     out->set_y(d.position.y());
   }
   reply->set_robot_time_s(clock_->NowS());
+  return grpc::Status::OK;
+}
+
+grpc::Status DriverService::Capture(grpc::ServerContext* context, const pb::CaptureRequest*,
+                                    pb::Frame* reply) {
+  ++calls_;
+  if (!camera_ || !Has(pb::CAPTURE)) {
+    return {grpc::StatusCode::UNIMPLEMENTED, "this driver has no camera"};
+  }
+  auto frame = camera_->Capture(DeadlineOf(context));
+  if (!frame.ok()) return ToGrpc(frame.status());
+  reply->set_data(frame->data);
+  reply->set_media_type(frame->media_type);
+  reply->set_width(static_cast<std::uint32_t>(frame->width));
+  reply->set_height(static_cast<std::uint32_t>(frame->height));
+  auto* k = reply->mutable_intrinsics();
+  k->set_fx(frame->fx);
+  k->set_fy(frame->fy);
+  k->set_cx(frame->cx);
+  k->set_cy(frame->cy);
+  auto* p = reply->mutable_camera_pose();
+  p->set_x(frame->x);
+  p->set_y(frame->y);
+  p->set_z(frame->z);
+  p->set_qx(frame->qx);
+  p->set_qy(frame->qy);
+  p->set_qz(frame->qz);
+  p->set_qw(frame->qw);
+  reply->set_robot_time_s(frame->stamp_s);
   return grpc::Status::OK;
 }
 

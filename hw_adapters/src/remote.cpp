@@ -353,6 +353,10 @@ Status RemoteRobot::Stop() {
 
 Result<std::vector<Detection>> RemoteRobot::Detect(const std::vector<std::string>& targets,
                                                    double budget_s, Deadline deadline) {
+  if (auto i = info(); i && !i->detect) {
+    return Status::FailedPrecondition("robot " + options_.robot_id + "'s driver (" + i->driver +
+                                      ") has no detector of its own (DETECT capability)");
+  }
   auto session = Session();
   if (!session.ok()) return session.status();
   pb::DetectRequest request;

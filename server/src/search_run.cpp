@@ -305,11 +305,13 @@ SearchRun::Next SearchRun::VisitNext() {
   Next next = Next::kGoOn;
   bool partly = false;
   if (reached_) {
-    unreached_.erase(location.id);
     Emit(LocationEvent(v1::SearchEvent::ARRIVED, location));
     ended = SearchAt(location, next, partly);
     if (next == Next::kEnded) return next;
   }
+  // A location searched through is done; one reached but searched only in part keeps its
+  // count of attempts, so that its retries end.
+  if (reached_ && !partly) unreached_.erase(location.id);
   if (!reached_ || partly) {
     Unreached& u = unreached_[location.id];
     u.name = location.spec.name;

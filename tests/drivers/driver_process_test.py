@@ -31,7 +31,8 @@ def check(condition, message):
 
 
 class Process:
-    """A child whose combined output is collected; `port` is what it reported listening on."""
+    """A child whose combined output is collected, started once it prints `pattern`; `port` is
+    the pattern's group (what it reported listening on), or 0 for a pattern without one."""
 
     def __init__(self, argv, env=None, pattern=r"\(port (\d+)\)"):
         self.proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
@@ -41,9 +42,9 @@ class Process:
             self.lines.append(line)
             m = re.search(pattern, line)
             if m:
-                self.port = int(m.group(1))
+                self.port = int(m.group(1)) if m.groups() else 0
                 break
-        check(self.port, f"{argv[0]} did not report its port: {''.join(self.lines)}")
+        check(self.port is not None, f"{argv[0]} did not say it is ready: {''.join(self.lines)}")
         threading.Thread(target=self._drain, daemon=True).start()
 
     def _drain(self):

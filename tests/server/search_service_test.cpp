@@ -276,6 +276,25 @@ TEST_F(SearchServiceTest, ALocationSearchedOnlyInPartIsNamedAsSuch) {
       << done.unsearched(0).reason();
 }
 
+TEST_F(SearchServiceTest, ALocationWhoseSearchAlwaysFailsIsRetriedAsOftenAsAllowedThenNamed) {
+  // Every turn fails (a robot whose base refuses to rotate): each location is reached but its
+  // search fails at its first step. Each is tried location_attempts (2) times, never more.
+  robot->Script("rotate", std::vector<hw::ScriptedOutcome>(
+                              200, {Status(StatusCode::kInternal, "the base refuses"), 0}));
+  const v1::Search started = Start(Request());
+  const auto events = Watch(started.id());
+  EXPECT_EQ(Count(events, v1::SearchEvent::ARRIVED), 2 * 5);
+  const v1::Search done = Get(started.id());
+  EXPECT_EQ(done.state(), v1::INCOMPLETE) << done.message();
+  ASSERT_EQ(done.unsearched_size(), 5);
+  for (const auto& u : done.unsearched()) {
+    EXPECT_EQ(u.attempts(), 2) << u.location_name();
+    EXPECT_NE(u.reason().find("searched in part: step failed: INTERNAL: the base refuses"),
+              std::string::npos)
+        << u.reason();
+  }
+}
+
 TEST_F(SearchServiceTest, ALocationNotReachedIsRetriedOnceTheRestIsDone) {
   // The first location: the navigation and its four recoveries fail; the rest succeed.
   robot->Script("navigate", Fails(5));

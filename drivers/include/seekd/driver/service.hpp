@@ -20,6 +20,7 @@
 
 #include "seekd/core/clock.hpp"
 #include "seekd/driver/v1/driver.grpc.pb.h"
+#include "seekd/hw/camera.hpp"
 #include "seekd/hw/detector.hpp"
 #include "seekd/hw/robot_adapter.hpp"
 
@@ -38,9 +39,9 @@ struct DriverIdentity {
 
 class DriverService final : public pb::RobotDriver::Service {
  public:
-  // `detector` may be null (no DETECT capability); `clock` is the robot's time.
+  // `detector` and `camera` may be null (no DETECT, no CAPTURE); `clock` is the robot's time.
   DriverService(DriverIdentity identity, hw::RobotAdapter::Ptr robot, hw::Detector::Ptr detector,
-                Clock::Ptr clock);
+                Clock::Ptr clock, hw::Camera::Ptr camera = nullptr);
   ~DriverService() override;
 
   // Leases longer than this are cut to it (the protocol's 1 s at most).
@@ -75,6 +76,8 @@ class DriverService final : public pb::RobotDriver::Service {
                        pb::MotionReply* reply) override;
   grpc::Status Detect(grpc::ServerContext* context, const pb::DetectRequest* request,
                       pb::DetectReply* reply) override;
+  grpc::Status Capture(grpc::ServerContext* context, const pb::CaptureRequest*,
+                       pb::Frame* reply) override;
 
  private:
   using Motion = std::function<Status(hw::Deadline, std::stop_token)>;
@@ -91,6 +94,7 @@ class DriverService final : public pb::RobotDriver::Service {
   hw::RobotAdapter::Ptr robot_;
   hw::Detector::Ptr detector_;
   Clock::Ptr clock_;
+  hw::Camera::Ptr camera_;
 
   mutable std::mutex mutex_;
   std::string session_;

@@ -1,0 +1,31 @@
+#pragma once
+// A camera on the robot: one frame on request, with what it takes to place what is seen in it
+// on the map (the pinhole intrinsics and the camera's pose in the map frame).
+
+#include <memory>
+#include <string>
+
+#include "seekd/core/status.hpp"
+#include "seekd/hw/robot_adapter.hpp"
+
+namespace seekd::hw {
+
+struct CameraFrame {
+  std::string data;        // encoded image
+  std::string media_type;  // "image/png" or "image/jpeg"
+  int width = 0, height = 0;
+  double fx = 0, fy = 0, cx = 0, cy = 0;  // px
+  // The camera's pose in the map frame: position (m) and orientation (unit quaternion).
+  double x = 0, y = 0, z = 0, qx = 0, qy = 0, qz = 0, qw = 1;
+  double stamp_s = 0;  // robot time when it was taken
+};
+
+class Camera {
+ public:
+  using Ptr = std::shared_ptr<Camera>;
+  virtual ~Camera() = default;
+  // The newest frame; UNAVAILABLE when none has come (yet).
+  [[nodiscard]] virtual Result<CameraFrame> Capture(Deadline deadline) = 0;
+};
+
+}  // namespace seekd::hw
