@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "on_the_map.hpp"
+
 namespace seekd::server {
 namespace {
 
@@ -206,9 +208,24 @@ storage::SearchState SearchRun::StoppedState() const {
   return interrupted_ ? storage::SearchState::kInterrupted : storage::SearchState::kCancelled;
 }
 
+// A pose off the map (a driver that is not localised on this map, or garbage) is not
+// believed: the last good one stays, and the search says so once.
 void SearchRun::RefreshPose() {
   auto p = robot_.robot->GetPose(DeadlineFor(0));
-  if (p.ok()) pose_ = *p;
+  if (!p.ok()) return;
+  if (plan_.costmap) {
+    if (Status on = CheckOnTheMap(*p, plan_.costmap->info()); !on.ok()) {
+      if (!off_map_reported_) {
+        off_map_reported_ = true;
+        v1::SearchEvent e = Event(v1::SearchEvent::NOTE);
+        e.set_message(on.message());
+        Emit(std::move(e));
+        spdlog::warn("search {}: robot {}: {}", id_, robot_.id, on.message());
+      }
+      return;
+    }
+  }
+  pose_ = *p;
 }
 
 void SearchRun::OrderEvent(v1::SearchEvent::Kind kind) {
@@ -461,11 +478,12 @@ std::optional<hw::Pose2D> SearchRun::OtherViewpoint(
 }
 
 std::string SearchRun::SearchAt(const storage::LocationRecord& location, Next& next, bool& partly) {
+  OnTheMap robot(*robot_.robot, plan_.costmap->info());
   planner::StrategyContext ctx{
       location.spec.name,
       location.spec.polygon,
       request_.plan.targets,
-      *robot_.robot,
+      robot,
       *robot_.detector,
       *plan_.costmap,
       rng_,

@@ -116,6 +116,7 @@ class SearchRun {
   // Robot time lost to recoveries: their actions and the navigations after them that failed.
   double recovery_s_ = 0;
   std::string stuck_;  // set when the robot is taken to be stuck
+  bool off_map_reported_ = false;
 };
 
 }  // namespace seekd::server

@@ -17,6 +17,33 @@ namespace {
 
 using namespace std::chrono_literals;
 
+// The simulator, but once it has driven somewhere its localisation reports a place far off the
+// map (a driver localised on another map, or one that sends garbage).
+class OffTheMap final : public hw::RobotAdapter {
+ public:
+  explicit OffTheMap(std::shared_ptr<hw::SimRobot> sim) : sim_(std::move(sim)) {}
+  Result<hw::Pose2D> GetPose(hw::Deadline d) override {
+    if (moved_) return hw::Pose2D{500, 500, 0};
+    return sim_->GetPose(d);
+  }
+  Status NavigateTo(const hw::Pose2D& goal, hw::Deadline d, std::stop_token stop) override {
+    moved_ = true;
+    return sim_->NavigateTo(goal, d, stop);
+  }
+  Status Rotate(double a, hw::Deadline d) override { return sim_->Rotate(a, d); }
+  Status DriveStraight(double m, hw::Deadline d) override { return sim_->DriveStraight(m, d); }
+  Status ApproachSurface(double m, hw::Deadline d) override { return sim_->ApproachSurface(m, d); }
+  Result<bool> ObstructionAhead(double m, hw::Deadline d) override {
+    return sim_->ObstructionAhead(m, d);
+  }
+  Status Stop() override { return sim_->Stop(); }
+  Status PlaceAt(const hw::Pose2D& p, hw::Deadline d) override { return sim_->PlaceAt(p, d); }
+
+ private:
+  std::shared_ptr<hw::SimRobot> sim_;
+  std::atomic<bool> moved_{false};
+};
+
 struct RemoteRobotTest : ServerTest {
   void SetUp() override {
     StartDriver(0);
@@ -27,7 +54,7 @@ struct RemoteRobotTest : ServerTest {
   }
 
   // The arena robot of the in-process tests, in a driver of its own.
-  void StartDriver(double time_scale) {
+  void StartDriver(double time_scale, bool off_the_map = false) {
     const server::RobotConfig arena = ArenaSimRobot();
     auto world = driver::LoadSimWorld(ReferenceData("arena.yaml"), ReferenceData("arena.geojson"),
                                       arena.objects);
@@ -41,8 +68,10 @@ struct RemoteRobotTest : ServerTest {
     id.driver = "sim in a test";
     id.capabilities = {driver::pb::PLACE_AT, driver::pb::DETECT};
     id.time_scale = time_scale;
-    driver_ =
-        std::make_unique<LoopbackDriver>(id, sim, std::make_shared<hw::SimDetector>(sim), clock);
+    hw::RobotAdapter::Ptr adapter = sim;
+    if (off_the_map) adapter = std::make_shared<OffTheMap>(sim);
+    driver_ = std::make_unique<LoopbackDriver>(id, adapter, std::make_shared<hw::SimDetector>(sim),
+                                               clock);
   }
 
   void ConfigureOptions(server::ServerOptions& options) override {
@@ -228,6 +257,32 @@ TEST_F(RemoteRobotTest, CancellingASearchStopsTheDriversRobot) {
   EXPECT_EQ(Watch(s.id()).back().state(), v1::CANCELLED);
   const auto actions = sim->actions();
   EXPECT_NE(std::find(actions.begin(), actions.end(), "stop"), actions.end());
+}
+
+TEST_F(RemoteRobotTest, APoseOffTheMapIsNotBelievedAndTheSearchSaysSo) {
+  driver_.reset();
+  StartDriver(0, /*off_the_map=*/true);
+  StopServer();
+  StartServer();
+  search = v1::SearchService::NewStub(channel);
+  robots = v1::RobotService::NewStub(channel);
+  ASSERT_TRUE(BecomesIdle("remote-1"));
+  v1::Search s;
+  ASSERT_TRUE(Start(Request("remote-1"), &s).ok());
+  const auto events = Watch(s.id());
+  ASSERT_FALSE(events.empty());
+  int notes = 0;
+  for (const auto& e : events) {
+    notes += e.kind() == v1::SearchEvent::NOTE &&
+             e.message().find("the robot reports a pose off the map") != std::string::npos;
+    EXPECT_LT(std::abs(e.robot_pose().x()), 20) << "a pose off the map was believed";
+  }
+  EXPECT_EQ(notes, 1);
+  // No location can be searched from a pose that is not believed, and the outcome says why.
+  EXPECT_EQ(events.back().state(), v1::INCOMPLETE);
+  EXPECT_NE(events.back().message().find("not believed; is it localised on this map?"),
+            std::string::npos)
+      << events.back().message();
 }
 
 }  // namespace
