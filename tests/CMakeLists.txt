@@ -74,7 +74,8 @@ if(SEEKD_PYTHON)
     COMMAND ${SEEKD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/drivers/driver_process_test.py
       --seekd $<TARGET_FILE:seekd> --seekctl $<TARGET_FILE:seekctl>
       --sim-driver $<TARGET_FILE:seekd-sim-driver> --data ${SEEKD_DATA_DIR}
-      --proto ${CMAKE_SOURCE_DIR}/proto --example ${CMAKE_SOURCE_DIR}/drivers/python/example_driver.py)
+      --proto ${CMAKE_SOURCE_DIR}/proto --example ${CMAKE_SOURCE_DIR}/drivers/python/example_driver.py
+      --cert-script ${CMAKE_SOURCE_DIR}/scripts/seekd-cert.sh)
   set_tests_properties(driver_process_test PROPERTIES TIMEOUT 300)
   # seekd on a ROS 1 robot: rosmaster, the test robot node and seekd-ros1-driver (skipped, with
   # the reason, where ROS 1 is not installed; scripts/install-deps.sh installs it).

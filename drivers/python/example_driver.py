@@ -27,7 +27,7 @@ import grpc
 from seekd.driver.v1 import driver_pb2 as pb
 from seekd.driver.v1 import driver_pb2_grpc as rpc
 
-MAX_LEASE_S = 1.0  # the protocol's longest lease
+MAX_LEASE_S = 0.9  # with the 50 ms check, the robot stops within 1 s of the last heartbeat
 
 
 class Stopped(Exception):

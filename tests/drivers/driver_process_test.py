@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Robots behind driver processes, end to end with the real binaries.
 
-Starts seekd-sim-driver and the Python example driver (drivers/python/example_driver.py) on free
-loopback ports, and seekd configured with `adapter: remote` robots for them (and one impostor
-whose driver serves another robot). Then, with seekctl: searches through both drivers; the
+Starts seekd-sim-driver (twice: once over TLS) and the Python example driver
+(drivers/python/example_driver.py) on free loopback ports, and seekd configured with
+`adapter: remote` robots for them (and one impostor whose driver serves another robot). Then, with seekctl: searches through both drivers; the
 impostor refused with the reason; the sim driver killed (-9) mid-search and restarted on the
 same port, the search ending with an explained outcome and the robot used again; and seekd
 killed (-9) mid-search, after which the driver's session lapses and it stops the robot.
@@ -71,7 +71,8 @@ def wait_for(condition, what, timeout=15):
 
 def main():
     parser = argparse.ArgumentParser()
-    for flag in ["--seekd", "--seekctl", "--sim-driver", "--data", "--proto", "--example"]:
+    for flag in ["--seekd", "--seekctl", "--sim-driver", "--data", "--proto", "--example",
+                 "--cert-script"]:
         parser.add_argument(flag, required=True)
     args = parser.parse_args()
     work = tempfile.mkdtemp(prefix="seekd-drivers-")
@@ -85,15 +86,21 @@ def main():
     print("1 passed, 0 failed")
 
 
-def start_sim_driver(args, work, port=0):
+def start_sim_driver(args, work, port=0, tls=None, robot_id=None):
     with open(os.path.join(work, "robot.yaml"), "w") as f:
         f.write("id: sim-remote\nstart: [8.5, 6.5, 3.14159]\ntime_scale: 100\n"
                 "objects:\n  - {object: glasses, xy: [0.55, 3.65]}\n"
                 "  - {object: keys, xy: [7.2, 3.3]}\n")
-    return Process([args.sim_driver, "--listen", f"127.0.0.1:{port}",
-                    "--map", os.path.join(args.data, "arena.yaml"),
-                    "--furniture", os.path.join(args.data, "arena.geojson"),
-                    "--robot", os.path.join(work, "robot.yaml")])
+    argv = [args.sim_driver, "--listen", f"127.0.0.1:{port}",
+            "--map", os.path.join(args.data, "arena.yaml"),
+            "--furniture", os.path.join(args.data, "arena.geojson"),
+            "--robot", os.path.join(work, "robot.yaml")]
+    if tls:
+        argv += ["--tls-cert", os.path.join(tls, "server.pem"),
+                 "--tls-key", os.path.join(tls, "server.key")]
+    if robot_id:
+        argv += ["--id", robot_id]
+    return Process(argv)
 
 
 def start_example_driver(args, work):
@@ -108,13 +115,15 @@ def start_example_driver(args, work):
                     "py-1", "--start", "8.5,6.5,3.14", "--object", "glasses=0.55,3.65"], env=env)
 
 
-def start_seekd(args, work, sim_port, py_port):
+def start_seekd(args, work, sim_port, py_port, tls_port, tls):
     config = os.path.join(work, "seekd.yaml")
     with open(config, "w") as f:
         f.write("anonymous: admin\nrobots:\n"
                 f"  - {{id: sim-remote, adapter: remote, address: '127.0.0.1:{sim_port}'}}\n"
                 f"  - {{id: py-1, adapter: remote, address: '127.0.0.1:{py_port}'}}\n"
-                f"  - {{id: impostor, adapter: remote, address: '127.0.0.1:{py_port}'}}\n")
+                f"  - {{id: impostor, adapter: remote, address: '127.0.0.1:{py_port}'}}\n"
+                f"  - {{id: sim-tls, adapter: remote, address: '127.0.0.1:{tls_port}',"
+                f" tls_ca: '{os.path.join(tls, 'ca.pem')}'}}\n")
     return Process([args.seekd, "--config", config, "--listen", "127.0.0.1:0",
                     "--db", os.path.join(work, "seekd.db")])
 
@@ -124,7 +133,11 @@ def run(args, work, children):
     children.append(sim)
     py = start_example_driver(args, work)
     children.append(py)
-    seekd = start_seekd(args, work, sim.port, py.port)
+    tls = os.path.join(work, "tls")
+    subprocess.run(["bash", args.cert_script, tls], check=True, capture_output=True)
+    sim_tls = start_sim_driver(args, work, tls=tls, robot_id="sim-tls")
+    children.append(sim_tls)
+    seekd = start_seekd(args, work, sim.port, py.port, sim_tls.port, tls)
     children.append(seekd)
 
     def seekctl(*argv, timeout=60):
@@ -138,14 +151,15 @@ def run(args, work, children):
           "map import")
     check(seekctl("location", "import", "arena",
                   os.path.join(args.data, "arena.geojson")).returncode == 0, "location import")
-    wait_for(lambda: re.search(r"sim-remote\s+remote\s+IDLE", robots()) and
-             re.search(r"py-1\s+remote\s+IDLE", robots()), "both drivers to connect")
+    wait_for(lambda: all(re.search(rf"{r}\s+remote\s+IDLE", robots())
+                         for r in ["sim-remote", "py-1", "sim-tls"]), "the drivers to connect")
     listed = robots()
     check(re.search(r"impostor\s+remote\s+UNAVAILABLE", listed) and
           "serves robot 'py-1', not 'impostor'" in listed, f"impostor not refused: {listed}")
 
     # A search through each driver.
-    for robot, objects in [("py-1", "glasses"), ("sim-remote", "glasses,keys")]:
+    for robot, objects in [("py-1", "glasses"), ("sim-remote", "glasses,keys"),
+                           ("sim-tls", "keys")]:
         r = seekctl("search", "start", "--objects", objects, "--robot", robot, "--start", "8.5",
                     "6.5", "--watch")
         check(r.returncode == 0 and "SUCCEEDED" in r.stdout,

@@ -197,7 +197,7 @@ TEST_F(RemoteAdapterTest, ALapsedSessionStopsTheRobotAndEndsTheMotion) {
     grpc::ClientContext ctx;
     ASSERT_TRUE(stub->StartSession(&ctx, start, &session).ok());
   }
-  EXPECT_EQ(session.lease_ms(), 1000u);
+  EXPECT_EQ(session.lease_ms(), 900u);
   driver::pb::NavigateToRequest go;
   go.set_session(session.session());
   go.mutable_goal()->set_x(1);

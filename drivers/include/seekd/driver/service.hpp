@@ -44,8 +44,9 @@ class DriverService final : public pb::RobotDriver::Service {
                 Clock::Ptr clock, hw::Camera::Ptr camera = nullptr);
   ~DriverService() override;
 
-  // Leases longer than this are cut to it (the protocol's 1 s at most).
-  static constexpr std::chrono::milliseconds kMaxLease{1000};
+  // Leases longer than this are cut to it: with the watcher's 20 ms the robot stops within
+  // 1 s of the last heartbeat, as the protocol promises.
+  static constexpr std::chrono::milliseconds kMaxLease{900};
   // The session id live now (empty when none), for tests.
   std::string session() const;
   // Calls served so far (heartbeats included).

@@ -30,7 +30,7 @@ struct RemoteOptions {
   std::string tls_key_pem;
   std::string tls_server_name;   // overrides the name checked in the driver's certificate
   double connect_timeout_s = 2;  // per connection attempt (Describe and StartSession)
-  double lease_s = 0.5;          // the session lease asked of the driver (at most 1 s)
+  double lease_s = 0.5;          // the session lease asked of the driver (it grants < 1 s)
   double backoff_min_s = 0.2;    // reconnect backoff, doubled after each failed attempt
   double backoff_max_s = 2;
   std::string client_name = "seekd";  // told to the driver when a session starts
