@@ -137,9 +137,6 @@ Status ParseRemoteKey(const std::string& key, const YAML::Node& v, const std::st
     return Set(o.reconnect_wait_s, v, field, 0, 3600);
   } else if (key == "backoff_max_s") {
     return Set(o.backoff_max_s, v, field, 0.1, 300);
-  } else if (key == "start") {
-    c.start.emplace();
-    return ParsePose(v, field, *c.start);
   } else {
     known = false;
   }
@@ -235,13 +232,12 @@ Status RobotRegistry::AddReady(const std::string& id, const std::string& adapter
   if (robots_.count(id)) return Status::InvalidArgument("robot '" + id + "' exists");
   Entry e;
   e.adapter = adapter;
-  e.active = {id,
-              std::make_shared<hw::GuardedRobot>(std::move(robot)),
-              std::make_shared<hw::GuardedDetector>(std::move(detector)),
-              std::move(clock),
-              call_timeout_s,
-              wall_per_robot_s,
-              nullptr};
+  e.active.id = id;
+  e.active.robot = std::make_shared<hw::GuardedRobot>(std::move(robot));
+  e.active.detector = std::make_shared<hw::GuardedDetector>(std::move(detector));
+  e.active.clock = std::move(clock);
+  e.active.call_timeout_s = call_timeout_s;
+  e.active.wall_per_robot_s = wall_per_robot_s;
   robots_[id] = std::move(e);
   return Status::Ok();
 }

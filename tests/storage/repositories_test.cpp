@@ -81,7 +81,8 @@ TEST_F(RepositoriesTest, TheSearchesRebuildKeepsEverySearchAndItsEvents) {
   auto kept = searches.Get("search-2");
   ASSERT_TRUE(kept.ok());
   EXPECT_EQ(kept->last_sequence, 1);
-  auto next = searches.Create({kept->map_id, "sim-1", {"keys"}, "step-by-step", "normal", "{}"});
+  auto next =
+      searches.Create({kept->map_id, "sim-1", {"keys"}, "step-by-step", "normal", "{}", ""});
   ASSERT_TRUE(next.ok());
   EXPECT_EQ(next->id, "search-4");
   ASSERT_TRUE(searches
