@@ -369,7 +369,10 @@ Status SearchRun::Navigate(const storage::LocationRecord& location, hw::Pose2D& 
   Status reached =
       robot_.robot->NavigateTo(goal, DeadlineFor(distance_m / 0.05), halt_.get_token());
   RefreshPose();
-  if (reached.code() == StatusCode::kUnavailable && !halt_.stop_requested()) {
+  // UNAVAILABLE: the driver is not there; CANCELLED without a stop of ours: it went away (or
+  // restarted) during the motion.
+  if ((reached.code() == StatusCode::kUnavailable || reached.code() == StatusCode::kCancelled) &&
+      !halt_.stop_requested()) {
     reached = AwaitDriver(location, goal, reached);
   }
   if (!reached.ok() && reached.code() != StatusCode::kUnavailable && !halt_.stop_requested() &&

@@ -225,8 +225,7 @@ TEST_F(RemoteRobotTest, ADriverLostMidSearchFailsItsStepsWithTheReasonAndIsUsedA
   // giving up, and the location it was at is searched again: nothing is missed.
   bool explained = false, waited = false;
   for (const auto& e : events) {
-    explained |= e.message().find("driver at " + driver_->address() + " is not reachable") !=
-                 std::string::npos;
+    explained |= e.message().find("driver at " + driver_->address()) != std::string::npos;
     waited |= e.kind() == v1::SearchEvent::RECOVERY &&
               e.message().find("waiting up to 10 s for the robot's driver") != std::string::npos;
   }

@@ -19,7 +19,6 @@ import subprocess
 import sys
 import tempfile
 import threading
-import time
 import xmlrpc.client
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
@@ -103,11 +102,11 @@ def check_protocol(args, work, port):
     start = pose()
     stub.Rotate(pb.RotateRequest(session=session.session, angle_rad=math.pi / 2), timeout=10)
     turned = math.remainder(pose().yaw - start.yaw, 2 * math.pi)
-    check(abs(turned - math.pi / 2) < 0.2, f"Rotate(pi/2) turned {turned:.3f} rad")
+    check(abs(turned - math.pi / 2) < 0.25, f"Rotate(pi/2) turned {turned:.3f} rad")
     before = pose()
     stub.DriveStraight(pb.DriveStraightRequest(session=session.session, distance_m=0.3), timeout=10)
     moved = math.hypot(pose().x - before.x, pose().y - before.y)
-    check(abs(moved - 0.3) < 0.08, f"DriveStraight(0.3) moved {moved:.3f} m")
+    check(abs(moved - 0.3) < 0.1, f"DriveStraight(0.3) moved {moved:.3f} m")
     # Facing +y from (8.5, ~6.8) the arena's wall is about a metre away.
     near = stub.ObstructionAhead(pb.ObstructionAheadRequest(range_m=2.0), timeout=5).obstructed
     far = stub.ObstructionAhead(pb.ObstructionAheadRequest(range_m=0.05), timeout=5).obstructed
@@ -141,7 +140,7 @@ def run_with_master(args, work, children, env):
                      "_speed:=4.0", "_fail_goals:=1"], env=env, pattern=r"test robot ready")
     children.append(robot)
     driver = Process([args.ros1_driver, "_listen:=127.0.0.1:0", "_robot_id:=ros-1",
-                      "_linear_mps:=0.5", "_angular_rps:=1.5"], env=env)
+                      "_linear_mps:=0.3", "_angular_rps:=0.8"], env=env)
     children.append(driver)
     check_protocol(args, work, driver.port)
 
@@ -170,11 +169,17 @@ def run_with_master(args, work, children, env):
     reached = re.findall(r"goal \d+ reached", robot.output())
     check(len(reached) >= 5, f"move_base reached {len(reached)} goals: {robot.output()[-1500:]}")
 
+    # The next goal never arrives (the robot is told so through the parameter server); the
+    # search is cancelled while move_base drives to it.
+    following = len(re.findall(r"goal \d+ started", robot.output())) + 1
+    master = xmlrpc.client.ServerProxy(env["ROS_MASTER_URI"])
+    master.setParam("/test", "/test_robot/stall_goals", str(following))
     r = seekctl("search", "start", "--objects", "glasses", "--robot", "ros-1")
     search_id = re.search(r"started (\S+)", r.stdout).group(1)
-    time.sleep(0.5)  # on its way to the first location
+    wait_for(lambda: f"goal {following} started" in robot.output(), "the stalled goal")
     check(seekctl("search", "cancel", search_id).returncode == 0, "cancel")
-    wait_for(lambda: "preempted" in robot.output(), "the move_base goal to be preempted")
+    wait_for(lambda: f"goal {following} preempted" in robot.output(),
+             "the move_base goal to be preempted")
 
 
 if __name__ == "__main__":

@@ -93,6 +93,9 @@ class TestRobot:
     def execute(self, goal):
         self.goals += 1
         number = self.goals
+        # Read at each goal, so that a test can stall the next one (rosparam set).
+        self.stall = {int(v) for v in str(rospy.get_param("~stall_goals", "")).split(",") if v}
+        print(f"goal {number} started", flush=True)
         gx, gy = goal.target_pose.pose.position.x, goal.target_pose.pose.position.y
         q = goal.target_pose.pose.orientation
         gyaw = 2 * math.atan2(q.z, q.w)
