@@ -3,31 +3,13 @@
 //   seekd-ros1-driver _robot_id:=kitchen-bot _listen:=0.0.0.0:50061 _scan:=/base_scan
 #include <spdlog/spdlog.h>
 
-#include <csignal>
-#include <fstream>
-#include <sstream>
-#include <thread>
-
 #include "ros1_robot.hpp"
+#include "seekd/driver/serve.hpp"
 #include "seekd/driver/service.hpp"
 
 namespace {
 
 using seekd::ros1::Settings;
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
-
-std::shared_ptr<grpc::ServerCredentials> Credentials(const Settings& s) {
-  if (s.tls_cert.empty()) return grpc::InsecureServerCredentials();
-  grpc::SslServerCredentialsOptions ssl;
-  ssl.pem_key_cert_pairs.push_back({Slurp(s.tls_key), Slurp(s.tls_cert)});
-  return grpc::SslServerCredentials(ssl);
-}
 
 seekd::driver::DriverIdentity IdentityOf(const Settings& s) {
   seekd::driver::DriverIdentity id;
@@ -42,41 +24,16 @@ seekd::driver::DriverIdentity IdentityOf(const Settings& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Signals are taken by one thread with sigwait; every other thread (ROS's too) has them
-  // blocked.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
-
+  seekd::driver::BlockStopSignals();  // before ROS starts its threads
   const Settings settings = seekd::ros1::StartRos(argc, argv);
 
   auto robot = std::make_shared<seekd::ros1::Ros1Robot>(settings.robot);
   seekd::driver::DriverService service(IdentityOf(settings), robot, nullptr,
                                        std::make_shared<seekd::ros1::RosClock>(), robot);
-  grpc::ServerBuilder builder;
-  int port = 0;
-  builder.AddListeningPort(settings.listen, Credentials(settings), &port);
-  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
-  builder.RegisterService(&service);
-  auto server = builder.BuildAndStart();
-  if (!server || port == 0) {
-    spdlog::error("seekd-ros1-driver: cannot listen on {}", settings.listen);
-    return 1;
-  }
-  spdlog::info("seekd-ros1-driver: robot {} listening on {} (port {}), move_base at {}",
-               settings.robot_id, settings.listen, port, settings.robot.move_base);
-  std::thread waiter([&] {
-    int signal = 0;
-    sigwait(&signals, &signal);
-    spdlog::info("seekd-ros1-driver received {}, stopping",
-                 signal == SIGINT ? "SIGINT" : "SIGTERM");
-    (void)robot->Stop();
-    server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
-  });
-  server->Wait();
-  waiter.join();
+  spdlog::info("seekd-ros1-driver: move_base at {}", settings.robot.move_base);
+  const int code =
+      seekd::driver::ServeUntilSignalled(service, *robot, "seekd-ros1-driver", settings.robot_id,
+                                         settings.listen, settings.tls_cert, settings.tls_key);
   seekd::ros1::StopRos();
-  return 0;
+  return code;
 }

@@ -4,12 +4,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <CLI/CLI.hpp>
-#include <csignal>
-#include <fstream>
 #include <iostream>
-#include <sstream>
-#include <thread>
 
+#include "seekd/driver/serve.hpp"
 #include "seekd/driver/service.hpp"
 #include "seekd/driver/sim_world.hpp"
 #include "seekd/server/robots.hpp"
@@ -45,20 +42,6 @@ seekd::Result<seekd::server::RobotConfig> ReadRobot(const Flags& f) {
   return (*parsed)[0];
 }
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
-
-std::shared_ptr<grpc::ServerCredentials> Credentials(const Flags& f) {
-  if (f.tls_cert.empty()) return grpc::InsecureServerCredentials();
-  grpc::SslServerCredentialsOptions ssl;
-  ssl.pem_key_cert_pairs.push_back({Slurp(f.tls_key), Slurp(f.tls_cert)});
-  return grpc::SslServerCredentials(ssl);
-}
-
 seekd::driver::DriverIdentity IdentityOf(const seekd::server::RobotConfig& robot) {
   seekd::driver::DriverIdentity id;
   id.robot_id = robot.id;
@@ -87,34 +70,8 @@ int Serve(const Flags& f) {
       std::move(world).value(), robot->sim, robot->start.value_or(seekd::hw::Pose2D{}), clock);
   seekd::driver::DriverService service(IdentityOf(*robot), sim,
                                        std::make_shared<seekd::hw::SimDetector>(sim), clock);
-  // Signals are taken by one thread with sigwait; every other thread has them blocked.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
-
-  grpc::ServerBuilder builder;
-  int port = 0;
-  builder.AddListeningPort(f.listen, Credentials(f), &port);
-  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
-  builder.RegisterService(&service);
-  auto server = builder.BuildAndStart();
-  if (!server || port == 0) {
-    std::cerr << "seekd-sim-driver: cannot listen on " << f.listen << "\n";
-    return 1;
-  }
-  spdlog::info("seekd-sim-driver: robot {} listening on {} (port {})", robot->id, f.listen, port);
-  std::thread waiter([&] {
-    int signal = 0;
-    sigwait(&signals, &signal);
-    spdlog::info("seekd-sim-driver received {}, stopping", signal == SIGINT ? "SIGINT" : "SIGTERM");
-    (void)sim->Stop();
-    server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
-  });
-  server->Wait();
-  waiter.join();
-  return 0;
+  return seekd::driver::ServeUntilSignalled(service, *sim, "seekd-sim-driver", robot->id, f.listen,
+                                            f.tls_cert, f.tls_key);
 }
 
 }  // namespace
@@ -137,6 +94,7 @@ int main(int argc, char** argv) {
   app.add_option("--tls-key", f.tls_key, "Its private key (PEM)");
   app.add_option("--log-level", f.log_level, "trace, debug, info, warn, error")
       ->capture_default_str();
+  seekd::driver::BlockStopSignals();  // before any thread starts
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::from_str(f.log_level));
   return Serve(f);

@@ -74,6 +74,17 @@ struct RemoteRobotTest : ServerTest {
                                                clock);
   }
 
+  // A new driver (see StartDriver) and a seekd that drives it, ready.
+  void RestartWith(double time_scale, bool off_the_map = false) {
+    driver_.reset();
+    StartDriver(time_scale, off_the_map);
+    StopServer();
+    StartServer();
+    search = v1::SearchService::NewStub(channel);
+    robots = v1::RobotService::NewStub(channel);
+    ASSERT_TRUE(BecomesIdle("remote-1"));
+  }
+
   void ConfigureOptions(server::ServerOptions& options) override {
     options.robots.push_back(ArenaSimRobot());
     server::RobotConfig remote;
@@ -191,13 +202,8 @@ TEST_F(RemoteRobotTest, ADriverThatIsDownMakesTheRobotUnavailableUntilItIsBack) 
 }
 
 TEST_F(RemoteRobotTest, ADriverLostMidSearchFailsItsStepsWithTheReasonAndIsUsedAgainAfter) {
-  driver_.reset();
-  StartDriver(120);  // paced: the search takes seconds, so the driver can go away during it
-  StopServer();
-  StartServer();
-  search = v1::SearchService::NewStub(channel);
-  robots = v1::RobotService::NewStub(channel);
-  ASSERT_TRUE(BecomesIdle("remote-1"));
+  ASSERT_NO_FATAL_FAILURE(
+      RestartWith(120));  // paced: the search takes seconds, so the driver can go away during it
 
   v1::Search s;
   ASSERT_TRUE(Start(Request("remote-1"), &s).ok());
@@ -239,13 +245,7 @@ TEST_F(RemoteRobotTest, ADriverLostMidSearchFailsItsStepsWithTheReasonAndIsUsedA
 }
 
 TEST_F(RemoteRobotTest, CancellingASearchStopsTheDriversRobot) {
-  driver_.reset();
-  StartDriver(20);
-  StopServer();
-  StartServer();
-  search = v1::SearchService::NewStub(channel);
-  robots = v1::RobotService::NewStub(channel);
-  ASSERT_TRUE(BecomesIdle("remote-1"));
+  ASSERT_NO_FATAL_FAILURE(RestartWith(20));
   v1::Search s;
   ASSERT_TRUE(Start(Request("remote-1"), &s).ok());
   for (int i = 0; i < 500 && sim->actions().size() < 2; ++i) std::this_thread::sleep_for(10ms);
@@ -259,13 +259,7 @@ TEST_F(RemoteRobotTest, CancellingASearchStopsTheDriversRobot) {
 }
 
 TEST_F(RemoteRobotTest, APoseOffTheMapIsNotBelievedAndTheSearchSaysSo) {
-  driver_.reset();
-  StartDriver(0, /*off_the_map=*/true);
-  StopServer();
-  StartServer();
-  search = v1::SearchService::NewStub(channel);
-  robots = v1::RobotService::NewStub(channel);
-  ASSERT_TRUE(BecomesIdle("remote-1"));
+  ASSERT_NO_FATAL_FAILURE(RestartWith(0, /*off_the_map=*/true));
   v1::Search s;
   ASSERT_TRUE(Start(Request("remote-1"), &s).ok());
   const auto events = Watch(s.id());
