@@ -502,7 +502,8 @@ std::string SearchRun::SearchAt(const storage::LocationRecord& location, Next& n
   const planner::StrategyReport report =
       planner::SearchLocation(request_.strategy, ctx, request_.strategy_options);
   RefreshPose();
-  if (report.status.code() == StatusCode::kCancelled || halt_.stop_requested()) {
+  // Only our own stop ends the search; a step a driver cancelled (it went away) just failed.
+  if (halt_.stop_requested()) {
     Finish(StoppedState(), "stopped while searching " + location.spec.name);
     next = Next::kEnded;
     return "";
