@@ -1,5 +1,6 @@
 # The embedded default: seekd with a SQLite file and one simulated robot in the reference home.
 listen: 127.0.0.1:50051
+http_listen: 127.0.0.1:8080   # the caregiver app and the JSON API (docs/web.md)
 db: var/seekd.db
 log_level: info
 # The local demo: callers without a token are admin. seekd allows that on a loopback address

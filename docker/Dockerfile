@@ -39,7 +39,7 @@ COPY data/ /usr/share/seekd/data/
 USER seekd
 WORKDIR /var/lib/seekd
 VOLUME /var/lib/seekd
-EXPOSE 50051
+EXPOSE 50051 8080
 HEALTHCHECK --interval=10s --timeout=3s --start-period=5s --retries=3 \
   CMD ["seekctl", "--server", "127.0.0.1:50051", "--timeout", "2", "health"]
 STOPSIGNAL SIGTERM

@@ -2,8 +2,9 @@
 #   podman-compose -f docker/compose.yaml up -d      (or: docker compose -f docker/compose.yaml up -d)
 # The gRPC port is published on the host's loopback only: docker/seekd.yaml serves it without
 # TLS or tokens (see docs/security.md to change that).
-# SEEKD_PORT picks another host port; SEEKD_IMAGE another image tag.
-# The robot driver and the caregiver web app join this file when they exist.
+# The HTTP port (the JSON API and, as it grows, the caregiver web app: docs/web.md) likewise.
+# SEEKD_PORT and SEEKD_HTTP_PORT pick other host ports; SEEKD_IMAGE another image tag.
+# The robot driver joins this file when it exists.
 services:
   seekd:
     image: ${SEEKD_IMAGE:-localhost/seekd:dev}
@@ -13,6 +14,7 @@ services:
     restart: unless-stopped
     ports:
       - "127.0.0.1:${SEEKD_PORT:-50051}:50051"
+      - "127.0.0.1:${SEEKD_HTTP_PORT:-8080}:8080"
     volumes:
       - seekd-data:/var/lib/seekd
       - ./seekd.yaml:/etc/seekd/seekd.yaml:ro

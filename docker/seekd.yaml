@@ -1,4 +1,4 @@
-# seekd in a container: gRPC on every interface of the container, the database on the volume
+# seekd in a container: gRPC and HTTP on every interface of the container, the database on the volume
 # mounted at /var/lib/seekd, one simulated robot in the reference home 'arena' (import it with
 # seekctl, see docs/deployment.md).
 # The container's address is not loopback, so without TLS seekd refuses to start unless told
@@ -7,6 +7,7 @@
 # (mounted files), drop the next line, and create tokens (docs/security.md).
 insecure_allow_anonymous: true
 listen: 0.0.0.0:50051
+http_listen: 0.0.0.0:8080
 db: /var/lib/seekd/seekd.db
 log_level: info
 robots:

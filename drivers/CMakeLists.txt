@@ -7,7 +7,8 @@ target_link_libraries(seekd_driver PUBLIC seekd_hw seekd_maps seekd_driver_proto
 
 # The simulator as a driver: the same robot as `adapter: sim`, in its own process.
 add_executable(seekd-sim-driver src/sim_driver_main.cpp)
-target_link_libraries(seekd-sim-driver PRIVATE seekd_driver seekd_server seekd_warnings
+target_link_libraries(seekd-sim-driver PRIVATE seekd_driver seekd_server seekd_hw_vision
+  OpenCV::imgcodecs seekd_warnings
   spdlog::spdlog CLI11::CLI11 yaml-cpp)
 
 # The ROS 1 driver, built when Debian's ROS 1 packages are there (scripts/deps/ros1.txt), but

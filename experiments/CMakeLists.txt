@@ -15,6 +15,12 @@ target_include_directories(seekd_planner_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(seekd_planner_study PUBLIC seekd_homes seekd_planner seekd_experiments
   PRIVATE seekd_warnings)
 
+# The detector on generated frames (issue 14).
+add_library(seekd_detection_study src/detection_study.cpp src/detection_report.cpp)
+target_include_directories(seekd_detection_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(seekd_detection_study PUBLIC seekd_vision seekd_experiments
+  PRIVATE seekd_warnings OpenCV::imgcodecs OpenCV::imgproc)
+
 # The runner drives the server's executor in-process, on the simulator's virtual clock.
 add_library(seekd_lab src/lab.cpp)
 target_include_directories(seekd_lab PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -22,4 +28,4 @@ target_link_libraries(seekd_lab PUBLIC seekd_experiments seekd_homes seekd_serve
   PRIVATE seekd_warnings nlohmann_json::nlohmann_json spdlog::spdlog)
 
 add_executable(seekd-lab lab/main.cpp)
-target_link_libraries(seekd-lab PRIVATE seekd_lab seekd_planner_study seekd_warnings CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(seekd-lab PRIVATE seekd_lab seekd_planner_study seekd_detection_study seekd_warnings CLI11::CLI11 spdlog::spdlog)

@@ -14,3 +14,4 @@ seekd_fuzzer(fuzz_config seekd_server)
 seekd_fuzzer(fuzz_requests seekd_server)
 # The request converters are internal to the server library.
 target_include_directories(fuzz_requests PRIVATE ${CMAKE_SOURCE_DIR}/server/src)
+seekd_fuzzer(fuzz_image seekd_vision)

@@ -12,3 +12,8 @@ target_link_libraries(seekd_hw PUBLIC seekd_core seekd_maps Eigen3::Eigen Thread
 add_library(seekd_hw_remote src/remote.cpp)
 target_link_libraries(seekd_hw_remote PUBLIC seekd_hw seekd_driver_proto
   PRIVATE seekd_warnings spdlog::spdlog gRPC::grpc++)
+
+# Image-based detection and the simulator's camera (OpenCV through seekd_vision; no gRPC).
+add_library(seekd_hw_vision src/vision.cpp)
+target_link_libraries(seekd_hw_vision PUBLIC seekd_hw seekd_vision
+  PRIVATE seekd_warnings spdlog::spdlog)

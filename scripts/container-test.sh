@@ -17,9 +17,13 @@ fi
 echo "$engine"
 
 project="seekd-test-$$"
-port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+free_port() {
+  python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'
+}
+port=$(free_port)
+http_port=$(free_port)
 image="localhost/seekd:test"
-export SEEKD_PORT=$port SEEKD_IMAGE=$image
+export SEEKD_PORT=$port SEEKD_HTTP_PORT=$http_port SEEKD_IMAGE=$image
 compose=(podman-compose -f docker/compose.yaml -p "$project")
 ctl=("$SEEKCTL" --server "127.0.0.1:$port" --timeout 5)
 watch=("$SEEKCTL" --server "127.0.0.1:$port" --timeout 120)
@@ -64,11 +68,20 @@ podman healthcheck run "$container" >/dev/null 2>&1 || fail "the image's HEALTHC
   --stop-when-found --watch >"$work/search.txt" 2>&1 || { cat "$work/search.txt"; fail "search"; }
 grep -q SUCCEEDED "$work/search.txt" || { cat "$work/search.txt"; fail "the search did not succeed"; }
 search=$("${ctl[@]}" search list | awk 'NR == 2 {print $1}')
+# The JSON API on the published HTTP port answers for the same search.
+python3 - "$http_port" "$search" <<'EOF' || fail "the JSON API on the HTTP port"
+import json, sys, urllib.request
+request = urllib.request.Request(
+    f"http://127.0.0.1:{sys.argv[1]}/seekd.v1.SearchService/GetSearch",
+    data=json.dumps({"id": sys.argv[2]}).encode(), headers={"Content-Type": "application/json"})
+sys.exit(0 if json.load(urllib.request.urlopen(request, timeout=5))["state"] == "SUCCEEDED" else 1)
+EOF
+echo "JSON API on the HTTP port: search $search SUCCEEDED"
 
 podman restart -t 10 "$container" >/dev/null 2>&1 || fail "restart"
 wait_healthy
-"${ctl[@]}" map show arena | grep -q "5 location(s)" || fail "the map is gone after a restart"
-"${ctl[@]}" search show "$search" | grep -q SUCCEEDED || fail "search $search is gone after a restart"
+"${ctl[@]}" map show arena | grep "5 location(s)" >/dev/null || fail "the map is gone after a restart"
+"${ctl[@]}" search show "$search" | grep SUCCEEDED >/dev/null || fail "search $search is gone after a restart"
 echo "after restart: map arena and search $search are still there"
 
 t0=$(now)
@@ -77,7 +90,10 @@ stop_s=$(since "$t0")
 echo "SIGTERM to exit: $stop_s s"
 code=$(podman inspect --format '{{.State.ExitCode}}' "$container")
 [ "$code" = 0 ] || fail "seekd exited with $code on SIGTERM"
-podman logs "$container" 2>&1 | grep -q "database closed" || fail "no clean shutdown in the log"
+# The log goes to a file first: with pipefail, grep -q quitting at its first match would make
+# podman logs die of SIGPIPE and the pipeline fail although the line is there.
+podman logs "$container" >"$work/seekd.log" 2>&1 || fail "podman logs"
+grep -q "database closed" "$work/seekd.log" || fail "no clean shutdown in the log"
 python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) < 5 else 1)" "$stop_s" \
   || fail "the stop took $stop_s s (limit 5 s)"
 echo "container test: 1 passed, 0 failed"

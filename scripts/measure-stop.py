@@ -41,7 +41,7 @@ class Seekd:
         self.log = open(self.log_path, "w")
         self.proc = subprocess.Popen(
             [os.path.join(build, "server", "seekd"), "--config", config, "--listen",
-             "127.0.0.1:0", "--db", os.path.join(work, "seekd.db")],
+             "127.0.0.1:0", "--http-listen", "127.0.0.1:0", "--db", os.path.join(work, "seekd.db")],
             stdout=self.log, stderr=subprocess.STDOUT)
         self.address = None
         for _ in range(100):

@@ -32,6 +32,7 @@ if ! $SEEKCTL map show arena >/dev/null 2>&1; then
   $SEEKCTL location import arena data/arena.geojson >/dev/null
 fi
 echo "seekd is serving on $LISTEN (database $DB, log var/seekd.log)."
+echo "The caregiver app: http://127.0.0.1:8080/ (config/seekd.yaml's http_listen)."
 echo
 $SEEKCTL map show arena
 echo

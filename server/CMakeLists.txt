@@ -1,3 +1,18 @@
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
+
+# The caregiver web app (web/), compiled into seekd: the binary serves it with nothing beside it.
+set(SEEKD_WEB_FILES index.html style.css app.js api.js map.js words.js)
+list(TRANSFORM SEEKD_WEB_FILES PREPEND ${CMAKE_SOURCE_DIR}/web/ OUTPUT_VARIABLE _web_paths)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp
+    -DROOT=${CMAKE_SOURCE_DIR}/web "-DFILES=${SEEKD_WEB_FILES}"
+    -P ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+  DEPENDS ${_web_paths} ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+  COMMENT "Embedding the web app"
+  VERBATIM)
+
 add_library(seekd_server
   src/server.cpp
   src/instance_lock.cpp
@@ -16,12 +31,16 @@ add_library(seekd_server
   src/search_run.cpp
   src/auth.cpp
   src/token_service.cpp
+  src/object_models.cpp
+  src/http_gateway.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp
 )
-target_include_directories(seekd_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(seekd_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(seekd_server
-  PUBLIC seekd_core seekd_maps seekd_planner seekd_hw seekd_hw_remote seekd_storage seekd_proto yaml-cpp
+  PUBLIC seekd_core seekd_maps seekd_planner seekd_hw seekd_hw_remote seekd_hw_vision seekd_storage seekd_proto yaml-cpp
   PRIVATE seekd_warnings gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog nlohmann_json::nlohmann_json
-    OpenSSL::Crypto)
+    OpenSSL::Crypto PkgConfig::HTTPLIB)
 
 add_executable(seekd src/main.cpp)
-target_link_libraries(seekd PRIVATE seekd_server seekd_warnings spdlog::spdlog CLI11::CLI11)
+target_link_libraries(seekd PRIVATE seekd_server seekd_vision seekd_warnings spdlog::spdlog CLI11::CLI11)

@@ -21,6 +21,7 @@ add_library(seekd_storage
   src/object_repository.cpp
   src/search_repository.cpp
   src/token_repository.cpp
+  src/image_repository.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/migrations.cpp
 )
 target_include_directories(seekd_storage PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -24,13 +24,16 @@ seekd_test(planner_test
   SOURCES planner/greedy_test.cpp planner/path_oracle_test.cpp planner/strategies_test.cpp
     planner/expected_time_test.cpp
   LIBS seekd_planner)
+seekd_test(vision_test
+  SOURCES vision/recogniser_test.cpp vision/scene_test.cpp
+  LIBS seekd_vision OpenCV::imgcodecs OpenCV::imgproc)
 seekd_test(hw_test
-  SOURCES hw/sim_test.cpp
-  LIBS seekd_hw)
+  SOURCES hw/sim_test.cpp hw/vision_detector_test.cpp
+  LIBS seekd_hw seekd_hw_vision)
 # The robot driver protocol: the remote adapter against a driver on a loopback port.
 seekd_test(driver_test
-  SOURCES drivers/remote_test.cpp
-  LIBS seekd_driver seekd_hw_remote)
+  SOURCES drivers/remote_test.cpp drivers/remote_camera_test.cpp
+  LIBS seekd_driver seekd_hw_remote seekd_hw_vision OpenCV::imgcodecs)
 seekd_test(experiments_test
   SOURCES experiments/statistics_test.cpp experiments/box_plot_test.cpp
   LIBS seekd_experiments OpenCV::imgcodecs OpenCV::imgproc)
@@ -39,14 +42,16 @@ seekd_test(lab_test
     experiments/planner_study_test.cpp
   LIBS seekd_lab seekd_homes seekd_planner_study OpenCV::imgcodecs nlohmann_json::nlohmann_json)
 seekd_test(storage_test
-  SOURCES storage/repositories_test.cpp
+  SOURCES storage/repositories_test.cpp storage/image_repository_test.cpp
   LIBS seekd_storage)
 seekd_test(server_test
   SOURCES server/catalogue_service_test.cpp server/plan_service_test.cpp
     server/search_service_test.cpp server/config_test.cpp server/expected_time_service_test.cpp
     server/instance_lock_test.cpp server/every_method_test.cpp server/disk_full_test.cpp
-    server/access_test.cpp server/remote_robot_test.cpp
-  LIBS seekd_server seekd_planner seekd_driver nlohmann_json::nlohmann_json)
+    server/access_test.cpp server/remote_robot_test.cpp server/detection_service_test.cpp
+    server/http_gateway_test.cpp
+  LIBS seekd_server seekd_planner seekd_driver nlohmann_json::nlohmann_json OpenCV::imgcodecs
+    PkgConfig::HTTPLIB)
 # The executor and event log on their own threads, without gRPC (also run under TSan).
 seekd_test(executor_test
   SOURCES server/executor_test.cpp
@@ -60,6 +65,11 @@ if(SEEKD_PYTHON)
       --seekd $<TARGET_FILE:seekd> --seekctl $<TARGET_FILE:seekctl>
       --data ${SEEKD_DATA_DIR} --grpc-proto ${SEEKD_GRPC_PROTO_DIR})
   set_tests_properties(reflection_and_cli_test PROPERTIES TIMEOUT 120)
+  # The caregiver app in headless chromium against the real binary (docs/web.md). About a minute.
+  add_test(NAME browser_test
+    COMMAND ${SEEKD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_test.py
+      --seekd $<TARGET_FILE:seekd> --data ${SEEKD_DATA_DIR})
+  set_tests_properties(browser_test PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
   # Faults injected into the real binary: 20 kill -9 rounds, a second server on the database,
   # seekctl watching across a shutdown, a full tmpfs (skipped with the reason where tmpfs cannot be mounted). About a minute.
   add_test(NAME fault_test

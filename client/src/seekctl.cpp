@@ -11,6 +11,7 @@
 #include "choices.hpp"
 #include "errors.hpp"
 #include "health_command.hpp"
+#include "image_commands.hpp"
 #include "plan_drawing.hpp"
 #include "search_commands.hpp"
 #include "seekd/v1/locations.grpc.pb.h"
@@ -500,6 +501,9 @@ void Seekctl::Register(CLI::App& app) {
 
   RegisterSearchCommands(
       app, [this] { return Channel(); }, server_, timeout_s_, command_);
+  RegisterImageCommands(
+      *object, *app.get_subcommand("search"), [this] { return Channel(); }, server_, timeout_s_,
+      command_);
   RegisterHealthCommand(
       app, [this] { return Channel(); }, server_, timeout_s_, command_);
   RegisterTokenCommands(

@@ -10,13 +10,43 @@
 #include "seekd/driver/service.hpp"
 #include "seekd/driver/sim_world.hpp"
 #include "seekd/server/robots.hpp"
+#include "seekd/hw/vision.hpp"
+
+#include <map>
+#include <opencv2/imgcodecs.hpp>
 
 namespace {
 
 struct Flags {
   std::string listen = "127.0.0.1:50061";
-  std::string map, furniture, robot_file, id, tls_cert, tls_key, log_level = "info";
+  std::string map, furniture, robot_file, id, tls_cert, tls_key, pictures, log_level = "info";
 };
+
+// A camera that renders what the robot sees, the objects shown as DIR/<object>.jpg (or .png).
+seekd::hw::Camera::Ptr CameraFor(const Flags& f, const seekd::server::RobotConfig& robot,
+                                 std::shared_ptr<seekd::hw::SimRobot> sim,
+                                 const std::vector<seekd::maps::Polygon>& furniture,
+                                 const std::vector<double>& heights) {
+  std::vector<seekd::vision::Surface> surfaces;
+  for (size_t i = 0; i < furniture.size(); ++i) surfaces.push_back({furniture[i], heights[i]});
+  auto pictures = std::make_shared<std::map<std::string, cv::Mat>>();
+  for (const auto& o : robot.objects) {
+    for (const char* ext : {".jpg", ".png"}) {
+      cv::Mat grey = cv::imread(f.pictures + "/" + o.name + ext, cv::IMREAD_GRAYSCALE);
+      if (grey.empty()) continue;
+      (*pictures)[o.name] = grey;
+      break;
+    }
+    if (!pictures->count(o.name)) spdlog::warn("no picture of {} in {}", o.name, f.pictures);
+  }
+  return std::make_shared<seekd::hw::SimCamera>(
+      std::move(sim), surfaces,
+      [pictures](const std::string& object) {
+        auto it = pictures->find(object);
+        return it == pictures->end() ? cv::Mat() : it->second;
+      },
+      robot.camera);
+}
 
 // The robot file holds one entry of seekd.yaml's `robots:` list (adapter sim is assumed).
 seekd::Result<seekd::server::RobotConfig> ReadRobot(const Flags& f) {
@@ -60,16 +90,25 @@ int Serve(const Flags& f) {
     std::cerr << "seekd-sim-driver: " << robot.status().message() << "\n";
     return 2;
   }
-  auto world = seekd::driver::LoadSimWorld(f.map, f.furniture, robot->objects);
+  std::vector<double> heights;
+  auto world = seekd::driver::LoadSimWorld(f.map, f.furniture, robot->objects, &heights);
   if (!world.ok()) {
     std::cerr << "seekd-sim-driver: " << world.status().message() << "\n";
     return 2;
   }
   auto clock = std::make_shared<seekd::VirtualClock>();
+  const std::vector<seekd::maps::Polygon> furniture = world->furniture;
   auto sim = std::make_shared<seekd::hw::SimRobot>(
       std::move(world).value(), robot->sim, robot->start.value_or(seekd::hw::Pose2D{}), clock);
-  seekd::driver::DriverService service(IdentityOf(*robot), sim,
-                                       std::make_shared<seekd::hw::SimDetector>(sim), clock);
+  seekd::driver::DriverIdentity identity = IdentityOf(*robot);
+  seekd::hw::Camera::Ptr camera;
+  if (!f.pictures.empty()) {
+    camera = CameraFor(f, *robot, sim, furniture, heights);
+    identity.capabilities.push_back(seekd::driver::pb::CAPTURE);
+  }
+  seekd::driver::DriverService service(identity, sim,
+                                       std::make_shared<seekd::hw::SimDetector>(sim), clock,
+                                       camera);
   return seekd::driver::ServeUntilSignalled(service, *sim, "seekd-sim-driver", robot->id, f.listen,
                                             f.tls_cert, f.tls_key);
 }
@@ -90,6 +129,10 @@ int main(int argc, char** argv) {
                  "YAML with the robot's options: the keys of an `adapter: sim` entry in "
                  "seekd.yaml (id, start, objects, noise, seed, time_scale, ...)");
   app.add_option("--id", f.id, "Robot id (overrides the file's; default sim)");
+  app.add_option("--pictures", f.pictures,
+                 "Folder with a picture of each object (<object>.jpg or .png): the driver then "
+                 "also serves Capture, frames its simulated camera renders (for seekd's "
+                 "`detector: opencv`), e.g. data/images/objects");
   app.add_option("--tls-cert", f.tls_cert, "Certificate chain to serve TLS with (PEM)");
   app.add_option("--tls-key", f.tls_key, "Its private key (PEM)");
   app.add_option("--log-level", f.log_level, "trace, debug, info, warn, error")

@@ -36,7 +36,7 @@ Result<std::filesystem::path> ImageOf(const std::filesystem::path& map_yaml,
 
 Result<hw::SimWorld> LoadSimWorld(const std::filesystem::path& map_yaml,
                                   const std::filesystem::path& furniture_geojson,
-                                  std::vector<hw::SimObject> objects) {
+                                  std::vector<hw::SimObject> objects, std::vector<double>* heights) {
   auto yaml_text = Slurp(map_yaml);
   if (!yaml_text.ok()) return yaml_text.status();
   auto yaml = maps::ParseMapYaml(*yaml_text);
@@ -53,7 +53,10 @@ Result<hw::SimWorld> LoadSimWorld(const std::filesystem::path& map_yaml,
     if (!text.ok()) return text.status();
     auto specs = maps::ParseLocationsGeoJson(*text, &grid->info());
     if (!specs.ok()) return specs.status().WithPrefix(furniture_geojson.string());
-    for (const auto& s : *specs) world.furniture.push_back(s.polygon);
+    for (const auto& s : *specs) {
+      world.furniture.push_back(s.polygon);
+      if (heights) heights->push_back(s.height_m);
+    }
   }
   world.grid = std::make_shared<const maps::OccupancyGrid>(std::move(grid).value());
   world.objects = std::move(objects);

@@ -9,8 +9,47 @@
 #include <iostream>
 
 #include "seekd/experiments/home_generator.hpp"
+#include "seekd/experiments/detection_study.hpp"
 #include "seekd/experiments/lab.hpp"
 #include "seekd/experiments/planner_study.hpp"
+#include "seekd/vision/memory.hpp"
+
+namespace {
+
+int RunDetectionStudy(int frames, const std::string& features, const std::string& images,
+                      std::uint64_t seed, const std::string& out,
+                      seekd::experiments::DetectionStudyOptions o) {
+  o.frames = frames;
+  o.seed = seed;
+  o.images_dir = images;
+  auto kind = seekd::vision::ParseFeatureKind(features);
+  if (!kind.ok()) {
+    std::cerr << "seekd-lab: " << kind.status().ToString() << "\n";
+    return 2;
+  }
+  o.recogniser.features = *kind;
+  auto study = seekd::experiments::RunDetectionStudy(o);
+  if (!study.ok()) {
+    std::cerr << "seekd-lab: " << study.status().ToString() << "\n";
+    return 1;
+  }
+  const std::filesystem::path dir(out);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "detection.csv") << seekd::experiments::DetectionStudyCsv(*study);
+  const std::string report = seekd::experiments::DetectionStudyReport(*study, o);
+  std::ofstream(dir / "detection.md") << report;
+  const double t = seekd::experiments::ChooseThreshold(study->checks, 0.01);
+  const std::string plot = (dir / "detection-curves.png").string();
+  if (auto e = seekd::experiments::DrawDetectionCurves(*study, t, plot); !e.empty()) {
+    std::cerr << "seekd-lab: " << e << "\n";
+    return 1;
+  }
+  std::cout << report << "\nwrote " << (dir / "detection.csv").string() << ", "
+            << (dir / "detection.md").string() << ", " << plot << "\n";
+  return 0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"seekd-lab: the paper's experiments in simulation"};
@@ -44,6 +83,10 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "Folder for runs.csv, report.md and the PNGs")
       ->capture_default_str();
   app.add_flag("--no-noise", quiet_noise, "Turn the simulator's noise off");
+  app.add_option("--detector", options.detector,
+                 "sim (the simulator's coin toss) or opencv (recognition in rendered frames)")
+      ->check(CLI::IsMember({"sim", "opencv"}))
+      ->capture_default_str();
   int planner_study = 0;
   app.add_option("--planner-study", planner_study,
                  "Instead: score the paper's greedy orders and the expected-time planner on this "
@@ -53,7 +96,46 @@ int main(int argc, char** argv) {
   app.add_option("--export-homes", export_dir,
                  "With --homes: write each generated home (map, GeoJSON, scenario file, picture) "
                  "into this folder instead of running the study");
+  int detection_study = 0;
+  std::string features = "sift", images = "data/images";
+  app.add_option("--detection-study", detection_study,
+                 "Instead: run the OpenCV detector on this many generated frames (recall, false "
+                 "positives, threshold, latency)")
+      ->check(CLI::Range(1, 100000));
+  app.add_option("--features", features, "With --detection-study: sift, orb or akaze")
+      ->capture_default_str();
+  app.add_option("--images", images,
+                 "Folder with objects/ (and distractors/): the pictures for --detector opencv "
+                 "and --detection-study")
+      ->capture_default_str();
+  seekd::experiments::DetectionStudyOptions study;
+  app.add_option("--frame-scale", study.recogniser.frame_scale,
+                 "With --detection-study: scale frames by this before finding features")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 1.0));
+  app.add_option("--reference-scales", study.recogniser.reference_scales,
+                 "With --detection-study: scales at which reference features are taken")
+      ->delimiter(',');
+  app.add_option("--ratio", study.recogniser.ratio, "With --detection-study: ratio test")
+      ->capture_default_str();
+  app.add_option("--min-inliers", study.recogniser.min_inliers,
+                 "With --detection-study: fewest homography inliers for a detection")
+      ->capture_default_str();
+  app.add_option("--sift-contrast", study.recogniser.sift_contrast,
+                 "With --detection-study: SIFT's contrast threshold")
+      ->capture_default_str();
+  app.add_option("--usac", study.recogniser.usac,
+                 "With --detection-study: USAC (true) or classic RANSAC (false) homographies")
+      ->capture_default_str();
+  app.add_option("--object-width", study.object_width_m,
+                 "With --detection-study: the pictures' width on the furniture (m)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  seekd::vision::KeepFrameBuffers();
+  options.images = images;
+  if (detection_study > 0) {
+    return RunDetectionStudy(detection_study, features, images, options.seed, out, study);
+  }
   if (planner_study > 0) {
     seekd::experiments::PlannerStudyOptions study_options;
     study_options.homes = planner_study;

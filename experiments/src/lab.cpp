@@ -19,6 +19,8 @@
 #include "seekd/experiments/statistics.hpp"
 #include "seekd/maps/geojson.hpp"
 #include "seekd/server/executor.hpp"
+#include "seekd/server/object_models.hpp"
+#include "seekd/storage/image_repository.hpp"
 #include "seekd/storage/repositories.hpp"
 
 namespace seekd::experiments {
@@ -79,6 +81,8 @@ struct Settings {
   int repetitions = 1;
   bool noise = true;
   std::uint64_t seed = 1;
+  std::string detector = "sim";
+  std::filesystem::path images;
 };
 
 // In experiment 2 the search stops once every location holding a target has been reached:
@@ -99,6 +103,27 @@ struct StopAtTargets {
   }
 };
 
+// Each object of the scenario gets its picture as its reference image (once per database).
+Status AddPictures(storage::Database& db, server::ObjectModels& models, const Scenario& sc,
+                   const std::filesystem::path& images) {
+  storage::ObjectRepository objects(db);
+  storage::ImageRepository stored(db);
+  for (const auto& o : sc.truth) {
+    if (!objects.Get(o.name).ok()) SEEKD_RETURN_IF_ERROR(objects.Create(o.name).status());
+    auto listed = stored.ListObjectImages(o.name);
+    if (!listed.ok()) return listed.status();
+    if (!listed->empty()) continue;
+    const auto path = images / "objects" / (o.name + ".jpg");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return Status::NotFound("no picture of " + o.name + " at " + path.string());
+    std::ostringstream data;
+    data << in.rdbuf();
+    auto added = models.Add(o.name, data.str(), nullptr);
+    if (!added.ok()) return added.status().WithPrefix(path.string());
+  }
+  return Status::Ok();
+}
+
 // Runs every (scenario, variant, repetition) of one home on its own database and executor.
 Status RunHome(const Home& home, const Settings& settings, std::vector<RunRow>& rows) {
   auto db = storage::Database::Open(":memory:", storage::SeekdMigrations());
@@ -108,7 +133,8 @@ Status RunHome(const Home& home, const Settings& settings, std::vector<RunRow>& 
   if (!map.ok()) return map.status();
 
   server::CostmapCache costmaps;
-  server::RobotRegistry robots(**db);
+  server::ObjectModels models(**db);
+  server::RobotRegistry robots(**db, models);
   server::EventLog log(**db);
   server::SearchExecutor executor(**db, costmaps, robots, log);
   StopAtTargets stopper;
@@ -142,6 +168,9 @@ Status RunHome(const Home& home, const Settings& settings, std::vector<RunRow>& 
         if (!set.ok()) return set.status();
       }
     }
+    if (settings.detector == "opencv") {
+      SEEKD_RETURN_IF_ERROR(AddPictures(**db, models, sc, settings.images));
+    }
     std::set<std::string> target_locations;
     for (const auto& t : sc.targets) {
       if (sc.truth_location.count(t)) target_locations.insert(sc.truth_location.at(t));
@@ -157,6 +186,7 @@ Status RunHome(const Home& home, const Settings& settings, std::vector<RunRow>& 
         robot.sim.max_linear_mps = settings.speed_mps;
         robot.start = sc.start;
         robot.objects = sc.truth;
+        robot.detector = settings.detector;
         SEEKD_RETURN_IF_ERROR(robots.AddConfigured(robot));
 
         server::StartRequest start;
@@ -366,6 +396,8 @@ Result<LabResult> RunExperiment(const LabOptions& options) {
   settings.repetitions = options.repetitions;
   settings.noise = options.noise;
   settings.seed = options.seed;
+  settings.detector = options.detector;
+  settings.images = options.images;
   LabResult result;
   if (options.homes <= 0) {
     auto home = LoadScenarioFile(options, settings);

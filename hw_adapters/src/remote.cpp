@@ -377,4 +377,32 @@ Result<std::vector<Detection>> RemoteRobot::Detect(const std::vector<std::string
   return out;
 }
 
+Result<CameraFrame> RemoteRobot::Capture(Deadline deadline) {
+  if (auto i = info(); i && !i->capture) {
+    return Status::FailedPrecondition("robot " + options_.robot_id + "'s driver (" + i->driver +
+                                      ") has no camera (CAPTURE capability)");
+  }
+  pb::Frame reply;
+  SEEKD_RETURN_IF_ERROR(link_->Call(&pb::RobotDriver::Stub::Capture, pb::CaptureRequest(), &reply,
+                                    deadline, "Capture", options_.address));
+  clock_->Observe(reply.robot_time_s());
+  const auto& k = reply.intrinsics();
+  const auto& p = reply.camera_pose();
+  const bool finite = std::isfinite(k.fx()) && std::isfinite(k.fy()) && std::isfinite(k.cx()) &&
+                      std::isfinite(k.cy()) && std::isfinite(p.x()) && std::isfinite(p.y()) &&
+                      std::isfinite(p.z()) && std::isfinite(p.qw());
+  if (reply.data().empty() || !finite || k.fx() <= 0 || k.fy() <= 0) {
+    return Status::Internal("robot " + options_.robot_id +
+                            "'s driver sent a frame without data or with impossible intrinsics");
+  }
+  CameraFrame f;
+  f.data = reply.data();
+  f.media_type = reply.media_type();
+  f.width = static_cast<int>(reply.width()), f.height = static_cast<int>(reply.height());
+  f.fx = k.fx(), f.fy = k.fy(), f.cx = k.cx(), f.cy = k.cy();
+  f.x = p.x(), f.y = p.y(), f.z = p.z(), f.qx = p.qx(), f.qy = p.qy(), f.qz = p.qz(), f.qw = p.qw();
+  f.stamp_s = reply.robot_time_s();
+  return f;
+}
+
 }  // namespace seekd::hw

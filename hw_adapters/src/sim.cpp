@@ -277,6 +277,42 @@ Status SimRobot::Stop() {
   return Status::Ok();
 }
 
+bool SimRobot::InView(const SimObject& object) const {
+  const Eigen::Vector2d eye = true_pose_.xy();
+  const Eigen::Vector2d to = object.xy - eye;
+  const double d = to.norm();
+  if (d > options_.camera_range_m) return false;
+  if (std::abs(Wrap(std::atan2(to.y(), to.x()) - true_pose_.yaw)) > options_.camera_fov_rad / 2)
+    return false;
+  // Walls block the view; furniture does not (the objects lie on it).
+  const double step = obstacles_.info().resolution / 2;
+  for (double s = step; s < d; s += step) {
+    const Eigen::Vector2d p = eye + s * to / d;
+    const auto c = obstacles_.CellAt(p);
+    if (!c || !obstacles_.IsObstacle(*c)) continue;
+    const bool on_furniture =
+        std::any_of(world_.furniture.begin(), world_.furniture.end(), [&](const auto& f) {
+          return maps::ContainsEvenOdd(f, p) ||
+                 maps::PointPolygonDistance(f, p) < 2 * obstacles_.info().resolution;
+        });
+    if (!on_furniture) return false;
+  }
+  return true;
+}
+
+SimRobot::View SimRobot::Glimpse(double take_s) {
+  Pacer pace(*this);
+  std::scoped_lock lock(mutex_);
+  actions_.push_back("capture");
+  ++stats_.looks;
+  View view{true_pose_, {}};
+  for (const auto& object : world_.objects) {
+    if (InView(object)) view.objects.push_back(object);
+  }
+  Spend(take_s);
+  return view;
+}
+
 Result<std::vector<Detection>> SimRobot::Look(const std::vector<std::string>& targets,
                                               double budget_s) {
   Pacer pace(*this);  // declared before the lock: pauses after it is released
@@ -287,26 +323,7 @@ Result<std::vector<Detection>> SimRobot::Look(const std::vector<std::string>& ta
   const Eigen::Vector2d eye = true_pose_.xy();
   for (const auto& object : world_.objects) {
     if (std::find(targets.begin(), targets.end(), object.name) == targets.end()) continue;
-    const Eigen::Vector2d to = object.xy - eye;
-    const double d = to.norm();
-    if (d > options_.camera_range_m) continue;
-    if (std::abs(Wrap(std::atan2(to.y(), to.x()) - true_pose_.yaw)) > options_.camera_fov_rad / 2)
-      continue;
-    // Walls block the view; furniture does not (the objects lie on it).
-    bool blocked = false;
-    const double step = obstacles_.info().resolution / 2;
-    for (double s = step; s < d && !blocked; s += step) {
-      const Eigen::Vector2d p = eye + s * to / d;
-      const auto c = obstacles_.CellAt(p);
-      if (!c || !obstacles_.IsObstacle(*c)) continue;
-      const bool on_furniture =
-          std::any_of(world_.furniture.begin(), world_.furniture.end(), [&](const auto& f) {
-            return maps::ContainsEvenOdd(f, p) ||
-                   maps::PointPolygonDistance(f, p) < 2 * obstacles_.info().resolution;
-          });
-      blocked = !on_furniture;
-    }
-    if (blocked) continue;
+    if (!InView(object)) continue;
     if (options_.noise && !std::bernoulli_distribution(options_.detect_probability)(rng_)) continue;
     out.push_back({object.name,
                    options_.noise ? std::uniform_real_distribution<double>(0.7, 0.98)(rng_) : 0.9,

@@ -48,6 +48,8 @@ Result<FileConfig> ParseConfigNode(const YAML::Node& root, const std::string& or
     std::optional<std::string>* field = nullptr;
     if (key == "listen")
       field = &config.listen;
+    else if (key == "http_listen")
+      field = &config.http_listen;
     else if (key == "db")
       field = &config.db;
     else if (key == "log_level")
@@ -63,7 +65,7 @@ Result<FileConfig> ParseConfigNode(const YAML::Node& root, const std::string& or
     else {
       return Status::InvalidArgument(
           origin + ": unknown key " + Quoted(key) +
-          " (known: listen, db, db_max_mb, log_level, robots, tls_cert, tls_key, tls_client_ca, "
+          " (known: listen, http_listen, db, db_max_mb, log_level, robots, tls_cert, tls_key, tls_client_ca, "
           "anonymous, insecure_allow_anonymous)");
     }
     if (!entry.second.IsScalar()) {

@@ -126,6 +126,7 @@ Result<storage::SearchRecord> SearchExecutor::Start(const StartRequest& request)
   if (request.has_start && !map->info.Contains(request.plan.start)) {
     return Status::InvalidArgument("start lies outside map '" + map->name + "'");
   }
+  SEEKD_RETURN_IF_ERROR(robots_.CheckTargets(request.robot, targets));
   // Starts are serialised here, and a robot is only freed (never taken) elsewhere, so checking
   // it under the lock makes a refused start store nothing.
   std::scoped_lock lock(mutex_);

@@ -5,17 +5,22 @@
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include "seekd/server/auth.hpp"
 #include "seekd/server/config.hpp"
 #include "seekd/server/server.hpp"
 #include "seekd/storage/repositories.hpp"
+#include "seekd/vision/memory.hpp"
 
 namespace {
 
+constexpr const char* kDefaultHttp = "127.0.0.1:8080";
+
 struct Flags {
   std::string listen, db, config_path, log_level;
+  std::optional<std::string> http_listen;
   std::string tls_cert, tls_key, tls_client_ca, anonymous;
   bool insecure_allow_anonymous = false;
 };
@@ -24,9 +29,12 @@ void AddServerFlags(CLI::App& app, Flags& f) {
   app.add_option("--listen", f.listen,
                  "Address to serve gRPC on, host:port (default 127.0.0.1:50051; "
                  "port 0 picks a free port)");
+  app.add_option("--http-listen", f.http_listen,
+                 std::string("Address for the web app and the JSON API, host:port (default ") +
+                     kDefaultHttp + "; port 0 picks a free port; '' turns it off)");
   app.add_option("--db", f.db, "SQLite database file (default var/seekd.db)");
   app.add_option("--config", f.config_path,
-                 "YAML configuration file (keys: listen, db, db_max_mb, log_level, robots, "
+                 "YAML configuration file (keys: listen, http_listen, db, db_max_mb, log_level, robots, "
                  "tls_cert, tls_key, tls_client_ca, anonymous, insecure_allow_anonymous)");
   app.add_option("--log-level", f.log_level, "trace, debug, info, warn, error (default info)");
   app.add_option("--tls-cert", f.tls_cert, "Server certificate chain (PEM)");
@@ -56,6 +64,7 @@ int BuildOptions(const Flags& f, seekd::server::ServerOptions& options, std::str
     return !flag.empty() ? flag : file.value_or("");
   };
   options.listen = pick(f.listen, config.listen.value_or(options.listen));
+  options.http_listen = f.http_listen.value_or(config.http_listen.value_or(kDefaultHttp));
   options.db_path = pick(f.db, config.db.value_or(options.db_path.string()));
   if (config.db_max_mb)
     options.db_max_bytes = static_cast<std::int64_t>(*config.db_max_mb * (1 << 20));
@@ -141,6 +150,7 @@ int main(int argc, char** argv) {
   token->require_subcommand(1);
   CLI11_PARSE(app, argc, argv);
   if (create->parsed()) return CreateTokenOffline(token_db, token_name, token_role);
+  seekd::vision::KeepFrameBuffers();
 
   seekd::server::ServerOptions options;
   std::string level;

@@ -2,6 +2,7 @@
 
 #include "convert.hpp"
 #include "seekd/core/names.hpp"
+#include "seekd/storage/image_repository.hpp"
 #include "seekd/storage/repositories.hpp"
 #include "services.hpp"
 #include "status_mapping.hpp"
@@ -76,6 +77,69 @@ grpc::Status ObjectServiceImpl::GetPriors(grpc::ServerContext*, const v1::GetPri
       storage::ObjectRepository(db_).GetPriors(request->location_id(), request->object());
   if (!records.ok()) return ToGrpc(records.status());
   for (const auto& r : *records) ToProto(r, response->add_priors());
+  return grpc::Status::OK;
+}
+
+}  // namespace seekd::server
+
+namespace seekd::server {
+
+namespace {
+
+void ToProto(const storage::ObjectImageRecord& r, v1::ObjectImage* out) {
+  out->set_id(r.id);
+  out->set_object(r.object);
+  out->set_media_type(r.media_type);
+  out->set_width(r.width);
+  out->set_height(r.height);
+  out->set_bytes(r.bytes);
+  out->set_created_at(r.created_at);
+}
+
+}  // namespace
+
+grpc::Status ObjectServiceImpl::AddObjectImage(grpc::ServerContext*,
+                                               const v1::AddObjectImageRequest* request,
+                                               v1::ObjectImage* response) {
+  if (request->object().empty()) {
+    return ToGrpc(Status::InvalidArgument("object must name an object (id or name)"));
+  }
+  auto object = storage::ObjectRepository(db_).Get(request->object());
+  if (!object.ok()) return ToGrpc(object.status());
+  int features = 0;
+  auto record = models_.Add(object->name, request->data(), &features);
+  if (!record.ok()) return ToGrpc(record.status());
+  spdlog::info("object {}: reference image {} added ({}x{}, {} bytes, {} features)", object->name,
+               record->id, record->width, record->height, record->bytes, features);
+  ToProto(*record, response);
+  response->set_features(features);
+  return grpc::Status::OK;
+}
+
+grpc::Status ObjectServiceImpl::ListObjectImages(grpc::ServerContext*,
+                                                 const v1::ListObjectImagesRequest* request,
+                                                 v1::ListObjectImagesResponse* response) {
+  if (request->object().empty()) {
+    return ToGrpc(Status::InvalidArgument("object must name an object (id or name)"));
+  }
+  auto object = storage::ObjectRepository(db_).Get(request->object());
+  if (!object.ok()) return ToGrpc(object.status());
+  auto images = storage::ImageRepository(db_).ListObjectImages(object->name);
+  if (!images.ok()) return ToGrpc(images.status());
+  for (const auto& r : *images) ToProto(r, response->add_images());
+  return grpc::Status::OK;
+}
+
+grpc::Status ObjectServiceImpl::DeleteObjectImage(grpc::ServerContext*,
+                                                  const v1::DeleteObjectImageRequest* request,
+                                                  v1::DeleteObjectImageResponse*) {
+  if (request->image_id().empty()) {
+    return ToGrpc(Status::InvalidArgument("image_id must name a reference image, e.g. img-3"));
+  }
+  if (Status s = storage::ImageRepository(db_).DeleteObjectImage(request->image_id()); !s.ok()) {
+    return ToGrpc(s);
+  }
+  spdlog::info("reference image {} deleted", request->image_id());
   return grpc::Status::OK;
 }
 

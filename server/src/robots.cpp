@@ -10,6 +10,7 @@
 
 #include "seekd/core/names.hpp"
 #include "seekd/hw/guarded.hpp"
+#include "seekd/server/object_models.hpp"
 #include "seekd/storage/repositories.hpp"
 
 namespace seekd::server {
@@ -102,6 +103,33 @@ Status ParseSimKey(const std::string& key, const YAML::Node& v, const std::strin
   return Status::Ok();
 }
 
+// The simulated camera of a robot with detector opencv.
+Status ParseCamera(const YAML::Node& v, const std::string& field, hw::SimCameraOptions& o) {
+  if (!v.IsMap()) return Status::InvalidArgument(field + " must be a map of camera settings");
+  double pitch_deg = o.pitch_rad * 180 / M_PI;
+  const std::map<std::string, std::tuple<double*, double, double>> numbers = {
+      {"height_m", {&o.height_m, 0.1, 3}},
+      {"pitch_deg", {&pitch_deg, -30, 80}},
+      {"object_width_m", {&o.object_width_m, 0.02, 2}},
+      {"capture_s", {&o.capture_s, 0, 10}},
+      {"blur_px", {&o.conditions.blur_sigma_px, 0, 10}},
+      {"noise_sd", {&o.conditions.noise_sd, 0, 100}},
+  };
+  for (const auto& entry : v) {
+    const std::string key = entry.first.as<std::string>();
+    auto it = numbers.find(key);
+    if (it == numbers.end()) {
+      return Status::InvalidArgument(field + ": unknown key '" + key +
+                                     "' (known: height_m, pitch_deg, object_width_m, capture_s, "
+                                     "blur_px, noise_sd)");
+    }
+    const auto& [target, lo, hi] = it->second;
+    SEEKD_RETURN_IF_ERROR(Set(*target, entry.second, field + "." + key, lo, hi));
+  }
+  o.pitch_rad = pitch_deg * M_PI / 180;
+  return Status::Ok();
+}
+
 Result<std::string> ReadPem(const YAML::Node& v, const std::string& field) {
   const std::string path = v.as<std::string>();
   std::ifstream in(path, std::ios::binary);
@@ -143,6 +171,13 @@ Status ParseRemoteKey(const std::string& key, const YAML::Node& v, const std::st
   return Status::Ok();
 }
 
+// The pieces of furniture as the image-based detector and the simulated camera see them.
+std::vector<vision::Surface> Furniture(const std::vector<storage::LocationRecord>& locations) {
+  std::vector<vision::Surface> out;
+  for (const auto& l : locations) out.push_back({l.spec.polygon, l.spec.height_m});
+  return out;
+}
+
 Result<RobotConfig> ParseRobot(const YAML::Node& r, std::size_t index) {
   if (!r.IsMap() || !r["id"] || !r["adapter"]) {
     return Status::InvalidArgument("robots[" + std::to_string(index) +
@@ -165,6 +200,10 @@ Result<RobotConfig> ParseRobot(const YAML::Node& r, std::size_t index) {
     bool known = true;
     if (key == "call_timeout_s") {
       SEEKD_RETURN_IF_ERROR(Set(c.call_timeout_s, entry.second, field, 0.01, 3600));
+    } else if (key == "detector") {
+      c.detector = entry.second.as<std::string>();
+    } else if (key == "camera" && c.adapter == "sim") {
+      SEEKD_RETURN_IF_ERROR(ParseCamera(entry.second, field, c.camera));
     } else {
       SEEKD_RETURN_IF_ERROR(parse_key(key, entry.second, field, c, known));
     }
@@ -175,6 +214,12 @@ Result<RobotConfig> ParseRobot(const YAML::Node& r, std::size_t index) {
   }
   if (c.adapter == "remote" && c.remote.address.empty()) {
     return Status::InvalidArgument(where + ": adapter remote needs an address (host:port)");
+  }
+  const std::string own = c.adapter == "sim" ? "sim" : "driver";
+  if (c.detector.empty()) c.detector = own;
+  if (c.detector != own && c.detector != "opencv") {
+    return Status::InvalidArgument(where + ": detector must be " + own + " or opencv, not '" +
+                                   c.detector + "'");
   }
   c.remote.robot_id = c.id;
   return c;
@@ -203,6 +248,7 @@ Status RobotRegistry::AddConfigured(const RobotConfig& config) {
   if (robots_.count(config.id)) return Status::InvalidArgument("robot '" + config.id + "' exists");
   Entry e;
   e.adapter = config.adapter;
+  e.detector = config.detector;
   e.active.id = config.id;
   e.active.call_timeout_s = config.call_timeout_s;
   if (config.adapter == "remote") {
@@ -262,29 +308,77 @@ Result<ActiveRobot> RobotRegistry::Acquire(const std::string& robot_id, const st
     e.active.wall_per_robot_s = scale > 0 ? 2.0 / scale : 0.0;
   }
   if (e.config && (e.active_map != map_id || !e.active.robot)) {
-    // Place a simulated robot on this map: its world is the stored grid and furniture.
-    auto grid = storage::MapRepository(db_).LoadGrid(map_id);
-    if (!grid.ok()) return grid.status();
+    SEEKD_RETURN_IF_ERROR(PlaceSim(e, robot_id, map_id));
+  }
+  if (e.remote && e.detector == "opencv" && e.active_map != map_id) {
     auto locations = storage::LocationRepository(db_).ListAll(map_id);
     if (!locations.ok()) return locations.status();
-    hw::SimWorld world;
-    world.grid = std::make_shared<const maps::OccupancyGrid>(std::move(grid).value());
-    for (const auto& l : *locations) world.furniture.push_back(l.spec.polygon);
-    world.objects = e.config->objects;
-    auto clock = std::make_shared<VirtualClock>();
-    const hw::Pose2D start = e.config->start.value_or(hw::Pose2D{});
-    auto sim = std::make_shared<hw::SimRobot>(std::move(world), e.config->sim, start, clock);
-    e.active.robot = std::make_shared<hw::GuardedRobot>(sim);
-    e.active.detector =
-        std::make_shared<hw::GuardedDetector>(std::make_shared<hw::SimDetector>(sim));
-    e.active.clock = clock;
-    e.active.sim = sim;
-    e.active.wall_per_robot_s = e.config->sim.time_scale > 0 ? 2.0 / e.config->sim.time_scale : 0.0;
+    e.active.detector = std::make_shared<hw::GuardedDetector>(
+        VisionDetector(std::make_shared<hw::RemoteCamera>(e.remote), Furniture(*locations)));
     e.active_map = map_id;
-    spdlog::info("robot {}: simulated robot placed on map {}", robot_id, map_id);
   }
   e.busy_with = search_id;
   return e.active;
+}
+
+Status RobotRegistry::PlaceSim(Entry& e, const std::string& robot_id, const std::string& map_id) {
+  // Its world is the stored grid and furniture.
+  auto grid = storage::MapRepository(db_).LoadGrid(map_id);
+  if (!grid.ok()) return grid.status();
+  auto locations = storage::LocationRepository(db_).ListAll(map_id);
+  if (!locations.ok()) return locations.status();
+  hw::SimWorld world;
+  world.grid = std::make_shared<const maps::OccupancyGrid>(std::move(grid).value());
+  for (const auto& l : *locations) world.furniture.push_back(l.spec.polygon);
+  world.objects = e.config->objects;
+  auto clock = std::make_shared<VirtualClock>();
+  const hw::Pose2D start = e.config->start.value_or(hw::Pose2D{});
+  auto sim = std::make_shared<hw::SimRobot>(std::move(world), e.config->sim, start, clock);
+  hw::Detector::Ptr detector = std::make_shared<hw::SimDetector>(sim);
+  if (e.detector == "opencv") {
+    const std::vector<vision::Surface> furniture = Furniture(*locations);
+    auto camera = std::make_shared<hw::SimCamera>(
+        sim, furniture, [&models = models_](const std::string& object) { return models.Picture(object); },
+        e.config->camera);
+    detector = VisionDetector(std::move(camera), furniture);
+  }
+  e.active.robot = std::make_shared<hw::GuardedRobot>(sim);
+  e.active.detector = std::make_shared<hw::GuardedDetector>(std::move(detector));
+  e.active.clock = clock;
+  e.active.sim = sim;
+  e.active.wall_per_robot_s = e.config->sim.time_scale > 0 ? 2.0 / e.config->sim.time_scale : 0.0;
+  e.active_map = map_id;
+  spdlog::info("robot {}: simulated robot placed on map {} (detector {})", robot_id, map_id,
+               e.detector);
+  return Status::Ok();
+}
+
+hw::Detector::Ptr RobotRegistry::VisionDetector(hw::Camera::Ptr camera,
+                                                std::vector<vision::Surface> furniture) {
+  hw::ModelSource source = [&models = models_](const std::vector<std::string>& objects) {
+    return models.For(objects);
+  };
+  return std::make_shared<hw::VisionDetector>(std::move(camera), std::move(source),
+                                              std::move(furniture));
+}
+
+Status RobotRegistry::CheckTargets(const std::string& robot_id,
+                                   const std::vector<std::string>& targets) {
+  std::string detector;
+  {
+    std::scoped_lock lock(mutex_);
+    auto it = robots_.find(robot_id);
+    if (it == robots_.end()) return Status::Ok();  // Acquire says NOT_FOUND
+    detector = it->second.detector;
+  }
+  if (detector != "opencv") return Status::Ok();
+  auto missing = models_.WithoutImages(targets);
+  if (!missing.ok()) return missing.status();
+  if (missing->empty()) return Status::Ok();
+  return Status::FailedPrecondition(
+      "robot '" + robot_id + "' recognises objects by their reference images, and '" +
+      missing->front() + "' has none; add a photo of it with: seekctl object image add " +
+      missing->front() + " PHOTO.jpg");
 }
 
 void RobotRegistry::Release(const std::string& robot_id) {

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "on_the_map.hpp"
+#include "seekd/storage/image_repository.hpp"
 
 namespace seekd::server {
 namespace {
@@ -533,6 +534,7 @@ void SearchRun::HearStrategy(const storage::LocationRecord& location,
         out->mutable_position()->set_x(d.position.x());
         out->mutable_position()->set_y(d.position.y());
         out->set_accepted(d.confidence >= request_.min_confidence);
+        if (out->accepted()) KeepPhoto(d, *out);
         if (!out->accepted()) weak_.insert(d.object);
         if (out->accepted() && found_.insert(d.object).second) {
           newly_found = true;
@@ -561,6 +563,20 @@ void SearchRun::HearStrategy(const storage::LocationRecord& location,
   Stored(ctx_.log.AppendWithState(id_, std::move(e), storage::SearchState::kRunning,
                                   std::vector<std::string>(found_.begin(), found_.end()), ""),
          "a detection");
+}
+
+// An accepted detection's photo is stored before the event that names it.
+void SearchRun::KeepPhoto(const hw::Detection& d, v1::Detection& out) {
+  if (d.snapshot_jpeg.empty()) return;
+  auto photo = storage::ImageRepository(ctx_.db).AddPhoto(id_, d.object, d.snapshot_jpeg);
+  if (!photo.ok()) {
+    spdlog::warn("search {}: the photo of {} is not kept: {}", id_, d.object,
+                 photo.status().message());
+    return;
+  }
+  out.set_photo_id(*photo);
+  spdlog::info("search {}: photo {} of {} kept ({} bytes)", id_, *photo, d.object,
+               d.snapshot_jpeg.size());
 }
 
 // Bayes' rule for each target not yet found: a miss lowers this location's probability, a weak

@@ -78,6 +78,7 @@ class SearchRun {
                                            const std::vector<Eigen::Vector2d>& alternatives) const;
   std::string SearchAt(const storage::LocationRecord& location, Next& next, bool& partly);
   void HearStrategy(const storage::LocationRecord& location, const planner::StrategyEvent& se);
+  void KeepPhoto(const hw::Detection& d, v1::Detection& out);
   void UpdateBelief(const storage::LocationRecord& location);
   bool Replan(std::optional<Eigen::Vector2d> fallback_start);
   void UpdateOmitted();

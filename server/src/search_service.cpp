@@ -3,6 +3,8 @@
 #include <chrono>
 
 #include "convert.hpp"
+#include "seekd/storage/image_repository.hpp"
+#include "seekd/storage/search_repository.hpp"
 #include "services.hpp"
 #include "status_mapping.hpp"
 
@@ -133,6 +135,48 @@ grpc::Status RobotServiceImpl::GetRobot(grpc::ServerContext*, const v1::GetRobot
   auto robot = robots_.Get(request->id());
   if (!robot.ok()) return ToGrpc(robot.status());
   ToProto(*robot, response);
+  return grpc::Status::OK;
+}
+
+}  // namespace seekd::server
+
+namespace seekd::server {
+
+grpc::Status SearchServiceImpl::GetDetectionImage(grpc::ServerContext*,
+                                                  const v1::GetDetectionImageRequest* request,
+                                                  v1::DetectionImage* response) {
+  if (request->search_id().empty() || request->sequence() <= 0) {
+    return ToGrpc(Status::InvalidArgument(
+        "GetDetectionImage needs search_id and the event's sequence (1 or more)"));
+  }
+  auto search = storage::SearchRepository(db_).Get(request->search_id());
+  if (!search.ok()) return ToGrpc(search.status());
+  auto events = log_.After(search->id, request->sequence() - 1, 1);
+  if (!events.ok()) return ToGrpc(events.status());
+  const std::string where = "event " + std::to_string(request->sequence()) + " of " + search->id;
+  if (events->empty() || events->front().sequence() != request->sequence()) {
+    return ToGrpc(Status::NotFound("no " + where));
+  }
+  std::string photo_id;
+  for (const auto& d : events->front().detections()) {
+    if (d.photo_id().empty()) continue;
+    if (request->object().empty() || d.object() == request->object()) {
+      photo_id = d.photo_id();
+      break;
+    }
+  }
+  if (photo_id.empty()) {
+    return ToGrpc(Status::NotFound(
+        where + " has no photo" +
+        (request->object().empty() ? "" : " of " + Quoted(request->object())) +
+        " (photos are kept for accepted detections by the image-based detector)"));
+  }
+  auto photo = storage::ImageRepository(db_).GetPhoto(photo_id);
+  if (!photo.ok()) return ToGrpc(photo.status());
+  response->set_photo_id(photo->id);
+  response->set_object(photo->object);
+  response->set_media_type("image/jpeg");
+  response->set_data(std::move(photo->jpeg));
   return grpc::Status::OK;
 }
 

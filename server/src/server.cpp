@@ -14,6 +14,7 @@
 #include "seekd/server/instance_lock.hpp"
 #include "seekd/storage/repositories.hpp"
 #include "seekd/storage/search_repository.hpp"
+#include "http_gateway.hpp"
 #include "services.hpp"
 #include "status_guard.hpp"
 
@@ -24,6 +25,7 @@ struct Server::Impl {
   std::unique_ptr<storage::Database> db;
   std::unique_ptr<MapServiceImpl> maps;
   std::unique_ptr<LocationServiceImpl> locations;
+  std::unique_ptr<ObjectModels> models;
   std::unique_ptr<ObjectServiceImpl> objects;
   std::unique_ptr<CostmapCache> costmaps;
   std::unique_ptr<RobotRegistry> robots;
@@ -34,6 +36,8 @@ struct Server::Impl {
   std::unique_ptr<TokenRegistry> tokens;
   std::unique_ptr<TokenServiceImpl> token_service;
   std::unique_ptr<grpc::Server> grpc_server;
+  std::shared_ptr<AuthProcessor> auth;  // null: no access control at all
+  std::unique_ptr<HttpGateway> http;
   int port = 0;
   std::once_flag shutdown_once;
 };
@@ -73,7 +77,8 @@ Result<std::shared_ptr<grpc::ServerCredentials>> TlsCredentials(const ServerOpti
 // otherwise; the token check runs in every case where gRPC allows it (TLS, or local
 // credentials on loopback).
 Result<std::shared_ptr<grpc::ServerCredentials>> Credentials(const ServerOptions& options,
-                                                             TokenRegistry& tokens) {
+                                                             TokenRegistry& tokens,
+                                                             std::shared_ptr<AuthProcessor>& auth) {
   const bool loopback = IsLoopbackAddress(options.listen);
   const bool tls = !options.tls_cert.empty() || !options.tls_key.empty();
   if (!loopback && options.anonymous && !options.insecure_allow_anonymous) {
@@ -108,9 +113,27 @@ Result<std::shared_ptr<grpc::ServerCredentials>> Credentials(const ServerOptions
     spdlog::warn("seekd lets callers without a token act as {} ({})", ToString(*options.anonymous),
                  options.insecure_allow_anonymous ? "--insecure-allow-anonymous" : "loopback only");
   }
-  credentials->SetAuthMetadataProcessor(
-      std::make_shared<AuthProcessor>(tokens, options.anonymous, options.auth_failures_per_minute));
+  auth =
+      std::make_shared<AuthProcessor>(tokens, options.anonymous, options.auth_failures_per_minute);
+  credentials->SetAuthMetadataProcessor(auth);
   return credentials;
+}
+
+// The HTTP port follows the gRPC port's rules: off a loopback address it needs TLS, unless
+// the operator said --insecure-allow-anonymous; it then has the same (lack of) checks.
+Result<std::unique_ptr<HttpGateway>> StartHttp(const ServerOptions& options,
+                                               grpc::Server& grpc_server,
+                                               std::shared_ptr<AuthProcessor> auth) {
+  const bool tls = !options.tls_cert.empty();
+  if (!IsLoopbackAddress(options.http_listen) && !tls && !options.insecure_allow_anonymous) {
+    return Status::FailedPrecondition(
+        "seekd would serve HTTP on " + Quoted(options.http_listen) +
+        ", which is not a loopback address, without TLS: give --tls-cert and --tls-key, or "
+        "--insecure-allow-anonymous to serve it in plain text with no access control");
+  }
+  HttpOptions http{options.http_listen, options.tls_cert, options.tls_key, options.tls_client_ca,
+                   std::move(auth)};
+  return HttpGateway::Start(http, grpc_server);
 }
 
 }  // namespace
@@ -130,14 +153,15 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   impl->db = std::move(db).value();
   impl->maps = std::make_unique<MapServiceImpl>(*impl->db, options.import_limits);
   impl->locations = std::make_unique<LocationServiceImpl>(*impl->db);
-  impl->objects = std::make_unique<ObjectServiceImpl>(*impl->db);
+  impl->models = std::make_unique<ObjectModels>(*impl->db);
+  impl->objects = std::make_unique<ObjectServiceImpl>(*impl->db, *impl->models);
   // Searches that were running when the server last stopped cannot resume.
   auto interrupted = storage::SearchRepository(*impl->db).InterruptUnfinished();
   if (!interrupted.ok()) return interrupted.status();
   for (const auto& id : *interrupted)
     spdlog::warn("search {}: INTERRUPTED (the server had stopped)", id);
   impl->costmaps = std::make_unique<CostmapCache>();
-  impl->robots = std::make_unique<RobotRegistry>(*impl->db);
+  impl->robots = std::make_unique<RobotRegistry>(*impl->db, *impl->models);
   for (const auto& robot : options.robots) {
     if (Status s = impl->robots->AddConfigured(robot); !s.ok()) return s;
     spdlog::info("robot {}: {} adapter configured", robot.id, robot.adapter);
@@ -160,7 +184,7 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
 
-  auto credentials = Credentials(options, *impl->tokens);
+  auto credentials = Credentials(options, *impl->tokens, impl->auth);
   if (!credentials.ok()) return credentials.status();
   grpc::ServerBuilder builder;
   builder.AddListeningPort(options.listen, *credentials, &impl->port);
@@ -184,6 +208,14 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
     return Status::Unavailable("cannot listen on '" + options.listen +
                                "' (address in use or not valid?)");
   }
+  if (!options.http_listen.empty()) {
+    auto http = StartHttp(options, *impl->grpc_server, impl->auth);
+    if (!http.ok()) {
+      impl->grpc_server->Shutdown();
+      return http.status();
+    }
+    impl->http = std::move(http).value();
+  }
   spdlog::info("seekd listening on {} (port {}), database {}", options.listen, impl->port,
                impl->db->path().string());
   spdlog::info("access: {}; {}", options.tls_cert.empty() ? "no TLS" : "TLS",
@@ -195,6 +227,8 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
 
 int Server::port() const { return impl_->port; }
 
+int Server::http_port() const { return impl_->http ? impl_->http->port() : 0; }
+
 void Server::Shutdown(std::chrono::milliseconds grace) {
   std::call_once(impl_->shutdown_once, [&] {
     // Health checks see NOT_SERVING from the first moment of the shutdown.
@@ -202,6 +236,7 @@ void Server::Shutdown(std::chrono::milliseconds grace) {
       impl_->grpc_server->GetHealthCheckService()->Shutdown();
     // Running searches end INTERRUPTED first, so that their watchers get a FINISHED event.
     if (impl_->executor) impl_->executor->Shutdown();
+    if (impl_->http) impl_->http->Stop();
     if (impl_->grpc_server) {
       impl_->grpc_server->Shutdown(std::chrono::system_clock::now() + grace);
       impl_->grpc_server->Wait();

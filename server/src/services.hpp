@@ -6,6 +6,7 @@
 #include "seekd/server/executor.hpp"
 #include "seekd/server/planning.hpp"
 #include "seekd/server/robots.hpp"
+#include "seekd/server/object_models.hpp"
 #include "seekd/storage/database.hpp"
 #include "seekd/v1/locations.grpc.pb.h"
 #include "seekd/v1/maps.grpc.pb.h"
@@ -59,7 +60,7 @@ class LocationServiceImpl final : public v1::LocationService::Service {
 
 class ObjectServiceImpl final : public v1::ObjectService::Service {
  public:
-  explicit ObjectServiceImpl(storage::Database& db) : db_(db) {}
+  ObjectServiceImpl(storage::Database& db, ObjectModels& models) : db_(db), models_(models) {}
 
   grpc::Status CreateObject(grpc::ServerContext*, const v1::CreateObjectRequest*,
                             v1::Object*) override;
@@ -70,9 +71,16 @@ class ObjectServiceImpl final : public v1::ObjectService::Service {
   grpc::Status SetPrior(grpc::ServerContext*, const v1::SetPriorRequest*, v1::Prior*) override;
   grpc::Status GetPriors(grpc::ServerContext*, const v1::GetPriorsRequest*,
                          v1::GetPriorsResponse*) override;
+  grpc::Status AddObjectImage(grpc::ServerContext*, const v1::AddObjectImageRequest*,
+                              v1::ObjectImage*) override;
+  grpc::Status ListObjectImages(grpc::ServerContext*, const v1::ListObjectImagesRequest*,
+                                v1::ListObjectImagesResponse*) override;
+  grpc::Status DeleteObjectImage(grpc::ServerContext*, const v1::DeleteObjectImageRequest*,
+                                 v1::DeleteObjectImageResponse*) override;
 
  private:
   storage::Database& db_;
+  ObjectModels& models_;
 };
 
 class SearchServiceImpl final : public v1::SearchService::Service {
@@ -92,6 +100,8 @@ class SearchServiceImpl final : public v1::SearchService::Service {
                             v1::Search*) override;
   grpc::Status WatchSearch(grpc::ServerContext*, const v1::WatchSearchRequest*,
                            grpc::ServerWriter<v1::SearchEvent>*) override;
+  grpc::Status GetDetectionImage(grpc::ServerContext*, const v1::GetDetectionImageRequest*,
+                                 v1::DetectionImage*) override;
 
  private:
   storage::Database& db_;

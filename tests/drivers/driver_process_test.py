@@ -86,7 +86,7 @@ def main():
     print("1 passed, 0 failed")
 
 
-def start_sim_driver(args, work, port=0, tls=None, robot_id=None):
+def start_sim_driver(args, work, port=0, tls=None, robot_id=None, pictures=False):
     with open(os.path.join(work, "robot.yaml"), "w") as f:
         f.write("id: sim-remote\nstart: [8.5, 6.5, 3.14159]\ntime_scale: 100\n"
                 "objects:\n  - {object: glasses, xy: [0.55, 3.65]}\n"
@@ -100,6 +100,8 @@ def start_sim_driver(args, work, port=0, tls=None, robot_id=None):
                  "--tls-key", os.path.join(tls, "server.key")]
     if robot_id:
         argv += ["--id", robot_id]
+    if pictures:
+        argv += ["--pictures", os.path.join(args.data, "images", "objects")]
     return Process(argv)
 
 
@@ -123,9 +125,22 @@ def start_seekd(args, work, sim_port, py_port, tls_port, tls):
                 f"  - {{id: py-1, adapter: remote, address: '127.0.0.1:{py_port}'}}\n"
                 f"  - {{id: impostor, adapter: remote, address: '127.0.0.1:{py_port}'}}\n"
                 f"  - {{id: sim-tls, adapter: remote, address: '127.0.0.1:{tls_port}',"
-                f" tls_ca: '{os.path.join(tls, 'ca.pem')}'}}\n")
+                f" tls_ca: '{os.path.join(tls, 'ca.pem')}', detector: opencv}}\n")
     return Process([args.seekd, "--config", config, "--listen", "127.0.0.1:0",
+                    "--http-listen", "127.0.0.1:0",
                     "--db", os.path.join(work, "seekd.db")])
+
+
+def check_photo(seekctl, search_id, work):
+    # The keys were recognised in the driver's frames: the detection kept a photo.
+    shown = seekctl("search", "show", search_id).stdout
+    m = re.search(r"#(\d+) [0-9.]+ s detection \S.*\[keys", shown)
+    check(m, f"no detection of the keys in {search_id}: {shown[-1500:]}")
+    out = os.path.join(work, "keys.jpg")
+    r = seekctl("search", "photo", search_id, "--event", m.group(1), "-o", out)
+    check(r.returncode == 0, f"search photo: {r.stdout} {r.stderr}")
+    with open(out, "rb") as f:
+        check(f.read(3) == b"\xff\xd8\xff", "the photo is not a JPEG")
 
 
 def run(args, work, children):
@@ -135,7 +150,8 @@ def run(args, work, children):
     children.append(py)
     tls = os.path.join(work, "tls")
     subprocess.run(["bash", args.cert_script, tls], check=True, capture_output=True)
-    sim_tls = start_sim_driver(args, work, tls=tls, robot_id="sim-tls")
+    # Behind TLS, and with a camera: seekd recognises the keys in the frames it sends.
+    sim_tls = start_sim_driver(args, work, tls=tls, robot_id="sim-tls", pictures=True)
     children.append(sim_tls)
     seekd = start_seekd(args, work, sim.port, py.port, sim_tls.port, tls)
     children.append(seekd)
@@ -157,6 +173,10 @@ def run(args, work, children):
     check(re.search(r"impostor\s+remote\s+UNAVAILABLE", listed) and
           "serves robot 'py-1', not 'impostor'" in listed, f"impostor not refused: {listed}")
 
+    r = seekctl("object", "image", "add", "keys",
+                os.path.join(args.data, "images", "objects", "keys.jpg"))
+    check(r.returncode == 0, f"image add: {r.stdout} {r.stderr}")
+
     # A search through each driver.
     for robot, objects in [("py-1", "glasses"), ("sim-remote", "glasses,keys"),
                            ("sim-tls", "keys")]:
@@ -164,6 +184,7 @@ def run(args, work, children):
                     "6.5", "--watch")
         check(r.returncode == 0 and "SUCCEEDED" in r.stdout,
               f"search on {robot}: rc={r.returncode} {r.stdout[-600:]} {r.stderr}")
+    check_photo(seekctl, re.search(r"started (\S+)", r.stdout).group(1), work)
 
     # The sim driver dies mid-search and is restarted on its port.
     r = seekctl("search", "start", "--objects", "glasses,keys", "--robot", "sim-remote")

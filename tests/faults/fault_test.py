@@ -76,7 +76,8 @@ class Seekd:
         self.log = open(self.log_path, "a")
         self.start_offset = self.log.tell()
         self.process = subprocess.Popen(
-            [binary, "--listen", "127.0.0.1:0", "--db", db, "--config", config,
+            [binary, "--listen", "127.0.0.1:0",
+             "--http-listen", "127.0.0.1:0", "--db", db, "--config", config,
              "--anonymous", "admin"],
             stdout=self.log, stderr=subprocess.STDOUT)
         self.port = self._wait_for_port()
@@ -215,7 +216,8 @@ def case_crash(args, m, work):
 def case_two(args, m, work):
     db = os.path.join(work, "two.db")
     first = Seekd(args.seekd, db, work)
-    second = subprocess.run([args.seekd, "--listen", "127.0.0.1:0", "--db", db],
+    second = subprocess.run([args.seekd, "--listen", "127.0.0.1:0",
+                             "--http-listen", "127.0.0.1:0", "--db", db],
                             capture_output=True, text=True, timeout=20)
     check(second.returncode != 0, "a second seekd on the same database started")
     message = second.stdout + second.stderr

@@ -364,11 +364,8 @@ namespace {
 // TLS with certificates from scripts/seekd-cert.sh (OpenSSL's command line).
 struct TlsTest : ::testing::Test {
   void SetUp() override {
-    if (std::system("command -v openssl >/dev/null 2>&1") != 0)
+    if (!MakeCertificates(certs.path()))
       GTEST_SKIP() << "openssl is not installed (scripts/deps/test.txt installs it)";
-    const std::string script = std::string(SEEKD_SOURCE_DIR) + "/scripts/seekd-cert.sh";
-    ASSERT_EQ(std::system(("bash " + script + " " + certs.path().string() + " >/dev/null").c_str()),
-              0);
   }
 
   void Start(bool mutual) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "test_support.hpp"
@@ -47,6 +48,13 @@ TEST(ConfigTest, RefusesWhatItCannotBuild) {
       {"robots:\n  - {id: r1, adapter: remote, address: 'h:1', tls_ca: /nonexistent.pem}\n",
        "cannot read '/nonexistent.pem'"},
       {"listen: [1, 2\n", "does not parse"},
+      {"robots:\n  - {id: r1, adapter: sim, detector: yolo}\n", "detector must be sim or opencv"},
+      {"robots:\n  - {id: r1, adapter: remote, address: 'h:1', detector: sim}\n",
+       "detector must be driver or opencv"},
+      {"robots:\n  - {id: r1, adapter: sim, camera: {zoom: 2}}\n", "unknown key 'zoom'"},
+      {"robots:\n  - {id: r1, adapter: sim, camera: {height_m: 9}}\n", "camera.height_m"},
+      {"robots:\n  - {id: r1, adapter: remote, address: 'h:1', camera: {height_m: 1}}\n",
+       "unknown key 'camera' for adapter remote"},
   };
   for (const auto& [text, part] : cases) {
     auto config = Load(dir, text);
@@ -79,6 +87,24 @@ TEST(ConfigTest, ReadsARobotBehindADriver) {
   EXPECT_DOUBLE_EQ(r.remote.lease_s, 0.4);
   EXPECT_DOUBLE_EQ(r.remote.reconnect_wait_s, 30);
   EXPECT_DOUBLE_EQ(r.call_timeout_s, 60);
+}
+
+TEST(ConfigTest, ReadsADetectorAndItsCamera) {
+  TempDir dir;
+  auto config = Load(dir, "robots:\n"
+                          "  - {id: a, adapter: sim}\n"
+                          "  - id: b\n"
+                          "    adapter: sim\n"
+                          "    detector: opencv\n"
+                          "    camera: {height_m: 1.2, pitch_deg: 30, object_width_m: 0.15}\n"
+                          "  - {id: c, adapter: remote, address: 'h:1', detector: opencv}\n");
+  ASSERT_TRUE(config.ok()) << config.status().ToString();
+  EXPECT_EQ(config->robots[0].detector, "sim");
+  EXPECT_EQ(config->robots[1].detector, "opencv");
+  EXPECT_DOUBLE_EQ(config->robots[1].camera.height_m, 1.2);
+  EXPECT_NEAR(config->robots[1].camera.pitch_rad, 30 * M_PI / 180, 1e-12);
+  EXPECT_DOUBLE_EQ(config->robots[1].camera.object_width_m, 0.15);
+  EXPECT_EQ(config->robots[2].detector, "opencv");
 }
 
 }  // namespace

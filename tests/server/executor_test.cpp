@@ -3,6 +3,7 @@
 // scripts/sanitize.sh runs these under ThreadSanitizer (gRPC itself, built without TSan,
 // cannot be checked that way).
 #include "seekd/server/executor.hpp"
+#include "seekd/server/object_models.hpp"
 
 #include <gtest/gtest.h>
 
@@ -65,7 +66,8 @@ class ExecutorTest : public ::testing::Test {
         storage::Database::Open(dir.path() / "seekd.db", storage::SeekdMigrations(), max_bytes);
     ASSERT_TRUE(opened.ok()) << opened.status().ToString();
     db = std::move(opened).value();
-    robots = std::make_unique<RobotRegistry>(*db);
+    models = std::make_unique<ObjectModels>(*db);
+    robots = std::make_unique<RobotRegistry>(*db, *models);
     RobotConfig robot = seekd::testing::ArenaSimRobot();
     robot.sim.time_scale = time_scale;
     ASSERT_TRUE(robots->AddConfigured(robot).ok());
@@ -77,6 +79,7 @@ class ExecutorTest : public ::testing::Test {
     executor.reset();
     log.reset();
     robots.reset();
+    models.reset();
     db.reset();
   }
 
@@ -118,6 +121,7 @@ class ExecutorTest : public ::testing::Test {
   seekd::testing::TempDir dir;
   std::unique_ptr<storage::Database> db;
   CostmapCache costmaps;
+  std::unique_ptr<ObjectModels> models;
   std::unique_ptr<RobotRegistry> robots;
   std::unique_ptr<EventLog> log;
   std::unique_ptr<SearchExecutor> executor;

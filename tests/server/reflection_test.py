@@ -14,9 +14,11 @@ import os
 import re
 import shutil
 import signal
+import struct
 import subprocess
 import sys
 import tempfile
+import zlib
 
 import grpc
 from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
@@ -60,7 +62,8 @@ def run(args, work):
     reflection_pb2 = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(reflection_pb2)
 
-    server = subprocess.Popen([args.seekd, "--listen", "127.0.0.1:0", "--anonymous", "admin",
+    server = subprocess.Popen([args.seekd, "--listen", "127.0.0.1:0",
+                               "--http-listen", "127.0.0.1:0", "--anonymous", "admin",
                                "--db", os.path.join(work, "seekd.db")],
                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
@@ -91,6 +94,7 @@ def run(args, work):
               f"seekctl should report NOT_FOUND: rc={r.returncode} {r.stderr}")
         r = seekctl("location", "import", "arena", os.path.join(args.data, "arena.geojson"))
         check(r.returncode == 1 and "ALREADY_EXISTS" in r.stderr, f"reimport: {r.stderr}")
+        check_images(seekctl, args, work)
 
         channel = grpc.insecure_channel(address)
         reflect = channel.stream_stream(
@@ -175,8 +179,39 @@ def run(args, work):
             server.wait()
 
 
+def plain_png(path, side=64):
+    rows = b"".join(b"\x00" + b"\xff" * side for _ in range(side))
+    def chunk(kind, data):
+        body = kind + data
+        return struct.pack(">I", len(data)) + body + struct.pack(">I", zlib.crc32(body))
+    with open(path, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", side, side, 8, 0, 0, 0, 0))
+                + chunk(b"IDAT", zlib.compress(rows)) + chunk(b"IEND", b""))
+
+
+def check_images(seekctl, args, work):
+    # Reference photos: a textured one is stored, a plain one is refused with the reason.
+    photo = os.path.join(args.data, "images", "objects", "glasses.jpg")
+    r = seekctl("object", "image", "add", "glasses", photo)
+    check(r.returncode == 0 and "added img-1 to glasses" in r.stdout and "features" in r.stdout,
+          f"seekctl object image add: {r.stdout} {r.stderr}")
+    blank = os.path.join(work, "blank.png")
+    plain_png(blank)
+    r = seekctl("object", "image", "add", "glasses", blank)
+    check(r.returncode == 1 and "INVALID_ARGUMENT" in r.stderr and "features" in r.stderr,
+          f"a plain photo should be refused: rc={r.returncode} {r.stderr}")
+    r = seekctl("object", "image", "list", "glasses")
+    check(r.returncode == 0 and "img-1" in r.stdout and "image/jpeg" in r.stdout
+          and r.stdout.count("img-") == 1, f"seekctl object image list: {r.stdout} {r.stderr}")
+    r = seekctl("search", "photo", "search-9", "--event", "3", "-o", os.path.join(work, "x.jpg"))
+    check(r.returncode == 1 and "NOT_FOUND" in r.stderr, f"seekctl search photo: {r.stderr}")
+    r = seekctl("object", "image", "delete", "img-1")
+    check(r.returncode == 0 and "deleted img-1" in r.stdout, f"image delete: {r.stdout} {r.stderr}")
+
+
 def start_seekd(args, *argv):
-    server = subprocess.Popen([args.seekd, "--listen", "127.0.0.1:0", *argv],
+    server = subprocess.Popen([args.seekd, "--listen", "127.0.0.1:0",
+                               "--http-listen", "127.0.0.1:0", *argv],
                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     log = []
     for line in server.stdout:

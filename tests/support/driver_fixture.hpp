@@ -16,11 +16,12 @@ namespace seekd::testing {
 class LoopbackDriver {
  public:
   LoopbackDriver(driver::DriverIdentity identity, hw::RobotAdapter::Ptr robot,
-                 hw::Detector::Ptr detector, Clock::Ptr clock)
+                 hw::Detector::Ptr detector, Clock::Ptr clock, hw::Camera::Ptr camera = nullptr)
       : identity_(std::move(identity)),
         robot_(std::move(robot)),
         detector_(std::move(detector)),
-        clock_(std::move(clock)) {
+        clock_(std::move(clock)),
+        camera_(std::move(camera)) {
     Start();
   }
   ~LoopbackDriver() { Stop(); }
@@ -28,7 +29,8 @@ class LoopbackDriver {
   // Serves on the port it had before (a free one the first time), optionally on a new clock.
   void Start(Clock::Ptr clock = nullptr) {
     if (clock) clock_ = std::move(clock);
-    service_ = std::make_unique<driver::DriverService>(identity_, robot_, detector_, clock_);
+    service_ =
+        std::make_unique<driver::DriverService>(identity_, robot_, detector_, clock_, camera_);
     grpc::ServerBuilder builder;
     builder.AddListeningPort("127.0.0.1:" + std::to_string(port_),
                              grpc::InsecureServerCredentials(), &port_);
@@ -53,6 +55,7 @@ class LoopbackDriver {
   hw::RobotAdapter::Ptr robot_;
   hw::Detector::Ptr detector_;
   Clock::Ptr clock_;
+  hw::Camera::Ptr camera_;
   int port_ = 0;
   std::unique_ptr<driver::DriverService> service_;
   std::unique_ptr<grpc::Server> server_;

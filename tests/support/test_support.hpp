@@ -1,10 +1,12 @@
 #pragma once
 // Helpers shared by the tests: reference data, files and temporary folders.
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 namespace seekd::testing {
@@ -20,6 +22,16 @@ inline std::string ReadFile(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// Writes a home CA, a server certificate (127.0.0.1, localhost) and a client certificate into
+// `dir` with scripts/seekd-cert.sh. False when openssl is not installed (the test skips).
+inline bool MakeCertificates(const std::filesystem::path& dir) {
+  if (std::system("command -v openssl >/dev/null 2>&1") != 0) return false;
+  const std::string script = std::string(SEEKD_SOURCE_DIR) + "/scripts/seekd-cert.sh";
+  if (std::system(("bash " + script + " " + dir.string() + " >/dev/null").c_str()) != 0)
+    throw std::runtime_error("scripts/seekd-cert.sh failed");
+  return true;
 }
 
 // A folder under the system temp dir, removed with its contents on destruction.

@@ -149,6 +149,7 @@ def run_with_master(args, work, children, env):
         f.write("anonymous: admin\nrobots:\n"
                 f"  - {{id: ros-1, adapter: remote, address: '127.0.0.1:{driver.port}'}}\n")
     seekd = Process([args.seekd, "--config", config, "--listen", "127.0.0.1:0",
+                     "--http-listen", "127.0.0.1:0",
                      "--db", os.path.join(work, "seekd.db")])
     children.append(seekd)
 

@@ -11,9 +11,11 @@
 
 namespace seekd::driver {
 
-// INVALID_ARGUMENT naming the file for one that cannot be read or parsed.
+// INVALID_ARGUMENT naming the file for one that cannot be read or parsed. `heights`, when
+// given, receives each piece of furniture's height_m (in the order of world.furniture).
 [[nodiscard]] Result<hw::SimWorld> LoadSimWorld(const std::filesystem::path& map_yaml,
                                                 const std::filesystem::path& furniture_geojson,
-                                                std::vector<hw::SimObject> objects);
+                                                std::vector<hw::SimObject> objects,
+                                                std::vector<double>* heights = nullptr);
 
 }  // namespace seekd::driver

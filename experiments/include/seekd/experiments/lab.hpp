@@ -34,6 +34,10 @@ struct LabOptions {
   int threads = 0;  // homes run in parallel; 0: one per core
   // The study's cost functions (any of normal, weighted, quadratic, expected_time).
   std::vector<std::string> variants = {"normal", "weighted", "quadratic"};
+  // "sim" (the simulator's coin toss) or "opencv": recognition in the simulated camera's
+  // frames, each object's reference image read from images/objects/<object>.jpg.
+  std::string detector = "sim";
+  std::filesystem::path images = "data/images";
 };
 
 enum class Experiment { kStrategies, kCostFunctions };

@@ -15,6 +15,7 @@ struct Detection {
   std::string object;
   double confidence = 0;           // [0, 1]
   Eigen::Vector2d position{0, 0};  // m, map frame, where the detector places it
+  std::string snapshot_jpeg;       // the evidence, when the detector keeps one
 };
 
 class Detector {

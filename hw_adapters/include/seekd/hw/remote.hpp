@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "seekd/core/clock.hpp"
+#include "seekd/hw/camera.hpp"
 #include "seekd/hw/detector.hpp"
 #include "seekd/hw/robot_adapter.hpp"
 
@@ -65,6 +66,9 @@ class RemoteRobot final : public RobotAdapter {
   // Looks with the driver's own detector (its DETECT capability); RemoteDetector wraps it.
   Result<std::vector<Detection>> Detect(const std::vector<std::string>& targets, double budget_s,
                                         Deadline deadline);
+  // One frame from the driver's camera (its CAPTURE capability): FAILED_PRECONDITION when it
+  // has none, INTERNAL for a frame without data or with impossible intrinsics.
+  Result<CameraFrame> Capture(Deadline deadline);
   // Sessions started so far (a reconnect starts a new one).
   int sessions() const { return sessions_.load(); }
 
@@ -100,6 +104,15 @@ class RemoteRobot final : public RobotAdapter {
   std::optional<RemoteInfo> info_;
   std::atomic<int> sessions_{0};
   std::jthread keeper_;
+};
+
+class RemoteCamera final : public Camera {
+ public:
+  explicit RemoteCamera(std::shared_ptr<RemoteRobot> robot) : robot_(std::move(robot)) {}
+  Result<CameraFrame> Capture(Deadline deadline) override { return robot_->Capture(deadline); }
+
+ private:
+  std::shared_ptr<RemoteRobot> robot_;
 };
 
 class RemoteDetector final : public Detector {

@@ -105,6 +105,13 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
     return Status::Ok();
   }
   Pose2D true_pose() const;
+  // What the camera sees now, for a simulated camera: the true pose and the objects within the
+  // camera's range and field of view that no wall hides. Takes take_s of robot time.
+  struct View {
+    Pose2D pose;
+    std::vector<SimObject> objects;
+  };
+  View Glimpse(double take_s);
   SimStats stats() const;
   const std::shared_ptr<VirtualClock>& clock() const { return clock_; }
   // Actions taken, e.g. "rotate -1.571", "drive 1.00", "approach 0.30", "detect", "navigate
@@ -133,6 +140,7 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
   // The first distance along the ray where the inflated costmap is blocked, up to range_m.
   double FreeRun(const Eigen::Vector2d& from, double yaw, double range_m) const;
   Result<std::vector<Detection>> Look(const std::vector<std::string>& targets, double budget_s);
+  bool InView(const SimObject& object) const;  // under mutex_
 
   mutable std::mutex mutex_;
   SimWorld world_;

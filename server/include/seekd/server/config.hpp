@@ -14,6 +14,7 @@ namespace seekd::server {
 
 struct FileConfig {
   std::optional<std::string> listen;
+  std::optional<std::string> http_listen;  // "" turns HTTP off
   std::optional<std::string> db;
   std::optional<double> db_max_mb;  // cap on the database's size, MiB
   std::optional<std::string> log_level;

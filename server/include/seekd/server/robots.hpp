@@ -14,6 +14,7 @@
 
 #include "seekd/core/clock.hpp"
 #include "seekd/hw/detector.hpp"
+#include "seekd/hw/vision.hpp"
 #include "seekd/hw/remote.hpp"
 #include "seekd/hw/robot_adapter.hpp"
 #include "seekd/hw/sim.hpp"
@@ -30,6 +31,11 @@ struct RobotConfig {
   std::vector<hw::SimObject> objects;  // the simulator's ground truth
   double call_timeout_s = 30;          // wall seconds allowed per adapter call, on top of its
                                        // expected duration
+  // "sim" (the simulator's seeded coin toss), "driver" (a remote driver's own detector) or
+  // "opencv" (recognition of the objects' reference images in camera frames: the simulator's
+  // rendered camera, or a driver's CAPTURE).
+  std::string detector;
+  hw::SimCameraOptions camera;  // the simulated camera, for adapter sim with detector opencv
 };
 
 // Parses the `robots:` list of the configuration file. INVALID_ARGUMENT naming the robot and
@@ -62,9 +68,17 @@ struct RobotStatus {
   std::string unavailable;  // why the adapter cannot be used now; empty when it can
 };
 
+class ObjectModels;
+
 class RobotRegistry {
  public:
-  explicit RobotRegistry(storage::Database& db) : db_(db) {}
+  // `models`: the objects' reference images, for robots with detector opencv.
+  RobotRegistry(storage::Database& db, ObjectModels& models) : db_(db), models_(models) {}
+
+  // FAILED_PRECONDITION when the robot recognises objects by their images and a target has
+  // none (NOT_FOUND for an unknown robot).
+  [[nodiscard]] Status CheckTargets(const std::string& robot_id,
+                                    const std::vector<std::string>& targets);
 
   // INVALID_ARGUMENT for a duplicate id.
   [[nodiscard]] Status AddConfigured(const RobotConfig& config);
@@ -90,6 +104,7 @@ class RobotRegistry {
  private:
   struct Entry {
     std::string adapter;
+    std::string detector;               // sim, driver or opencv
     std::optional<RobotConfig> config;  // for configured simulated robots
     std::shared_ptr<hw::RemoteRobot> remote;  // for remote robots
     ActiveRobot active;                 // built (for sim: on active_map)
@@ -97,8 +112,13 @@ class RobotRegistry {
     std::string busy_with;
   };
   RobotStatus StatusOf(const std::string& id, Entry& e);
+  // Puts a configured simulated robot on the map, with its detector.
+  [[nodiscard]] Status PlaceSim(Entry& e, const std::string& robot_id, const std::string& map_id);
+  // The image-based detector on `camera`, placing what it sees on `furniture`.
+  hw::Detector::Ptr VisionDetector(hw::Camera::Ptr camera, std::vector<vision::Surface> furniture);
 
   storage::Database& db_;
+  ObjectModels& models_;
   std::mutex mutex_;
   std::map<std::string, Entry> robots_;
 };

@@ -42,6 +42,9 @@ struct ServerOptions {
   // Serve a non-loopback address without TLS (then with no token check at all: every caller is
   // admin) or with anonymous access. Logged as a warning at every start.
   bool insecure_allow_anonymous = false;
+  // The web app and the JSON API (docs/web.md), host:port; empty: off. The same TLS files,
+  // tokens and loopback rule as the gRPC port.
+  std::string http_listen;
   // Failed authentications per minute past which bad tokens are refused unchecked.
   int auth_failures_per_minute = 10;
 };
@@ -58,6 +61,8 @@ class Server {
 
   // The port bound, useful with port 0.
   int port() const;
+  // The HTTP port bound; 0 when HTTP is off.
+  int http_port() const;
   // Stops accepting calls, lets in-flight calls finish until the deadline, then closes the
   // database. Safe to call more than once.
   void Shutdown(std::chrono::milliseconds grace = std::chrono::seconds(5));

@@ -1,0 +1,137 @@
+#include "seekd/storage/image_repository.hpp"
+
+#include "internal.hpp"
+#include "seekd/storage/records.hpp"
+
+namespace seekd::storage {
+namespace {
+
+using internal::ForEachRow;
+using internal::ResolveObject;
+
+constexpr const char* kNow = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
+
+ObjectImageRecord ReadImage(const Statement& st) {
+  return {FormatId("img", st.ColumnInt(0)), st.ColumnText(1), st.ColumnText(2),
+          static_cast<int>(st.ColumnInt(3)), static_cast<int>(st.ColumnInt(4)), st.ColumnInt(5),
+          st.ColumnText(6)};
+}
+
+constexpr const char* kImageSelect =
+    "SELECT i.id, o.name, i.media_type, i.width, i.height, length(i.data), i.created_at "
+    "FROM object_images i JOIN objects o ON o.id = i.object_id ";
+constexpr const char* kImageWithDataSelect =
+    "SELECT i.id, o.name, i.media_type, i.width, i.height, length(i.data), i.created_at, i.data "
+    "FROM object_images i JOIN objects o ON o.id = i.object_id ";
+
+}  // namespace
+
+Result<ObjectImageRecord> ImageRepository::AddObjectImage(std::string_view object,
+                                                          std::string_view media_type, int width,
+                                                          int height, std::string_view data,
+                                                          int max_per_object) {
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
+  auto object_row = ResolveObject(db_, object);
+  if (!object_row.ok()) return object_row.status();
+  auto count = db_.Prepare("SELECT COUNT(*) FROM object_images WHERE object_id = ?");
+  if (!count.ok()) return count.status();
+  count->Bind(1, *object_row);
+  if (auto r = count->Step(); !r.ok()) return r.status();
+  if (count->ColumnInt(0) >= max_per_object) {
+    return Status::ResourceExhausted("object '" + std::string(object) + "' has " +
+                                     std::to_string(max_per_object) +
+                                     " reference images already; delete one first");
+  }
+  auto st = db_.Prepare(std::string("INSERT INTO object_images(object_id, media_type, width, "
+                                    "height, data, created_at) VALUES (?, ?, ?, ?, ?, ") +
+                        kNow + ")");
+  if (!st.ok()) return st.status();
+  st->Bind(1, *object_row).Bind(2, media_type).Bind(3, std::int64_t{width});
+  st->Bind(4, std::int64_t{height}).BindBlob(5, data);
+  SEEKD_RETURN_IF_ERROR(st->Run());
+  auto read = db_.Prepare(std::string(kImageSelect) + "WHERE i.id = ?");
+  if (!read.ok()) return read.status();
+  read->Bind(1, db_.LastInsertId());
+  if (auto r = read->Step(); !r.ok()) return r.status();
+  ObjectImageRecord record = ReadImage(*read);
+  SEEKD_RETURN_IF_ERROR(tx.Commit());
+  return record;
+}
+
+Result<std::vector<ObjectImageRecord>> ImageRepository::ListObjectImages(std::string_view object) {
+  auto lock = db_.Lock();
+  auto object_row = ResolveObject(db_, object);
+  if (!object_row.ok()) return object_row.status();
+  auto st = db_.Prepare(std::string(kImageSelect) + "WHERE i.object_id = ? ORDER BY i.id");
+  if (!st.ok()) return st.status();
+  st->Bind(1, *object_row);
+  std::vector<ObjectImageRecord> out;
+  SEEKD_RETURN_IF_ERROR(ForEachRow(*st, [&](const Statement& row) { out.push_back(ReadImage(row)); }));
+  return out;
+}
+
+Status ImageRepository::DeleteObjectImage(std::string_view image_id) {
+  const auto row = ParseId("img", image_id);
+  const Status missing = Status::NotFound("no reference image " + Quoted(image_id) +
+                                          " (seekctl object image list OBJECT shows them)");
+  if (!row) return missing;
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
+  auto st = db_.Prepare("DELETE FROM object_images WHERE id = ?");
+  if (!st.ok()) return st.status();
+  st->Bind(1, *row);
+  SEEKD_RETURN_IF_ERROR(st->Run());
+  if (db_.Changes() == 0) return missing;
+  return tx.Commit();
+}
+
+Result<ObjectImage> ImageRepository::GetObjectImage(std::string_view image_id) {
+  const auto row = ParseId("img", image_id);
+  const Status missing = Status::NotFound("no reference image " + Quoted(image_id));
+  if (!row) return missing;
+  auto lock = db_.Lock();
+  auto st = db_.Prepare(std::string(kImageWithDataSelect) + "WHERE i.id = ?");
+  if (!st.ok()) return st.status();
+  st->Bind(1, *row);
+  auto found = st->Step();
+  if (!found.ok()) return found.status();
+  if (!*found) return missing;
+  return ObjectImage{ReadImage(*st), st->ColumnBlob(7)};
+}
+
+Result<std::string> ImageRepository::AddPhoto(std::string_view search_id, std::string_view object,
+                                               std::string_view jpeg) {
+  const auto search_row = ParseId("search", search_id);
+  if (!search_row) return Status::NotFound("no search " + Quoted(search_id));
+  auto lock = db_.Lock();
+  auto st = db_.Prepare(
+      std::string("INSERT INTO detection_photos(search_id, object, jpeg, created_at) VALUES (?, ?, "
+                  "?, ") +
+      kNow + ")");
+  if (!st.ok()) return st.status();
+  st->Bind(1, *search_row).Bind(2, object).BindBlob(3, jpeg);
+  if (Status s = st->Run(); !s.ok()) {
+    if (s.code() == StatusCode::kFailedPrecondition || s.message().find("FOREIGN KEY") != std::string::npos)
+      return Status::NotFound("no search " + Quoted(search_id));
+    return s;
+  }
+  return FormatId("photo", db_.LastInsertId());
+}
+
+Result<PhotoRecord> ImageRepository::GetPhoto(std::string_view photo_id) {
+  const Status missing = Status::NotFound("no photo " + Quoted(photo_id));
+  const auto row = ParseId("photo", photo_id);
+  if (!row) return missing;
+  auto lock = db_.Lock();
+  auto st = db_.Prepare("SELECT search_id, object, jpeg FROM detection_photos WHERE id = ?");
+  if (!st.ok()) return st.status();
+  st->Bind(1, *row);
+  auto found = st->Step();
+  if (!found.ok()) return found.status();
+  if (!*found) return missing;
+  return PhotoRecord{std::string(photo_id), FormatId("search", st->ColumnInt(0)), st->ColumnText(1),
+                     st->ColumnBlob(2)};
+}
+
+}  // namespace seekd::storage

@@ -1,0 +1,128 @@
+// The recogniser on OpenCV's own box / box-in-scene pair, on rendered frames, and on bad input.
+
+#include "seekd/vision/recogniser.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace seekd::vision {
+namespace {
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+cv::Mat Grey(const std::string& name) {
+  auto m = DecodeGrey(Slurp(std::string(SEEKD_DATA_DIR) + "/images/" + name), 4'000'000);
+  EXPECT_TRUE(m.ok()) << m.status().ToString();
+  return m.ok() ? *m : cv::Mat();
+}
+
+// The box's corners in box_in_scene.png. Only the top-left one is in view (read off the
+// picture, +-1 px); the box's other corners are hidden under the rice box and the bag, so they
+// are where SIFT's homography puts them, which ORB's and AKAZE's agree with within 6 px. ORB's
+// keypoints are coarser (FAST corners on a 1.2x pyramid): it gets 5 px on the visible corner.
+const std::array<cv::Point2f, 4> kBoxCorners{
+    cv::Point2f{118.5, 161}, cv::Point2f{284.7, 175.1}, cv::Point2f{268.0, 298.6},
+    cv::Point2f{89.5, 272.6}};
+const std::array<double, 4> kCornerTolerance{3, 8, 8, 8};
+
+class BoxInScene : public ::testing::TestWithParam<FeatureKind> {};
+
+TEST_P(BoxInScene, FindsTheBoxWithItsOutlineOnTheTrueCorners) {
+  Recogniser r({.features = GetParam()});
+  auto model = r.Model("box", "img-1", Grey("box.png"));
+  ASSERT_TRUE(model.ok()) << model.status().ToString();
+  const auto found = r.Find(Grey("box_in_scene.png"), {&*model});
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].object, "box");
+  EXPECT_GT(found[0].confidence, 0.5);
+  for (int i = 0; i < 4; ++i) {
+    const double tolerance = GetParam() == FeatureKind::kOrb ? std::max(kCornerTolerance[i], 5.0)
+                                                             : kCornerTolerance[i];
+    EXPECT_LT(cv::norm(found[0].corners[i] - kBoxCorners[i]), tolerance)
+        << "corner " << i << " at " << found[0].corners[i];
+  }
+}
+
+// The box warped into the scene by a known homography: its outline is found on the true
+// corners to within 3 px (ORB's coarser keypoints: 8 px).
+TEST_P(BoxInScene, FindsAWarpedBoxOnItsKnownCorners) {
+  Recogniser r({.features = GetParam()});
+  const cv::Mat box = Grey("box.png");
+  cv::Mat scene = Grey("box_in_scene.png");
+  const std::vector<cv::Point2f> from{{0, 0}, {324, 0}, {324, 223}, {0, 223}};
+  const std::vector<cv::Point2f> to{{250, 20}, {420, 60}, {400, 190}, {240, 150}};
+  cv::warpPerspective(box, scene, cv::getPerspectiveTransform(from, to), scene.size(),
+                      cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
+  auto model = r.Model("box", "img-1", box);
+  ASSERT_TRUE(model.ok());
+  const auto found = r.Find(scene, {&*model});
+  ASSERT_FALSE(found.empty());
+  EXPECT_EQ(found[0].object, "box");
+  const double tolerance = GetParam() == FeatureKind::kOrb ? 8 : 3;
+  for (int i = 0; i < 4; ++i) EXPECT_LT(cv::norm(found[0].corners[i] - to[i]), tolerance) << i;
+}
+
+TEST_P(BoxInScene, DoesNotFindAnotherObjectInTheScene) {
+  Recogniser r({.features = GetParam()});
+  auto model = r.Model("cup", "img-2", Grey("objects/cup.jpg"));
+  ASSERT_TRUE(model.ok()) << model.status().ToString();
+  EXPECT_TRUE(r.Find(Grey("box_in_scene.png"), {&*model}).empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(Features, BoxInScene,
+                         ::testing::Values(FeatureKind::kSift, FeatureKind::kOrb,
+                                           FeatureKind::kAkaze),
+                         [](const auto& info) { return std::string(FeatureKindName(info.param)); });
+
+TEST(Recogniser, RefusesAnImageWithoutFeatures) {
+  const cv::Mat white(200, 200, CV_8U, cv::Scalar(255));
+  auto model = Recogniser().Model("blank", "img-3", white);
+  ASSERT_FALSE(model.ok());
+  EXPECT_EQ(model.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(model.status().message().find("features"), std::string::npos);
+}
+
+TEST(DecodeGrey, RefusesWhatIsNotAnImage) {
+  EXPECT_EQ(DecodeGrey("", 100).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(DecodeGrey("GIF89a....", 100).status().code(), StatusCode::kInvalidArgument);
+  std::string png = Slurp(std::string(SEEKD_DATA_DIR) + "/images/box.png");
+  png.resize(png.size() / 3);  // truncated
+  png.replace(100, 400, 400, '\x11');  // and scrambled
+  EXPECT_EQ(DecodeGrey(png, 4'000'000).status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST(DecodeGrey, RefusesAHugeImageByItsHeader) {
+  std::string png = Slurp(std::string(SEEKD_DATA_DIR) + "/images/box.png");
+  ASSERT_TRUE(DecodeGrey(png, 100'000).ok());  // 324 x 223
+  auto small = DecodeGrey(png, 50'000);
+  ASSERT_FALSE(small.ok());
+  EXPECT_NE(small.status().message().find("324x223"), std::string::npos) << small.status().ToString();
+  // A header claiming 60000 x 60000 is refused before anything is decoded.
+  png[16] = 0, png[17] = 0, png[18] = '\xea', png[19] = '\x60';
+  png[20] = 0, png[21] = 0, png[22] = '\xea', png[23] = '\x60';
+  auto huge = DecodeGrey(png, 4'000'000);
+  ASSERT_FALSE(huge.ok());
+  EXPECT_NE(huge.status().message().find("60000x60000"), std::string::npos);
+  std::vector<unsigned char> jpeg;
+  cv::imencode(".jpg", Grey("box.png"), jpeg);
+  EXPECT_FALSE(DecodeGrey(std::string(jpeg.begin(), jpeg.end()), 50'000).ok());
+}
+
+TEST(PlausibleOutline, RefusesTwistedAndNeedleShapes) {
+  EXPECT_TRUE(PlausibleOutline({{{0, 0}, {100, 10}, {95, 90}, {5, 80}}}, 300));
+  EXPECT_FALSE(PlausibleOutline({{{0, 0}, {100, 100}, {100, 0}, {0, 100}}}, 300));  // twisted
+  EXPECT_FALSE(PlausibleOutline({{{0, 0}, {100, 0}, {100, 2}, {0, 2}}}, 300));      // needle
+  EXPECT_FALSE(PlausibleOutline({{{0, 0}, {100, 0}, {52, 40}, {48, 40}}}, 300));    // 25x
+}
+
+}  // namespace
+}  // namespace seekd::vision

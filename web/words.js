@@ -1,0 +1,41 @@
+// A search event in plain words, for the caregiver's feed.
+
+const the = (name) => (name ? "the " + name : "the next place");
+
+const FINISHED = {
+  SUCCEEDED: "Done: everything was found.",
+  EXHAUSTED: "Done: the robot looked everywhere it could, and did not find everything.",
+  CANCELLED: "The search was stopped.",
+  FAILED: "The search could not go on.",
+  INTERRUPTED: "The search stopped because seekd was restarted.",
+  INCOMPLETE: "Done, but some places could not be searched.",
+};
+
+export function describe(e) {
+  const place = e.locationName;
+  switch (e.kind) {
+    case "PLAN_MADE": return e.order && e.order.length
+      ? "Plan: " + e.order.join(", ") + "." : "Planning where to look.";
+    case "NAVIGATING": return "Going to " + the(place) + ".";
+    case "ARRIVED": return "At " + the(place) + ".";
+    case "LOOKED": return "Looking at " + the(place) + ": nothing there.";
+    case "DETECTION": return detections(e);
+    case "LOCATION_DONE": return "Finished looking at " + the(place) + ".";
+    case "REPLANNED": return "Changed the plan" + (e.order && e.order.length ? ": " + e.order.join(", ") : "") + ".";
+    case "VIEWPOINT_SKIPPED": return "Could not reach one spot near " + the(place) + ".";
+    case "RECOVERY": return "The robot is freeing itself" + (e.message ? ": " + e.message : "") + ".";
+    case "FINISHED": return FINISHED[e.state] || "The search ended" + (e.message ? ": " + e.message : ".");
+    case "STATE_CHANGED": return e.state === "RUNNING" ? "The robot is on its way." : null;
+    default: return e.message || null;
+  }
+}
+
+function detections(e) {
+  const seen = (e.detections || []).filter((d) => d.accepted).map((d) => d.object);
+  if (seen.length) return "Found " + seen.map(the).join(" and ") + " on " + the(e.locationName) + ".";
+  return "Looking at " + the(e.locationName) + ": something, but not sure enough.";
+}
+
+export function isFound(e) {
+  return e.kind === "DETECTION" && (e.detections || []).some((d) => d.accepted);
+}
