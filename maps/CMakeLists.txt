@@ -7,8 +7,9 @@ add_library(seekd_maps
   src/costmap.cpp
   src/path_distance.cpp
   src/viewpoints.cpp
+  src/map_picture.cpp
 )
 target_include_directories(seekd_maps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(seekd_maps
-  PUBLIC seekd_core Eigen3::Eigen
+  PUBLIC seekd_core Eigen3::Eigen OpenCV::core
   PRIVATE seekd_warnings PNG::PNG OpenCV::imgproc yaml-cpp nlohmann_json::nlohmann_json)

@@ -63,10 +63,26 @@ async function viewHome() {
   const history = el("ul", { class: "history feed" }, ...searches.map((s) =>
     el("li", {}, el("a", { href: "#/search/" + s.id, text: s.targets.join(", ") }),
        " " + stateWords(s))));
-  show(mapCanvas({ robot: robot.pose }),
+  const canvas = mapCanvas({ robot: robot.pose });
+  show(canvas,
        el("button", { id: "find", onclick: () => (location.hash = "#/find"), text: "Find something" }),
        el("h2", { text: "Earlier searches" }),
        searches.length ? history : el("p", { class: "quiet", text: "None yet." }));
+  live = new AbortController();
+  followRobot(canvas, robot.id, live.signal);
+}
+
+// Redraws the robot where it is every two seconds while the home view is shown.
+async function followRobot(canvas, id, signal) {
+  while (id && !signal.aborted) {
+    await new Promise((r) => setTimeout(r, 2000));
+    if (signal.aborted) return;
+    const reply = await call("RobotService/ListRobots").catch(() => null);
+    const robot = reply && reply.robots.find((r) => r.id === id);
+    if (robot && robot.pose && !signal.aborted) {
+      drawMap(canvas, home.map, home.picture, { locations: home.locations, robot: robot.pose });
+    }
+  }
 }
 
 function stateWords(s) {

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "errors.hpp"
+#include "seekd/v1/maps.grpc.pb.h"
 #include "seekd/v1/objects.grpc.pb.h"
 #include "seekd/v1/search.grpc.pb.h"
 #include "table.hpp"
@@ -18,6 +19,14 @@ struct ImageArgs {
 
 using Context = std::function<std::unique_ptr<grpc::ClientContext>()>;
 using ChannelFn = std::function<std::shared_ptr<grpc::Channel>()>;
+
+bool Save(const std::string& bytes, const std::string& path) {
+  std::ofstream out(path, std::ios::binary);
+  out << bytes;
+  if (out.flush()) return true;
+  std::cerr << "seekctl: cannot write '" << path << "'\n";
+  return false;
+}
 
 void AddImage(CLI::App& image, std::shared_ptr<ImageArgs> args, ChannelFn channel, Context ctx,
               const std::string& server, std::function<int()>& command) {
@@ -99,12 +108,7 @@ void AddPhoto(CLI::App& search, std::shared_ptr<ImageArgs> args, ChannelFn chann
       auto status =
           v1::SearchService::NewStub(channel())->GetDetectionImage(ctx().get(), request, &image);
       if (!status.ok()) return Fail(status, server);
-      std::ofstream out(args->output, std::ios::binary);
-      out << image.data();
-      if (!out.flush()) {
-        std::cerr << "seekctl: cannot write '" << args->output << "'\n";
-        return 2;
-      }
+      if (!Save(image.data(), args->output)) return 2;
       std::cout << "wrote " << args->output << ": " << image.object() << " (" << image.photo_id()
                 << ", " << image.data().size() << " bytes)\n";
       return 0;
@@ -112,9 +116,29 @@ void AddPhoto(CLI::App& search, std::shared_ptr<ImageArgs> args, ChannelFn chann
   });
 }
 
+void AddRender(CLI::App& map, std::shared_ptr<ImageArgs> args, ChannelFn channel, Context ctx,
+               const std::string& server, std::function<int()>& command) {
+  CLI::App* render = map.add_subcommand("render", "Save the map as a PNG with its furniture");
+  render->add_option("map", args->object, "Map id or name")->required();
+  render->add_option("-o,--output", args->output, "File to write")->required();
+  render->callback([=, &command, &server] {
+    command = [=, &server] {
+      v1::RenderMapRequest request;
+      request.set_map(args->object);
+      v1::RenderedMap picture;
+      auto status = v1::MapService::NewStub(channel())->RenderMap(ctx().get(), request, &picture);
+      if (!status.ok()) return Fail(status, server);
+      if (!Save(picture.data(), args->output)) return 2;
+      std::cout << "wrote " << args->output << ": map " << picture.map_id() << " ("
+                << picture.data().size() << " bytes)\n";
+      return 0;
+    };
+  });
+}
+
 }  // namespace
 
-void RegisterImageCommands(CLI::App& object, CLI::App& search, ChannelFn channel,
+void RegisterImageCommands(CLI::App& map, CLI::App& object, CLI::App& search, ChannelFn channel,
                            const std::string& server, const double& timeout_s,
                            std::function<int()>& command) {
   auto args = std::make_shared<ImageArgs>();
@@ -128,6 +152,7 @@ void RegisterImageCommands(CLI::App& object, CLI::App& search, ChannelFn channel
   image->require_subcommand(1);
   AddImage(*image, args, channel, ctx, server, command);
   ListAndDeleteImages(*image, args, channel, ctx, server, command);
+  AddRender(map, args, channel, ctx, server, command);
   AddPhoto(search, args, std::move(channel), ctx, server, command);
 }
 

@@ -44,6 +44,9 @@ std::string EventLine(const v1::SearchEvent& e) {
   std::string line = "#" + std::to_string(e.sequence()) + " " + Fixed(e.elapsed_s(), 1) + " s " +
                      Lower(v1::SearchEvent::Kind_Name(e.kind()));
   if (!e.location_name().empty()) line += " " + e.location_name();
+  if (e.kind() == v1::SearchEvent::POSE) {
+    line += " at (" + Fixed(e.robot_pose().x(), 2) + ", " + Fixed(e.robot_pose().y(), 2) + ")";
+  }
   for (const auto& d : e.detections()) {
     line += " [" + d.object() + " " + Fixed(d.confidence(), 2) + (d.accepted() ? "" : " rejected") +
             "]";

@@ -91,8 +91,7 @@ std::shared_ptr<grpc::Channel> Seekctl::Channel() {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(80 << 20);
   args.SetMaxSendMessageSize(80 << 20);
-  if (!access_.tls_server_name.empty())
-    args.SetSslTargetNameOverride(access_.tls_server_name);
+  if (!access_.tls_server_name.empty()) args.SetSslTargetNameOverride(access_.tls_server_name);
   std::string error;
   auto credentials = ChannelCredentials(access_, server_, error);
   if (!credentials) {
@@ -502,8 +501,8 @@ void Seekctl::Register(CLI::App& app) {
   RegisterSearchCommands(
       app, [this] { return Channel(); }, server_, timeout_s_, command_);
   RegisterImageCommands(
-      *object, *app.get_subcommand("search"), [this] { return Channel(); }, server_, timeout_s_,
-      command_);
+      *app.get_subcommand("map"), *object, *app.get_subcommand("search"),
+      [this] { return Channel(); }, server_, timeout_s_, command_);
   RegisterHealthCommand(
       app, [this] { return Channel(); }, server_, timeout_s_, command_);
   RegisterTokenCommands(

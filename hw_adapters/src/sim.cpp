@@ -1,6 +1,7 @@
 #include "seekd/hw/sim.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <thread>
@@ -43,8 +44,12 @@ SimRobot::SimRobot(SimWorld world, SimOptions options, Pose2D start,
       rng_(options.seed) {}
 
 void SimRobot::Spend(double dt_s) {
-  clock_->Advance(dt_s);
-  if (options_.time_scale > 0 && dt_s > 0) pending_pause_s_ += dt_s / options_.time_scale;
+  if (dt_s <= 0) return;
+  if (options_.time_scale > 0) {
+    pending_s_ += dt_s;
+  } else {
+    clock_->Advance(dt_s);
+  }
 }
 
 SimRobot::Pacer::Pacer(SimRobot& robot) : robot_(robot) {
@@ -52,14 +57,49 @@ SimRobot::Pacer::Pacer(SimRobot& robot) : robot_(robot) {
   stops_at_start_ = robot_.stops_;
 }
 
+// Spends the call's robot time in steps of at most 50 ms of wall time; waiting releases the
+// mutex, so the pose and the clock can be read meanwhile. A Stop() ends the wait: a navigation
+// then ends where the robot is on its path, any other action at its end.
 SimRobot::Pacer::~Pacer() {
+  using Seconds = std::chrono::duration<double>;
   std::unique_lock lock(robot_.mutex_);
-  double pause = 0;
-  std::swap(pause, robot_.pending_pause_s_);
-  if (pause <= 0) return;
-  // Waiting releases the mutex, so the pose can be read during the pause.
-  robot_.stopped_.wait_for(lock, std::chrono::duration<double>(pause),
-                           [&] { return robot_.stops_ != stops_at_start_; });
+  double owed = 0;
+  std::swap(owed, robot_.pending_s_);
+  const double scale = robot_.options_.time_scale;
+  const auto start = std::chrono::steady_clock::now();
+  const auto end = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                               Seconds(owed / std::max(scale, 1e-9)));
+  double spent = 0;
+  while (owed > 0 && robot_.stops_ == stops_at_start_) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= end) break;
+    const double due = std::min(owed, Seconds(now - start).count() * scale);
+    robot_.clock_->Advance(due - spent);
+    spent = due;
+    if (robot_.motion_) robot_.motion_->spent_s = spent;
+    robot_.stopped_.wait_for(lock, std::min<std::chrono::steady_clock::duration>(
+                                       std::chrono::milliseconds(50), end - now));
+  }
+  if (robot_.stops_ != stops_at_start_ && robot_.motion_) {
+    // Stopped on the way: the robot stays where it is on its path; the rest is not driven.
+    const Pose2D at = robot_.MotionPose();
+    robot_.true_pose_ = {at.x + robot_.offset_.x(), at.y + robot_.offset_.y(), at.yaw};
+  } else {
+    robot_.clock_->Advance(owed - spent);
+  }
+  robot_.motion_.reset();
+}
+
+Pose2D SimRobot::MotionPose() const {
+  const Motion& m = *motion_;
+  size_t i = 1;
+  while (i < m.t_s.size() && m.t_s[i] < m.spent_s) ++i;
+  if (i >= m.t_s.size()) return m.poses.back();
+  const double span = m.t_s[i] - m.t_s[i - 1];
+  const double f = span > 0 ? std::clamp((m.spent_s - m.t_s[i - 1]) / span, 0.0, 1.0) : 1.0;
+  const Pose2D& a = m.poses[i - 1];
+  const Pose2D& b = m.poses[i];
+  return {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), Wrap(a.yaw + f * Wrap(b.yaw - a.yaw))};
 }
 
 double SimRobot::Normal(double sd) {
@@ -118,6 +158,7 @@ std::vector<std::string> SimRobot::actions() const {
 
 Result<Pose2D> SimRobot::GetPose(Deadline) {
   std::scoped_lock lock(mutex_);
+  if (motion_) return MotionPose();
   Pose2D believed = true_pose_;
   believed.x -= offset_.x();
   believed.y -= offset_.y();
@@ -155,18 +196,24 @@ Status SimRobot::NavigateTo(const Pose2D& goal, Deadline, std::stop_token stop) 
     if (std::abs(a.x() * b.y() - a.y() * b.x()) > 1e-9) corners.push_back(path[i]);
   }
   corners.push_back(path.back());
-  double yaw = true_pose_.yaw;
-  double time = 0;
+  // The motion's timeline: a turn to each run's heading, then the run.
+  Motion motion{{0}, {{corners.front().x(), corners.front().y(), true_pose_.yaw}}};
+  auto reach = [&](const Eigen::Vector2d& xy, double yaw, double dt_s) {
+    motion.t_s.push_back(motion.t_s.back() + dt_s);
+    motion.poses.push_back({xy.x(), xy.y(), yaw});
+  };
   for (size_t i = 1; i < corners.size(); ++i) {
     if (stop.stop_requested()) return Status(StatusCode::kCancelled, "navigation cancelled");
     const Eigen::Vector2d d = corners[i] - corners[i - 1];
     if (d.norm() < 1e-9) continue;
     const double heading = std::atan2(d.y(), d.x());
-    time += std::abs(Wrap(heading - yaw)) / options_.max_angular_rps +
-            d.norm() / options_.max_linear_mps;
-    yaw = heading;
+    reach(corners[i - 1], heading,
+          std::abs(Wrap(heading - motion.poses.back().yaw)) / options_.max_angular_rps);
+    reach(corners[i], heading, d.norm() / options_.max_linear_mps);
   }
-  time += std::abs(Wrap(goal.yaw - yaw)) / options_.max_angular_rps;
+  reach(goal.xy(), goal.yaw,
+        std::abs(Wrap(goal.yaw - motion.poses.back().yaw)) / options_.max_angular_rps);
+  double time = motion.t_s.back();
   stats_.distance_m += *length;
   // Noise: drift grows with the distance, and the localiser corrects part of the error on the
   // way; a loss costs a recovery and leaves an offset.
@@ -191,6 +238,7 @@ Status SimRobot::NavigateTo(const Pose2D& goal, Deadline, std::stop_token stop) 
         Format("could not reach (%.2f, %.2f): the robot is mis-localised", goal.x, goal.y));
   }
   true_pose_ = {arrived.x(), arrived.y(), goal.yaw};
+  if (options_.time_scale > 0) motion_ = std::move(motion);
   return Status::Ok();
 }
 

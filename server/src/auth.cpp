@@ -104,6 +104,7 @@ const std::map<std::string, MethodAccess, std::less<>>& AccessTable() {
       {"/seekd.v1.MapService/ListMaps", {kView, false}},
       {"/seekd.v1.MapService/DeleteMap", {kAdmin, true}},
       {"/seekd.v1.MapService/GetMapImage", {kView, false}},
+      {"/seekd.v1.MapService/RenderMap", {kView, false}},
       {"/seekd.v1.LocationService/CreateLocation", {kAdmin, true}},
       {"/seekd.v1.LocationService/GetLocation", {kView, false}},
       {"/seekd.v1.LocationService/ListLocations", {kView, false}},

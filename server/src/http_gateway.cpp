@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <condition_variable>
 #include <future>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -107,6 +108,23 @@ std::string Concat(const grpc::ByteBuffer& buffer) {
 
 }  // namespace
 
+// An open event stream: its gRPC call and the browser's side, written under `write` by the
+// stream's own thread and by the heartbeat; `sink` is null once the stream has ended.
+struct OpenStream {
+  grpc::ClientContext context;
+  std::mutex write;
+  httplib::DataSink* sink = nullptr;
+  std::chrono::steady_clock::time_point last_write = std::chrono::steady_clock::now();
+
+  // False when the browser has gone.
+  bool Write(const std::string& frame) {
+    std::lock_guard lock(write);
+    if (sink == nullptr || !sink->write(frame.data(), frame.size())) return false;
+    last_write = std::chrono::steady_clock::now();
+    return true;
+  }
+};
+
 struct HttpGateway::Impl {
   HttpOptions options;
   std::unique_ptr<httplib::Server> http;
@@ -116,9 +134,10 @@ struct HttpGateway::Impl {
   std::thread thread;
   int port = 0;
   std::mutex mutex;
-  std::set<grpc::ClientContext*> streams;  // open WatchSearch calls, cancelled by Stop
+  std::set<std::shared_ptr<OpenStream>> streams;  // cancelled by Stop
   bool stopping = false;
   std::once_flag stop_once;
+  std::jthread heartbeat;
 
   grpc::Status Authorise(const std::string& method, const std::string& bearer);
   grpc::Status Call(const std::string& path, const std::string& bearer, const pb::Message& request,
@@ -127,6 +146,9 @@ struct HttpGateway::Impl {
   void Watch(const httplib::Request& req, httplib::Response& res);
   bool StreamEvents(const std::string& bearer, const v1::WatchSearchRequest& request,
                     httplib::DataSink& sink);
+  std::shared_ptr<OpenStream> Open(const std::string& bearer, httplib::DataSink& sink);
+  void Close(const std::shared_ptr<OpenStream>& stream);
+  void Heartbeats(std::stop_token stop);
 };
 
 // The gRPC port's own check, on the same table, tokens and failure limit.
@@ -250,35 +272,71 @@ void HttpGateway::Impl::Watch(const httplib::Request& req, httplib::Response& re
 bool HttpGateway::Impl::StreamEvents(const std::string& bearer,
                                      const v1::WatchSearchRequest& request,
                                      httplib::DataSink& sink) {
-  grpc::ClientContext context;
-  if (!bearer.empty()) context.AddMetadata("authorization", bearer);
-  {
-    std::lock_guard lock(mutex);
-    if (stopping) return false;
-    streams.insert(&context);
-  }
-  auto reader = searches->WatchSearch(&context, request);
+  const std::shared_ptr<OpenStream> stream = Open(bearer, sink);
+  if (!stream) return false;
+  auto reader = searches->WatchSearch(&stream->context, request);
   v1::SearchEvent event;
   bool gone = false;
   while (reader->Read(&event)) {
     const std::string frame =
         "id: " + std::to_string(event.sequence()) + "\ndata: " + ToJson(event) + "\n\n";
-    if (!sink.write(frame.data(), frame.size())) {
+    if (!stream->Write(frame)) {
       gone = true;
-      context.TryCancel();
+      stream->context.TryCancel();
       break;
     }
   }
   const grpc::Status status = reader->Finish();
-  {
-    std::lock_guard lock(mutex);
-    streams.erase(&context);
-  }
-  if (!status.ok() && !gone) {
-    const std::string frame = "event: error\ndata: " + ErrorJson(status) + "\n\n";
-    sink.write(frame.data(), frame.size());
-  }
+  gone = gone || status.error_code() == grpc::StatusCode::CANCELLED;  // by the heartbeat
+  if (!status.ok() && !gone) stream->Write("event: error\ndata: " + ErrorJson(status) + "\n\n");
+  Close(stream);
   return status.ok();
+}
+
+// Registers a stream (null when the gateway is stopping).
+std::shared_ptr<OpenStream> HttpGateway::Impl::Open(const std::string& bearer,
+                                                    httplib::DataSink& sink) {
+  auto stream = std::make_shared<OpenStream>();
+  if (!bearer.empty()) stream->context.AddMetadata("authorization", bearer);
+  stream->sink = &sink;
+  std::lock_guard lock(mutex);
+  if (stopping) return nullptr;
+  streams.insert(stream);
+  return stream;
+}
+
+void HttpGateway::Impl::Close(const std::shared_ptr<OpenStream>& stream) {
+  {
+    std::lock_guard lock(stream->write);
+    stream->sink = nullptr;
+  }
+  std::lock_guard lock(mutex);
+  streams.erase(stream);
+}
+
+// Every open stream that has written nothing for a heartbeat gets a comment; one whose browser
+// has gone is cancelled, which ends its gRPC call and frees its worker.
+void HttpGateway::Impl::Heartbeats(std::stop_token stop) {
+  std::mutex wait;
+  std::condition_variable_any tick;
+  std::unique_lock lock(wait);
+  const auto period = std::max(options.heartbeat / 4, std::chrono::milliseconds(10));
+  while (!tick.wait_for(lock, stop, period, [&] { return stop.stop_requested(); })) {
+    std::vector<std::shared_ptr<OpenStream>> open;
+    {
+      std::lock_guard guard(mutex);
+      open.assign(streams.begin(), streams.end());
+    }
+    const auto due = std::chrono::steady_clock::now() - options.heartbeat;
+    for (const auto& s : open) {
+      bool quiet;
+      {
+        std::lock_guard guard(s->write);
+        quiet = s->sink != nullptr && s->last_write <= due;
+      }
+      if (quiet && !s->Write(": keep-alive\n\n")) s->context.TryCancel();
+    }
+  }
 }
 
 namespace {
@@ -383,6 +441,7 @@ Result<std::unique_ptr<HttpGateway>> HttpGateway::Start(const HttpOptions& optio
                                "' (address in use or not valid?)");
   }
   impl->thread = std::thread([self] { self->http->listen_after_bind(); });
+  impl->heartbeat = std::jthread([self](std::stop_token stop) { self->Heartbeats(stop); });
   spdlog::info("seekd serves the web app and JSON API on {}://{}:{}",
                options.tls_cert.empty() ? "http" : "https", host, impl->port);
   return std::unique_ptr<HttpGateway>(new HttpGateway(std::move(impl)));
@@ -395,8 +454,10 @@ void HttpGateway::Stop() {
     {
       std::lock_guard lock(impl_->mutex);
       impl_->stopping = true;
-      for (grpc::ClientContext* c : impl_->streams) c->TryCancel();
+      for (const auto& s : impl_->streams) s->context.TryCancel();
     }
+    impl_->heartbeat.request_stop();
+    if (impl_->heartbeat.joinable()) impl_->heartbeat.join();
     impl_->http->stop();
     if (impl_->thread.joinable()) impl_->thread.join();
   });

@@ -7,6 +7,7 @@
 
 #include <grpcpp/server.h>
 
+#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -24,6 +25,9 @@ struct HttpOptions {
   // The token check of the gRPC port; null when seekd runs with no access control at all.
   std::shared_ptr<AuthProcessor> auth;
   int max_body_bytes = 16 << 20;
+  // An event stream with nothing to say this long gets an SSE comment, so that proxies keep it
+  // open and a browser that has gone is noticed (the write fails) while its search is idle.
+  std::chrono::milliseconds heartbeat{15000};
 };
 
 class HttpGateway {

@@ -2,6 +2,7 @@
 
 #include "convert.hpp"
 #include "seekd/core/names.hpp"
+#include "seekd/maps/map_picture.hpp"
 #include "seekd/storage/repositories.hpp"
 #include "services.hpp"
 #include "status_mapping.hpp"
@@ -82,6 +83,32 @@ grpc::Status MapServiceImpl::GetMapImage(grpc::ServerContext*,
   response->set_map_id(record->id);
   response->set_yaml(source->yaml_text);
   response->set_image_data(source->image);
+  return grpc::Status::OK;
+}
+
+grpc::Status MapServiceImpl::RenderMap(grpc::ServerContext*, const v1::RenderMapRequest* request,
+                                       v1::RenderedMap* response) {
+  if (Status s = RequireReference(request->map(), "map"); !s.ok()) return ToGrpc(s);
+  storage::MapRepository repo(db_);
+  auto record = repo.Get(request->map());
+  if (!record.ok()) return ToGrpc(record.status());
+  auto source = repo.LoadSource(record->id);
+  if (!source.ok()) return ToGrpc(source.status());
+  auto locations = storage::LocationRepository(db_).ListAll(record->id);
+  if (!locations.ok()) return ToGrpc(locations.status());
+  auto picture = maps::MapPicture::FromImage(source->image, record->info);
+  if (!picture.ok())
+    return ToGrpc(Status::Internal("map " + record->id + ": " + picture.status().message()));
+  std::vector<maps::NamedPolygon> furniture;
+  for (const auto& l : *locations) furniture.push_back({l.spec.name, l.spec.polygon});
+  picture->DrawFurniture(furniture);
+  picture->DrawNames(furniture);
+  auto png = picture->Png();
+  if (!png.ok()) return ToGrpc(png.status());
+  response->set_map_id(record->id);
+  response->set_media_type("image/png");
+  response->set_data(std::move(png).value());
+  response->set_scale(picture->scale());
   return grpc::Status::OK;
 }
 

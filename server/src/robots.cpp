@@ -200,6 +200,8 @@ Result<RobotConfig> ParseRobot(const YAML::Node& r, std::size_t index) {
     bool known = true;
     if (key == "call_timeout_s") {
       SEEKD_RETURN_IF_ERROR(Set(c.call_timeout_s, entry.second, field, 0.01, 3600));
+    } else if (key == "pose_updates_hz") {
+      SEEKD_RETURN_IF_ERROR(Set(c.pose_updates_hz, entry.second, field, 0, 10));
     } else if (key == "detector") {
       c.detector = entry.second.as<std::string>();
     } else if (key == "camera" && c.adapter == "sim") {
@@ -251,6 +253,7 @@ Status RobotRegistry::AddConfigured(const RobotConfig& config) {
   e.detector = config.detector;
   e.active.id = config.id;
   e.active.call_timeout_s = config.call_timeout_s;
+  e.active.pose_update_s = config.pose_updates_hz > 0 ? 1 / config.pose_updates_hz : 0;
   if (config.adapter == "remote") {
     // Connects in the background; the robot is UNAVAILABLE until its driver answers.
     e.remote = std::make_shared<hw::RemoteRobot>(config.remote);
@@ -338,7 +341,8 @@ Status RobotRegistry::PlaceSim(Entry& e, const std::string& robot_id, const std:
   if (e.detector == "opencv") {
     const std::vector<vision::Surface> furniture = Furniture(*locations);
     auto camera = std::make_shared<hw::SimCamera>(
-        sim, furniture, [&models = models_](const std::string& object) { return models.Picture(object); },
+        sim, furniture,
+        [&models = models_](const std::string& object) { return models.Picture(object); },
         e.config->camera);
     detector = VisionDetector(std::move(camera), furniture);
   }

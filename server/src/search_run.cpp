@@ -367,8 +367,7 @@ Status SearchRun::Navigate(const storage::LocationRecord& location, hw::Pose2D& 
   v1::SearchEvent nav = LocationEvent(v1::SearchEvent::NAVIGATING, location);
   nav.set_message("to " + Coordinates(goal));
   Emit(std::move(nav));
-  Status reached =
-      robot_.robot->NavigateTo(goal, DeadlineFor(distance_m / 0.05), halt_.get_token());
+  Status reached = DriveTo(location, goal, DeadlineFor(distance_m / 0.05));
   RefreshPose();
   // UNAVAILABLE: the driver is not there; CANCELLED without a stop of ours: it went away (or
   // restarted) during the motion.
@@ -411,7 +410,7 @@ Status SearchRun::AwaitDriver(const storage::LocationRecord& location, const hw:
                failure.message());
   if (Status back = robot_.await_driver(halt_.get_token()); !back.ok()) return failure;
   spdlog::info("search {}: robot {}'s driver is back", id_, robot_.id);
-  Status reached = robot_.robot->NavigateTo(goal, NavigationDeadline(goal), halt_.get_token());
+  Status reached = DriveTo(location, goal, NavigationDeadline(goal));
   RefreshPose();
   return reached;
 }
@@ -452,12 +451,41 @@ Status SearchRun::Recover(const storage::LocationRecord& location, hw::Pose2D& g
     RefreshPose();
     if (halt_.stop_requested()) break;
     const double t_nav = robot_.clock->NowS();
-    last = robot_.robot->NavigateTo(goal, NavigationDeadline(goal), halt_.get_token());
+    last = DriveTo(location, goal, NavigationDeadline(goal));
     RefreshPose();
     if (last.ok()) break;
     recovery_s_ += robot_.clock->NowS() - t_nav;  // a navigation that failed again is lost time
   }
   return last;
+}
+
+// The reporter reads the run's counters while this thread waits for NavigateTo, which changes
+// none of them; it has ended when NavigateTo's result is used.
+Status SearchRun::DriveTo(const storage::LocationRecord& location, const hw::Pose2D& goal,
+                          hw::Deadline deadline) {
+  if (robot_.pose_update_s <= 0) return robot_.robot->NavigateTo(goal, deadline, halt_.get_token());
+  std::jthread reporter([this, &location](std::stop_token done) { ReportPoses(location, done); });
+  return robot_.robot->NavigateTo(goal, deadline, halt_.get_token());
+}
+
+// A POSE event every pose_update_s of wall time while the robot drives, when it has moved
+// 2 cm or more since the last pose told, so that a map can show it moving.
+void SearchRun::ReportPoses(const storage::LocationRecord& location, std::stop_token done) {
+  std::mutex mutex;
+  std::condition_variable_any tick;
+  std::unique_lock lock(mutex);
+  hw::Pose2D told = pose_;
+  const auto interval = std::chrono::milliseconds(std::lround(robot_.pose_update_s * 1000));
+  for (;;) {
+    tick.wait_for(lock, done, interval, [] { return false; });
+    if (done.stop_requested()) return;
+    const auto pose = robot_.robot->GetPose(std::chrono::steady_clock::now() + interval);
+    if (!pose.ok() || (pose->xy() - told.xy()).norm() < 0.02) continue;
+    told = *pose;
+    v1::SearchEvent e = LocationEvent(v1::SearchEvent::POSE, location);
+    SetPose(told, e.mutable_robot_pose());
+    Emit(std::move(e));
+  }
 }
 
 hw::Deadline SearchRun::NavigationDeadline(const hw::Pose2D& goal) const {

@@ -73,6 +73,10 @@ class SearchRun {
   Status Recover(const storage::LocationRecord& location, hw::Pose2D& goal,
                  const std::vector<Eigen::Vector2d>& alternatives, const Status& failure);
   hw::Deadline NavigationDeadline(const hw::Pose2D& goal) const;
+  // The robot's NavigateTo, with the pose reported while it drives.
+  Status DriveTo(const storage::LocationRecord& location, const hw::Pose2D& goal,
+                 hw::Deadline deadline);
+  void ReportPoses(const storage::LocationRecord& location, std::stop_token done);
   std::optional<hw::Pose2D> OtherViewpoint(const storage::LocationRecord& location,
                                            const hw::Pose2D& goal,
                                            const std::vector<Eigen::Vector2d>& alternatives) const;

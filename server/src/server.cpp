@@ -10,11 +10,11 @@
 #include <sstream>
 
 #include "grpc/health/v1/health.pb.h"
+#include "http_gateway.hpp"
 #include "seekd/core/address.hpp"
 #include "seekd/server/instance_lock.hpp"
 #include "seekd/storage/repositories.hpp"
 #include "seekd/storage/search_repository.hpp"
-#include "http_gateway.hpp"
 #include "services.hpp"
 #include "status_guard.hpp"
 
@@ -133,6 +133,7 @@ Result<std::unique_ptr<HttpGateway>> StartHttp(const ServerOptions& options,
   }
   HttpOptions http{options.http_listen, options.tls_cert, options.tls_key, options.tls_client_ca,
                    std::move(auth)};
+  http.heartbeat = options.http_heartbeat;
   return HttpGateway::Start(http, grpc_server);
 }
 

@@ -4,9 +4,9 @@
 #include "seekd/maps/occupancy_grid.hpp"
 #include "seekd/server/auth.hpp"
 #include "seekd/server/executor.hpp"
+#include "seekd/server/object_models.hpp"
 #include "seekd/server/planning.hpp"
 #include "seekd/server/robots.hpp"
-#include "seekd/server/object_models.hpp"
 #include "seekd/storage/database.hpp"
 #include "seekd/v1/locations.grpc.pb.h"
 #include "seekd/v1/maps.grpc.pb.h"
@@ -29,6 +29,8 @@ class MapServiceImpl final : public v1::MapService::Service {
                          v1::DeleteMapResponse*) override;
   grpc::Status GetMapImage(grpc::ServerContext*, const v1::GetMapImageRequest*,
                            v1::MapImage*) override;
+  grpc::Status RenderMap(grpc::ServerContext*, const v1::RenderMapRequest*,
+                         v1::RenderedMap*) override;
 
  private:
   storage::Database& db_;

@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <thread>
+#include <vector>
 
 #include "grid_builder.hpp"
 #include "seekd/hw/guarded.hpp"
@@ -169,6 +172,61 @@ TEST_F(SimTest, PlacingIsASimulatorCapability) {
   GuardedRobot real(mock);
   EXPECT_EQ(real.PlaceAt({2.0, 3.0, 1.0}, Soon()).code(), StatusCode::kUnimplemented);
   EXPECT_NEAR(mock->GetPose(Soon())->x, 1.0, 1e-12);
+}
+
+// Paced, a navigation shows: the pose read while it drives follows the path (round the wall,
+// through the gap at the top) and the clock runs with it; it ends where and when the unpaced
+// one does.
+TEST_F(SimTest, APacedNavigationMovesAlongItsPathAsTheClockRuns) {
+  SimOptions paced;
+  paced.time_scale = 25;
+  auto robot = Make(paced);
+  auto unpaced = Make({});
+  ASSERT_TRUE(unpaced->NavigateTo({5.0, 1.0, 0}, Soon(), {}).ok());
+  std::atomic<bool> done = false;
+  std::thread drive([&] {
+    EXPECT_TRUE(robot->NavigateTo({5.0, 1.0, 0}, Soon(), {}).ok());
+    done = true;
+  });
+  std::vector<Pose2D> seen;
+  std::vector<double> times;
+  while (!done) {
+    seen.push_back(*robot->GetPose(Soon()));
+    times.push_back(robot->clock()->NowS());
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  drive.join();
+  const double total = unpaced->clock()->NowS();
+  EXPECT_NEAR(robot->clock()->NowS(), total, 1e-6);
+  EXPECT_NEAR(robot->GetPose(Soon())->x, 5.0, 1e-9);
+  EXPECT_TRUE(std::is_sorted(times.begin(), times.end()));
+  EXPECT_TRUE(std::any_of(times.begin(), times.end(),
+                          [&](double t) { return t > 0.2 * total && t < 0.8 * total; }));
+  // Past the wall's end (y = 3.0) on the way, between the start and the goal in x.
+  EXPECT_TRUE(std::any_of(seen.begin(), seen.end(),
+                          [](const Pose2D& p) { return p.y > 3.0 && p.x > 1.5 && p.x < 4.5; }));
+  // Many places on the way, not a jump to the goal.
+  const auto moved = std::count_if(seen.begin() + 1, seen.end(), [&](const Pose2D& p) {
+    return (p.xy() - (&p - 1)->xy()).norm() > 1e-6;
+  });
+  EXPECT_GE(moved, 10);
+}
+
+// A stop mid-way leaves a paced robot where it was on its path, the rest of the way not driven.
+TEST_F(SimTest, AStopMidWayLeavesAPacedRobotOnItsPath) {
+  SimOptions paced;
+  paced.time_scale = 25;
+  auto robot = Make(paced);
+  auto unpaced = Make({});
+  ASSERT_TRUE(unpaced->NavigateTo({5.0, 1.0, 0}, Soon(), {}).ok());
+  std::thread drive([&] { (void)robot->NavigateTo({5.0, 1.0, 0}, Soon(), {}); });
+  while (robot->clock()->NowS() < 1.0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(robot->Stop().ok());
+  drive.join();
+  EXPECT_LT(robot->clock()->NowS(), 0.5 * unpaced->clock()->NowS());
+  const Pose2D at = robot->true_pose();
+  EXPECT_GT((at.xy() - Eigen::Vector2d(5.0, 1.0)).norm(), 1.0) << at.x << ", " << at.y;
+  EXPECT_NEAR(robot->GetPose(Soon())->x, at.x, 1e-9);
 }
 
 TEST(GuardedTest, StallsAndThrowsBecomeStatuses) {

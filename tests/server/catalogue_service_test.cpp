@@ -2,12 +2,14 @@
 #include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "grpc/health/v1/health.grpc.pb.h"
+#include "seekd/maps/image_codec.hpp"
 #include "server_fixture.hpp"
 
 namespace seekd::testing {
@@ -92,6 +94,46 @@ TEST_F(CatalogueServiceTest, ImportsTheArenaAndReadsItBack) {
   image_request.set_map("arena");
   ASSERT_TRUE(maps->GetMapImage(Ctx().get(), image_request, &image).ok());
   EXPECT_EQ(image.image_data(), ReadFile(ReferenceData("arena.pgm")));
+}
+
+// The map as a PNG: the map's cells at a whole scale, the furniture in colour on the grey map.
+TEST_F(CatalogueServiceTest, RenderMapDrawsTheFurnitureInColourOnTheGreyMap) {
+  ImportArena();
+  v1::RenderMapRequest request;
+  request.set_map("arena");
+  v1::RenderedMap rendered;
+  ASSERT_TRUE(maps->RenderMap(Ctx().get(), request, &rendered).ok());
+  EXPECT_EQ(rendered.media_type(), "image/png");
+  auto png = maps::DecodeImage(rendered.data());
+  ASSERT_TRUE(png.ok()) << png.status().ToString();
+  ASSERT_GE(rendered.scale(), 1);
+  EXPECT_EQ(png->width, 200 * rendered.scale());
+  EXPECT_EQ(png->height, 160 * rendered.scale());
+  ASSERT_EQ(png->channels, 3);
+  auto rgb = [&](double x, double y) {  // the pixel at a map-frame point (the arena's origin 0)
+    const int col = static_cast<int>(x / 0.05 * rendered.scale());
+    const int row = static_cast<int>((160 - y / 0.05) * rendered.scale());
+    const std::uint8_t* p = &png->pixels[(static_cast<size_t>(row) * png->width + col) * 3];
+    return std::array<int, 3>{p[0], p[1], p[2]};
+  };
+  v1::ListLocationsRequest list;
+  list.set_map("arena");
+  v1::ListLocationsResponse listed;
+  ASSERT_TRUE(locations->ListLocations(Ctx().get(), list, &listed).ok());
+  for (const auto& l : listed.locations()) {
+    double mx = 0, my = 0;  // inside, near the first corner: off the name in the middle
+    for (const auto& p : l.polygon()) {
+      mx += p.x() / l.polygon_size();
+      my += p.y() / l.polygon_size();
+    }
+    const auto c = rgb(mx + 0.7 * (l.polygon(0).x() - mx), my + 0.7 * (l.polygon(0).y() - my));
+    EXPECT_FALSE(c[0] == c[1] && c[1] == c[2]) << l.name() << " is not coloured";
+  }
+  const auto floor = rgb(5.0, 4.0);  // free floor in the middle of the arena
+  EXPECT_TRUE(floor[0] == floor[1] && floor[1] == floor[2]);
+  request.set_map("nowhere");
+  EXPECT_EQ(maps->RenderMap(Ctx().get(), request, &rendered).error_code(),
+            grpc::StatusCode::NOT_FOUND);
 }
 
 TEST_F(CatalogueServiceTest, ExportThenReimportGivesEqualLocations) {

@@ -52,6 +52,7 @@ TEST(ConfigTest, RefusesWhatItCannotBuild) {
       {"robots:\n  - {id: r1, adapter: remote, address: 'h:1', detector: sim}\n",
        "detector must be driver or opencv"},
       {"robots:\n  - {id: r1, adapter: sim, camera: {zoom: 2}}\n", "unknown key 'zoom'"},
+      {"robots:\n  - {id: r1, adapter: sim, pose_updates_hz: 50}\n", "pose_updates_hz"},
       {"robots:\n  - {id: r1, adapter: sim, camera: {height_m: 9}}\n", "camera.height_m"},
       {"robots:\n  - {id: r1, adapter: remote, address: 'h:1', camera: {height_m: 1}}\n",
        "unknown key 'camera' for adapter remote"},
@@ -68,15 +69,19 @@ TEST(ConfigTest, RefusesWhatItCannotBuild) {
 TEST(ConfigTest, ReadsARobotBehindADriver) {
   TempDir dir;
   std::ofstream(dir.path() / "ca.pem") << "-----BEGIN CERTIFICATE-----\n";
-  auto config = Load(dir, "robots:\n"
-                          "  - id: kitchen-bot\n"
-                          "    adapter: remote\n"
-                          "    address: robot.local:50061\n"
-                          "    tls_ca: " + (dir.path() / "ca.pem").string() + "\n"
-                          "    tls_server_name: kitchen-bot\n"
-                          "    lease_s: 0.4\n"
-                          "    reconnect_wait_s: 30\n"
-                          "    call_timeout_s: 60\n");
+  auto config = Load(dir,
+                     "robots:\n"
+                     "  - id: kitchen-bot\n"
+                     "    adapter: remote\n"
+                     "    address: robot.local:50061\n"
+                     "    tls_ca: " +
+                         (dir.path() / "ca.pem").string() +
+                         "\n"
+                         "    tls_server_name: kitchen-bot\n"
+                         "    lease_s: 0.4\n"
+                         "    reconnect_wait_s: 30\n"
+                         "    call_timeout_s: 60\n"
+                         "    pose_updates_hz: 5\n");
   ASSERT_TRUE(config.ok()) << config.status().ToString();
   const RobotConfig& r = config->robots.at(0);
   EXPECT_EQ(r.adapter, "remote");
@@ -87,17 +92,19 @@ TEST(ConfigTest, ReadsARobotBehindADriver) {
   EXPECT_DOUBLE_EQ(r.remote.lease_s, 0.4);
   EXPECT_DOUBLE_EQ(r.remote.reconnect_wait_s, 30);
   EXPECT_DOUBLE_EQ(r.call_timeout_s, 60);
+  EXPECT_DOUBLE_EQ(r.pose_updates_hz, 5);
 }
 
 TEST(ConfigTest, ReadsADetectorAndItsCamera) {
   TempDir dir;
-  auto config = Load(dir, "robots:\n"
-                          "  - {id: a, adapter: sim}\n"
-                          "  - id: b\n"
-                          "    adapter: sim\n"
-                          "    detector: opencv\n"
-                          "    camera: {height_m: 1.2, pitch_deg: 30, object_width_m: 0.15}\n"
-                          "  - {id: c, adapter: remote, address: 'h:1', detector: opencv}\n");
+  auto config = Load(dir,
+                     "robots:\n"
+                     "  - {id: a, adapter: sim}\n"
+                     "  - id: b\n"
+                     "    adapter: sim\n"
+                     "    detector: opencv\n"
+                     "    camera: {height_m: 1.2, pitch_deg: 30, object_width_m: 0.15}\n"
+                     "  - {id: c, adapter: remote, address: 'h:1', detector: opencv}\n");
   ASSERT_TRUE(config.ok()) << config.status().ToString();
   EXPECT_EQ(config->robots[0].detector, "sim");
   EXPECT_EQ(config->robots[1].detector, "opencv");

@@ -3,14 +3,15 @@
 // scripts/sanitize.sh runs these under ThreadSanitizer (gRPC itself, built without TSan,
 // cannot be checked that way).
 #include "seekd/server/executor.hpp"
-#include "seekd/server/object_models.hpp"
 
+#include <google/protobuf/util/time_util.h>
 #include <gtest/gtest.h>
 
 #include <thread>
 
 #include "arena_robot.hpp"
 #include "seekd/maps/geojson.hpp"
+#include "seekd/server/object_models.hpp"
 #include "seekd/storage/repositories.hpp"
 #include "test_support.hpp"
 
@@ -70,6 +71,7 @@ class ExecutorTest : public ::testing::Test {
     robots = std::make_unique<RobotRegistry>(*db, *models);
     RobotConfig robot = seekd::testing::ArenaSimRobot();
     robot.sim.time_scale = time_scale;
+    robot.pose_updates_hz = pose_updates_hz;
     ASSERT_TRUE(robots->AddConfigured(robot).ok());
     log = std::make_unique<EventLog>(*db);
     executor = std::make_unique<SearchExecutor>(*db, costmaps, *robots, *log);
@@ -118,6 +120,7 @@ class ExecutorTest : public ::testing::Test {
   }
 
   double time_scale = 0;  // as fast as the machine goes
+  double pose_updates_hz = 2;
   seekd::testing::TempDir dir;
   std::unique_ptr<storage::Database> db;
   CostmapCache costmaps;
@@ -161,6 +164,42 @@ TEST_F(ExecutorTest, AShutdownInterruptsARunningSearchForEveryWatcher) {
   });
   ExpectSameAndContiguous(watchers);
   EXPECT_EQ(watchers[0].events.back().state(), v1::INTERRUPTED);
+}
+
+// A paced robot reports where it is while it drives: POSE events only between a NAVIGATING
+// and what ends that navigation, for its location, at most pose_updates_hz a second, each
+// where the robot has moved to.
+TEST_F(ExecutorTest, ADrivingRobotReportsItsPoseAtABoundedRate) {
+  Close();
+  time_scale = 80;
+  pose_updates_hz = 10;
+  ASSERT_NO_FATAL_FAILURE(Open(0));
+  const auto events = WatchWith(Start(), 1)[0].events;
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().state(), v1::SUCCEEDED);
+  using google::protobuf::util::TimeUtil;
+  std::string driving_to;  // the location of the navigation under way
+  const v1::SearchEvent* last_pose = nullptr;
+  int poses = 0;
+  for (const auto& e : events) {
+    if (e.kind() == v1::SearchEvent::NAVIGATING) driving_to = e.location_name();
+    if (e.kind() == v1::SearchEvent::ARRIVED || e.kind() == v1::SearchEvent::LOOKED) {
+      driving_to.clear();
+      last_pose = nullptr;
+    }
+    if (e.kind() != v1::SearchEvent::POSE) continue;
+    ++poses;
+    EXPECT_FALSE(driving_to.empty()) << "POSE #" << e.sequence() << " outside a navigation";
+    EXPECT_EQ(e.location_name(), driving_to);
+    if (last_pose != nullptr) {
+      EXPECT_GE(TimeUtil::DurationToMilliseconds(e.time() - last_pose->time()), 90);
+      const double moved = std::hypot(e.robot_pose().x() - last_pose->robot_pose().x(),
+                                      e.robot_pose().y() - last_pose->robot_pose().y());
+      EXPECT_GE(moved, 0.02);
+    }
+    last_pose = &e;
+  }
+  EXPECT_GE(poses, 3);
 }
 
 TEST_F(ExecutorTest, ASearchThatCannotStoreEventsHaltsItsWatchers) {

@@ -199,6 +199,46 @@ TEST_F(HttpGatewayTest, AWatchStreamsEveryEventOnceAndResumesFromLastEventId) {
   EXPECT_EQ(status, 400);
 }
 
+// A stream whose search is idle gets heartbeat comments, so that a proxy keeps it open and a
+// browser that has gone is noticed before the next event.
+struct HttpHeartbeatTest : HttpGatewayTest {
+  void ConfigureOptions(server::ServerOptions& options) override {
+    HttpGatewayTest::ConfigureOptions(options);
+    options.robots[0].sim.time_scale = 1;  // real time: seconds between events
+    options.http_heartbeat = std::chrono::milliseconds(100);
+  }
+};
+
+TEST_F(HttpHeartbeatTest, AnIdleStreamGetsKeepAliveComments) {
+  ImportArenaOverHttp(token[Role::kAdmin]);
+  v1::StartSearchRequest start;
+  start.set_map("arena");
+  start.add_targets("glasses");
+  start.set_robot("sim-1");
+  auto [started, search] = Post("SearchService/StartSearch", Json(start), token[Role::kOperator]);
+  ASSERT_EQ(started, 200) << search.dump();
+  auto client = Client();
+  std::string body;
+  int comments = 0;
+  client.Get("/seekd.v1.SearchService/WatchSearch?id=" + search["id"].get<std::string>(),
+             As(token[Role::kViewer]), [&](const char* data, size_t n) {
+               body.append(data, n);
+               for (size_t at = 0; (at = body.find(": keep-alive\n\n", at)) != std::string::npos;
+                    at += 1) {
+                 ++comments;
+               }
+               if (comments >= 3) return false;  // the browser goes
+               comments = 0;
+               return true;
+             });
+  EXPECT_GE(comments, 3) << body;
+  EXPECT_FALSE(ParseSse(body).empty()) << "the events before the comments";
+  json cancel = {{"id", search["id"]}};
+  auto [cancelled, reply] =
+      Post("SearchService/CancelSearch", cancel.dump(), token[Role::kOperator]);
+  EXPECT_EQ(cancelled, 200) << reply.dump();
+}
+
 // HTTPS with the gRPC port's certificate files (scripts/seekd-cert.sh), mutual TLS included.
 struct HttpsTest : ::testing::Test {
   void SetUp() override {

@@ -120,10 +120,11 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
 
  private:
   friend class SimDetector;
-  // Advances the virtual clock; the matching wall-time pause (time_scale) is taken by a Pacer
-  // after the call has released the mutex, so that GetPose answers during a paced action. A
-  // motion is atomic in robot time; Stop() cuts its wall-time pause short, so that a cancel
-  // acts at once rather than when the paced motion would have ended.
+  // Spends robot time. Unpaced (time_scale 0) the virtual clock advances at once; paced, a
+  // Pacer spends it after the call has released the mutex, advancing the clock as the wall
+  // time passes, so that GetPose and the clock answer during the action. An action's outcome
+  // is decided when it starts; Stop() cuts its wall-time pause short, so that a cancel acts at
+  // once: a navigation then ends where the robot is on its path, any other action at its end.
   void Spend(double dt_s);
   class Pacer {
    public:
@@ -134,6 +135,14 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
     SimRobot& robot_;
     std::uint64_t stops_at_start_;
   };
+  // A paced navigation under way: the believed poses along its path at robot times from its
+  // start (rotations in place, then straight runs), and the robot time spent on it so far.
+  struct Motion {
+    std::vector<double> t_s;
+    std::vector<Pose2D> poses;
+    double spent_s = 0;
+  };
+  Pose2D MotionPose() const;  // under mutex_, with motion_ set
   double Normal(double sd);
   bool FreeAt(const Eigen::Vector2d& p) const;
   std::optional<Eigen::Vector2d> NearestFree(const Eigen::Vector2d& p, double radius_m) const;
@@ -155,8 +164,9 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
   std::mt19937_64 rng_;
   SimStats stats_;
   std::vector<std::string> actions_;
-  double pending_pause_s_ = 0;  // wall seconds owed by the current call
-  std::uint64_t stops_ = 0;     // Stop() calls so far; a Pacer ends its pause when it changes
+  double pending_s_ = 0;  // robot seconds the current call's Pacer spends (paced)
+  std::optional<Motion> motion_;
+  std::uint64_t stops_ = 0;  // Stop() calls so far; a Pacer ends its pause when it changes
   std::condition_variable stopped_;
 };
 

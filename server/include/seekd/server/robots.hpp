@@ -14,10 +14,10 @@
 
 #include "seekd/core/clock.hpp"
 #include "seekd/hw/detector.hpp"
-#include "seekd/hw/vision.hpp"
 #include "seekd/hw/remote.hpp"
 #include "seekd/hw/robot_adapter.hpp"
 #include "seekd/hw/sim.hpp"
+#include "seekd/hw/vision.hpp"
 #include "seekd/storage/database.hpp"
 
 namespace seekd::server {
@@ -26,8 +26,8 @@ struct RobotConfig {
   std::string id;
   std::string adapter;  // "sim" or "remote"
   hw::SimOptions sim;
-  hw::RemoteOptions remote;  // for adapter remote: the driver's address, TLS, session lease
-  std::optional<hw::Pose2D> start;     // where the simulated robot is put on a new map
+  hw::RemoteOptions remote;         // for adapter remote: the driver's address, TLS, session lease
+  std::optional<hw::Pose2D> start;  // where the simulated robot is put on a new map
   std::vector<hw::SimObject> objects;  // the simulator's ground truth
   double call_timeout_s = 30;          // wall seconds allowed per adapter call, on top of its
                                        // expected duration
@@ -36,6 +36,7 @@ struct RobotConfig {
   // rendered camera, or a driver's CAPTURE).
   std::string detector;
   hw::SimCameraOptions camera;  // the simulated camera, for adapter sim with detector opencv
+  double pose_updates_hz = 2;   // POSE events a second at most while the robot drives; 0: none
 };
 
 // Parses the `robots:` list of the configuration file. INVALID_ARGUMENT naming the robot and
@@ -58,6 +59,8 @@ struct ActiveRobot {
   // driver to come back; OK once it has.
   std::function<Status(std::stop_token)> await_driver;
   double reconnect_wait_s = 0;
+  // Wall seconds between the pose reports of a driving robot (POSE events); 0: none.
+  double pose_update_s = 0.5;
 };
 
 struct RobotStatus {
@@ -104,10 +107,10 @@ class RobotRegistry {
  private:
   struct Entry {
     std::string adapter;
-    std::string detector;               // sim, driver or opencv
-    std::optional<RobotConfig> config;  // for configured simulated robots
+    std::string detector;                     // sim, driver or opencv
+    std::optional<RobotConfig> config;        // for configured simulated robots
     std::shared_ptr<hw::RemoteRobot> remote;  // for remote robots
-    ActiveRobot active;                 // built (for sim: on active_map)
+    ActiveRobot active;                       // built (for sim: on active_map)
     std::string active_map;
     std::string busy_with;
   };

@@ -45,10 +45,11 @@ struct ServerOptions {
   // The web app and the JSON API (docs/web.md), host:port; empty: off. The same TLS files,
   // tokens and loopback rule as the gRPC port.
   std::string http_listen;
+  // An idle event stream gets a comment this often (HttpOptions::heartbeat).
+  std::chrono::milliseconds http_heartbeat{15000};
   // Failed authentications per minute past which bad tokens are refused unchecked.
   int auth_failures_per_minute = 10;
 };
-
 
 class Server {
  public:
