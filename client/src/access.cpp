@@ -107,12 +107,7 @@ void RegisterTokenCommands(CLI::App& app, std::function<std::shared_ptr<grpc::Ch
     std::string name, role = "viewer";
   };
   auto args = std::make_shared<Args>();
-  auto context = [&timeout_s] {
-    auto ctx = std::make_unique<grpc::ClientContext>();
-    ctx->set_deadline(std::chrono::system_clock::now() +
-                      std::chrono::milliseconds(static_cast<long>(timeout_s * 1000)));
-    return ctx;
-  };
+  auto context = [&timeout_s] { return CallContext(timeout_s); };
   CLI::App* token = app.add_subcommand("token", "Access tokens (admin only)");
   token->require_subcommand(1);
 

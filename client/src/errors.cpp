@@ -1,5 +1,6 @@
 #include "errors.hpp"
 
+#include <chrono>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -57,6 +58,13 @@ int Fail(const grpc::Status& status, const std::string& server) {
     return 6;
   }
   return 1;
+}
+
+std::unique_ptr<grpc::ClientContext> CallContext(double timeout_s) {
+  auto ctx = std::make_unique<grpc::ClientContext>();
+  ctx->set_deadline(std::chrono::system_clock::now() +
+                    std::chrono::milliseconds(static_cast<long>(timeout_s * 1000)));
+  return ctx;
 }
 
 }  // namespace seekd::client

@@ -142,12 +142,7 @@ void RegisterImageCommands(CLI::App& map, CLI::App& object, CLI::App& search, Ch
                            const std::string& server, const double& timeout_s,
                            std::function<int()>& command) {
   auto args = std::make_shared<ImageArgs>();
-  Context ctx = [&timeout_s] {
-    auto c = std::make_unique<grpc::ClientContext>();
-    c->set_deadline(std::chrono::system_clock::now() +
-                    std::chrono::milliseconds(static_cast<long>(timeout_s * 1000)));
-    return c;
-  };
+  Context ctx = [&timeout_s] { return CallContext(timeout_s); };
   CLI::App* image = object.add_subcommand("image", "Reference photos the detector recognises");
   image->require_subcommand(1);
   AddImage(*image, args, channel, ctx, server, command);

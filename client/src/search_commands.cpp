@@ -147,12 +147,7 @@ void RegisterSearchCommands(CLI::App& app, std::function<std::shared_ptr<grpc::C
                             const std::string& server, const double& timeout_s,
                             std::function<int()>& command) {
   auto args = std::make_shared<SearchArgs>();
-  auto ctx = [&timeout_s] {
-    auto c = std::make_unique<grpc::ClientContext>();
-    c->set_deadline(std::chrono::system_clock::now() +
-                    std::chrono::milliseconds(static_cast<long>(timeout_s * 1000)));
-    return c;
-  };
+  auto ctx = [&timeout_s] { return CallContext(timeout_s); };
   CLI::App* search = app.add_subcommand("search", "Searches: start, watch, list, show, cancel");
   search->require_subcommand(1);
 

@@ -132,12 +132,7 @@ void Seekctl::Register(CLI::App& app) {
   AddAccessFlags(app, access_);
   app.require_subcommand(1);
 
-  auto context = [this]() {
-    auto ctx = std::make_unique<grpc::ClientContext>();
-    ctx->set_deadline(std::chrono::system_clock::now() +
-                      std::chrono::milliseconds(static_cast<long>(timeout_s_ * 1000)));
-    return ctx;
-  };
+  auto context = [this] { return CallContext(timeout_s_); };
 
   // ---- map ----
   CLI::App* map = app.add_subcommand("map", "Maps (homes as occupancy grids)");

@@ -16,6 +16,18 @@ Status RequireReference(const std::string& value, std::string_view field) {
   return Status::Ok();
 }
 
+// A map by id or name, with its image and YAML as imported.
+Result<std::pair<storage::MapRecord, storage::MapSource>> StoredMap(storage::Database& db,
+                                                                    const std::string& ref) {
+  if (Status s = RequireReference(ref, "map"); !s.ok()) return s;
+  storage::MapRepository repo(db);
+  auto record = repo.Get(ref);
+  if (!record.ok()) return record.status();
+  auto source = repo.LoadSource(record->id);
+  if (!source.ok()) return source.status();
+  return std::make_pair(std::move(record).value(), std::move(source).value());
+}
+
 }  // namespace
 
 grpc::Status MapServiceImpl::ImportMap(grpc::ServerContext*, const v1::ImportMapRequest* request,
@@ -74,38 +86,32 @@ grpc::Status MapServiceImpl::DeleteMap(grpc::ServerContext*, const v1::DeleteMap
 grpc::Status MapServiceImpl::GetMapImage(grpc::ServerContext*,
                                          const v1::GetMapImageRequest* request,
                                          v1::MapImage* response) {
-  if (Status s = RequireReference(request->map(), "map"); !s.ok()) return ToGrpc(s);
-  storage::MapRepository repo(db_);
-  auto record = repo.Get(request->map());
-  if (!record.ok()) return ToGrpc(record.status());
-  auto source = repo.LoadSource(record->id);
-  if (!source.ok()) return ToGrpc(source.status());
-  response->set_map_id(record->id);
-  response->set_yaml(source->yaml_text);
-  response->set_image_data(source->image);
+  auto map = StoredMap(db_, request->map());
+  if (!map.ok()) return ToGrpc(map.status());
+  const auto& [record, source] = *map;
+  response->set_map_id(record.id);
+  response->set_yaml(source.yaml_text);
+  response->set_image_data(source.image);
   return grpc::Status::OK;
 }
 
 grpc::Status MapServiceImpl::RenderMap(grpc::ServerContext*, const v1::RenderMapRequest* request,
                                        v1::RenderedMap* response) {
-  if (Status s = RequireReference(request->map(), "map"); !s.ok()) return ToGrpc(s);
-  storage::MapRepository repo(db_);
-  auto record = repo.Get(request->map());
-  if (!record.ok()) return ToGrpc(record.status());
-  auto source = repo.LoadSource(record->id);
-  if (!source.ok()) return ToGrpc(source.status());
-  auto locations = storage::LocationRepository(db_).ListAll(record->id);
+  auto map = StoredMap(db_, request->map());
+  if (!map.ok()) return ToGrpc(map.status());
+  const auto& [record, source] = *map;
+  auto locations = storage::LocationRepository(db_).ListAll(record.id);
   if (!locations.ok()) return ToGrpc(locations.status());
-  auto picture = maps::MapPicture::FromImage(source->image, record->info);
+  auto picture = maps::MapPicture::FromImage(source.image, record.info);
   if (!picture.ok())
-    return ToGrpc(Status::Internal("map " + record->id + ": " + picture.status().message()));
+    return ToGrpc(Status::Internal("map " + record.id + ": " + picture.status().message()));
   std::vector<maps::NamedPolygon> furniture;
   for (const auto& l : *locations) furniture.push_back({l.spec.name, l.spec.polygon});
   picture->DrawFurniture(furniture);
   picture->DrawNames(furniture);
   auto png = picture->Png();
   if (!png.ok()) return ToGrpc(png.status());
-  response->set_map_id(record->id);
+  response->set_map_id(record.id);
   response->set_media_type("image/png");
   response->set_data(std::move(png).value());
   response->set_scale(picture->scale());

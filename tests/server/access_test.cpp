@@ -99,13 +99,9 @@ struct AccessTest : ServerTest {
       return registry.AddReady("mock-1", "mock", robot, std::make_shared<hw::MockDetector>(),
                                std::make_shared<SteadyClock>(), 5.0, 0.0);
     };
+    token = CreateRoleTokens(options);
     auto db = storage::Database::Open(options.db_path, storage::SeekdMigrations());
     ASSERT_TRUE(db.ok()) << db.status().ToString();
-    for (Role r : {Role::kViewer, Role::kOperator, Role::kAdmin}) {
-      auto made = server::CreateToken(**db, std::string(server::ToString(r)) + "-1", r);
-      ASSERT_TRUE(made.ok()) << made.status().ToString();
-      token[r] = made->bearer;
-    }
     auto gone = server::CreateToken(**db, "gone", Role::kAdmin);
     ASSERT_TRUE(gone.ok());
     revoked = gone->bearer;

@@ -47,13 +47,7 @@ struct HttpGatewayTest : testing::ServerTest {
     options.http_listen = "127.0.0.1:0";
     options.anonymous = std::nullopt;
     options.robots = {testing::ArenaSimRobot()};
-    auto db = storage::Database::Open(options.db_path, storage::SeekdMigrations());
-    ASSERT_TRUE(db.ok()) << db.status().ToString();
-    for (Role r : {Role::kViewer, Role::kOperator, Role::kAdmin}) {
-      auto made = server::CreateToken(**db, std::string(server::ToString(r)) + "-1", r);
-      ASSERT_TRUE(made.ok()) << made.status().ToString();
-      token[r] = made->bearer;
-    }
+    token = CreateRoleTokens(options);
   }
 
   httplib::Client Client() {

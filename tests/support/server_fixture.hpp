@@ -4,9 +4,13 @@
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
+#include <map>
 #include <memory>
+#include <string>
 
+#include "seekd/server/auth.hpp"
 #include "seekd/server/server.hpp"
+#include "seekd/storage/repositories.hpp"
 #include "seekd/v1/locations.grpc.pb.h"
 #include "seekd/v1/maps.grpc.pb.h"
 #include "seekd/v1/objects.grpc.pb.h"
@@ -38,6 +42,22 @@ struct ServerTest : ::testing::Test {
 
   // Tests adjust the server's options here (robots, limits).
   virtual void ConfigureOptions(server::ServerOptions&) {}
+
+  // Stores a token "<role>-1" for each role in the server's database (before it starts) and
+  // returns their bearer strings by role.
+  static std::map<server::Role, std::string> CreateRoleTokens(
+      const server::ServerOptions& options) {
+    std::map<server::Role, std::string> out;
+    auto db = storage::Database::Open(options.db_path, storage::SeekdMigrations());
+    EXPECT_TRUE(db.ok()) << db.status().ToString();
+    if (!db.ok()) return out;
+    for (server::Role r : {server::Role::kViewer, server::Role::kOperator, server::Role::kAdmin}) {
+      auto made = server::CreateToken(**db, std::string(server::ToString(r)) + "-1", r);
+      EXPECT_TRUE(made.ok()) << made.status().ToString();
+      if (made.ok()) out[r] = made->bearer;
+    }
+    return out;
+  }
 
   void StopServer() {
     maps.reset();
