@@ -21,3 +21,11 @@ add_executable(vision_bench vision_bench.cpp)
 target_compile_definitions(vision_bench PRIVATE SEEKD_DATA_DIR="${SEEKD_DATA_DIR}")
 target_link_libraries(vision_bench PRIVATE seekd_vision seekd_warnings OpenCV::imgcodecs
   benchmark::benchmark)
+
+# The load generator and its baseline server (docs/performance.md, scripts/load-study.sh).
+add_executable(seekd-loadgen load/loadgen.cpp load/load_common.cpp load/load_streams.cpp)
+target_link_libraries(seekd-loadgen PRIVATE seekd_proto seekd_core seekd_warnings gRPC::grpc++
+  CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(seekd-baseline-server load/baseline_server.cpp)
+target_link_libraries(seekd-baseline-server PRIVATE seekd_proto seekd_warnings gRPC::grpc++
+  CLI11::CLI11)
