@@ -28,6 +28,8 @@ add_library(seekd_server
   src/planning.cpp
   src/robots.cpp
   src/executor.cpp
+  src/event_log.cpp
+  src/watch_stream.cpp
   src/search_run.cpp
   src/auth.cpp
   src/token_service.cpp

@@ -65,6 +65,7 @@ void Prepare(grpc::ClientContext& ctx, const Options& o, double deadline_s);
 struct ProcessSample {
   int threads = 0;
   double cpu_s = 0;
+  double rss_mb = 0;
 };
 ProcessSample SampleProcess(int pid);
 

@@ -124,6 +124,8 @@ Result<Report> RunWatch(const Options& o) {
              {"events_per_watcher", static_cast<double>(r.count) / o.watchers},
              {"server_threads_before", before.threads},
              {"server_threads_during", during.threads},
+             {"server_rss_mb_before", before.rss_mb},
+             {"server_rss_mb_during", during.rss_mb},
              {"server_cpu_s", after_window.cpu_s - during.cpu_s}};
   return r;
 }

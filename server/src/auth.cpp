@@ -206,8 +206,11 @@ Result<NewToken> TokenRegistry::Create(std::string_view name, Role role) {
 Result<storage::TokenRecord> TokenRegistry::Revoke(std::string_view reference) {
   auto revoked = storage::TokenRepository(db_).Revoke(reference);
   if (!revoked.ok()) return revoked.status();
-  std::scoped_lock lock(mutex_);
-  by_id_[revoked->id].revoked = true;
+  {
+    std::scoped_lock lock(mutex_);
+    by_id_[revoked->id].revoked = true;
+  }
+  if (on_revoke_) on_revoke_();
   return revoked;
 }
 

@@ -1,7 +1,5 @@
 #include "seekd/server/executor.hpp"
 
-#include <google/protobuf/util/json_util.h>
-#include <google/protobuf/util/time_util.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -12,98 +10,6 @@
 #include "seekd/storage/repositories.hpp"
 
 namespace seekd::server {
-std::string EventLog::ToJson(const std::string& search_id, v1::SearchEvent& event) {
-  event.set_search_id(search_id);
-  event.clear_sequence();
-  // Not TimeUtil::GetCurrentTime(): in protobuf 3.21 it has whole seconds only.
-  const auto now = std::chrono::system_clock::now().time_since_epoch();
-  *event.mutable_time() = google::protobuf::util::TimeUtil::NanosecondsToTimestamp(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(now).count());
-  std::string json;
-  google::protobuf::util::MessageToJsonString(event, &json);
-  return json;
-}
-
-void EventLog::Notify(const std::string& search_id, std::int64_t seq) {
-  {
-    std::scoped_lock lock(mutex_);
-    last_[search_id] = seq;
-  }
-  changed_.notify_all();
-}
-
-Result<std::int64_t> EventLog::Append(const std::string& search_id, v1::SearchEvent event) {
-  const std::string json = ToJson(search_id, event);
-  auto seq = storage::SearchRepository(db_).AppendEvent(
-      search_id, v1::SearchEvent::Kind_Name(event.kind()), json);
-  if (!seq.ok()) return seq.status();
-  Notify(search_id, *seq);
-  if (listener_) listener_(search_id, event);
-  return seq;
-}
-
-Result<std::int64_t> EventLog::AppendWithState(const std::string& search_id, v1::SearchEvent event,
-                                               storage::SearchState state,
-                                               const std::vector<std::string>& found,
-                                               const std::string& message,
-                                               const std::string& unsearched_json) {
-  const std::string json = ToJson(search_id, event);
-  auto seq = storage::SearchRepository(db_).UpdateWithEvent(
-      search_id, state, found, message, v1::SearchEvent::Kind_Name(event.kind()), json,
-      unsearched_json);
-  if (!seq.ok()) return seq.status();
-  Notify(search_id, *seq);
-  if (listener_) listener_(search_id, event);
-  return seq;
-}
-
-Result<std::vector<v1::SearchEvent>> EventLog::After(const std::string& search_id,
-                                                     std::int64_t after, int limit) {
-  auto records = storage::SearchRepository(db_).EventsAfter(search_id, after, limit);
-  if (!records.ok()) return records.status();
-  std::vector<v1::SearchEvent> out;
-  for (const auto& r : *records) {
-    v1::SearchEvent e;
-    if (!google::protobuf::util::JsonStringToMessage(r.payload_json, &e).ok()) {
-      return Status(StatusCode::kDataLoss,
-                    "event " + std::to_string(r.sequence) + " of " + search_id + " does not parse");
-    }
-    e.set_search_id(search_id);
-    e.set_sequence(r.sequence);
-    out.push_back(std::move(e));
-  }
-  return out;
-}
-
-void EventLog::WaitForNewer(const std::string& search_id, std::int64_t after,
-                            std::chrono::milliseconds timeout) {
-  std::unique_lock lock(mutex_);
-  changed_.wait_for(lock, timeout, [&] {
-    auto it = last_.find(search_id);
-    return (it != last_.end() && it->second > after) || halted_.count(search_id) > 0;
-  });
-}
-
-void EventLog::Halt(const std::string& search_id, Status why) {
-  {
-    std::scoped_lock lock(mutex_);
-    halted_.emplace(search_id, std::move(why));
-  }
-  changed_.notify_all();
-}
-
-void EventLog::ClearHalt(const std::string& search_id) {
-  std::scoped_lock lock(mutex_);
-  halted_.erase(search_id);
-}
-
-std::optional<Status> EventLog::Halted(const std::string& search_id) {
-  std::scoped_lock lock(mutex_);
-  auto it = halted_.find(search_id);
-  if (it == halted_.end()) return std::nullopt;
-  return it->second;
-}
-
 void SearchExecutor::Reap() {
   for (auto it = running_.begin(); it != running_.end();) {
     if (it->second->done) {

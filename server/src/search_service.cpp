@@ -7,6 +7,7 @@
 #include "seekd/storage/search_repository.hpp"
 #include "services.hpp"
 #include "status_mapping.hpp"
+#include "watch_stream.hpp"
 
 namespace seekd::server {
 
@@ -85,43 +86,9 @@ grpc::Status SearchServiceImpl::CancelSearch(grpc::ServerContext* context,
   return grpc::Status::OK;
 }
 
-grpc::Status SearchServiceImpl::WatchSearch(grpc::ServerContext* context,
-                                            const v1::WatchSearchRequest* request,
-                                            grpc::ServerWriter<v1::SearchEvent>* writer) {
-  if (request->after_sequence() < 0) {
-    return ToGrpc(Status::InvalidArgument("after_sequence must not be negative"));
-  }
-  storage::SearchRepository searches(db_);
-  auto search = searches.Get(request->id());
-  if (!search.ok()) return ToGrpc(search.status());
-  std::int64_t last = request->after_sequence();
-  const Caller caller = tokens_.CallerOf(*context);
-  while (!context->IsCancelled()) {
-    if (tokens_.IsRevoked(caller.token_id)) {
-      spdlog::info("search {}: watcher {} ended: its token was revoked", search->id, caller.name);
-      return grpc::Status(grpc::StatusCode::UNAUTHENTICATED,
-                          "token " + Quoted(caller.name) + " has been revoked");
-    }
-    // Stored events first; new ones are stored before they are announced, so reading the store
-    // after each wake-up gives every event once, in order.
-    auto events = log_.After(search->id, last, 256);
-    if (!events.ok()) return ToGrpc(events.status());
-    for (const auto& e : *events) {
-      if (!writer->Write(e))
-        return grpc::Status(grpc::StatusCode::CANCELLED, "the watcher went away");
-      last = e.sequence();
-      if (e.kind() == v1::SearchEvent::FINISHED) return grpc::Status::OK;
-    }
-    if (events->empty()) {
-      auto now = searches.Get(search->id);
-      if (now.ok() && storage::IsFinal(now->state) && now->last_sequence <= last)
-        return grpc::Status::OK;
-      // Every stored event is sent; a search that can store no more ends its watchers.
-      if (auto halted = log_.Halted(search->id)) return ToGrpc(*halted);
-      log_.WaitForNewer(search->id, last, std::chrono::milliseconds(200));
-    }
-  }
-  return grpc::Status(grpc::StatusCode::CANCELLED, "the watcher went away");
+grpc::ServerWriteReactor<v1::SearchEvent>* SearchServiceImpl::WatchSearch(
+    grpc::CallbackServerContext* context, const v1::WatchSearchRequest* request) {
+  return WatchStream::Start(context, *request, db_, log_, tokens_);
 }
 
 grpc::Status RobotServiceImpl::ListRobots(grpc::ServerContext*, const v1::ListRobotsRequest*,

@@ -175,6 +175,7 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
       std::make_unique<SearchExecutor>(*impl->db, *impl->costmaps, *impl->robots, *impl->events);
   impl->tokens = std::make_unique<TokenRegistry>(*impl->db, options.anonymous);
   if (Status s = impl->tokens->Load(); !s.ok()) return s;
+  impl->tokens->SetOnRevoke([events = impl->events.get()] { events->WakeAll(); });
   impl->token_service = std::make_unique<TokenServiceImpl>(*impl->tokens);
   impl->searches = std::make_unique<SearchServiceImpl>(*impl->db, *impl->costmaps, *impl->executor,
                                                        *impl->events, *impl->tokens);

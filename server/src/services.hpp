@@ -85,7 +85,9 @@ class ObjectServiceImpl final : public v1::ObjectService::Service {
   ObjectModels& models_;
 };
 
-class SearchServiceImpl final : public v1::SearchService::Service {
+// WatchSearch is on gRPC's callback API (no thread per stream); the rest are synchronous.
+class SearchServiceImpl final
+    : public v1::SearchService::WithCallbackMethod_WatchSearch<v1::SearchService::Service> {
  public:
   SearchServiceImpl(storage::Database& db, CostmapCache& costmaps, SearchExecutor& executor,
                     EventLog& log, TokenRegistry& tokens)
@@ -100,8 +102,8 @@ class SearchServiceImpl final : public v1::SearchService::Service {
                             v1::ListSearchesResponse*) override;
   grpc::Status CancelSearch(grpc::ServerContext*, const v1::CancelSearchRequest*,
                             v1::Search*) override;
-  grpc::Status WatchSearch(grpc::ServerContext*, const v1::WatchSearchRequest*,
-                           grpc::ServerWriter<v1::SearchEvent>*) override;
+  grpc::ServerWriteReactor<v1::SearchEvent>* WatchSearch(grpc::CallbackServerContext*,
+                                                         const v1::WatchSearchRequest*) override;
   grpc::Status GetDetectionImage(grpc::ServerContext*, const v1::GetDetectionImageRequest*,
                                  v1::DetectionImage*) override;
 

@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -68,6 +69,9 @@ class TokenRegistry {
   Caller CallerOf(const grpc::ServerContextBase& context);
   [[nodiscard]] Result<NewToken> Create(std::string_view name, Role role);
   [[nodiscard]] Result<storage::TokenRecord> Revoke(std::string_view reference);
+  // Called after each revocation (the event log wakes its watchers, which then end if theirs
+  // was the token). Set it before serving.
+  void SetOnRevoke(std::function<void()> on_revoke) { on_revoke_ = std::move(on_revoke); }
   [[nodiscard]] Result<std::vector<storage::TokenRecord>> List();
   bool IsRevoked(const std::string& token_id) const;
   // Stores when tokens were last used; does so at most once a minute unless `now`.
@@ -85,6 +89,7 @@ class TokenRegistry {
   mutable std::mutex mutex_;
   std::map<std::string, Entry> by_id_;
   std::set<std::string> used_;  // since the last flush
+  std::function<void()> on_revoke_;
   std::chrono::steady_clock::time_point flushed_ = std::chrono::steady_clock::now();
 };
 

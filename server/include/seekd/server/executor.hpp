@@ -16,58 +16,13 @@
 #include <thread>
 
 #include "seekd/planner/strategies.hpp"
+#include "seekd/server/event_log.hpp"
 #include "seekd/server/planning.hpp"
 #include "seekd/server/robots.hpp"
 #include "seekd/storage/search_repository.hpp"
 #include "seekd/v1/search.pb.h"
 
 namespace seekd::server {
-
-// The append-only logs of all searches, with a wake-up for watchers.
-class EventLog {
- public:
-  explicit EventLog(storage::Database& db) : db_(db) {}
-  // Stores the event (its sequence is assigned here) and wakes the watchers.
-  [[nodiscard]] Result<std::int64_t> Append(const std::string& search_id, v1::SearchEvent event);
-  // Stores a state change and the event announcing it in one transaction, then wakes watchers.
-  [[nodiscard]] Result<std::int64_t> AppendWithState(const std::string& search_id,
-                                                     v1::SearchEvent event,
-                                                     storage::SearchState state,
-                                                     const std::vector<std::string>& found,
-                                                     const std::string& message,
-                                                     const std::string& unsearched_json = "[]");
-  // Stored events after `after`, at most `limit`.
-  [[nodiscard]] Result<std::vector<v1::SearchEvent>> After(const std::string& search_id,
-                                                           std::int64_t after, int limit);
-  // Waits until an event after `after` may exist for the search, or the timeout passes (or
-  // the search is halted).
-  void WaitForNewer(const std::string& search_id, std::int64_t after,
-                    std::chrono::milliseconds timeout);
-
-  // A search whose events can no longer be stored (a full disk): it is stopped, and its
-  // watchers end with `why` once they have every stored event. Cleared when the search's
-  // final state is finally stored.
-  void Halt(const std::string& search_id, Status why);
-  void ClearHalt(const std::string& search_id);
-  std::optional<Status> Halted(const std::string& search_id);
-
-  // An in-process observer (seekd-lab) hears each event once it is stored, on the thread that
-  // stored it, before that thread goes on. Set it before any search starts; it must not append
-  // events itself.
-  using Listener = std::function<void(const std::string& search_id, const v1::SearchEvent& event)>;
-  void SetListener(Listener listener) { listener_ = std::move(listener); }
-
- private:
-  std::string ToJson(const std::string& search_id, v1::SearchEvent& event);
-  void Notify(const std::string& search_id, std::int64_t seq);
-
-  storage::Database& db_;
-  std::mutex mutex_;
-  std::condition_variable changed_;
-  std::map<std::string, std::int64_t> last_;
-  std::map<std::string, Status> halted_;
-  Listener listener_;
-};
 
 // What a search does when the robot cannot reach a viewpoint (v1::Recovery).
 struct RecoveryOptions {

@@ -1,0 +1,95 @@
+#!/usr/bin/env bash
+# The load study (issue 16): starts seekd (a fresh SQLite file, 20 simulated robots at
+# time_scale 0, one paced robot whose search emits events for the watchers, one slow robot
+# whose search emits none) and seekd-baseline-server on loopback, runs seekd-loadgen through
+# the table below and writes it into docs/performance.md between the load-study markers.
+#
+#   bash scripts/load-study.sh            # the full table (about 5 minutes)
+#   bash scripts/load-study.sh --smoke    # every row for a moment, nothing written (a test)
+#
+# Client and server share the machine's cores, as they do in the figures.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SMOKE=0
+[ "${1:-}" = "--smoke" ] && SMOKE=1
+BUILD_DIR=${BUILD_DIR:-build}
+[ "${SEEKD_NO_BUILD:-0}" = "1" ] || bash scripts/build.sh >/dev/null
+BIN="$BUILD_DIR"
+LOADGEN="$BIN/bench/seekd-loadgen"
+PORT=${SEEKD_LOAD_PORT:-50171}
+BASE_PORT=$((PORT + 1))
+WORK=$(mktemp -d)
+trap 'kill $(jobs -p) 2>/dev/null || true; wait 2>/dev/null || true; rm -rf "$WORK"' EXIT
+
+if [ $SMOKE = 1 ]; then D=0.5; W=0.2; WATCHERS=20; MANY=50; ROBOTS=2; else
+  D=10; W=2; WATCHERS=1000; MANY=10000; ROBOTS=20; fi
+
+write_config() {
+  cat <<YAML
+listen: 127.0.0.1:$PORT
+db: $WORK/seekd.db
+log_level: warn
+anonymous: admin
+robots:
+YAML
+  for i in $(seq 1 "$ROBOTS"); do
+    echo "  - {id: fast-$i, adapter: sim, time_scale: 0, objects: [{object: glasses, xy: [0.55, 3.65]}]}"
+  done
+  echo "  - {id: paced, adapter: sim, time_scale: 1, pose_updates_hz: 10}"
+  echo "  - {id: slow, adapter: sim, time_scale: 0.01, pose_updates_hz: 0}"
+}
+write_config >"$WORK/seekd.yaml"
+
+"$BIN/server/seekd" --config "$WORK/seekd.yaml" >"$WORK/seekd.log" 2>&1 &
+SEEKD_PID=$!
+"$BIN/bench/seekd-baseline-server" --listen "127.0.0.1:$BASE_PORT" >/dev/null &
+SEEKCTL="$BIN/client/seekctl --server 127.0.0.1:$PORT"
+for _ in $(seq 1 100); do $SEEKCTL --timeout 1 map list >/dev/null 2>&1 && break; sleep 0.1; done
+$SEEKCTL map import arena data/arena.yaml >/dev/null
+$SEEKCTL location import arena data/arena.geojson >/dev/null
+
+RESULTS="$WORK/results.jsonl"
+run() {  # label, then seekd-loadgen's flags
+  local label=$1
+  shift
+  "$LOADGEN" --label "$label" --duration "$D" --warmup "$W" --json - "$@" | tee -a "$RESULTS"
+}
+seekd() { run "$@" --target "127.0.0.1:$PORT" --server-pid "$SEEKD_PID"; }
+baseline() { run "$@" --target "127.0.0.1:$BASE_PORT"; }
+start_search() {  # robot -> search id
+  $SEEKCTL search start --map arena --objects glasses,keys,cup --robot "$1" | awk '/^search-/{print $1; exit} /id:/{print $2; exit}'
+}
+wal_mb() { stat -c %s "$WORK/seekd.db-wal" 2>/dev/null | awk '{printf "%.1f", $1 / 1048576}'; }
+
+for method in ListMaps GetMap; do
+  baseline "baseline $method" --method "$method" -c 16
+  seekd "seekd $method" --method "$method" -c 16
+done
+seekd "PlanSearch NORMAL" --method PlanSearch --cost NORMAL --targets glasses -c 1
+seekd "PlanSearch EXPECTED_TIME" --method PlanSearch --cost EXPECTED_TIME --targets glasses -c 1
+LOCATIONS=$($SEEKCTL location list arena | awk '/^loc-/{print $1}' | paste -sd, -)
+for c in 1 16; do
+  seekd "CreateObject c=$c" --method CreateObject --prefix "load-$c-" -c $c
+  seekd "SetPrior c=$c" --method SetPrior --locations "$LOCATIONS" -c $c
+done
+FAST=$(seq -f "fast-%g" 1 "$ROBOTS" | paste -sd, -)
+( peak=0; while sleep 0.5; do w=$(wal_mb); echo "$w" >>"$WORK/wal"; done ) &
+WAL_SAMPLER=$!
+seekd "Searches with $ROBOTS robots" --method Searches --robots "$FAST" --targets glasses,keys,cup
+kill $WAL_SAMPLER
+
+PACED=$(start_search paced)
+seekd "ListMaps beside the watchers" --method ListMaps -c 1 &
+seekd "$WATCHERS watchers" --method WatchSearch --search "$PACED" --watchers "$WATCHERS"
+wait %+ 2>/dev/null || true
+seekd "$MANY watchers" --method WatchSearch --search "$PACED" --watchers "$MANY" --connections 10
+$SEEKCTL search cancel "$PACED" >/dev/null
+SLOW=$(start_search slow)
+seekd "$WATCHERS watchers, no events" --method WatchSearch --search "$SLOW" --watchers "$WATCHERS" || true
+$SEEKCTL search cancel "$SLOW" >/dev/null
+WAL_PEAK=$(sort -n "$WORK/wal" 2>/dev/null | tail -1)
+echo "WAL peak during the searches: ${WAL_PEAK:-0} MB"
+
+[ $SMOKE = 1 ] && exit 0
+/usr/bin/env python3 scripts/load-table.py "$RESULTS" "${WAL_PEAK:-0}" docs/performance.md
+echo "docs/performance.md: the load-study table is updated"

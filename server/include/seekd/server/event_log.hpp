@@ -1,0 +1,111 @@
+#pragma once
+// The append-only event logs of all searches. An event is stored in SQLite first; only then is
+// it kept in its search's feed (the recent events, in memory) and announced to the feed's
+// subscribers, so a watcher never hears of an event a crash could lose. Watchers read from the
+// feed and go to SQLite only for older events (a catch-up).
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "seekd/storage/search_repository.hpp"
+#include "seekd/v1/search.pb.h"
+
+namespace seekd::server {
+
+// Told when a search's feed has news: a stored event, a halt, or a wake-up for all (a token
+// was revoked). Called on the thread that made the news, without the log's locks; it must not
+// block for long.
+class FeedSubscriber {
+ public:
+  virtual ~FeedSubscriber() = default;
+  virtual void OnFeed() = 0;
+};
+
+class EventLog {
+ public:
+  using EventPtr = std::shared_ptr<const v1::SearchEvent>;
+  struct Subscription;
+
+  explicit EventLog(storage::Database& db) : db_(db) {}
+
+  // Stores the event (its sequence is assigned here) and tells the watchers.
+  [[nodiscard]] Result<std::int64_t> Append(const std::string& search_id, v1::SearchEvent event);
+  // Stores a state change and the event announcing it in one transaction, then tells watchers.
+  [[nodiscard]] Result<std::int64_t> AppendWithState(const std::string& search_id,
+                                                     v1::SearchEvent event,
+                                                     storage::SearchState state,
+                                                     const std::vector<std::string>& found,
+                                                     const std::string& message,
+                                                     const std::string& unsearched_json = "[]");
+  // Stored events after `after`, at most `limit`, from SQLite.
+  [[nodiscard]] Result<std::vector<v1::SearchEvent>> After(const std::string& search_id,
+                                                           std::int64_t after, int limit);
+
+  // Stored events after `after`, at most `limit`: from the feed when it holds the next one,
+  // else from SQLite. `live`: this process is storing the search's events and the last was not
+  // FINISHED (so an empty answer means "wait", not "maybe over").
+  struct Batch {
+    std::vector<EventPtr> events;
+    bool live = false;
+  };
+  [[nodiscard]] Result<Batch> Next(const std::string& search_id, std::int64_t after, int limit);
+
+  // `subscriber` hears of the search's news until Unsubscribe returns.
+  std::shared_ptr<Subscription> Subscribe(const std::string& search_id, FeedSubscriber* subscriber);
+  void Unsubscribe(const std::shared_ptr<Subscription>& subscription);
+  // Tells every subscriber of every search to look again (after a token is revoked).
+  void WakeAll();
+
+  // Waits until an event after `after` may exist for the search, or the timeout passes (or
+  // the search is halted). For in-process followers; watchers subscribe instead.
+  void WaitForNewer(const std::string& search_id, std::int64_t after,
+                    std::chrono::milliseconds timeout);
+
+  // A search whose events can no longer be stored (a full disk): it is stopped, and its
+  // watchers end with `why` once they have every stored event. Cleared when the search's
+  // final state is finally stored.
+  void Halt(const std::string& search_id, Status why);
+  void ClearHalt(const std::string& search_id);
+  std::optional<Status> Halted(const std::string& search_id);
+
+  // An in-process observer (seekd-lab) hears each event once it is stored, on the thread that
+  // stored it, before that thread goes on. Set it before any search starts; it must not append
+  // events itself.
+  using Listener = std::function<void(const std::string& search_id, const v1::SearchEvent& event)>;
+  void SetListener(Listener listener) { listener_ = std::move(listener); }
+
+  // Recent events kept in memory per search, and searches kept without subscribers.
+  static constexpr std::size_t kRecentEvents = 1024;
+  static constexpr std::size_t kIdleFeeds = 64;
+
+ private:
+  struct Feed {
+    std::deque<EventPtr> recent;  // consecutive sequences
+    bool live = false;
+    std::vector<std::shared_ptr<Subscription>> subscribers;
+    std::uint64_t touched = 0;  // for dropping the least recently used idle feed
+  };
+  std::string ToJson(const std::string& search_id, v1::SearchEvent& event);
+  void Publish(const std::string& search_id, std::int64_t seq, v1::SearchEvent event);
+  void Tell(std::vector<std::shared_ptr<Subscription>> subscribers);
+  Feed& FeedOf(const std::string& search_id);  // holding mutex_
+  void DropIdleFeeds();                        // holding mutex_
+
+  storage::Database& db_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::map<std::string, Feed> feeds_;
+  std::uint64_t clock_ = 0;
+  std::map<std::string, Status> halted_;
+  Listener listener_;
+};
+
+}  // namespace seekd::server

@@ -1,0 +1,212 @@
+#include "seekd/server/event_log.hpp"
+
+#include <google/protobuf/util/json_util.h>
+#include <google/protobuf/util/time_util.h>
+
+#include <algorithm>
+
+namespace seekd::server {
+
+// A subscriber as the feeds hold it: cleared (under its mutex) when it unsubscribes, so a
+// wake-up that raced with the unsubscription finds no one.
+struct EventLog::Subscription {
+  std::string search_id;
+  std::mutex mutex;
+  FeedSubscriber* subscriber;
+};
+
+std::string EventLog::ToJson(const std::string& search_id, v1::SearchEvent& event) {
+  event.set_search_id(search_id);
+  event.clear_sequence();
+  // Not TimeUtil::GetCurrentTime(): in protobuf 3.21 it has whole seconds only.
+  const auto now = std::chrono::system_clock::now().time_since_epoch();
+  *event.mutable_time() = google::protobuf::util::TimeUtil::NanosecondsToTimestamp(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(now).count());
+  std::string json;
+  google::protobuf::util::MessageToJsonString(event, &json);
+  return json;
+}
+
+EventLog::Feed& EventLog::FeedOf(const std::string& search_id) {
+  auto [it, created] = feeds_.try_emplace(search_id);
+  if (created) DropIdleFeeds();
+  it->second.touched = ++clock_;
+  return it->second;
+}
+
+void EventLog::DropIdleFeeds() {
+  std::vector<std::pair<std::uint64_t, std::string>> idle;
+  for (const auto& [id, feed] : feeds_) {
+    if (feed.subscribers.empty() && !feed.live) idle.emplace_back(feed.touched, id);
+  }
+  if (idle.size() <= kIdleFeeds) return;
+  std::sort(idle.begin(), idle.end());
+  for (std::size_t i = 0; i + kIdleFeeds < idle.size(); ++i) feeds_.erase(idle[i].second);
+}
+
+// The event is stored: keep it in the feed, then tell the feed's subscribers.
+void EventLog::Publish(const std::string& search_id, std::int64_t seq, v1::SearchEvent event) {
+  event.set_sequence(seq);
+  if (listener_) listener_(search_id, event);
+  const bool finished = event.kind() == v1::SearchEvent::FINISHED;
+  auto stored = std::make_shared<const v1::SearchEvent>(std::move(event));
+  std::vector<std::shared_ptr<Subscription>> subscribers;
+  {
+    std::scoped_lock lock(mutex_);
+    Feed& feed = FeedOf(search_id);
+    if (!feed.recent.empty() && feed.recent.back()->sequence() + 1 != seq) feed.recent.clear();
+    feed.recent.push_back(std::move(stored));
+    if (feed.recent.size() > kRecentEvents) feed.recent.pop_front();
+    feed.live = !finished;
+    subscribers = feed.subscribers;
+  }
+  changed_.notify_all();
+  Tell(std::move(subscribers));
+}
+
+void EventLog::Tell(std::vector<std::shared_ptr<Subscription>> subscribers) {
+  for (const auto& s : subscribers) {
+    std::scoped_lock lock(s->mutex);
+    if (s->subscriber != nullptr) s->subscriber->OnFeed();
+  }
+}
+
+Result<std::int64_t> EventLog::Append(const std::string& search_id, v1::SearchEvent event) {
+  const std::string json = ToJson(search_id, event);
+  auto seq = storage::SearchRepository(db_).AppendEvent(
+      search_id, v1::SearchEvent::Kind_Name(event.kind()), json);
+  if (!seq.ok()) return seq.status();
+  Publish(search_id, *seq, std::move(event));
+  return seq;
+}
+
+Result<std::int64_t> EventLog::AppendWithState(const std::string& search_id, v1::SearchEvent event,
+                                               storage::SearchState state,
+                                               const std::vector<std::string>& found,
+                                               const std::string& message,
+                                               const std::string& unsearched_json) {
+  const std::string json = ToJson(search_id, event);
+  auto seq = storage::SearchRepository(db_).UpdateWithEvent(
+      search_id, state, found, message, v1::SearchEvent::Kind_Name(event.kind()), json,
+      unsearched_json);
+  if (!seq.ok()) return seq.status();
+  Publish(search_id, *seq, std::move(event));
+  return seq;
+}
+
+Result<std::vector<v1::SearchEvent>> EventLog::After(const std::string& search_id,
+                                                     std::int64_t after, int limit) {
+  auto records = storage::SearchRepository(db_).EventsAfter(search_id, after, limit);
+  if (!records.ok()) return records.status();
+  std::vector<v1::SearchEvent> out;
+  for (const auto& r : *records) {
+    v1::SearchEvent e;
+    if (!google::protobuf::util::JsonStringToMessage(r.payload_json, &e).ok()) {
+      return Status(StatusCode::kDataLoss,
+                    "event " + std::to_string(r.sequence) + " of " + search_id + " does not parse");
+    }
+    e.set_search_id(search_id);
+    e.set_sequence(r.sequence);
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+Result<EventLog::Batch> EventLog::Next(const std::string& search_id, std::int64_t after,
+                                       int limit) {
+  Batch batch;
+  {
+    std::scoped_lock lock(mutex_);
+    auto it = feeds_.find(search_id);
+    if (it != feeds_.end()) {
+      const Feed& feed = it->second;
+      batch.live = feed.live;
+      if (!feed.recent.empty() && feed.recent.front()->sequence() <= after + 1) {
+        for (const auto& e : feed.recent) {
+          if (e->sequence() <= after) continue;
+          if (static_cast<int>(batch.events.size()) == limit) break;
+          batch.events.push_back(e);
+        }
+        return batch;
+      }
+    }
+  }
+  // Older than the feed holds: a catch-up from SQLite.
+  auto stored = After(search_id, after, limit);
+  if (!stored.ok()) return stored.status();
+  for (auto& e : *stored)
+    batch.events.push_back(std::make_shared<const v1::SearchEvent>(std::move(e)));
+  return batch;
+}
+
+std::shared_ptr<EventLog::Subscription> EventLog::Subscribe(const std::string& search_id,
+                                                            FeedSubscriber* subscriber) {
+  auto s = std::make_shared<Subscription>();
+  s->search_id = search_id;
+  s->subscriber = subscriber;
+  std::scoped_lock lock(mutex_);
+  FeedOf(search_id).subscribers.push_back(s);
+  return s;
+}
+
+void EventLog::Unsubscribe(const std::shared_ptr<Subscription>& subscription) {
+  {
+    std::scoped_lock lock(subscription->mutex);
+    subscription->subscriber = nullptr;
+  }
+  std::scoped_lock lock(mutex_);
+  auto it = feeds_.find(subscription->search_id);
+  if (it == feeds_.end()) return;
+  auto& subs = it->second.subscribers;
+  subs.erase(std::remove(subs.begin(), subs.end(), subscription), subs.end());
+}
+
+void EventLog::WakeAll() {
+  std::vector<std::shared_ptr<Subscription>> subscribers;
+  {
+    std::scoped_lock lock(mutex_);
+    for (const auto& [id, feed] : feeds_) {
+      subscribers.insert(subscribers.end(), feed.subscribers.begin(), feed.subscribers.end());
+    }
+  }
+  changed_.notify_all();
+  Tell(std::move(subscribers));
+}
+
+void EventLog::WaitForNewer(const std::string& search_id, std::int64_t after,
+                            std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mutex_);
+  changed_.wait_for(lock, timeout, [&] {
+    auto it = feeds_.find(search_id);
+    const bool newer = it != feeds_.end() && !it->second.recent.empty() &&
+                       it->second.recent.back()->sequence() > after;
+    return newer || halted_.count(search_id) > 0;
+  });
+}
+
+void EventLog::Halt(const std::string& search_id, Status why) {
+  std::vector<std::shared_ptr<Subscription>> subscribers;
+  {
+    std::scoped_lock lock(mutex_);
+    halted_.emplace(search_id, std::move(why));
+    Feed& feed = FeedOf(search_id);
+    feed.live = false;
+    subscribers = feed.subscribers;
+  }
+  changed_.notify_all();
+  Tell(std::move(subscribers));
+}
+
+void EventLog::ClearHalt(const std::string& search_id) {
+  std::scoped_lock lock(mutex_);
+  halted_.erase(search_id);
+}
+
+std::optional<Status> EventLog::Halted(const std::string& search_id) {
+  std::scoped_lock lock(mutex_);
+  auto it = halted_.find(search_id);
+  if (it == halted_.end()) return std::nullopt;
+  return it->second;
+}
+
+}  // namespace seekd::server
