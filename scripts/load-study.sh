@@ -33,10 +33,10 @@ anonymous: admin
 robots:
 YAML
   for i in $(seq 1 "$ROBOTS"); do
-    echo "  - {id: fast-$i, adapter: sim, time_scale: 0, objects: [{object: glasses, xy: [0.55, 3.65]}]}"
+    echo "  - {id: fast-$i, adapter: sim, start: [8.5, 6.5, 3.14159], time_scale: 0, objects: [{object: glasses, xy: [0.55, 3.65]}]}"
   done
-  echo "  - {id: paced, adapter: sim, time_scale: 1, pose_updates_hz: 10}"
-  echo "  - {id: slow, adapter: sim, time_scale: 0.01, pose_updates_hz: 0}"
+  echo "  - {id: paced, adapter: sim, start: [8.5, 6.5, 3.14159], time_scale: 1, pose_updates_hz: 10}"
+  echo "  - {id: slow, adapter: sim, start: [8.5, 6.5, 3.14159], time_scale: 0.01, pose_updates_hz: 0}"
 }
 write_config >"$WORK/seekd.yaml"
 

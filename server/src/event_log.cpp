@@ -4,6 +4,7 @@
 #include <google/protobuf/util/time_util.h>
 
 #include <algorithm>
+#include <thread>
 
 namespace seekd::server {
 
@@ -64,12 +65,34 @@ void EventLog::Publish(const std::string& search_id, std::int64_t seq, v1::Searc
   Tell(std::move(subscribers));
 }
 
+namespace {
+
+void TellEach(const std::vector<std::shared_ptr<EventLog::Subscription>>& subscribers,
+              std::size_t begin, std::size_t end);
+
+}  // namespace
+
+// Each write is sent on the thread that starts it, so a large audience is told by two threads.
 void EventLog::Tell(std::vector<std::shared_ptr<Subscription>> subscribers) {
-  for (const auto& s : subscribers) {
-    std::scoped_lock lock(s->mutex);
-    if (s->subscriber != nullptr) s->subscriber->OnFeed();
+  constexpr std::size_t kAlone = 128;
+  if (subscribers.size() <= kAlone) return TellEach(subscribers, 0, subscribers.size());
+  const std::size_t half = subscribers.size() / 2;
+  std::jthread helper([&] { TellEach(subscribers, half, subscribers.size()); });
+  TellEach(subscribers, 0, half);
+}
+
+namespace {
+
+void TellEach(const std::vector<std::shared_ptr<EventLog::Subscription>>& subscribers,
+              std::size_t begin, std::size_t end) {
+  for (std::size_t i = begin; i < end; ++i) {
+    auto& s = *subscribers[i];
+    std::scoped_lock lock(s.mutex);
+    if (s.subscriber != nullptr) s.subscriber->OnFeed();
   }
 }
+
+}  // namespace
 
 Result<std::int64_t> EventLog::Append(const std::string& search_id, v1::SearchEvent event) {
   const std::string json = ToJson(search_id, event);
