@@ -4,6 +4,7 @@ add_library(seekd_planner
   src/expected_time.cpp
   src/greedy.cpp
   src/path_oracle.cpp
+  src/field_cache.cpp
   src/strategies.cpp
 )
 target_include_directories(seekd_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -125,6 +125,25 @@ std::optional<double> DistanceField::To(const Eigen::Vector2d& p_map) const {
   return ws_->distance_[*i] * metres_per_unit_;
 }
 
+DistanceTable::DistanceTable(const DistanceField& field)
+    : costmap_(field.costmap_),
+      padded_width_(field.padded_width_),
+      metres_per_unit_(field.metres_per_unit_),
+      units_(field.ws_->distance_.size(), kNotSettled) {
+  if (!field.source_valid_) return;
+  for (std::size_t i = 0; i < units_.size(); ++i) {
+    if (field.Settled(static_cast<std::int64_t>(i))) units_[i] = field.ws_->distance_[i];
+  }
+}
+
+std::optional<double> DistanceTable::To(const Eigen::Vector2d& p_map) const {
+  const auto c = costmap_.CellAt(p_map);
+  if (!c) return std::nullopt;
+  const auto i = static_cast<std::size_t>(c->row + 1) * padded_width_ + (c->col + 1);
+  if (units_[i] == kNotSettled) return std::nullopt;
+  return units_[i] * metres_per_unit_;
+}
+
 std::vector<Eigen::Vector2d> DistanceField::PathTo(const Eigen::Vector2d& p_map) const {
   std::vector<Eigen::Vector2d> path;
   if (!To(p_map)) return path;

@@ -67,11 +67,23 @@ std::shared_ptr<const maps::Costmap> CostmapCache::Get(
     entries_[key] = costmap;
     order_.push_back(key);
     while (order_.size() > capacity_) {
+      fields_.erase(entries_[order_.front()].get());
       entries_.erase(order_.front());
       order_.erase(order_.begin());
     }
   }
   return costmap;
+}
+
+std::shared_ptr<planner::FieldCache> CostmapCache::FieldsFor(
+    const std::shared_ptr<const maps::Costmap>& costmap) {
+  std::scoped_lock lock(mutex_);
+  const bool held = std::any_of(entries_.begin(), entries_.end(),
+                                [&](const auto& e) { return e.second == costmap; });
+  if (!held) return std::make_shared<planner::FieldCache>(costmap, kFieldBytesPerCostmap);
+  auto& fields = fields_[costmap.get()];
+  if (!fields) fields = std::make_shared<planner::FieldCache>(costmap, kFieldBytesPerCostmap);
+  return fields;
 }
 
 Status ValidatePlanRequest(const PlanRequest& r) {
@@ -242,9 +254,10 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
                    map->id, timed.size(), cells);
     }
     out.expected_by_path = by_path;
+    planner::CachedPathOracle cached(cache.FieldsFor(costmap));
     out.expected = planner::PlanExpectedTime(
         timed, request.start, et,
-        by_path ? static_cast<planner::DistanceOracle&>(path) : euclidean);
+        by_path ? static_cast<planner::DistanceOracle&>(cached) : euclidean);
     out.plan = out.expected->plan;
   } else {
     out.plan = planner::PlanGreedy(inputs, request.start, options, distance, nearest);

@@ -36,6 +36,7 @@ class SearchWorkspace {
 
  private:
   friend class DistanceField;
+  friend class DistanceTable;
   std::uint32_t NextGeneration();
   std::vector<std::uint32_t> seen_;      // generation in which the cell got a tentative distance
   std::vector<std::uint32_t> settled_;   // generation in which the cell was settled
@@ -66,6 +67,7 @@ class DistanceField {
   size_t settled() const { return settled_count_; }
 
  private:
+  friend class DistanceTable;
   std::optional<std::int64_t> PaddedIndex(const Eigen::Vector2d& p_map) const;
   bool Settled(std::int64_t i) const { return ws_->settled_[i] == generation_; }
 
@@ -76,6 +78,22 @@ class DistanceField {
   int padded_width_ = 0;
   double metres_per_unit_ = 0;
   size_t settled_count_ = 0;
+};
+
+// A field's lengths kept after its search, exactly as the field gives them (a DistanceField's
+// live in a workspace the next search reuses): for fields asked for again and again.
+class DistanceTable {
+ public:
+  explicit DistanceTable(const DistanceField& field);
+  std::optional<double> To(const Eigen::Vector2d& p_map) const;
+  std::size_t bytes() const { return units_.size() * sizeof(std::uint32_t); }
+
+ private:
+  static constexpr std::uint32_t kNotSettled = 0xffffffffu;
+  const Costmap& costmap_;
+  int padded_width_;
+  double metres_per_unit_;
+  std::vector<std::uint32_t> units_;  // by padded index; kNotSettled where the search did not
 };
 
 // Symmetric matrix of path lengths between points, m; one search per source point.

@@ -16,6 +16,7 @@
 #include "seekd/maps/viewpoints.hpp"
 #include "seekd/planner/belief.hpp"
 #include "seekd/planner/expected_time.hpp"
+#include "seekd/planner/field_cache.hpp"
 #include "seekd/planner/greedy.hpp"
 #include "seekd/planner/strategies.hpp"
 #include "seekd/storage/database.hpp"
@@ -75,9 +76,15 @@ class CostmapCache {
                                            const maps::CostmapOptions& options,
                                            const std::function<Result<maps::OccupancyGrid>()>& load,
                                            Status* status);
+  // The distance fields kept for a costmap this cache holds (a fresh cache for one it does
+  // not): planning by expected time asks for the same fields on every plan.
+  std::shared_ptr<planner::FieldCache> FieldsFor(
+      const std::shared_ptr<const maps::Costmap>& costmap);
+  static constexpr std::size_t kFieldBytesPerCostmap = 32u << 20;
 
  private:
   size_t capacity_;
+  std::map<const maps::Costmap*, std::shared_ptr<planner::FieldCache>> fields_;
   std::mutex mutex_;
   std::map<std::string, std::shared_ptr<const maps::Costmap>> entries_;
   std::vector<std::string> order_;  // least recently used first
