@@ -95,12 +95,11 @@ void TellEach(const std::vector<std::shared_ptr<EventLog::Subscription>>& subscr
 }  // namespace
 
 Result<std::int64_t> EventLog::Append(const std::string& search_id, v1::SearchEvent event) {
-  const std::string json = ToJson(search_id, event);
-  auto seq = storage::SearchRepository(db_).AppendEvent(
-      search_id, v1::SearchEvent::Kind_Name(event.kind()), json);
-  if (!seq.ok()) return seq.status();
-  Publish(search_id, *seq, std::move(event));
-  return seq;
+  storage::PendingEvent stored;
+  stored.search_id = search_id;
+  stored.kind = v1::SearchEvent::Kind_Name(event.kind());
+  stored.payload_json = ToJson(search_id, event);
+  return Store(std::move(event), std::move(stored));
 }
 
 Result<std::int64_t> EventLog::AppendWithState(const std::string& search_id, v1::SearchEvent event,
@@ -108,13 +107,46 @@ Result<std::int64_t> EventLog::AppendWithState(const std::string& search_id, v1:
                                                const std::vector<std::string>& found,
                                                const std::string& message,
                                                const std::string& unsearched_json) {
-  const std::string json = ToJson(search_id, event);
-  auto seq = storage::SearchRepository(db_).UpdateWithEvent(
-      search_id, state, found, message, v1::SearchEvent::Kind_Name(event.kind()), json,
-      unsearched_json);
-  if (!seq.ok()) return seq.status();
-  Publish(search_id, *seq, std::move(event));
-  return seq;
+  storage::PendingEvent stored;
+  stored.search_id = search_id;
+  stored.kind = v1::SearchEvent::Kind_Name(event.kind());
+  stored.payload_json = ToJson(search_id, event);
+  stored.state = state;
+  stored.found = found;
+  stored.message = message;
+  stored.unsearched_json = unsearched_json;
+  return Store(std::move(event), std::move(stored));
+}
+
+Result<std::int64_t> EventLog::Store(v1::SearchEvent event, storage::PendingEvent stored) {
+  Waiting waiting{std::move(stored), std::move(event)};
+  std::unique_lock lock(commit_mutex_);
+  queue_.push_back(&waiting);
+  committed_.wait(lock, [&] { return waiting.done || !committing_; });
+  if (!waiting.done) CommitQueued(lock);
+  return waiting.stored.sequence;
+}
+
+// Commits everything queued in one transaction, then publishes it in order: a search's events
+// reach its feed in the order of their sequences.
+void EventLog::CommitQueued(std::unique_lock<std::mutex>& lock) {
+  committing_ = true;
+  std::vector<Waiting*> batch;
+  batch.swap(queue_);
+  lock.unlock();
+  std::vector<storage::PendingEvent> events;
+  events.reserve(batch.size());
+  for (auto* w : batch) events.push_back(std::move(w->stored));
+  storage::SearchRepository(db_).AppendBatch(events);
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    batch[i]->stored = std::move(events[i]);
+    const auto& seq = batch[i]->stored.sequence;
+    if (seq.ok()) Publish(batch[i]->stored.search_id, *seq, std::move(batch[i]->event));
+  }
+  lock.lock();
+  for (auto* w : batch) w->done = true;
+  committing_ = false;
+  committed_.notify_all();
 }
 
 Result<std::vector<v1::SearchEvent>> EventLog::After(const std::string& search_id,

@@ -152,7 +152,10 @@ Result<std::unique_ptr<Database>> Database::Open(const std::filesystem::path& pa
   std::unique_ptr<Database> db(new Database(handle, path));
   sqlite3_busy_timeout(handle, 5000);
   for (const char* pragma :
-       {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=FULL", "PRAGMA foreign_keys=ON"}) {
+       {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=FULL", "PRAGMA foreign_keys=ON",
+        // Checkpoints every 1000 pages (SQLite's default), and the WAL file is cut back to
+        // 16 MB after each, so sustained writes do not leave it growing.
+        "PRAGMA wal_autocheckpoint=1000", "PRAGMA journal_size_limit=16777216"}) {
     auto st = db->Prepare(pragma);
     if (!st.ok()) return st.status().WithPrefix("cannot configure database");
     auto row = st->Step();

@@ -12,8 +12,12 @@ using internal::ResolveObject;
 constexpr const char* kNow = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
 
 ObjectImageRecord ReadImage(const Statement& st) {
-  return {FormatId("img", st.ColumnInt(0)), st.ColumnText(1), st.ColumnText(2),
-          static_cast<int>(st.ColumnInt(3)), static_cast<int>(st.ColumnInt(4)), st.ColumnInt(5),
+  return {FormatId("img", st.ColumnInt(0)),
+          st.ColumnText(1),
+          st.ColumnText(2),
+          static_cast<int>(st.ColumnInt(3)),
+          static_cast<int>(st.ColumnInt(4)),
+          st.ColumnInt(5),
           st.ColumnText(6)};
 }
 
@@ -67,7 +71,8 @@ Result<std::vector<ObjectImageRecord>> ImageRepository::ListObjectImages(std::st
   if (!st.ok()) return st.status();
   st->Bind(1, *object_row);
   std::vector<ObjectImageRecord> out;
-  SEEKD_RETURN_IF_ERROR(ForEachRow(*st, [&](const Statement& row) { out.push_back(ReadImage(row)); }));
+  SEEKD_RETURN_IF_ERROR(
+      ForEachRow(*st, [&](const Statement& row) { out.push_back(ReadImage(row)); }));
   return out;
 }
 
@@ -101,7 +106,7 @@ Result<ObjectImage> ImageRepository::GetObjectImage(std::string_view image_id) {
 }
 
 Result<std::string> ImageRepository::AddPhoto(std::string_view search_id, std::string_view object,
-                                               std::string_view jpeg) {
+                                              std::string_view jpeg) {
   const auto search_row = ParseId("search", search_id);
   if (!search_row) return Status::NotFound("no search " + Quoted(search_id));
   auto lock = db_.Lock();
@@ -112,7 +117,8 @@ Result<std::string> ImageRepository::AddPhoto(std::string_view search_id, std::s
   if (!st.ok()) return st.status();
   st->Bind(1, *search_row).Bind(2, object).BindBlob(3, jpeg);
   if (Status s = st->Run(); !s.ok()) {
-    if (s.code() == StatusCode::kFailedPrecondition || s.message().find("FOREIGN KEY") != std::string::npos)
+    if (s.code() == StatusCode::kFailedPrecondition ||
+        s.message().find("FOREIGN KEY") != std::string::npos)
       return Status::NotFound("no search " + Quoted(search_id));
     return s;
   }

@@ -246,6 +246,38 @@ Result<std::int64_t> SearchRepository::AppendEvent(std::string_view id, const st
   return seq;
 }
 
+namespace {
+
+Result<std::int64_t> StoreOne(Database& db, const PendingEvent& e) {
+  auto row = Resolve(e.search_id);
+  if (!row.ok()) return row.status();
+  if (e.state) {
+    SEEKD_RETURN_IF_ERROR(UpdateRow(db, *row, *e.state, e.found, e.message, e.unsearched_json));
+  }
+  return Append(db, *row, e.kind, e.payload_json);
+}
+
+}  // namespace
+
+void SearchRepository::AppendBatch(std::vector<PendingEvent>& events) {
+  Transaction tx(db_);
+  Status status = tx.begin_status();
+  for (auto& e : events) {
+    if (!status.ok()) break;
+    if (status = db_.Exec("SAVEPOINT event"); !status.ok()) break;
+    e.sequence = StoreOne(db_, e);
+    if (e.sequence.ok()) {
+      status = db_.Exec("RELEASE event");
+    } else if (!db_.Exec("ROLLBACK TO event; RELEASE event").ok()) {
+      // SQLite ended the whole transaction (a full disk does): the batch fails with the cause.
+      status = e.sequence.status();
+    }
+  }
+  if (status.ok()) status = tx.Commit();
+  if (status.ok()) return;
+  for (auto& e : events) e.sequence = status;
+}
+
 Result<std::vector<SearchEventRecord>> SearchRepository::EventsAfter(std::string_view id,
                                                                      std::int64_t after,
                                                                      int limit) {

@@ -99,6 +99,34 @@ TEST_F(RepositoriesTest, TheSearchesRebuildKeepsEverySearchAndItsEvents) {
   EXPECT_EQ(st->ColumnInt(0), 0);
 }
 
+TEST_F(RepositoriesTest, AGroupCommitStoresItsEventsInOrderAndAFailingOneAlone) {
+  auto map = MapRepository(*db).Create(ArenaMap());
+  ASSERT_TRUE(map.ok());
+  SearchRepository searches(*db);
+  auto a = searches.Create({map->id, "sim-1", {"keys"}, "step-by-step", "normal", "{}", ""});
+  auto b = searches.Create({map->id, "sim-2", {"keys"}, "step-by-step", "normal", "{}", ""});
+  ASSERT_TRUE(a.ok() && b.ok());
+  std::vector<PendingEvent> batch(5);
+  const std::vector<std::string> owners = {a->id, b->id, "search-99", a->id, b->id};
+  for (size_t i = 0; i < batch.size(); ++i) {
+    batch[i].search_id = owners[i];
+    batch[i].kind = "NOTE";
+    batch[i].payload_json = R"({"kind": "NOTE"})";
+  }
+  batch[4].kind = "FINISHED";
+  batch[4].state = SearchState::kExhausted;
+  searches.AppendBatch(batch);
+  ASSERT_TRUE(batch[0].sequence.ok() && batch[1].sequence.ok());
+  EXPECT_EQ(*batch[0].sequence, 1);
+  EXPECT_EQ(*batch[1].sequence, 1);
+  EXPECT_FALSE(batch[2].sequence.ok());  // no such search: a foreign key refuses it
+  EXPECT_EQ(batch[3].sequence.value(), 2);
+  EXPECT_EQ(batch[4].sequence.value(), 2);
+  EXPECT_EQ(searches.Get(b->id)->state, SearchState::kExhausted);
+  EXPECT_EQ(searches.Get(a->id)->state, SearchState::kPending);
+  EXPECT_EQ(searches.EventsAfter(a->id, 0, 10)->size(), 2u);
+}
+
 TEST_F(RepositoriesTest, AFailingMigrationLeavesNoTrace) {
   db.reset();
   std::vector<Migration> migrations = SeekdMigrations();

@@ -1,5 +1,6 @@
 #pragma once
-// The append-only event logs of all searches. An event is stored in SQLite first; only then is
+// The append-only event logs of all searches. Events are group-committed: those that arrive
+// while a commit runs share the next transaction. An event is stored in SQLite first; only then is
 // it kept in its search's feed (the recent events, in memory) and announced to the feed's
 // subscribers, so a watcher never hears of an event a crash could lose. Watchers read from the
 // feed and go to SQLite only for older events (a catch-up).
@@ -76,9 +77,9 @@ class EventLog {
   void ClearHalt(const std::string& search_id);
   std::optional<Status> Halted(const std::string& search_id);
 
-  // An in-process observer (seekd-lab) hears each event once it is stored, on the thread that
-  // stored it, before that thread goes on. Set it before any search starts; it must not append
-  // events itself.
+  // An in-process observer (seekd-lab) hears each event once it is stored (on the thread that
+  // committed it), before the thread that appended it goes on. Set it before any search starts; it
+  // must not append events itself.
   using Listener = std::function<void(const std::string& search_id, const v1::SearchEvent& event)>;
   void SetListener(Listener listener) { listener_ = std::move(listener); }
 
@@ -93,13 +94,25 @@ class EventLog {
     std::vector<std::shared_ptr<Subscription>> subscribers;
     std::uint64_t touched = 0;  // for dropping the least recently used idle feed
   };
+  struct Waiting {
+    storage::PendingEvent stored;
+    v1::SearchEvent event;
+    bool done = false;
+  };
   std::string ToJson(const std::string& search_id, v1::SearchEvent& event);
+  // Queues the event and waits for its commit, leading the commit when none is running.
+  Result<std::int64_t> Store(v1::SearchEvent event, storage::PendingEvent stored);
+  void CommitQueued(std::unique_lock<std::mutex>& lock);  // holding commit_mutex_
   void Publish(const std::string& search_id, std::int64_t seq, v1::SearchEvent event);
   void Tell(std::vector<std::shared_ptr<Subscription>> subscribers);
   Feed& FeedOf(const std::string& search_id);  // holding mutex_
   void DropIdleFeeds();                        // holding mutex_
 
   storage::Database& db_;
+  std::mutex commit_mutex_;
+  std::condition_variable committed_;
+  std::vector<Waiting*> queue_;
+  bool committing_ = false;
   std::mutex mutex_;
   std::condition_variable changed_;
   std::map<std::string, Feed> feeds_;

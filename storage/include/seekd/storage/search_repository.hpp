@@ -42,8 +42,8 @@ struct SearchRecord {
   std::string finished_at;
   std::int64_t last_sequence = 0;
   std::string unsearched_json = "[]";  // [{location_id, location_name, reason, attempts}]
-  std::string started_by;    // the token's name; empty for an anonymous caller
-  std::string cancelled_by;  // the same, for the first CancelSearch
+  std::string started_by;              // the token's name; empty for an anonymous caller
+  std::string cancelled_by;            // the same, for the first CancelSearch
 };
 
 struct NewSearch {
@@ -62,6 +62,18 @@ struct SearchEventRecord {
   std::string kind;
   std::string payload_json;
   std::string created_at;
+};
+
+// One event of a group commit, with the state change it announces when `state` is set.
+struct PendingEvent {
+  std::string search_id;
+  std::string kind;
+  std::string payload_json;
+  std::optional<SearchState> state;
+  std::vector<std::string> found;
+  std::string message;
+  std::string unsearched_json = "[]";
+  Result<std::int64_t> sequence = Status::Internal("not stored yet");  // set by AppendBatch
 };
 
 class SearchRepository {
@@ -90,6 +102,10 @@ class SearchRepository {
   // Appends the next event; returns its sequence number.
   [[nodiscard]] Result<std::int64_t> AppendEvent(std::string_view id, const std::string& kind,
                                                  const std::string& payload_json);
+  // Stores the events, in order, in one transaction (each in its own savepoint, so that one
+  // that fails, e.g. for a search deleted meanwhile, fails alone), and sets each one's
+  // sequence or failure. When the commit fails, every event fails with its status.
+  void AppendBatch(std::vector<PendingEvent>& events);
   // Events with sequence > after, in order, at most `limit`.
   [[nodiscard]] Result<std::vector<SearchEventRecord>> EventsAfter(std::string_view id,
                                                                    std::int64_t after, int limit);
