@@ -35,7 +35,8 @@ YAML
   for i in $(seq 1 "$ROBOTS"); do
     echo "  - {id: fast-$i, adapter: sim, start: [8.5, 6.5, 3.14159], time_scale: 0, objects: [{object: glasses, xy: [0.55, 3.65]}]}"
   done
-  echo "  - {id: paced, adapter: sim, start: [8.5, 6.5, 3.14159], time_scale: 1, pose_updates_hz: 10}"
+  echo "  - {id: paced, adapter: sim, start: [8.5, 6.5, 3.14159], time_scale: 4, pose_updates_hz: 10}"
+  echo "  - {id: gentle, adapter: sim, start: [8.5, 6.5, 3.14159], time_scale: 4, pose_updates_hz: 1}"
   echo "  - {id: slow, adapter: sim, start: [8.5, 6.5, 3.14159], time_scale: 0.01, pose_updates_hz: 0}"
 }
 write_config >"$WORK/seekd.yaml"
@@ -56,8 +57,9 @@ run() {  # label, then seekd-loadgen's flags
 }
 seekd() { run "$@" --target "127.0.0.1:$PORT" --server-pid "$SEEKD_PID"; }
 baseline() { run "$@" --target "127.0.0.1:$BASE_PORT"; }
-start_search() {  # robot -> search id
-  $SEEKCTL search start --map arena --objects glasses,keys,cup --robot "$1" | awk '/^search-/{print $1; exit} /id:/{print $2; exit}'
+start_search() {  # robot -> search id (every object: the search lasts)
+  $SEEKCTL search start --map arena --objects glasses,keys,cup,phone,remote,medicine \
+    --robot "$1" | awk '{print $2}'
 }
 wal_mb() { stat -c %s "$WORK/seekd.db-wal" 2>/dev/null | awk '{printf "%.1f", $1 / 1048576}'; }
 
@@ -73,19 +75,25 @@ for c in 1 16; do
   seekd "SetPrior c=$c" --method SetPrior --locations "$LOCATIONS" -c $c
 done
 FAST=$(seq -f "fast-%g" 1 "$ROBOTS" | paste -sd, -)
-( peak=0; while sleep 0.5; do w=$(wal_mb); echo "$w" >>"$WORK/wal"; done ) &
+( while sleep 0.5; do wal_mb >>"$WORK/wal"; echo >>"$WORK/wal"; done ) &
 WAL_SAMPLER=$!
 seekd "Searches with $ROBOTS robots" --method Searches --robots "$FAST" --targets glasses,keys,cup
 kill $WAL_SAMPLER
 
 PACED=$(start_search paced)
 seekd "ListMaps beside the watchers" --method ListMaps -c 1 &
+BESIDE=$!
 seekd "$WATCHERS watchers" --method WatchSearch --search "$PACED" --watchers "$WATCHERS"
-wait %+ 2>/dev/null || true
-seekd "$MANY watchers" --method WatchSearch --search "$PACED" --watchers "$MANY" --connections 10
+wait $BESIDE
 $SEEKCTL search cancel "$PACED" >/dev/null
+GENTLE=$(start_search gentle)
+seekd "$MANY watchers, 10 connections" --method WatchSearch --search "$GENTLE" \
+  --watchers "$MANY" --connections 10
+$SEEKCTL search cancel "$GENTLE" >/dev/null
 SLOW=$(start_search slow)
-seekd "$WATCHERS watchers, no events" --method WatchSearch --search "$SLOW" --watchers "$WATCHERS" || true
+# No events come: the row's figure is the server's CPU time while the watchers wait.
+seekd "$WATCHERS watchers, no events" --method WatchSearch --search "$SLOW" \
+  --watchers "$WATCHERS" || true
 $SEEKCTL search cancel "$SLOW" >/dev/null
 WAL_PEAK=$(sort -n "$WORK/wal" 2>/dev/null | tail -1)
 echo "WAL peak during the searches: ${WAL_PEAK:-0} MB"

@@ -119,3 +119,12 @@ if(SEEKD_SYSTEMD_ANALYZE)
       ${SEEKD_SYSTEMD_ANALYZE} ${CMAKE_SOURCE_DIR}/packaging/systemd/seekd.service
       $<TARGET_FILE:seekd>)
 endif()
+
+# The load study's every row for a moment (scripts/load-study.sh --smoke): the load generator,
+# the baseline server and seekd on loopback ports, nothing written.
+if(SEEKD_BUILD_BENCH)
+  add_test(NAME load_study_smoke_test
+    COMMAND ${CMAKE_COMMAND} -E env SEEKD_NO_BUILD=1 BUILD_DIR=${CMAKE_BINARY_DIR}
+      SEEKD_LOAD_PORT=50271 bash ${CMAKE_SOURCE_DIR}/scripts/load-study.sh --smoke)
+  set_tests_properties(load_study_smoke_test PROPERTIES TIMEOUT 300)
+endif()

@@ -122,6 +122,7 @@ Result<std::int64_t> EventLog::Store(v1::SearchEvent event, storage::PendingEven
   Waiting waiting{std::move(stored), std::move(event)};
   std::unique_lock lock(commit_mutex_);
   queue_.push_back(&waiting);
+  arrived_.notify_one();
   committed_.wait(lock, [&] { return waiting.done || !committing_; });
   if (!waiting.done) CommitQueued(lock);
   return waiting.stored.sequence;
@@ -131,6 +132,13 @@ Result<std::int64_t> EventLog::Store(v1::SearchEvent event, storage::PendingEven
 // reach its feed in the order of their sequences.
 void EventLog::CommitQueued(std::unique_lock<std::mutex>& lock) {
   committing_ = true;
+  // Several searches are storing: give the others a moment (0.3 ms at most) to join, so that
+  // the next commit carries as many as the last. One search alone never waits.
+  if (last_batch_ > 1) {
+    arrived_.wait_for(lock, std::chrono::microseconds(300),
+                      [&] { return queue_.size() >= last_batch_; });
+  }
+  last_batch_ = queue_.size();
   std::vector<Waiting*> batch;
   batch.swap(queue_);
   lock.unlock();

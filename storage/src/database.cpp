@@ -32,12 +32,23 @@ Status SqliteError(sqlite3* db, std::string_view what) {
 }  // namespace
 
 Statement::Statement(Statement&& other) noexcept
-    : db_(other.db_), stmt_(other.stmt_), bind_error_(std::move(other.bind_error_)) {
+    : db_(other.db_),
+      stmt_(other.stmt_),
+      in_use_(other.in_use_),
+      bind_error_(std::move(other.bind_error_)) {
   other.stmt_ = nullptr;
+  other.in_use_ = nullptr;
 }
 
 Statement::~Statement() {
-  if (stmt_ != nullptr) sqlite3_finalize(stmt_);
+  if (stmt_ == nullptr) return;
+  if (in_use_ == nullptr) {
+    sqlite3_finalize(stmt_);
+    return;
+  }
+  sqlite3_reset(stmt_);
+  sqlite3_clear_bindings(stmt_);
+  *in_use_ = false;
 }
 
 Statement& Statement::Bind(int index, std::int64_t value) {
@@ -185,13 +196,27 @@ Status Database::CapSize(std::int64_t max_bytes) {
   return Status::Ok();
 }
 
-Database::~Database() { sqlite3_close_v2(db_); }
+Database::~Database() {
+  for (auto& [sql, cached] : statements_) sqlite3_finalize(cached.stmt);
+  sqlite3_close_v2(db_);
+}
 
 Result<Statement> Database::Prepare(std::string_view sql) {
+  auto it = statements_.find(sql);
+  if (it != statements_.end() && !it->second.in_use) {
+    it->second.in_use = true;
+    return Statement(db_, it->second.stmt, &it->second.in_use);
+  }
   sqlite3_stmt* stmt = nullptr;
   if (sqlite3_prepare_v2(db_, sql.data(), static_cast<int>(sql.size()), &stmt, nullptr) !=
       SQLITE_OK) {
     return Status::Internal(std::string("cannot prepare SQL: ") + sqlite3_errmsg(db_));
+  }
+  constexpr std::size_t kMaxCached = 256;  // SQL texts built with values are not worth keeping
+  if (it == statements_.end() && stmt != nullptr && statements_.size() < kMaxCached) {
+    Cached& cached = statements_[std::string(sql)];
+    cached = {stmt, true};
+    return Statement(db_, stmt, &cached.in_use);
   }
   return Statement(db_, stmt);
 }

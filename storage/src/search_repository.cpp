@@ -68,15 +68,15 @@ Result<std::int64_t> Append(Database& db, std::int64_t row, const std::string& k
   auto st = db.Prepare(
       "INSERT INTO search_events(search_id, sequence, kind, payload, created_at) VALUES (?1, "
       "(SELECT COALESCE(MAX(sequence), 0) + 1 FROM search_events WHERE search_id = ?1), ?2, ?3, "
-      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))");
+      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')) RETURNING sequence");
   if (!st.ok()) return st.status();
   st->Bind(1, row).Bind(2, kind).Bind(3, payload);
-  SEEKD_RETURN_IF_ERROR(st->Run());
-  auto seq = db.Prepare("SELECT MAX(sequence) FROM search_events WHERE search_id = ?");
-  if (!seq.ok()) return seq.status();
-  seq->Bind(1, row);
-  if (auto r = seq->Step(); !r.ok()) return r.status();
-  return seq->ColumnInt(0);
+  auto stored = st->Step();
+  if (!stored.ok()) return stored.status();
+  if (!*stored) return Status::Internal("the event's insert returned no sequence");
+  const std::int64_t seq = st->ColumnInt(0);
+  SEEKD_RETURN_IF_ERROR(st->Run());  // steps past the RETURNING row, which completes the insert
+  return seq;
 }
 
 }  // namespace
@@ -259,23 +259,38 @@ Result<std::int64_t> StoreOne(Database& db, const PendingEvent& e) {
 
 }  // namespace
 
-void SearchRepository::AppendBatch(std::vector<PendingEvent>& events) {
-  Transaction tx(db_);
+namespace {
+
+// Stores the batch in one transaction; with `isolate`, each event in a savepoint so that one
+// that fails is undone alone. False when an event failed without `isolate` (nothing committed).
+bool TryBatch(Database& db, std::vector<PendingEvent>& events, bool isolate) {
+  Transaction tx(db);
   Status status = tx.begin_status();
   for (auto& e : events) {
     if (!status.ok()) break;
-    if (status = db_.Exec("SAVEPOINT event"); !status.ok()) break;
-    e.sequence = StoreOne(db_, e);
+    if (isolate && !(status = db.Exec("SAVEPOINT event")).ok()) break;
+    e.sequence = StoreOne(db, e);
     if (e.sequence.ok()) {
-      status = db_.Exec("RELEASE event");
-    } else if (!db_.Exec("ROLLBACK TO event; RELEASE event").ok()) {
+      if (isolate) status = db.Exec("RELEASE event");
+    } else if (!isolate) {
+      return false;
+    } else if (!db.Exec("ROLLBACK TO event; RELEASE event").ok()) {
       // SQLite ended the whole transaction (a full disk does): the batch fails with the cause.
       status = e.sequence.status();
     }
   }
   if (status.ok()) status = tx.Commit();
-  if (status.ok()) return;
-  for (auto& e : events) e.sequence = status;
+  if (!status.ok()) {
+    for (auto& e : events) e.sequence = status;
+  }
+  return true;
+}
+
+}  // namespace
+
+void SearchRepository::AppendBatch(std::vector<PendingEvent>& events) {
+  // Savepoints cost a statement each; they are needed only when an event fails.
+  if (!TryBatch(db_, events, false)) TryBatch(db_, events, true);
 }
 
 Result<std::vector<SearchEventRecord>> SearchRepository::EventsAfter(std::string_view id,

@@ -111,8 +111,10 @@ class EventLog {
   storage::Database& db_;
   std::mutex commit_mutex_;
   std::condition_variable committed_;
+  std::condition_variable arrived_;
   std::vector<Waiting*> queue_;
   bool committing_ = false;
+  std::size_t last_batch_ = 0;
   std::mutex mutex_;
   std::condition_variable changed_;
   std::map<std::string, Feed> feeds_;

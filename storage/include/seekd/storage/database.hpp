@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -48,9 +49,11 @@ class Statement {
 
  private:
   friend class Database;
-  Statement(sqlite3* db, sqlite3_stmt* stmt) : db_(db), stmt_(stmt) {}
+  Statement(sqlite3* db, sqlite3_stmt* stmt, bool* in_use = nullptr)
+      : db_(db), stmt_(stmt), in_use_(in_use) {}
   sqlite3* db_;
   sqlite3_stmt* stmt_;
+  bool* in_use_;  // a cached statement's flag: reset and handed back, not finalized
   Status bind_error_;
 };
 
@@ -95,6 +98,8 @@ class Database {
   Database(const Database&) = delete;
   Database& operator=(const Database&) = delete;
 
+  // Statements are prepared once per SQL text and kept (reset between uses); a statement whose
+  // text is in use already is prepared afresh. Use it under the connection's lock.
   [[nodiscard]] Result<Statement> Prepare(std::string_view sql);
   [[nodiscard]] Status Exec(std::string_view sql);
   std::int64_t LastInsertId() const;
@@ -115,9 +120,14 @@ class Database {
 
   friend class Statement;
   friend class Transaction;
+  struct Cached {
+    sqlite3_stmt* stmt = nullptr;
+    bool in_use = false;
+  };
   sqlite3* db_;
   std::filesystem::path path_;
   std::recursive_mutex mutex_;
+  std::map<std::string, Cached, std::less<>> statements_;
 };
 
 }  // namespace seekd::storage

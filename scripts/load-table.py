@@ -1,0 +1,85 @@
+#!/usr/bin/env python3
+"""Writes the load study's results (seekd-loadgen's JSON lines) as a table into
+docs/performance.md, between the load-study markers, with the machine and the date.
+
+    load-table.py RESULTS.jsonl WAL_PEAK_MB docs/performance.md
+"""
+import datetime
+import json
+import os
+import platform
+import sys
+
+BEGIN = "<!-- load-study:begin -->"
+END = "<!-- load-study:end -->"
+
+
+def machine():
+    model = "unknown CPU"
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    model = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    return f"{os.cpu_count()} cores ({model}), {platform.system()} {platform.release()}"
+
+
+def row(r):
+    lat = r["latency_ms"]
+    extra = []
+    for key in ("server_threads_during", "server_rss_mb_during", "server_cpu_s",
+                "events_per_s", "streams_ended_early"):
+        if key in r:
+            value = r[key]
+            extra.append(f"{key} {value:.1f}" if isinstance(value, float) else f"{key} {value}")
+    return (f"| {r['label']} | {r['concurrency']} | {r['rate_per_s']:.0f} | {lat['p50']:.2f} | "
+            f"{lat['p90']:.2f} | {lat['p99']:.2f} | {lat['max']:.2f} | {r['errors']} | "
+            f"{', '.join(extra)} |")
+
+
+def ratio(results, method):
+    base = next((r for r in results if r["label"] == f"baseline {method}"), None)
+    ours = next((r for r in results if r["label"] == f"seekd {method}"), None)
+    if not base or not ours or base["rate_per_s"] == 0:
+        return None
+    return ours["rate_per_s"] / base["rate_per_s"]
+
+
+def table(results, wal_peak):
+    lines = [BEGIN,
+             f"Measured {datetime.date.today().isoformat()} on {machine()} by "
+             "`bash scripts/load-study.sh` (client and server on the same cores).", "",
+             "| run | concurrency / streams | calls or deliveries /s | p50 ms | p90 ms | p99 ms | "
+             "max ms | errors | server |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    lines += [row(r) for r in results]
+    lines.append("")
+    for method in ("ListMaps", "GetMap"):
+        share = ratio(results, method)
+        if share is not None:
+            lines.append(f"- {method}: seekd serves {share:.0%} of the baseline's rate.")
+    lines.append(f"- WAL peak while the searches ran: {wal_peak} MB.")
+    lines.append(END)
+    return "\n".join(lines)
+
+
+def main():
+    results_path, wal_peak, doc = sys.argv[1:4]
+    with open(results_path) as f:
+        results = [json.loads(line) for line in f if line.strip().startswith("{")]
+    with open(doc) as f:
+        text = f.read()
+    new = table(results, wal_peak)
+    if BEGIN in text and END in text:
+        text = text[:text.index(BEGIN)] + new + text[text.index(END) + len(END):]
+    else:
+        text = text.rstrip("\n") + "\n\n## Load (issue 16)\n\n" + new + "\n"
+    with open(doc, "w") as f:
+        f.write(text)
+
+
+if __name__ == "__main__":
+    main()
