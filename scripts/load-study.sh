@@ -21,8 +21,9 @@ BASE_PORT=$((PORT + 1))
 WORK=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; wait 2>/dev/null || true; rm -rf "$WORK"' EXIT
 
-if [ $SMOKE = 1 ]; then D=0.5; W=0.2; WATCHERS=20; MANY=50; ROBOTS=2; else
-  D=10; W=2; WATCHERS=1000; MANY=10000; ROBOTS=20; fi
+# WD: the watcher rows' duration (events come a few times a second, not on demand).
+if [ $SMOKE = 1 ]; then D=0.5; WD=3; W=0.2; WATCHERS=20; MANY=50; ROBOTS=2; else
+  D=10; WD=10; W=2; WATCHERS=1000; MANY=10000; ROBOTS=20; fi
 
 write_config() {
   cat <<YAML
@@ -81,19 +82,20 @@ seekd "Searches with $ROBOTS robots" --method Searches --robots "$FAST" --target
 kill $WAL_SAMPLER
 
 PACED=$(start_search paced)
-seekd "ListMaps beside the watchers" --method ListMaps -c 1 &
+seekd "ListMaps beside the watchers" --method ListMaps -c 1 --duration "$WD" &
 BESIDE=$!
-seekd "$WATCHERS watchers" --method WatchSearch --search "$PACED" --watchers "$WATCHERS"
+seekd "$WATCHERS watchers" --method WatchSearch --search "$PACED" --watchers "$WATCHERS" \
+  --duration "$WD"
 wait $BESIDE
 $SEEKCTL search cancel "$PACED" >/dev/null
 GENTLE=$(start_search gentle)
 seekd "$MANY watchers, 10 connections" --method WatchSearch --search "$GENTLE" \
-  --watchers "$MANY" --connections 10
+  --watchers "$MANY" --connections 10 --duration "$WD"
 $SEEKCTL search cancel "$GENTLE" >/dev/null
 SLOW=$(start_search slow)
 # No events come: the row's figure is the server's CPU time while the watchers wait.
 seekd "$WATCHERS watchers, no events" --method WatchSearch --search "$SLOW" \
-  --watchers "$WATCHERS" || true
+  --watchers "$WATCHERS" --duration "$WD" || true
 $SEEKCTL search cancel "$SLOW" >/dev/null
 WAL_PEAK=$(sort -n "$WORK/wal" 2>/dev/null | tail -1)
 echo "WAL peak during the searches: ${WAL_PEAK:-0} MB"

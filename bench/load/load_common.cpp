@@ -17,7 +17,9 @@ void AddFlags(CLI::App& app, Options& o) {
                  "WatchSearch or Searches");
   app.add_option("-c,--concurrency", o.concurrency, "calls in flight")->check(CLI::Range(1, 4096));
   app.add_option("--connections", o.connections, "HTTP/2 connections")->check(CLI::Range(1, 256));
-  app.add_option("-d,--duration", o.duration_s, "measured seconds")->check(CLI::Range(0.1, 3600.0));
+  app.add_option("-d,--duration", o.duration_s, "measured seconds (the last one given)")
+      ->check(CLI::Range(0.1, 3600.0))
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.add_option("-w,--warmup", o.warmup_s, "seconds before measuring")
       ->check(CLI::Range(0.0, 600.0));
   app.add_option("--token", o.token, "a bearer token");
