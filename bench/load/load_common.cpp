@@ -123,6 +123,7 @@ ProcessSample SampleProcess(int pid) {
   }
   std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
   std::string text((std::istreambuf_iterator<char>(stat)), {});
+  if (text.rfind(')') == std::string::npos || text.rfind(')') + 2 > text.size()) return s;
   // Fields after the command's closing parenthesis: state is field 3, utime 14, stime 15.
   std::istringstream rest(text.substr(text.rfind(')') + 2));
   std::vector<std::string> fields{std::istream_iterator<std::string>(rest), {}};

@@ -30,15 +30,15 @@ std::string EventLog::ToJson(const std::string& search_id, v1::SearchEvent& even
 
 EventLog::Feed& EventLog::FeedOf(const std::string& search_id) {
   auto [it, created] = feeds_.try_emplace(search_id);
-  if (created) DropIdleFeeds();
   it->second.touched = ++clock_;
+  if (created) DropIdleFeeds(search_id);
   return it->second;
 }
 
-void EventLog::DropIdleFeeds() {
+void EventLog::DropIdleFeeds(const std::string& keep) {
   std::vector<std::pair<std::uint64_t, std::string>> idle;
   for (const auto& [id, feed] : feeds_) {
-    if (feed.subscribers.empty() && !feed.live) idle.emplace_back(feed.touched, id);
+    if (feed.subscribers.empty() && !feed.live && id != keep) idle.emplace_back(feed.touched, id);
   }
   if (idle.size() <= kIdleFeeds) return;
   std::sort(idle.begin(), idle.end());
@@ -202,14 +202,17 @@ Result<EventLog::Batch> EventLog::Next(const std::string& search_id, std::int64_
   return batch;
 }
 
-std::shared_ptr<EventLog::Subscription> EventLog::Subscribe(const std::string& search_id,
-                                                            FeedSubscriber* subscriber) {
+std::shared_ptr<EventLog::Subscription> EventLog::MakeSubscription(const std::string& search_id,
+                                                                   FeedSubscriber* subscriber) {
   auto s = std::make_shared<Subscription>();
   s->search_id = search_id;
   s->subscriber = subscriber;
-  std::scoped_lock lock(mutex_);
-  FeedOf(search_id).subscribers.push_back(s);
   return s;
+}
+
+void EventLog::Subscribe(const std::shared_ptr<Subscription>& subscription) {
+  std::scoped_lock lock(mutex_);
+  FeedOf(subscription->search_id).subscribers.push_back(subscription);
 }
 
 void EventLog::Unsubscribe(const std::shared_ptr<Subscription>& subscription) {

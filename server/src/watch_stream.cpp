@@ -26,6 +26,7 @@ WatchStream::WatchStream(std::string search_id, std::int64_t after, Caller calle
       db_(db),
       log_(log),
       tokens_(tokens),
+      subscription_(EventLog::MakeSubscription(search_id_, this)),
       last_(after) {}
 
 grpc::ServerWriteReactor<v1::SearchEvent>* WatchStream::Start(grpc::CallbackServerContext* context,
@@ -41,9 +42,11 @@ grpc::ServerWriteReactor<v1::SearchEvent>* WatchStream::Start(grpc::CallbackServ
   }
   auto* stream = new WatchStream(search->id, request.after_sequence(), tokens.CallerOf(*context),
                                  db, log, tokens);
-  // Subscribed before the first read, so no event stored meanwhile goes unannounced.
-  stream->subscription_ = log.Subscribe(search->id, stream);
-  stream->Pump();
+  // Subscribed before the first read, so no event stored meanwhile goes unannounced. Every
+  // look from outside gRPC's reactions (this first one, the feed's news) runs under the
+  // subscription's lock, which OnDone takes before the stream is deleted.
+  log.Subscribe(stream->subscription_);
+  log.Poke(stream->subscription_);
   return stream;
 }
 
@@ -105,6 +108,8 @@ void WatchStream::End(const grpc::Status& status) {
   Finish(status);
 }
 
+// gRPC calls OnDone after every reaction has returned; Unsubscribe waits for any look from
+// outside them, so nothing runs in the stream once it is deleted.
 void WatchStream::OnDone() {
   log_.Unsubscribe(subscription_);
   delete this;

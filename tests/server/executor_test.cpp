@@ -218,3 +218,34 @@ TEST_F(ExecutorTest, ASearchThatCannotStoreEventsHaltsItsWatchers) {
 
 }  // namespace
 }  // namespace seekd::server
+
+namespace seekd::server {
+namespace {
+
+TEST_F(ExecutorTest, ManyMoreSearchesThanFeedsKeptAreServedFromMemoryOrStorage) {
+  const auto map_id = storage::MapRepository(*db).Get("arena")->id;
+  std::vector<std::string> ids;
+  for (std::size_t i = 0; i < EventLog::kIdleFeeds + 20; ++i) {
+    auto search = storage::SearchRepository(*db).Create(
+        {map_id, "sim-1", {"keys"}, "step-by-step", "normal", "{}", ""});
+    ASSERT_TRUE(search.ok());
+    ids.push_back(search->id);
+    for (int k = 0; k < 3; ++k) {
+      v1::SearchEvent e;
+      e.set_kind(k == 2 ? v1::SearchEvent::FINISHED : v1::SearchEvent::NOTE);
+      ASSERT_TRUE(log->Append(search->id, e).ok());
+    }
+  }
+  // The oldest feeds were dropped: their events come from SQLite, the same as from memory.
+  for (const auto& id : ids) {
+    auto batch = log->Next(id, 1, 10);
+    ASSERT_TRUE(batch.ok()) << batch.status().ToString();
+    ASSERT_EQ(batch->events.size(), 2u) << id;
+    EXPECT_EQ(batch->events[0]->sequence(), 2);
+    EXPECT_EQ(batch->events[1]->kind(), v1::SearchEvent::FINISHED);
+    EXPECT_EQ(batch->events[1]->search_id(), id);
+  }
+}
+
+}  // namespace
+}  // namespace seekd::server

@@ -59,8 +59,13 @@ class EventLog {
   };
   [[nodiscard]] Result<Batch> Next(const std::string& search_id, std::int64_t after, int limit);
 
-  // `subscriber` hears of the search's news until Unsubscribe returns.
-  std::shared_ptr<Subscription> Subscribe(const std::string& search_id, FeedSubscriber* subscriber);
+  // A subscription for `subscriber`, not yet subscribed.
+  static std::shared_ptr<Subscription> MakeSubscription(const std::string& search_id,
+                                                        FeedSubscriber* subscriber);
+  // The subscriber hears of the search's news from Subscribe until Unsubscribe returns; Poke
+  // tells it once, as news would (so that its first look is serialised with Unsubscribe too).
+  void Subscribe(const std::shared_ptr<Subscription>& subscription);
+  void Poke(const std::shared_ptr<Subscription>& subscription) { Tell({subscription}); }
   void Unsubscribe(const std::shared_ptr<Subscription>& subscription);
   // Tells every subscriber of every search to look again (after a token is revoked).
   void WakeAll();
@@ -105,8 +110,8 @@ class EventLog {
   void CommitQueued(std::unique_lock<std::mutex>& lock);  // holding commit_mutex_
   void Publish(const std::string& search_id, std::int64_t seq, v1::SearchEvent event);
   void Tell(std::vector<std::shared_ptr<Subscription>> subscribers);
-  Feed& FeedOf(const std::string& search_id);  // holding mutex_
-  void DropIdleFeeds();                        // holding mutex_
+  Feed& FeedOf(const std::string& search_id);   // holding mutex_
+  void DropIdleFeeds(const std::string& keep);  // holding mutex_; never drops `keep`
 
   storage::Database& db_;
   std::mutex commit_mutex_;
