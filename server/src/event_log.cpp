@@ -68,7 +68,13 @@ void EventLog::Publish(const std::string& search_id, std::int64_t seq, v1::Searc
 namespace {
 
 void TellEach(const std::vector<std::shared_ptr<EventLog::Subscription>>& subscribers,
-              std::size_t begin, std::size_t end);
+              std::size_t begin, std::size_t end) {
+  for (std::size_t i = begin; i < end; ++i) {
+    auto& s = *subscribers[i];
+    std::scoped_lock lock(s.mutex);
+    if (s.subscriber != nullptr) s.subscriber->OnFeed();
+  }
+}
 
 }  // namespace
 
@@ -81,24 +87,16 @@ void EventLog::Tell(std::vector<std::shared_ptr<Subscription>> subscribers) {
   TellEach(subscribers, 0, half);
 }
 
-namespace {
-
-void TellEach(const std::vector<std::shared_ptr<EventLog::Subscription>>& subscribers,
-              std::size_t begin, std::size_t end) {
-  for (std::size_t i = begin; i < end; ++i) {
-    auto& s = *subscribers[i];
-    std::scoped_lock lock(s.mutex);
-    if (s.subscriber != nullptr) s.subscriber->OnFeed();
-  }
-}
-
-}  // namespace
-
-Result<std::int64_t> EventLog::Append(const std::string& search_id, v1::SearchEvent event) {
+storage::PendingEvent EventLog::Pending(const std::string& search_id, v1::SearchEvent& event) {
   storage::PendingEvent stored;
   stored.search_id = search_id;
   stored.kind = v1::SearchEvent::Kind_Name(event.kind());
   stored.payload_json = ToJson(search_id, event);
+  return stored;
+}
+
+Result<std::int64_t> EventLog::Append(const std::string& search_id, v1::SearchEvent event) {
+  storage::PendingEvent stored = Pending(search_id, event);
   return Store(std::move(event), std::move(stored));
 }
 
@@ -107,10 +105,7 @@ Result<std::int64_t> EventLog::AppendWithState(const std::string& search_id, v1:
                                                const std::vector<std::string>& found,
                                                const std::string& message,
                                                const std::string& unsearched_json) {
-  storage::PendingEvent stored;
-  stored.search_id = search_id;
-  stored.kind = v1::SearchEvent::Kind_Name(event.kind());
-  stored.payload_json = ToJson(search_id, event);
+  storage::PendingEvent stored = Pending(search_id, event);
   stored.state = state;
   stored.found = found;
   stored.message = message;

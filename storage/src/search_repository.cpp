@@ -223,27 +223,20 @@ Result<std::int64_t> SearchRepository::UpdateWithEvent(std::string_view id, Sear
                                                        const std::string& kind,
                                                        const std::string& payload_json,
                                                        const std::string& unsearched_json) {
-  Transaction tx(db_);
-  SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto row = Resolve(id);
-  if (!row.ok()) return row.status();
-  SEEKD_RETURN_IF_ERROR(UpdateRow(db_, *row, state, found, message, unsearched_json));
-  auto seq = Append(db_, *row, kind, payload_json);
-  if (!seq.ok()) return seq.status();
-  SEEKD_RETURN_IF_ERROR(tx.Commit());
-  return seq;
+  std::vector<PendingEvent> one(1);
+  one[0] = {std::string(id), kind, payload_json, state, found, message, unsearched_json};
+  AppendBatch(one);
+  return one[0].sequence;
 }
 
 Result<std::int64_t> SearchRepository::AppendEvent(std::string_view id, const std::string& kind,
                                                    const std::string& payload_json) {
-  Transaction tx(db_);
-  SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto row = Resolve(id);
-  if (!row.ok()) return row.status();
-  auto seq = Append(db_, *row, kind, payload_json);
-  if (!seq.ok()) return seq.status();
-  SEEKD_RETURN_IF_ERROR(tx.Commit());
-  return seq;
+  std::vector<PendingEvent> one(1);
+  one[0].search_id = std::string(id);
+  one[0].kind = kind;
+  one[0].payload_json = payload_json;
+  AppendBatch(one);
+  return one[0].sequence;
 }
 
 namespace {

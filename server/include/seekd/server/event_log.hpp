@@ -105,6 +105,8 @@ class EventLog {
     bool done = false;
   };
   std::string ToJson(const std::string& search_id, v1::SearchEvent& event);
+  // The event as stored: its search, kind and JSON (stamped with the time now).
+  storage::PendingEvent Pending(const std::string& search_id, v1::SearchEvent& event);
   // Queues the event and waits for its commit, leading the commit when none is running.
   Result<std::int64_t> Store(v1::SearchEvent event, storage::PendingEvent stored);
   void CommitQueued(std::unique_lock<std::mutex>& lock);  // holding commit_mutex_
