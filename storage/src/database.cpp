@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <vector>
 
 namespace seekd::storage {
 namespace {
@@ -29,7 +30,51 @@ Status SqliteError(sqlite3* db, std::string_view what) {
   return Status::Internal(message);
 }
 
+struct Held {
+  const Database* db;
+  void* connection;
+};
+// The connections this thread holds, innermost last: scopes nest strictly (RAII).
+thread_local std::vector<Held> held;
+
+bool InMemory(const std::filesystem::path& path) {
+  const std::string text = path.string();
+  return text.empty() || text == ":memory:" || text.starts_with("file::memory:");
+}
+
+sqlite3* OpenHandle(const std::filesystem::path& path, int flags, Status* error) {
+  sqlite3* handle = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &handle, flags | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
+    std::string message = handle ? sqlite3_errmsg(handle) : "out of memory";
+    sqlite3_close(handle);
+    *error = Status::Unavailable("cannot open database '" + path.string() + "': " + message);
+    return nullptr;
+  }
+  sqlite3_busy_timeout(handle, 5000);
+  return handle;
+}
+
+constexpr std::size_t kReaders = 4;  // beyond the cores' count, readers would only queue
+
 }  // namespace
+
+// One SQLite handle with its prepared statements; used by one thread at a time.
+struct Database::Connection {
+  struct Cached {
+    sqlite3_stmt* stmt = nullptr;
+    bool in_use = false;
+  };
+  explicit Connection(sqlite3* h) : handle(h) {}
+  ~Connection() {
+    for (auto& [sql, cached] : statements) sqlite3_finalize(cached.stmt);
+    sqlite3_close_v2(handle);
+  }
+  Result<Statement> Prepare(std::string_view sql);
+  Status Exec(std::string_view sql);
+
+  sqlite3* handle;
+  std::map<std::string, Cached, std::less<>> statements;
+};
 
 Statement::Statement(Statement&& other) noexcept
     : db_(other.db_),
@@ -126,24 +171,53 @@ std::string Statement::ColumnBlob(int index) const {
 }
 
 Transaction::Transaction(Database& db) : db_(db), lock_(db.mutex_) {
-  begin_status_ = db_.Exec("BEGIN IMMEDIATE");
+  held.push_back({&db_, db_.writer_.get()});
+  begin_status_ = db_.writer_->Exec("BEGIN IMMEDIATE");
   done_ = !begin_status_.ok();
 }
 
 Transaction::~Transaction() {
+  sqlite3* handle = db_.writer_->handle;
   // SQLite ends a transaction itself on some errors (SQLITE_FULL among them).
-  if (!done_ && sqlite3_get_autocommit(db_.db_) == 0) {
-    if (sqlite3_exec(db_.db_, "ROLLBACK", nullptr, nullptr, nullptr) != SQLITE_OK) {
-      spdlog::error("storage: rollback failed: {}", sqlite3_errmsg(db_.db_));
+  if (!done_ && sqlite3_get_autocommit(handle) == 0) {
+    if (sqlite3_exec(handle, "ROLLBACK", nullptr, nullptr, nullptr) != SQLITE_OK) {
+      spdlog::error("storage: rollback failed: {}", sqlite3_errmsg(handle));
     }
   }
+  held.pop_back();
 }
 
 Status Transaction::Commit() {
   if (done_) return Status::Internal("transaction already finished");
-  Status s = db_.Exec("COMMIT");
+  Status s = db_.writer_->Exec("COMMIT");
   if (s.ok()) done_ = true;
   return s;
+}
+
+ReadScope::ReadScope(Database& db) : db_(db) {
+  if (db_.Current() != nullptr) return;  // nested: the outer scope's connection serves
+  reader_ = db_.AcquireReader();
+  if (reader_ == nullptr) {
+    lock_ = std::unique_lock(db_.mutex_);
+    held.push_back({&db_, db_.writer_.get()});
+    pushed_ = true;
+    return;
+  }
+  held.push_back({&db_, reader_});
+  pushed_ = true;
+  if (Status s = reader_->Exec("BEGIN"); !s.ok()) {
+    spdlog::warn("storage: a read transaction did not begin: {}", s.message());
+  }
+}
+
+ReadScope::~ReadScope() {
+  if (!pushed_) return;
+  held.pop_back();
+  if (reader_ == nullptr) return;
+  if (sqlite3_get_autocommit(reader_->handle) == 0) {
+    sqlite3_exec(reader_->handle, "COMMIT", nullptr, nullptr, nullptr);
+  }
+  db_.ReleaseReader(reader_);
 }
 
 Result<std::unique_ptr<Database>> Database::Open(const std::filesystem::path& path,
@@ -151,23 +225,16 @@ Result<std::unique_ptr<Database>> Database::Open(const std::filesystem::path& pa
                                                  std::int64_t max_bytes) {
   std::error_code ec;
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
-  sqlite3* handle = nullptr;
-  const int rc =
-      sqlite3_open_v2(path.c_str(), &handle,
-                      SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr);
-  if (rc != SQLITE_OK) {
-    std::string message = handle ? sqlite3_errmsg(handle) : "out of memory";
-    sqlite3_close(handle);
-    return Status::Unavailable("cannot open database '" + path.string() + "': " + message);
-  }
-  std::unique_ptr<Database> db(new Database(handle, path));
-  sqlite3_busy_timeout(handle, 5000);
+  Status error;
+  sqlite3* handle = OpenHandle(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, &error);
+  if (handle == nullptr) return error;
+  std::unique_ptr<Database> db(new Database(std::make_unique<Connection>(handle), path));
   for (const char* pragma :
        {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=FULL", "PRAGMA foreign_keys=ON",
         // Checkpoints every 1000 pages (SQLite's default), and the WAL file is cut back to
         // 16 MB after each, so sustained writes do not leave it growing.
         "PRAGMA wal_autocheckpoint=1000", "PRAGMA journal_size_limit=16777216"}) {
-    auto st = db->Prepare(pragma);
+    auto st = db->writer_->Prepare(pragma);
     if (!st.ok()) return st.status().WithPrefix("cannot configure database");
     auto row = st->Step();
     if (!row.ok()) {
@@ -180,14 +247,17 @@ Result<std::unique_ptr<Database>> Database::Open(const std::filesystem::path& pa
   return db;
 }
 
+Database::Database(std::unique_ptr<Connection> writer, std::filesystem::path path)
+    : writer_(std::move(writer)), path_(std::move(path)), has_readers_(!InMemory(path_)) {}
+
 Status Database::CapSize(std::int64_t max_bytes) {
-  auto page_size = Prepare("PRAGMA page_size");
+  auto page_size = writer_->Prepare("PRAGMA page_size");
   if (!page_size.ok()) return page_size.status();
   auto row = page_size->Step();
   if (!row.ok()) return row.status();
   const std::int64_t pages = std::max<std::int64_t>(1, max_bytes / page_size->ColumnInt(0));
   // SQLite keeps the cap at or above the current size: a database over it cannot grow at all.
-  auto cap = Prepare("PRAGMA max_page_count = " + std::to_string(pages));
+  auto cap = writer_->Prepare("PRAGMA max_page_count = " + std::to_string(pages));
   if (!cap.ok()) return cap.status();
   row = cap->Step();
   if (!row.ok()) return row.status();
@@ -196,47 +266,106 @@ Status Database::CapSize(std::int64_t max_bytes) {
   return Status::Ok();
 }
 
-Database::~Database() {
-  for (auto& [sql, cached] : statements_) sqlite3_finalize(cached.stmt);
-  sqlite3_close_v2(db_);
+Database::~Database() = default;
+
+ReadScope Database::Read() { return ReadScope(*this); }
+
+Database::Connection* Database::Current() const {
+  for (auto it = held.rbegin(); it != held.rend(); ++it) {
+    if (it->db == this) return static_cast<Connection*>(it->connection);
+  }
+  return nullptr;
+}
+
+Database::Connection* Database::AcquireReader() {
+  std::unique_lock lock(readers_mutex_);
+  if (!has_readers_) return nullptr;
+  while (idle_readers_.empty()) {
+    if (readers_.size() < kReaders) {
+      Status error;
+      sqlite3* handle = OpenHandle(path_, SQLITE_OPEN_READONLY, &error);
+      if (handle == nullptr) {
+        spdlog::warn("storage: no reader connection, reads share the writer: {}", error.message());
+        has_readers_ = false;
+        return nullptr;
+      }
+      readers_.push_back(std::make_unique<Connection>(handle));
+      return readers_.back().get();
+    }
+    reader_free_.wait(lock);
+  }
+  Connection* reader = idle_readers_.back();
+  idle_readers_.pop_back();
+  return reader;
+}
+
+void Database::ReleaseReader(Connection* reader) {
+  {
+    std::lock_guard lock(readers_mutex_);
+    idle_readers_.push_back(reader);
+  }
+  reader_free_.notify_one();
 }
 
 Result<Statement> Database::Prepare(std::string_view sql) {
-  auto it = statements_.find(sql);
-  if (it != statements_.end() && !it->second.in_use) {
-    it->second.in_use = true;
-    return Statement(db_, it->second.stmt, &it->second.in_use);
+  Connection* connection = Current();
+  if (connection == nullptr) {
+    return Status::Internal("storage: a statement outside a transaction or a read scope");
   }
-  sqlite3_stmt* stmt = nullptr;
-  if (sqlite3_prepare_v2(db_, sql.data(), static_cast<int>(sql.size()), &stmt, nullptr) !=
-      SQLITE_OK) {
-    return Status::Internal(std::string("cannot prepare SQL: ") + sqlite3_errmsg(db_));
-  }
-  constexpr std::size_t kMaxCached = 256;  // SQL texts built with values are not worth keeping
-  if (it == statements_.end() && stmt != nullptr && statements_.size() < kMaxCached) {
-    Cached& cached = statements_[std::string(sql)];
-    cached = {stmt, true};
-    return Statement(db_, stmt, &cached.in_use);
-  }
-  return Statement(db_, stmt);
+  return connection->Prepare(sql);
 }
 
 Status Database::Exec(std::string_view sql) {
+  Connection* connection = Current();
+  if (connection == nullptr) {
+    return Status::Internal("storage: a statement outside a transaction or a read scope");
+  }
+  return connection->Exec(sql);
+}
+
+std::int64_t Database::LastInsertId() const {
+  const Connection* connection = Current();
+  return sqlite3_last_insert_rowid((connection ? connection : writer_.get())->handle);
+}
+
+int Database::Changes() const {
+  const Connection* connection = Current();
+  return sqlite3_changes((connection ? connection : writer_.get())->handle);
+}
+
+Result<Statement> Database::Connection::Prepare(std::string_view sql) {
+  auto it = statements.find(sql);
+  if (it != statements.end() && !it->second.in_use) {
+    it->second.in_use = true;
+    return Statement(handle, it->second.stmt, &it->second.in_use);
+  }
+  sqlite3_stmt* stmt = nullptr;
+  if (sqlite3_prepare_v2(handle, sql.data(), static_cast<int>(sql.size()), &stmt, nullptr) !=
+      SQLITE_OK) {
+    return Status::Internal(std::string("cannot prepare SQL: ") + sqlite3_errmsg(handle));
+  }
+  constexpr std::size_t kMaxCached = 256;  // SQL texts built with values are not worth keeping
+  if (it == statements.end() && stmt != nullptr && statements.size() < kMaxCached) {
+    Cached& cached = statements[std::string(sql)];
+    cached = {stmt, true};
+    return Statement(handle, stmt, &cached.in_use);
+  }
+  return Statement(handle, stmt);
+}
+
+Status Database::Connection::Exec(std::string_view sql) {
   const std::string text(sql);
   char* error = nullptr;
-  if (sqlite3_exec(db_, text.c_str(), nullptr, nullptr, &error) != SQLITE_OK) {
-    Status s = SqliteError(db_, "SQL");
+  if (sqlite3_exec(handle, text.c_str(), nullptr, nullptr, &error) != SQLITE_OK) {
+    Status s = SqliteError(handle, "SQL");
     sqlite3_free(error);
     return s;
   }
   return Status::Ok();
 }
 
-std::int64_t Database::LastInsertId() const { return sqlite3_last_insert_rowid(db_); }
-int Database::Changes() const { return sqlite3_changes(db_); }
-
 Result<std::vector<int>> Database::AppliedMigrations() {
-  auto lock = Lock();
+  auto read = Read();
   auto st = Prepare("SELECT version FROM schema_migrations ORDER BY version");
   if (!st.ok()) return st.status();
   std::vector<int> versions;
@@ -251,17 +380,17 @@ Result<std::vector<int>> Database::AppliedMigrations() {
 
 Status Database::Migrate(const std::vector<Migration>& migrations) {
   SEEKD_RETURN_IF_ERROR(
-      Exec("CREATE TABLE IF NOT EXISTS schema_migrations ("
-           " version INTEGER PRIMARY KEY, name TEXT NOT NULL, applied_at TEXT NOT NULL)"));
+      writer_->Exec("CREATE TABLE IF NOT EXISTS schema_migrations ("
+                    " version INTEGER PRIMARY KEY, name TEXT NOT NULL, applied_at TEXT NOT NULL)"));
   auto applied = AppliedMigrations();
   if (!applied.ok()) return applied.status();
   const int current = applied->empty() ? 0 : applied->back();
   // As SQLite prescribes for migrations that rebuild a table: foreign keys off while they run
   // (it cannot change inside a transaction), each checked with foreign_key_check before it
   // commits, and on again after.
-  SEEKD_RETURN_IF_ERROR(Exec("PRAGMA foreign_keys=OFF"));
+  SEEKD_RETURN_IF_ERROR(writer_->Exec("PRAGMA foreign_keys=OFF"));
   Status migrated = ApplyMigrations(migrations, current);
-  SEEKD_RETURN_IF_ERROR(Exec("PRAGMA foreign_keys=ON"));
+  SEEKD_RETURN_IF_ERROR(writer_->Exec("PRAGMA foreign_keys=ON"));
   return migrated;
 }
 

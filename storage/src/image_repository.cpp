@@ -64,7 +64,7 @@ Result<ObjectImageRecord> ImageRepository::AddObjectImage(std::string_view objec
 }
 
 Result<std::vector<ObjectImageRecord>> ImageRepository::ListObjectImages(std::string_view object) {
-  auto lock = db_.Lock();
+  auto read = db_.Read();
   auto object_row = ResolveObject(db_, object);
   if (!object_row.ok()) return object_row.status();
   auto st = db_.Prepare(std::string(kImageSelect) + "WHERE i.object_id = ? ORDER BY i.id");
@@ -95,7 +95,7 @@ Result<ObjectImage> ImageRepository::GetObjectImage(std::string_view image_id) {
   const auto row = ParseId("img", image_id);
   const Status missing = Status::NotFound("no reference image " + Quoted(image_id));
   if (!row) return missing;
-  auto lock = db_.Lock();
+  auto read = db_.Read();
   auto st = db_.Prepare(std::string(kImageWithDataSelect) + "WHERE i.id = ?");
   if (!st.ok()) return st.status();
   st->Bind(1, *row);
@@ -109,7 +109,8 @@ Result<std::string> ImageRepository::AddPhoto(std::string_view search_id, std::s
                                               std::string_view jpeg) {
   const auto search_row = ParseId("search", search_id);
   if (!search_row) return Status::NotFound("no search " + Quoted(search_id));
-  auto lock = db_.Lock();
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
   auto st = db_.Prepare(
       std::string("INSERT INTO detection_photos(search_id, object, jpeg, created_at) VALUES (?, ?, "
                   "?, ") +
@@ -122,14 +123,16 @@ Result<std::string> ImageRepository::AddPhoto(std::string_view search_id, std::s
       return Status::NotFound("no search " + Quoted(search_id));
     return s;
   }
-  return FormatId("photo", db_.LastInsertId());
+  const std::int64_t photo = db_.LastInsertId();
+  SEEKD_RETURN_IF_ERROR(tx.Commit());
+  return FormatId("photo", photo);
 }
 
 Result<PhotoRecord> ImageRepository::GetPhoto(std::string_view photo_id) {
   const Status missing = Status::NotFound("no photo " + Quoted(photo_id));
   const auto row = ParseId("photo", photo_id);
   if (!row) return missing;
-  auto lock = db_.Lock();
+  auto read = db_.Read();
   auto st = db_.Prepare("SELECT search_id, object, jpeg FROM detection_photos WHERE id = ?");
   if (!st.ok()) return st.status();
   st->Bind(1, *row);

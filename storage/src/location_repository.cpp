@@ -134,7 +134,7 @@ Result<LocationRecord> LocationRepository::Create(std::string_view map_id,
 }
 
 Result<LocationRecord> LocationRepository::Get(std::string_view id) {
-  auto lock = db_.Lock();
+  auto read = db_.Read();
   auto row = ResolveLocation(db_, id);
   if (!row.ok()) return row.status();
   return GetByRow(db_, *row);
@@ -142,7 +142,7 @@ Result<LocationRecord> LocationRepository::Get(std::string_view id) {
 
 Result<Page<LocationRecord>> LocationRepository::List(std::string_view map_id,
                                                       const PageRequest& page) {
-  auto lock = db_.Lock();
+  auto read = db_.Read();
   auto map_row = ResolveMap(db_, map_id);
   if (!map_row.ok()) return map_row.status();
   auto st = db_.Prepare(
@@ -163,7 +163,7 @@ Result<Page<LocationRecord>> LocationRepository::List(std::string_view map_id,
 }
 
 Result<std::vector<LocationRecord>> LocationRepository::ListAll(std::string_view map_id) {
-  auto lock = db_.Lock();
+  auto read = db_.Read();
   auto map_row = ResolveMap(db_, map_id);
   if (!map_row.ok()) return map_row.status();
   auto st = db_.Prepare(

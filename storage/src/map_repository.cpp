@@ -102,14 +102,14 @@ Result<MapRecord> MapRepository::Create(const NewMap& map) {
 }
 
 Result<MapRecord> MapRepository::Get(std::string_view reference) {
-  auto lock = db_.Lock();
+  auto read = db_.Read();
   auto row = ResolveMap(db_, reference);
   if (!row.ok()) return row.status();
   return GetByRow(db_, *row);
 }
 
 Result<Page<MapRecord>> MapRepository::List(const PageRequest& page) {
-  auto lock = db_.Lock();
+  auto read = db_.Read();
   auto st = db_.Prepare(std::string("SELECT ") + kMapColumns +
                         " FROM maps m WHERE m.id > ? ORDER BY m.id LIMIT ?");
   if (!st.ok()) return st.status();
@@ -131,7 +131,7 @@ Result<Page<MapRecord>> MapRepository::List(const PageRequest& page) {
 }
 
 Result<maps::OccupancyGrid> MapRepository::LoadGrid(std::string_view map_id) {
-  auto lock = db_.Lock();
+  auto read = db_.Read();
   auto row = ResolveMap(db_, map_id);
   if (!row.ok()) return row.status();
   auto record = GetByRow(db_, *row);
@@ -152,7 +152,7 @@ Result<maps::OccupancyGrid> MapRepository::LoadGrid(std::string_view map_id) {
 }
 
 Result<MapSource> MapRepository::LoadSource(std::string_view map_id) {
-  auto lock = db_.Lock();
+  auto read = db_.Read();
   auto row = ResolveMap(db_, map_id);
   if (!row.ok()) return row.status();
   auto st = db_.Prepare("SELECT yaml, image FROM maps WHERE id = ?");

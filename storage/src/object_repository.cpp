@@ -45,7 +45,7 @@ Result<ObjectRecord> ObjectRepository::Create(std::string_view name) {
 }
 
 Result<ObjectRecord> ObjectRepository::Get(std::string_view reference) {
-  auto lock = db_.Lock();
+  auto read = db_.Read();
   auto row = ResolveObject(db_, reference);
   if (!row.ok()) return row.status();
   auto st = db_.Prepare("SELECT name FROM objects WHERE id = ?");
@@ -57,7 +57,7 @@ Result<ObjectRecord> ObjectRepository::Get(std::string_view reference) {
 }
 
 Result<Page<ObjectRecord>> ObjectRepository::List(const PageRequest& page) {
-  auto lock = db_.Lock();
+  auto read = db_.Read();
   auto st = db_.Prepare("SELECT id, name FROM objects WHERE id > ? ORDER BY id LIMIT ?");
   if (!st.ok()) return st.status();
   st->Bind(1, page.after_row).Bind(2, static_cast<std::int64_t>(page.limit) + 1);
@@ -138,7 +138,7 @@ Result<PriorRecord> ObjectRepository::SetPrior(std::string_view location_id,
 
 Result<std::vector<PriorRecord>> ObjectRepository::GetPriors(std::string_view location_id,
                                                              std::string_view object) {
-  auto lock = db_.Lock();
+  auto read = db_.Read();
   std::int64_t location_row = 0, object_row = 0;
   if (!location_id.empty()) {
     auto r = ResolveLocation(db_, location_id);

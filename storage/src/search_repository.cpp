@@ -155,7 +155,7 @@ Status SearchRepository::SetCancelledBy(std::string_view id, std::string_view ca
 }
 
 Result<SearchRecord> SearchRepository::Get(std::string_view id) {
-  auto lock = db_.Lock();
+  auto read = db_.Read();
   auto row = Resolve(id);
   if (!row.ok()) return row.status();
   return GetByRow(db_, *row);
@@ -163,7 +163,7 @@ Result<SearchRecord> SearchRepository::Get(std::string_view id) {
 
 Result<Page<SearchRecord>> SearchRepository::List(std::optional<SearchState> state,
                                                   const PageRequest& page) {
-  auto lock = db_.Lock();
+  auto read = db_.Read();
   auto st =
       db_.Prepare(std::string("SELECT ") + kColumns +
                   " FROM searches s WHERE (?1 = '' OR s.state = ?1) AND (?2 = 0 OR s.id < ?2) "
@@ -289,7 +289,7 @@ void SearchRepository::AppendBatch(std::vector<PendingEvent>& events) {
 Result<std::vector<SearchEventRecord>> SearchRepository::EventsAfter(std::string_view id,
                                                                      std::int64_t after,
                                                                      int limit) {
-  auto lock = db_.Lock();
+  auto read = db_.Read();
   auto row = Resolve(id);
   if (!row.ok()) return row.status();
   auto st = db_.Prepare(
@@ -364,7 +364,7 @@ Result<std::vector<std::string>> SearchRepository::InterruptUnfinished() {
 }
 
 Result<int> SearchRepository::CountForMap(std::string_view map_id) {
-  auto lock = db_.Lock();
+  auto read = db_.Read();
   auto map_row = internal::ResolveMap(db_, map_id);
   if (!map_row.ok()) return map_row.status();
   auto st = db_.Prepare("SELECT COUNT(*) FROM searches WHERE map_id = ?");

@@ -68,7 +68,7 @@ Result<TokenRecord> TokenRepository::Create(std::string_view name, std::string_v
 }
 
 Result<std::vector<TokenRecord>> TokenRepository::List() {
-  auto lock = db_.Lock();
+  auto read = db_.Read();
   auto st = db_.Prepare(std::string("SELECT ") + kColumns + " FROM tokens ORDER BY id");
   if (!st.ok()) return st.status();
   std::vector<TokenRecord> out;

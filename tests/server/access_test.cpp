@@ -134,6 +134,7 @@ struct AccessTest : ServerTest {
     for (const char* t : {"maps", "locations", "objects", "priors", "searches", "tokens"}) {
       auto db = storage::Database::Open(dir.path() / "seekd.db", storage::SeekdMigrations());
       if (!db.ok()) return db.status().ToString();
+      auto read = (*db)->Read();
       auto st = (*db)->Prepare(std::string("SELECT count(*) FROM ") + t);
       if (!st.ok() || !st->Step().ok()) return "cannot read " + std::string(t);
       out += std::string(t) + "=" + std::to_string(st->ColumnInt(0)) + " ";

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
+#include <future>
+#include <thread>
 
 #include "seekd/storage/search_repository.hpp"
 #include "test_support.hpp"
@@ -63,6 +66,8 @@ TEST_F(RepositoriesTest, TheSearchesRebuildKeepsEverySearchAndItsEvents) {
     auto old = Database::Open(dir.path() / "seekd.db", before).value();
     ASSERT_TRUE(MapRepository(*old).Create(ArenaMap()).ok());
     // Rows as the version 2 schema has them (today's repository writes version 3's).
+    Transaction tx(*old);
+    ASSERT_TRUE(tx.begin_status().ok());
     for (int i = 1; i <= 3; ++i) {
       ASSERT_TRUE(old->Exec("INSERT INTO searches (map_id, robot_id, targets, strategy, "
                             "cost_function, request, state, created_at) VALUES (1, 'sim-1', "
@@ -73,6 +78,7 @@ TEST_F(RepositoriesTest, TheSearchesRebuildKeepsEverySearchAndItsEvents) {
                       .ok());
     }
     ASSERT_TRUE(old->Exec("DELETE FROM searches WHERE id = 3").ok());
+    ASSERT_TRUE(tx.Commit().ok());
   }
   auto opened = Database::Open(dir.path() / "seekd.db", SeekdMigrations());
   ASSERT_TRUE(opened.ok()) << opened.status().ToString();
@@ -93,7 +99,12 @@ TEST_F(RepositoriesTest, TheSearchesRebuildKeepsEverySearchAndItsEvents) {
   EXPECT_EQ(searches.Get(next->id)->state, SearchState::kIncomplete);
   EXPECT_NE(searches.Get(next->id)->unsearched_json.find("bar"), std::string::npos);
   // Events still cascade with their search.
-  ASSERT_TRUE(db->Exec("DELETE FROM searches WHERE id = 1").ok());
+  {
+    Transaction tx(*db);
+    ASSERT_TRUE(db->Exec("DELETE FROM searches WHERE id = 1").ok());
+    ASSERT_TRUE(tx.Commit().ok());
+  }
+  auto read = db->Read();
   auto st = db->Prepare("SELECT COUNT(*) FROM search_events WHERE search_id = 1");
   ASSERT_TRUE(st.ok() && st->Step().value());
   EXPECT_EQ(st->ColumnInt(0), 0);
@@ -136,6 +147,7 @@ TEST_F(RepositoriesTest, AFailingMigrationLeavesNoTrace) {
   EXPECT_NE(opened.status().message().find("migration 99"), std::string::npos);
   auto again = Database::Open(dir.path() / "seekd.db", SeekdMigrations());
   ASSERT_TRUE(again.ok());
+  auto read = (*again)->Read();
   auto st = (*again)->Prepare("SELECT COUNT(*) FROM sqlite_master WHERE name = 'half_done'");
   ASSERT_TRUE(st.ok());
   ASSERT_TRUE(st->Step().value());
@@ -151,6 +163,56 @@ TEST_F(RepositoriesTest, TransactionRollsBackUnlessCommitted) {
   auto objects = ObjectRepository(*db).List({});
   ASSERT_TRUE(objects.ok());
   EXPECT_TRUE(objects->items.empty());
+}
+
+// WAL readers: a read does not wait for a writer's open transaction, and sees what was
+// committed, never what is in flight.
+TEST_F(RepositoriesTest, AReadRunsBesideAnOpenWriteAndSeesOnlyCommittedRows) {
+  ASSERT_TRUE(ObjectRepository(*db).Create("keys").ok());
+  std::promise<void> written;
+  std::promise<void> release;
+  std::thread writer([&] {
+    Transaction tx(*db);
+    ASSERT_TRUE(db->Exec("INSERT INTO objects(name) VALUES ('ghost')").ok());
+    written.set_value();
+    release.get_future().wait();
+    ASSERT_TRUE(tx.Commit().ok());
+  });
+  written.get_future().wait();
+  auto listing = std::async(std::launch::async, [&] { return ObjectRepository(*db).List({}); });
+  // A read serialised behind the writer would never return while the writer waits for us.
+  ASSERT_EQ(listing.wait_for(std::chrono::seconds(30)), std::future_status::ready);
+  auto objects = listing.get();
+  release.set_value();
+  writer.join();
+  ASSERT_TRUE(objects.ok());
+  ASSERT_EQ(objects->items.size(), 1u);
+  EXPECT_EQ(objects->items[0].name, "keys");
+  EXPECT_EQ(ObjectRepository(*db).List({})->items.size(), 2u);
+}
+
+TEST_F(RepositoriesTest, AReadScopeSeesOneSnapshotThroughout) {
+  auto count = [&] {
+    auto st = db->Prepare("SELECT COUNT(*) FROM objects");
+    return st.ok() && st->Step().value() ? st->ColumnInt(0) : -1;
+  };
+  auto read = db->Read();
+  EXPECT_EQ(count(), 0);
+  std::thread([&] { ASSERT_TRUE(ObjectRepository(*db).Create("keys").ok()); }).join();
+  EXPECT_EQ(count(), 0);  // the same snapshot
+  std::int64_t after = -1;
+  std::thread([&] {
+    auto fresh = db->Read();
+    after = count();
+  }).join();
+  EXPECT_EQ(after, 1);
+}
+
+TEST_F(RepositoriesTest, AStatementOutsideAScopeIsRefused) {
+  auto st = db->Prepare("SELECT 1");
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.status().code(), StatusCode::kInternal);
+  EXPECT_EQ(db->Exec("DELETE FROM objects").code(), StatusCode::kInternal);
 }
 
 TEST_F(RepositoriesTest, MapCreateGetListDelete) {

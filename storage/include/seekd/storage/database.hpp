@@ -1,8 +1,10 @@
 #pragma once
-// RAII wrappers over SQLite: a connection, prepared statements and transactions. One
-// connection, one writer: every use goes through the connection's mutex (a Transaction or a
-// ReadLock holds it).
+// RAII wrappers over SQLite: connections, prepared statements, transactions and read scopes.
+// One writer connection, used under its mutex by a Transaction; a few reader connections (WAL
+// lets them run beside the writer), each held by one ReadScope at a time. Statements are
+// prepared on the connection the calling thread holds on that database.
 
+#include <condition_variable>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -21,6 +23,7 @@ struct sqlite3_stmt;
 namespace seekd::storage {
 
 class Database;
+class ReadScope;
 
 // A prepared statement. Parameters are bound, never spliced into SQL. Indices start at 1.
 class Statement {
@@ -49,6 +52,7 @@ class Statement {
 
  private:
   friend class Database;
+  class ReadScope;
   Statement(sqlite3* db, sqlite3_stmt* stmt, bool* in_use = nullptr)
       : db_(db), stmt_(stmt), in_use_(in_use) {}
   sqlite3* db_;
@@ -57,8 +61,8 @@ class Statement {
   Status bind_error_;
 };
 
-// A write transaction (BEGIN IMMEDIATE). Holds the connection's lock; rolls back in its
-// destructor unless committed, and never throws from it.
+// A write transaction (BEGIN IMMEDIATE) on the writer connection. Holds its lock; rolls back in
+// its destructor unless committed, and never throws from it.
 class Transaction {
  public:
   explicit Transaction(Database& db);
@@ -98,36 +102,60 @@ class Database {
   Database(const Database&) = delete;
   Database& operator=(const Database&) = delete;
 
-  // Statements are prepared once per SQL text and kept (reset between uses); a statement whose
-  // text is in use already is prepared afresh. Use it under the connection's lock.
+  // On the connection this thread holds (a Transaction's or a ReadScope's); INTERNAL outside
+  // both. Statements are prepared once per connection and SQL text and kept (reset between
+  // uses); a statement whose text is in use already is prepared afresh.
   [[nodiscard]] Result<Statement> Prepare(std::string_view sql);
   [[nodiscard]] Status Exec(std::string_view sql);
   std::int64_t LastInsertId() const;
   int Changes() const;
 
-  // Serialises use of the one connection. Transactions take it; readers take it too.
-  std::unique_lock<std::recursive_mutex> Lock() { return std::unique_lock(mutex_); }
+  // A ReadScope for the caller's reads.
+  [[nodiscard]] ReadScope Read();
 
   // Versions recorded in schema_migrations, ascending.
   [[nodiscard]] Result<std::vector<int>> AppliedMigrations();
   const std::filesystem::path& path() const { return path_; }
 
  private:
-  Database(sqlite3* db, std::filesystem::path path) : db_(db), path_(std::move(path)) {}
+  struct Connection;
+  Database(std::unique_ptr<Connection> writer, std::filesystem::path path);
   Status Migrate(const std::vector<Migration>& migrations);
   Status ApplyMigrations(const std::vector<Migration>& migrations, int current);
   Status CapSize(std::int64_t max_bytes);
+  Connection* Current() const;
+  Connection* AcquireReader();  // null when none can be opened
+  void ReleaseReader(Connection* reader);
 
   friend class Statement;
   friend class Transaction;
-  struct Cached {
-    sqlite3_stmt* stmt = nullptr;
-    bool in_use = false;
-  };
-  sqlite3* db_;
+  friend class ReadScope;
+  std::unique_ptr<Connection> writer_;
   std::filesystem::path path_;
-  std::recursive_mutex mutex_;
-  std::map<std::string, Cached, std::less<>> statements_;
+  bool has_readers_;            // under readers_mutex_
+  std::recursive_mutex mutex_;  // the writer's
+  std::mutex readers_mutex_;
+  std::condition_variable reader_free_;
+  std::vector<std::unique_ptr<Connection>> readers_;  // opened on first need, up to kReaders
+  std::vector<Connection*> idle_readers_;
+};
+
+// A consistent read: one reader connection in one read transaction (a snapshot of what was
+// committed when it began) for the scope's life. Nested in a Transaction or another ReadScope
+// of the same thread, it uses that one's connection (and sees its uncommitted writes). A
+// database in memory has no readers: the scope takes the writer's lock instead.
+class ReadScope {
+ public:
+  explicit ReadScope(Database& db);
+  ReadScope(const ReadScope&) = delete;
+  ReadScope& operator=(const ReadScope&) = delete;
+  ~ReadScope();
+
+ private:
+  Database& db_;
+  std::unique_lock<std::recursive_mutex> lock_;
+  Database::Connection* reader_ = nullptr;  // the pooled connection held, if any
+  bool pushed_ = false;
 };
 
 }  // namespace seekd::storage
