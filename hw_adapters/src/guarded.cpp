@@ -1,7 +1,9 @@
 #include "seekd/hw/guarded.hpp"
 
 #include <condition_variable>
+#include <deque>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -9,7 +11,52 @@
 namespace seekd::hw {
 namespace {
 
-// Runs `call` on a detached worker; waits for it until `deadline`. The shared state outlives an
+// Worker threads for adapter calls, kept between calls (a thread per call cost more than most
+// calls). A call takes an idle worker or starts one; a worker idle for kIdle ends. A call
+// abandoned at its deadline keeps its worker until the adapter returns.
+class Workers {
+ public:
+  static Workers& Instance() {
+    static Workers* workers = new Workers;  // never destroyed: detached workers use it
+    return *workers;
+  }
+
+  void Run(std::function<void()> task) {
+    std::unique_lock lock(mutex_);
+    tasks_.push_back(std::move(task));
+    if (idle_ >= tasks_.size()) {
+      wake_.notify_one();
+      return;
+    }
+    lock.unlock();
+    std::thread([this] { Work(); }).detach();
+  }
+
+ private:
+  static constexpr auto kIdle = std::chrono::seconds(30);
+
+  void Work() {
+    std::unique_lock lock(mutex_);
+    for (;;) {
+      ++idle_;
+      const bool got = wake_.wait_for(lock, kIdle, [&] { return !tasks_.empty(); });
+      --idle_;
+      if (!got) return;
+      std::function<void()> task = std::move(tasks_.front());
+      tasks_.pop_front();
+      lock.unlock();
+      task();
+      lock.lock();
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<std::function<void()>> tasks_;
+  std::size_t idle_ = 0;
+};
+
+// Runs `call` on a worker; waits for it until `deadline`. The shared state outlives an
 // abandoned call, which may finish (and be ignored) later.
 template <typename R, typename F>
 R RunGuarded(Deadline deadline, const char* what, F call) {
@@ -19,7 +66,7 @@ R RunGuarded(Deadline deadline, const char* what, F call) {
     std::optional<R> result;
   };
   auto shared = std::make_shared<Shared>();
-  std::thread([shared, call = std::move(call), what]() mutable {
+  Workers::Instance().Run([shared, call = std::move(call), what]() mutable {
     std::optional<R> r;
     try {
       r.emplace(call());
@@ -31,7 +78,7 @@ R RunGuarded(Deadline deadline, const char* what, F call) {
     std::scoped_lock lock(shared->mutex);
     shared->result = std::move(r);
     shared->done.notify_all();
-  }).detach();
+  });
   std::unique_lock lock(shared->mutex);
   if (!shared->done.wait_until(lock, deadline, [&] { return shared->result.has_value(); })) {
     return Status(StatusCode::kDeadlineExceeded,

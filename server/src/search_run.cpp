@@ -460,32 +460,64 @@ Status SearchRun::Recover(const storage::LocationRecord& location, hw::Pose2D& g
 }
 
 // The reporter reads the run's counters while this thread waits for NavigateTo, which changes
-// none of them; it has ended when NavigateTo's result is used.
+// none of them; it is idle again when NavigateTo's result is used.
 Status SearchRun::DriveTo(const storage::LocationRecord& location, const hw::Pose2D& goal,
                           hw::Deadline deadline) {
   if (robot_.pose_update_s <= 0) return robot_.robot->NavigateTo(goal, deadline, halt_.get_token());
-  std::jthread reporter([this, &location](std::stop_token done) { ReportPoses(location, done); });
-  return robot_.robot->NavigateTo(goal, deadline, halt_.get_token());
+  if (!reporter_thread_.joinable()) {
+    reporter_thread_ = std::jthread([this](std::stop_token stop) { ReportPoses(stop); });
+  }
+  SetReporting(&location);
+  Status status = robot_.robot->NavigateTo(goal, deadline, halt_.get_token());
+  SetReporting(nullptr);
+  return status;
+}
+
+// Starts the reports of a drive to `location`, or (null) ends them, waiting for one being told.
+void SearchRun::SetReporting(const storage::LocationRecord* location) {
+  std::unique_lock lock(reporter_.mutex);
+  reporter_.location = location;
+  if (location != nullptr) ++reporter_.drive;
+  reporter_.changed.notify_all();
+  if (location == nullptr) reporter_.changed.wait(lock, [&] { return !reporter_.busy; });
 }
 
 // A POSE event every pose_update_s of wall time while the robot drives, when it has moved
 // 2 cm or more since the last pose told, so that a map can show it moving.
-void SearchRun::ReportPoses(const storage::LocationRecord& location, std::stop_token done) {
-  std::mutex mutex;
-  std::condition_variable_any tick;
-  std::unique_lock lock(mutex);
-  hw::Pose2D told = pose_;
+void SearchRun::ReportPoses(std::stop_token stop) {
   const auto interval = std::chrono::milliseconds(std::lround(robot_.pose_update_s * 1000));
+  std::unique_lock lock(reporter_.mutex);
+  std::uint64_t drive = 0;
+  hw::Pose2D told;
   for (;;) {
-    tick.wait_for(lock, done, interval, [] { return false; });
-    if (done.stop_requested()) return;
-    const auto pose = robot_.robot->GetPose(std::chrono::steady_clock::now() + interval);
-    if (!pose.ok() || (pose->xy() - told.xy()).norm() < 0.02) continue;
-    told = *pose;
-    v1::SearchEvent e = LocationEvent(v1::SearchEvent::POSE, location);
-    SetPose(told, e.mutable_robot_pose());
-    Emit(std::move(e));
+    if (!reporter_.changed.wait(lock, stop, [&] { return reporter_.location != nullptr; })) return;
+    if (reporter_.drive != drive) {
+      drive = reporter_.drive;
+      told = pose_;
+    }
+    const bool ended = reporter_.changed.wait_for(lock, stop, interval, [&] {
+      return reporter_.location == nullptr || reporter_.drive != drive;
+    });
+    if (stop.stop_requested()) return;
+    if (ended) continue;
+    reporter_.busy = true;
+    const storage::LocationRecord& location = *reporter_.location;
+    lock.unlock();
+    ReportPose(location, told, interval);
+    lock.lock();
+    reporter_.busy = false;
+    reporter_.changed.notify_all();
   }
+}
+
+void SearchRun::ReportPose(const storage::LocationRecord& location, hw::Pose2D& told,
+                           std::chrono::milliseconds timeout) {
+  const auto pose = robot_.robot->GetPose(std::chrono::steady_clock::now() + timeout);
+  if (!pose.ok() || (pose->xy() - told.xy()).norm() < 0.02) return;
+  told = *pose;
+  v1::SearchEvent e = LocationEvent(v1::SearchEvent::POSE, location);
+  SetPose(told, e.mutable_robot_pose());
+  Emit(std::move(e));
 }
 
 hw::Deadline SearchRun::NavigationDeadline(const hw::Pose2D& goal) const {

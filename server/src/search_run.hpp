@@ -6,12 +6,17 @@
 // that cannot be stored stops the robot.
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
 #include <functional>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <stop_token>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "seekd/server/executor.hpp"
@@ -76,7 +81,10 @@ class SearchRun {
   // The robot's NavigateTo, with the pose reported while it drives.
   Status DriveTo(const storage::LocationRecord& location, const hw::Pose2D& goal,
                  hw::Deadline deadline);
-  void ReportPoses(const storage::LocationRecord& location, std::stop_token done);
+  void SetReporting(const storage::LocationRecord* location);
+  void ReportPoses(std::stop_token stop);
+  void ReportPose(const storage::LocationRecord& location, hw::Pose2D& told,
+                  std::chrono::milliseconds timeout);
   std::optional<hw::Pose2D> OtherViewpoint(const storage::LocationRecord& location,
                                            const hw::Pose2D& goal,
                                            const std::vector<Eigen::Vector2d>& alternatives) const;
@@ -122,6 +130,16 @@ class SearchRun {
   double recovery_s_ = 0;
   std::string stuck_;  // set when the robot is taken to be stuck
   bool off_map_reported_ = false;
+  // The pose reporter: one thread for the run, reporting while a DriveTo waits for the robot.
+  struct Reporter {
+    std::mutex mutex;
+    std::condition_variable_any changed;
+    const storage::LocationRecord* location = nullptr;  // set while driving there
+    std::uint64_t drive = 0;                            // counts the drives
+    bool busy = false;                                  // telling a pose
+  };
+  Reporter reporter_;
+  std::jthread reporter_thread_;  // last: stopped and joined before the rest goes
 };
 
 }  // namespace seekd::server

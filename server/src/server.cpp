@@ -44,6 +44,8 @@ struct Server::Impl {
 
 namespace {
 
+constexpr int kMaxWaitingThreads = 32;
+
 Result<std::string> ReadPem(const std::filesystem::path& path, const char* what) {
   std::ifstream in(path, std::ios::binary);
   if (!in)
@@ -193,6 +195,11 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   // gRPC sets SO_REUSEPORT by default, which would let a second seekd share the port
   // silently; a taken port must be an error at start-up instead.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+  // gRPC's sync server lets at most two threads wait for calls by default: under concurrent
+  // calls every thread that finishes one beyond those exits and a new one is made for the next
+  // (thousands a second). Letting more wait keeps them.
+  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS,
+                              kMaxWaitingThreads);
   builder.SetMaxReceiveMessageSize(options.max_message_bytes);
   builder.SetMaxSendMessageSize(options.max_message_bytes);
   std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> guards;

@@ -3,10 +3,13 @@
 #include "seekd/hw/sim.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <mutex>
+#include <set>
 #include <thread>
 #include <vector>
 
@@ -227,6 +230,41 @@ TEST_F(SimTest, AStopMidWayLeavesAPacedRobotOnItsPath) {
   const Pose2D at = robot->true_pose();
   EXPECT_GT((at.xy() - Eigen::Vector2d(5.0, 1.0)).norm(), 1.0) << at.x << ", " << at.y;
   EXPECT_NEAR(robot->GetPose(Soon())->x, at.x, 1e-9);
+}
+
+// Calls run on kept workers, not a thread each; one stalled past its deadline holds its worker
+// only, and the next call is served by another.
+TEST(GuardedTest, CallsReuseWorkersAndAStalledOneHoldsOnlyItsOwn) {
+  class ThreadRecorder final : public Detector {
+   public:
+    Result<std::vector<Detection>> Detect(const std::vector<std::string>& targets, double,
+                                          Deadline) override {
+      {
+        std::scoped_lock lock(mutex);
+        threads.insert(gettid());  // kernel ids: not reused at once, unlike pthread ids
+      }
+      if (!targets.empty() && targets[0] == "stall") {
+        std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      }
+      return std::vector<Detection>{};
+    }
+    std::mutex mutex;
+    std::set<pid_t> threads;
+  };
+  auto recorder = std::make_shared<ThreadRecorder>();
+  GuardedDetector detector(recorder);
+  for (int i = 0; i < 50; ++i) ASSERT_TRUE(detector.Detect({"keys"}, 1.0, Soon()).ok());
+  {
+    std::scoped_lock lock(recorder->mutex);
+    // 50 calls one after another: a few workers (a call may come before the last is idle again)
+    EXPECT_LE(recorder->threads.size(), 5u);
+  }
+  const auto stalled = detector.Detect(
+      {"stall"}, 1.0, std::chrono::steady_clock::now() + std::chrono::milliseconds(50));
+  EXPECT_EQ(stalled.status().code(), StatusCode::kDeadlineExceeded);
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_TRUE(detector.Detect({"keys"}, 1.0, Soon()).ok());
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(400));
 }
 
 TEST(GuardedTest, StallsAndThrowsBecomeStatuses) {

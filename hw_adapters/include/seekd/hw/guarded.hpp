@@ -1,7 +1,7 @@
 #pragma once
-// Decorators that make any adapter safe to call: each call runs on a worker thread and is
-// abandoned at its deadline (DEADLINE_EXCEEDED), and an exception becomes INTERNAL. A stalled
-// adapter therefore fails the step, never the search or the server.
+// Decorators that make any adapter safe to call: each call runs on a worker thread (kept for
+// later calls) and is abandoned at its deadline (DEADLINE_EXCEEDED), and an exception becomes
+// INTERNAL. A stalled adapter therefore fails the step, never the search or the server.
 
 #include <chrono>
 
