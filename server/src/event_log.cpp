@@ -113,12 +113,16 @@ Result<std::int64_t> EventLog::AppendWithState(const std::string& search_id, v1:
   return Store(std::move(event), std::move(stored));
 }
 
+// One commit runs at a time. An appender that finds none running leads one; the others wait,
+// each woken once: when its event is committed, or to lead the commit after the current one.
 Result<std::int64_t> EventLog::Store(v1::SearchEvent event, storage::PendingEvent stored) {
   Waiting waiting{std::move(stored), std::move(event)};
   std::unique_lock lock(commit_mutex_);
   queue_.push_back(&waiting);
-  arrived_.notify_one();
-  committed_.wait(lock, [&] { return waiting.done || !committing_; });
+  if (committing_) {
+    arrived_.notify_one();
+    waiting.wake.wait(lock, [&] { return waiting.done || waiting.lead; });
+  }
   if (!waiting.done) CommitQueued(lock);
   return waiting.stored.sequence;
 }
@@ -147,9 +151,16 @@ void EventLog::CommitQueued(std::unique_lock<std::mutex>& lock) {
     if (seq.ok()) Publish(batch[i]->stored.search_id, *seq, std::move(batch[i]->event));
   }
   lock.lock();
-  for (auto* w : batch) w->done = true;
-  committing_ = false;
-  committed_.notify_all();
+  // Notified under the lock: a waiter returns (and its Waiting goes) only once it is released.
+  for (auto* w : batch) {
+    w->done = true;
+    w->wake.notify_one();
+  }
+  committing_ = !queue_.empty();
+  if (committing_) {
+    queue_.front()->lead = true;
+    queue_.front()->wake.notify_one();
+  }
 }
 
 Result<std::vector<v1::SearchEvent>> EventLog::After(const std::string& search_id,

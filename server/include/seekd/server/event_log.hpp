@@ -99,10 +99,12 @@ class EventLog {
     std::vector<std::shared_ptr<Subscription>> subscribers;
     std::uint64_t touched = 0;  // for dropping the least recently used idle feed
   };
-  struct Waiting {
+  struct Waiting {  // an event queued for the next commit, on its appender's stack
     storage::PendingEvent stored;
     v1::SearchEvent event;
-    bool done = false;
+    bool done = false;             // committed (or failed)
+    bool lead = false;             // told to lead the next commit
+    std::condition_variable wake;  // used under commit_mutex_ only
   };
   std::string ToJson(const std::string& search_id, v1::SearchEvent& event);
   // The event as stored: its search, kind and JSON (stamped with the time now).
@@ -117,7 +119,6 @@ class EventLog {
 
   storage::Database& db_;
   std::mutex commit_mutex_;
-  std::condition_variable committed_;
   std::condition_variable arrived_;
   std::vector<Waiting*> queue_;
   bool committing_ = false;
