@@ -1,5 +1,6 @@
 add_library(seekd_planner
   src/belief.cpp
+  src/learning.cpp
   src/cost.cpp
   src/expected_time.cpp
   src/greedy.cpp

@@ -22,7 +22,7 @@ seekd_test(maps_test
   LIBS seekd_maps OpenCV::imgcodecs)
 seekd_test(planner_test
   SOURCES planner/greedy_test.cpp planner/path_oracle_test.cpp planner/strategies_test.cpp
-    planner/expected_time_test.cpp
+    planner/expected_time_test.cpp planner/learning_test.cpp
   LIBS seekd_planner)
 seekd_test(vision_test
   SOURCES vision/recogniser_test.cpp vision/scene_test.cpp
