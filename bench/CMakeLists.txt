@@ -34,5 +34,5 @@ add_executable(event_log_bench event_log_bench.cpp)
 target_include_directories(event_log_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
 target_compile_definitions(event_log_bench PRIVATE SEEKD_DATA_DIR="${SEEKD_DATA_DIR}"
   SEEKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(event_log_bench PRIVATE seekd_server seekd_storage seekd_warnings
+target_link_libraries(event_log_bench PRIVATE seekd_server seekd_storage seekd_vision seekd_warnings
   benchmark::benchmark)

@@ -54,7 +54,7 @@ seekd_test(server_test
     PkgConfig::HTTPLIB)
 # The executor and event log on their own threads, without gRPC (also run under TSan).
 seekd_test(executor_test
-  SOURCES server/executor_test.cpp
+  SOURCES server/executor_test.cpp server/event_log_test.cpp
   LIBS seekd_server)
 
 # The reflection path, as grpcurl uses it, from Python's grpcio against the real binary.

@@ -113,10 +113,53 @@ Result<std::int64_t> EventLog::AppendWithState(const std::string& search_id, v1:
   return Store(std::move(event), std::move(stored));
 }
 
+EventLog::~EventLog() = default;  // the committer (the last member) stores what is posted first
+
+void EventLog::Post(const std::string& search_id, v1::SearchEvent event) {
+  if (listener_) {  // the observer hears each event before its search goes on
+    auto seq = Append(search_id, std::move(event));
+    std::scoped_lock lock(commit_mutex_);
+    if (!seq.ok() && posted_[search_id].failure.ok()) posted_[search_id].failure = seq.status();
+    return;
+  }
+  auto waiting = std::make_unique<Waiting>();
+  waiting->stored = Pending(search_id, event);
+  waiting->event = std::move(event);
+  waiting->posted = true;
+  std::scoped_lock lock(commit_mutex_);
+  if (!committer_.joinable()) {
+    committer_ = std::jthread([this](std::stop_token stop) { CommitPosted(stop); });
+  }
+  ++posted_[search_id].queued;
+  queue_.push_back(waiting.release());
+  if (committing_) {
+    arrived_.notify_one();
+  } else {
+    unclaimed_.notify_one();
+  }
+}
+
+Status EventLog::Flush(const std::string& search_id) {
+  std::unique_lock lock(commit_mutex_);
+  if (posted_.find(search_id) == posted_.end()) return Status::Ok();
+  if (!committing_ && !queue_.empty()) CommitQueued(lock);
+  flushed_.wait(lock, [&] {
+    auto it = posted_.find(search_id);
+    return it == posted_.end() || it->second.queued == 0;
+  });
+  auto it = posted_.find(search_id);
+  if (it == posted_.end()) return Status::Ok();
+  Status failure = std::move(it->second.failure);
+  posted_.erase(it);
+  return failure;
+}
+
 // One commit runs at a time. An appender that finds none running leads one; the others wait,
 // each woken once: when its event is committed, or to lead the commit after the current one.
 Result<std::int64_t> EventLog::Store(v1::SearchEvent event, storage::PendingEvent stored) {
-  Waiting waiting{std::move(stored), std::move(event)};
+  Waiting waiting;
+  waiting.stored = std::move(stored);
+  waiting.event = std::move(event);
   std::unique_lock lock(commit_mutex_);
   queue_.push_back(&waiting);
   if (committing_) {
@@ -151,15 +194,49 @@ void EventLog::CommitQueued(std::unique_lock<std::mutex>& lock) {
     if (seq.ok()) Publish(batch[i]->stored.search_id, *seq, std::move(batch[i]->event));
   }
   lock.lock();
-  // Notified under the lock: a waiter returns (and its Waiting goes) only once it is released.
+  Committed(batch);
+  HandOn();
+}
+
+// Wakes each appender of the batch (under the lock: a waiter returns, and its Waiting goes, only
+// once it is released) and counts the posted events off.
+void EventLog::Committed(const std::vector<Waiting*>& batch) {
+  bool posted = false;
   for (auto* w : batch) {
-    w->done = true;
-    w->wake.notify_one();
+    if (!w->posted) {
+      w->done = true;
+      w->wake.notify_one();
+      continue;
+    }
+    Posted& p = posted_[w->stored.search_id];
+    --p.queued;
+    if (!w->stored.sequence.ok() && p.failure.ok()) p.failure = w->stored.sequence.status();
+    delete w;
+    posted = true;
   }
-  committing_ = !queue_.empty();
-  if (committing_) {
-    queue_.front()->lead = true;
-    queue_.front()->wake.notify_one();
+  if (posted) flushed_.notify_all();
+}
+
+// The next commit is led by the first appender still waiting, or else by the committer.
+void EventLog::HandOn() {
+  committing_ = false;
+  for (auto* w : queue_) {
+    if (w->posted) continue;
+    committing_ = true;
+    w->lead = true;
+    w->wake.notify_one();
+    return;
+  }
+  if (!queue_.empty()) unclaimed_.notify_one();
+}
+
+// Commits posted events that no appender is there to lead; at the end, what is left.
+void EventLog::CommitPosted(std::stop_token stop) {
+  std::unique_lock lock(commit_mutex_);
+  for (;;) {
+    unclaimed_.wait(lock, stop, [&] { return !committing_ && !queue_.empty(); });
+    if (committing_ || queue_.empty()) return;  // asked to stop, with nothing left
+    CommitQueued(lock);
   }
 }
 

@@ -91,20 +91,23 @@ v1::SearchEvent SearchRun::LocationEvent(v1::SearchEvent::Kind kind,
 }
 
 // No motion that is not recorded: the first event that cannot be stored halts the search.
-void SearchRun::Stored(const Result<std::int64_t>& seq, std::string_view what) {
-  if (seq.ok() || !storage_failure_.ok()) return;
-  spdlog::error("search {}: cannot store {}; stopping the search: {}", id_, what,
-                seq.status().message());
-  storage_failure_ = seq.status();
-  ctx_.log.Halt(id_,
-                Status::Unavailable("search " + id_ + " stopped: its events cannot be stored (" +
-                                    seq.status().message() +
-                                    "); its final state is stored once there is space"));
+void SearchRun::Stored(const Status& status, std::string_view what) {
+  if (status.ok() || !storage_failure_.ok()) return;
+  spdlog::error("search {}: cannot store {}; stopping the search: {}", id_, what, status.message());
+  storage_failure_ = status;
+  ctx_.log.Halt(id_, Status::Unavailable(
+                         "search " + id_ + " stopped: its events cannot be stored (" +
+                         status.message() + "); its final state is stored once there is space"));
   halt_.request_stop();
 }
 
-void SearchRun::Emit(v1::SearchEvent event) {
-  Stored(ctx_.log.Append(id_, std::move(event)), "an event");
+// Told events are posted; Recorded stores them before the robot moves.
+void SearchRun::Emit(v1::SearchEvent event) { ctx_.log.Post(id_, std::move(event)); }
+
+Status SearchRun::Recorded() {
+  const Status flushed = ctx_.log.Flush(id_);
+  Stored(flushed, "an event");
+  return flushed;
 }
 
 v1::SearchEvent SearchRun::StateEvent(v1::SearchEvent::Kind kind, storage::SearchState state,
@@ -117,8 +120,10 @@ v1::SearchEvent SearchRun::StateEvent(v1::SearchEvent::Kind kind, storage::Searc
 
 void SearchRun::SetState(storage::SearchState state, const std::string& message) {
   std::vector<std::string> found(found_.begin(), found_.end());
-  Stored(ctx_.log.AppendWithState(id_, StateEvent(v1::SearchEvent::STATE_CHANGED, state, message),
-                                  state, found, message),
+  Stored(ctx_.log
+             .AppendWithState(id_, StateEvent(v1::SearchEvent::STATE_CHANGED, state, message),
+                              state, found, message)
+             .status(),
          "a state change");
 }
 
@@ -281,8 +286,11 @@ void SearchRun::Execute() {
 
 bool SearchRun::MakeFirstPlan() {
   if (request_.has_start) {
-    const Status placed = robot_.robot->PlaceAt(
-        {request_.plan.start.x(), request_.plan.start.y(), request_.start_yaw}, DeadlineFor(0));
+    Status placed = Recorded();
+    if (placed.ok()) {
+      placed = robot_.robot->PlaceAt(
+          {request_.plan.start.x(), request_.plan.start.y(), request_.start_yaw}, DeadlineFor(0));
+    }
     if (!placed.ok()) {
       spdlog::info("search {}: robot {} not placed at the start ({}); planning from its pose", id_,
                    robot_.id, placed.message());
@@ -424,10 +432,11 @@ Status SearchRun::Recover(const storage::LocationRecord& location, hw::Pose2D& g
     const char* name;
     std::function<Status()> act;
   };
+  OnTheMap robot(*robot_.robot, plan_.costmap->info(), [this] { return Recorded(); });
   std::vector<Recovery> recoveries = {
       {"re-localising", [&] { return robot_.robot->GetPose(DeadlineFor(0)).status(); }},
-      {"turning in place", [&] { return robot_.robot->Rotate(2 * M_PI, DeadlineFor(10)); }},
-      {"backing up", [&] { return robot_.robot->DriveStraight(-0.3, DeadlineFor(2)); }},
+      {"turning in place", [&] { return robot.Rotate(2 * M_PI, DeadlineFor(10)); }},
+      {"backing up", [&] { return robot.DriveStraight(-0.3, DeadlineFor(2)); }},
   };
   const std::optional<hw::Pose2D> other = OtherViewpoint(location, goal, alternatives);
   if (other) {
@@ -463,6 +472,7 @@ Status SearchRun::Recover(const storage::LocationRecord& location, hw::Pose2D& g
 // none of them; it is idle again when NavigateTo's result is used.
 Status SearchRun::DriveTo(const storage::LocationRecord& location, const hw::Pose2D& goal,
                           hw::Deadline deadline) {
+  SEEKD_RETURN_IF_ERROR(Recorded());
   if (robot_.pose_update_s <= 0) return robot_.robot->NavigateTo(goal, deadline, halt_.get_token());
   if (!reporter_thread_.joinable()) {
     reporter_thread_ = std::jthread([this](std::stop_token stop) { ReportPoses(stop); });
@@ -542,7 +552,7 @@ std::optional<hw::Pose2D> SearchRun::OtherViewpoint(
 }
 
 std::string SearchRun::SearchAt(const storage::LocationRecord& location, Next& next, bool& partly) {
-  OnTheMap robot(*robot_.robot, plan_.costmap->info());
+  OnTheMap robot(*robot_.robot, plan_.costmap->info(), [this] { return Recorded(); });
   planner::StrategyContext ctx{
       location.spec.name,
       location.spec.polygon,
@@ -620,8 +630,10 @@ void SearchRun::HearStrategy(const storage::LocationRecord& location,
     return;
   }
   // The search's found list changes with the event that says so.
-  Stored(ctx_.log.AppendWithState(id_, std::move(e), storage::SearchState::kRunning,
-                                  std::vector<std::string>(found_.begin(), found_.end()), ""),
+  Stored(ctx_.log
+             .AppendWithState(id_, std::move(e), storage::SearchState::kRunning,
+                              std::vector<std::string>(found_.begin(), found_.end()), "")
+             .status(),
          "a detection");
 }
 

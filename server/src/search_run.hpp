@@ -57,8 +57,9 @@ class SearchRun {
   v1::SearchEvent Event(v1::SearchEvent::Kind kind) const;
   v1::SearchEvent LocationEvent(v1::SearchEvent::Kind kind,
                                 const storage::LocationRecord& location) const;
-  void Stored(const Result<std::int64_t>& seq, std::string_view what);
+  void Stored(const Status& status, std::string_view what);
   void Emit(v1::SearchEvent event);
+  Status Recorded();  // stores the posted events; their failure halts the search
   v1::SearchEvent StateEvent(v1::SearchEvent::Kind kind, storage::SearchState state,
                              const std::string& message) const;
   void SetState(storage::SearchState state, const std::string& message);

@@ -4,6 +4,10 @@
 // it kept in its search's feed (the recent events, in memory) and announced to the feed's
 // subscribers, so a watcher never hears of an event a crash could lose. Watchers read from the
 // feed and go to SQLite only for older events (a catch-up).
+//
+// An event is appended (its thread waits for the commit) or posted (it is queued, a committer
+// thread stores it, and Flush waits for the search's posted events): a search posts what it
+// tells and flushes before each motion, so no motion is commanded that is not recorded.
 
 #include <chrono>
 #include <condition_variable>
@@ -13,7 +17,9 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <stop_token>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "seekd/storage/search_repository.hpp"
@@ -36,6 +42,9 @@ class EventLog {
   struct Subscription;
 
   explicit EventLog(storage::Database& db) : db_(db) {}
+  ~EventLog();  // stores what is still posted
+  EventLog(const EventLog&) = delete;
+  EventLog& operator=(const EventLog&) = delete;
 
   // Stores the event (its sequence is assigned here) and tells the watchers.
   [[nodiscard]] Result<std::int64_t> Append(const std::string& search_id, v1::SearchEvent event);
@@ -46,6 +55,12 @@ class EventLog {
                                                      const std::vector<std::string>& found,
                                                      const std::string& message,
                                                      const std::string& unsearched_json = "[]");
+  // Queues the event for the next commit and returns at once. With a listener set, appends it.
+  void Post(const std::string& search_id, v1::SearchEvent event);
+  // Waits until every event posted for the search is stored; the first failure among those
+  // posted since the last Flush, or OK.
+  [[nodiscard]] Status Flush(const std::string& search_id);
+
   // Stored events after `after`, at most `limit`, from SQLite.
   [[nodiscard]] Result<std::vector<v1::SearchEvent>> After(const std::string& search_id,
                                                            std::int64_t after, int limit);
@@ -99,12 +114,17 @@ class EventLog {
     std::vector<std::shared_ptr<Subscription>> subscribers;
     std::uint64_t touched = 0;  // for dropping the least recently used idle feed
   };
-  struct Waiting {  // an event queued for the next commit, on its appender's stack
+  struct Waiting {  // an event queued for the next commit: on its appender's stack, or posted
     storage::PendingEvent stored;
     v1::SearchEvent event;
+    bool posted = false;           // owned by the queue: no one waits for it
     bool done = false;             // committed (or failed)
     bool lead = false;             // told to lead the next commit
     std::condition_variable wake;  // used under commit_mutex_ only
+  };
+  struct Posted {  // a search's posted events not yet committed
+    std::size_t queued = 0;
+    Status failure;
   };
   std::string ToJson(const std::string& search_id, v1::SearchEvent& event);
   // The event as stored: its search, kind and JSON (stamped with the time now).
@@ -112,6 +132,9 @@ class EventLog {
   // Queues the event and waits for its commit, leading the commit when none is running.
   Result<std::int64_t> Store(v1::SearchEvent event, storage::PendingEvent stored);
   void CommitQueued(std::unique_lock<std::mutex>& lock);  // holding commit_mutex_
+  void Committed(const std::vector<Waiting*>& batch);     // holding commit_mutex_
+  void HandOn();                                          // holding commit_mutex_
+  void CommitPosted(std::stop_token stop);                // the committer thread
   void Publish(const std::string& search_id, std::int64_t seq, v1::SearchEvent event);
   void Tell(std::vector<std::shared_ptr<Subscription>> subscribers);
   Feed& FeedOf(const std::string& search_id);   // holding mutex_
@@ -123,12 +146,16 @@ class EventLog {
   std::vector<Waiting*> queue_;
   bool committing_ = false;
   std::size_t last_batch_ = 0;
+  std::map<std::string, Posted> posted_;
+  std::condition_variable flushed_;        // a posted event committed
+  std::condition_variable_any unclaimed_;  // queued events with no commit running
   std::mutex mutex_;
   std::condition_variable changed_;
   std::map<std::string, Feed> feeds_;
   std::uint64_t clock_ = 0;
   std::map<std::string, Status> halted_;
   Listener listener_;
+  std::jthread committer_;  // started by the first Post; last, so that it ends first
 };
 
 }  // namespace seekd::server
