@@ -10,7 +10,7 @@ target_link_libraries(seekd_homes PUBLIC seekd_maps
   PRIVATE seekd_warnings nlohmann_json::nlohmann_json OpenCV::imgcodecs OpenCV::imgproc)
 
 # The paper's greedy orders against the expected-time optimum on generated homes (issue 6).
-add_library(seekd_planner_study src/planner_study.cpp)
+add_library(seekd_planner_study src/planner_study.cpp src/habit_study.cpp)
 target_include_directories(seekd_planner_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(seekd_planner_study PUBLIC seekd_homes seekd_planner seekd_experiments
   PRIVATE seekd_warnings)

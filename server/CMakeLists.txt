@@ -24,8 +24,10 @@ add_library(seekd_server
   src/map_service.cpp
   src/location_service.cpp
   src/object_service.cpp
+  src/object_memory.cpp
   src/search_service.cpp
   src/planning.cpp
+  src/learned.cpp
   src/robots.cpp
   src/executor.cpp
   src/event_log.cpp

@@ -22,6 +22,7 @@ add_library(seekd_storage
   src/search_repository.cpp
   src/token_repository.cpp
   src/image_repository.cpp
+  src/memory_repository.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/migrations.cpp
 )
 target_include_directories(seekd_storage PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -39,7 +39,7 @@ seekd_test(experiments_test
   LIBS seekd_experiments OpenCV::imgcodecs OpenCV::imgproc)
 seekd_test(lab_test
   SOURCES experiments/lab_test.cpp experiments/home_generator_test.cpp
-    experiments/planner_study_test.cpp
+    experiments/planner_study_test.cpp experiments/habit_study_test.cpp
   LIBS seekd_lab seekd_homes seekd_planner_study OpenCV::imgcodecs nlohmann_json::nlohmann_json)
 seekd_test(storage_test
   SOURCES storage/repositories_test.cpp storage/image_repository_test.cpp
@@ -49,7 +49,7 @@ seekd_test(server_test
     server/search_service_test.cpp server/config_test.cpp server/expected_time_service_test.cpp
     server/instance_lock_test.cpp server/every_method_test.cpp server/disk_full_test.cpp
     server/access_test.cpp server/remote_robot_test.cpp server/detection_service_test.cpp
-    server/http_gateway_test.cpp
+    server/http_gateway_test.cpp server/memory_service_test.cpp
   LIBS seekd_server seekd_planner seekd_driver nlohmann_json::nlohmann_json OpenCV::imgcodecs
     PkgConfig::HTTPLIB)
 # The executor and event log on their own threads, without gRPC (also run under TSan).

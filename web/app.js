@@ -2,7 +2,7 @@
 // Views by the URL's hash: #/ (home), #/find, #/search/<id>, #/token.
 import { ApiError, call, setToken, token, watch } from "./api.js";
 import { drawMap, loadMapPicture } from "./map.js";
-import { describe, isFound } from "./words.js";
+import { describe, isFound, lastSeen } from "./words.js";
 
 const app = document.getElementById("app");
 let home = null;   // {map, picture, locations}
@@ -95,7 +95,11 @@ async function viewFind() {
   const [{ objects }, { robots }] = await Promise.all([
     call("ObjectService/ListObjects", { pageSize: 1000 }), call("RobotService/ListRobots"),
   ]);
-  const boxes = objects.map((o) => el("label", {}, el("input", { type: "checkbox", value: o.name }), o.name));
+  const boxes = objects.map((o) => el("label", {}, el("input", { type: "checkbox", value: o.name }),
+    el("span", {}, o.name, el("small", { class: "seen", id: "seen-" + o.name }))));
+  // Where each was last seen, from seekd's memory (no robot moves); a refusal leaves it blank.
+  objects.forEach((o, i) => call("ObjectService/WhereIs", { object: o.name, map: home.map.id })
+    .then((w) => { boxes[i].querySelector(".seen").textContent = lastSeen(w); }).catch(() => {}));
   const robot = el("select", { id: "robot", "aria-label": "robot" }, ...robots.map((r) =>
     el("option", { value: r.id, text: r.id + (r.state === "IDLE" ? "" : " (" + r.state.toLowerCase() + ")") })));
   const status = el("div");

@@ -39,3 +39,18 @@ function detections(e) {
 export function isFound(e) {
   return e.kind === "DETECTION" && (e.detections || []).some((d) => d.accepted);
 }
+
+// "just now", "5 min ago", "2 h ago", "3 days ago" (as seekctl where says it).
+export function ago(seconds) {
+  if (seconds < 60) return "just now";
+  if (seconds < 3600) return Math.floor(seconds / 60) + " min ago";
+  if (seconds < 2 * 86400) return Math.floor(seconds / 3600) + " h ago";
+  return Math.floor(seconds / 86400) + " days ago";
+}
+
+// What seekd remembers of an object (ObjectService/WhereIs), in a line.
+export function lastSeen(where) {
+  const s = where && where.lastSeen;
+  if (!s) return "Not seen yet.";
+  return "Last seen on " + the(s.locationName) + " " + ago(s.ageS || 0) + ".";
+}

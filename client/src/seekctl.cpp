@@ -11,6 +11,7 @@
 #include "choices.hpp"
 #include "errors.hpp"
 #include "health_command.hpp"
+#include "where_command.hpp"
 #include "image_commands.hpp"
 #include "plan_drawing.hpp"
 #include "search_commands.hpp"
@@ -499,6 +500,8 @@ void Seekctl::Register(CLI::App& app) {
       *app.get_subcommand("map"), *object, *app.get_subcommand("search"),
       [this] { return Channel(); }, server_, timeout_s_, command_);
   RegisterHealthCommand(
+      app, [this] { return Channel(); }, server_, timeout_s_, command_);
+  RegisterWhereCommand(
       app, [this] { return Channel(); }, server_, timeout_s_, command_);
   RegisterTokenCommands(
       app, [this] { return Channel(); }, server_, timeout_s_, command_);

@@ -8,8 +8,9 @@
 #include <fstream>
 #include <iostream>
 
-#include "seekd/experiments/home_generator.hpp"
 #include "seekd/experiments/detection_study.hpp"
+#include "seekd/experiments/habit_study.hpp"
+#include "seekd/experiments/home_generator.hpp"
 #include "seekd/experiments/lab.hpp"
 #include "seekd/experiments/planner_study.hpp"
 #include "seekd/vision/memory.hpp"
@@ -46,6 +47,25 @@ int RunDetectionStudy(int frames, const std::string& features, const std::string
   }
   std::cout << report << "\nwrote " << (dir / "detection.csv").string() << ", "
             << (dir / "detection.md").string() << ", " << plot << "\n";
+  return 0;
+}
+
+int RunHabitStudy(int homes, std::uint64_t seed, seekd::experiments::HabitStudyOptions options,
+                  const std::string& out) {
+  options.homes = homes;
+  options.seed = seed;
+  auto study = seekd::experiments::RunHabitStudy(options);
+  if (!study.ok()) {
+    std::cerr << "seekd-lab: " << study.status().ToString() << "\n";
+    return 1;
+  }
+  const std::filesystem::path dir(out);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "habits.csv") << seekd::experiments::HabitStudyCsv(*study);
+  const std::string report =
+      seekd::experiments::HabitStudyReport(*study, options, (dir / "habits.png").string());
+  std::ofstream(dir / "habits.md") << report;
+  std::cout << report << "\nwrote " << out << "/habits.csv, " << out << "/habits.md\n";
   return 0;
 }
 
@@ -92,6 +112,27 @@ int main(int argc, char** argv) {
                  "Instead: score the paper's greedy orders and the expected-time planner on this "
                  "many generated homes (5-14 locations) against the optimum")
       ->check(CLI::Range(1, 100000));
+  int habit_study = 0;
+  seekd::experiments::HabitStudyOptions habits;
+  app.add_option("--habit-study", habit_study,
+                 "Instead: follow objects with habits through daily searches on this many "
+                 "generated homes (annotated, learned, last seen first, oracle)")
+      ->check(CLI::Range(1, 100000));
+  app.add_option("--searches", habits.searches, "With --habit-study: searches per object")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 10000));
+  app.add_option("--change-at", habits.change_at,
+                 "With --habit-study: the habits change before this search (0: never)")
+      ->capture_default_str();
+  app.add_option("--prior-strength", habits.learning.prior_strength,
+                 "With --habit-study: how many searches the annotated categories are worth")
+      ->capture_default_str();
+  app.add_option("--half-life", habits.learning.half_life_s,
+                 "With --habit-study: a past search's weight halves in this many seconds")
+      ->capture_default_str();
+  app.add_option("--recency", habits.learning.recency,
+                 "With --habit-study: the last sighting's share while new")
+      ->capture_default_str();
   std::string export_dir;
   app.add_option("--export-homes", export_dir,
                  "With --homes: write each generated home (map, GeoJSON, scenario file, picture) "
@@ -136,6 +177,7 @@ int main(int argc, char** argv) {
   if (detection_study > 0) {
     return RunDetectionStudy(detection_study, features, images, options.seed, out, study);
   }
+  if (habit_study > 0) return RunHabitStudy(habit_study, options.seed, habits, out);
   if (planner_study > 0) {
     seekd::experiments::PlannerStudyOptions study_options;
     study_options.homes = planner_study;

@@ -117,6 +117,7 @@ const std::map<std::string, MethodAccess, std::less<>>& AccessTable() {
       {"/seekd.v1.ObjectService/DeleteObject", {kAdmin, true}},
       {"/seekd.v1.ObjectService/SetPrior", {kOperate, true}},
       {"/seekd.v1.ObjectService/GetPriors", {kView, false}},
+      {"/seekd.v1.ObjectService/WhereIs", {kView, false}},
       {"/seekd.v1.ObjectService/AddObjectImage", {kOperate, true}},
       {"/seekd.v1.ObjectService/ListObjectImages", {kView, false}},
       {"/seekd.v1.ObjectService/DeleteObjectImage", {kOperate, true}},

@@ -4,8 +4,8 @@
 
 #include <optional>
 
-#include "seekd/server/executor.hpp"
 #include "seekd/core/status.hpp"
+#include "seekd/server/executor.hpp"
 #include "seekd/server/planning.hpp"
 #include "seekd/server/robots.hpp"
 #include "seekd/storage/records.hpp"
@@ -35,6 +35,7 @@ void ToProto(const RobotStatus& in, v1::Robot* out);
 [[nodiscard]] Result<PlanRequest> FromProto(const v1::PlanSearchRequest& in);
 [[nodiscard]] Result<StartRequest> FromProto(const v1::StartSearchRequest& in);
 [[nodiscard]] Result<RecoveryOptions> FromProto(const v1::Recovery& in);
+planner::LearningOptions FromProto(const v1::Learning& in);  // validated with the plan
 
 // Page tokens are opaque to clients: "p<row>" here.
 std::string MakePageToken(std::optional<std::int64_t> after_row);

@@ -104,8 +104,10 @@ Result<std::int64_t> EventLog::AppendWithState(const std::string& search_id, v1:
                                                storage::SearchState state,
                                                const std::vector<std::string>& found,
                                                const std::string& message,
-                                               const std::string& unsearched_json) {
+                                               const std::string& unsearched_json,
+                                               storage::Memory memory) {
   storage::PendingEvent stored = Pending(search_id, event);
+  stored.memory = std::move(memory);
   stored.state = state;
   stored.found = found;
   stored.message = message;

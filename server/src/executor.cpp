@@ -110,8 +110,8 @@ void SearchExecutor::Shutdown() {
 
 void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest request,
                          ActiveRobot robot, Running* running) {
-  SearchRun(RunContext{db_, costmaps_, robots_, log_}, std::move(id), std::move(request),
-            std::move(robot), std::move(stop), running->interrupted)
+  SearchRun(RunContext{db_, costmaps_, robots_, log_, *calendar_}, std::move(id),
+            std::move(request), std::move(robot), std::move(stop), running->interrupted)
       .Execute();
   running->done = true;
 }

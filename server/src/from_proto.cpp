@@ -90,7 +90,28 @@ Result<planner::Strategy> StrategyFromProto(v1::Strategy strategy) {
   return Status::InvalidArgument("strategy must be STEP_BY_STEP, PRECOMPUTED_POINTS or VISIT_ONLY");
 }
 
+Result<PriorSource> PriorsFromProto(v1::Priors p) {
+  switch (p) {
+    case v1::PRIORS_UNSPECIFIED:
+    case v1::LEARNED:
+      return PriorSource::kLearned;
+    case v1::ANNOTATED:
+      return PriorSource::kAnnotated;
+    default:
+      return Status::InvalidArgument("parameters.priors must be LEARNED or ANNOTATED");
+  }
+}
+
 }  // namespace
+
+planner::LearningOptions FromProto(const v1::Learning& in) {
+  planner::LearningOptions o;
+  if (in.has_half_life_s()) o.half_life_s = in.half_life_s();
+  if (in.has_prior_strength()) o.prior_strength = in.prior_strength();
+  if (in.has_recency()) o.recency = in.recency();
+  if (in.has_recency_half_life_s()) o.recency_half_life_s = in.recency_half_life_s();
+  return o;
+}
 
 Result<PlanRequest> FromProto(const v1::PlanSearchRequest& in) {
   PlanRequest r;
@@ -141,6 +162,10 @@ Result<PlanRequest> FromProto(const v1::PlanSearchRequest& in) {
   if (c.likely() != 0) r.probabilities.likely = c.likely();
   if (c.guaranteed() != 0) r.probabilities.guaranteed = c.guaranteed();
   if (c.elsewhere() != 0) r.probabilities.elsewhere = c.elsewhere();
+  auto priors = PriorsFromProto(p.priors());
+  if (!priors.ok()) return priors.status();
+  r.priors = *priors;
+  r.learning = FromProto(p.learning());
   return r;
 }
 

@@ -73,11 +73,12 @@ grpc::Status ObjectServiceImpl::SetPrior(grpc::ServerContext*, const v1::SetPrio
 
 grpc::Status ObjectServiceImpl::GetPriors(grpc::ServerContext*, const v1::GetPriorsRequest* request,
                                           v1::GetPriorsResponse* response) {
+  auto read = db_.Read();  // one snapshot: the priors and what was learned of them
   auto records =
       storage::ObjectRepository(db_).GetPriors(request->location_id(), request->object());
   if (!records.ok()) return ToGrpc(records.status());
   for (const auto& r : *records) ToProto(r, response->add_priors());
-  return grpc::Status::OK;
+  return ToGrpc(AddLearned(response));
 }
 
 }  // namespace seekd::server

@@ -110,6 +110,7 @@ Status ValidatePlanRequest(const PlanRequest& r) {
   if (!in_range(r.speed_mps, 1e-3, 10))
     return Status::InvalidArgument("speed_mps must lie in (0, 10] m/s");
   if (!in_range(r.weight, 1e-6, 100)) return Status::InvalidArgument("weight must lie in (0, 100]");
+  SEEKD_RETURN_IF_ERROR(r.learning.Validate().WithPrefix("parameters.learning"));
   if (r.cost == planner::CostFunction::kExpectedTime) {
     SEEKD_RETURN_IF_ERROR(r.probabilities.Validate().WithPrefix("parameters.probabilities"));
     SEEKD_RETURN_IF_ERROR(r.detector.Validate().WithPrefix("parameters"));
@@ -174,15 +175,15 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
   // P(target at location) over the whole map, for the expected-time planner.
   const bool expected_time = request.cost == planner::CostFunction::kExpectedTime;
   if (expected_time) {
-    for (size_t t = 0; t < out.targets.size(); ++t) {
-      std::vector<PriorCategory> column;
-      for (const auto& location : *locations) {
-        const auto it = location.spec.priors.find(out.targets[t]);
-        column.push_back(it == location.spec.priors.end() ? PriorCategory::kUnlikely : it->second);
+    const LearningInput learning{request.probabilities, request.detector, request.learning,
+                                 request.now_s};
+    for (const auto& target : out.targets) {
+      auto beliefs = LearnedBeliefs(db, target, map->id, *locations, learning);
+      if (!beliefs.ok()) return beliefs.status();
+      for (const auto& b : beliefs->locations) {
+        out.probabilities[b.location_id].push_back(
+            request.priors == PriorSource::kLearned ? b.learned : b.annotated);
       }
-      const auto p = planner::LocationProbabilities(column, request.probabilities);
-      for (size_t i = 0; i < locations->size(); ++i)
-        out.probabilities[(*locations)[i].id].push_back(p[i]);
     }
     for (const auto& [id, p] : request.belief) {
       if (p.size() == out.targets.size() && out.probabilities.count(id)) out.probabilities[id] = p;

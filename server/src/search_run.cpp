@@ -148,7 +148,8 @@ bool SearchRun::StoreFinal(storage::SearchState state, const std::string& messag
   }
   const std::string unsearched = UnsearchedJson(finished);
   for (int attempt = 0;; ++attempt) {
-    auto seq = ctx_.log.AppendWithState(id_, finished, state, found, message, unsearched);
+    auto seq =
+        ctx_.log.AppendWithState(id_, finished, state, found, message, unsearched, Outcomes());
     if (seq.ok()) break;
     if (attempt == 0) {
       spdlog::error("search {}: cannot store its final state {}; retrying: {}", id_,
@@ -159,6 +160,24 @@ bool SearchRun::StoreFinal(storage::SearchState state, const std::string& messag
   }
   ctx_.log.ClearHalt(id_);
   return true;
+}
+
+// What the search found, or did not, of each target, for the memory of objects: nothing for a
+// target that it neither found nor looked for anywhere.
+storage::Memory SearchRun::Outcomes() const {
+  storage::Memory memory;
+  if (plan_.map.id.empty()) return memory;  // it never planned
+  for (const auto& target : request_.plan.targets) {
+    storage::SearchOutcome o;
+    o.search_id = id_;
+    o.object = target;
+    o.map_id = plan_.map.id;
+    o.ended_at_s = ctx_.calendar.NowS();
+    if (auto it = found_at_.find(target); it != found_at_.end()) o.found_at = it->second;
+    o.searched = searched_;
+    if (o.found_at || !o.searched.empty()) memory.outcomes.push_back(std::move(o));
+  }
+  return memory;
 }
 
 void SearchRun::Finish(storage::SearchState state, std::string message) {
@@ -300,6 +319,7 @@ bool SearchRun::MakeFirstPlan() {
   request_.plan.start = pose_.xy();
   request_.plan.strategy = request_.strategy;
   request_.plan.strategy_options = request_.strategy_options;
+  request_.plan.now_s = ctx_.calendar.NowS();  // the memory of searches as of now
   auto plan = MakePlan(ctx_.db, ctx_.costmaps, request_.plan);
   if (!plan.ok()) {
     Finish(storage::SearchState::kFailed, plan.status().message());
@@ -337,7 +357,10 @@ SearchRun::Next SearchRun::VisitNext() {
   }
   // A location searched through is done; one reached but searched only in part keeps its
   // count of attempts, so that its retries end.
-  if (reached_ && !partly) unreached_.erase(location.id);
+  if (reached_ && !partly) {
+    unreached_.erase(location.id);
+    searched_.push_back(location.spec.name);
+  }
   if (!reached_ || partly) {
     Unreached& u = unreached_[location.id];
     u.name = location.spec.name;
@@ -593,27 +616,12 @@ void SearchRun::HearStrategy(const storage::LocationRecord& location,
                              const planner::StrategyEvent& se) {
   pose_ = se.pose;
   bool newly_found = false;
+  storage::Memory memory;
   v1::SearchEvent e;
   switch (se.kind) {
     case planner::StrategyEvent::Kind::kLooked:
       e = Event(se.detections.empty() ? v1::SearchEvent::LOOKED : v1::SearchEvent::DETECTION);
-      for (const auto& d : se.detections) {
-        auto* out = e.add_detections();
-        out->set_object(d.object);
-        out->set_confidence(d.confidence);
-        out->mutable_position()->set_x(d.position.x());
-        out->mutable_position()->set_y(d.position.y());
-        out->set_accepted(d.confidence >= request_.min_confidence);
-        if (out->accepted()) KeepPhoto(d, *out);
-        if (!out->accepted()) weak_.insert(d.object);
-        if (out->accepted() && found_.insert(d.object).second) {
-          newly_found = true;
-          spdlog::info("search {}: found {} at {} (confidence {:.2f})", id_, d.object,
-                       location.spec.name, d.confidence);
-        }
-      }
-      e.clear_found();
-      for (const auto& f : found_) e.add_found(f);
+      newly_found = AddDetections(location, se, e, memory);
       break;
     case planner::StrategyEvent::Kind::kPointSkipped:
       e = Event(v1::SearchEvent::VIEWPOINT_SKIPPED);
@@ -629,12 +637,42 @@ void SearchRun::HearStrategy(const storage::LocationRecord& location,
     Emit(std::move(e));
     return;
   }
-  // The search's found list changes with the event that says so.
+  // The search's found list (and the memory of the sighting) change with the event that says so.
   Stored(ctx_.log
              .AppendWithState(id_, std::move(e), storage::SearchState::kRunning,
-                              std::vector<std::string>(found_.begin(), found_.end()), "")
+                              std::vector<std::string>(found_.begin(), found_.end()), "", "[]",
+                              std::move(memory))
              .status(),
          "a detection");
+}
+
+// The look's detections into the event; true when a target is found for the first time (its
+// sighting goes into `memory`).
+bool SearchRun::AddDetections(const storage::LocationRecord& location,
+                              const planner::StrategyEvent& se, v1::SearchEvent& e,
+                              storage::Memory& memory) {
+  bool newly_found = false;
+  for (const auto& d : se.detections) {
+    auto* out = e.add_detections();
+    out->set_object(d.object);
+    out->set_confidence(d.confidence);
+    out->mutable_position()->set_x(d.position.x());
+    out->mutable_position()->set_y(d.position.y());
+    out->set_accepted(d.confidence >= request_.min_confidence);
+    if (out->accepted()) KeepPhoto(d, *out);
+    if (!out->accepted()) weak_.insert(d.object);
+    if (!out->accepted() || !found_.insert(d.object).second) continue;
+    newly_found = true;
+    found_at_[d.object] = location.spec.name;
+    memory.sightings.push_back({d.object, plan_.map.id, location.spec.name, d.position.x(),
+                                d.position.y(), ctx_.calendar.NowS(), id_, d.confidence,
+                                out->photo_id()});
+    spdlog::info("search {}: found {} at {} (confidence {:.2f})", id_, d.object, location.spec.name,
+                 d.confidence);
+  }
+  e.clear_found();
+  for (const auto& f : found_) e.add_found(f);
+  return newly_found;
 }
 
 // An accepted detection's photo is stored before the event that names it.

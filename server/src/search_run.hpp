@@ -29,6 +29,7 @@ struct RunContext {
   CostmapCache& costmaps;
   RobotRegistry& robots;
   EventLog& log;
+  const Clock& calendar;  // dates the memory of objects
 };
 
 class SearchRun {
@@ -64,6 +65,7 @@ class SearchRun {
                              const std::string& message) const;
   void SetState(storage::SearchState state, const std::string& message);
   bool StoreFinal(storage::SearchState state, const std::string& message);
+  storage::Memory Outcomes() const;
   void Finish(storage::SearchState state, std::string message);
   void FinishWithOutcome();
   storage::SearchState StoppedState() const;
@@ -91,6 +93,8 @@ class SearchRun {
                                            const std::vector<Eigen::Vector2d>& alternatives) const;
   std::string SearchAt(const storage::LocationRecord& location, Next& next, bool& partly);
   void HearStrategy(const storage::LocationRecord& location, const planner::StrategyEvent& se);
+  bool AddDetections(const storage::LocationRecord& location, const planner::StrategyEvent& se,
+                     v1::SearchEvent& e, storage::Memory& memory);
   void KeepPhoto(const hw::Detection& d, v1::Detection& out);
   void UpdateBelief(const storage::LocationRecord& location);
   bool Replan(std::optional<Eigen::Vector2d> fallback_start);
@@ -112,6 +116,8 @@ class SearchRun {
 
   double t0_ = 0;
   std::set<std::string> found_;
+  std::map<std::string, std::string> found_at_;  // target -> the location's name
+  std::vector<std::string> searched_;            // names of the locations searched in full
   int done_ = 0, total_ = 0;
   hw::Pose2D pose_;
   PlanOutcome plan_;

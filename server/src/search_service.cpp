@@ -17,6 +17,7 @@ grpc::Status SearchServiceImpl::PlanSearch(grpc::ServerContext*,
   const auto started = std::chrono::steady_clock::now();
   auto plan_request = FromProto(*request);
   if (!plan_request.ok()) return ToGrpc(plan_request.status());
+  plan_request->now_s = executor_.calendar().NowS();
   auto outcome = MakePlan(db_, costmaps_, *plan_request);
   if (!outcome.ok()) return ToGrpc(outcome.status());
   ToProto(*plan_request, *outcome, response);
@@ -133,10 +134,10 @@ grpc::Status SearchServiceImpl::GetDetectionImage(grpc::ServerContext*,
     }
   }
   if (photo_id.empty()) {
-    return ToGrpc(Status::NotFound(
-        where + " has no photo" +
-        (request->object().empty() ? "" : " of " + Quoted(request->object())) +
-        " (photos are kept for accepted detections by the image-based detector)"));
+    return ToGrpc(
+        Status::NotFound(where + " has no photo" +
+                         (request->object().empty() ? "" : " of " + Quoted(request->object())) +
+                         " (photos are kept for accepted detections by the image-based detector)"));
   }
   auto photo = storage::ImageRepository(db_).GetPhoto(photo_id);
   if (!photo.ok()) return ToGrpc(photo.status());

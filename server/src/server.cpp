@@ -26,6 +26,7 @@ struct Server::Impl {
   std::unique_ptr<MapServiceImpl> maps;
   std::unique_ptr<LocationServiceImpl> locations;
   std::unique_ptr<ObjectModels> models;
+  Clock::Ptr calendar = std::make_shared<SystemClock>();  // dates the memory of searches
   std::unique_ptr<ObjectServiceImpl> objects;
   std::unique_ptr<CostmapCache> costmaps;
   std::unique_ptr<RobotRegistry> robots;
@@ -157,7 +158,7 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   impl->maps = std::make_unique<MapServiceImpl>(*impl->db, options.import_limits);
   impl->locations = std::make_unique<LocationServiceImpl>(*impl->db);
   impl->models = std::make_unique<ObjectModels>(*impl->db);
-  impl->objects = std::make_unique<ObjectServiceImpl>(*impl->db, *impl->models);
+  impl->objects = std::make_unique<ObjectServiceImpl>(*impl->db, *impl->models, *impl->calendar);
   // Searches that were running when the server last stopped cannot resume.
   auto interrupted = storage::SearchRepository(*impl->db).InterruptUnfinished();
   if (!interrupted.ok()) return interrupted.status();
@@ -173,8 +174,8 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
     if (Status s = options.add_robots(*impl->robots); !s.ok()) return s;
   }
   impl->events = std::make_unique<EventLog>(*impl->db);
-  impl->executor =
-      std::make_unique<SearchExecutor>(*impl->db, *impl->costmaps, *impl->robots, *impl->events);
+  impl->executor = std::make_unique<SearchExecutor>(*impl->db, *impl->costmaps, *impl->robots,
+                                                    *impl->events, impl->calendar);
   impl->tokens = std::make_unique<TokenRegistry>(*impl->db, options.anonymous);
   if (Status s = impl->tokens->Load(); !s.ok()) return s;
   impl->tokens->SetOnRevoke([events = impl->events.get()] { events->WakeAll(); });

@@ -62,7 +62,9 @@ class LocationServiceImpl final : public v1::LocationService::Service {
 
 class ObjectServiceImpl final : public v1::ObjectService::Service {
  public:
-  ObjectServiceImpl(storage::Database& db, ObjectModels& models) : db_(db), models_(models) {}
+  // `calendar`: Unix seconds, for the age of the memory of searches.
+  ObjectServiceImpl(storage::Database& db, ObjectModels& models, const Clock& calendar)
+      : db_(db), models_(models), calendar_(calendar) {}
 
   grpc::Status CreateObject(grpc::ServerContext*, const v1::CreateObjectRequest*,
                             v1::Object*) override;
@@ -73,6 +75,8 @@ class ObjectServiceImpl final : public v1::ObjectService::Service {
   grpc::Status SetPrior(grpc::ServerContext*, const v1::SetPriorRequest*, v1::Prior*) override;
   grpc::Status GetPriors(grpc::ServerContext*, const v1::GetPriorsRequest*,
                          v1::GetPriorsResponse*) override;
+  grpc::Status WhereIs(grpc::ServerContext*, const v1::WhereIsRequest*,
+                       v1::WhereIsResponse*) override;
   grpc::Status AddObjectImage(grpc::ServerContext*, const v1::AddObjectImageRequest*,
                               v1::ObjectImage*) override;
   grpc::Status ListObjectImages(grpc::ServerContext*, const v1::ListObjectImagesRequest*,
@@ -81,8 +85,11 @@ class ObjectServiceImpl final : public v1::ObjectService::Service {
                                  v1::DeleteObjectImageResponse*) override;
 
  private:
+  Status AddLearned(v1::GetPriorsResponse* response);
+
   storage::Database& db_;
   ObjectModels& models_;
+  const Clock& calendar_;
 };
 
 // WatchSearch is on gRPC's callback API (no thread per stream); the rest are synchronous.

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "seekd/storage/database.hpp"
+#include "seekd/storage/memory_repository.hpp"
 #include "seekd/storage/records.hpp"
 
 namespace seekd::storage::internal {
@@ -19,6 +20,9 @@ Result<std::int64_t> ResolveLocation(Database& db, std::string_view id);
 // The object's row id, creating it when missing; `created` gets the names of new objects.
 Result<std::int64_t> EnsureObject(Database& db, const std::string& name,
                                   std::vector<std::string>* created);
+
+// Stores what an event adds to the memory of objects (in the caller's transaction).
+Status RecordMemory(Database& db, const Memory& memory);
 
 // Steps a statement through all its rows, calling `on_row` for each.
 template <typename F>

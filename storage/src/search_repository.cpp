@@ -247,6 +247,7 @@ Result<std::int64_t> StoreOne(Database& db, const PendingEvent& e) {
   if (e.state) {
     SEEKD_RETURN_IF_ERROR(UpdateRow(db, *row, *e.state, e.found, e.message, e.unsearched_json));
   }
+  SEEKD_RETURN_IF_ERROR(internal::RecordMemory(db, e.memory));
   return Append(db, *row, e.kind, e.payload_json);
 }
 

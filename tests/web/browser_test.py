@@ -229,6 +229,10 @@ def run(args, work):
         stored = len(seekd.call("SearchService/ListSearches", {}, "viewer")["searches"])
         browser.js(f"localStorage.setItem('seekd.token', {json.dumps(seekd.tokens['viewer'])})")
         find_glasses(browser, base)
+        seen = browser.wait("(document.getElementById('seen-glasses') || {}).textContent", 20,
+                            "the last sighting in the Find view")
+        check(seen.startswith("Last seen on the side table"),
+              f"before a search the app says where the glasses were last seen: {seen!r}")
         text = browser.wait("document.querySelector('.message.error') && "
                             "document.querySelector('.message.error').textContent", 20,
                             "the viewer's refusal")

@@ -25,6 +25,15 @@ class SteadyClock final : public Clock {
   }
 };
 
+// The calendar: Unix seconds (what the memory of objects is dated by).
+class SystemClock final : public Clock {
+ public:
+  double NowS() const override {
+    return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+        .count();
+  }
+};
+
 // Time that moves only when told to; safe to read from any thread.
 class VirtualClock final : public Clock {
  public:

@@ -20,7 +20,7 @@ namespace seekd::planner {
 struct LearningOptions {
   double half_life_s = 7 * 86400.0;  // a week
   double prior_strength = 2.0;       // pseudo-searches the annotated prior is worth
-  double recency = 0.5;              // share given to the last sighting when it is new
+  double recency = 0.25;             // share given to the last sighting when it is new
   double recency_half_life_s = 86400.0;
   // INVALID_ARGUMENT unless half-lives > 0, prior_strength > 0 and 0 <= recency < 1 (all finite).
   [[nodiscard]] Status Validate() const;

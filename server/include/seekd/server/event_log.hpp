@@ -48,13 +48,12 @@ class EventLog {
 
   // Stores the event (its sequence is assigned here) and tells the watchers.
   [[nodiscard]] Result<std::int64_t> Append(const std::string& search_id, v1::SearchEvent event);
-  // Stores a state change and the event announcing it in one transaction, then tells watchers.
-  [[nodiscard]] Result<std::int64_t> AppendWithState(const std::string& search_id,
-                                                     v1::SearchEvent event,
-                                                     storage::SearchState state,
-                                                     const std::vector<std::string>& found,
-                                                     const std::string& message,
-                                                     const std::string& unsearched_json = "[]");
+  // Stores a state change and the event announcing it in one transaction (with what it adds to
+  // the memory of objects), then tells watchers.
+  [[nodiscard]] Result<std::int64_t> AppendWithState(
+      const std::string& search_id, v1::SearchEvent event, storage::SearchState state,
+      const std::vector<std::string>& found, const std::string& message,
+      const std::string& unsearched_json = "[]", storage::Memory memory = {});
   // Queues the event for the next commit and returns at once. With a listener set, appends it.
   void Post(const std::string& search_id, v1::SearchEvent event);
   // Waits until every event posted for the search is stored; the first failure among those

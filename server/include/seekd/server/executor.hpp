@@ -15,6 +15,7 @@
 #include <string>
 #include <thread>
 
+#include "seekd/core/clock.hpp"
 #include "seekd/planner/strategies.hpp"
 #include "seekd/server/event_log.hpp"
 #include "seekd/server/planning.hpp"
@@ -47,9 +48,10 @@ struct StartRequest {
 
 class SearchExecutor {
  public:
+  // `calendar` dates what searches remember (Unix seconds by default).
   SearchExecutor(storage::Database& db, CostmapCache& costmaps, RobotRegistry& robots,
-                 EventLog& log)
-      : db_(db), costmaps_(costmaps), robots_(robots), log_(log) {}
+                 EventLog& log, Clock::Ptr calendar = std::make_shared<SystemClock>())
+      : db_(db), costmaps_(costmaps), robots_(robots), log_(log), calendar_(std::move(calendar)) {}
   ~SearchExecutor() { Shutdown(); }
 
   // Validates, stores the search (PENDING) and starts it. Errors as StartSearch's.
@@ -58,6 +60,7 @@ class SearchExecutor {
   [[nodiscard]] Result<storage::SearchRecord> Cancel(const std::string& id);
   // Stops every running search; they end INTERRUPTED. Safe to call twice.
   void Shutdown();
+  const Clock& calendar() const { return *calendar_; }
 
  private:
   struct Running {
@@ -73,6 +76,7 @@ class SearchExecutor {
   CostmapCache& costmaps_;
   RobotRegistry& robots_;
   EventLog& log_;
+  Clock::Ptr calendar_;
   std::mutex mutex_;
   std::map<std::string, std::unique_ptr<Running>> running_;
   bool shut_down_ = false;

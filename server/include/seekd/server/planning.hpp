@@ -19,6 +19,7 @@
 #include "seekd/planner/field_cache.hpp"
 #include "seekd/planner/greedy.hpp"
 #include "seekd/planner/strategies.hpp"
+#include "seekd/server/learned.hpp"
 #include "seekd/storage/database.hpp"
 #include "seekd/storage/records.hpp"
 
@@ -46,7 +47,11 @@ struct PlanRequest {
   // kExpectedTime only:
   planner::ProbabilityTable probabilities;
   planner::DetectorModel detector;  // for the belief updates of a search
-  double time_budget_s = 0;         // > 0: maximise the probability found within it
+  // The probabilities from the annotated categories, or learned from the memory of searches.
+  PriorSource priors = PriorSource::kLearned;
+  planner::LearningOptions learning;
+  double now_s = 0;          // Unix seconds: how old the memory is
+  double time_budget_s = 0;  // > 0: maximise the probability found within it
   planner::Strategy strategy = planner::Strategy::kStepByStep;  // for the search durations
   planner::StrategyOptions strategy_options;
   // The belief during a search: location id -> P(target k there), in the targets' order. When

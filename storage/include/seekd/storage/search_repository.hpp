@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "seekd/storage/database.hpp"
+#include "seekd/storage/memory_repository.hpp"
 #include "seekd/storage/records.hpp"
 
 namespace seekd::storage {
@@ -73,6 +74,7 @@ struct PendingEvent {
   std::vector<std::string> found;
   std::string message;
   std::string unsearched_json = "[]";
+  Memory memory;  // stored with the event
   Result<std::int64_t> sequence = Status::Internal("not stored yet");  // set by AppendBatch
 };
 
