@@ -22,8 +22,10 @@ WORK=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; wait 2>/dev/null || true; rm -rf "$WORK"' EXIT
 
 # WD: the watcher rows' duration (events come a few times a second, not on demand).
-if [ $SMOKE = 1 ]; then D=0.5; WD=3; W=0.2; WATCHERS=20; MANY=50; ROBOTS=2; else
-  D=10; WD=10; W=2; WATCHERS=1000; MANY=10000; ROBOTS=20; fi
+# ROUNDS: baseline and seekd take turns this many times on each unary method (UD seconds each),
+# so that both see the same moments of a shared machine; the share reported is the median.
+if [ $SMOKE = 1 ]; then D=0.5; WD=3; W=0.2; WATCHERS=20; MANY=50; ROBOTS=2; ROUNDS=1; UD=0.5; else
+  D=10; WD=10; W=2; WATCHERS=1000; MANY=10000; ROBOTS=20; ROUNDS=3; UD=5; fi
 
 write_config() {
   cat <<YAML
@@ -65,8 +67,10 @@ start_search() {  # robot -> search id (every object: the search lasts)
 wal_mb() { stat -c %s "$WORK/seekd.db-wal" 2>/dev/null | awk '{printf "%.1f", $1 / 1048576}'; }
 
 for method in ListMaps GetMap; do
-  baseline "baseline $method" --method "$method" -c 16
-  seekd "seekd $method" --method "$method" -c 16
+  for round in $(seq 1 "$ROUNDS"); do
+    baseline "baseline $method, round $round" --method "$method" -c 16 --duration "$UD"
+    seekd "seekd $method, round $round" --method "$method" -c 16 --duration "$UD"
+  done
 done
 seekd "PlanSearch NORMAL" --method PlanSearch --cost NORMAL --targets glasses -c 1
 seekd "PlanSearch EXPECTED_TIME" --method PlanSearch --cost EXPECTED_TIME --targets glasses -c 1

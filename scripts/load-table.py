@@ -8,6 +8,7 @@ import datetime
 import json
 import os
 import platform
+import statistics
 import sys
 
 BEGIN = "<!-- load-study:begin -->"
@@ -40,12 +41,18 @@ def row(r):
             f"{', '.join(extra)} |")
 
 
-def ratio(results, method):
-    base = next((r for r in results if r["label"] == f"baseline {method}"), None)
-    ours = next((r for r in results if r["label"] == f"seekd {method}"), None)
-    if not base or not ours or base["rate_per_s"] == 0:
-        return None
-    return ours["rate_per_s"] / base["rate_per_s"]
+def shares(results, method):
+    """seekd's rate over the baseline's, round by round (labels "... METHOD, round K")."""
+    out = []
+    for r in results:
+        if not r["label"].startswith(f"seekd {method}, round "):
+            continue
+        round_ = r["label"].rsplit(" ", 1)[1]
+        base = next((b for b in results
+                     if b["label"] == f"baseline {method}, round {round_}"), None)
+        if base and base["rate_per_s"] > 0:
+            out.append(r["rate_per_s"] / base["rate_per_s"])
+    return out
 
 
 def table(results, wal_peak):
@@ -58,9 +65,12 @@ def table(results, wal_peak):
     lines += [row(r) for r in results]
     lines.append("")
     for method in ("ListMaps", "GetMap"):
-        share = ratio(results, method)
-        if share is not None:
-            lines.append(f"- {method}: seekd serves {share:.0%} of the baseline's rate.")
+        each = shares(results, method)
+        if each:
+            median = statistics.median(each)
+            rounds = ", ".join(f"{s:.0%}" for s in each)
+            lines.append(f"- {method}: seekd serves {median:.0%} of the baseline's rate (median "
+                         f"of {len(each)} interleaved rounds: {rounds}).")
     lines.append(f"- WAL peak while the searches ran: {wal_peak} MB.")
     lines.append(END)
     return "\n".join(lines)

@@ -11,34 +11,48 @@ namespace {
 using internal::ResolveMap;
 using internal::ResolveObject;
 
+// The rows of what a memory entry names: its object, map and search.
+struct Named {
+  std::int64_t object = 0, map = 0, search = 0;
+};
+
+Result<Named> Resolve(Database& db, const std::string& object, const std::string& map,
+                      const std::string& search) {
+  auto o = ResolveObject(db, object);
+  if (!o.ok()) return o.status();
+  auto m = ResolveMap(db, map);
+  if (!m.ok()) return m.status();
+  const auto s = ParseId("search", search);
+  if (!s) return Status::InvalidArgument("no search " + Quoted(search));
+  return Named{*o, *m, *s};
+}
+
+// An object or map deleted while its search ran is not remembered: the event is stored anyway.
+Status Unremembered(const Status& why) {
+  return why.code() == StatusCode::kNotFound ? Status::Ok() : why;
+}
+
 Status RecordSighting(Database& db, const Sighting& s) {
-  auto object = ResolveObject(db, s.object);
-  if (!object.ok()) return object.status();
-  auto map = ResolveMap(db, s.map_id);
-  if (!map.ok()) return map.status();
-  const auto search = ParseId("search", s.search_id);
-  if (!search) return Status::InvalidArgument("no search " + Quoted(s.search_id));
+  auto rows = Resolve(db, s.object, s.map_id, s.search_id);
+  if (!rows.ok()) return Unremembered(rows.status());
   auto st = db.Prepare(
       "INSERT INTO sightings(object_id, map_id, location_name, x, y, seen_at, search_id, "
       "confidence, photo_id) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!st.ok()) return st.status();
-  st->Bind(1, *object).Bind(2, *map).Bind(3, s.location_name).Bind(4, s.x).Bind(5, s.y);
-  st->Bind(6, s.seen_at_s).Bind(7, *search).Bind(8, s.confidence).Bind(9, s.photo_id);
+  st->Bind(1, rows->object).Bind(2, rows->map).Bind(3, s.location_name).Bind(4, s.x);
+  st->Bind(5, s.y).Bind(6, s.seen_at_s).Bind(7, rows->search).Bind(8, s.confidence);
+  st->Bind(9, s.photo_id);
   return st->Run();
 }
 
 Status RecordOutcome(Database& db, const SearchOutcome& o) {
-  auto object = ResolveObject(db, o.object);
-  if (!object.ok()) return object.status();
-  auto map = ResolveMap(db, o.map_id);
-  if (!map.ok()) return map.status();
-  const auto search = ParseId("search", o.search_id);
-  if (!search) return Status::InvalidArgument("no search " + Quoted(o.search_id));
+  auto rows = Resolve(db, o.object, o.map_id, o.search_id);
+  if (!rows.ok()) return Unremembered(rows.status());
   auto st = db.Prepare(
       "INSERT OR REPLACE INTO search_outcomes(search_id, object_id, map_id, ended_at, found_at, "
       "searched) VALUES (?, ?, ?, ?, ?, ?)");
   if (!st.ok()) return st.status();
-  st->Bind(1, *search).Bind(2, *object).Bind(3, *map).Bind(4, o.ended_at_s);
+  st->Bind(1, rows->search).Bind(2, rows->object).Bind(3, rows->map).Bind(4, o.ended_at_s);
   if (o.found_at) {
     st->Bind(5, *o.found_at);
   } else {

@@ -95,6 +95,12 @@ def run(args, work):
         r = seekctl("location", "import", "arena", os.path.join(args.data, "arena.geojson"))
         check(r.returncode == 1 and "ALREADY_EXISTS" in r.stderr, f"reimport: {r.stderr}")
         check_images(seekctl, args, work)
+        r = seekctl("where", "glasses")
+        check(r.returncode == 0 and "glasses: never seen on map map-1" in r.stdout
+              and "side table" in r.stdout and "learned from 0 past searches" in r.stdout,
+              f"seekctl where: {r.stdout} {r.stderr}")
+        r = seekctl("where", "umbrella")
+        check(r.returncode == 1 and "NOT_FOUND" in r.stderr, f"seekctl where umbrella: {r.stderr}")
 
         channel = grpc.insecure_channel(address)
         reflect = channel.stream_stream(

@@ -7,6 +7,7 @@
 #include <future>
 #include <thread>
 
+#include "seekd/storage/memory_repository.hpp"
 #include "seekd/storage/search_repository.hpp"
 #include "test_support.hpp"
 
@@ -136,6 +137,50 @@ TEST_F(RepositoriesTest, AGroupCommitStoresItsEventsInOrderAndAFailingOneAlone) 
   EXPECT_EQ(searches.Get(b->id)->state, SearchState::kExhausted);
   EXPECT_EQ(searches.Get(a->id)->state, SearchState::kPending);
   EXPECT_EQ(searches.EventsAfter(a->id, 0, 10)->size(), 2u);
+}
+
+TEST_F(RepositoriesTest, TheMemoryIsStoredWithItsEventAndGoesWithItsMap) {
+  auto map = MapRepository(*db).Create(ArenaMap());
+  ASSERT_TRUE(map.ok());
+  ASSERT_TRUE(ObjectRepository(*db).Create("glasses").ok());
+  SearchRepository searches(*db);
+  auto search =
+      searches.Create({map->id, "sim-1", {"glasses"}, "step-by-step", "normal", "{}", ""});
+  ASSERT_TRUE(search.ok());
+  std::vector<PendingEvent> batch(1);
+  batch[0].search_id = search->id;
+  batch[0].kind = "FINISHED";
+  batch[0].payload_json = R"({"kind": "FINISHED"})";
+  batch[0].state = SearchState::kSucceeded;  // a map is deleted only without a running search
+  batch[0].memory.sightings.push_back(
+      {"glasses", map->id, "bed", 1.0, 7.5, 1000.0, search->id, 0.9, ""});
+  batch[0].memory.sightings.push_back(  // an object deleted meanwhile is not remembered
+      {"umbrella", map->id, "bed", 1.0, 7.5, 1000.0, search->id, 0.9, ""});
+  batch[0].memory.outcomes.push_back(
+      {search->id, "glasses", map->id, 1010.0, "bed", {"side table", "bar"}});
+  searches.AppendBatch(batch);
+  ASSERT_TRUE(batch[0].sequence.ok()) << batch[0].sequence.status().ToString();
+
+  MemoryRepository memory(*db);
+  auto last = memory.LastSighting("glasses", "");
+  ASSERT_TRUE(last.ok() && last->has_value());
+  EXPECT_EQ((*last)->location_name, "bed");
+  EXPECT_EQ((*last)->search_id, search->id);
+  EXPECT_DOUBLE_EQ((*last)->seen_at_s, 1000.0);
+  auto outcomes = memory.Outcomes("glasses", "arena");
+  ASSERT_TRUE(outcomes.ok());
+  ASSERT_EQ(outcomes->size(), 1u);
+  EXPECT_EQ((*outcomes)[0].found_at, std::optional<std::string>("bed"));
+  EXPECT_EQ((*outcomes)[0].searched, (std::vector<std::string>{"side table", "bar"}));
+  EXPECT_EQ(memory.LastSighting("umbrella", "").status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(memory.Outcomes("glasses", "attic").status().code(), StatusCode::kNotFound);
+
+  ASSERT_TRUE(MapRepository(*db).Delete("arena", /*force=*/true).ok());
+  ASSERT_TRUE(MapRepository(*db).Create(ArenaMap()).ok());
+  last = memory.LastSighting("glasses", "");
+  ASSERT_TRUE(last.ok());
+  EXPECT_FALSE(last->has_value()) << "the memory went with its map";
+  EXPECT_TRUE(memory.Outcomes("glasses", "arena")->empty());
 }
 
 TEST_F(RepositoriesTest, AFailingMigrationLeavesNoTrace) {
