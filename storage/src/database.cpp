@@ -307,20 +307,24 @@ void Database::ReleaseReader(Connection* reader) {
   reader_free_.notify_one();
 }
 
-Result<Statement> Database::Prepare(std::string_view sql) {
+Result<Database::Connection*> Database::Held() const {
   Connection* connection = Current();
   if (connection == nullptr) {
     return Status::Internal("storage: a statement outside a transaction or a read scope");
   }
-  return connection->Prepare(sql);
+  return connection;
+}
+
+Result<Statement> Database::Prepare(std::string_view sql) {
+  auto connection = Held();
+  if (!connection.ok()) return connection.status();
+  return (*connection)->Prepare(sql);
 }
 
 Status Database::Exec(std::string_view sql) {
-  Connection* connection = Current();
-  if (connection == nullptr) {
-    return Status::Internal("storage: a statement outside a transaction or a read scope");
-  }
-  return connection->Exec(sql);
+  auto connection = Held();
+  if (!connection.ok()) return connection.status();
+  return (*connection)->Exec(sql);
 }
 
 std::int64_t Database::LastInsertId() const {

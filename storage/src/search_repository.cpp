@@ -224,7 +224,7 @@ Result<std::int64_t> SearchRepository::UpdateWithEvent(std::string_view id, Sear
                                                        const std::string& payload_json,
                                                        const std::string& unsearched_json) {
   std::vector<PendingEvent> one(1);
-  one[0] = {std::string(id), kind, payload_json, state, found, message, unsearched_json};
+  one[0] = {std::string(id), kind, payload_json, state, found, message, unsearched_json, {}};
   AppendBatch(one);
   return one[0].sequence;
 }

@@ -124,7 +124,8 @@ class Database {
   Status ApplyMigrations(const std::vector<Migration>& migrations, int current);
   Status CapSize(std::int64_t max_bytes);
   Connection* Current() const;
-  Connection* AcquireReader();  // null when none can be opened
+  Result<Connection*> Held() const;  // Current(), or INTERNAL outside a transaction or scope
+  Connection* AcquireReader();       // null when none can be opened
   void ReleaseReader(Connection* reader);
 
   friend class Statement;
