@@ -174,7 +174,8 @@ storage::Memory SearchRun::Outcomes() const {
     o.map_id = plan_.map.id;
     o.ended_at_s = ctx_.calendar.NowS();
     if (auto it = found_at_.find(target); it != found_at_.end()) o.found_at = it->second;
-    o.searched = searched_;
+    const auto missed = missed_before_.find(target);
+    o.searched = missed != missed_before_.end() ? missed->second : searched_;
     if (o.found_at || !o.searched.empty()) memory.outcomes.push_back(std::move(o));
   }
   return memory;
@@ -664,6 +665,7 @@ bool SearchRun::AddDetections(const storage::LocationRecord& location,
     if (!out->accepted() || !found_.insert(d.object).second) continue;
     newly_found = true;
     found_at_[d.object] = location.spec.name;
+    missed_before_[d.object] = searched_;
     memory.sightings.push_back({d.object, plan_.map.id, location.spec.name, d.position.x(),
                                 d.position.y(), ctx_.calendar.NowS(), id_, d.confidence,
                                 out->photo_id()});

@@ -47,11 +47,12 @@ struct MemoryServiceTest : ServerTest {
     return plan.steps_size() > 0 ? plan.steps(0).location_name() : "";
   }
 
-  // Runs a search for the glasses to its end; its id.
-  std::string SearchForGlasses() {
+  // Runs a search for the targets to its end; its id (and its events into `events`).
+  std::string SearchFor(const std::vector<std::string>& targets = {"glasses"},
+                        std::vector<v1::SearchEvent>* events = nullptr) {
     v1::StartSearchRequest start;
     start.set_map("arena");
-    start.add_targets("glasses");
+    for (const auto& t : targets) start.add_targets(t);
     start.set_robot("sim-1");
     start.set_stop_when_found(true);
     start.set_cost_function(v1::EXPECTED_TIME);
@@ -65,6 +66,7 @@ struct MemoryServiceTest : ServerTest {
     watch.set_id(started.id());
     auto reader = search->WatchSearch(&ctx, watch);
     for (v1::SearchEvent e; reader->Read(&e);) {
+      if (events) events->push_back(e);
     }
     EXPECT_TRUE(reader->Finish().ok());
     return started.id();
@@ -96,7 +98,7 @@ TEST_F(MemoryServiceTest, AnUnknownObjectIsNotFoundAndANeverSeenOneHasOnlyItsAnn
 TEST_F(MemoryServiceTest, ASearchIsRememberedAcrossARestartAndLearnedFrom) {
   const std::string annotated_first = FirstStep(Plan());
   ASSERT_NE(annotated_first, "bed");
-  const std::string id = SearchForGlasses();
+  const std::string id = SearchFor();
 
   StopServer();
   StartServer();
@@ -140,8 +142,36 @@ TEST_F(MemoryServiceTest, ASearchIsRememberedAcrossARestartAndLearnedFrom) {
   EXPECT_EQ(FirstStep(Plan(v1::ANNOTATED)), annotated_first);
 }
 
+TEST_F(MemoryServiceTest, ATargetFoundEarlyCountsOnlyThePlacesSearchedBeforeAsMisses) {
+  const auto missed = [&](const std::string& object, v1::WhereIsResponse& where) {
+    auto status = WhereIs(object, &where);
+    EXPECT_TRUE(status.ok()) << status.error_message();
+    int n = 0;
+    for (const auto& l : where.locations()) n += l.times_missed();
+    return n;
+  };
+  SearchFor();  // learned: the bed comes first in the next plan
+  v1::WhereIsResponse glasses, phone;
+  const int glasses_before = missed("glasses", glasses);
+  std::vector<v1::SearchEvent> events;
+  SearchFor({"glasses", "phone"}, &events);  // no phone anywhere: it goes on after the bed
+  int done = 0, done_before_found = -1;
+  std::string order;
+  for (const auto& e : events) {
+    if (e.kind() == v1::SearchEvent::LOCATION_DONE) order += e.location_name() + ", ";
+    if (e.kind() == v1::SearchEvent::LOCATION_DONE) ++done;
+    if (e.kind() == v1::SearchEvent::DETECTION && done_before_found < 0) done_before_found = done;
+  }
+  ASSERT_GE(done_before_found, 0) << order;
+  EXPECT_EQ(missed("glasses", glasses) - glasses_before, done_before_found)
+      << "for the glasses only the places searched before the bed are misses: " << order;
+  EXPECT_EQ(missed("phone", phone), done) << "every place searched is a miss for the phone";
+  EXPECT_FALSE(phone.has_last_seen());
+  EXPECT_EQ(phone.searches(), 1);
+}
+
 TEST_F(MemoryServiceTest, AMapDeletedTakesItsMemoryWithIt) {
-  SearchForGlasses();
+  SearchFor();
   v1::DeleteMapRequest del;
   del.set_map("arena");
   del.set_force(true);
