@@ -173,9 +173,12 @@ storage::Memory SearchRun::Outcomes() const {
     o.object = target;
     o.map_id = plan_.map.id;
     o.ended_at_s = ctx_.calendar.NowS();
-    if (auto it = found_at_.find(target); it != found_at_.end()) o.found_at = it->second;
-    const auto missed = missed_before_.find(target);
-    o.searched = missed != missed_before_.end() ? missed->second : searched_;
+    if (auto it = found_at_.find(target); it != found_at_.end()) {
+      o.found_at = it->second.location;
+      o.searched = it->second.missed;
+    } else {
+      o.searched = searched_;
+    }
     if (o.found_at || !o.searched.empty()) memory.outcomes.push_back(std::move(o));
   }
   return memory;
@@ -664,8 +667,7 @@ bool SearchRun::AddDetections(const storage::LocationRecord& location,
     if (!out->accepted()) weak_.insert(d.object);
     if (!out->accepted() || !found_.insert(d.object).second) continue;
     newly_found = true;
-    found_at_[d.object] = location.spec.name;
-    missed_before_[d.object] = searched_;
+    found_at_[d.object] = {location.spec.name, searched_};
     memory.sightings.push_back({d.object, plan_.map.id, location.spec.name, d.position.x(),
                                 d.position.y(), ctx_.calendar.NowS(), id_, d.confidence,
                                 out->photo_id()});

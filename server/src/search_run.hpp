@@ -116,10 +116,12 @@ class SearchRun {
 
   double t0_ = 0;
   std::set<std::string> found_;
-  std::map<std::string, std::string> found_at_;  // target -> the location's name
-  // target -> the locations searched in full before it was found (its misses)
-  std::map<std::string, std::vector<std::string>> missed_before_;
-  std::vector<std::string> searched_;  // names of the locations searched in full
+  struct FoundAt {
+    std::string location;             // the location's name
+    std::vector<std::string> missed;  // the locations searched in full before the find
+  };
+  std::map<std::string, FoundAt> found_at_;  // by target
+  std::vector<std::string> searched_;        // names of the locations searched in full
   int done_ = 0, total_ = 0;
   hw::Pose2D pose_;
   PlanOutcome plan_;
