@@ -25,7 +25,7 @@ trap 'kill $(jobs -p) 2>/dev/null || true; wait 2>/dev/null || true; rm -rf "$WO
 # ROUNDS: baseline and seekd take turns this many times on each unary method (UD seconds each),
 # so that both see the same moments of a shared machine; the share reported is the median.
 if [ $SMOKE = 1 ]; then D=0.5; WD=3; W=0.2; WATCHERS=20; MANY=50; ROBOTS=2; ROUNDS=1; UD=0.5; else
-  D=10; WD=10; W=2; WATCHERS=1000; MANY=10000; ROBOTS=20; ROUNDS=3; UD=5; fi
+  D=10; WD=10; W=2; WATCHERS=1000; MANY=10000; ROBOTS=20; ROUNDS=5; UD=4; fi
 
 write_config() {
   cat <<YAML

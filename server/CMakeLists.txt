@@ -47,4 +47,5 @@ target_link_libraries(seekd_server
     OpenSSL::Crypto PkgConfig::HTTPLIB)
 
 add_executable(seekd src/main.cpp)
-target_link_libraries(seekd PRIVATE seekd_server seekd_vision seekd_warnings spdlog::spdlog CLI11::CLI11)
+target_link_libraries(seekd PRIVATE seekd_server seekd_vision seekd_warnings spdlog::spdlog CLI11::CLI11
+  absl::synchronization)

@@ -5,7 +5,10 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstring>
 #include <vector>
+
+#include "map_cache.hpp"
 
 namespace seekd::storage {
 namespace {
@@ -184,6 +187,7 @@ Transaction::~Transaction() {
       spdlog::error("storage: rollback failed: {}", sqlite3_errmsg(handle));
     }
   }
+  db_.EndWrite();
   held.pop_back();
 }
 
@@ -191,6 +195,7 @@ Status Transaction::Commit() {
   if (done_) return Status::Internal("transaction already finished");
   Status s = db_.writer_->Exec("COMMIT");
   if (s.ok()) done_ = true;
+  db_.EndWrite();
   return s;
 }
 
@@ -248,7 +253,26 @@ Result<std::unique_ptr<Database>> Database::Open(const std::filesystem::path& pa
 }
 
 Database::Database(std::unique_ptr<Connection> writer, std::filesystem::path path)
-    : writer_(std::move(writer)), path_(std::move(path)), has_readers_(!InMemory(path_)) {}
+    : writer_(std::move(writer)),
+      path_(std::move(path)),
+      has_readers_(!InMemory(path_)),
+      map_cache_(std::make_unique<internal::MapCache>()) {
+  sqlite3_update_hook(writer_->handle, &Database::OnWrite, this);
+}
+
+// SQLite calls this on the writer's thread for each row a statement inserts, updates or
+// deletes, before the transaction ends.
+void Database::OnWrite(void* self, int, const char*, const char* table, long long) {
+  if (std::strcmp(table, "maps") == 0 || std::strcmp(table, "locations") == 0) {
+    static_cast<Database*>(self)->maps_touched_ = true;
+  }
+}
+
+void Database::EndWrite() {
+  if (!maps_touched_) return;
+  maps_touched_ = false;
+  maps_version_.fetch_add(1, std::memory_order_acq_rel);
+}
 
 Status Database::CapSize(std::int64_t max_bytes) {
   auto page_size = writer_->Prepare("PRAGMA page_size");

@@ -2,6 +2,7 @@
 #include <string>
 
 #include "internal.hpp"
+#include "map_cache.hpp"
 #include "seekd/storage/repositories.hpp"
 
 namespace seekd::storage {
@@ -102,6 +103,15 @@ Result<MapRecord> MapRepository::Create(const NewMap& map) {
 }
 
 Result<MapRecord> MapRepository::Get(std::string_view reference) {
+  if (db_.Holding()) return Read(reference);
+  const std::uint64_t version = db_.MapsVersion();  // before the read's snapshot is taken
+  if (auto cached = db_.map_cache().Get(version, reference)) return *std::move(cached);
+  auto record = Read(reference);
+  if (record.ok()) db_.map_cache().Put(version, reference, *record);
+  return record;
+}
+
+Result<MapRecord> MapRepository::Read(std::string_view reference) {
   auto read = db_.Read();
   auto row = ResolveMap(db_, reference);
   if (!row.ok()) return row.status();
@@ -109,6 +119,15 @@ Result<MapRecord> MapRepository::Get(std::string_view reference) {
 }
 
 Result<Page<MapRecord>> MapRepository::List(const PageRequest& page) {
+  if (db_.Holding()) return ReadPage(page);
+  const std::uint64_t version = db_.MapsVersion();
+  if (auto cached = db_.map_cache().List(version, page)) return *std::move(cached);
+  auto maps = ReadPage(page);
+  if (maps.ok()) db_.map_cache().PutList(version, page, *maps);
+  return maps;
+}
+
+Result<Page<MapRecord>> MapRepository::ReadPage(const PageRequest& page) {
   auto read = db_.Read();
   auto st = db_.Prepare(std::string("SELECT ") + kMapColumns +
                         " FROM maps m WHERE m.id > ? ORDER BY m.id LIMIT ?");

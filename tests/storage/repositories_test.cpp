@@ -302,6 +302,34 @@ TEST_F(RepositoriesTest, ListPagesThroughEveryMapOnce) {
   EXPECT_EQ(names, (std::vector<std::string>{"m0", "m1", "m2", "m3", "m4"}));
 }
 
+// GetMap and ListMaps answer from a cache; every committed change to a map or its locations
+// must show in the next answer, and what a transaction has not committed must not.
+TEST_F(RepositoriesTest, TheMapsReadAfterAChangeShowIt) {
+  MapRepository maps(*db);
+  LocationRepository locations(*db);
+  ASSERT_TRUE(maps.Create(ArenaMap()).ok());
+  EXPECT_EQ(maps.Get("arena")->location_count, 0);
+  EXPECT_EQ(maps.List({})->items.size(), 1u);
+  ASSERT_TRUE(locations.Import("arena", ArenaLocations(), false).ok());
+  EXPECT_EQ(maps.Get("arena")->location_count, 5);
+  EXPECT_EQ(maps.List({})->items.at(0).location_count, 5);
+  ASSERT_TRUE(locations.Delete(locations.ListAll("arena")->at(0).id).ok());
+  EXPECT_EQ(maps.Get("map-1")->location_count, 4);
+  {
+    Transaction tx(*db);
+    ASSERT_TRUE(db->Exec("DELETE FROM locations").ok());
+    EXPECT_EQ(maps.Get("arena")->location_count, 0);  // the transaction sees its own writes
+    auto other = std::async(std::launch::async, [&] { return maps.Get("arena"); }).get();
+    EXPECT_EQ(other->location_count, 4);  // another thread sees what is committed
+  }  // rolled back
+  EXPECT_EQ(maps.Get("arena")->location_count, 4);
+  ASSERT_TRUE(maps.Create(ArenaMap("hall")).ok());
+  EXPECT_EQ(maps.List({})->items.size(), 2u);
+  ASSERT_TRUE(maps.Delete("arena", true).ok());
+  EXPECT_EQ(maps.Get("arena").status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(maps.List({})->items.size(), 1u);
+}
+
 TEST_F(RepositoriesTest, ImportCreatesObjectsAndIsAllOrNothing) {
   ASSERT_TRUE(MapRepository(*db).Create(ArenaMap()).ok());
   LocationRepository locations(*db);

@@ -4,6 +4,7 @@
 // lets them run beside the writer), each held by one ReadScope at a time. Statements are
 // prepared on the connection the calling thread holds on that database.
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <filesystem>
@@ -24,6 +25,9 @@ namespace seekd::storage {
 
 class Database;
 class ReadScope;
+namespace internal {
+class MapCache;
+}
 
 // A prepared statement. Parameters are bound, never spliced into SQL. Indices start at 1.
 class Statement {
@@ -113,6 +117,14 @@ class Database {
   // A ReadScope for the caller's reads.
   [[nodiscard]] ReadScope Read();
 
+  // Counts the transactions that changed the maps or locations tables, bumped once each has
+  // committed or rolled back: what was read of them at one count is still true while it stands.
+  std::uint64_t MapsVersion() const { return maps_version_.load(std::memory_order_acquire); }
+  // True while the calling thread holds a transaction or a read scope on this database: a read
+  // then may see uncommitted writes or an older snapshot, so it is not one to cache.
+  bool Holding() const { return Current() != nullptr; }
+  internal::MapCache& map_cache() { return *map_cache_; }  // MapRepository's
+
   // Versions recorded in schema_migrations, ascending.
   [[nodiscard]] Result<std::vector<int>> AppliedMigrations();
   const std::filesystem::path& path() const { return path_; }
@@ -127,6 +139,8 @@ class Database {
   Result<Connection*> Held() const;  // Current(), or INTERNAL outside a transaction or scope
   Connection* AcquireReader();       // null when none can be opened
   void ReleaseReader(Connection* reader);
+  static void OnWrite(void* self, int op, const char* schema, const char* table, long long row);
+  void EndWrite();  // after a transaction's end: counts it when it touched the maps
 
   friend class Statement;
   friend class Transaction;
@@ -139,6 +153,9 @@ class Database {
   std::condition_variable reader_free_;
   std::vector<std::unique_ptr<Connection>> readers_;  // opened on first need, up to kReaders
   std::vector<Connection*> idle_readers_;
+  bool maps_touched_ = false;  // under mutex_: the open transaction changed maps or locations
+  std::atomic<std::uint64_t> maps_version_{0};
+  std::unique_ptr<internal::MapCache> map_cache_;
 };
 
 // A consistent read: one reader connection in one read transaction (a snapshot of what was

@@ -18,7 +18,8 @@ class MapRepository {
   explicit MapRepository(Database& db) : db_(db) {}
   // ALREADY_EXISTS when the name is taken.
   [[nodiscard]] Result<MapRecord> Create(const NewMap& map);
-  // NOT_FOUND when no map has that id or name.
+  // NOT_FOUND when no map has that id or name. Get and List answer from the database's map
+  // cache while no transaction has changed a map or location since (outside a transaction).
   [[nodiscard]] Result<MapRecord> Get(std::string_view reference);
   [[nodiscard]] Result<Page<MapRecord>> List(const PageRequest& page);
   [[nodiscard]] Result<maps::OccupancyGrid> LoadGrid(std::string_view map_id);
@@ -29,6 +30,8 @@ class MapRepository {
   [[nodiscard]] Result<int> Delete(std::string_view reference, bool force);
 
  private:
+  Result<MapRecord> Read(std::string_view reference);  // from SQLite
+  Result<Page<MapRecord>> ReadPage(const PageRequest& page);
   Database& db_;
 };
 
