@@ -56,35 +56,35 @@ void EventLog::Publish(const std::string& search_id, std::int64_t seq, v1::Searc
     std::scoped_lock lock(mutex_);
     Feed& feed = FeedOf(search_id);
     if (!feed.recent.empty() && feed.recent.back()->sequence() + 1 != seq) feed.recent.clear();
-    feed.recent.push_back(std::move(stored));
+    feed.recent.push_back(stored);
     if (feed.recent.size() > kRecentEvents) feed.recent.pop_front();
     feed.live = !finished;
     subscribers = feed.subscribers;
   }
   changed_.notify_all();
-  Tell(std::move(subscribers));
+  Tell(std::move(subscribers), stored);
 }
 
 namespace {
 
 void TellEach(const std::vector<std::shared_ptr<EventLog::Subscription>>& subscribers,
-              std::size_t begin, std::size_t end) {
+              std::size_t begin, std::size_t end, const EventLog::EventPtr& event) {
   for (std::size_t i = begin; i < end; ++i) {
     auto& s = *subscribers[i];
     std::scoped_lock lock(s.mutex);
-    if (s.subscriber != nullptr) s.subscriber->OnFeed();
+    if (s.subscriber != nullptr) s.subscriber->OnFeed(event);
   }
 }
 
 }  // namespace
 
 // Each write is sent on the thread that starts it, so a large audience is told by two threads.
-void EventLog::Tell(std::vector<std::shared_ptr<Subscription>> subscribers) {
+void EventLog::Tell(std::vector<std::shared_ptr<Subscription>> subscribers, const EventPtr& event) {
   constexpr std::size_t kAlone = 128;
-  if (subscribers.size() <= kAlone) return TellEach(subscribers, 0, subscribers.size());
+  if (subscribers.size() <= kAlone) return TellEach(subscribers, 0, subscribers.size(), event);
   const std::size_t half = subscribers.size() / 2;
-  std::jthread helper([&] { TellEach(subscribers, half, subscribers.size()); });
-  TellEach(subscribers, 0, half);
+  std::jthread helper([&] { TellEach(subscribers, half, subscribers.size(), event); });
+  TellEach(subscribers, 0, half, event);
 }
 
 storage::PendingEvent EventLog::Pending(const std::string& search_id, v1::SearchEvent& event) {
@@ -270,11 +270,12 @@ Result<EventLog::Batch> EventLog::Next(const std::string& search_id, std::int64_
       const Feed& feed = it->second;
       batch.live = feed.live;
       if (!feed.recent.empty() && feed.recent.front()->sequence() <= after + 1) {
-        for (const auto& e : feed.recent) {
-          if (e->sequence() <= after) continue;
-          if (static_cast<int>(batch.events.size()) == limit) break;
-          batch.events.push_back(e);
-        }
+        // The feed's sequences are consecutive (Publish keeps them so): index, do not scan.
+        const auto first =
+            std::min(feed.recent.size(),
+                     static_cast<std::size_t>(after + 1 - feed.recent.front()->sequence()));
+        const auto last = std::min(feed.recent.size(), first + static_cast<std::size_t>(limit));
+        batch.events.assign(feed.recent.begin() + first, feed.recent.begin() + last);
         return batch;
       }
     }

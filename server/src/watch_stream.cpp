@@ -50,6 +50,19 @@ grpc::ServerWriteReactor<v1::SearchEvent>* WatchStream::Start(grpc::CallbackServ
   return stream;
 }
 
+void WatchStream::OnFeed(const EventLog::EventPtr& event) {
+  std::scoped_lock lock(mutex_);
+  // The next event, told as it is stored: no need to look it up in the log. Any other (a gap
+  // after a catch-up, one already read) is left to Refill, which reads after what was written.
+  if (event && event->sequence() == Known() + 1) pending_.push_back(event);
+  PumpLocked();
+}
+
+std::int64_t WatchStream::Known() const {
+  if (!pending_.empty()) return pending_.back()->sequence();
+  return writing_ ? writing_->sequence() : last_;
+}
+
 void WatchStream::Pump() {
   std::scoped_lock lock(mutex_);
   PumpLocked();

@@ -2,7 +2,7 @@
 // WatchSearch on gRPC's callback API: a stream holds no thread while it waits. It subscribes to
 // the search's feed and writes one event at a time (the next once the last is sent), from the
 // feed when it holds it and from SQLite for a catch-up; a stream that has everything waits for
-// the feed's next news.
+// the feed's next news, and takes the event the news brings when it is the next one.
 
 #include <grpcpp/grpcpp.h>
 
@@ -23,7 +23,7 @@ class WatchStream final : public grpc::ServerWriteReactor<v1::SearchEvent>, Feed
                                                           storage::Database& db, EventLog& log,
                                                           TokenRegistry& tokens);
 
-  void OnFeed() override { Pump(); }
+  void OnFeed(const EventLog::EventPtr& event) override;
   void OnWriteDone(bool ok) override;
   void OnCancel() override;
   void OnDone() override;
@@ -32,7 +32,8 @@ class WatchStream final : public grpc::ServerWriteReactor<v1::SearchEvent>, Feed
   WatchStream(std::string search_id, std::int64_t after, Caller caller, storage::Database& db,
               EventLog& log, TokenRegistry& tokens);
   void Pump();
-  void PumpLocked();  // under mutex_: writes the next event, or ends the stream, or waits
+  void PumpLocked();           // under mutex_: writes the next event, or ends the stream, or waits
+  std::int64_t Known() const;  // under mutex_: the last sequence written, being written or read
   std::optional<grpc::Status> Refill();  // under mutex_: more events, or why there are none
   void End(const grpc::Status& status);  // under mutex_
 

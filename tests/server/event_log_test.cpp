@@ -88,6 +88,31 @@ TEST_F(EventLogTest, PostedEventsKeepTheirOrderAmongAppendedOnesAndFlushWaitsFor
   }
 }
 
+// What a subscriber hears: each stored event itself, and null for a halt; the feed hands out
+// the events after any sequence it holds, as many as asked.
+struct Listener : FeedSubscriber {
+  void OnFeed(const EventLog::EventPtr& event) override {
+    told.push_back(event ? event->sequence() : 0);
+  }
+  std::vector<std::int64_t> told;
+};
+
+TEST_F(EventLogTest, ASubscriberIsToldEachStoredEventAndTheFeedGivesWhatFollowsASequence) {
+  Listener listener;
+  auto subscription = EventLog::MakeSubscription(searches[0], &listener);
+  log->Subscribe(subscription);
+  for (int k = 1; k <= 3; ++k) ASSERT_EQ(log->Append(searches[0], Told(k)).value(), k);
+  log->Halt(searches[0], Status::Unavailable("disk full"));
+  log->Unsubscribe(subscription);
+  EXPECT_EQ(listener.told, (std::vector<std::int64_t>{1, 2, 3, 0}));
+  auto second = log->Next(searches[0], 1, 1);
+  ASSERT_TRUE(second.ok());
+  ASSERT_EQ(second->events.size(), 1u);
+  EXPECT_EQ(second->events[0]->message(), "2");
+  EXPECT_EQ(log->Next(searches[0], 1, 10)->events.size(), 2u);
+  EXPECT_TRUE(log->Next(searches[0], 3, 10)->events.empty());
+}
+
 TEST_F(EventLogTest, APostedEventIsStoredAndToldWithoutAFlush) {
   log->Post(searches[0], Told(0));
   for (int i = 0; i < 100 && Messages(searches[0]).empty(); ++i) {

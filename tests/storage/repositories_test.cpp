@@ -315,13 +315,13 @@ TEST_F(RepositoriesTest, TheMapsReadAfterAChangeShowIt) {
   EXPECT_EQ(maps.List({})->items.at(0).location_count, 5);
   ASSERT_TRUE(locations.Delete(locations.ListAll("arena")->at(0).id).ok());
   EXPECT_EQ(maps.Get("map-1")->location_count, 4);
-  {
+  {  // a transaction rolled back at the end of the block
     Transaction tx(*db);
     ASSERT_TRUE(db->Exec("DELETE FROM locations").ok());
     EXPECT_EQ(maps.Get("arena")->location_count, 0);  // the transaction sees its own writes
     auto other = std::async(std::launch::async, [&] { return maps.Get("arena"); }).get();
     EXPECT_EQ(other->location_count, 4);  // another thread sees what is committed
-  }  // rolled back
+  }
   EXPECT_EQ(maps.Get("arena")->location_count, 4);
   ASSERT_TRUE(maps.Create(ArenaMap("hall")).ok());
   EXPECT_EQ(maps.List({})->items.size(), 2u);

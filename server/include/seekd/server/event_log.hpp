@@ -27,13 +27,14 @@
 
 namespace seekd::server {
 
-// Told when a search's feed has news: a stored event, a halt, or a wake-up for all (a token
-// was revoked). Called on the thread that made the news, without the log's locks; it must not
-// block for long.
+// Told when a search's feed has news: a stored event (given, so that a subscriber that has all
+// before it need not look it up), a halt, or a wake-up for all (a token was revoked; `event` is
+// null for these). Called on the thread that made the news, without the log's locks; it must
+// not block for long.
 class FeedSubscriber {
  public:
   virtual ~FeedSubscriber() = default;
-  virtual void OnFeed() = 0;
+  virtual void OnFeed(const std::shared_ptr<const v1::SearchEvent>& event) = 0;
 };
 
 class EventLog {
@@ -135,7 +136,7 @@ class EventLog {
   void HandOn();                                          // holding commit_mutex_
   void CommitPosted(std::stop_token stop);                // the committer thread
   void Publish(const std::string& search_id, std::int64_t seq, v1::SearchEvent event);
-  void Tell(std::vector<std::shared_ptr<Subscription>> subscribers);
+  void Tell(std::vector<std::shared_ptr<Subscription>> subscribers, const EventPtr& event = {});
   Feed& FeedOf(const std::string& search_id);   // holding mutex_
   void DropIdleFeeds(const std::string& keep);  // holding mutex_; never drops `keep`
 
