@@ -16,7 +16,6 @@ add_library(seekd_storage
   src/database.cpp
   src/records.cpp
   src/internal.cpp
-  src/map_cache.cpp
   src/map_repository.cpp
   src/location_repository.cpp
   src/object_repository.cpp

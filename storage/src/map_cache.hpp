@@ -9,29 +9,44 @@
 #include <mutex>
 #include <optional>
 #include <string>
-#include <string_view>
 #include <utility>
 
 #include "seekd/storage/records.hpp"
 
 namespace seekd::storage::internal {
 
-class MapCache {
+template <typename Key, typename Value>
+class VersionedCache {
  public:
-  std::optional<MapRecord> Get(std::uint64_t version, std::string_view reference);
-  void Put(std::uint64_t version, std::string_view reference, const MapRecord& record);
-  std::optional<Page<MapRecord>> List(std::uint64_t version, const PageRequest& page);
-  void PutList(std::uint64_t version, const PageRequest& page, const Page<MapRecord>& maps);
+  template <typename K>
+  std::optional<Value> Get(std::uint64_t version, const K& key) {
+    std::lock_guard lock(mutex_);
+    if (version != version_) return std::nullopt;
+    auto it = entries_.find(key);
+    if (it == entries_.end()) return std::nullopt;
+    return it->second;
+  }
+
+  void Put(std::uint64_t version, Key key, const Value& value) {
+    std::lock_guard lock(mutex_);
+    if (version < version_) return;  // read before a change the cache has seen
+    if (version > version_ || entries_.size() >= kMaxEntries) {
+      entries_.clear();
+      version_ = version;
+    }
+    entries_.insert_or_assign(std::move(key), value);
+  }
 
  private:
-  using PageKey = std::pair<std::int64_t, int>;
   static constexpr std::size_t kMaxEntries = 256;  // a home has a few maps; callers may vary
-  bool Current(std::uint64_t version);             // under mutex_: may an entry at it be stored?
-
   std::mutex mutex_;
   std::uint64_t version_ = 0;
-  std::map<std::string, MapRecord, std::less<>> by_reference_;
-  std::map<PageKey, Page<MapRecord>> pages_;
+  std::map<Key, Value, std::less<>> entries_;
+};
+
+struct MapCache {
+  VersionedCache<std::string, MapRecord> by_reference;                  // GetMap
+  VersionedCache<std::pair<std::int64_t, int>, Page<MapRecord>> pages;  // ListMaps
 };
 
 }  // namespace seekd::storage::internal

@@ -55,6 +55,18 @@ Result<MapRecord> GetByRow(Database& db, std::int64_t row) {
   return ReadMap(*st);
 }
 
+// From the cache while no committed change has come since it was read; from SQLite otherwise,
+// and always inside a transaction or read scope (their reads may not be what is committed now).
+template <typename Cache, typename Key, typename ReadFn>
+auto Cached(Database& db, Cache& cache, Key key, ReadFn read) -> decltype(read()) {
+  if (db.Holding()) return read();
+  const std::uint64_t version = db.MapsVersion();  // before the read's snapshot is taken
+  if (auto cached = cache.Get(version, key)) return *std::move(cached);
+  auto value = read();
+  if (value.ok()) cache.Put(version, std::move(key), *value);
+  return value;
+}
+
 }  // namespace
 
 Result<MapRecord> MapRepository::Create(const NewMap& map) {
@@ -103,12 +115,8 @@ Result<MapRecord> MapRepository::Create(const NewMap& map) {
 }
 
 Result<MapRecord> MapRepository::Get(std::string_view reference) {
-  if (db_.Holding()) return Read(reference);
-  const std::uint64_t version = db_.MapsVersion();  // before the read's snapshot is taken
-  if (auto cached = db_.map_cache().Get(version, reference)) return *std::move(cached);
-  auto record = Read(reference);
-  if (record.ok()) db_.map_cache().Put(version, reference, *record);
-  return record;
+  return Cached(db_, db_.map_cache().by_reference, std::string(reference),
+                [&] { return Read(reference); });
 }
 
 Result<MapRecord> MapRepository::Read(std::string_view reference) {
@@ -119,12 +127,8 @@ Result<MapRecord> MapRepository::Read(std::string_view reference) {
 }
 
 Result<Page<MapRecord>> MapRepository::List(const PageRequest& page) {
-  if (db_.Holding()) return ReadPage(page);
-  const std::uint64_t version = db_.MapsVersion();
-  if (auto cached = db_.map_cache().List(version, page)) return *std::move(cached);
-  auto maps = ReadPage(page);
-  if (maps.ok()) db_.map_cache().PutList(version, page, *maps);
-  return maps;
+  return Cached(db_, db_.map_cache().pages, std::make_pair(page.after_row, page.limit),
+                [&] { return ReadPage(page); });
 }
 
 Result<Page<MapRecord>> MapRepository::ReadPage(const PageRequest& page) {
