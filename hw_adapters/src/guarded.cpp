@@ -56,10 +56,25 @@ class Workers {
   std::size_t idle_ = 0;
 };
 
-// Runs `call` on a worker; waits for it until `deadline`. The shared state outlives an
-// abandoned call, which may finish (and be ignored) later.
+// Makes `call`, turning an exception into INTERNAL.
 template <typename R, typename F>
-R RunGuarded(Deadline deadline, const char* what, F call) {
+R Caught(const char* what, F& call) {
+  try {
+    return call();
+  } catch (const std::exception& e) {
+    return Status::Internal(std::string("adapter threw in ") + what + ": " + e.what());
+  } catch (...) {
+    return Status::Internal(std::string("adapter threw in ") + what);
+  }
+}
+
+// Runs `call` on a worker; waits for it until `deadline`. The shared state outlives an
+// abandoned call, which may finish (and be ignored) later. An adapter that answers at once
+// is called on this thread: it cannot stall, and a hand-off to a worker and back would cost
+// more than the call.
+template <typename R, typename F>
+R RunGuarded(bool at_once, Deadline deadline, const char* what, F call) {
+  if (at_once) return Caught<R>(what, call);
   struct Shared {
     std::mutex mutex;
     std::condition_variable done;
@@ -67,14 +82,7 @@ R RunGuarded(Deadline deadline, const char* what, F call) {
   };
   auto shared = std::make_shared<Shared>();
   Workers::Instance().Run([shared, call = std::move(call), what]() mutable {
-    std::optional<R> r;
-    try {
-      r.emplace(call());
-    } catch (const std::exception& e) {
-      r.emplace(Status::Internal(std::string("adapter threw in ") + what + ": " + e.what()));
-    } catch (...) {
-      r.emplace(Status::Internal(std::string("adapter threw in ") + what));
-    }
+    std::optional<R> r(Caught<R>(what, call));
     std::scoped_lock lock(shared->mutex);
     shared->result = std::move(r);
     shared->done.notify_all();
@@ -91,54 +99,58 @@ R RunGuarded(Deadline deadline, const char* what, F call) {
 
 Result<Pose2D> GuardedRobot::GetPose(Deadline deadline) {
   return RunGuarded<Result<Pose2D>>(
-      deadline, "GetPose", [inner = inner_, deadline] { return inner->GetPose(deadline); });
+      inner_->AnswersAtOnce(), deadline, "GetPose",
+      [inner = inner_, deadline] { return inner->GetPose(deadline); });
 }
 
 Status GuardedRobot::NavigateTo(const Pose2D& goal, Deadline deadline, std::stop_token stop) {
-  return RunGuarded<Status>(deadline, "NavigateTo", [inner = inner_, goal, deadline, stop] {
-    return inner->NavigateTo(goal, deadline, stop);
-  });
+  return RunGuarded<Status>(
+      inner_->AnswersAtOnce(), deadline, "NavigateTo",
+      [inner = inner_, goal, deadline, stop] { return inner->NavigateTo(goal, deadline, stop); });
 }
 
 Status GuardedRobot::PlaceAt(const Pose2D& pose, Deadline deadline) {
-  return RunGuarded<Status>(deadline, "PlaceAt", [inner = inner_, pose, deadline] {
-    return inner->PlaceAt(pose, deadline);
-  });
+  return RunGuarded<Status>(
+      inner_->AnswersAtOnce(), deadline, "PlaceAt",
+      [inner = inner_, pose, deadline] { return inner->PlaceAt(pose, deadline); });
 }
 
 Status GuardedRobot::Rotate(double angle_rad, Deadline deadline) {
-  return RunGuarded<Status>(deadline, "Rotate", [inner = inner_, angle_rad, deadline] {
-    return inner->Rotate(angle_rad, deadline);
-  });
+  return RunGuarded<Status>(
+      inner_->AnswersAtOnce(), deadline, "Rotate",
+      [inner = inner_, angle_rad, deadline] { return inner->Rotate(angle_rad, deadline); });
 }
 
 Status GuardedRobot::DriveStraight(double distance_m, Deadline deadline) {
-  return RunGuarded<Status>(deadline, "DriveStraight", [inner = inner_, distance_m, deadline] {
-    return inner->DriveStraight(distance_m, deadline);
-  });
+  return RunGuarded<Status>(inner_->AnswersAtOnce(), deadline, "DriveStraight",
+                            [inner = inner_, distance_m, deadline] {
+                              return inner->DriveStraight(distance_m, deadline);
+                            });
 }
 
 Status GuardedRobot::ApproachSurface(double distance_m, Deadline deadline) {
-  return RunGuarded<Status>(deadline, "ApproachSurface", [inner = inner_, distance_m, deadline] {
-    return inner->ApproachSurface(distance_m, deadline);
-  });
+  return RunGuarded<Status>(inner_->AnswersAtOnce(), deadline, "ApproachSurface",
+                            [inner = inner_, distance_m, deadline] {
+                              return inner->ApproachSurface(distance_m, deadline);
+                            });
 }
 
 Result<bool> GuardedRobot::ObstructionAhead(double range_m, Deadline deadline) {
   return RunGuarded<Result<bool>>(
-      deadline, "ObstructionAhead",
+      inner_->AnswersAtOnce(), deadline, "ObstructionAhead",
       [inner = inner_, range_m, deadline] { return inner->ObstructionAhead(range_m, deadline); });
 }
 
 Status GuardedRobot::Stop() {
-  return RunGuarded<Status>(std::chrono::steady_clock::now() + std::chrono::seconds(2), "Stop",
+  return RunGuarded<Status>(inner_->AnswersAtOnce(),
+                            std::chrono::steady_clock::now() + std::chrono::seconds(2), "Stop",
                             [inner = inner_] { return inner->Stop(); });
 }
 
 Result<std::vector<Detection>> GuardedDetector::Detect(const std::vector<std::string>& targets,
                                                        double budget_s, Deadline deadline) {
   return RunGuarded<Result<std::vector<Detection>>>(
-      deadline, "Detect", [inner = inner_, targets, budget_s, deadline] {
+      inner_->AnswersAtOnce(), deadline, "Detect", [inner = inner_, targets, budget_s, deadline] {
         return inner->Detect(targets, budget_s, deadline);
       });
 }

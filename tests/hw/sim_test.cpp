@@ -267,6 +267,34 @@ TEST(GuardedTest, CallsReuseWorkersAndAStalledOneHoldsOnlyItsOwn) {
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(400));
 }
 
+// An adapter that answers at once (the unpaced simulator) is called on the caller's thread,
+// and a throw still becomes INTERNAL; a paced simulator is handed to a worker as any other.
+TEST_F(SimTest, TheGuardCallsAnAdapterThatAnswersAtOnceOnTheCallersThread) {
+  class AtOnce final : public Detector {
+   public:
+    Result<std::vector<Detection>> Detect(const std::vector<std::string>& targets, double,
+                                          Deadline) override {
+      thread = gettid();
+      if (!targets.empty() && targets[0] == "throw") throw std::runtime_error("bad frame");
+      return std::vector<Detection>{};
+    }
+    bool AnswersAtOnce() const override { return true; }
+    pid_t thread = 0;
+  };
+  auto at_once = std::make_shared<AtOnce>();
+  GuardedDetector detector(at_once);
+  ASSERT_TRUE(detector.Detect({"keys"}, 1.0, Soon()).ok());
+  EXPECT_EQ(at_once->thread, gettid());
+  auto thrown = detector.Detect({"throw"}, 1.0, Soon());
+  EXPECT_EQ(thrown.status().code(), StatusCode::kInternal);
+  EXPECT_NE(thrown.status().message().find("bad frame"), std::string::npos);
+
+  SimOptions paced;
+  paced.time_scale = 25;
+  EXPECT_TRUE(SimDetector(Make({})).AnswersAtOnce());
+  EXPECT_FALSE(SimDetector(Make(paced)).AnswersAtOnce());
+}
+
 TEST(GuardedTest, StallsAndThrowsBecomeStatuses) {
   auto stalling = std::make_shared<MockRobot>();
   stalling->Script("rotate", {{Status::Ok(), 1.0}});

@@ -59,6 +59,10 @@ class RobotAdapter {
     (void)deadline;
     return Status(StatusCode::kUnimplemented, "this robot cannot be placed; it starts where it is");
   }
+  // True when every call returns at once on the caller's thread and cannot stall or block (an
+  // unpaced simulator: its calls are computation only). GuardedRobot then makes the calls on
+  // the caller's thread instead of handing each to a worker and back.
+  virtual bool AnswersAtOnce() const { return false; }
 };
 
 }  // namespace seekd::hw

@@ -81,6 +81,7 @@ class SimDetector final : public Detector {
   explicit SimDetector(std::shared_ptr<SimRobot> robot) : robot_(std::move(robot)) {}
   Result<std::vector<Detection>> Detect(const std::vector<std::string>& targets, double budget_s,
                                         Deadline deadline) override;
+  bool AnswersAtOnce() const override;
 
  private:
   std::shared_ptr<SimRobot> robot_;
@@ -97,6 +98,8 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
   Status ApproachSurface(double distance_m, Deadline deadline) override;
   Result<bool> ObstructionAhead(double range_m, Deadline deadline) override;
   Status Stop() override;
+  // Unpaced (time_scale 0), a call is computation only.
+  bool AnswersAtOnce() const override { return options_.time_scale <= 0; }
 
   // Puts the robot at a pose (true and believed), e.g. before a new run.
   void Teleport(const Pose2D& pose);
