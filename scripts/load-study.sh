@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The load study (issue 16): starts seekd (a fresh SQLite file, 20 simulated robots at
 # time_scale 0, one paced robot whose search emits events for the watchers, one slow robot
-# whose search emits none) and seekd-baseline-server on loopback, runs seekd-loadgen through
-# the table below and writes it into docs/performance.md between the load-study markers.
+# whose search emits none) and seekd-baseline-server on loopback (constant replies, and a
+# constant event fanned out to its watchers), runs seekd-loadgen through the table below and
+# writes it into docs/performance.md between the load-study markers.
 #
 #   bash scripts/load-study.sh            # the full table (about 5 minutes)
 #   bash scripts/load-study.sh --smoke    # every row for a moment, nothing written (a test)
@@ -47,6 +48,7 @@ write_config >"$WORK/seekd.yaml"
 "$BIN/server/seekd" --config "$WORK/seekd.yaml" >"$WORK/seekd.log" 2>&1 &
 SEEKD_PID=$!
 "$BIN/bench/seekd-baseline-server" --listen "127.0.0.1:$BASE_PORT" >/dev/null &
+BASE_PID=$!
 SEEKCTL="$BIN/client/seekctl --server 127.0.0.1:$PORT"
 for _ in $(seq 1 100); do $SEEKCTL --timeout 1 map list >/dev/null 2>&1 && break; sleep 0.1; done
 $SEEKCTL map import arena data/arena.yaml >/dev/null
@@ -59,7 +61,7 @@ run() {  # label, then seekd-loadgen's flags
   "$LOADGEN" --label "$label" --duration "$D" --warmup "$W" --json - "$@" | tee -a "$RESULTS"
 }
 seekd() { run "$@" --target "127.0.0.1:$PORT" --server-pid "$SEEKD_PID"; }
-baseline() { run "$@" --target "127.0.0.1:$BASE_PORT"; }
+baseline() { run "$@" --target "127.0.0.1:$BASE_PORT" --server-pid "$BASE_PID"; }
 start_search() {  # robot -> search id (every object: the search lasts)
   $SEEKCTL search start --map arena --objects glasses,keys,cup,phone,remote,medicine \
     --robot "$1" | awk '{print $2}'
@@ -92,6 +94,12 @@ seekd "$WATCHERS watchers" --method WatchSearch --search "$PACED" --watchers "$W
   --duration "$WD"
 wait $BESIDE
 $SEEKCTL search cancel "$PACED" >/dev/null
+# The same on the baseline: gRPC's fan-out of a constant event, four a second, nothing stored.
+baseline "ListMaps beside the baseline's watchers" --method ListMaps -c 1 --duration "$WD" &
+BESIDE=$!
+baseline "baseline $WATCHERS watchers" --method WatchSearch --search search-4 \
+  --watchers "$WATCHERS" --duration "$WD"
+wait $BESIDE
 GENTLE=$(start_search gentle)
 seekd "$MANY watchers, 10 connections" --method WatchSearch --search "$GENTLE" \
   --watchers "$MANY" --connections 10 --duration "$WD"

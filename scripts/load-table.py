@@ -55,6 +55,20 @@ def shares(results, method):
     return out
 
 
+def watchers_line(results):
+    """seekd's watchers beside the baseline's (gRPC alone fanning out an event, nothing stored)."""
+    ours = next((r for r in results if r["label"].endswith(" watchers")
+                 and not r["label"].startswith("baseline")), None)
+    base = next((r for r in results if r["label"].startswith("baseline ")
+                 and r["label"].endswith(" watchers")), None)
+    if not ours or not base:
+        return []
+    o, b = ours["latency_ms"], base["latency_ms"]
+    return [f"- {ours['label']}: delivery p99 {o['p99']:.1f} ms, max {o['max']:.1f} ms, each event "
+            f"stored first; the baseline's (gRPC alone, nothing stored) p99 {b['p99']:.1f} ms, "
+            f"max {b['max']:.1f} ms, both with ListMaps beside them."]
+
+
 def table(results, wal_peak):
     lines = [BEGIN,
              f"Measured {datetime.date.today().isoformat()} on {machine()} by "
@@ -71,6 +85,7 @@ def table(results, wal_peak):
             rounds = ", ".join(f"{s:.0%}" for s in each)
             lines.append(f"- {method}: seekd serves {median:.0%} of the baseline's rate (median "
                          f"of {len(each)} interleaved rounds: {rounds}).")
+    lines += watchers_line(results)
     lines.append(f"- WAL peak while the searches ran: {wal_peak} MB.")
     lines.append(END)
     return "\n".join(lines)

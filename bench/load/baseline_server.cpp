@@ -1,18 +1,29 @@
-// The baseline for seekd's unary figures: a minimal gRPC C++ server (the same synchronous
-// service API and defaults as seekd) whose MapService returns one constant reply, the reference
-// home as seekd lists it. seekd's ListMaps/GetMap throughput is reported as a share of this
-// server's, measured by the same load generator in the same run.
+// The baseline for seekd's load figures: a minimal gRPC C++ server (the same service APIs and
+// defaults as seekd). Its MapService returns one constant reply, the reference home as seekd
+// lists it: seekd's ListMaps/GetMap throughput is reported as a share of this server's. Its
+// SearchService tells every WatchSearch stream one constant POSE event (of the size seekd sends)
+// four times a second, stamped as it is told, nothing stored: what gRPC alone costs a fan-out on
+// this machine, beside seekd's watchers' delays. Both are measured by the same load generator in
+// the same run.
 //
 //   seekd-baseline-server --listen 127.0.0.1:50061
 
+#include <google/protobuf/util/time_util.h>
 #include <grpcpp/grpcpp.h>
 #include <pthread.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <csignal>
+#include <deque>
 #include <iostream>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <thread>
 
 #include "seekd/v1/maps.grpc.pb.h"
+#include "seekd/v1/search.grpc.pb.h"
 
 namespace {
 
@@ -53,11 +64,111 @@ class ConstantMaps final : public seekd::v1::MapService::Service {
   seekd::v1::Map map_;
 };
 
+using Event = std::shared_ptr<const seekd::v1::SearchEvent>;
+class ConstantFeed;
+
+// One WatchSearch stream: writes the events it is told, one at a time.
+class FeedStream final : public grpc::ServerWriteReactor<seekd::v1::SearchEvent> {
+ public:
+  explicit FeedStream(ConstantFeed& feed) : feed_(feed) {}
+  void Tell(const Event& event) {
+    std::scoped_lock lock(mutex_);
+    pending_.push_back(event);
+    WriteNext();
+  }
+  void OnWriteDone(bool ok) override {
+    std::scoped_lock lock(mutex_);
+    writing_.reset();
+    if (!ok) return End();
+    WriteNext();
+  }
+  void OnCancel() override {
+    std::scoped_lock lock(mutex_);
+    if (!writing_) End();  // a write in flight ends with OnWriteDone(false)
+  }
+  void OnDone() override;
+
+ private:
+  void End() {  // under mutex_
+    if (ended_) return;
+    ended_ = true;
+    Finish(grpc::Status::CANCELLED);
+  }
+  void WriteNext() {  // under mutex_
+    if (ended_ || writing_ || pending_.empty()) return;
+    writing_ = std::move(pending_.front());
+    pending_.pop_front();
+    StartWrite(writing_.get());
+  }
+  ConstantFeed& feed_;
+  std::mutex mutex_;
+  std::deque<Event> pending_;
+  Event writing_;
+  bool ended_ = false;
+};
+
+class ConstantFeed final : public seekd::v1::SearchService::CallbackService {
+ public:
+  ConstantFeed() : ticker_([this](std::stop_token stop) { Tick(stop); }) {}
+  grpc::ServerUnaryReactor* GetSearch(grpc::CallbackServerContext* context,
+                                      const seekd::v1::GetSearchRequest* request,
+                                      seekd::v1::Search* response) override {
+    response->set_id(request->id());
+    response->set_last_sequence(0);
+    grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+    reactor->Finish(grpc::Status::OK);
+    return reactor;
+  }
+  grpc::ServerWriteReactor<seekd::v1::SearchEvent>* WatchSearch(
+      grpc::CallbackServerContext*, const seekd::v1::WatchSearchRequest*) override {
+    auto* stream = new FeedStream(*this);
+    std::scoped_lock lock(mutex_);
+    streams_.insert(stream);
+    return stream;
+  }
+  void Forget(FeedStream* stream) {
+    std::scoped_lock lock(mutex_);
+    streams_.erase(stream);
+  }
+
+ private:
+  // Four events a second (seekd's paced robot in the load study sends about as many).
+  void Tick(const std::stop_token& stop) {
+    seekd::v1::SearchEvent event;
+    event.set_search_id("search-4");
+    event.set_kind(seekd::v1::SearchEvent::POSE);
+    event.set_location_id("loc-7");
+    event.set_location_name("kitchen table");
+    event.mutable_robot_pose()->set_x(3.21);
+    event.mutable_robot_pose()->set_y(4.56);
+    event.mutable_robot_pose()->set_yaw(1.23);
+    while (!stop.stop_requested()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(250));
+      event.set_sequence(event.sequence() + 1);
+      event.set_elapsed_s(event.sequence() * 0.25);
+      const auto now = std::chrono::system_clock::now().time_since_epoch();
+      *event.mutable_time() = google::protobuf::util::TimeUtil::NanosecondsToTimestamp(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(now).count());
+      const auto told = std::make_shared<const seekd::v1::SearchEvent>(event);
+      std::scoped_lock lock(mutex_);
+      for (FeedStream* stream : streams_) stream->Tell(told);
+    }
+  }
+  std::mutex mutex_;
+  std::set<FeedStream*> streams_;
+  std::jthread ticker_;  // the last member: stops before the streams' set goes
+};
+
+void FeedStream::OnDone() {
+  feed_.Forget(this);
+  delete this;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string listen = "127.0.0.1:50061";
-  CLI::App app{"seekd-baseline-server: a constant-reply MapService, the load figures' baseline"};
+  CLI::App app{"seekd-baseline-server: constant replies and events, the load figures' baseline"};
   app.add_option("--listen", listen, "address to listen on");
   CLI11_PARSE(app, argc, argv);
   // SIGINT and SIGTERM are waited for below, not handled: blocked before gRPC starts threads.
@@ -67,10 +178,12 @@ int main(int argc, char** argv) {
   sigaddset(&stop_signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   ConstantMaps maps;
+  ConstantFeed feed;
   grpc::ServerBuilder builder;
   int port = 0;
   builder.AddListeningPort(listen, grpc::InsecureServerCredentials(), &port);
   builder.RegisterService(&maps);
+  builder.RegisterService(&feed);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (!server || port == 0) {
     std::cerr << "seekd-baseline-server: cannot listen on " << listen << "\n";
