@@ -19,6 +19,7 @@ BIN="$BUILD_DIR"
 LOADGEN="$BIN/bench/seekd-loadgen"
 PORT=${SEEKD_LOAD_PORT:-50171}
 BASE_PORT=$((PORT + 1))
+FEED_PORT=$((PORT + 2))
 WORK=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; wait 2>/dev/null || true; rm -rf "$WORK"' EXIT
 
@@ -94,12 +95,19 @@ seekd "$WATCHERS watchers" --method WatchSearch --search "$PACED" --watchers "$W
   --duration "$WD"
 wait $BESIDE
 $SEEKCTL search cancel "$PACED" >/dev/null
-# The same on the baseline: gRPC's fan-out of a constant event, four a second, nothing stored.
-baseline "ListMaps beside the baseline's watchers" --method ListMaps -c 1 --duration "$WD" &
+# The same on a baseline with the feed: gRPC's fan-out of a constant event, four a second,
+# nothing stored (its own process: the callback API's threads would change the unary rows).
+"$BIN/bench/seekd-baseline-server" --listen "127.0.0.1:$FEED_PORT" --feed >/dev/null &
+FEED_PID=$!
+feed() { run "$@" --target "127.0.0.1:$FEED_PORT" --server-pid "$FEED_PID"; }
+for _ in $(seq 1 50); do "$LOADGEN" --target "127.0.0.1:$FEED_PORT" --method ListMaps \
+  --duration 0.1 --warmup 0 >/dev/null 2>&1 && break; sleep 0.1; done
+feed "ListMaps beside the baseline's watchers" --method ListMaps -c 1 --duration "$WD" &
 BESIDE=$!
-baseline "baseline $WATCHERS watchers" --method WatchSearch --search search-4 \
+feed "baseline $WATCHERS watchers" --method WatchSearch --search search-4 \
   --watchers "$WATCHERS" --duration "$WD"
 wait $BESIDE
+kill $FEED_PID
 GENTLE=$(start_search gentle)
 seekd "$MANY watchers, 10 connections" --method WatchSearch --search "$GENTLE" \
   --watchers "$MANY" --connections 10 --duration "$WD"

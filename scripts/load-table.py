@@ -57,10 +57,10 @@ def shares(results, method):
 
 def watchers_line(results):
     """seekd's watchers beside the baseline's (gRPC alone fanning out an event, nothing stored)."""
-    ours = next((r for r in results if r["label"].endswith(" watchers")
-                 and not r["label"].startswith("baseline")), None)
-    base = next((r for r in results if r["label"].startswith("baseline ")
-                 and r["label"].endswith(" watchers")), None)
+    watchers = [r for r in results
+                if r["method"] == "WatchSearch" and r["label"].endswith(" watchers")]
+    ours = next((r for r in watchers if not r["label"].startswith("baseline ")), None)
+    base = next((r for r in watchers if r["label"].startswith("baseline ")), None)
     if not ours or not base:
         return []
     o, b = ours["latency_ms"], base["latency_ms"]

@@ -1,12 +1,12 @@
 // The baseline for seekd's load figures: a minimal gRPC C++ server (the same service APIs and
 // defaults as seekd). Its MapService returns one constant reply, the reference home as seekd
 // lists it: seekd's ListMaps/GetMap throughput is reported as a share of this server's. Its
-// SearchService tells every WatchSearch stream one constant POSE event (of the size seekd sends)
-// four times a second, stamped as it is told, nothing stored: what gRPC alone costs a fan-out on
-// this machine, beside seekd's watchers' delays. Both are measured by the same load generator in
-// the same run.
+// SearchService (with --feed) tells every WatchSearch stream one constant POSE event (of the
+// size seekd sends) four times a second, stamped as it is told, nothing stored: what gRPC alone
+// costs a fan-out on this machine, beside seekd's watchers' delays. Both are measured by the same
+// load generator in the same run.
 //
-//   seekd-baseline-server --listen 127.0.0.1:50061
+//   seekd-baseline-server --listen 127.0.0.1:50061 [--feed]
 
 #include <google/protobuf/util/time_util.h>
 #include <grpcpp/grpcpp.h>
@@ -19,6 +19,7 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -169,7 +170,11 @@ void FeedStream::OnDone() {
 int main(int argc, char** argv) {
   std::string listen = "127.0.0.1:50061";
   CLI::App app{"seekd-baseline-server: constant replies and events, the load figures' baseline"};
+  bool with_feed = false;
   app.add_option("--listen", listen, "address to listen on");
+  app.add_flag("--feed", with_feed,
+               "also serve the SearchService feed for WatchSearch (gRPC's callback API, whose "
+               "threads change the unary figures: run the unary baseline without it)");
   CLI11_PARSE(app, argc, argv);
   // SIGINT and SIGTERM are waited for below, not handled: blocked before gRPC starts threads.
   sigset_t stop_signals;
@@ -178,12 +183,12 @@ int main(int argc, char** argv) {
   sigaddset(&stop_signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   ConstantMaps maps;
-  ConstantFeed feed;
+  std::optional<ConstantFeed> feed;
   grpc::ServerBuilder builder;
   int port = 0;
   builder.AddListeningPort(listen, grpc::InsecureServerCredentials(), &port);
   builder.RegisterService(&maps);
-  builder.RegisterService(&feed);
+  if (with_feed) builder.RegisterService(&feed.emplace());
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (!server || port == 0) {
     std::cerr << "seekd-baseline-server: cannot listen on " << listen << "\n";

@@ -72,9 +72,9 @@ R Caught(const char* what, F& call) {
 // abandoned call, which may finish (and be ignored) later. An adapter that answers at once
 // is called on this thread: it cannot stall, and a hand-off to a worker and back would cost
 // more than the call.
-template <typename R, typename F>
-R RunGuarded(bool at_once, Deadline deadline, const char* what, F call) {
-  if (at_once) return Caught<R>(what, call);
+template <typename R, typename Adapter, typename F>
+R RunGuarded(const Adapter& adapter, Deadline deadline, const char* what, F call) {
+  if (adapter.AnswersAtOnce()) return Caught<R>(what, call);
   struct Shared {
     std::mutex mutex;
     std::condition_variable done;
@@ -98,38 +98,38 @@ R RunGuarded(bool at_once, Deadline deadline, const char* what, F call) {
 }  // namespace
 
 Result<Pose2D> GuardedRobot::GetPose(Deadline deadline) {
-  return RunGuarded<Result<Pose2D>>(
-      inner_->AnswersAtOnce(), deadline, "GetPose",
-      [inner = inner_, deadline] { return inner->GetPose(deadline); });
+  return RunGuarded<Result<Pose2D>>(*inner_, deadline, "GetPose", [inner = inner_, deadline] {
+    return inner->GetPose(deadline);
+  });
 }
 
 Status GuardedRobot::NavigateTo(const Pose2D& goal, Deadline deadline, std::stop_token stop) {
   return RunGuarded<Status>(
-      inner_->AnswersAtOnce(), deadline, "NavigateTo",
+      *inner_, deadline, "NavigateTo",
       [inner = inner_, goal, deadline, stop] { return inner->NavigateTo(goal, deadline, stop); });
 }
 
 Status GuardedRobot::PlaceAt(const Pose2D& pose, Deadline deadline) {
-  return RunGuarded<Status>(
-      inner_->AnswersAtOnce(), deadline, "PlaceAt",
-      [inner = inner_, pose, deadline] { return inner->PlaceAt(pose, deadline); });
+  return RunGuarded<Status>(*inner_, deadline, "PlaceAt", [inner = inner_, pose, deadline] {
+    return inner->PlaceAt(pose, deadline);
+  });
 }
 
 Status GuardedRobot::Rotate(double angle_rad, Deadline deadline) {
-  return RunGuarded<Status>(
-      inner_->AnswersAtOnce(), deadline, "Rotate",
-      [inner = inner_, angle_rad, deadline] { return inner->Rotate(angle_rad, deadline); });
+  return RunGuarded<Status>(*inner_, deadline, "Rotate", [inner = inner_, angle_rad, deadline] {
+    return inner->Rotate(angle_rad, deadline);
+  });
 }
 
 Status GuardedRobot::DriveStraight(double distance_m, Deadline deadline) {
-  return RunGuarded<Status>(inner_->AnswersAtOnce(), deadline, "DriveStraight",
+  return RunGuarded<Status>(*inner_, deadline, "DriveStraight",
                             [inner = inner_, distance_m, deadline] {
                               return inner->DriveStraight(distance_m, deadline);
                             });
 }
 
 Status GuardedRobot::ApproachSurface(double distance_m, Deadline deadline) {
-  return RunGuarded<Status>(inner_->AnswersAtOnce(), deadline, "ApproachSurface",
+  return RunGuarded<Status>(*inner_, deadline, "ApproachSurface",
                             [inner = inner_, distance_m, deadline] {
                               return inner->ApproachSurface(distance_m, deadline);
                             });
@@ -137,20 +137,19 @@ Status GuardedRobot::ApproachSurface(double distance_m, Deadline deadline) {
 
 Result<bool> GuardedRobot::ObstructionAhead(double range_m, Deadline deadline) {
   return RunGuarded<Result<bool>>(
-      inner_->AnswersAtOnce(), deadline, "ObstructionAhead",
+      *inner_, deadline, "ObstructionAhead",
       [inner = inner_, range_m, deadline] { return inner->ObstructionAhead(range_m, deadline); });
 }
 
 Status GuardedRobot::Stop() {
-  return RunGuarded<Status>(inner_->AnswersAtOnce(),
-                            std::chrono::steady_clock::now() + std::chrono::seconds(2), "Stop",
-                            [inner = inner_] { return inner->Stop(); });
+  return RunGuarded<Status>(*inner_, std::chrono::steady_clock::now() + std::chrono::seconds(2),
+                            "Stop", [inner = inner_] { return inner->Stop(); });
 }
 
 Result<std::vector<Detection>> GuardedDetector::Detect(const std::vector<std::string>& targets,
                                                        double budget_s, Deadline deadline) {
   return RunGuarded<Result<std::vector<Detection>>>(
-      inner_->AnswersAtOnce(), deadline, "Detect", [inner = inner_, targets, budget_s, deadline] {
+      *inner_, deadline, "Detect", [inner = inner_, targets, budget_s, deadline] {
         return inner->Detect(targets, budget_s, deadline);
       });
 }
