@@ -71,13 +71,19 @@ if(SEEKD_PYTHON)
       --seekd $<TARGET_FILE:seekd> --data ${SEEKD_DATA_DIR})
   set_tests_properties(browser_test PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
   # Faults injected into the real binary: 20 kill -9 rounds, a second server on the database,
-  # seekctl watching across a shutdown, a full tmpfs (skipped with the reason where tmpfs cannot be mounted). About a minute.
+  # seekctl watching across a shutdown (about a minute); then a full tmpfs, its own test so
+  # that a machine that cannot mount one reports it as skipped (under CI it fails instead).
+  set(_fault_args --seekd $<TARGET_FILE:seekd> --seekctl $<TARGET_FILE:seekctl>
+    --data ${SEEKD_DATA_DIR} --proto ${CMAKE_SOURCE_DIR}/proto)
   add_test(NAME fault_test
-    COMMAND ${SEEKD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/faults/fault_test.py
-      --seekd $<TARGET_FILE:seekd> --seekctl $<TARGET_FILE:seekctl> --data ${SEEKD_DATA_DIR}
-      --proto ${CMAKE_SOURCE_DIR}/proto
-      --rounds 20)
+    COMMAND ${SEEKD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/faults/fault_test.py ${_fault_args}
+      --cases crash,two,shutdown --rounds 20)
   set_tests_properties(fault_test PROPERTIES TIMEOUT 600 LABELS slow)
+  add_test(NAME fault_disk_full_test
+    COMMAND ${SEEKD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/faults/fault_test.py ${_fault_args}
+      --cases disk-full)
+  set_tests_properties(fault_disk_full_test PROPERTIES
+    TIMEOUT 300 LABELS slow SKIP_RETURN_CODE 77)
   # Robots behind driver processes: seekd-sim-driver and the Python example driver, seekd
   # killed and drivers killed mid-search (about 20 s).
   add_test(NAME driver_process_test

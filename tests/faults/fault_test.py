@@ -32,6 +32,8 @@ import time
 
 import grpc
 
+SKIPPED = 77  # CTest's SKIP_RETURN_CODE for this test
+
 CONFIG = """robots:
   - id: sim-1
     adapter: sim
@@ -249,8 +251,11 @@ def case_disk_full(args, m, work):
     result = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=4m", "tmpfs", mount],
                             capture_output=True, text=True)
     if result.returncode != 0:
-        print(f"disk-full: SKIPPED: cannot mount a tmpfs here ({result.stderr.strip()})")
-        return
+        reason = f"cannot mount a tmpfs here ({result.stderr.strip()})"
+        # CI runs as root, where the mount works: there a failed mount is a failure, never a skip.
+        check(not os.environ.get("CI"), f"disk-full: {reason}, and CI may not skip this case")
+        print(f"disk-full: SKIPPED: {reason}")
+        sys.exit(SKIPPED)
     try:
         disk_full(args, m, work, mount)
     finally:
