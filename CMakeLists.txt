@@ -16,6 +16,18 @@ option(SEEKD_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (needs clang)" 
 # Sanitizers for the whole build, e.g. "address,undefined" or "thread" (scripts/sanitize.sh).
 set(SEEKD_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target")
 
+# ccache, keyed on paths relative to the source folder, so that a clone in another folder (a CI
+# run's) reuses what this one compiled; debug information names files relative to it too.
+option(SEEKD_CCACHE "Compile through ccache when it is installed" ON)
+find_program(SEEKD_CCACHE_PROGRAM ccache)
+if(SEEKD_CCACHE AND SEEKD_CCACHE_PROGRAM)
+  set(_launcher ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=1
+    CCACHE_MAXSIZE=20G CCACHE_SLOPPINESS=pch_defines,time_macros ${SEEKD_CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${_launcher})
+  set(CMAKE_C_COMPILER_LAUNCHER ${_launcher})
+  add_compile_options(-fdebug-prefix-map=${CMAKE_SOURCE_DIR}=.)
+endif()
+
 if(SEEKD_SANITIZE)
   add_compile_options(-fsanitize=${SEEKD_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${SEEKD_SANITIZE})

@@ -27,8 +27,8 @@ add_executable(seekd-loadgen load/loadgen.cpp load/load_common.cpp load/load_str
 target_link_libraries(seekd-loadgen PRIVATE seekd_proto seekd_core seekd_warnings gRPC::grpc++
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_executable(seekd-baseline-server load/baseline_server.cpp)
-target_link_libraries(seekd-baseline-server PRIVATE seekd_proto seekd_warnings gRPC::grpc++ protobuf::libprotobuf
-  CLI11::CLI11)
+target_link_libraries(seekd-baseline-server PRIVATE seekd_proto seekd_grpc_settings seekd_vision
+  seekd_warnings gRPC::grpc++ protobuf::libprotobuf CLI11::CLI11)
 
 add_executable(event_log_bench event_log_bench.cpp)
 target_include_directories(event_log_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)

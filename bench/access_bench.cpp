@@ -1,4 +1,4 @@
-// What the access check costs (issue 12): the token lookup on its own, and a small call
+// What the access check costs: the token lookup on its own, and a small call
 // (ListMaps) through a real server on loopback without a token (anonymous role), with a token,
 // and over TLS with a token.
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// What a robot behind a driver costs (issue 13): one driver call over loopback (GetPose needs
+// What a robot behind a driver costs: one driver call over loopback (GetPose needs
 // no session; Rotate is a motion under the session rule), with p50/p99 as counters; and a full
 // arena search through a real seekd, on the in-process simulator and on the same simulator
 // behind the driver protocol.

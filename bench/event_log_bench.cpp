@@ -1,4 +1,4 @@
-// Events stored per second (issue 16): `appenders` threads, each storing to its own search's
+// Events stored per second: `appenders` threads, each storing to its own search's
 // log, on a real SQLite file with synchronous=FULL. Group commit lets the events that arrive
 // during a commit share the next. BM_AppendEvents: each event waits for its commit.
 // BM_PostEvents: as a search stores them, `per_motion` events posted and then a flush (a search

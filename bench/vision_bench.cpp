@@ -1,4 +1,4 @@
-// Recognition time per 640x480 frame with 3 target objects, on one core (issue 14): 16 rendered
+// Recognition time per 640x480 frame with 3 target objects, on one core: 16 rendered
 // scenes (a table 0.8-2.0 m away, one target and one distractor picture on it, light blur and
 // noise) looked at in turn, with p50/p90 as counters. Argument: 0 SIFT, 1 SIFT on a frame scaled
 // by 0.75, 2 ORB, 3 AKAZE.

@@ -1,7 +1,8 @@
 # seekd's container image. Build from the repository root:
 #   podman build --format docker -t localhost/seekd:dev -f docker/Dockerfile .   (or docker build)
 # The builder installs the packages of scripts/deps/build.txt (the list scripts/install-deps.sh
-# uses) and builds seekd and seekctl in Release. The runtime stage is the same base plus exactly
+# uses) and builds seekd and seekctl in Release, through ccache with a cache mount (BuildKit's
+# and buildah's RUN --mount=type=cache). The runtime stage is the same base plus exactly
 # the shared libraries those two executables load (scripts/runtime-libs.sh), tini, the
 # configuration and the reference homes.
 
@@ -12,7 +13,10 @@ COPY scripts/install-deps.sh /src/scripts/
 COPY scripts/deps/ /src/scripts/deps/
 RUN bash /src/scripts/install-deps.sh build && rm -rf /var/lib/apt/lists/*
 COPY . /src
-RUN cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release \
+# The compiler's cache outlives the build (a cache mount): a rebuild after a change compiles only
+# what changed, as ccache does outside the container.
+RUN --mount=type=cache,target=/root/.cache/ccache \
+    cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release \
       -DSEEKD_BUILD_TESTS=OFF -DSEEKD_BUILD_BENCH=OFF \
  && cmake --build /build --target seekd seekctl \
  && mkdir -p /out/bin \

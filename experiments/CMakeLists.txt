@@ -1,4 +1,4 @@
-# The paper's experiments in simulation (issue 5): statistics, box plots and the runner.
+# The paper's experiments in simulation: statistics, box plots and the runner.
 add_library(seekd_experiments src/statistics.cpp src/box_plot.cpp)
 target_include_directories(seekd_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(seekd_experiments PRIVATE seekd_warnings OpenCV::imgcodecs OpenCV::imgproc)
@@ -9,13 +9,13 @@ target_include_directories(seekd_homes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_link_libraries(seekd_homes PUBLIC seekd_maps
   PRIVATE seekd_warnings nlohmann_json::nlohmann_json OpenCV::imgcodecs OpenCV::imgproc)
 
-# The paper's greedy orders against the expected-time optimum on generated homes (issue 6).
+# The paper's greedy orders against the expected-time optimum on generated homes.
 add_library(seekd_planner_study src/planner_study.cpp src/habit_study.cpp)
 target_include_directories(seekd_planner_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(seekd_planner_study PUBLIC seekd_homes seekd_planner seekd_experiments
   PRIVATE seekd_warnings)
 
-# The detector on generated frames (issue 14).
+# The detector on generated frames.
 add_library(seekd_detection_study src/detection_study.cpp src/detection_report.cpp)
 target_include_directories(seekd_detection_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(seekd_detection_study PUBLIC seekd_vision seekd_experiments

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The load study (issue 16): starts seekd (a fresh SQLite file, 20 simulated robots at
+# The load study: starts seekd (a fresh SQLite file, 20 simulated robots at
 # time_scale 0, one paced robot whose search emits events for the watchers, one slow robot
 # whose search emits none) and seekd-baseline-server on loopback (constant replies, and a
 # constant event fanned out to its watchers), runs seekd-loadgen through the table below and
@@ -95,9 +95,16 @@ seekd "$WATCHERS watchers" --method WatchSearch --search "$PACED" --watchers "$W
   --duration "$WD"
 wait $BESIDE
 $SEEKCTL search cancel "$PACED" >/dev/null
-# The same on a baseline with the feed: gRPC's fan-out of a constant event, four a second,
-# nothing stored (its own process: the callback API's threads would change the unary rows).
-"$BIN/bench/seekd-baseline-server" --listen "127.0.0.1:$FEED_PORT" --feed >/dev/null &
+# The same on a baseline with the feed: gRPC's fan-out of a constant event at the rate seekd's
+# watchers were just sent, nothing stored (its own process: the callback API's threads would
+# change the unary rows).
+RATE=$(python3 -c "import json, sys; rows = [json.loads(l) for l in open(sys.argv[1])]; \
+r = [r for r in rows if r['label'] == sys.argv[2]][-1]; \
+print(round(max(0.05, r['events_per_watcher'] / float(sys.argv[3])), 3))" \
+  "$RESULTS" "$WATCHERS watchers" "$WD")
+echo "seekd's watchers were sent $RATE events/s each; the baseline's feed sends as many"
+"$BIN/bench/seekd-baseline-server" --listen "127.0.0.1:$FEED_PORT" --feed \
+  --events-per-s "$RATE" >/dev/null &
 FEED_PID=$!
 feed() { run "$@" --target "127.0.0.1:$FEED_PORT" --server-pid "$FEED_PID"; }
 for _ in $(seq 1 50); do "$LOADGEN" --target "127.0.0.1:$FEED_PORT" --method ListMaps \

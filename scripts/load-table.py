@@ -64,9 +64,12 @@ def watchers_line(results):
     if not ours or not base:
         return []
     o, b = ours["latency_ms"], base["latency_ms"]
-    return [f"- {ours['label']}: delivery p99 {o['p99']:.1f} ms, max {o['max']:.1f} ms, each event "
-            f"stored first; the baseline's (gRPC alone, nothing stored) p99 {b['p99']:.1f} ms, "
-            f"max {b['max']:.1f} ms, both with ListMaps beside them."]
+    seconds = lambda r: r.get("duration_s") or 1
+    rate = lambda r: r["events_per_watcher"] / seconds(r)
+    return [f"- {ours['label']}: delivery p99 {o['p99']:.1f} ms, max {o['max']:.1f} ms, "
+            f"{rate(ours):.2f} events/s to each, each event stored first; the baseline's "
+            f"(gRPC alone, nothing stored) at {rate(base):.2f} events/s to each: p99 "
+            f"{b['p99']:.1f} ms, max {b['max']:.1f} ms; both with ListMaps beside them."]
 
 
 def table(results, wal_peak):
@@ -101,7 +104,7 @@ def main():
     if BEGIN in text and END in text:
         text = text[:text.index(BEGIN)] + new + text[text.index(END) + len(END):]
     else:
-        text = text.rstrip("\n") + "\n\n## Load (issue 16)\n\n" + new + "\n"
+        text = text.rstrip("\n") + "\n\n## Load\n\n" + new + "\n"
     with open(doc, "w") as f:
         f.write(text)
 

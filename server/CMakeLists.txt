@@ -13,6 +13,13 @@ add_custom_command(
   COMMENT "Embedding the web app"
   VERBATIM)
 
+# The gRPC settings seekd serves with, shared with the load study's baseline server.
+add_library(seekd_grpc_settings src/grpc_settings.cpp)
+target_include_directories(seekd_grpc_settings PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(seekd_grpc_settings
+  PUBLIC gRPC::grpc++
+  PRIVATE seekd_proto seekd_warnings gRPC::grpc++_reflection absl::synchronization)
+
 add_library(seekd_server
   src/server.cpp
   src/instance_lock.cpp
@@ -43,9 +50,9 @@ target_include_directories(seekd_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(seekd_server
   PUBLIC seekd_core seekd_maps seekd_planner seekd_hw seekd_hw_remote seekd_hw_vision seekd_storage seekd_proto yaml-cpp
+    seekd_grpc_settings
   PRIVATE seekd_warnings gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog nlohmann_json::nlohmann_json
     OpenSSL::Crypto PkgConfig::HTTPLIB)
 
 add_executable(seekd src/main.cpp)
-target_link_libraries(seekd PRIVATE seekd_server seekd_vision seekd_warnings spdlog::spdlog CLI11::CLI11
-  absl::synchronization)
+target_link_libraries(seekd PRIVATE seekd_server seekd_vision seekd_warnings spdlog::spdlog CLI11::CLI11)

@@ -51,7 +51,7 @@ seekd_test(server_test
     server/access_test.cpp server/remote_robot_test.cpp server/detection_service_test.cpp
     server/http_gateway_test.cpp server/memory_service_test.cpp
   LIBS seekd_server seekd_planner seekd_driver nlohmann_json::nlohmann_json OpenCV::imgcodecs
-    PkgConfig::HTTPLIB)
+    PkgConfig::HTTPLIB SQLite::SQLite3)
 # The executor and event log on their own threads, without gRPC (also run under TSan).
 seekd_test(executor_test
   SOURCES server/executor_test.cpp server/event_log_test.cpp

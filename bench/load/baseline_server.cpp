@@ -1,12 +1,17 @@
-// The baseline for seekd's load figures: a minimal gRPC C++ server (the same service APIs and
-// defaults as seekd). Its MapService returns one constant reply, the reference home as seekd
-// lists it: seekd's ListMaps/GetMap throughput is reported as a share of this server's. Its
+// The baseline for seekd's load figures: a minimal gRPC C++ server with the same service APIs
+// and every server setting seekd has: the process's (seekd::vision::KeepFrameBuffers' heap
+// thresholds, server::ApplyProcessSettings: the health service, reflection, Abseil's
+// lock-order checks off) and the builder's (server::ApplyBuilderSettings: 32 waiting threads,
+// no SO_REUSEPORT, the same message limits), from the very functions seekd calls. What it
+// lacks is seekd's work: its interceptors (status guard, audit), access checks, storage and
+// caches. Its MapService returns one constant reply, the reference home as seekd lists it:
+// seekd's ListMaps/GetMap throughput is reported as a share of this server's. Its
 // SearchService (with --feed) tells every WatchSearch stream one constant POSE event (of the
-// size seekd sends) four times a second, stamped as it is told, nothing stored: what gRPC alone
-// costs a fan-out on this machine, beside seekd's watchers' delays. Both are measured by the same
-// load generator in the same run.
+// size seekd sends) --events-per-s times a second, stamped as it is told, nothing stored: what
+// gRPC alone costs a fan-out on this machine, beside seekd's watchers' delays, at the rate
+// seekd's watchers were sent. Both are measured by the same load generator in the same run.
 //
-//   seekd-baseline-server --listen 127.0.0.1:50061 [--feed]
+//   seekd-baseline-server --listen 127.0.0.1:50061 [--feed [--events-per-s 4]]
 
 #include <google/protobuf/util/time_util.h>
 #include <grpcpp/grpcpp.h>
@@ -23,7 +28,9 @@
 #include <set>
 #include <thread>
 
+#include "seekd/server/grpc_settings.hpp"
 #include "seekd/v1/maps.grpc.pb.h"
+#include "seekd/vision/memory.hpp"
 #include "seekd/v1/search.grpc.pb.h"
 
 namespace {
@@ -110,7 +117,10 @@ class FeedStream final : public grpc::ServerWriteReactor<seekd::v1::SearchEvent>
 
 class ConstantFeed final : public seekd::v1::SearchService::CallbackService {
  public:
-  ConstantFeed() : ticker_([this](std::stop_token stop) { Tick(stop); }) {}
+  explicit ConstantFeed(double events_per_s)
+      : period_(std::chrono::duration_cast<std::chrono::nanoseconds>(
+            std::chrono::duration<double>(1.0 / events_per_s))),
+        ticker_([this](std::stop_token stop) { Tick(stop); }) {}
   grpc::ServerUnaryReactor* GetSearch(grpc::CallbackServerContext* context,
                                       const seekd::v1::GetSearchRequest* request,
                                       seekd::v1::Search* response) override {
@@ -133,7 +143,8 @@ class ConstantFeed final : public seekd::v1::SearchService::CallbackService {
   }
 
  private:
-  // Four events a second (seekd's paced robot in the load study sends about as many).
+  // events_per_s events a second, on a fixed schedule (the load study passes the rate seekd's
+  // watchers were sent in the same run, so that both rows fan out the same load).
   void Tick(const std::stop_token& stop) {
     seekd::v1::SearchEvent event;
     event.set_search_id("search-4");
@@ -143,10 +154,13 @@ class ConstantFeed final : public seekd::v1::SearchService::CallbackService {
     event.mutable_robot_pose()->set_x(3.21);
     event.mutable_robot_pose()->set_y(4.56);
     event.mutable_robot_pose()->set_yaw(1.23);
+    auto next = std::chrono::steady_clock::now();
     while (!stop.stop_requested()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(250));
+      next += period_;
+      std::this_thread::sleep_until(next);
       event.set_sequence(event.sequence() + 1);
-      event.set_elapsed_s(event.sequence() * 0.25);
+      event.set_elapsed_s(static_cast<double>(event.sequence()) *
+                          std::chrono::duration<double>(period_).count());
       const auto now = std::chrono::system_clock::now().time_since_epoch();
       *event.mutable_time() = google::protobuf::util::TimeUtil::NanosecondsToTimestamp(
           std::chrono::duration_cast<std::chrono::nanoseconds>(now).count());
@@ -157,6 +171,7 @@ class ConstantFeed final : public seekd::v1::SearchService::CallbackService {
   }
   std::mutex mutex_;
   std::set<FeedStream*> streams_;
+  const std::chrono::nanoseconds period_;
   std::jthread ticker_;  // the last member: stops before the streams' set goes
 };
 
@@ -171,10 +186,14 @@ int main(int argc, char** argv) {
   std::string listen = "127.0.0.1:50061";
   CLI::App app{"seekd-baseline-server: constant replies and events, the load figures' baseline"};
   bool with_feed = false;
+  double events_per_s = 4;
   app.add_option("--listen", listen, "address to listen on");
   app.add_flag("--feed", with_feed,
                "also serve the SearchService feed for WatchSearch (gRPC's callback API, whose "
                "threads change the unary figures: run the unary baseline without it)");
+  app.add_option("--events-per-s", events_per_s, "the feed's events a second, to every watcher")
+      ->check(CLI::Range(0.01, 1000.0))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   // SIGINT and SIGTERM are waited for below, not handled: blocked before gRPC starts threads.
   sigset_t stop_signals;
@@ -182,13 +201,16 @@ int main(int argc, char** argv) {
   sigaddset(&stop_signals, SIGINT);
   sigaddset(&stop_signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  seekd::vision::KeepFrameBuffers();
+  seekd::server::ApplyProcessSettings();
   ConstantMaps maps;
   std::optional<ConstantFeed> feed;
   grpc::ServerBuilder builder;
   int port = 0;
   builder.AddListeningPort(listen, grpc::InsecureServerCredentials(), &port);
+  seekd::server::ApplyBuilderSettings(builder, seekd::server::kDefaultMaxMessageBytes);
   builder.RegisterService(&maps);
-  if (with_feed) builder.RegisterService(&feed.emplace());
+  if (with_feed) builder.RegisterService(&feed.emplace(events_per_s));
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (!server || port == 0) {
     std::cerr << "seekd-baseline-server: cannot listen on " << listen << "\n";

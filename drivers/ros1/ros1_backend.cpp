@@ -307,6 +307,24 @@ Outcome Backend::Stop() {
   return {};
 }
 
+namespace {
+
+// The protocol's camera pose is the optical frame's (x right, y down, z forward in the image).
+// REP 103 names such frames `*_optical_frame`; an image stamped with any other frame is taken
+// as a body frame (x forward, y left, z up, as base_link) and turned by REP 103's fixed
+// rotation from body to optical axes (roll -pi/2, yaw -pi/2).
+tf2::Quaternion OpticalOrientation(const std::string& frame_id,
+                                   const geometry_msgs::Quaternion& map_frame) {
+  const tf2::Quaternion q(map_frame.x, map_frame.y, map_frame.z, map_frame.w);
+  const std::string suffix = "_optical_frame";
+  const bool optical = frame_id.size() >= suffix.size() &&
+                       frame_id.compare(frame_id.size() - suffix.size(), suffix.size(), suffix) == 0;
+  if (optical) return q.normalized();
+  return (q * tf2::Quaternion(-0.5, 0.5, -0.5, 0.5)).normalized();
+}
+
+}  // namespace
+
 Outcome Backend::Capture(Frame& out, double timeout_s) {
   sensor_msgs::Image::ConstPtr image;
   sensor_msgs::CameraInfo::ConstPtr info;
@@ -337,10 +355,11 @@ Outcome Backend::Capture(Frame& out, double timeout_s) {
   out.x = t.transform.translation.x;
   out.y = t.transform.translation.y;
   out.z = t.transform.translation.z;
-  out.qx = t.transform.rotation.x;
-  out.qy = t.transform.rotation.y;
-  out.qz = t.transform.rotation.z;
-  out.qw = t.transform.rotation.w;
+  const tf2::Quaternion q = OpticalOrientation(image->header.frame_id, t.transform.rotation);
+  out.qx = q.x();
+  out.qy = q.y();
+  out.qz = q.z();
+  out.qw = q.w();
   return {};
 }
 

@@ -159,10 +159,11 @@ std::vector<std::string> SimRobot::actions() const {
 Result<Pose2D> SimRobot::GetPose(Deadline) {
   std::scoped_lock lock(mutex_);
   if (motion_) return MotionPose();
-  Pose2D believed = true_pose_;
-  believed.x -= offset_.x();
-  believed.y -= offset_.y();
-  return believed;
+  return Believed();
+}
+
+Pose2D SimRobot::Believed() const {
+  return {true_pose_.x - offset_.x(), true_pose_.y - offset_.y(), true_pose_.yaw};
 }
 
 Status SimRobot::NavigateTo(const Pose2D& goal, Deadline, std::stop_token stop) {
@@ -353,7 +354,7 @@ SimRobot::View SimRobot::Glimpse(double take_s) {
   std::scoped_lock lock(mutex_);
   actions_.push_back("capture");
   ++stats_.looks;
-  View view{true_pose_, {}};
+  View view{true_pose_, Believed(), {}};
   for (const auto& object : world_.objects) {
     if (InView(object)) view.objects.push_back(object);
   }
@@ -367,15 +368,18 @@ Result<std::vector<Detection>> SimRobot::Look(const std::vector<std::string>& ta
   std::scoped_lock lock(mutex_);
   actions_.push_back("detect");
   ++stats_.looks;
+  // What the robot sees, it places from where it believes it is: the object's offset from the
+  // true pose, laid off from the believed one (the localisation error goes into the sighting).
   std::vector<Detection> out;
-  const Eigen::Vector2d eye = true_pose_.xy();
+  const Pose2D believed = Believed();
+  const Eigen::Vector2d eye = believed.xy();
   for (const auto& object : world_.objects) {
     if (std::find(targets.begin(), targets.end(), object.name) == targets.end()) continue;
     if (!InView(object)) continue;
     if (options_.noise && !std::bernoulli_distribution(options_.detect_probability)(rng_)) continue;
     out.push_back({object.name,
                    options_.noise ? std::uniform_real_distribution<double>(0.7, 0.98)(rng_) : 0.9,
-                   object.xy + Eigen::Vector2d(Normal(0.03), Normal(0.03))});
+                   object.xy - offset_ + Eigen::Vector2d(Normal(0.03), Normal(0.03))});
   }
   if (options_.noise && !targets.empty() &&
       std::bernoulli_distribution(options_.false_alarm_rate)(rng_)) {

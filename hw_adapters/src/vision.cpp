@@ -143,8 +143,12 @@ double SimCamera::Tilt(const Pose2D& robot) const {
 
 Result<CameraFrame> SimCamera::Capture(Deadline) {
   const SimRobot::View view = robot_->Glimpse(options_.capture_s);
-  const vision::CameraPose pose = vision::MountedCamera(
-      view.pose.x, view.pose.y, view.pose.yaw, options_.height_m, Tilt(view.pose));
+  // Rendered from where the robot is; stamped with where it believes it is.
+  const double pitch = Tilt(view.pose);
+  const vision::CameraPose pose =
+      vision::MountedCamera(view.pose.x, view.pose.y, view.pose.yaw, options_.height_m, pitch);
+  const vision::CameraPose stamped = vision::MountedCamera(
+      view.believed.x, view.believed.y, view.believed.yaw, options_.height_m, pitch);
   std::vector<vision::Card> cards;
   for (const auto& o : view.objects) {
     cv::Mat picture = pictures_(o.name);
@@ -165,8 +169,8 @@ Result<CameraFrame> SimCamera::Capture(Deadline) {
   f.media_type = "image/png";
   const vision::Pinhole& k = options_.pinhole;
   f.width = k.width, f.height = k.height, f.fx = k.fx, f.fy = k.fy, f.cx = k.cx, f.cy = k.cy;
-  const Eigen::Quaterniond q(pose.rotation);
-  f.x = pose.position.x(), f.y = pose.position.y(), f.z = pose.position.z();
+  const Eigen::Quaterniond q(stamped.rotation);
+  f.x = stamped.position.x(), f.y = stamped.position.y(), f.z = stamped.position.z();
   f.qx = q.x(), f.qy = q.y(), f.qz = q.z(), f.qw = q.w();
   f.stamp_s = robot_->clock()->NowS();
   return f;

@@ -1,5 +1,5 @@
 #pragma once
-// The HTTP side of seekd (issue 15): the caregiver app's files, the gRPC API as JSON in the
+// The HTTP side of seekd: the caregiver app's files, the gRPC API as JSON in the
 // Connect protocol's unary form (POST /seekd.v1.SearchService/StartSearch, errors as
 // {code, message} with Connect's HTTP status), and WatchSearch as Server-Sent Events. Every call
 // is passed on to seekd's own gRPC services through an in-process channel, after the same token

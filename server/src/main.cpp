@@ -1,5 +1,4 @@
 // seekd: the object-search server; `seekd token create` makes an access token offline.
-#include <absl/synchronization/mutex.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -152,9 +151,6 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (create->parsed()) return CreateTokenOffline(token_db, token_name, token_role);
   seekd::vision::KeepFrameBuffers();
-  // Debian's Abseil is built with its debug checks: every absl::Mutex gRPC takes would feed a
-  // lock-order graph (a tenth of a small call's CPU). seekd's own locks are std:: ones.
-  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
 
   seekd::server::ServerOptions options;
   std::string level;

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "on_the_map.hpp"
+#include "seekd/maps/polygon.hpp"
 #include "seekd/storage/image_repository.hpp"
 
 namespace seekd::server {
@@ -95,9 +96,15 @@ void SearchRun::Stored(const Status& status, std::string_view what) {
   if (status.ok() || !storage_failure_.ok()) return;
   spdlog::error("search {}: cannot store {}; stopping the search: {}", id_, what, status.message());
   storage_failure_ = status;
-  ctx_.log.Halt(id_, Status::Unavailable(
-                         "search " + id_ + " stopped: its events cannot be stored (" +
-                         status.message() + "); its final state is stored once there is space"));
+  // Only a full disk clears by itself; anything else is a fault to report as what it is.
+  const bool full = status.code() == StatusCode::kResourceExhausted;
+  ctx_.log.Halt(id_, full ? Status::Unavailable("search " + id_ +
+                                                " stopped: its events cannot be stored (" +
+                                                status.message() +
+                                                "); its final state is stored once there is space")
+                          : Status::Internal("search " + id_ + " stopped: " + std::string(what) +
+                                             " could not be stored (" + status.message() +
+                                             "); the server log has the details"));
   halt_.request_stop();
 }
 
@@ -641,13 +648,20 @@ void SearchRun::HearStrategy(const storage::LocationRecord& location,
     Emit(std::move(e));
     return;
   }
-  // The search's found list (and the memory of the sighting) change with the event that says so.
-  Stored(ctx_.log
-             .AppendWithState(id_, std::move(e), storage::SearchState::kRunning,
-                              std::vector<std::string>(found_.begin(), found_.end()), "", "[]",
-                              std::move(memory))
-             .status(),
-         "a detection");
+  // The search's found list (and the memory of the sighting) change with the event that says so,
+  // and not at all when it cannot be stored.
+  std::vector<std::string> newly;
+  for (const auto& sighting : memory.sightings) newly.push_back(sighting.object);
+  const Status stored =
+      ctx_.log
+          .AppendWithState(id_, std::move(e), storage::SearchState::kRunning,
+                           std::vector<std::string>(found_.begin(), found_.end()), "", "[]",
+                           std::move(memory))
+          .status();
+  if (!stored.ok()) {
+    for (const auto& object : newly) found_.erase(object), found_at_.erase(object);
+  }
+  Stored(stored, "a detection");
 }
 
 // The look's detections into the event; true when a target is found for the first time (its
@@ -662,9 +676,16 @@ bool SearchRun::AddDetections(const storage::LocationRecord& location,
     out->set_confidence(d.confidence);
     out->mutable_position()->set_x(d.position.x());
     out->mutable_position()->set_y(d.position.y());
-    out->set_accepted(d.confidence >= request_.min_confidence);
+    const std::string outside = Outside(location, d.position);
+    out->set_accepted(d.confidence >= request_.min_confidence && outside.empty());
+    if (!outside.empty()) {
+      out->set_reason(outside);
+      spdlog::info("search {}: {} seen but not counted: {}", id_, d.object, outside);
+    } else if (!out->accepted()) {
+      out->set_reason(fmt::format("confidence below {:.2f}", request_.min_confidence));
+      weak_.insert(d.object);
+    }
     if (out->accepted()) KeepPhoto(d, *out);
-    if (!out->accepted()) weak_.insert(d.object);
     if (!out->accepted() || !found_.insert(d.object).second) continue;
     newly_found = true;
     found_at_[d.object] = {location.spec.name, searched_};
@@ -677,6 +698,19 @@ bool SearchRun::AddDetections(const storage::LocationRecord& location,
   e.clear_found();
   for (const auto& f : found_) e.add_found(f);
   return newly_found;
+}
+
+// Why a detection placed at `p` does not lie on `location` (empty when it does, within the
+// placement tolerance).
+std::string SearchRun::Outside(const storage::LocationRecord& location,
+                               const Eigen::Vector2d& p) const {
+  const maps::Polygon& polygon = location.spec.polygon;
+  if (!std::isfinite(p.x()) || !std::isfinite(p.y())) return "placed nowhere (not a number)";
+  if (polygon.size() < 3 || maps::ContainsEvenOdd(polygon, p)) return "";
+  const double gap = maps::PointPolygonDistance(polygon, p);
+  if (gap <= request_.placement_tolerance_m) return "";
+  return fmt::format("placed at ({:.2f}, {:.2f}), {:.2f} m outside {}", p.x(), p.y(), gap,
+                     location.spec.name);
 }
 
 // An accepted detection's photo is stored before the event that names it.

@@ -96,6 +96,7 @@ class SearchRun {
   bool AddDetections(const storage::LocationRecord& location, const planner::StrategyEvent& se,
                      v1::SearchEvent& e, storage::Memory& memory);
   void KeepPhoto(const hw::Detection& d, v1::Detection& out);
+  std::string Outside(const storage::LocationRecord& location, const Eigen::Vector2d& p) const;
   void UpdateBelief(const storage::LocationRecord& location);
   bool Replan(std::optional<Eigen::Vector2d> fallback_start);
   void UpdateOmitted();

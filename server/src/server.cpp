@@ -9,9 +9,9 @@
 #include <mutex>
 #include <sstream>
 
-#include "grpc/health/v1/health.pb.h"
 #include "http_gateway.hpp"
 #include "seekd/core/address.hpp"
+#include "seekd/server/grpc_settings.hpp"
 #include "seekd/server/instance_lock.hpp"
 #include "seekd/storage/repositories.hpp"
 #include "seekd/storage/search_repository.hpp"
@@ -44,8 +44,6 @@ struct Server::Impl {
 };
 
 namespace {
-
-constexpr int kMaxWaitingThreads = 32;
 
 Result<std::string> ReadPem(const std::filesystem::path& path, const char* what) {
   std::ifstream in(path, std::ios::binary);
@@ -184,25 +182,13 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
                                                        *impl->events, *impl->tokens);
   impl->robot_service = std::make_unique<RobotServiceImpl>(*impl->robots);
 
-  // Keep the health proto's descriptor linked in, so reflection can describe the service.
-  (void)grpc::health::v1::HealthCheckRequest::descriptor();
-  grpc::EnableDefaultHealthCheckService(true);
-  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  ApplyProcessSettings();
 
   auto credentials = Credentials(options, *impl->tokens, impl->auth);
   if (!credentials.ok()) return credentials.status();
   grpc::ServerBuilder builder;
   builder.AddListeningPort(options.listen, *credentials, &impl->port);
-  // gRPC sets SO_REUSEPORT by default, which would let a second seekd share the port
-  // silently; a taken port must be an error at start-up instead.
-  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
-  // gRPC's sync server lets at most two threads wait for calls by default: under concurrent
-  // calls every thread that finishes one beyond those exits and a new one is made for the next
-  // (thousands a second). Letting more wait keeps them.
-  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS,
-                              kMaxWaitingThreads);
-  builder.SetMaxReceiveMessageSize(options.max_message_bytes);
-  builder.SetMaxSendMessageSize(options.max_message_bytes);
+  ApplyBuilderSettings(builder, options.max_message_bytes);
   std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> guards;
   guards.push_back(MakeStatusGuardFactory());
   guards.push_back(MakeAuditFactory(*impl->tokens));

@@ -14,6 +14,11 @@ class StatusGuard final : public grpc::experimental::Interceptor {
   explicit StatusGuard(grpc::experimental::ServerRpcInfo* info) : method_(info->method()) {}
 
   void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
+    // A request that gRPC could not parse reaches this hook with no message.
+    if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::POST_RECV_MESSAGE) &&
+        methods->GetRecvMessage() == nullptr) {
+      unparsed_ = true;
+    }
     if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::PRE_SEND_STATUS)) {
       Guard(methods);
     }
@@ -23,6 +28,17 @@ class StatusGuard final : public grpc::experimental::Interceptor {
  private:
   void Guard(grpc::experimental::InterceptorBatchMethods* methods) {
     grpc::Status status = methods->GetSendStatus();
+    // gRPC answers a request it cannot parse with INTERNAL and no message; the commonest cause
+    // is a string field whose bytes are not UTF-8, which proto3 refuses. It is the caller's.
+    if (status.error_code() == grpc::StatusCode::INTERNAL &&
+        (unparsed_ || status.error_message().empty())) {
+      methods->ModifySendStatus(grpc::Status(
+          grpc::StatusCode::INVALID_ARGUMENT,
+          std::string("the request to ") + method_ +
+              " does not parse: a text field holds bytes that are not UTF-8, or the message is "
+              "not this method's request; send text as UTF-8"));
+      return;
+    }
     if (status.error_code() == grpc::StatusCode::UNKNOWN) {
       spdlog::error("{}: an exception escaped the handler ({}); answered INTERNAL", method_,
                     status.error_message());
@@ -39,6 +55,7 @@ class StatusGuard final : public grpc::experimental::Interceptor {
   }
 
   const char* method_;
+  bool unparsed_ = false;
 };
 
 class StatusGuardFactory final : public grpc::experimental::ServerInterceptorFactoryInterface {

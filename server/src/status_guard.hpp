@@ -14,7 +14,8 @@ inline constexpr std::size_t kMaxStatusMessageBytes = 512;
 
 // Makes the status-guard interceptor. It turns an UNKNOWN status, which only an exception that
 // escaped a handler produces, into INTERNAL with an actionable message and one error log line
-// naming the method, and cuts over-long messages to kMaxStatusMessageBytes.
+// naming the method, turns gRPC's INTERNAL for a request it could not parse (a string that is
+// not UTF-8) into INVALID_ARGUMENT, and cuts over-long messages to kMaxStatusMessageBytes.
 std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface> MakeStatusGuardFactory();
 
 }  // namespace seekd::server

@@ -158,6 +158,47 @@ TEST_F(RemoteAdapterTest, PosesThatAreNotPlacesAreRefused) {
   EXPECT_TRUE(remote.GetPose(In(1s)).ok());
 }
 
+// A camera whose frames carry whatever pose the test says.
+class PoseCamera final : public hw::Camera {
+ public:
+  hw::CameraFrame frame;
+  Result<hw::CameraFrame> Capture(hw::Deadline) override { return frame; }
+};
+
+// A frame whose camera orientation is not a rotation would place its detections nowhere (a NaN
+// position that no store takes): the adapter refuses it and names what is wrong.
+TEST_F(RemoteAdapterTest, FramesWhoseCameraPoseIsNotARotationAreRefused) {
+  auto camera = std::make_shared<PoseCamera>();
+  camera->frame.data = "png";
+  camera->frame.media_type = "image/png";
+  camera->frame.width = 4, camera->frame.height = 3;
+  camera->frame.fx = camera->frame.fy = 500, camera->frame.cx = 2, camera->frame.cy = 1.5;
+  driver::DriverIdentity id = MockIdentity();
+  id.capabilities.push_back(driver::pb::CAPTURE);
+  driver = std::make_unique<LoopbackDriver>(id, robot, detector, clock, camera);
+  hw::RemoteRobot remote(Options());
+  ASSERT_TRUE(remote.WaitReady(5s).ok());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  struct Bad {
+    double qx, qy, qz, qw;
+  };
+  for (const Bad& q : {Bad{nan, 0, 0, 1}, Bad{0, nan, 0, 1}, Bad{0, 0, nan, 1}, Bad{0, 0, 0, nan},
+                       Bad{0, 0, 0, 0}, Bad{0.5, 0.5, 0.5, 0.9}}) {
+    camera->frame.qx = q.qx, camera->frame.qy = q.qy, camera->frame.qz = q.qz;
+    camera->frame.qw = q.qw;
+    const auto frame = remote.Capture(In(1s));
+    ASSERT_FALSE(frame.ok()) << q.qx << " " << q.qy << " " << q.qz << " " << q.qw;
+    EXPECT_NE(frame.status().message().find("not a unit quaternion"), std::string::npos)
+        << frame.status().message();
+  }
+  camera->frame.qx = 0.5, camera->frame.qy = -0.5, camera->frame.qz = 0.5;
+  camera->frame.qw = -0.5;  // a camera looking along the map's x axis
+  EXPECT_TRUE(remote.Capture(In(1s)).ok());
+  camera->frame.z = nan;
+  EXPECT_NE(remote.Capture(In(1s)).status().message().find("position is not a number"),
+            std::string::npos);
+}
+
 TEST_F(RemoteAdapterTest, ADriverThatGoesAwayMidNavigationFailsTheCallAndIsUsedAgainWhenBack) {
   robot->Script("navigate", {{Status::Ok(), 30}});
   clock->Advance(100);

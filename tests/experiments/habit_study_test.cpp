@@ -1,4 +1,4 @@
-// The habit study on a few homes (issue 17): reproducible, the first search is the same for the
+// The habit study on a few homes: reproducible, the first search is the same for the
 // annotated and learned planners (nothing is learned yet), learning pays once there is
 // evidence, and options out of range are refused.
 #include "seekd/experiments/habit_study.hpp"

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Faults injected into a real seekd (issue 11), each checked the way an operator would:
+"""Faults injected into a real seekd, each checked the way an operator would:
 
   crash      kill -9 at random moments of running searches (--rounds, default 20), restart, and
              check that every event a watcher received is stored, sequences have no gap, the

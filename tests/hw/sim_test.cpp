@@ -162,6 +162,33 @@ TEST_F(SimTest, AFullTurnInPlaceReLocalises) {
   EXPECT_NEAR(error(), before * o.relocalise_keep, 1e-9);
 }
 
+// A robot places what it sees from where it believes it is: with the localisation off by some
+// decimetres, the sighting is off by the same, as a real robot's would be.
+TEST_F(SimTest, DetectionsArePlacedFromTheBelievedPose) {
+  SimOptions o;
+  o.noise = true;
+  o.loss_per_m = 0;
+  o.drift_per_m = 0.5;
+  o.correction_per_m = 0;
+  o.detect_probability = 1;
+  o.false_alarm_rate = 0;
+  o.camera_range_m = 10;
+  o.camera_fov_rad = 2 * M_PI;
+  auto robot = Make(o);
+  (void)robot->NavigateTo({5.0, 3.5, 0}, Soon(), {});
+  const Pose2D truth = robot->true_pose(), believed = *robot->GetPose(Soon());
+  const Eigen::Vector2d error = truth.xy() - believed.xy();
+  ASSERT_GT(error.norm(), 0.2) << "the drive should have left a localisation error";
+  SimDetector detector(robot);
+  const auto seen = detector.Detect({"keys"}, 1.0, Soon());
+  ASSERT_TRUE(seen.ok());
+  ASSERT_EQ(seen->size(), 1u);
+  const Eigen::Vector2d expected = Eigen::Vector2d(6.5, 1.5) - error;
+  EXPECT_LT(((*seen)[0].position - expected).norm(), 0.15)
+      << "placed at " << (*seen)[0].position.transpose() << ", believed frame puts it at "
+      << expected.transpose();
+}
+
 // An adapter that never answers, and one that throws: the guard turns both into statuses.
 // Placing the robot at the start is a capability: the simulator has it, through the guard too;
 // a robot without it says so, and nothing moves it.

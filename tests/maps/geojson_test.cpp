@@ -69,7 +69,7 @@ TEST(GeoJsonTest, NamesTheBadFeatureAndWhy) {
   EXPECT_NE(specs.status().message().find("self-intersecting"), std::string::npos);
 }
 
-// Regression (issue 11, item 7): a "type" of the wrong JSON kind threw out of the parser, and
+// Regression: a "type" of the wrong JSON kind threw out of the parser, and
 // the server answered UNKNOWN.
 TEST(GeoJsonTest, ATypeOfTheWrongKindIsAnErrorNotAnException) {
   const GridInfo grid = ArenaGrid();

@@ -60,7 +60,7 @@ TEST(ParseMapYamlTest, RejectsEachBadField) {
        "unsupported mode"},
       {"[1, 2, 3]", "mapping"},
       {"resolution: [unclosed", "does not parse"},
-      // Absurd values and shapes (issue 11, item 9).
+      // Absurd values and shapes.
       {"resolution: 1e308\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n",
        "m per cell"},
       {"resolution: 1e-300\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n",

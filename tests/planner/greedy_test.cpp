@@ -130,14 +130,20 @@ TEST(GreedyTest, ReportsUnreachableLocations) {
   for (const auto& o : plan.omitted) EXPECT_EQ(o.reason, OmitReason::kUnreachable);
 }
 
+// "Earlier" is the order of the inputs, not of ids or names: the ids here run against the
+// alphabet, so a plan that broke ties alphabetically would start at the second input.
 TEST(GreedyTest, TiesGoToTheEarlierLocation) {
-  const std::vector<PlanInput> inputs = {
-      {"a", "A", {C::kLikely}, {{0, 1}}},
-      {"b", "B", {C::kLikely}, {{1, 0}}},
-  };
   EuclideanOracle euclid;
-  const Plan plan = PlanGreedy(inputs, {0, 0}, {}, euclid, euclid);
-  EXPECT_EQ(plan.steps[0].location, 0u);
+  for (const auto& [first, second] : {std::pair{"z", "a"}, std::pair{"a", "z"}}) {
+    const std::vector<PlanInput> inputs = {
+        {first, first, {C::kLikely}, {{0, 1}}},
+        {second, second, {C::kLikely}, {{1, 0}}},
+    };
+    const Plan plan = PlanGreedy(inputs, {0, 0}, {}, euclid, euclid);
+    ASSERT_EQ(plan.steps.size(), 2u) << first;
+    EXPECT_EQ(plan.steps[0].location, 0u) << "inputs " << first << ", " << second;
+    EXPECT_EQ(plan.steps[1].location, 1u) << "inputs " << first << ", " << second;
+  }
 }
 
 }  // namespace

@@ -179,7 +179,7 @@ class StoppingDetector final : public hw::Detector {
   std::stop_source& source_;
 };
 
-// Regression (issue 11, item 4): after a stop requested during a detection, the strategy still
+// Regression: after a stop requested during a detection, the strategy still
 // turned and drove on to its next stop before it noticed.
 TEST(StepByStepTest, NoMotionStartsAfterAStopIsRequested) {
   GridBuilder b(6, 6);

@@ -1,7 +1,9 @@
-// A database that cannot grow during a search (issue 11, item 2). The size cap (`db_max_mb`)
-// fails writes exactly as a full disk does (SQLITE_FULL); scripts/fault-test.sh does the same
-// on a real full file system.
+// A database that cannot grow during a search. The size cap (`db_max_mb`) fails writes exactly
+// as a full disk does (SQLITE_FULL); tests/faults/fault_test.py does the same on a real full file
+// system. And a store that fails for another reason, which must say so.
 #include <gtest/gtest.h>
+
+#include <sqlite3.h>
 
 #include <filesystem>
 
@@ -117,6 +119,44 @@ TEST_F(DiskFullTest, ASearchThatCannotStoreItsEventsStopsAndEndsItsWatchers) {
   std::vector<v1::SearchEvent> run;
   ASSERT_TRUE(Watch(next.id(), run).ok());
   EXPECT_EQ(run.back().state(), v1::SUCCEEDED);
+}
+
+// A write refused for a reason other than space (here a trigger that another connection put on
+// the sightings table) is not called a full disk; the search's found list does not name what
+// could not be stored, so GetSearch and the memory agree.
+TEST_F(DiskFullTest, AStoreFailureThatIsNotAFullDiskSaysWhatItIs) {
+  ImportArena();
+  sqlite3* side = nullptr;
+  ASSERT_EQ(sqlite3_open((dir.path() / "seekd.db").c_str(), &side), SQLITE_OK);
+  char* error = nullptr;
+  ASSERT_EQ(sqlite3_exec(side,
+                         "CREATE TRIGGER refuse BEFORE INSERT ON sightings BEGIN "
+                         "SELECT RAISE(ABORT, 'the sightings table refuses rows'); END;",
+                         nullptr, nullptr, &error),
+            SQLITE_OK)
+      << (error ? error : "");
+  sqlite3_close(side);
+
+  v1::Search started;
+  ASSERT_TRUE(search->StartSearch(Ctx().get(), Start(), &started).ok());
+  std::vector<v1::SearchEvent> events;
+  const grpc::Status ended = Watch(started.id(), events);
+  EXPECT_EQ(ended.error_code(), grpc::StatusCode::INTERNAL) << ended.error_message();
+  EXPECT_NE(ended.error_message().find("a detection could not be stored"), std::string::npos)
+      << ended.error_message();
+  EXPECT_NE(ended.error_message().find("refuses rows"), std::string::npos);
+  EXPECT_EQ(ended.error_message().find("space"), std::string::npos) << ended.error_message();
+
+  v1::GetSearchRequest get;
+  get.set_id(started.id());
+  v1::Search search_now;
+  for (int i = 0; i < 100; ++i) {
+    ASSERT_TRUE(search->GetSearch(Ctx().get(), get, &search_now).ok());
+    if (search_now.state() == v1::FAILED) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_EQ(search_now.state(), v1::FAILED) << search_now.message();
+  EXPECT_EQ(search_now.found_size(), 0) << search_now.found(0);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// The event log's posted events (issue 16): queued without waiting, stored by a committer in
+// The event log's posted events: queued without waiting, stored by a committer in
 // the order they were posted among the appended ones, and waited for by Flush.
 #include "seekd/server/event_log.hpp"
 

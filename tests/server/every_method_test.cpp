@@ -1,13 +1,20 @@
 // Every method of every seekd service, found from the descriptors (so a new method is covered
 // without editing this file), called with an empty request and with hostile ones: none may
-// answer UNKNOWN (an exception that escaped a handler) or a status message over the limit
-// (issue 11, items 7 and 8).
+// answer UNKNOWN or INTERNAL (the status guard turns an exception that escaped a handler into
+// INTERNAL and logs it, so the guard's log line is watched too) or a status message over the
+// limit.
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/dynamic_message.h>
 #include <grpcpp/generic/generic_stub.h>
 
+#include <spdlog/sinks/base_sink.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <mutex>
 
 #include "seekd/v1/common.pb.h"
 #include "seekd/v1/robots.grpc.pb.h"
@@ -123,9 +130,41 @@ grpc::Status Call(grpc::GenericStub& stub, const pb::MethodDescriptor* method,
   return status;
 }
 
-struct EveryMethodTest : ServerTest {};
+// Counts the log lines that contain a phrase, on the default logger while it lives.
+class PhraseCounter final : public spdlog::sinks::base_sink<std::mutex> {
+ public:
+  explicit PhraseCounter(std::string phrase) : phrase_(std::move(phrase)) {}
+  int count() const { return count_.load(); }
 
-TEST_F(EveryMethodTest, NoMethodAnswersUnknownOrAnOverlongMessage) {
+ protected:
+  void sink_it_(const spdlog::details::log_msg& msg) override {
+    if (std::string_view(msg.payload.data(), msg.payload.size()).find(phrase_) !=
+        std::string_view::npos) {
+      ++count_;
+    }
+  }
+  void flush_() override {}
+
+ private:
+  const std::string phrase_;
+  std::atomic<int> count_{0};
+};
+
+struct EveryMethodTest : ServerTest {
+  void SetUp() override {
+    escaped = std::make_shared<PhraseCounter>("an exception escaped the handler");
+    spdlog::default_logger()->sinks().push_back(escaped);
+    ServerTest::SetUp();
+  }
+  void TearDown() override {
+    ServerTest::TearDown();
+    auto& sinks = spdlog::default_logger()->sinks();
+    sinks.erase(std::remove(sinks.begin(), sinks.end(), escaped), sinks.end());
+  }
+  std::shared_ptr<PhraseCounter> escaped;
+};
+
+TEST_F(EveryMethodTest, NoMethodAnswersUnknownInternalOrAnOverlongMessage) {
   ImportArena();
   grpc::GenericStub stub(channel);
   pb::DynamicMessageFactory factory;
@@ -134,6 +173,7 @@ TEST_F(EveryMethodTest, NoMethodAnswersUnknownOrAnOverlongMessage) {
       {"", std::numeric_limits<double>::infinity(), std::numeric_limits<std::int64_t>::max()},
       {"arena", 1e308, 1 << 30},
       {"\u202e' OR 1=1; --\n\t", -1e-300, std::numeric_limits<std::int64_t>::min()},
+      {"caf\xe9 \xff\xfe", 0.5, 7},  // Latin-1 and stray bytes: not UTF-8
   };
   int calls = 0;
   for (const pb::ServiceDescriptor* service : Services()) {
@@ -151,15 +191,33 @@ TEST_F(EveryMethodTest, NoMethodAnswersUnknownOrAnOverlongMessage) {
         ++calls;
         EXPECT_NE(status.error_code(), grpc::StatusCode::UNKNOWN)
             << method->full_name() << ": " << status.error_message();
+        EXPECT_NE(status.error_code(), grpc::StatusCode::INTERNAL)
+            << method->full_name() << ": " << status.error_message();
         // The 10,000-character values are quoted by a short prefix, well under the guard's cut.
         EXPECT_LE(status.error_message().size(), 400u) << method->full_name();
       }
     }
   }
-  EXPECT_GE(calls, 5 * 25);  // five requests for each of the 25+ methods
+  EXPECT_GE(calls, 6 * 25);  // six requests for each of the 25+ methods
+  EXPECT_EQ(escaped->count(), 0) << "the status guard caught an escaped exception";
 }
 
-// Regression (issue 11, item 7): a GeoJSON "type" of the wrong JSON kind answered UNKNOWN.
+// A proto3 string whose bytes are not UTF-8 fails gRPC's own parse of the request, before any
+// handler runs; it is the caller's mistake and is answered so.
+TEST_F(EveryMethodTest, AStringThatIsNotUtf8IsAnInvalidArgument) {
+  ImportArena();
+  v1::ImportLocationsRequest request;
+  request.set_map("arena");
+  request.set_geojson(R"({"type": "FeatureCollection", "features": [], "name": "caf)"
+                      "\xe9\"}");
+  v1::ImportLocationsResponse response;
+  const grpc::Status status = locations->ImportLocations(Ctx().get(), request, &response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
+  EXPECT_NE(status.error_message().find("UTF-8"), std::string::npos) << status.error_message();
+  EXPECT_EQ(escaped->count(), 0);
+}
+
+// Regression: a GeoJSON "type" of the wrong JSON kind answered UNKNOWN.
 TEST_F(EveryMethodTest, ImportLocationsNamesATypeOfTheWrongKind) {
   v1::Map map;
   ASSERT_TRUE(maps->ImportMap(Ctx().get(), ArenaImport(), &map).ok());

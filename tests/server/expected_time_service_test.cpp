@@ -160,7 +160,7 @@ TEST_F(ExpectedTimeServiceTest, SearchRunsEndToEndOnTheSimulator) {
   EXPECT_GE(replans, done - 1);
 }
 
-// Regression (issue 11, item 10): StartSearch placed a simulated robot at start.x, start.y with
+// Regression: StartSearch placed a simulated robot at start.x, start.y with
 // yaw 0, whatever start.yaw said.
 TEST_F(ExpectedTimeServiceTest, AStartPoseKeepsItsYaw) {
   v1::StartSearchRequest r;

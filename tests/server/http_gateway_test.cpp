@@ -1,4 +1,4 @@
-// The HTTP side (issue 15) against a real seekd: the JSON API in the Connect protocol's unary
+// The HTTP side against a real seekd: the JSON API in the Connect protocol's unary
 // form with the gRPC port's tokens and roles, and WatchSearch as Server-Sent Events that resume
 // from Last-Event-ID with no gap and no duplicate.
 

@@ -1,4 +1,4 @@
-// One database, one server (issue 11, item 1): a second seekd on the same file is refused.
+// One database, one server: a second seekd on the same file is refused.
 #include "seekd/server/instance_lock.hpp"
 
 #include <gtest/gtest.h>

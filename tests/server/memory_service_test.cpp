@@ -1,4 +1,4 @@
-// The memory of objects over gRPC (issue 17): WhereIs after a real search on the simulator,
+// The memory of objects over gRPC: WhereIs after a real search on the simulator,
 // across a restart, gone with its map; GetPriors' learned values; EXPECTED_TIME planning with
 // the learned priors unless ANNOTATED is asked for; learning parameters out of range refused.
 #include <gtest/gtest.h>

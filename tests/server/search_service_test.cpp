@@ -160,6 +160,34 @@ TEST_F(SearchServiceTest, TheSearchShowsWhatItFoundWhileItRuns) {
   Watch(started.id());
 }
 
+// An object seen from the side table but lying 0.8 m beside it, on no furniture, is not found
+// at the side table (nor anywhere): each detection of it says where it was placed.
+TEST_F(SearchServiceTest, ADetectionPlacedOutsideTheLocationSearchedIsNotFoundThere) {
+  detector->PlaceObject(robot, "keys", {1.6, 3.65}, 1.5);
+  const v1::Search started = Start(Request());
+  const auto events = Watch(started.id());
+  ASSERT_FALSE(events.empty());
+  int keys_seen = 0;
+  for (const auto& e : events) {
+    for (const auto& d : e.detections()) {
+      if (d.object() == "glasses") {
+        EXPECT_TRUE(d.accepted()) << e.location_name() << ": " << d.reason();
+        EXPECT_EQ(e.location_name(), "side table");
+      }
+      if (d.object() != "keys") continue;
+      ++keys_seen;
+      EXPECT_FALSE(d.accepted()) << e.location_name();
+      EXPECT_NE(d.reason().find("(1.60, 3.65)"), std::string::npos) << d.reason();
+      EXPECT_NE(d.reason().find("m outside " + e.location_name()), std::string::npos)
+          << d.reason();
+    }
+  }
+  EXPECT_GT(keys_seen, 0);
+  const v1::Search ended = Get(started.id());
+  EXPECT_EQ(std::vector<std::string>(ended.found().begin(), ended.found().end()),
+            std::vector<std::string>{"glasses"});
+}
+
 TEST_F(SearchServiceTest, StopWhenFoundEndsAsSucceeded) {
   v1::StartSearchRequest request = Request({"glasses"});
   request.set_stop_when_found(true);
@@ -391,7 +419,7 @@ TEST_F(SearchServiceTest, CancelStopsARunningSearch) {
   EXPECT_LT(Count(rest, v1::SearchEvent::LOCATION_DONE), 5);
 }
 
-// Regression (issue 11, item 4): a cancel never told the robot to stop; the search waited for
+// Regression: a cancel never told the robot to stop; the search waited for
 // the motion under way to end by itself.
 TEST_F(SearchServiceTest, CancelTellsTheRobotToStopDuringAMotion) {
   // The first approach would take 30 s of wall time (past the 5 s call deadline).
@@ -442,41 +470,42 @@ TEST_F(SearchServiceTest, TwoWatchersReceiveIdenticalSequences) {
     EXPECT_EQ(replay[i].SerializeAsString(), a[i].SerializeAsString());
 }
 
+// A watcher that stops reading, on a channel whose flow-control window holds only a few events
+// (so seekd's writes to it stay pending), holds up neither the search nor another watcher: both
+// end while it has read one event; then it reads the rest, the same events as the other.
 TEST_F(SearchServiceTest, ASlowWatcherSlowsNeitherTheRobotNorOtherWatchers) {
+  std::vector<hw::ScriptedOutcome> paced(100, {Status::Ok(), 0.005});
+  robot->Script("drive", paced);
   const v1::Search started = Start(Request());
-  using Clock = std::chrono::steady_clock;
-  Clock::time_point slow_done, fast_done, search_done;
-  std::vector<v1::SearchEvent> slow, fast;
-  std::thread slow_thread([&] {
-    grpc::ClientContext ctx;
-    v1::WatchSearchRequest request;
-    request.set_id(started.id());
-    auto reader = search->WatchSearch(&ctx, request);
-    v1::SearchEvent e;
-    while (reader->Read(&e)) {
-      slow.push_back(e);
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    reader->Finish();
-    slow_done = Clock::now();
-  });
-  std::thread fast_thread([&] {
-    fast = Watch(started.id());
-    fast_done = Clock::now();
-  });
-  while (true) {
-    const auto state = Get(started.id()).state();
-    if (state == v1::EXHAUSTED || state == v1::SUCCEEDED || state == v1::FAILED) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  search_done = Clock::now();
-  slow_thread.join();
-  fast_thread.join();
+  grpc::ChannelArguments narrow;
+  narrow.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);
+  narrow.SetInt(GRPC_ARG_HTTP2_STREAM_LOOKAHEAD_BYTES, 1024);
+  auto slow_stub = v1::SearchService::NewStub(grpc::CreateCustomChannel(
+      "127.0.0.1:" + std::to_string(server->port()), grpc::InsecureChannelCredentials(), narrow));
+  grpc::ClientContext slow_ctx;
+  slow_ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+  v1::WatchSearchRequest slow_request;
+  slow_request.set_id(started.id());
+  auto slow_reader = slow_stub->WatchSearch(&slow_ctx, slow_request);
+  std::vector<v1::SearchEvent> slow(1);
+  ASSERT_TRUE(slow_reader->Read(&slow[0]));
+
+  const std::vector<v1::SearchEvent> fast = Watch(started.id());  // to the end
+  ASSERT_FALSE(fast.empty());
+  EXPECT_EQ(fast.back().kind(), v1::SearchEvent::FINISHED);
+  const v1::Search ended = Get(started.id());
+  EXPECT_TRUE(ended.state() == v1::SUCCEEDED || ended.state() == v1::EXHAUSTED ||
+              ended.state() == v1::INCOMPLETE)
+      << v1::SearchState_Name(ended.state()) << ": " << ended.message();
+  // Far more than the narrow window holds: seekd had writes to the slow watcher pending.
   ASSERT_GT(fast.size(), 50u);
-  EXPECT_EQ(slow.size(), fast.size());
-  // The search and the fast watcher were done while the slow one was still reading.
-  EXPECT_LT(search_done, slow_done);
-  EXPECT_LT(fast_done, slow_done);
+
+  for (v1::SearchEvent e; slow_reader->Read(&e);) slow.push_back(e);
+  EXPECT_TRUE(slow_reader->Finish().ok());
+  ASSERT_EQ(slow.size(), fast.size());
+  for (size_t i = 0; i < fast.size(); ++i) {
+    EXPECT_EQ(slow[i].SerializeAsString(), fast[i].SerializeAsString()) << "event " << i;
+  }
 }
 
 TEST_F(SearchServiceTest, AReconnectingWatcherMissesNothing) {
@@ -595,7 +624,7 @@ TEST_F(SearchServiceTest, ASearchLeftRunningByACrashIsInterruptedAtStart) {
   const v1::SearchEvent& finished = events[2];
   EXPECT_EQ(finished.kind(), v1::SearchEvent::FINISHED);
   EXPECT_EQ(finished.state(), v1::INTERRUPTED);
-  // Regression (issue 11, item 10): this event said found: [] with no time or progress.
+  // Regression: this event said found: [] with no time or progress.
   ASSERT_EQ(finished.found_size(), 1);
   EXPECT_EQ(finished.found(0), "keys");
   EXPECT_DOUBLE_EQ(finished.elapsed_s(), 42.5);
@@ -634,7 +663,7 @@ TEST_F(SearchServiceTest, AMapWithSearchesIsDeletedOnlyWhenForced) {
   EXPECT_EQ(list.searches_size(), 0);
 }
 
-// Regression (issue 11, item 3): DeleteMap with force deleted a running search and its events,
+// Regression: DeleteMap with force deleted a running search and its events,
 // and left the robot busy on a search that no longer existed.
 TEST_F(SearchServiceTest, DeleteMapRefusesWhileASearchRunsOnTheMapEvenWithForce) {
   robot->Script("approach", {{Status::Ok(), 1.0}, {Status::Ok(), 1.0}});

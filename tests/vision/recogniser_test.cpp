@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -25,18 +26,14 @@ cv::Mat Grey(const std::string& name) {
   return m.ok() ? *m : cv::Mat();
 }
 
-// The box's corners in box_in_scene.png. Only the top-left one is in view (read off the
-// picture, +-1 px); the box's other corners are hidden under the rice box and the bag, so they
-// are where SIFT's homography puts them, which ORB's and AKAZE's agree with within 6 px. ORB's
-// keypoints are coarser (FAST corners on a 1.2x pyramid): it gets 5 px on the visible corner.
-const std::array<cv::Point2f, 4> kBoxCorners{
-    cv::Point2f{118.5, 161}, cv::Point2f{284.7, 175.1}, cv::Point2f{268.0, 298.6},
-    cv::Point2f{89.5, 272.6}};
-const std::array<double, 4> kCornerTolerance{3, 8, 8, 8};
+// The one corner of the box that is in view in box_in_scene.png (the top left), read off the
+// picture by hand to +-1 px; the others are hidden under the rice box and the bag, so nothing
+// but a detector could say where they are, and a detector's answer is no ground truth.
+const cv::Point2f kVisibleBoxCorner{118.5, 161};
 
 class BoxInScene : public ::testing::TestWithParam<FeatureKind> {};
 
-TEST_P(BoxInScene, FindsTheBoxWithItsOutlineOnTheTrueCorners) {
+TEST_P(BoxInScene, FindsTheBoxWithItsVisibleCornerInPlace) {
   Recogniser r({.features = GetParam()});
   auto model = r.Model("box", "img-1", Grey("box.png"));
   ASSERT_TRUE(model.ok()) << model.status().ToString();
@@ -44,11 +41,36 @@ TEST_P(BoxInScene, FindsTheBoxWithItsOutlineOnTheTrueCorners) {
   ASSERT_EQ(found.size(), 1u);
   EXPECT_EQ(found[0].object, "box");
   EXPECT_GT(found[0].confidence, 0.5);
+  // ORB's keypoints are coarser (FAST corners on a 1.2x pyramid).
+  const double tolerance = GetParam() == FeatureKind::kOrb ? 5 : 3;
+  EXPECT_LT(cv::norm(found[0].corners[0] - kVisibleBoxCorner), tolerance)
+      << "top-left corner at " << found[0].corners[0];
+}
+
+// Graffiti 1 and 3 of the Oxford affine-covariant regions set (Mikolajczyk and Schmid), a wall
+// seen from 40 degrees apart, with the ground-truth homography published with the data set
+// (H1to3p, as OpenCV's samples ship it): the outline of image 1 is found in image 3 where that
+// homography puts it. SIFT is the feature made for this; ORB and AKAZE
+// are not asked to match a 40-degree turn.
+TEST(Recogniser, FindsTheGraffitiWallWhereThePublishedHomographyPutsIt) {
+  cv::FileStorage file(std::string(SEEKD_DATA_DIR) + "/images/graf-H1to3p.xml",
+                       cv::FileStorage::READ);
+  ASSERT_TRUE(file.isOpened());
+  cv::Mat h13;
+  file["H13"] >> h13;
+  ASSERT_EQ(h13.size(), cv::Size(3, 3));
+  const cv::Mat wall = Grey("graf1.png");
+  Recogniser r;
+  auto model = r.Model("graffiti", "img-1", wall);
+  ASSERT_TRUE(model.ok()) << model.status().ToString();
+  const auto found = r.Find(Grey("graf3.png"), {&*model});
+  ASSERT_EQ(found.size(), 1u);
+  const float w = static_cast<float>(wall.cols), ht = static_cast<float>(wall.rows);
+  std::vector<cv::Point2f> truth;
+  cv::perspectiveTransform(std::vector<cv::Point2f>{{0, 0}, {w, 0}, {w, ht}, {0, ht}}, truth, h13);
   for (int i = 0; i < 4; ++i) {
-    const double tolerance = GetParam() == FeatureKind::kOrb ? std::max(kCornerTolerance[i], 5.0)
-                                                             : kCornerTolerance[i];
-    EXPECT_LT(cv::norm(found[0].corners[i] - kBoxCorners[i]), tolerance)
-        << "corner " << i << " at " << found[0].corners[i];
+    EXPECT_LT(cv::norm(found[0].corners[i] - truth[i]), 3.0)
+        << "corner " << i << " at " << found[0].corners[i] << ", published " << truth[i];
   }
 }
 

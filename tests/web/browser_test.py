@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The caregiver app in a real browser (issue 15): Debian's chromium, headless, driven over the
+"""The caregiver app in a real browser: Debian's chromium, headless, driven over the
 DevTools protocol, against the real seekd binary on loopback ports.
 
 An operator opens the app with a token, finds the glasses on the arena with the simulated robot

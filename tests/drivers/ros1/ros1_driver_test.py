@@ -115,11 +115,43 @@ def check_protocol(args, work, port):
     check(frame.data[:8] == b"\x89PNG\r\n\x1a\n" and frame.width == 64 and
           frame.intrinsics.fx == 50 and abs(frame.camera_pose.z - 0.8) < 1e-6,
           f"Capture: {frame.media_type} {frame.width}x{frame.height} {frame.intrinsics}")
+    check_optical_pose(frame, pose())
     # Back to where the search starts; the session then lapses, as when seekd takes over.
     stub.Rotate(pb.RotateRequest(session=session.session, angle_rad=-math.pi / 2), timeout=10)
     stub.DriveStraight(pb.DriveStraightRequest(session=session.session, distance_m=-0.3),
                        timeout=10)
     beating.set()
+
+
+def rotate(q, v):
+    """v turned by the unit quaternion q (x, y, z, w)."""
+    x, y, z, w = q
+    vx, vy, vz = v
+    # t = 2 q_vec x v; v' = v + w t + q_vec x t
+    tx, ty, tz = 2 * (y * vz - z * vy), 2 * (z * vx - x * vz), 2 * (x * vy - y * vx)
+    return (vx + w * tx + y * tz - z * ty, vy + w * ty + z * tx - x * tz,
+            vz + w * tz + x * ty - y * tx)
+
+
+def check_optical_pose(frame, robot):
+    """The frame's pose is the optical frame's (z forward, x right): the principal ray of the
+    test robot's camera, 0.8 m up and pitched down 0.4 rad, meets the floor 0.8 / tan(0.4) m
+    ahead of the mount, and the image's x axis points to the robot's right."""
+    p = frame.camera_pose
+    q = (p.qx, p.qy, p.qz, p.qw)
+    forward = rotate(q, (0, 0, 1))
+    check(forward[2] < 0, f"the camera's z axis {forward} does not point down to the floor")
+    t = -p.z / forward[2]
+    hit = (p.x + t * forward[0], p.y + t * forward[1])
+    ahead = 0.1 + 0.8 / math.tan(0.4)
+    expected = (robot.x + ahead * math.cos(robot.yaw), robot.y + ahead * math.sin(robot.yaw))
+    error = math.hypot(hit[0] - expected[0], hit[1] - expected[1])
+    check(error < 0.10, f"the image centre meets the floor at ({hit[0]:.2f}, {hit[1]:.2f}), "
+                        f"{error:.2f} m from ({expected[0]:.2f}, {expected[1]:.2f})")
+    right = rotate(q, (1, 0, 0))
+    check(abs(right[0] - math.sin(robot.yaw)) < 0.05 and abs(right[1] + math.cos(robot.yaw)) < 0.05,
+          f"the image's x axis {right} is not the robot's right")
+    print(f"Capture: the optical pose places the image centre {error * 100:.1f} cm from the truth")
 
 
 def run(args, work, children, rosmaster):

@@ -23,8 +23,16 @@ from tf2_msgs.msg import TFMessage
 RATE_HZ = 20
 
 
-def quaternion(yaw):
-    return Quaternion(0, 0, math.sin(yaw / 2), math.cos(yaw / 2))
+def quaternion(yaw, pitch=0.0):
+    """Yaw about z, then pitch about the turned y axis (positive: nose down), as tf composes."""
+    cy, sy = math.cos(yaw / 2), math.sin(yaw / 2)
+    cp, sp = math.cos(pitch / 2), math.sin(pitch / 2)
+    return Quaternion(-sy * sp, cy * sp, sy * cp, cy * cp)
+
+
+# The camera's mount on base_link: raised and pitched down, in a body frame (x forward, z up)
+# named "camera", not an optical frame, as many robots' URDFs stamp their images.
+CAMERA_MOUNT = {"x": 0.1, "z": 0.8, "pitch": 0.4}
 
 
 def read_map(yaml_path):
@@ -137,12 +145,12 @@ class TestRobot:
             yaw += w / RATE_HZ
             self.pose = [x + v / RATE_HZ * math.cos(yaw), y + v / RATE_HZ * math.sin(yaw), yaw]
 
-    def transform(self, parent, child, x, y, z, yaw, stamp):
+    def transform(self, parent, child, x, y, z, yaw, stamp, pitch=0.0):
         t = TransformStamped()
         t.header.stamp, t.header.frame_id, t.child_frame_id = stamp, parent, child
         t.transform.translation.x, t.transform.translation.y = x, y
         t.transform.translation.z = z
-        t.transform.rotation = quaternion(yaw)
+        t.transform.rotation = quaternion(yaw, pitch)
         return t
 
     def scan(self, stamp):
@@ -185,7 +193,8 @@ class TestRobot:
             self.tf_pub.publish(TFMessage([
                 self.transform("map", "odom", 0, 0, 0, 0, stamp),
                 self.transform("odom", "base_link", x, y, 0, yaw, stamp),
-                self.transform("base_link", "camera", 0.1, 0, 0.8, 0, stamp)]))
+                self.transform("base_link", "camera", CAMERA_MOUNT["x"], 0, CAMERA_MOUNT["z"], 0,
+                               stamp, CAMERA_MOUNT["pitch"])]))
             if tick % 2 == 0:
                 self.scan_pub.publish(self.scan(stamp))
                 image, info = self.camera(stamp)

@@ -1,5 +1,5 @@
 #pragma once
-// The detector on generated frames (issue 14): the reference objects seen by the simulated
+// The detector on generated frames: the reference objects seen by the simulated
 // camera from random distances and angles, under blur, noise, a lighting change or 30 %
 // occlusion, beside distractor pictures; recall and false positives per condition and
 // confidence threshold, and the threshold chosen from them.

@@ -1,5 +1,5 @@
 #pragma once
-// Does learning where things are pay (issue 17)? On generated homes each target object has
+// Does learning where things are pay? On generated homes each target object has
 // habits: a few favourite places with fixed probabilities, and now and then somewhere new. Each
 // day the robot searches for it from its dock; once found, it moves again. Four planners order
 // the same searches (the same true places, the same detector rolls): the annotated categories

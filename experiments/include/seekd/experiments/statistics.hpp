@@ -1,5 +1,5 @@
 #pragma once
-// Descriptive statistics and the two-sided rank tests the experiments report (issue 5): the
+// Descriptive statistics and the two-sided rank tests the experiments report: the
 // Mann-Whitney U test for independent samples and the Wilcoxon signed-rank test for paired ones.
 // Exact p-values for small samples without ties, the normal approximation with tie and
 // continuity corrections otherwise.

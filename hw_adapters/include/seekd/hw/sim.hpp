@@ -108,10 +108,13 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
     return Status::Ok();
   }
   Pose2D true_pose() const;
-  // What the camera sees now, for a simulated camera: the true pose and the objects within the
-  // camera's range and field of view that no wall hides. Takes take_s of robot time.
+  // What the camera sees now, for a simulated camera: the true pose (the scene is rendered from
+  // it), the pose the robot believes it has (its frames are stamped with it, as a real robot's
+  // are, so its detections carry the localisation error) and the objects within the camera's
+  // range and field of view that no wall hides. Takes take_s of robot time.
   struct View {
     Pose2D pose;
+    Pose2D believed;
     std::vector<SimObject> objects;
   };
   View Glimpse(double take_s);
@@ -146,6 +149,7 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
     double spent_s = 0;
   };
   Pose2D MotionPose() const;  // under mutex_, with motion_ set
+  Pose2D Believed() const;    // under mutex_: the true pose less the localisation error
   double Normal(double sd);
   bool FreeAt(const Eigen::Vector2d& p) const;
   std::optional<Eigen::Vector2d> NearestFree(const Eigen::Vector2d& p, double radius_m) const;

@@ -1,5 +1,5 @@
 #pragma once
-// Learned priors (issue 17): where an object is, learned from where it was found and where it
+// Learned priors: where an object is, learned from where it was found and where it
 // was looked for in vain. Per object, a Dirichlet over the map's locations whose pseudo-counts
 // start from the annotated probabilities (times `prior_strength`) and gain, per past search,
 // the weight of that search's evidence: 1 at the location where the object was found; for a

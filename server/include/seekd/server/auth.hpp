@@ -1,5 +1,5 @@
 #pragma once
-// Who may call what (issue 12): roles, the one table of every RPC's least role, bearer tokens
+// Who may call what: roles, the one table of every RPC's least role, bearer tokens
 // (random, stored only as a SHA-256) and the per-call check that runs before any handler.
 
 #include <grpcpp/security/auth_metadata_processor.h>

@@ -42,6 +42,11 @@ struct StartRequest {
   planner::StrategyOptions strategy_options;
   bool stop_when_found = false;
   double min_confidence = 0.5;  // detections at or above count as found
+  // m: a detection placed farther than this outside the polygon of the location being searched
+  // is not counted as found there (an object seen on the next piece of furniture, or a pose
+  // that puts it in the wrong place); the tolerance covers localisation error and the object's
+  // size.
+  double placement_tolerance_m = 0.5;
   RecoveryOptions recovery;
   std::string started_by;  // the caller's token name, for the audit trail
 };

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "seekd/core/status.hpp"
+#include "seekd/server/grpc_settings.hpp"
 #include "seekd/maps/occupancy_grid.hpp"
 #include "seekd/server/auth.hpp"
 #include "seekd/server/robots.hpp"
@@ -25,7 +26,7 @@ struct ServerOptions {
   std::int64_t db_max_bytes = 0;
   maps::ImportLimits import_limits;
   // Largest request the server accepts, bytes (a map image travels in one message).
-  int max_message_bytes = 80 << 20;
+  int max_message_bytes = kDefaultMaxMessageBytes;
   // Robots from the configuration file.
   std::vector<RobotConfig> robots;
   // Adds ready-made robots (tests hand in mock adapters here).

@@ -1,5 +1,5 @@
 #pragma once
-// The home's memory of its objects (issue 17): each accepted sighting of an object, and what
+// The home's memory of its objects: each accepted sighting of an object, and what
 // each search found or did not find of each of its targets. Written with a search's events (in
 // the same transaction, see PendingEvent::memory), read to say where an object was last seen
 // and to learn its priors.
