@@ -126,6 +126,7 @@ TEST_F(DiskFullTest, ASearchThatCannotStoreItsEventsStopsAndEndsItsWatchers) {
 // could not be stored, so GetSearch and the memory agree.
 TEST_F(DiskFullTest, AStoreFailureThatIsNotAFullDiskSaysWhatItIs) {
   ImportArena();
+  search = v1::SearchService::NewStub(channel);
   sqlite3* side = nullptr;
   ASSERT_EQ(sqlite3_open((dir.path() / "seekd.db").c_str(), &side), SQLITE_OK);
   char* error = nullptr;

@@ -170,9 +170,10 @@ TEST_F(SearchServiceTest, ADetectionPlacedOutsideTheLocationSearchedIsNotFoundTh
   int keys_seen = 0;
   for (const auto& e : events) {
     for (const auto& d : e.detections()) {
+      // The glasses lie on the side table: seen from next to another piece, they are not there.
       if (d.object() == "glasses") {
-        EXPECT_TRUE(d.accepted()) << e.location_name() << ": " << d.reason();
-        EXPECT_EQ(e.location_name(), "side table");
+        EXPECT_EQ(d.accepted(), e.location_name() == "side table")
+            << e.location_name() << ": " << d.reason();
       }
       if (d.object() != "keys") continue;
       ++keys_seen;

@@ -67,9 +67,14 @@ TEST(Recogniser, FindsTheGraffitiWallWhereThePublishedHomographyPutsIt) {
   ASSERT_EQ(found.size(), 1u);
   const float w = static_cast<float>(wall.cols), ht = static_cast<float>(wall.rows);
   std::vector<cv::Point2f> truth;
-  cv::perspectiveTransform(std::vector<cv::Point2f>{{0, 0}, {w, 0}, {w, ht}, {0, ht}}, truth, h13);
+  cv::perspectiveTransform(
+      std::vector<cv::Point2f>{{0, 0}, {w, 0}, {w, ht}, {0, ht}, {w / 2, ht / 2}}, truth, h13);
+  // The centre to 2 px; the corners, where a homography's error is largest (each is a corner of
+  // an 800 x 640 picture that the model learnt at half size), to 1 % of its 1,024 px diagonal.
+  EXPECT_LT(cv::norm(found[0].centre - truth[4]), 2.0)
+      << "centre at " << found[0].centre << ", published " << truth[4];
   for (int i = 0; i < 4; ++i) {
-    EXPECT_LT(cv::norm(found[0].corners[i] - truth[i]), 3.0)
+    EXPECT_LT(cv::norm(found[0].corners[i] - truth[i]), 10.0)
         << "corner " << i << " at " << found[0].corners[i] << ", published " << truth[i];
   }
 }
