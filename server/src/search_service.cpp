@@ -87,11 +87,6 @@ grpc::Status SearchServiceImpl::CancelSearch(grpc::ServerContext* context,
   return grpc::Status::OK;
 }
 
-grpc::ServerWriteReactor<v1::SearchEvent>* SearchServiceImpl::WatchSearch(
-    grpc::CallbackServerContext* context, const v1::WatchSearchRequest* request) {
-  return WatchStream::Start(context, *request, db_, log_, tokens_);
-}
-
 grpc::Status RobotServiceImpl::ListRobots(grpc::ServerContext*, const v1::ListRobotsRequest*,
                                           v1::ListRobotsResponse* response) {
   for (const auto& r : robots_.List()) ToProto(r, response->add_robots());

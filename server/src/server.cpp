@@ -37,6 +37,7 @@ struct Server::Impl {
   std::unique_ptr<TokenRegistry> tokens;
   std::unique_ptr<TokenServiceImpl> token_service;
   std::unique_ptr<grpc::Server> grpc_server;
+  std::unique_ptr<WatchStreams> watch_streams;  // stopped after the server's shutdown
   std::shared_ptr<AuthProcessor> auth;  // null: no access control at all
   std::unique_ptr<HttpGateway> http;
   int port = 0;
@@ -44,6 +45,10 @@ struct Server::Impl {
 };
 
 namespace {
+
+// Threads of WatchSearch's completion queue: each runs a stream's next step (a write's start,
+// a completion) and never blocks; two as gRPC's own callback threads were.
+constexpr int kWatchThreads = 2;
 
 Result<std::string> ReadPem(const std::filesystem::path& path, const char* what) {
   std::ifstream in(path, std::ios::binary);
@@ -197,6 +202,7 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   builder.RegisterService(impl->locations.get());
   builder.RegisterService(impl->objects.get());
   builder.RegisterService(impl->searches.get());
+  auto watch_queue = builder.AddCompletionQueue();
   builder.RegisterService(impl->robot_service.get());
   builder.RegisterService(impl->token_service.get());
   impl->grpc_server = builder.BuildAndStart();
@@ -204,6 +210,9 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
     return Status::Unavailable("cannot listen on '" + options.listen +
                                "' (address in use or not valid?)");
   }
+  impl->watch_streams = std::make_unique<WatchStreams>(
+      *impl->searches, std::move(watch_queue), *impl->db, *impl->events, *impl->tokens);
+  impl->watch_streams->Start(kWatchThreads);
   if (!options.http_listen.empty()) {
     auto http = StartHttp(options, *impl->grpc_server, impl->auth);
     if (!http.ok()) {
@@ -237,6 +246,7 @@ void Server::Shutdown(std::chrono::milliseconds grace) {
       impl_->grpc_server->Shutdown(std::chrono::system_clock::now() + grace);
       impl_->grpc_server->Wait();
     }
+    if (impl_->watch_streams) impl_->watch_streams->Stop();
     impl_->db.reset();
     spdlog::info("seekd stopped; database closed");
   });

@@ -14,6 +14,7 @@
 #include "seekd/v1/robots.grpc.pb.h"
 #include "seekd/v1/search.grpc.pb.h"
 #include "seekd/v1/tokens.grpc.pb.h"
+#include "watch_stream.hpp"
 
 namespace seekd::server {
 
@@ -92,9 +93,9 @@ class ObjectServiceImpl final : public v1::ObjectService::Service {
   const Clock& calendar_;
 };
 
-// WatchSearch is on gRPC's callback API (no thread per stream); the rest are synchronous.
-class SearchServiceImpl final
-    : public v1::SearchService::WithCallbackMethod_WatchSearch<v1::SearchService::Service> {
+// WatchSearch is asynchronous (WatchStreams serves it: no thread per stream); the rest are
+// synchronous.
+class SearchServiceImpl final : public WatchService {
  public:
   SearchServiceImpl(storage::Database& db, CostmapCache& costmaps, SearchExecutor& executor,
                     EventLog& log, TokenRegistry& tokens)
@@ -109,8 +110,6 @@ class SearchServiceImpl final
                             v1::ListSearchesResponse*) override;
   grpc::Status CancelSearch(grpc::ServerContext*, const v1::CancelSearchRequest*,
                             v1::Search*) override;
-  grpc::ServerWriteReactor<v1::SearchEvent>* WatchSearch(grpc::CallbackServerContext*,
-                                                         const v1::WatchSearchRequest*) override;
   grpc::Status GetDetectionImage(grpc::ServerContext*, const v1::GetDetectionImageRequest*,
                                  v1::DetectionImage*) override;
 
