@@ -51,7 +51,7 @@ void WatchStreams::Serve() {
 
 WatchStream::WatchStream(WatchStreams& streams) : streams_(streams), writer_(&context_) {
   context_.AsyncNotifyWhenDone(&done_);
-  streams_.service_.RequestWatchSearch(&context_, &request_, &writer_, streams_.cq_.get(),
+  streams_.service_.RequestWatchSearch(&context_, &request_bytes_, &writer_, streams_.cq_.get(),
                                        streams_.cq_.get(), &accepted_);
 }
 
@@ -99,6 +99,14 @@ bool WatchStream::Over() const { return call_done_ && !writing_ && (finish_done_
 // first read, so no event stored meanwhile goes unannounced). Returns the subscription for the
 // first look, or null when the call is refused.
 std::shared_ptr<EventLog::Subscription> WatchStream::Begin() {
+  if (!grpc::SerializationTraits<v1::WatchSearchRequest>::Deserialize(&request_bytes_, &request_)
+           .ok()) {
+    End(grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                     "the request to /seekd.v1.SearchService/WatchSearch does not parse: a text "
+                     "field holds bytes that are not UTF-8, or the message is not this method's "
+                     "request; send text as UTF-8"));
+    return nullptr;
+  }
   if (request_.after_sequence() < 0) {
     End(ToGrpc(Status::InvalidArgument("after_sequence must not be negative")));
     return nullptr;
@@ -142,7 +150,14 @@ void WatchStream::PumpLocked() {
   }
   writing_ = std::move(pending_.front());
   pending_.pop_front();
-  writer_.Write(*writing_, &written_);
+  bool own = false;
+  write_bytes_.Clear();  // the last write's bytes are gRPC's own copy by now
+  if (!grpc::SerializationTraits<v1::SearchEvent>::Serialize(*writing_, &write_bytes_, &own).ok()) {
+    writing_.reset();
+    return End(grpc::Status(grpc::StatusCode::INTERNAL, "an event of " + search_id_ +
+                                                            " could not be serialised"));
+  }
+  writer_.Write(write_bytes_, &written_);
 }
 
 std::optional<grpc::Status> WatchStream::Refill() {

@@ -24,7 +24,9 @@
 
 namespace seekd::server {
 
-using WatchService = v1::SearchService::WithAsyncMethod_WatchSearch<v1::SearchService::Service>;
+// Raw bytes in and out, so that a request that does not parse is refused here, by name, not
+// answered INTERNAL by gRPC where no interceptor sees it.
+using WatchService = v1::SearchService::WithRawMethod_WatchSearch<v1::SearchService::Service>;
 
 class WatchStream;
 
@@ -78,8 +80,10 @@ class WatchStream final : public FeedSubscriber {
 
   WatchStreams& streams_;
   grpc::ServerContext context_;
+  grpc::ByteBuffer request_bytes_;
   v1::WatchSearchRequest request_;
-  grpc::ServerAsyncWriter<v1::SearchEvent> writer_;
+  grpc::ServerAsyncWriter<grpc::ByteBuffer> writer_;
+  grpc::ByteBuffer write_bytes_;
   Tag accepted_{Tag::kAccepted, this}, written_{Tag::kWritten, this},
       finished_{Tag::kFinished, this}, done_{Tag::kDone, this};
   std::string search_id_;
