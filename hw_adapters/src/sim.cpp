@@ -153,7 +153,12 @@ SimStats SimRobot::stats() const {
 
 std::vector<std::string> SimRobot::actions() const {
   std::scoped_lock lock(mutex_);
-  return actions_;
+  return {actions_.begin(), actions_.end()};
+}
+
+void SimRobot::Record(std::string action) {
+  actions_.push_back(std::move(action));
+  if (actions_.size() > kKeptActions) actions_.pop_front();
 }
 
 Result<Pose2D> SimRobot::GetPose(Deadline) {
@@ -169,7 +174,7 @@ Pose2D SimRobot::Believed() const {
 Status SimRobot::NavigateTo(const Pose2D& goal, Deadline, std::stop_token stop) {
   Pacer pace(*this);  // declared before the lock: pauses after it is released
   std::scoped_lock lock(mutex_);
-  actions_.push_back(Format("navigate %.2f %.2f", goal.x, goal.y));
+  Record(Format("navigate %.2f %.2f", goal.x, goal.y));
   Eigen::Vector2d believed = true_pose_.xy() - offset_;
   // A robot that believes it stands in a blocked cell first steps to the nearest free cell
   // within 0.5 m, as a navigation stack's recovery would.
@@ -224,7 +229,7 @@ Status SimRobot::NavigateTo(const Pose2D& goal, Deadline, std::stop_token stop) 
   if (options_.noise &&
       std::bernoulli_distribution(1 - std::exp(-options_.loss_per_m * *length))(rng_)) {
     ++stats_.localisation_losses;
-    actions_.push_back("localisation lost");
+    Record("localisation lost");
     time += options_.recovery_s;
     offset_ +=
         Eigen::Vector2d(Normal(options_.recovery_offset_m), Normal(options_.recovery_offset_m));
@@ -233,7 +238,7 @@ Status SimRobot::NavigateTo(const Pose2D& goal, Deadline, std::stop_token stop) 
   Spend(time);
   if (!FreeAt(arrived)) {
     // The goal shifted by the offset lies in an obstacle: the robot stops short.
-    actions_.push_back("navigation aborted");
+    Record("navigation aborted");
     return Status(
         StatusCode::kAborted,
         Format("could not reach (%.2f, %.2f): the robot is mis-localised", goal.x, goal.y));
@@ -246,7 +251,7 @@ Status SimRobot::NavigateTo(const Pose2D& goal, Deadline, std::stop_token stop) 
 Status SimRobot::Rotate(double angle_rad, Deadline) {
   Pacer pace(*this);  // declared before the lock: pauses after it is released
   std::scoped_lock lock(mutex_);
-  actions_.push_back(Format("rotate %.3f", angle_rad));
+  Record(Format("rotate %.3f", angle_rad));
   true_pose_.yaw = Wrap(true_pose_.yaw + angle_rad + Normal(0.02));
   // A full turn in place shows the localiser the whole room: it re-localises.
   if (std::abs(angle_rad) >= 2 * M_PI - 0.1) offset_ *= options_.relocalise_keep;
@@ -257,7 +262,7 @@ Status SimRobot::Rotate(double angle_rad, Deadline) {
 Status SimRobot::DriveStraight(double distance_m, Deadline) {
   Pacer pace(*this);  // declared before the lock: pauses after it is released
   std::scoped_lock lock(mutex_);
-  actions_.push_back(Format("drive %.2f", distance_m));
+  Record(Format("drive %.2f", distance_m));
   // Backwards (distance_m < 0) is checked for obstacles as forwards is: no motion enters a
   // blocked cell.
   const double heading = distance_m < 0 ? true_pose_.yaw + M_PI : true_pose_.yaw;
@@ -272,7 +277,7 @@ Status SimRobot::DriveStraight(double distance_m, Deadline) {
                              Normal(options_.drift_per_m * std::sqrt(moved)));
   Spend(moved / options_.max_linear_mps);
   if (moved + 1e-9 < wanted) {
-    actions_.push_back("obstructed");
+    Record("obstructed");
     return Status(StatusCode::kAborted, Format("obstructed after %.2f m", moved));
   }
   return Status::Ok();
@@ -281,7 +286,7 @@ Status SimRobot::DriveStraight(double distance_m, Deadline) {
 Status SimRobot::ApproachSurface(double distance_m, Deadline) {
   Pacer pace(*this);  // declared before the lock: pauses after it is released
   std::scoped_lock lock(mutex_);
-  actions_.push_back(Format("approach %.2f", distance_m));
+  Record(Format("approach %.2f", distance_m));
   // The surface is the first obstacle cell along the heading.
   const double step = obstacles_.info().resolution / 2;
   const Eigen::Vector2d dir(std::cos(true_pose_.yaw), std::sin(true_pose_.yaw));
@@ -320,7 +325,7 @@ Status SimRobot::Stop() {
   {
     std::scoped_lock lock(mutex_);
     ++stops_;
-    actions_.push_back("stop");
+    Record("stop");
   }
   stopped_.notify_all();
   return Status::Ok();
@@ -352,7 +357,7 @@ bool SimRobot::InView(const SimObject& object) const {
 SimRobot::View SimRobot::Glimpse(double take_s) {
   Pacer pace(*this);
   std::scoped_lock lock(mutex_);
-  actions_.push_back("capture");
+  Record("capture");
   ++stats_.looks;
   View view{true_pose_, Believed(), {}};
   for (const auto& object : world_.objects) {
@@ -366,7 +371,7 @@ Result<std::vector<Detection>> SimRobot::Look(const std::vector<std::string>& ta
                                               double budget_s) {
   Pacer pace(*this);  // declared before the lock: pauses after it is released
   std::scoped_lock lock(mutex_);
-  actions_.push_back("detect");
+  Record("detect");
   ++stats_.looks;
   // What the robot sees, it places from where it believes it is: the object's offset from the
   // true pose, laid off from the believed one (the localisation error goes into the sighting).

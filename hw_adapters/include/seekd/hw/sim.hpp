@@ -8,6 +8,7 @@
 
 #include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -170,7 +171,11 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
   Eigen::Vector2d offset_{0, 0};  // true position minus believed position, m
   std::mt19937_64 rng_;
   SimStats stats_;
-  std::vector<std::string> actions_;
+  // The last kKeptActions only: a robot kept across thousands of searches would otherwise
+  // grow by every action it ever took.
+  static constexpr std::size_t kKeptActions = 4096;
+  void Record(std::string action);  // under mutex_
+  std::deque<std::string> actions_;
   double pending_s_ = 0;  // robot seconds the current call's Pacer spends (paced)
   std::optional<Motion> motion_;
   std::uint64_t stops_ = 0;  // Stop() calls so far; a Pacer ends its pause when it changes
