@@ -174,8 +174,13 @@ TEST_F(SimTest, DetectionsArePlacedFromTheBelievedPose) {
   o.false_alarm_rate = 0;
   o.camera_range_m = 10;
   o.camera_fov_rad = 2 * M_PI;
-  auto robot = Make(o);
-  (void)robot->NavigateTo({5.0, 3.5, 0}, Soon(), {});
+  // Back and forth along y = 3 on the keys' side of the wall: the true pose stays where the
+  // keys are in view whatever the drift drew, and the error grows with each metre.
+  auto robot = Make(o, {5.0, 3.0, 0});
+  for (int i = 0; i < 4; ++i) {
+    ASSERT_TRUE(robot->DriveStraight(1.0, Soon()).ok());
+    ASSERT_TRUE(robot->DriveStraight(-1.0, Soon()).ok());
+  }
   const Pose2D truth = robot->true_pose(), believed = *robot->GetPose(Soon());
   const Eigen::Vector2d error = truth.xy() - believed.xy();
   ASSERT_GT(error.norm(), 0.2) << "the drive should have left a localisation error";
