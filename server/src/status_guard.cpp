@@ -28,12 +28,11 @@ class StatusGuard final : public grpc::experimental::Interceptor {
  private:
   void Guard(grpc::experimental::InterceptorBatchMethods* methods) {
     grpc::Status status = methods->GetSendStatus();
-    // gRPC answers a request it cannot parse with INTERNAL and no message (the sync API) or
-    // "Unable to parse request" (the asynchronous one); the commonest cause is a string field
-    // whose bytes are not UTF-8, which proto3 refuses. It is the caller's.
+    // gRPC answers a request it cannot parse with INTERNAL and no message; the commonest cause
+    // is a string field whose bytes are not UTF-8, which proto3 refuses. It is the caller's.
+    // (WatchSearch, asynchronous, takes raw bytes and refuses such a request itself.)
     if (status.error_code() == grpc::StatusCode::INTERNAL &&
-        (unparsed_ || status.error_message().empty() ||
-         status.error_message() == "Unable to parse request")) {
+        (unparsed_ || status.error_message().empty())) {
       methods->ModifySendStatus(grpc::Status(
           grpc::StatusCode::INVALID_ARGUMENT,
           std::string("the request to ") + method_ +

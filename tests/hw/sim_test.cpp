@@ -144,12 +144,18 @@ TEST_F(SimTest, TheLocalisationErrorStaysBoundedWithCorrection) {
   EXPECT_GT(error_after_long_drive(0.0), 0.5);
 }
 
-TEST_F(SimTest, AFullTurnInPlaceReLocalises) {
+// Noise that only drifts, fast and uncorrected: no losses.
+SimOptions DriftOnly() {
   SimOptions o;
   o.noise = true;
   o.loss_per_m = 0;
   o.drift_per_m = 0.5;
   o.correction_per_m = 0;
+  return o;
+}
+
+TEST_F(SimTest, AFullTurnInPlaceReLocalises) {
+  const SimOptions o = DriftOnly();
   auto robot = Make(o);
   (void)robot->NavigateTo({3.0, 1.0, 0}, Soon(), {});
   auto error = [&] {
@@ -165,11 +171,7 @@ TEST_F(SimTest, AFullTurnInPlaceReLocalises) {
 // A robot places what it sees from where it believes it is: with the localisation off by some
 // decimetres, the sighting is off by the same, as a real robot's would be.
 TEST_F(SimTest, DetectionsArePlacedFromTheBelievedPose) {
-  SimOptions o;
-  o.noise = true;
-  o.loss_per_m = 0;
-  o.drift_per_m = 0.5;
-  o.correction_per_m = 0;
+  SimOptions o = DriftOnly();
   o.detect_probability = 1;
   o.false_alarm_rate = 0;
   o.camera_range_m = 10;
