@@ -16,10 +16,12 @@ target_link_libraries(seekd_planner_study PUBLIC seekd_homes seekd_planner seekd
   PRIVATE seekd_warnings)
 
 # The detector on generated frames.
-add_library(seekd_detection_study src/detection_study.cpp src/detection_report.cpp)
+add_library(seekd_detection_study src/detection_study.cpp src/detection_report.cpp
+  src/photo_study.cpp src/photo_report.cpp)
 target_include_directories(seekd_detection_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(seekd_detection_study PUBLIC seekd_vision seekd_experiments
-  PRIVATE seekd_warnings OpenCV::imgcodecs OpenCV::imgproc)
+  PRIVATE seekd_warnings nlohmann_json::nlohmann_json OpenCV::imgcodecs OpenCV::imgproc
+  OpenCV::calib3d)
 
 # The runner drives the server's executor in-process, on the simulator's virtual clock.
 add_library(seekd_lab src/lab.cpp)
@@ -28,4 +30,5 @@ target_link_libraries(seekd_lab PUBLIC seekd_experiments seekd_homes seekd_serve
   PRIVATE seekd_warnings nlohmann_json::nlohmann_json spdlog::spdlog)
 
 add_executable(seekd-lab lab/main.cpp)
-target_link_libraries(seekd-lab PRIVATE seekd_lab seekd_planner_study seekd_detection_study seekd_warnings CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(seekd-lab PRIVATE seekd_lab seekd_planner_study seekd_detection_study seekd_warnings
+  CLI11::CLI11 spdlog::spdlog OpenCV::imgcodecs)

@@ -8,10 +8,13 @@
 #include <fstream>
 #include <iostream>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "seekd/experiments/detection_study.hpp"
 #include "seekd/experiments/habit_study.hpp"
 #include "seekd/experiments/home_generator.hpp"
 #include "seekd/experiments/lab.hpp"
+#include "seekd/experiments/photo_study.hpp"
 #include "seekd/experiments/planner_study.hpp"
 #include "seekd/vision/memory.hpp"
 
@@ -47,6 +50,42 @@ int RunDetectionStudy(int frames, const std::string& features, const std::string
   }
   std::cout << report << "\nwrote " << (dir / "detection.csv").string() << ", "
             << (dir / "detection.md").string() << ", " << plot << "\n";
+  return 0;
+}
+
+int RunPhotoStudy(int frames, const std::string& features, const std::string& images,
+                  std::uint64_t seed, const std::string& out,
+                  const seekd::vision::RecogniserOptions& recogniser) {
+  seekd::experiments::PhotoStudyOptions o;
+  o.frames = frames;
+  o.seed = seed;
+  o.images_dir = images;
+  o.recogniser = recogniser;
+  o.samples = 6;
+  auto kind = seekd::vision::ParseFeatureKind(features);
+  if (!kind.ok()) {
+    std::cerr << "seekd-lab: " << kind.status().ToString() << "\n";
+    return 2;
+  }
+  o.recogniser.features = *kind;
+  auto study = seekd::experiments::RunPhotoStudy(o);
+  if (!study.ok()) {
+    std::cerr << "seekd-lab: " << study.status().ToString() << "\n";
+    return 1;
+  }
+  const std::filesystem::path dir(out);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "photo.csv") << seekd::experiments::PhotoStudyCsv(*study);
+  const std::string report = seekd::experiments::PhotoStudyReport(*study, o);
+  std::ofstream(dir / "photo.md") << report;
+  std::vector<std::string> wrote{(dir / "photo.csv").string(), (dir / "photo.md").string()};
+  for (size_t i = 0; i < study->samples.size(); ++i) {
+    wrote.push_back((dir / ("photo-sample-" + std::to_string(i) + ".png")).string());
+    cv::imwrite(wrote.back(), study->samples[i]);
+  }
+  std::cout << report << "\nwrote";
+  for (const auto& w : wrote) std::cout << " " << w;
+  std::cout << "\n";
   return 0;
 }
 
@@ -138,6 +177,12 @@ int main(int argc, char** argv) {
                  "With --homes: write each generated home (map, GeoJSON, scenario file, picture) "
                  "into this folder instead of running the study");
   int detection_study = 0;
+  int photo_study = 0;
+  app.add_option("--photo-study", photo_study,
+                 "Instead: run the OpenCV detector on this many frames made of real photos: "
+                 "objects learnt from one photo and looked for in another (recall, false reports "
+                 "per frame, a threshold chosen on a split of its own)")
+      ->check(CLI::Range(2, 100000));
   std::string features = "sift", images = "data/images";
   app.add_option("--detection-study", detection_study,
                  "Instead: run the OpenCV detector on this many generated frames (recall, false "
@@ -174,6 +219,9 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   seekd::vision::KeepFrameBuffers();
   options.images = images;
+  if (photo_study > 0) {
+    return RunPhotoStudy(photo_study, features, images, options.seed, out, study.recogniser);
+  }
   if (detection_study > 0) {
     return RunDetectionStudy(detection_study, features, images, options.seed, out, study);
   }

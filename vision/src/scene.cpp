@@ -168,8 +168,13 @@ cv::Mat Render(const Pinhole& k, const CameraPose& pose, const std::vector<Surfa
   std::sort(card_order.rbegin(), card_order.rend());
   for (const auto& [d, i] : card_order) DrawCard(k, pose, cards[i], rng, frame);
 
+  Degrade(conditions, rng, frame);
+  return frame;
+}
+
+void Degrade(const Conditions& conditions, std::mt19937_64& rng, cv::Mat& grey) {
   cv::Mat out;
-  frame.convertTo(out, CV_32F, conditions.gain, conditions.bias);
+  grey.convertTo(out, CV_32F, conditions.gain, conditions.bias);
   if (conditions.blur_sigma_px > 0) {
     cv::GaussianBlur(out, out, cv::Size(), conditions.blur_sigma_px);
   }
@@ -179,8 +184,7 @@ cv::Mat Render(const Pinhole& k, const CameraPose& pose, const std::vector<Surfa
     cv_rng.fill(noise, cv::RNG::NORMAL, 0.0, conditions.noise_sd);
     out += noise;
   }
-  out.convertTo(frame, CV_8U);  // saturating
-  return frame;
+  out.convertTo(grey, CV_8U);  // saturating
 }
 
 }  // namespace seekd::vision

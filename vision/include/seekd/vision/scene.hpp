@@ -66,4 +66,7 @@ cv::Mat Render(const Pinhole& k, const CameraPose& pose, const std::vector<Surfa
                const std::vector<Card>& cards, const Conditions& conditions,
                std::mt19937_64& rng);
 
+// The conditions applied to a grey image in place: lighting, then blur, then noise.
+void Degrade(const Conditions& conditions, std::mt19937_64& rng, cv::Mat& grey);
+
 }  // namespace seekd::vision
