@@ -5,6 +5,13 @@
 # and buildah's RUN --mount=type=cache). The runtime stage is the same base plus exactly
 # the shared libraries those two executables load (scripts/runtime-libs.sh), tini, the
 # configuration and the reference homes.
+#
+# With --build-arg SEEKD_BINARIES=prebuilt the runtime stage takes instead the binaries and
+# libraries in the context's prebuilt/ (bin/ and runtime/, as the builder's /out has them):
+# scripts/container-test.sh gathers there the very executables the test suite ran, built on
+# this Debian release, so that the image it checks is what was tested and nothing is compiled
+# twice.
+ARG SEEKD_BINARIES=builder
 
 FROM debian:bookworm-slim AS builder
 # What the base already has, so that only the libraries beyond it travel to the runtime stage.
@@ -24,6 +31,11 @@ RUN --mount=type=cache,target=/root/.cache/ccache \
  && strip /out/bin/seekd /out/bin/seekctl \
  && bash /src/scripts/runtime-libs.sh /base-packages.txt /out/runtime /out/bin/seekd /out/bin/seekctl
 
+FROM debian:bookworm-slim AS prebuilt
+COPY prebuilt/ /out/
+
+FROM ${SEEKD_BINARIES} AS binaries
+
 FROM debian:bookworm-slim
 # tini runs as PID 1: it hands SIGTERM to seekd and reaps what PID 1 must reap.
 RUN apt-get update -qq \
@@ -31,10 +43,10 @@ RUN apt-get update -qq \
  && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin \
  && useradd --system --uid 10001 --user-group --home-dir /var/lib/seekd --shell /usr/sbin/nologin seekd \
  && install -d -o seekd -g seekd -m 0750 /var/lib/seekd
-COPY --from=builder /out/runtime/lib/ /usr/local/lib/seekd/
-COPY --from=builder /out/runtime/doc/ /usr/share/doc/
-COPY --from=builder /out/runtime/packages.txt /usr/share/doc/seekd/runtime-packages.txt
-COPY --from=builder /out/bin/ /usr/local/bin/
+COPY --from=binaries /out/runtime/lib/ /usr/local/lib/seekd/
+COPY --from=binaries /out/runtime/doc/ /usr/share/doc/
+COPY --from=binaries /out/runtime/packages.txt /usr/share/doc/seekd/runtime-packages.txt
+COPY --from=binaries /out/bin/ /usr/local/bin/
 # The libraries are found through ld.so's cache; the build fails here if one is missing.
 RUN echo /usr/local/lib/seekd > /etc/ld.so.conf.d/seekd.conf && ldconfig \
  && ! ldd /usr/local/bin/seekd /usr/local/bin/seekctl | grep "not found"

@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
-# The container check (docs/deployment.md): builds docker/Dockerfile, starts docker/compose.yaml
+# The container check (docs/deployment.md): builds docker/Dockerfile from the binaries given (the
+# ones the suite tested: SEEKD_IMAGE_FROM=source compiles them in the image instead, as a user's
+# `podman build` does), starts docker/compose.yaml
 # under a project name of its own on a free loopback port, waits for health, imports the arena
 # and runs a short simulated search from the host with seekctl, restarts the container and checks
 # that the map and the search are still there (the volume), then stops it with SIGTERM and
 # checks that seekd exited cleanly within 5 s. Prints its measurements; removes what it made.
-#   usage: container-test.sh SEEKCTL
+#   usage: container-test.sh SEEKD SEEKCTL
 # Exit 0: passed; 77: skipped (no container engine here; the reason is printed); else failed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-SEEKCTL=$(realpath "${1:?usage: container-test.sh SEEKCTL}")
+SEEKD=$(realpath "${1:?usage: container-test.sh SEEKD SEEKCTL}")
+SEEKCTL=$(realpath "${2:?usage: container-test.sh SEEKD SEEKCTL}")
 
 if ! engine=$(bash scripts/container-engine.sh 2>&1); then
   echo "SKIPPED: no container engine: $engine"
@@ -45,10 +48,31 @@ wait_healthy() {  # the host's seekctl asks through the published port, as a cli
   fail "seekd did not become healthy within 20 s"
 }
 
+# A build context with the tested binaries and what they load beyond the base image (gathered
+# as the Dockerfile's builder gathers its own), the configuration and the reference homes.
+prebuilt_context() {
+  local ctx=$work/context
+  mkdir -p "$ctx/prebuilt/bin" "$ctx/docker"
+  cp "$SEEKD" "$SEEKCTL" "$ctx/prebuilt/bin/"
+  strip "$ctx/prebuilt/bin/"*
+  podman run --rm debian:bookworm-slim dpkg-query -W -f='${Package}\n' | sort >"$work/base.txt"
+  bash scripts/runtime-libs.sh "$work/base.txt" "$ctx/prebuilt/runtime" "$ctx/prebuilt/bin/"*
+  cp docker/Dockerfile docker/seekd.yaml "$ctx/docker/"
+  cp -r data "$ctx/"
+  echo "$ctx"
+}
+
 t0=$(now)
-podman build -q --format docker -t "$image" -f docker/Dockerfile . >"$work/build.log" 2>&1 \
+if [ "${SEEKD_IMAGE_FROM:-binaries}" = source ]; then
+  build=(-f docker/Dockerfile .)
+else
+  context=$(prebuilt_context 2>"$work/context.log") \
+    || { cat "$work/context.log"; echo "FAIL: gathering the binaries' libraries"; exit 1; }
+  build=(--build-arg SEEKD_BINARIES=prebuilt -f "$context/docker/Dockerfile" "$context")
+fi
+podman build -q --format docker -t "$image" "${build[@]}" >"$work/build.log" 2>&1 \
   || { tail -30 "$work/build.log"; echo "FAIL: image build"; exit 1; }
-echo "image build: $(since "$t0") s"
+echo "image build (${SEEKD_IMAGE_FROM:-binaries}): $(since "$t0") s"
 size=$(podman image inspect --format '{{.Size}}' "$image")
 echo "image size: $((size / 1000000)) MB"
 [ "$size" -lt 250000000 ] || fail "the runtime image is $((size / 1000000)) MB (target < 250 MB)"

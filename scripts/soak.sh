@@ -44,8 +44,11 @@ $SEEKCTL map import arena data/arena.yaml >/dev/null
 $SEEKCTL location import arena data/arena.geojson >/dev/null
 
 rss_mb() { awk '/^VmRSS/ {printf "%.1f", $2 / 1024}' "/proc/$PID/status"; }
+# Of the RSS: anonymous memory (the heap, thread stacks) and file-backed pages (code, libraries).
+rss_part_mb() { awk -v k="$1:" '$1 == k {printf "%.1f", $2 / 1024}' "/proc/$PID/status"; }
+db_mb() { du -cm "$WORK"/seekd.db* | awk 'END {print $1}'; }
 fds() { ls "/proc/$PID/fd" | wc -l; }
-echo "round  searches  total  RSS MB  fds"
+echo "round  searches  total  RSS MB  anon MB  file MB  db MB  fds"
 total=0 warm=""
 for round in $(seq 1 "$ROUNDS"); do
   n=$("$BUILD_DIR/bench/seekd-loadgen" --target "127.0.0.1:$PORT" --method Searches \
@@ -54,7 +57,8 @@ for round in $(seq 1 "$ROUNDS"); do
 print([json.loads(l) for l in sys.stdin if l.startswith('{')][0]['count'])")
   total=$((total + n))
   rss=$(rss_mb)
-  printf '%5d  %8d  %5d  %6s  %3d\n' "$round" "$n" "$total" "$rss" "$(fds)"
+  printf '%5d  %8d  %5d  %6s  %7s  %7s  %5s  %3d\n' "$round" "$n" "$total" "$rss" \
+    "$(rss_part_mb RssAnon)" "$(rss_part_mb RssFile)" "$(db_mb)" "$(fds)"
   [ "$round" -eq "$WARMUP_ROUNDS" ] && warm=$rss
 done
 end=$(rss_mb)

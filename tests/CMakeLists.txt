@@ -114,7 +114,8 @@ endif()
 # the image), so it runs alone and carries the label 'slow': `scripts/test.sh --quick` leaves
 # it out. Skipped, with the reason printed, where no container engine can be set up.
 add_test(NAME container_test
-  COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/container-test.sh $<TARGET_FILE:seekctl>)
+  COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/container-test.sh $<TARGET_FILE:seekd>
+    $<TARGET_FILE:seekctl>)
 set_tests_properties(container_test PROPERTIES
   TIMEOUT 2400 RUN_SERIAL TRUE SKIP_RETURN_CODE 77 LABELS slow)
 
