@@ -6,7 +6,9 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 #include <sstream>
+#include <vector>
 
 namespace seekd::load {
 
@@ -101,7 +103,16 @@ std::shared_ptr<grpc::Channel> OpenChannel(const Options& o, int i) {
   args.SetInt("seekd.loadgen.channel", i);
   args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
   args.SetMaxReceiveMessageSize(64 << 20);
-  return grpc::CreateCustomChannel(o.target, grpc::InsecureChannelCredentials(), args);
+  auto channel = grpc::CreateCustomChannel(o.target, grpc::InsecureChannelCredentials(), args);
+  // Every channel lives until the process exits: a load generator has no use for closing one,
+  // and a run once aborted in gRPC's teardown ("ref_counted.h:183 assertion failed: prior > 0")
+  // as a WatchSearch row over 10 connections ended and dropped its channels (seen once under CI
+  // load, not reproduced in 60 runs by hand).
+  static std::mutex mutex;
+  static auto* kept = new std::vector<std::shared_ptr<grpc::Channel>>;
+  std::scoped_lock lock(mutex);
+  kept->push_back(channel);
+  return channel;
 }
 
 void Prepare(grpc::ClientContext& ctx, const Options& o, double deadline_s) {
