@@ -4,7 +4,8 @@ include(GoogleTest)
 add_library(seekd_test_support INTERFACE)
 target_include_directories(seekd_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(seekd_test_support INTERFACE
-  SEEKD_DATA_DIR="${SEEKD_DATA_DIR}" SEEKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  SEEKD_DATA_DIR="${SEEKD_DATA_DIR}" SEEKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  SEEKD_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
 target_link_libraries(seekd_test_support INTERFACE GTest::gtest GTest::gtest_main seekd_warnings)
 
 # One executable per module; tests are registered with CTest one by one.
@@ -25,7 +26,7 @@ seekd_test(planner_test
     planner/expected_time_test.cpp planner/learning_test.cpp
   LIBS seekd_planner)
 seekd_test(vision_test
-  SOURCES vision/recogniser_test.cpp vision/scene_test.cpp
+  SOURCES vision/recogniser_test.cpp vision/scene_test.cpp vision/model_file_test.cpp
   LIBS seekd_vision OpenCV::imgcodecs OpenCV::imgproc)
 seekd_test(hw_test
   SOURCES hw/sim_test.cpp hw/vision_detector_test.cpp

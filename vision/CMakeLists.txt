@@ -6,6 +6,7 @@ add_library(seekd_vision
   src/snapshot.cpp
   src/memory.cpp
   src/codec.cpp
+  src/model_file.cpp
 )
 target_include_directories(seekd_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(PkgConfig REQUIRED)
@@ -13,4 +14,4 @@ pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 target_link_libraries(seekd_vision
   PUBLIC seekd_core Eigen3::Eigen OpenCV::core
   PRIVATE seekd_warnings seekd_maps OpenCV::imgproc OpenCV::features2d OpenCV::calib3d
-    PkgConfig::TURBOJPEG)
+    PkgConfig::TURBOJPEG OpenSSL::Crypto)

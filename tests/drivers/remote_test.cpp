@@ -83,7 +83,7 @@ TEST_F(RemoteAdapterTest, DrivesTheRobotThroughTheDriverOnItsClock) {
   EXPECT_DOUBLE_EQ(pose->x, 1);
   EXPECT_DOUBLE_EQ(pose->y, 2);
 
-  detector->Script({{{"glasses", 0.9, {0.5, 3.5}}}});
+  detector->Script({{{"glasses", 0.9, {0.5, 3.5}, ""}}});
   auto seen = remote.Detect({"glasses"}, 2, In(1s));
   ASSERT_TRUE(seen.ok()) << seen.status().ToString();
   ASSERT_EQ(seen->size(), 1u);

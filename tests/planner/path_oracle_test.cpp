@@ -147,7 +147,9 @@ TEST(FieldCacheTest, CachedDistancesAreTheSearchesOwnAndAreSearchedOnce) {
       ASSERT_EQ(want.size(), got.size());
       for (size_t b = 0; b < points.size(); ++b) {
         EXPECT_EQ(want[b].has_value(), got[b].has_value()) << a << " -> " << b;
-        if (want[b] && got[b]) EXPECT_EQ(*want[b], *got[b]) << a << " -> " << b;
+        if (want[b] && got[b]) {
+          EXPECT_EQ(*want[b], *got[b]) << a << " -> " << b;
+        }
       }
     }
   }
