@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 
@@ -67,6 +70,30 @@ TEST_F(TfliteGraphTest, ATruncatedOrScrambledFlatbufferIsAnErrorNotACrash) {
   std::vector<std::uint8_t> scrambled(model_.bytes.begin(), model_.bytes.begin() + 65536);
   for (std::size_t i = 8; i < scrambled.size(); i += 7) scrambled[i] ^= 0x5a;
   EXPECT_FALSE(ReadTfliteGraph(scrambled, "scrambled.tflite").ok());
+}
+
+// A model small enough to write by hand (fuzz/corpus/fuzz_tflite/add-reshape.tflite, made by
+// flatc from JSON): the options and constant data land where the format puts them.
+TEST(TfliteGraph, ReadsAHandWrittenModelsOptionsAndData) {
+  std::ifstream in(std::string(SEEKD_SOURCE_DIR) + "/fuzz/corpus/fuzz_tflite/add-reshape.tflite",
+                   std::ios::binary);
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                        std::istreambuf_iterator<char>());
+  auto graph = ReadTfliteGraph(bytes, "add-reshape.tflite");
+  ASSERT_TRUE(graph.ok()) << graph.status().ToString();
+  ASSERT_EQ(graph->tensors.size(), 4u);
+  ASSERT_EQ(graph->operators.size(), 2u);
+  EXPECT_EQ(graph->operators[0].builtin, static_cast<int>(TfliteOp::kAdd));
+  EXPECT_EQ(graph->operators[0].activation, 3);  // RELU6
+  EXPECT_EQ(graph->operators[0].inputs, (std::vector<int>{0, 1}));
+  EXPECT_EQ(graph->operators[1].builtin, static_cast<int>(TfliteOp::kReshape));
+  EXPECT_EQ(graph->operators[1].new_shape, (std::vector<int>{1, 4}));
+  ASSERT_EQ(graph->tensors[1].data.size(), 16u);
+  float second = 0;
+  std::memcpy(&second, graph->tensors[1].data.data() + 4, 4);
+  EXPECT_FLOAT_EQ(second, 2.0f);
+  EXPECT_TRUE(graph->tensors[0].data.empty());
+  EXPECT_EQ(graph->outputs, (std::vector<int>{3}));
 }
 
 }  // namespace
