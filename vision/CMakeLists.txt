@@ -8,6 +8,7 @@ add_library(seekd_vision
   src/codec.cpp
   src/model_file.cpp
   src/tflite_graph.cpp
+  src/tflite_net.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/tflite_subset_generated.h
 )
 target_include_directories(seekd_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -24,6 +25,6 @@ add_custom_command(
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 target_link_libraries(seekd_vision
-  PUBLIC seekd_core Eigen3::Eigen OpenCV::core
+  PUBLIC seekd_core Eigen3::Eigen OpenCV::core OpenCV::dnn
   PRIVATE seekd_warnings seekd_maps OpenCV::imgproc OpenCV::features2d OpenCV::calib3d
     PkgConfig::TURBOJPEG OpenSSL::Crypto)
