@@ -18,7 +18,8 @@ target_link_libraries(driver_bench PRIVATE seekd_server seekd_driver seekd_hw_re
   seekd_warnings gRPC::grpc++ benchmark::benchmark)
 
 add_executable(vision_bench vision_bench.cpp)
-target_compile_definitions(vision_bench PRIVATE SEEKD_DATA_DIR="${SEEKD_DATA_DIR}")
+target_compile_definitions(vision_bench PRIVATE SEEKD_DATA_DIR="${SEEKD_DATA_DIR}"
+  SEEKD_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
 target_link_libraries(vision_bench PRIVATE seekd_vision seekd_warnings OpenCV::imgcodecs
   benchmark::benchmark)
 

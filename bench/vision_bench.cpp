@@ -1,14 +1,16 @@
 // Recognition time per 640x480 frame with 3 target objects, on one core: 16 rendered
 // scenes (a table 0.8-2.0 m away, one target and one distractor picture on it, light blur and
 // noise) looked at in turn, with p50/p90 as counters. Argument: 0 SIFT, 1 SIFT on a frame scaled
-// by 0.75, 2 ORB, 3 AKAZE.
+// by 0.75, 2 ORB, 3 AKAZE. Then the category detector (BM_CategoryDetect).
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "seekd/vision/category_detector.hpp"
 #include "seekd/vision/memory.hpp"
 #include "seekd/vision/recogniser.hpp"
 #include "seekd/vision/scene.hpp"
@@ -66,6 +68,35 @@ void BM_Recognise(benchmark::State& state) {
   state.counters["found_per_frame"] = static_cast<double>(found) / static_cast<double>(ms.size());
 }
 BENCHMARK(BM_Recognise)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Iterations(64)->Unit(benchmark::kMillisecond);
+
+// The category detector on one core: darknet's dog.jpg (768 x 576, a dog, a bicycle, a car),
+// preprocessing (resize to 300 x 300, RGB, scaling), the network and the decoding included.
+// Counters: p50 and p90 per frame, and the process's peak resident memory (the model loaded).
+void BM_CategoryDetect(benchmark::State& state) {
+  cv::setNumThreads(1);
+  auto detector = CategoryDetector::Load(SEEKD_MODELS_DIR);
+  if (!detector.ok()) {
+    state.SkipWithError(detector.status().ToString().c_str());
+    return;
+  }
+  const cv::Mat photo = cv::imread(std::string(SEEKD_DATA_DIR) + "/images/categories/dog.jpg");
+  std::vector<double> ms;
+  std::size_t found = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    found += (*detector)->Detect(photo)->size();
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                     .count());
+  }
+  std::sort(ms.begin(), ms.end());
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  state.counters["p50_ms"] = ms[ms.size() / 2];
+  state.counters["p90_ms"] = ms[ms.size() * 9 / 10];
+  state.counters["found_per_frame"] = static_cast<double>(found) / static_cast<double>(ms.size());
+  state.counters["peak_rss_mb"] = static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+BENCHMARK(BM_CategoryDetect)->Iterations(64)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace seekd::vision

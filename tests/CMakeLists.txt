@@ -28,7 +28,7 @@ seekd_test(planner_test
 seekd_test(vision_test
   SOURCES vision/recogniser_test.cpp vision/scene_test.cpp vision/model_file_test.cpp
     vision/tflite_graph_test.cpp vision/tflite_net_test.cpp
-    vision/ssd_test.cpp
+    vision/ssd_test.cpp vision/category_detector_test.cpp
   LIBS seekd_vision OpenCV::imgcodecs OpenCV::imgproc)
 seekd_test(hw_test
   SOURCES hw/sim_test.cpp hw/vision_detector_test.cpp
