@@ -23,6 +23,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   auto parsed = seekd::maps::ParseMapYaml(yaml);
   if (!parsed.ok()) return 0;
   auto grid = seekd::maps::DecodeMapImage(*parsed, image, limits);
-  if (grid.ok() && grid->info().width * grid->info().height > limits.max_cells) __builtin_trap();
+  if (grid.ok() && static_cast<std::uint64_t>(grid->info().width) * grid->info().height >
+                       limits.max_cells) {
+    __builtin_trap();
+  }
   return 0;
 }

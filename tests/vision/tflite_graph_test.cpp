@@ -72,6 +72,17 @@ TEST_F(TfliteGraphTest, ATruncatedOrScrambledFlatbufferIsAnErrorNotACrash) {
   EXPECT_FALSE(ReadTfliteGraph(scrambled, "scrambled.tflite").ok());
 }
 
+// Each buffer its own allocation of exactly its size, so that a read past its end is caught by
+// AddressSanitizer (the fuzzer found one: the identifier was read from an empty input).
+TEST(TfliteGraph, InputsTooShortForAHeaderAreRefusedWithoutReadingPastThem) {
+  for (std::size_t n = 0; n < 12; ++n) {
+    const std::vector<std::uint8_t> bytes(n, 'T');
+    auto graph = ReadTfliteGraph(bytes, "short.tflite");
+    ASSERT_FALSE(graph.ok()) << n;
+    EXPECT_EQ(graph.status().code(), StatusCode::kFailedPrecondition);
+  }
+}
+
 // A model small enough to write by hand (fuzz/corpus/fuzz_tflite/add-reshape.tflite, made by
 // flatc from JSON): the options and constant data land where the format puts them.
 TEST(TfliteGraph, ReadsAHandWrittenModelsOptionsAndData) {

@@ -117,6 +117,11 @@ std::string TfliteOpName(int builtin) {
 }
 
 Result<TfliteGraph> ReadTfliteGraph(std::span<const std::uint8_t> bytes, const std::string& what) {
+  // The identifier is read before the verifier runs: 8 bytes must be there to read.
+  constexpr std::size_t kHeader = sizeof(flatbuffers::uoffset_t) + flatbuffers::kFileIdentifierLength;
+  if (bytes.size() < kHeader) {
+    return Broken(what, std::to_string(bytes.size()) + " bytes are too few for a flatbuffer");
+  }
   flatbuffers::Verifier verifier(bytes.data(), bytes.size());
   if (!fb::ModelBufferHasIdentifier(bytes.data()) || !fb::VerifyModelBuffer(verifier)) {
     return Broken(what, "its flatbuffer does not verify (truncated or corrupt)");
