@@ -47,17 +47,6 @@ double Uniform(std::mt19937_64& rng, double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(rng);
 }
 
-vision::Conditions ConditionsFor(const std::string& name, std::mt19937_64& rng) {
-  vision::Conditions c{.blur_sigma_px = 0.5, .noise_sd = 2};
-  if (name == "blur") c.blur_sigma_px = Uniform(rng, 1.0, 2.0);
-  if (name == "noise") c.noise_sd = 12;
-  if (name == "lighting") {
-    c.gain = Uniform(rng, 0, 1) < 0.5 ? Uniform(rng, 0.4, 0.6) : Uniform(rng, 1.4, 1.6);
-    c.bias = Uniform(rng, -20, 20);
-  }
-  return c;
-}
-
 // One generated frame: what is in it and where each picture's outline lands.
 struct Frame {
   cv::Mat image;
@@ -136,6 +125,17 @@ Frame MakeFrame(const std::vector<Picture>& objects, const std::vector<Picture>&
 }
 
 }  // namespace
+
+vision::Conditions ConditionsFor(const std::string& name, std::mt19937_64& rng) {
+  vision::Conditions c{.blur_sigma_px = 0.5, .noise_sd = 2};
+  if (name == "blur") c.blur_sigma_px = Uniform(rng, 1.0, 2.0);
+  if (name == "noise") c.noise_sd = 12;
+  if (name == "lighting") {
+    c.gain = Uniform(rng, 0, 1) < 0.5 ? Uniform(rng, 0.4, 0.6) : Uniform(rng, 1.4, 1.6);
+    c.bias = Uniform(rng, -20, 20);
+  }
+  return c;
+}
 
 Result<DetectionStudy> RunDetectionStudy(const DetectionStudyOptions& options) {
   auto objects = LoadPictures(fs::path(options.images_dir) / "objects");

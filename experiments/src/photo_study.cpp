@@ -193,14 +193,7 @@ Scene MakeScene(const std::vector<PhotoObject>& objects, const cv::Mat& negative
     scene.width_px = pasted.width_px;
     if (condition == "occluded") Occlude(scene.outline, Background(negative, rng), rng, scene.image);
   }
-  vision::Conditions c{.blur_sigma_px = 0.5, .noise_sd = 2};
-  if (condition == "blur") c.blur_sigma_px = Uniform(rng, 1.0, 2.0);
-  if (condition == "noise") c.noise_sd = 12;
-  if (condition == "lighting") {
-    c.gain = Uniform(rng, 0, 1) < 0.5 ? Uniform(rng, 0.4, 0.6) : Uniform(rng, 1.4, 1.6);
-    c.bias = Uniform(rng, -20, 20);
-  }
-  vision::Degrade(c, rng, scene.image);
+  vision::Degrade(ConditionsFor(condition, rng), rng, scene.image);
   return scene;
 }
 

@@ -5,17 +5,23 @@
 // confidence threshold, and the threshold chosen from them.
 
 #include <cstdint>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "seekd/core/status.hpp"
 #include "seekd/vision/recogniser.hpp"
+#include "seekd/vision/scene.hpp"
 
 namespace seekd::experiments {
 
 // The frames' conditions, in the order frames take them.
 inline const std::vector<std::string> kDetectionConditions{"clean", "blur", "noise", "lighting",
                                                            "occluded"};
+
+// The image conditions of a frame under the named condition (clean frames still get 0.5 px of
+// blur and noise of 2 grey levels), drawn from `rng`.
+vision::Conditions ConditionsFor(const std::string& name, std::mt19937_64& rng);
 
 struct DetectionStudyOptions {
   int frames = 600;
