@@ -1,11 +1,12 @@
 add_library(seekd_hw
+  src/camera.cpp
   src/guarded.cpp
   src/mock.cpp
   src/sim.cpp
 )
 target_include_directories(seekd_hw PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(seekd_hw PUBLIC seekd_core seekd_maps Eigen3::Eigen Threads::Threads
-  PRIVATE seekd_warnings)
+  PRIVATE seekd_warnings fmt::fmt)
 
 # The `remote` adapter: the client of the robot driver protocol (gRPC), apart from seekd_hw so
 # that the simulator and the experiments need no gRPC.

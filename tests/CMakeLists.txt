@@ -28,10 +28,10 @@ seekd_test(planner_test
 seekd_test(vision_test
   SOURCES vision/recogniser_test.cpp vision/scene_test.cpp vision/model_file_test.cpp
     vision/tflite_graph_test.cpp vision/tflite_net_test.cpp
-    vision/ssd_test.cpp vision/category_detector_test.cpp
+    vision/ssd_test.cpp vision/category_detector_test.cpp vision/categories_test.cpp
   LIBS seekd_vision OpenCV::imgcodecs OpenCV::imgproc)
 seekd_test(hw_test
-  SOURCES hw/sim_test.cpp hw/vision_detector_test.cpp
+  SOURCES hw/sim_test.cpp hw/vision_detector_test.cpp hw/category_vision_test.cpp
   LIBS seekd_hw seekd_hw_vision)
 # The robot driver protocol: the remote adapter against a driver on a loopback port.
 seekd_test(driver_test
@@ -95,7 +95,7 @@ if(SEEKD_PYTHON)
       --seekd $<TARGET_FILE:seekd> --seekctl $<TARGET_FILE:seekctl>
       --sim-driver $<TARGET_FILE:seekd-sim-driver> --data ${SEEKD_DATA_DIR}
       --proto ${CMAKE_SOURCE_DIR}/proto --example ${CMAKE_SOURCE_DIR}/drivers/python/example_driver.py
-      --cert-script ${CMAKE_SOURCE_DIR}/scripts/seekd-cert.sh)
+      --cert-script ${CMAKE_SOURCE_DIR}/scripts/seekd-cert.sh --models ${CMAKE_SOURCE_DIR}/models)
   set_tests_properties(driver_process_test PROPERTIES TIMEOUT 300)
   # seekd on a ROS 1 robot: rosmaster, the test robot node and seekd-ros1-driver (skipped, with
   # the reason, where ROS 1 is not installed; scripts/install-deps.sh installs it).

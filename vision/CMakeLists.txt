@@ -11,6 +11,7 @@ add_library(seekd_vision
   src/tflite_net.cpp
   src/ssd.cpp
   src/category_detector.cpp
+  src/categories.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/tflite_subset_generated.h
 )
 target_include_directories(seekd_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -21,6 +21,18 @@ inline constexpr const char* kCostHelp =
     "normal, weighted, quadratic (the paper's) or expected_time (minimise the expected time to "
     "find)";
 
+inline constexpr const char* kCategoriesHelp =
+    "What the category detector finds it as, comma-separated, e.g. mug,shoes,person (an unknown "
+    "word is refused with the list of known ones)";
+
+// "a, b, c" from a repeated string field.
+template <typename Strings>
+std::string Joined(const Strings& words) {
+  std::string out;
+  for (const auto& w : words) out += (out.empty() ? "" : ", ") + w;
+  return out;
+}
+
 inline const std::map<std::string, seekd::v1::Strategy>& Strategies() {
   static const std::map<std::string, seekd::v1::Strategy> m = {
       {"step-by-step", seekd::v1::STEP_BY_STEP},

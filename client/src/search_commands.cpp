@@ -25,8 +25,7 @@ std::string Word(std::string s) {
 }
 
 std::string Join(const google::protobuf::RepeatedPtrField<std::string>& items) {
-  std::string out;
-  for (const auto& i : items) out += (out.empty() ? "" : ", ") + i;
+  const std::string out = Joined(items);
   return out.empty() ? "-" : out;
 }
 
@@ -48,8 +47,8 @@ std::string EventLine(const v1::SearchEvent& e) {
     line += " at (" + Fixed(e.robot_pose().x(), 2) + ", " + Fixed(e.robot_pose().y(), 2) + ")";
   }
   for (const auto& d : e.detections()) {
-    line += " [" + d.object() + " " + Fixed(d.confidence(), 2) + (d.accepted() ? "" : " rejected") +
-            "]";
+    line += " [" + d.object() + (d.category().empty() ? "" : " (" + d.category() + ")") + " " +
+            Fixed(d.confidence(), 2) + (d.accepted() ? "" : " rejected") + "]";
   }
   if (e.order_size() > 0) line += " order: " + Join(e.order());
   if (e.kind() == v1::SearchEvent::STATE_CHANGED || e.kind() == v1::SearchEvent::FINISHED) {

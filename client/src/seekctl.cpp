@@ -341,13 +341,15 @@ void Seekctl::Register(CLI::App& app) {
   obj_list->callback([this, context] {
     command_ = [this, context] {
       auto stub = v1::ObjectService::NewStub(Channel());
-      Table t({"ID", "NAME"});
+      Table t({"ID", "NAME", "CATEGORIES"});
       v1::ListObjectsRequest request;
       do {
         v1::ListObjectsResponse response;
         auto status = stub->ListObjects(context().get(), request, &response);
         if (!status.ok()) return Fail(status, server_);
-        for (const auto& o : response.objects()) t.AddRow({o.id(), o.name()});
+        for (const auto& o : response.objects()) {
+          t.AddRow({o.id(), o.name(), Joined(o.categories())});
+        }
         request.set_page_token(response.next_page_token());
       } while (!request.page_token().empty());
       t.Print(std::cout);
@@ -356,15 +358,37 @@ void Seekctl::Register(CLI::App& app) {
   });
   CLI::App* obj_create = object->add_subcommand("create", "Create an object");
   obj_create->add_option("name", name_, "Object name (lower case)")->required();
+  obj_create->add_option("--categories", categories_, kCategoriesHelp)->delimiter(',');
   obj_create->callback([this, context] {
     command_ = [this, context] {
       v1::CreateObjectRequest request;
       request.set_name(name_);
+      for (const auto& c : categories_) request.add_categories(c);
       v1::Object o;
       auto status =
           v1::ObjectService::NewStub(Channel())->CreateObject(context().get(), request, &o);
       if (!status.ok()) return Fail(status, server_);
-      std::cout << "created object " << o.id() << " '" << o.name() << "'\n";
+      std::cout << "created object " << o.id() << " '" << o.name() << "'"
+                << (o.categories().empty() ? "" : ", found as " + Joined(o.categories())) << "\n";
+      return 0;
+    };
+  });
+  CLI::App* obj_categories = object->add_subcommand(
+      "categories", "Set what the category detector finds an object as (none: clear them)");
+  obj_categories->add_option("object", object_, "Object name or id")->required();
+  obj_categories->add_option("categories", categories_, kCategoriesHelp)->delimiter(',');
+  obj_categories->callback([this, context] {
+    command_ = [this, context] {
+      v1::SetObjectCategoriesRequest request;
+      request.set_object(object_);
+      for (const auto& c : categories_) request.add_categories(c);
+      v1::Object o;
+      auto status = v1::ObjectService::NewStub(Channel())->SetObjectCategories(context().get(),
+                                                                             request, &o);
+      if (!status.ok()) return Fail(status, server_);
+      std::cout << "object '" << o.name() << "' "
+                << (o.categories().empty() ? "has no category" : "is found as " + Joined(o.categories()))
+                << "\n";
       return 0;
     };
   });

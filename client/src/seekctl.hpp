@@ -36,6 +36,7 @@ class Seekctl {
   std::string name_, file_, image_, map_, id_, object_, category_, location_, output_;
   bool force_ = false, replace_ = false;
   std::vector<std::string> objects_;
+  std::vector<std::string> categories_;
   std::vector<double> start_, band_;
   std::string cost_ = "normal", distance_ = "euclidean", nearest_by_ = "euclidean";
   double radius_ = 0, speed_ = 0, weight_ = 0, budget_s_ = 0;

@@ -13,9 +13,23 @@ Stubs: generate them once from the proto, e.g.
 and run with PYTHONPATH=stubs. Then point seekd at it (seekd.yaml):
     robots:
       - {id: my-robot, adapter: remote, address: "127.0.0.1:50071"}
+
+With --camera SCENE.json it also has a pretend camera (the CAPTURE capability) that shows real
+photographs: each of the scene's views is a photo of an object standing at a place on the map,
+shown when the robot is near it and facing it, aimed so that the object's foot in the photo
+lies where the object stands; otherwise the scene's photo of nothing. Then seekd can find the
+objects in its frames itself (`detector: category`, `opencv` or `combined`):
+    {"hfov_deg": 60, "height_m": 1.0,
+     "nothing": {"photo": "brick.jpg", "size": [512, 512]},
+     "views": [{"photo": "coffee.jpg", "size": [600, 400], "at": [2.6, 1.9, 0.45],
+                "foot_px": [300, 290]}]}
+Paths are relative to the scene file; sizes are the photos' pixels; `at` is x, y and the
+height of the surface the object stands on; `foot_px` where in the photo it stands.
 """
 import argparse
+import json
 import math
+import os
 import secrets
 import sys
 import threading
@@ -97,11 +111,91 @@ class Robot:
                 if name in targets and math.hypot(xy[0] - x, xy[1] - y) <= self.see_m]
 
 
+def optical_quaternion(yaw, pitch):
+    """The optical frame (x right, y down, z forward) of a camera turned by yaw and pitched down
+    by pitch, as a unit quaternion (qx, qy, qz, qw) in the map frame."""
+    cp, sp, cy, sy = math.cos(pitch), math.sin(pitch), math.cos(yaw), math.sin(yaw)
+    right = (sy, -cy, 0.0)
+    down = (-sp * cy, -sp * sy, -cp)
+    forward = (cp * cy, cp * sy, -sp)
+    m = [[right[i], down[i], forward[i]] for i in range(3)]  # the axes as columns
+    w = math.sqrt(max(0.0, 1 + m[0][0] + m[1][1] + m[2][2])) / 2
+    x = math.copysign(math.sqrt(max(0.0, 1 + m[0][0] - m[1][1] - m[2][2])) / 2, m[2][1] - m[1][2])
+    y = math.copysign(math.sqrt(max(0.0, 1 - m[0][0] + m[1][1] - m[2][2])) / 2, m[0][2] - m[2][0])
+    z = math.copysign(math.sqrt(max(0.0, 1 - m[0][0] - m[1][1] + m[2][2])) / 2, m[1][0] - m[0][1])
+    return x, y, z, w
+
+
+def ray(yaw, pitch, a, b):
+    """The map direction of the ray through a pixel at (a, b) = ((u - cx) / fx, (v - cy) / fy)."""
+    cp, sp, cy, sy = math.cos(pitch), math.sin(pitch), math.cos(yaw), math.sin(yaw)
+    return (sy * a - sp * cy * b + cp * cy, -cy * a - sp * sy * b + cp * sy, -cp * b - sp)
+
+
+def aim(camera, target, a, b):
+    """The yaw and pitch that put the pixel (a, b) on `target` (both x, y, z)."""
+    dx, dy, dz = (target[i] - camera[i] for i in range(3))
+    want_az, want_el = math.atan2(dy, dx), math.atan2(-dz, math.hypot(dx, dy))
+    yaw, pitch = want_az, want_el
+    for _ in range(50):
+        r = ray(yaw, pitch, a, b)
+        az, el = math.atan2(r[1], r[0]), math.atan2(-r[2], math.hypot(r[0], r[1]))
+        yaw += math.remainder(want_az - az, 2 * math.pi)
+        pitch += want_el - el
+    return yaw, pitch
+
+
+class Camera:
+    """Real photographs in place of a camera (see the module's docstring)."""
+
+    def __init__(self, scene_path, see_m):
+        with open(scene_path) as f:
+            scene = json.load(f)
+        base = os.path.dirname(os.path.abspath(scene_path))
+
+        def photo(entry):
+            with open(os.path.join(base, entry["photo"]), "rb") as f:
+                data = f.read()
+            return dict(entry, data=data, media_type="image/jpeg" if data[:3] == b"\xff\xd8\xff"
+                        else "image/png")
+
+        self.height_m = scene.get("height_m", 1.0)
+        self.hfov = math.radians(scene.get("hfov_deg", 60))
+        self.nothing = photo(scene["nothing"])
+        self.views = [photo(v) for v in scene.get("views", [])]
+        self.see_m = see_m
+
+    def frame(self, pose, now):
+        x, y, yaw = pose
+        view = next((v for v in self.views if self._sees(pose, v["at"])), None)
+        shown = view or self.nothing
+        width, height = shown["size"]
+        f = width / 2 / math.tan(self.hfov / 2)
+        position = (x, y, self.height_m)
+        if view:
+            u, v = view["foot_px"]
+            yaw, pitch = aim(position, view["at"], (u - width / 2) / f, (v - height / 2) / f)
+        else:
+            pitch = 0.35
+        qx, qy, qz, qw = optical_quaternion(yaw, pitch)
+        return pb.Frame(data=shown["data"], media_type=shown["media_type"], width=width,
+                        height=height, intrinsics=pb.Intrinsics(fx=f, fy=f, cx=width / 2,
+                                                                cy=height / 2),
+                        camera_pose=pb.Pose3D(x=x, y=y, z=self.height_m, qx=qx, qy=qy, qz=qz,
+                                              qw=qw),
+                        robot_time_s=now)
+
+    def _sees(self, pose, at):
+        x, y, yaw = pose
+        bearing = math.remainder(math.atan2(at[1] - y, at[0] - x) - yaw, 2 * math.pi)
+        return math.hypot(at[0] - x, at[1] - y) <= self.see_m and abs(bearing) <= self.hfov / 2
+
+
 class Driver(rpc.RobotDriverServicer):
     """The protocol's rules around a Robot."""
 
-    def __init__(self, robot, robot_id):
-        self.robot, self.robot_id = robot, robot_id
+    def __init__(self, robot, robot_id, camera=None):
+        self.robot, self.robot_id, self.camera = robot, robot_id, camera
         self.lock = threading.Lock()
         self.session, self.lease_s, self.last_beat = "", 0.0, 0.0
         threading.Thread(target=self._watch, daemon=True).start()
@@ -137,8 +231,9 @@ class Driver(rpc.RobotDriverServicer):
         return pb.MotionReply(pose=pb.Pose2D(x=x, y=y, yaw=yaw), robot_time_s=self.robot.now())
 
     def Describe(self, request, context):
+        capabilities = [pb.PLACE_AT, pb.DETECT] + ([pb.CAPTURE] if self.camera else [])
         return pb.DriverInfo(robot_id=self.robot_id, driver="example_driver.py 0.1",
-                             capabilities=[pb.PLACE_AT, pb.DETECT], footprint_radius_m=0.25,
+                             capabilities=capabilities, footprint_radius_m=0.25,
                              time_scale=self.robot.time_scale, robot_time_s=self.robot.now())
 
     def StartSession(self, request, context):
@@ -198,6 +293,11 @@ class Driver(rpc.RobotDriverServicer):
                         for name, xy in seen],
             robot_time_s=self.robot.now())
 
+    def Capture(self, request, context):
+        if not self.camera:
+            context.abort(grpc.StatusCode.UNIMPLEMENTED, "this robot has no camera (--camera)")
+        return self.camera.frame(tuple(self.robot.pose), self.robot.now())
+
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -210,6 +310,7 @@ def main():
                         help="robot seconds per wall second; 0: virtual time, no waiting")
     parser.add_argument("--object", action="append", default=[], help="name=x,y (repeatable)")
     parser.add_argument("--see-m", type=float, default=2.0, help="how far it sees objects, m")
+    parser.add_argument("--camera", help="a scene of real photographs to serve as its camera")
     args = parser.parse_args()
     objects = {}
     for spec in args.object:
@@ -218,7 +319,8 @@ def main():
     robot = Robot([float(v) for v in args.start.split(",")], args.speed, args.turn_speed,
                   args.time_scale, objects, args.see_m)
     server = grpc.server(futures.ThreadPoolExecutor(max_workers=8))
-    rpc.add_RobotDriverServicer_to_server(Driver(robot, args.robot_id), server)
+    camera = Camera(args.camera, args.see_m) if args.camera else None
+    rpc.add_RobotDriverServicer_to_server(Driver(robot, args.robot_id, camera), server)
     port = server.add_insecure_port(args.listen)
     if port == 0:
         sys.exit(f"cannot listen on {args.listen}")

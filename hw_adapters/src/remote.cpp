@@ -377,36 +377,6 @@ Result<std::vector<Detection>> RemoteRobot::Detect(const std::vector<std::string
   return out;
 }
 
-namespace {
-
-// How far a frame's quaternion may be from unit length: float precision of drivers and tf.
-constexpr double kQuaternionTolerance = 1e-3;
-
-// A frame seekd can place detections from: data, positive finite intrinsics, a finite camera
-// position and a unit quaternion (a NaN or a zero quaternion would place a detection nowhere).
-Status CheckFrame(const pb::Frame& f) {
-  const auto& k = f.intrinsics();
-  const auto& p = f.camera_pose();
-  if (f.data().empty()) return Status::InvalidArgument("a frame without data");
-  if (!(std::isfinite(k.fx()) && std::isfinite(k.fy()) && std::isfinite(k.cx()) &&
-        std::isfinite(k.cy()) && k.fx() > 0 && k.fy() > 0)) {
-    return Status::InvalidArgument("a frame with impossible intrinsics (fx, fy must be > 0)");
-  }
-  if (!(std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()))) {
-    return Status::InvalidArgument("a frame whose camera position is not a number");
-  }
-  const double norm = std::sqrt(p.qx() * p.qx() + p.qy() * p.qy() + p.qz() * p.qz() +
-                                p.qw() * p.qw());
-  if (!std::isfinite(norm) || std::abs(norm - 1.0) > kQuaternionTolerance) {
-    return Status::InvalidArgument(fmt::format(
-        "a frame whose camera orientation is not a unit quaternion (qx {}, qy {}, qz {}, qw {})",
-        p.qx(), p.qy(), p.qz(), p.qw()));
-  }
-  return Status::Ok();
-}
-
-}  // namespace
-
 Result<CameraFrame> RemoteRobot::Capture(Deadline deadline) {
   if (auto i = info(); i && !i->capture) {
     return Status::FailedPrecondition("robot " + options_.robot_id + "'s driver (" + i->driver +
@@ -416,9 +386,6 @@ Result<CameraFrame> RemoteRobot::Capture(Deadline deadline) {
   SEEKD_RETURN_IF_ERROR(link_->Call(&pb::RobotDriver::Stub::Capture, pb::CaptureRequest(), &reply,
                                     deadline, "Capture", options_.address));
   clock_->Observe(reply.robot_time_s());
-  if (Status s = CheckFrame(reply); !s.ok()) {
-    return Status::Internal("robot " + options_.robot_id + "'s driver sent " + s.message());
-  }
   const auto& k = reply.intrinsics();
   const auto& p = reply.camera_pose();
   CameraFrame f;
@@ -428,6 +395,9 @@ Result<CameraFrame> RemoteRobot::Capture(Deadline deadline) {
   f.fx = k.fx(), f.fy = k.fy(), f.cx = k.cx(), f.cy = k.cy();
   f.x = p.x(), f.y = p.y(), f.z = p.z(), f.qx = p.qx(), f.qy = p.qy(), f.qz = p.qz(), f.qw = p.qw();
   f.stamp_s = reply.robot_time_s();
+  if (Status s = CheckFrame(f); !s.ok()) {
+    return Status::Internal("robot " + options_.robot_id + "'s driver sent " + s.message());
+  }
   return f;
 }
 

@@ -4,9 +4,12 @@
 #include <cmath>
 #include <limits>
 
+#include <opencv2/imgproc.hpp>
 #include <spdlog/spdlog.h>
 
 #include "seekd/maps/polygon.hpp"
+#include "seekd/vision/categories.hpp"
+#include "seekd/vision/codec.hpp"
 
 namespace seekd::hw {
 
@@ -76,13 +79,50 @@ std::optional<Eigen::Vector2d> PlaceOnFurniture(const vision::Pinhole& k,
   return on_top ? on_top : nearest;
 }
 
+struct VisionDetector::Wanted {
+  std::vector<std::shared_ptr<const vision::ObjectModel>> models;
+  std::map<std::string, std::vector<std::string>> categories;  // per target that has some
+  bool Empty() const { return models.empty() && categories.empty(); }
+  bool HasModel(const std::string& object) const {
+    return std::any_of(models.begin(), models.end(),
+                       [&](const auto& m) { return m->object == object; });
+  }
+};
+
+struct VisionDetector::Seen {
+  cv::Mat image;  // BGR when boxes were looked for, grey otherwise
+  std::vector<vision::Recognition> recognitions;
+  std::vector<vision::CategoryBox> boxes;
+};
+
+namespace {
+
+std::array<cv::Point2f, 4> Corners(const cv::Rect2d& r) {
+  const auto x0 = static_cast<float>(r.x), y0 = static_cast<float>(r.y);
+  const auto x1 = static_cast<float>(r.x + r.width), y1 = static_cast<float>(r.y + r.height);
+  return {cv::Point2f(x0, y0), {x1, y0}, {x1, y1}, {x0, y1}};
+}
+
+PixelBox BoxOf(const std::array<cv::Point2f, 4>& outline) {
+  const cv::Rect2f r = cv::boundingRect(std::vector<cv::Point2f>(outline.begin(), outline.end()));
+  return {r.x, r.y, r.width, r.height};
+}
+
+// The middle of a box's lowest edge: where an upright object stands.
+cv::Point2f FootOf(const cv::Rect2d& r) {
+  return {static_cast<float>(r.x + r.width / 2), static_cast<float>(r.y + r.height)};
+}
+
+}  // namespace
+
 VisionDetector::VisionDetector(Camera::Ptr camera, ModelSource models,
                                std::vector<vision::Surface> furniture,
-                               VisionDetectorOptions options)
+                               VisionDetectorOptions options, CategorySource categories)
     : camera_(std::move(camera)),
       models_(std::move(models)),
       furniture_(std::move(furniture)),
       options_(options),
+      categories_(std::move(categories)),
       recogniser_(options.recogniser) {}
 
 Eigen::Vector2d VisionDetector::Locate(const CameraFrame& frame, cv::Point2f pixel) const {
@@ -93,27 +133,103 @@ Eigen::Vector2d VisionDetector::Locate(const CameraFrame& frame, cv::Point2f pix
   return pose.position.head<2>() + ahead.head<2>().normalized();
 }
 
-Result<std::vector<Detection>> VisionDetector::Detect(const std::vector<std::string>& targets,
-                                                      double, Deadline deadline) {
-  auto models = models_(targets);
-  if (!models.ok()) return models.status();
-  if (models->empty()) return std::vector<Detection>{};
-  auto frame = camera_->Capture(deadline);
-  if (!frame.ok()) return frame.status();
-  auto grey = vision::DecodeGrey(frame->data, options_.max_frame_pixels);
-  if (!grey.ok()) return Status::Internal("the camera's frame: " + grey.status().message());
-  std::vector<const vision::ObjectModel*> looked_for;
-  for (const auto& m : *models) looked_for.push_back(m.get());
+Result<VisionDetector::Wanted> VisionDetector::Ask(const std::vector<std::string>& targets) const {
+  Wanted wanted;
+  if (models_) {
+    auto models = models_(targets);
+    if (!models.ok()) return models.status();
+    wanted.models = std::move(models).value();
+  }
+  if (categories_.detector && categories_.of) {
+    auto categories = categories_.of(targets);
+    if (!categories.ok()) return categories.status();
+    wanted.categories = std::move(categories).value();
+  }
+  return wanted;
+}
+
+Result<VisionDetector::Seen> VisionDetector::Look(const CameraFrame& frame,
+                                                  const Wanted& wanted) const {
+  const bool boxes = !wanted.categories.empty();
+  auto image = boxes ? vision::DecodeBgr(frame.data, options_.max_frame_pixels)
+                     : vision::DecodeGrey(frame.data, options_.max_frame_pixels);
+  if (!image.ok()) return Status::Internal("the camera's frame: " + image.status().message());
+  Seen seen{*image, {}, {}};
+  if (boxes) {
+    auto found = categories_.detector->Detect(seen.image);
+    if (!found.ok()) return found.status();
+    seen.boxes = std::move(found).value();
+  }
+  if (!wanted.models.empty()) {
+    cv::Mat grey = seen.image;
+    if (grey.channels() == 3) cv::cvtColor(seen.image, grey, cv::COLOR_BGR2GRAY);
+    std::vector<const vision::ObjectModel*> looked_for;
+    for (const auto& m : wanted.models) looked_for.push_back(m.get());
+    seen.recognitions = recogniser_.Find(grey, looked_for);
+  }
+  return seen;
+}
+
+Detection VisionDetector::Report(const CameraFrame& frame, const cv::Mat& image,
+                                 const std::string& object, double confidence,
+                                 const std::array<cv::Point2f, 4>& outline, cv::Point2f foot,
+                                 std::string category) const {
+  Detection d{object, confidence, Locate(frame, foot), "", std::move(category), BoxOf(outline)};
+  const std::string label = (d.category.empty() ? object : object + " (" + d.category + ")") +
+                            " " + std::to_string(confidence).substr(0, 4);
+  if (auto jpeg = vision::Snapshot(image, outline, label, options_.snapshot); jpeg.ok()) {
+    d.snapshot_jpeg = std::move(jpeg).value();
+  }
+  return d;
+}
+
+std::vector<Detection> VisionDetector::Match(const CameraFrame& frame, const Wanted& wanted,
+                                             const Seen& seen) const {
+  static const std::vector<std::string> kNoLabels;
+  const auto& labels = categories_.detector ? categories_.detector->labels() : kNoLabels;
+  auto category_of = [&](const vision::CategoryBox& b) {
+    return std::string(vision::CategoryOfLabel(labels.at(static_cast<size_t>(b.label))));
+  };
   std::vector<Detection> out;
-  for (const auto& r : recogniser_.Find(*grey, looked_for)) {
-    Detection d{r.object, r.confidence, Locate(*frame, r.foot), ""};
-    const std::string label = r.object + " " + std::to_string(r.confidence).substr(0, 4);
-    if (auto jpeg = vision::Snapshot(*grey, r.corners, label, options_.snapshot); jpeg.ok()) {
-      d.snapshot_jpeg = std::move(jpeg).value();
+  for (const auto& r : seen.recognitions) {
+    const auto own = wanted.categories.find(r.object);
+    if (own == wanted.categories.end()) {  // known by its images alone
+      out.push_back(Report(frame, seen.image, r.object, r.confidence, r.corners, r.foot, ""));
+      continue;
     }
-    out.push_back(std::move(d));
+    for (const auto& b : seen.boxes) {  // confirmed by a box of its categories
+      if (vision::LabelIn(labels.at(static_cast<size_t>(b.label)), own->second) &&
+          b.box.contains(cv::Point2d(r.centre))) {
+        out.push_back(Report(frame, seen.image, r.object, r.confidence, Corners(b.box),
+                             FootOf(b.box), category_of(b)));
+        break;
+      }
+    }
+  }
+  for (const auto& [object, categories] : wanted.categories) {
+    if (wanted.HasModel(object)) continue;  // found by its images above, or not at all
+    for (const auto& b : seen.boxes) {
+      if (!vision::LabelIn(labels.at(static_cast<size_t>(b.label)), categories)) continue;
+      out.push_back(Report(frame, seen.image, object, b.score, Corners(b.box), FootOf(b.box),
+                           category_of(b)));
+    }
   }
   return out;
+}
+
+Result<std::vector<Detection>> VisionDetector::Detect(const std::vector<std::string>& targets,
+                                                      double, Deadline deadline) {
+  auto wanted = Ask(targets);
+  if (!wanted.ok()) return wanted.status();
+  if (wanted->Empty()) return std::vector<Detection>{};
+  auto frame = camera_->Capture(deadline);
+  if (!frame.ok()) return frame.status();
+  if (Status s = CheckFrame(*frame, options_.max_frame_pixels); !s.ok()) {
+    return Status::Internal("the camera sent " + s.message());
+  }
+  auto seen = Look(*frame, *wanted);
+  if (!seen.ok()) return seen.status();
+  return Match(*frame, *wanted, *seen);
 }
 
 SimCamera::SimCamera(std::shared_ptr<SimRobot> robot, std::vector<vision::Surface> furniture,

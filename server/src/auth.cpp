@@ -113,6 +113,7 @@ const std::map<std::string, MethodAccess, std::less<>>& AccessTable() {
       {"/seekd.v1.LocationService/ImportLocations", {kAdmin, true}},
       {"/seekd.v1.LocationService/ExportLocations", {kView, false}},
       {"/seekd.v1.ObjectService/CreateObject", {kAdmin, true}},
+      {"/seekd.v1.ObjectService/SetObjectCategories", {kOperate, true}},
       {"/seekd.v1.ObjectService/ListObjects", {kView, false}},
       {"/seekd.v1.ObjectService/DeleteObject", {kAdmin, true}},
       {"/seekd.v1.ObjectService/SetPrior", {kOperate, true}},

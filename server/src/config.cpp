@@ -54,6 +54,8 @@ Result<FileConfig> ParseConfigNode(const YAML::Node& root, const std::string& or
       field = &config.db;
     else if (key == "log_level")
       field = &config.log_level;
+    else if (key == "models_dir")
+      field = &config.models_dir;
     else if (key == "tls_cert")
       field = &config.tls_cert;
     else if (key == "tls_key")
@@ -65,8 +67,8 @@ Result<FileConfig> ParseConfigNode(const YAML::Node& root, const std::string& or
     else {
       return Status::InvalidArgument(
           origin + ": unknown key " + Quoted(key) +
-          " (known: listen, http_listen, db, db_max_mb, log_level, robots, tls_cert, tls_key, tls_client_ca, "
-          "anonymous, insecure_allow_anonymous)");
+          " (known: listen, http_listen, db, db_max_mb, log_level, models_dir, robots, tls_cert, "
+          "tls_key, tls_client_ca, anonymous, insecure_allow_anonymous)");
     }
     if (!entry.second.IsScalar()) {
       return Status::InvalidArgument(origin + ": '" + key + "' must be a string");

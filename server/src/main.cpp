@@ -19,7 +19,7 @@ namespace {
 constexpr const char* kDefaultHttp = "127.0.0.1:8080";
 
 struct Flags {
-  std::string listen, db, config_path, log_level;
+  std::string listen, db, config_path, log_level, models_dir;
   std::optional<std::string> http_listen;
   std::string tls_cert, tls_key, tls_client_ca, anonymous;
   bool insecure_allow_anonymous = false;
@@ -33,9 +33,13 @@ void AddServerFlags(CLI::App& app, Flags& f) {
                  std::string("Address for the web app and the JSON API, host:port (default ") +
                      kDefaultHttp + "; port 0 picks a free port; '' turns it off)");
   app.add_option("--db", f.db, "SQLite database file (default var/seekd.db)");
+  app.add_option("--models-dir", f.models_dir,
+                 "Where scripts/install-models.sh put the category detector's model (default "
+                 "models)");
   app.add_option("--config", f.config_path,
-                 "YAML configuration file (keys: listen, http_listen, db, db_max_mb, log_level, robots, "
-                 "tls_cert, tls_key, tls_client_ca, anonymous, insecure_allow_anonymous)");
+                 "YAML configuration file (keys: listen, http_listen, db, db_max_mb, log_level, "
+                 "models_dir, robots, tls_cert, tls_key, tls_client_ca, anonymous, "
+                 "insecure_allow_anonymous)");
   app.add_option("--log-level", f.log_level, "trace, debug, info, warn, error (default info)");
   app.add_option("--tls-cert", f.tls_cert, "Server certificate chain (PEM)");
   app.add_option("--tls-key", f.tls_key, "Server private key (PEM)");
@@ -66,6 +70,7 @@ int BuildOptions(const Flags& f, seekd::server::ServerOptions& options, std::str
   options.listen = pick(f.listen, config.listen.value_or(options.listen));
   options.http_listen = f.http_listen.value_or(config.http_listen.value_or(kDefaultHttp));
   options.db_path = pick(f.db, config.db.value_or(options.db_path.string()));
+  options.models_dir = pick(f.models_dir, config.models_dir.value_or(options.models_dir.string()));
   if (config.db_max_mb)
     options.db_max_bytes = static_cast<std::int64_t>(*config.db_max_mb * (1 << 20));
   level = pick(f.log_level, config.log_level.value_or("info"));

@@ -1,9 +1,11 @@
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include "convert.hpp"
 #include "seekd/core/names.hpp"
 #include "seekd/storage/image_repository.hpp"
 #include "seekd/storage/repositories.hpp"
+#include "seekd/vision/categories.hpp"
 #include "services.hpp"
 #include "status_mapping.hpp"
 
@@ -17,9 +19,30 @@ grpc::Status ObjectServiceImpl::CreateObject(grpc::ServerContext*,
     return ToGrpc(Status::InvalidArgument("object name '" + request->name() +
                                           "' looks like an object id; choose another"));
   }
-  auto record = storage::ObjectRepository(db_).Create(request->name());
+  const std::vector<std::string> categories(request->categories().begin(),
+                                            request->categories().end());
+  if (Status s = vision::ValidateCategories(categories); !s.ok()) return ToGrpc(s);
+  auto record = storage::ObjectRepository(db_).Create(request->name(), categories);
   if (!record.ok()) return ToGrpc(record.status());
-  spdlog::info("object created: id={} name='{}'", record->id, record->name);
+  spdlog::info("object created: id={} name='{}' categories='{}'", record->id, record->name,
+               fmt::join(record->categories, ","));
+  ToProto(*record, response);
+  return grpc::Status::OK;
+}
+
+grpc::Status ObjectServiceImpl::SetObjectCategories(grpc::ServerContext*,
+                                                    const v1::SetObjectCategoriesRequest* request,
+                                                    v1::Object* response) {
+  if (request->object().empty()) {
+    return ToGrpc(Status::InvalidArgument("object must name an object (id or name)"));
+  }
+  const std::vector<std::string> categories(request->categories().begin(),
+                                            request->categories().end());
+  if (Status s = vision::ValidateCategories(categories); !s.ok()) return ToGrpc(s);
+  auto record = storage::ObjectRepository(db_).SetCategories(request->object(), categories);
+  if (!record.ok()) return ToGrpc(record.status());
+  spdlog::info("object {} '{}': categories '{}'", record->id, record->name,
+               fmt::join(record->categories, ","));
   ToProto(*record, response);
   return grpc::Status::OK;
 }

@@ -12,6 +12,7 @@
 #include "seekd/hw/guarded.hpp"
 #include "seekd/server/object_models.hpp"
 #include "seekd/storage/repositories.hpp"
+#include "seekd/vision/categories.hpp"
 
 namespace seekd::server {
 namespace {
@@ -172,10 +173,49 @@ Status ParseRemoteKey(const std::string& key, const YAML::Node& v, const std::st
 }
 
 // The pieces of furniture as the image-based detector and the simulated camera see them.
+bool UsesCategories(const std::string& detector) {
+  return detector == "category" || detector == "combined";
+}
+
+// seekd's own detectors, on camera frames (the others are the simulator's and the driver's).
+bool ReadsFrames(const std::string& detector) {
+  return detector == "opencv" || UsesCategories(detector);
+}
+
+// The categories of the named objects that have some.
+Result<std::map<std::string, std::vector<std::string>>> CategoriesOf(
+    storage::Database& db, const std::vector<std::string>& objects) {
+  std::map<std::string, std::vector<std::string>> out;
+  for (const auto& name : objects) {
+    auto record = storage::ObjectRepository(db).Get(name);
+    if (!record.ok()) return record.status();
+    if (!record->categories.empty()) out[name] = record->categories;
+  }
+  return out;
+}
+
 std::vector<vision::Surface> Furniture(const std::vector<storage::LocationRecord>& locations) {
   std::vector<vision::Surface> out;
   for (const auto& l : locations) out.push_back({l.spec.polygon, l.spec.height_m});
   return out;
+}
+
+// The simulator cannot show the category detector real objects: its camera draws pictures.
+Status CheckDetector(RobotConfig& c) {
+  const std::string own = c.adapter == "sim" ? "sim" : "driver";
+  if (c.detector.empty()) c.detector = own;
+  const bool camera_only = c.detector == "category" || c.detector == "combined";
+  if (c.detector == own || c.detector == "opencv" || (camera_only && c.adapter == "remote")) {
+    return Status::Ok();
+  }
+  if (camera_only) {
+    return Status::InvalidArgument("detector " + c.detector +
+                                   " needs a camera that sees real objects: adapter remote "
+                                   "(the simulator's camera draws pictures; use sim or opencv)");
+  }
+  const std::string known =
+      c.adapter == "remote" ? "driver, opencv, category or combined" : "sim or opencv";
+  return Status::InvalidArgument("detector must be " + known + ", not '" + c.detector + "'");
 }
 
 Result<RobotConfig> ParseRobot(const YAML::Node& r, std::size_t index) {
@@ -217,12 +257,7 @@ Result<RobotConfig> ParseRobot(const YAML::Node& r, std::size_t index) {
   if (c.adapter == "remote" && c.remote.address.empty()) {
     return Status::InvalidArgument(where + ": adapter remote needs an address (host:port)");
   }
-  const std::string own = c.adapter == "sim" ? "sim" : "driver";
-  if (c.detector.empty()) c.detector = own;
-  if (c.detector != own && c.detector != "opencv") {
-    return Status::InvalidArgument(where + ": detector must be " + own + " or opencv, not '" +
-                                   c.detector + "'");
-  }
+  SEEKD_RETURN_IF_ERROR(CheckDetector(c).WithPrefix(where));
   c.remote.robot_id = c.id;
   return c;
 }
@@ -251,6 +286,12 @@ Status RobotRegistry::AddConfigured(const RobotConfig& config) {
   Entry e;
   e.adapter = config.adapter;
   e.detector = config.detector;
+  if (UsesCategories(e.detector)) {
+    if (const auto& model = CategoryModel(); !model.ok()) {
+      spdlog::error("robot {}: detector {} cannot find objects by category until the model is "
+                    "installed: {}", config.id, e.detector, model.status().message());
+    }
+  }
   e.active.id = config.id;
   e.active.call_timeout_s = config.call_timeout_s;
   e.active.pose_update_s = config.pose_updates_hz > 0 ? 1 / config.pose_updates_hz : 0;
@@ -313,11 +354,13 @@ Result<ActiveRobot> RobotRegistry::Acquire(const std::string& robot_id, const st
   if (e.config && (e.active_map != map_id || !e.active.robot)) {
     SEEKD_RETURN_IF_ERROR(PlaceSim(e, robot_id, map_id));
   }
-  if (e.remote && e.detector == "opencv" && e.active_map != map_id) {
+  if (e.remote && ReadsFrames(e.detector) && e.active_map != map_id) {
     auto locations = storage::LocationRepository(db_).ListAll(map_id);
     if (!locations.ok()) return locations.status();
-    e.active.detector = std::make_shared<hw::GuardedDetector>(
-        VisionDetector(std::make_shared<hw::RemoteCamera>(e.remote), Furniture(*locations)));
+    auto detector = VisionDetector(e.detector, std::make_shared<hw::RemoteCamera>(e.remote),
+                                   Furniture(*locations));
+    if (!detector.ok()) return detector.status().WithPrefix("robot '" + robot_id + "'");
+    e.active.detector = std::make_shared<hw::GuardedDetector>(std::move(detector).value());
     e.active_map = map_id;
   }
   e.busy_with = search_id;
@@ -344,7 +387,9 @@ Status RobotRegistry::PlaceSim(Entry& e, const std::string& robot_id, const std:
         sim, furniture,
         [&models = models_](const std::string& object) { return models.Picture(object); },
         e.config->camera);
-    detector = VisionDetector(std::move(camera), furniture);
+    auto vision = VisionDetector(e.detector, std::move(camera), furniture);
+    if (!vision.ok()) return vision.status();
+    detector = std::move(vision).value();
   }
   e.active.robot = std::make_shared<hw::GuardedRobot>(sim);
   e.active.detector = std::make_shared<hw::GuardedDetector>(std::move(detector));
@@ -357,13 +402,42 @@ Status RobotRegistry::PlaceSim(Entry& e, const std::string& robot_id, const std:
   return Status::Ok();
 }
 
-hw::Detector::Ptr RobotRegistry::VisionDetector(hw::Camera::Ptr camera,
-                                                std::vector<vision::Surface> furniture) {
-  hw::ModelSource source = [&models = models_](const std::vector<std::string>& objects) {
-    return models.For(objects);
-  };
-  return std::make_shared<hw::VisionDetector>(std::move(camera), std::move(source),
-                                              std::move(furniture));
+const Result<std::shared_ptr<vision::CategoryDetector>>& RobotRegistry::CategoryModel() {
+  if (!category_model_) {
+    auto loaded = vision::CategoryDetector::Load(models_dir_);
+    if (loaded.ok()) {
+      category_model_ = std::shared_ptr<vision::CategoryDetector>(std::move(loaded).value());
+      spdlog::info("category detector loaded from {}", models_dir_.string());
+    } else {
+      category_model_ = loaded.status();
+    }
+  }
+  return *category_model_;
+}
+
+Result<hw::Detector::Ptr> RobotRegistry::VisionDetector(const std::string& kind,
+                                                        hw::Camera::Ptr camera,
+                                                        std::vector<vision::Surface> furniture) {
+  hw::ModelSource images;
+  if (kind == "opencv" || kind == "combined") {
+    images = [&models = models_](const std::vector<std::string>& objects) {
+      return models.For(objects);
+    };
+  }
+  hw::CategorySource categories;
+  if (UsesCategories(kind)) {
+    const auto& model = CategoryModel();
+    if (!model.ok()) {
+      return Status::FailedPrecondition("detector " + kind + " cannot find objects by category: " +
+                                        model.status().message());
+    }
+    categories = {*model, [&db = db_](const std::vector<std::string>& objects) {
+                    return CategoriesOf(db, objects);
+                  }};
+  }
+  return hw::Detector::Ptr(std::make_shared<hw::VisionDetector>(
+      std::move(camera), std::move(images), std::move(furniture), hw::VisionDetectorOptions{},
+      std::move(categories)));
 }
 
 Status RobotRegistry::CheckTargets(const std::string& robot_id,
@@ -375,7 +449,28 @@ Status RobotRegistry::CheckTargets(const std::string& robot_id,
     if (it == robots_.end()) return Status::Ok();  // Acquire says NOT_FOUND
     detector = it->second.detector;
   }
-  if (detector != "opencv") return Status::Ok();
+  if (detector == "opencv") return CheckImages(robot_id, targets);
+  if (!UsesCategories(detector)) return Status::Ok();
+  auto categories = CategoriesOf(db_, targets);
+  if (!categories.ok()) return categories.status();
+  for (const auto& target : targets) {
+    if (categories->count(target)) continue;
+    if (detector == "combined") {
+      auto missing = models_.WithoutImages({target});
+      if (!missing.ok()) return missing.status();
+      if (missing->empty()) continue;
+    }
+    return Status::FailedPrecondition(
+        "robot '" + robot_id + "' finds objects by category" +
+        (detector == "combined" ? " or by their reference images" : "") + ", and '" + target +
+        "' has no category; give it one with: seekctl object categories " + target +
+        " CATEGORY (known: " + vision::KnownCategoryNames() + ")");
+  }
+  return Status::Ok();
+}
+
+Status RobotRegistry::CheckImages(const std::string& robot_id,
+                                  const std::vector<std::string>& targets) {
   auto missing = models_.WithoutImages(targets);
   if (!missing.ok()) return missing.status();
   if (missing->empty()) return Status::Ok();

@@ -45,6 +45,20 @@ std::string UnsearchedJson(const v1::SearchEvent& e) {
   return out.dump();
 }
 
+// What the detector said; the search adds whether it counts.
+void ToProto(const hw::Detection& d, v1::Detection* out) {
+  out->set_object(d.object);
+  out->set_confidence(d.confidence);
+  out->mutable_position()->set_x(d.position.x());
+  out->mutable_position()->set_y(d.position.y());
+  out->set_category(d.category);
+  if (d.box) {
+    auto* box = out->mutable_box();
+    box->set_x(d.box->x), box->set_y(d.box->y);
+    box->set_width(d.box->width), box->set_height(d.box->height);
+  }
+}
+
 }  // namespace
 
 SearchRun::SearchRun(RunContext ctx, std::string id, StartRequest request, ActiveRobot robot,
@@ -672,10 +686,7 @@ bool SearchRun::AddDetections(const storage::LocationRecord& location,
   bool newly_found = false;
   for (const auto& d : se.detections) {
     auto* out = e.add_detections();
-    out->set_object(d.object);
-    out->set_confidence(d.confidence);
-    out->mutable_position()->set_x(d.position.x());
-    out->mutable_position()->set_y(d.position.y());
+    ToProto(d, out);
     const std::string outside = Outside(location, d.position);
     out->set_accepted(d.confidence >= request_.min_confidence && outside.empty());
     if (!outside.empty()) {
@@ -692,8 +703,9 @@ bool SearchRun::AddDetections(const storage::LocationRecord& location,
     memory.sightings.push_back({d.object, plan_.map.id, location.spec.name, d.position.x(),
                                 d.position.y(), ctx_.calendar.NowS(), id_, d.confidence,
                                 out->photo_id()});
-    spdlog::info("search {}: found {} at {} (confidence {:.2f})", id_, d.object, location.spec.name,
-                 d.confidence);
+    spdlog::info("search {}: found {} at {} (confidence {:.2f}{}{})", id_, d.object,
+                 location.spec.name, d.confidence, d.category.empty() ? "" : ", seen as ",
+                 d.category);
   }
   e.clear_found();
   for (const auto& f : found_) e.add_found(f);

@@ -168,7 +168,7 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   for (const auto& id : *interrupted)
     spdlog::warn("search {}: INTERRUPTED (the server had stopped)", id);
   impl->costmaps = std::make_unique<CostmapCache>();
-  impl->robots = std::make_unique<RobotRegistry>(*impl->db, *impl->models);
+  impl->robots = std::make_unique<RobotRegistry>(*impl->db, *impl->models, options.models_dir);
   for (const auto& robot : options.robots) {
     if (Status s = impl->robots->AddConfigured(robot); !s.ok()) return s;
     spdlog::info("robot {}: {} adapter configured", robot.id, robot.adapter);

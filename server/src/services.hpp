@@ -69,6 +69,8 @@ class ObjectServiceImpl final : public v1::ObjectService::Service {
 
   grpc::Status CreateObject(grpc::ServerContext*, const v1::CreateObjectRequest*,
                             v1::Object*) override;
+  grpc::Status SetObjectCategories(grpc::ServerContext*, const v1::SetObjectCategoriesRequest*,
+                                   v1::Object*) override;
   grpc::Status ListObjects(grpc::ServerContext*, const v1::ListObjectsRequest*,
                            v1::ListObjectsResponse*) override;
   grpc::Status DeleteObject(grpc::ServerContext*, const v1::DeleteObjectRequest*,

@@ -62,6 +62,7 @@ void ToProto(const storage::LocationRecord& in, v1::Location* out) {
 void ToProto(const storage::ObjectRecord& in, v1::Object* out) {
   out->set_id(in.id);
   out->set_name(in.name);
+  for (const auto& c : in.categories) out->add_categories(c);
 }
 
 void ToProto(const storage::PriorRecord& in, v1::Prior* out) {

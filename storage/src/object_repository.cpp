@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "internal.hpp"
 #include "seekd/storage/repositories.hpp"
@@ -14,6 +16,27 @@ constexpr const char* kPriorSelect =
     "SELECT l.id, l.name, l.map_id, o.name, p.category FROM priors p "
     "JOIN locations l ON l.id = p.location_id JOIN objects o ON o.id = p.object_id ";
 
+std::string JoinCategories(const std::vector<std::string>& categories) {
+  std::string out;
+  for (const auto& c : categories) out += (out.empty() ? "" : ",") + c;
+  return out;
+}
+
+std::vector<std::string> SplitCategories(const std::string& joined) {
+  std::vector<std::string> out;
+  for (size_t start = 0; start < joined.size();) {
+    const size_t end = std::min(joined.find(',', start), joined.size());
+    out.push_back(joined.substr(start, end - start));
+    start = end + 1;
+  }
+  return out;
+}
+
+// id, name, categories
+ObjectRecord ReadObject(const Statement& st) {
+  return {FormatId("obj", st.ColumnInt(0)), st.ColumnText(1), SplitCategories(st.ColumnText(2))};
+}
+
 PriorRecord ReadPrior(const Statement& st) {
   PriorRecord p;
   p.location_id = FormatId("loc", st.ColumnInt(0));
@@ -26,7 +49,8 @@ PriorRecord ReadPrior(const Statement& st) {
 
 }  // namespace
 
-Result<ObjectRecord> ObjectRepository::Create(std::string_view name) {
+Result<ObjectRecord> ObjectRepository::Create(std::string_view name,
+                                             const std::vector<std::string>& categories) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
   auto taken = db_.Prepare("SELECT 1 FROM objects WHERE name = ?");
@@ -35,11 +59,11 @@ Result<ObjectRecord> ObjectRepository::Create(std::string_view name) {
   auto found = taken->Step();
   if (!found.ok()) return found.status();
   if (*found) return Status::AlreadyExists("an object named '" + std::string(name) + "' exists");
-  auto st = db_.Prepare("INSERT INTO objects(name) VALUES (?)");
+  auto st = db_.Prepare("INSERT INTO objects(name, categories) VALUES (?, ?)");
   if (!st.ok()) return st.status();
-  st->Bind(1, name);
+  st->Bind(1, name).Bind(2, JoinCategories(categories));
   SEEKD_RETURN_IF_ERROR(st->Run());
-  ObjectRecord record{FormatId("obj", db_.LastInsertId()), std::string(name)};
+  ObjectRecord record{FormatId("obj", db_.LastInsertId()), std::string(name), categories};
   SEEKD_RETURN_IF_ERROR(tx.Commit());
   return record;
 }
@@ -48,24 +72,44 @@ Result<ObjectRecord> ObjectRepository::Get(std::string_view reference) {
   auto read = db_.Read();
   auto row = ResolveObject(db_, reference);
   if (!row.ok()) return row.status();
-  auto st = db_.Prepare("SELECT name FROM objects WHERE id = ?");
+  auto st = db_.Prepare("SELECT id, name, categories FROM objects WHERE id = ?");
   if (!st.ok()) return st.status();
   st->Bind(1, *row);
   auto found = st->Step();
   if (!found.ok()) return found.status();
-  return ObjectRecord{FormatId("obj", *row), st->ColumnText(0)};
+  return ReadObject(*st);
+}
+
+Result<ObjectRecord> ObjectRepository::SetCategories(std::string_view reference,
+                                                     const std::vector<std::string>& categories) {
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
+  auto row = ResolveObject(db_, reference);
+  if (!row.ok()) return row.status();
+  auto st = db_.Prepare("UPDATE objects SET categories = ? WHERE id = ?");
+  if (!st.ok()) return st.status();
+  st->Bind(1, JoinCategories(categories)).Bind(2, *row);
+  SEEKD_RETURN_IF_ERROR(st->Run());
+  auto name = db_.Prepare("SELECT name FROM objects WHERE id = ?");
+  if (!name.ok()) return name.status();
+  name->Bind(1, *row);
+  if (auto found = name->Step(); !found.ok()) return found.status();
+  ObjectRecord record{FormatId("obj", *row), name->ColumnText(0), categories};
+  SEEKD_RETURN_IF_ERROR(tx.Commit());
+  return record;
 }
 
 Result<Page<ObjectRecord>> ObjectRepository::List(const PageRequest& page) {
   auto read = db_.Read();
-  auto st = db_.Prepare("SELECT id, name FROM objects WHERE id > ? ORDER BY id LIMIT ?");
+  auto st = db_.Prepare(
+      "SELECT id, name, categories FROM objects WHERE id > ? ORDER BY id LIMIT ?");
   if (!st.ok()) return st.status();
   st->Bind(1, page.after_row).Bind(2, static_cast<std::int64_t>(page.limit) + 1);
   Page<ObjectRecord> out;
   std::vector<std::int64_t> rows;
   SEEKD_RETURN_IF_ERROR(ForEachRow(*st, [&](const Statement& row) {
     rows.push_back(row.ColumnInt(0));
-    out.items.push_back({FormatId("obj", row.ColumnInt(0)), row.ColumnText(1)});
+    out.items.push_back(ReadObject(row));
   }));
   if (static_cast<int>(out.items.size()) > page.limit) {
     out.items.resize(page.limit);

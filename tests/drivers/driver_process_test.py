@@ -9,6 +9,7 @@ same port, the search ending with an explained outcome and the robot used again;
 killed (-9) mid-search, after which the driver's session lapses and it stops the robot.
 """
 import argparse
+import json
 import os
 import re
 import shutil
@@ -72,7 +73,7 @@ def wait_for(condition, what, timeout=15):
 def main():
     parser = argparse.ArgumentParser()
     for flag in ["--seekd", "--seekctl", "--sim-driver", "--data", "--proto", "--example",
-                 "--cert-script"]:
+                 "--cert-script", "--models"]:
         parser.add_argument(flag, required=True)
     args = parser.parse_args()
     work = tempfile.mkdtemp(prefix="seekd-drivers-")
@@ -105,19 +106,37 @@ def start_sim_driver(args, work, port=0, tls=None, robot_id=None, pictures=False
     return Process(argv)
 
 
-def start_example_driver(args, work):
+def start_example_driver(args, work, robot_id="py-1", extra=()):
     stubs = os.path.join(work, "stubs")
-    os.makedirs(stubs, exist_ok=True)
-    subprocess.run(["protoc", f"-I{args.proto}", f"--python_out={stubs}",
-                    f"--grpc_python_out={stubs}",
-                    "--plugin=protoc-gen-grpc_python=/usr/bin/grpc_python_plugin",
-                    os.path.join(args.proto, "seekd/driver/v1/driver.proto")], check=True)
+    if not os.path.isdir(stubs):
+        os.makedirs(stubs)
+        subprocess.run(["protoc", f"-I{args.proto}", f"--python_out={stubs}",
+                        f"--grpc_python_out={stubs}",
+                        "--plugin=protoc-gen-grpc_python=/usr/bin/grpc_python_plugin",
+                        os.path.join(args.proto, "seekd/driver/v1/driver.proto")], check=True)
     env = dict(os.environ, PYTHONPATH=stubs)
     return Process([sys.executable, args.example, "--listen", "127.0.0.1:0", "--robot-id",
-                    "py-1", "--start", "8.5,6.5,3.14", "--object", "glasses=0.55,3.65"], env=env)
+                    robot_id, "--start", "8.5,6.5,3.14", "--object", "glasses=0.55,3.65",
+                    *extra], env=env)
 
 
-def start_seekd(args, work, sim_port, py_port, tls_port, tls):
+def start_camera_driver(args, work):
+    """The example driver with real photographs for a camera: darknet's dog.jpg when it faces
+    the bed, where the dog lies (its feet at pixel 220, 540, found by looking); a brick wall
+    otherwise."""
+    images = os.path.join(args.data, "images")
+    scene = {"hfov_deg": 60, "height_m": 1.0,
+             "nothing": {"photo": os.path.join(images, "study", "negatives", "skimage-brick.jpg"),
+                         "size": [480, 480]},
+             "views": [{"photo": os.path.join(images, "categories", "dog.jpg"), "size": [768, 576],
+                        "at": [1.2, 6.9, 0.55], "foot_px": [220, 540]}]}
+    path = os.path.join(work, "scene.json")
+    with open(path, "w") as f:
+        json.dump(scene, f)
+    return start_example_driver(args, work, "py-cam", ["--camera", path, "--see-m", "3"])
+
+
+def start_seekd(args, work, sim_port, py_port, tls_port, tls, cam_port):
     config = os.path.join(work, "seekd.yaml")
     with open(config, "w") as f:
         f.write("anonymous: admin\nrobots:\n"
@@ -125,9 +144,11 @@ def start_seekd(args, work, sim_port, py_port, tls_port, tls):
                 f"  - {{id: py-1, adapter: remote, address: '127.0.0.1:{py_port}'}}\n"
                 f"  - {{id: impostor, adapter: remote, address: '127.0.0.1:{py_port}'}}\n"
                 f"  - {{id: sim-tls, adapter: remote, address: '127.0.0.1:{tls_port}',"
-                f" tls_ca: '{os.path.join(tls, 'ca.pem')}', detector: opencv}}\n")
+                f" tls_ca: '{os.path.join(tls, 'ca.pem')}', detector: opencv}}\n"
+                f"  - {{id: py-cam, adapter: remote, address: '127.0.0.1:{cam_port}',"
+                f" detector: category}}\n")
     return Process([args.seekd, "--config", config, "--listen", "127.0.0.1:0",
-                    "--http-listen", "127.0.0.1:0",
+                    "--http-listen", "127.0.0.1:0", "--models-dir", args.models,
                     "--db", os.path.join(work, "seekd.db")])
 
 
@@ -137,6 +158,37 @@ def check_photo(seekctl, search_id, work):
     m = re.search(r"#(\d+) [0-9.]+ s detection \S.*\[keys", shown)
     check(m, f"no detection of the keys in {search_id}: {shown[-1500:]}")
     out = os.path.join(work, "keys.jpg")
+    r = seekctl("search", "photo", search_id, "--event", m.group(1), "-o", out)
+    check(r.returncode == 0, f"search photo: {r.stdout} {r.stderr}")
+    with open(out, "rb") as f:
+        check(f.read(3) == b"\xff\xd8\xff", "the photo is not a JPEG")
+
+
+def find_by_category(args, seekctl, work):
+    """The robot whose camera is real photographs finds the dog by its category, on the bed."""
+    if not os.path.exists(os.path.join(args.models, "ssd_mobilenetv2_oidv4_fp16.tflite")):
+        print(f"SKIP find_by_category: no model in {args.models} (scripts/install-models.sh)")
+        return
+    check(seekctl("object", "create", "rex").returncode == 0, "object create rex")
+    for location, category in [("loc-5", "likely"), ("loc-3", "likely"), ("loc-1", "unlikely")]:
+        r = seekctl("prior", "set", location, "rex", category)
+        check(r.returncode == 0, f"prior set: {r.stdout} {r.stderr}")
+    r = seekctl("search", "start", "--objects", "rex", "--robot", "py-cam", "--start", "8.5",
+                "6.5")
+    check(r.returncode == 1 and "FAILED_PRECONDITION" in r.stderr and "no category" in r.stderr,
+          f"a search for an object without a category: {r.stdout} {r.stderr}")
+    r = seekctl("object", "categories", "rex", "dog")
+    check(r.returncode == 0, f"object categories: {r.stdout} {r.stderr}")
+    r = seekctl("search", "start", "--objects", "rex", "--robot", "py-cam", "--start", "8.5",
+                "6.5", "--watch")
+    check(r.returncode == 0 and "SUCCEEDED" in r.stdout,
+          f"search by category: rc={r.returncode} {r.stdout[-800:]} {r.stderr}")
+    search_id = re.search(r"started (\S+)", r.stdout).group(1)
+    shown = seekctl("search", "show", search_id).stdout
+    m = re.search(r"#(\d+) [0-9.]+ s detection bed.*\[rex \(dog\)", shown)
+    check(m, f"rex not found on the bed: {shown[-1500:]}")
+    print("found by its category:", shown[m.start():shown.find("\n", m.start())])
+    out = os.path.join(work, "rex.jpg")
     r = seekctl("search", "photo", search_id, "--event", m.group(1), "-o", out)
     check(r.returncode == 0, f"search photo: {r.stdout} {r.stderr}")
     with open(out, "rb") as f:
@@ -153,7 +205,9 @@ def run(args, work, children):
     # Behind TLS, and with a camera: seekd recognises the keys in the frames it sends.
     sim_tls = start_sim_driver(args, work, tls=tls, robot_id="sim-tls", pictures=True)
     children.append(sim_tls)
-    seekd = start_seekd(args, work, sim.port, py.port, sim_tls.port, tls)
+    cam = start_camera_driver(args, work)
+    children.append(cam)
+    seekd = start_seekd(args, work, sim.port, py.port, sim_tls.port, tls, cam.port)
     children.append(seekd)
 
     def seekctl(*argv, timeout=60):
@@ -168,7 +222,8 @@ def run(args, work, children):
     check(seekctl("location", "import", "arena",
                   os.path.join(args.data, "arena.geojson")).returncode == 0, "location import")
     wait_for(lambda: all(re.search(rf"{r}\s+remote\s+IDLE", robots())
-                         for r in ["sim-remote", "py-1", "sim-tls"]), "the drivers to connect")
+                         for r in ["sim-remote", "py-1", "sim-tls", "py-cam"]),
+             "the drivers to connect")
     listed = robots()
     check(re.search(r"impostor\s+remote\s+UNAVAILABLE", listed) and
           "serves robot 'py-1', not 'impostor'" in listed, f"impostor not refused: {listed}")
@@ -185,6 +240,7 @@ def run(args, work, children):
         check(r.returncode == 0 and "SUCCEEDED" in r.stdout,
               f"search on {robot}: rc={r.returncode} {r.stdout[-600:]} {r.stderr}")
     check_photo(seekctl, re.search(r"started (\S+)", r.stdout).group(1), work)
+    find_by_category(args, seekctl, work)
 
     # The sim driver dies mid-search and is restarted on its port.
     r = seekctl("search", "start", "--objects", "glasses,keys", "--robot", "sim-remote")

@@ -415,6 +415,47 @@ std::vector<BadRequest> BadRequests() {
          v1::Object o;
          return t.objects->CreateObject(ServerTest::Ctx().get(), r, &o);
        }},
+      {"object with an unknown category", C::INVALID_ARGUMENT,
+       [](ServerTest& t) {
+         v1::CreateObjectRequest r;
+         r.set_name("spoon");
+         r.add_categories("mug");
+         r.add_categories("spoon");
+         v1::Object o;
+         return t.objects->CreateObject(ServerTest::Ctx().get(), r, &o);
+       }},
+      {"object with a category named twice", C::INVALID_ARGUMENT,
+       [](ServerTest& t) {
+         v1::CreateObjectRequest r;
+         r.set_name("slippers");
+         r.add_categories("shoes");
+         r.add_categories("shoes");
+         v1::Object o;
+         return t.objects->CreateObject(ServerTest::Ctx().get(), r, &o);
+       }},
+      {"categories of an unknown object", C::NOT_FOUND,
+       [](ServerTest& t) {
+         v1::SetObjectCategoriesRequest r;
+         r.set_object("umbrella");
+         r.add_categories("bottle");
+         v1::Object o;
+         return t.objects->SetObjectCategories(ServerTest::Ctx().get(), r, &o);
+       }},
+      {"categories naming no object", C::INVALID_ARGUMENT,
+       [](ServerTest& t) {
+         v1::SetObjectCategoriesRequest r;
+         r.add_categories("bottle");
+         v1::Object o;
+         return t.objects->SetObjectCategories(ServerTest::Ctx().get(), r, &o);
+       }},
+      {"an unknown category for an object", C::INVALID_ARGUMENT,
+       [](ServerTest& t) {
+         v1::SetObjectCategoriesRequest r;
+         r.set_object("keys");
+         r.add_categories("Mug");
+         v1::Object o;
+         return t.objects->SetObjectCategories(ServerTest::Ctx().get(), r, &o);
+       }},
       {"prior for an unknown object", C::NOT_FOUND,
        [](ServerTest& t) {
          v1::SetPriorRequest r;
@@ -484,10 +525,48 @@ TEST_F(CatalogueServiceTest, BadFeatureMessageNamesTheFeature) {
       << status.error_message();
 }
 
+TEST_F(CatalogueServiceTest, ObjectsNameTheCategoriesTheyAreFoundAs) {
+  ImportArena();
+  v1::CreateObjectRequest create;
+  create.set_name("mum");
+  create.add_categories("person");
+  v1::Object mum;
+  ASSERT_TRUE(objects->CreateObject(Ctx().get(), create, &mum).ok());
+  EXPECT_EQ(std::vector<std::string>(mum.categories().begin(), mum.categories().end()),
+            std::vector<std::string>{"person"});
+  v1::SetObjectCategoriesRequest set;
+  set.set_object("keys");
+  set.add_categories("box");
+  set.add_categories("bottle");
+  v1::Object keys;
+  ASSERT_TRUE(objects->SetObjectCategories(Ctx().get(), set, &keys).ok());
+  EXPECT_EQ(keys.name(), "keys");
+  v1::ListObjectsResponse listed;
+  ASSERT_TRUE(objects->ListObjects(Ctx().get(), {}, &listed).ok());
+  std::map<std::string, std::vector<std::string>> categories;
+  for (const auto& o : listed.objects()) {
+    categories[o.name()].assign(o.categories().begin(), o.categories().end());
+  }
+  EXPECT_EQ(categories["keys"], (std::vector<std::string>{"box", "bottle"}));  // in the order given
+  EXPECT_EQ(categories["mum"], std::vector<std::string>{"person"});
+  EXPECT_TRUE(categories["glasses"].empty());
+  set.clear_categories();  // an empty list clears them
+  ASSERT_TRUE(objects->SetObjectCategories(Ctx().get(), set, &keys).ok());
+  EXPECT_EQ(keys.categories_size(), 0);
+  // An unknown word is refused with the words that are known.
+  set.add_categories("glasses");
+  const grpc::Status refused = objects->SetObjectCategories(Ctx().get(), set, &keys);
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(refused.error_message().find("unknown category 'glasses' (known: mug, shoes, person"),
+            std::string::npos)
+      << refused.error_message();
+}
+
 TEST_F(CatalogueServiceTest, EverythingIsThereAfterARestart) {
   ImportArena();
   v1::CreateObjectRequest create;
   create.set_name("umbrella");
+  create.add_categories("bottle");
   v1::Object umbrella;
   ASSERT_TRUE(objects->CreateObject(Ctx().get(), create, &umbrella).ok());
   const std::string before = Snapshot(*this);

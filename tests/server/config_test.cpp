@@ -50,7 +50,10 @@ TEST(ConfigTest, RefusesWhatItCannotBuild) {
       {"listen: [1, 2\n", "does not parse"},
       {"robots:\n  - {id: r1, adapter: sim, detector: yolo}\n", "detector must be sim or opencv"},
       {"robots:\n  - {id: r1, adapter: remote, address: 'h:1', detector: sim}\n",
-       "detector must be driver or opencv"},
+       "detector must be driver, opencv, category or combined"},
+      {"robots:\n  - {id: r1, adapter: sim, detector: category}\n",
+       "detector category needs a camera that sees real objects: adapter remote"},
+      {"models_dir: [a]\n", "'models_dir' must be a string"},
       {"robots:\n  - {id: r1, adapter: sim, camera: {zoom: 2}}\n", "unknown key 'zoom'"},
       {"robots:\n  - {id: r1, adapter: sim, pose_updates_hz: 50}\n", "pose_updates_hz"},
       {"robots:\n  - {id: r1, adapter: sim, camera: {height_m: 9}}\n", "camera.height_m"},
@@ -104,7 +107,10 @@ TEST(ConfigTest, ReadsADetectorAndItsCamera) {
                      "    adapter: sim\n"
                      "    detector: opencv\n"
                      "    camera: {height_m: 1.2, pitch_deg: 30, object_width_m: 0.15}\n"
-                     "  - {id: c, adapter: remote, address: 'h:1', detector: opencv}\n");
+                     "  - {id: c, adapter: remote, address: 'h:1', detector: opencv}\n"
+                     "  - {id: d, adapter: remote, address: 'h:2', detector: category}\n"
+                     "  - {id: e, adapter: remote, address: 'h:3', detector: combined}\n"
+                     "models_dir: /opt/seekd/models\n");
   ASSERT_TRUE(config.ok()) << config.status().ToString();
   EXPECT_EQ(config->robots[0].detector, "sim");
   EXPECT_EQ(config->robots[1].detector, "opencv");
@@ -112,6 +118,9 @@ TEST(ConfigTest, ReadsADetectorAndItsCamera) {
   EXPECT_NEAR(config->robots[1].camera.pitch_rad, 30 * M_PI / 180, 1e-12);
   EXPECT_DOUBLE_EQ(config->robots[1].camera.object_width_m, 0.15);
   EXPECT_EQ(config->robots[2].detector, "opencv");
+  EXPECT_EQ(config->robots[3].detector, "category");
+  EXPECT_EQ(config->robots[4].detector, "combined");
+  EXPECT_EQ(config->models_dir, "/opt/seekd/models");
 }
 
 }  // namespace

@@ -34,6 +34,25 @@ def check(condition, message):
         fail(message)
 
 
+def check_categories(seekctl):
+    """Objects found by category: set at creation and later, shown by the list, refused when
+    unknown."""
+    r = seekctl("object", "create", "mum", "--categories", "person")
+    check(r.returncode == 0 and "found as person" in r.stdout, f"object create: {r.stdout} {r.stderr}")
+    r = seekctl("object", "categories", "glasses", "box,bottle")
+    check(r.returncode == 0 and "is found as box, bottle" in r.stdout,
+          f"object categories: {r.stdout} {r.stderr}")
+    r = seekctl("object", "categories", "glasses", "spectacles")
+    check(r.returncode == 1 and "INVALID_ARGUMENT" in r.stderr and "known: mug" in r.stderr,
+          f"an unknown category: {r.stderr}")
+    r = seekctl("object", "list")
+    rows = {line.split()[1]: line for line in r.stdout.splitlines()[1:] if line.strip()}
+    check("person" in rows.get("mum", "") and "box, bottle" in rows.get("glasses", ""),
+          f"object list: {r.stdout}")
+    r = seekctl("object", "categories", "glasses")
+    check(r.returncode == 0 and "has no category" in r.stdout, f"clearing: {r.stdout} {r.stderr}")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--seekd", required=True)
@@ -101,6 +120,7 @@ def run(args, work):
               f"seekctl where: {r.stdout} {r.stderr}")
         r = seekctl("where", "umbrella")
         check(r.returncode == 1 and "NOT_FOUND" in r.stderr, f"seekctl where umbrella: {r.stderr}")
+        check_categories(seekctl)
 
         channel = grpc.insecure_channel(address)
         reflect = channel.stream_stream(

@@ -426,6 +426,24 @@ TEST_F(RepositoriesTest, ObjectDeleteIsRefusedWhilePriorsNameIt) {
   EXPECT_EQ(objects.Create("umbrella").status().code(), StatusCode::kAlreadyExists);
 }
 
+TEST_F(RepositoriesTest, AnObjectsCategoriesAreStoredInOrderAndReplaced) {
+  ObjectRepository objects(*db);
+  ASSERT_TRUE(objects.Create("slippers", {"shoes", "box"}).ok());
+  ASSERT_TRUE(objects.Create("umbrella").ok());
+  EXPECT_EQ(objects.Get("slippers")->categories, (std::vector<std::string>{"shoes", "box"}));
+  EXPECT_TRUE(objects.Get("umbrella")->categories.empty());
+  auto set = objects.SetCategories("umbrella", {"bottle"});
+  ASSERT_TRUE(set.ok());
+  EXPECT_EQ(set->name, "umbrella");
+  auto listed = objects.List({0, 10});
+  ASSERT_TRUE(listed.ok());
+  ASSERT_EQ(listed->items.size(), 2u);
+  EXPECT_EQ(listed->items[1].categories, std::vector<std::string>{"bottle"});
+  ASSERT_TRUE(objects.SetCategories("slippers", {}).ok());
+  EXPECT_TRUE(objects.Get("slippers")->categories.empty());
+  EXPECT_EQ(objects.SetCategories("boots", {"shoes"}).status().code(), StatusCode::kNotFound);
+}
+
 TEST_F(RepositoriesTest, EverythingSurvivesAReopen) {
   ASSERT_TRUE(MapRepository(*db).Create(ArenaMap()).ok());
   ASSERT_TRUE(LocationRepository(*db).Import("arena", ArenaLocations(), false).ok());

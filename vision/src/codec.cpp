@@ -19,7 +19,7 @@ Status TooBig(long width, long height, long max_pixels) {
                                  std::to_string(max_pixels) + " are accepted");
 }
 
-Result<cv::Mat> DecodeJpeg(std::string_view bytes, long max_pixels) {
+Result<cv::Mat> DecodeJpeg(std::string_view bytes, long max_pixels, bool colour) {
   Handle tj(tjInitDecompress(), tjDestroy);
   if (!tj) return Status::Internal("libjpeg-turbo cannot start");
   auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
@@ -31,16 +31,30 @@ Result<cv::Mat> DecodeJpeg(std::string_view bytes, long max_pixels) {
   }
   if (width <= 0 || height <= 0) return Status::InvalidArgument("the JPEG has no pixels");
   if (static_cast<long>(width) * height > max_pixels) return TooBig(width, height, max_pixels);
-  cv::Mat grey(height, width, CV_8U);
-  if (tjDecompress2(tj.get(), data, size, grey.data, width, 0, height, TJPF_GRAY, 0) != 0 &&
+  cv::Mat out(height, width, colour ? CV_8UC3 : CV_8U);
+  if (tjDecompress2(tj.get(), data, size, out.data, 0, 0, height, colour ? TJPF_BGR : TJPF_GRAY,
+                    0) != 0 &&
       tjGetErrorCode(tj.get()) == TJERR_FATAL) {
     return Status::InvalidArgument(std::string("the JPEG cannot be decoded: ") +
                                    tjGetErrorStr2(tj.get()));
   }
-  return grey;
+  return out;
 }
 
-Result<cv::Mat> DecodePng(std::string_view bytes, long max_pixels) {
+// A decoded PNG's channels (grey, grey + alpha, RGB, RGBA) as grey or BGR.
+cv::Mat Convert(const cv::Mat& in, bool colour) {
+  cv::Mat out;
+  switch (in.channels()) {
+    case 1: out = in.clone(); break;
+    case 2: cv::extractChannel(in, out, 0); break;
+    case 3: cv::cvtColor(in, out, colour ? cv::COLOR_RGB2BGR : cv::COLOR_RGB2GRAY); return out;
+    default: cv::cvtColor(in, out, colour ? cv::COLOR_RGBA2BGR : cv::COLOR_RGBA2GRAY); return out;
+  }
+  if (colour) cv::cvtColor(out, out, cv::COLOR_GRAY2BGR);
+  return out;
+}
+
+Result<cv::Mat> DecodePng(std::string_view bytes, long max_pixels, bool colour) {
   auto header = maps::ReadImageHeader(bytes);
   if (!header.ok()) return header.status();
   if (header->width * header->height > static_cast<std::uint64_t>(max_pixels)) {
@@ -50,25 +64,28 @@ Result<cv::Mat> DecodePng(std::string_view bytes, long max_pixels) {
   if (!image.ok()) return image.status();
   const cv::Mat wrapped(image->height, image->width, CV_8UC(image->channels),
                         image->pixels.data());
-  cv::Mat grey;
-  switch (image->channels) {
-    case 1: grey = wrapped.clone(); break;
-    case 2: cv::extractChannel(wrapped, grey, 0); break;
-    case 3: cv::cvtColor(wrapped, grey, cv::COLOR_RGB2GRAY); break;
-    default: cv::cvtColor(wrapped, grey, cv::COLOR_RGBA2GRAY); break;
+  return Convert(wrapped, colour);
+}
+
+Result<cv::Mat> Decode(std::string_view bytes, long max_pixels, bool colour) {
+  if (bytes.empty()) return Status::InvalidArgument("the image is empty");
+  if (bytes.size() >= 8 && bytes.substr(0, 8) == "\x89PNG\r\n\x1a\n") {
+    return DecodePng(bytes, max_pixels, colour);
   }
-  return grey;
+  if (bytes.size() >= 3 && bytes.substr(0, 3) == "\xff\xd8\xff") {
+    return DecodeJpeg(bytes, max_pixels, colour);
+  }
+  return Status::InvalidArgument("the image is neither PNG nor JPEG");
 }
 
 }  // namespace
 
 Result<cv::Mat> DecodeGrey(std::string_view bytes, long max_pixels) {
-  if (bytes.empty()) return Status::InvalidArgument("the image is empty");
-  if (bytes.size() >= 8 && bytes.substr(0, 8) == "\x89PNG\r\n\x1a\n") {
-    return DecodePng(bytes, max_pixels);
-  }
-  if (bytes.size() >= 3 && bytes.substr(0, 3) == "\xff\xd8\xff") return DecodeJpeg(bytes, max_pixels);
-  return Status::InvalidArgument("the image is neither PNG nor JPEG");
+  return Decode(bytes, max_pixels, /*colour=*/false);
+}
+
+Result<cv::Mat> DecodeBgr(std::string_view bytes, long max_pixels) {
+  return Decode(bytes, max_pixels, /*colour=*/true);
 }
 
 Result<std::string> EncodeJpeg(const cv::Mat& image, int quality) {

@@ -20,6 +20,14 @@ struct CameraFrame {
   double stamp_s = 0;  // robot time when it was taken
 };
 
+// The most pixels a frame may have (a 12-megapixel camera's).
+inline constexpr long kMaxFramePixels = 4096L * 3072;
+
+// OK for a frame whose pixels and geometry can be used: data, a size of 1 to 16,384 px a side
+// and at most max_pixels in all, finite intrinsics with fx, fy > 0, a finite camera position
+// and a unit quaternion. INVALID_ARGUMENT naming what is wrong otherwise.
+[[nodiscard]] Status CheckFrame(const CameraFrame& frame, long max_pixels = kMaxFramePixels);
+
 class Camera {
  public:
   using Ptr = std::shared_ptr<Camera>;

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,11 +12,18 @@
 
 namespace seekd::hw {
 
+// Where a detection is in its camera frame, px.
+struct PixelBox {
+  double x = 0, y = 0, width = 0, height = 0;
+};
+
 struct Detection {
   std::string object;
   double confidence = 0;           // [0, 1]
   Eigen::Vector2d position{0, 0};  // m, map frame, where the detector places it
-  std::string snapshot_jpeg;       // the evidence, when the detector keeps one
+  std::string snapshot_jpeg{};     // the evidence, when the detector keeps one
+  std::string category{};          // what it was seen as ("mug"); empty for a recognised photo
+  std::optional<PixelBox> box{};   // where in the frame; absent for detectors without a camera
 };
 
 class Detector {

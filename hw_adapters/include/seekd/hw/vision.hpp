@@ -1,7 +1,8 @@
 #pragma once
-// Image-based detection: a detector that recognises the targets' reference images in the
-// camera's frame (seekd::vision) and places them on the furniture, and the simulator's camera,
-// which renders what the simulated robot sees so that a whole search runs with real recognition.
+// Image-based detection: a detector that finds the targets in the camera's frame (seekd::vision),
+// by their reference images, by their categories or by both, and places them on the furniture;
+// and the simulator's camera, which renders what the simulated robot sees so that a whole
+// search runs with real recognition.
 
 #include <functional>
 #include <map>
@@ -15,6 +16,7 @@
 #include "seekd/hw/camera.hpp"
 #include "seekd/hw/detector.hpp"
 #include "seekd/hw/sim.hpp"
+#include "seekd/vision/category_detector.hpp"
 #include "seekd/vision/recogniser.hpp"
 #include "seekd/vision/scene.hpp"
 #include "seekd/vision/snapshot.hpp"
@@ -26,32 +28,59 @@ namespace seekd::hw {
 using ModelSource = std::function<Result<std::vector<std::shared_ptr<const vision::ObjectModel>>>(
     const std::vector<std::string>& objects)>;
 
+// The category detector and the categories of the named objects (vision/categories.hpp words;
+// objects with none are left out).
+struct CategorySource {
+  std::shared_ptr<vision::CategoryDetector> detector;
+  std::function<Result<std::map<std::string, std::vector<std::string>>>(
+      const std::vector<std::string>& objects)>
+      of;
+};
+
 struct VisionDetectorOptions {
   vision::RecogniserOptions recogniser;
   vision::SnapshotOptions snapshot;
-  long max_frame_pixels = 4096L * 3072;
+  long max_frame_pixels = kMaxFramePixels;
 };
 
-// Each detection is placed where the ray through the foot of its outline (the middle of its
-// lowest edge) meets the furniture: objects stand on the furniture, and the centre's ray would
-// put them up to half a metre behind it (measured in the hw tests).
+// Finds each target by what the detector was given: with reference images only, by its images
+// (`detector: opencv`); with categories only, as any object of its categories (`detector:
+// category`); with both (`detector: combined`), a target with images and categories is found
+// where a recognition of its images lies in a box of its categories ("my mug", not any mug),
+// a target with one of the two by that one.
+//
+// Each detection is placed where the ray through its foot (the middle of the outline's or the
+// box's lowest edge) meets the furniture: objects stand on the furniture, and the centre's ray
+// would put them up to half a metre behind it (measured in the hw tests).
 class VisionDetector final : public Detector {
  public:
-  // `furniture`: where detected objects can lie (their top planes).
+  // `furniture`: where detected objects can lie (their top planes). `models` or
+  // `categories.detector` may be empty, not both.
   VisionDetector(Camera::Ptr camera, ModelSource models, std::vector<vision::Surface> furniture,
-                 VisionDetectorOptions options = {});
+                 VisionDetectorOptions options = {}, CategorySource categories = {});
   Result<std::vector<Detection>> Detect(const std::vector<std::string>& targets, double budget_s,
                                         Deadline deadline) override;
 
  private:
+  struct Wanted;  // what each target is looked for by
+  struct Seen;    // what the frame holds
+  Result<Wanted> Ask(const std::vector<std::string>& targets) const;
+  Result<Seen> Look(const CameraFrame& frame, const Wanted& wanted) const;
+  std::vector<Detection> Match(const CameraFrame& frame, const Wanted& wanted,
+                               const Seen& seen) const;
+  Detection Report(const CameraFrame& frame, const cv::Mat& image, const std::string& object,
+                   double confidence, const std::array<cv::Point2f, 4>& outline,
+                   cv::Point2f foot, std::string category) const;
   Eigen::Vector2d Locate(const CameraFrame& frame, cv::Point2f pixel) const;
 
   Camera::Ptr camera_;
   ModelSource models_;
   std::vector<vision::Surface> furniture_;
   VisionDetectorOptions options_;
+  CategorySource categories_;
   vision::Recogniser recogniser_;
 };
+
 
 // Where the ray through `pixel` meets a piece of furniture's top: the nearest top plane it hits
 // inside its polygon; when it hits none, the nearest point of the polygon nearest to where the

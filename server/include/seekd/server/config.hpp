@@ -18,6 +18,7 @@ struct FileConfig {
   std::optional<std::string> db;
   std::optional<double> db_max_mb;  // cap on the database's size, MiB
   std::optional<std::string> log_level;
+  std::optional<std::string> models_dir;
   std::vector<RobotConfig> robots;
   // Access (docs/security.md): PEM files, and the role of callers without a token ("none" is
   // stored as an empty string: a token is required).

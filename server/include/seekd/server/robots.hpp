@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
@@ -31,9 +32,10 @@ struct RobotConfig {
   std::vector<hw::SimObject> objects;  // the simulator's ground truth
   double call_timeout_s = 30;          // wall seconds allowed per adapter call, on top of its
                                        // expected duration
-  // "sim" (the simulator's seeded coin toss), "driver" (a remote driver's own detector) or
+  // "sim" (the simulator's seeded coin toss), "driver" (a remote driver's own detector),
   // "opencv" (recognition of the objects' reference images in camera frames: the simulator's
-  // rendered camera, or a driver's CAPTURE).
+  // rendered camera, or a driver's CAPTURE), and for a driver's CAPTURE only "category" (the
+  // objects' categories, by the category detector) or "combined" (both: hw::VisionDetector).
   std::string detector;
   hw::SimCameraOptions camera;  // the simulated camera, for adapter sim with detector opencv
   double pose_updates_hz = 2;   // POSE events a second at most while the robot drives; 0: none
@@ -75,11 +77,15 @@ class ObjectModels;
 
 class RobotRegistry {
  public:
-  // `models`: the objects' reference images, for robots with detector opencv.
-  RobotRegistry(storage::Database& db, ObjectModels& models) : db_(db), models_(models) {}
+  // `models`: the objects' reference images, for robots with detector opencv or combined;
+  // `models_dir`: where the category detector's model is installed.
+  RobotRegistry(storage::Database& db, ObjectModels& models,
+                std::filesystem::path models_dir = "models")
+      : db_(db), models_(models), models_dir_(std::move(models_dir)) {}
 
-  // FAILED_PRECONDITION when the robot recognises objects by their images and a target has
-  // none (NOT_FOUND for an unknown robot).
+  // FAILED_PRECONDITION when the robot's detector cannot find a target: it recognises objects
+  // by their images and the target has none, or by category and the target has none (with
+  // combined: neither). OK for an unknown robot (Acquire says NOT_FOUND).
   [[nodiscard]] Status CheckTargets(const std::string& robot_id,
                                     const std::vector<std::string>& targets);
 
@@ -107,7 +113,7 @@ class RobotRegistry {
  private:
   struct Entry {
     std::string adapter;
-    std::string detector;                     // sim, driver or opencv
+    std::string detector;                     // sim, driver, opencv, category or combined
     std::optional<RobotConfig> config;        // for configured simulated robots
     std::shared_ptr<hw::RemoteRobot> remote;  // for remote robots
     ActiveRobot active;                       // built (for sim: on active_map)
@@ -117,11 +123,20 @@ class RobotRegistry {
   RobotStatus StatusOf(const std::string& id, Entry& e);
   // Puts a configured simulated robot on the map, with its detector.
   [[nodiscard]] Status PlaceSim(Entry& e, const std::string& robot_id, const std::string& map_id);
-  // The image-based detector on `camera`, placing what it sees on `furniture`.
-  hw::Detector::Ptr VisionDetector(hw::Camera::Ptr camera, std::vector<vision::Surface> furniture);
+  // The image-based detector of `kind` (opencv, category, combined) on `camera`, placing what
+  // it sees on `furniture`. FAILED_PRECONDITION when it needs the category model and that
+  // cannot be loaded.
+  Result<hw::Detector::Ptr> VisionDetector(const std::string& kind, hw::Camera::Ptr camera,
+                                           std::vector<vision::Surface> furniture);
+  // The category detector, loaded at the first call; the load's error on every call after a
+  // failed one (a restart after installing the model retries). Called with mutex_ held.
+  const Result<std::shared_ptr<vision::CategoryDetector>>& CategoryModel();
+  Status CheckImages(const std::string& robot_id, const std::vector<std::string>& targets);
 
   storage::Database& db_;
   ObjectModels& models_;
+  std::filesystem::path models_dir_;
+  std::optional<Result<std::shared_ptr<vision::CategoryDetector>>> category_model_;
   std::mutex mutex_;
   std::map<std::string, Entry> robots_;
 };

@@ -29,6 +29,9 @@ struct ServerOptions {
   int max_message_bytes = kDefaultMaxMessageBytes;
   // Robots from the configuration file.
   std::vector<RobotConfig> robots;
+  // Where scripts/install-models.sh put the category detector's model (detector category and
+  // combined read it).
+  std::filesystem::path models_dir = "models";
   // Adds ready-made robots (tests hand in mock adapters here).
   std::function<Status(RobotRegistry&)> add_robots;
 

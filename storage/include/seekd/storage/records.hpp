@@ -48,6 +48,7 @@ struct LocationRecord {
 struct ObjectRecord {
   std::string id;
   std::string name;
+  std::vector<std::string> categories;  // what the category detector finds it as ("mug")
 };
 
 struct PriorRecord {

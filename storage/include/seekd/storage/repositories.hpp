@@ -61,8 +61,13 @@ class LocationRepository {
 class ObjectRepository {
  public:
   explicit ObjectRepository(Database& db) : db_(db) {}
-  [[nodiscard]] Result<ObjectRecord> Create(std::string_view name);
+  // `categories` are stored as given (the caller validates them).
+  [[nodiscard]] Result<ObjectRecord> Create(std::string_view name,
+                                            const std::vector<std::string>& categories = {});
   [[nodiscard]] Result<ObjectRecord> Get(std::string_view reference);
+  // Replaces the object's categories. NOT_FOUND for an unknown object.
+  [[nodiscard]] Result<ObjectRecord> SetCategories(std::string_view reference,
+                                                   const std::vector<std::string>& categories);
   [[nodiscard]] Result<Page<ObjectRecord>> List(const PageRequest& page);
   // FAILED_PRECONDITION while priors name the object, unless force. Returns priors deleted.
   [[nodiscard]] Result<int> Delete(std::string_view reference, bool force);

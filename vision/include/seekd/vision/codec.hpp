@@ -16,6 +16,8 @@ namespace seekd::vision {
 // claiming a huge image is refused unread. INVALID_ARGUMENT when it is neither, is corrupt, or
 // has more than max_pixels pixels.
 Result<cv::Mat> DecodeGrey(std::string_view bytes, long max_pixels);
+// The same as 8-bit BGR (a grey image's three channels equal), for the category detector.
+Result<cv::Mat> DecodeBgr(std::string_view bytes, long max_pixels);
 
 // A grey or BGR 8-bit image as JPEG (quality 1-100) or PNG bytes.
 Result<std::string> EncodeJpeg(const cv::Mat& image, int quality);
