@@ -22,6 +22,7 @@ target_link_libraries(seekd_grpc_settings
 
 add_library(seekd_server
   src/server.cpp
+  src/photo_retention.cpp
   src/instance_lock.cpp
   src/config.cpp
   src/status_mapping.cpp

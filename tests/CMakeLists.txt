@@ -61,6 +61,12 @@ seekd_test(executor_test
   SOURCES server/executor_test.cpp server/event_log_test.cpp
   LIBS seekd_server)
 
+# The caregiver app's words, with Node's test runner (node is on every machine seekd builds on).
+find_program(SEEKD_NODE node REQUIRED)
+add_test(NAME web_words_test
+  COMMAND ${SEEKD_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/web/words_test.mjs)
+set_tests_properties(web_words_test PROPERTIES TIMEOUT 60)
+
 # The reflection path, as grpcurl uses it, from Python's grpcio against the real binary.
 find_program(SEEKD_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(SEEKD_PYTHON)

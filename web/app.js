@@ -2,7 +2,7 @@
 // Views by the URL's hash: #/ (home), #/find, #/search/<id>, #/token.
 import { ApiError, call, setToken, token, watch } from "./api.js";
 import { drawMap, loadMapPicture } from "./map.js";
-import { describe, isFound, lastSeen } from "./words.js";
+import { describe, isFound, lastSeen, what } from "./words.js";
 
 const app = document.getElementById("app");
 let home = null;   // {map, picture, locations}
@@ -164,7 +164,7 @@ function render(e, v) {
 
 async function showFound(e, v) {
   for (const d of e.detections.filter((x) => x.accepted)) {
-    const where = el("p", { class: "message good", text: `Found the ${d.object} on the ${e.locationName}.` });
+    const where = el("p", { class: "message good", text: `Found ${what(d)} on the ${e.locationName}.` });
     v.result.append(where);
     if (!d.photoId) continue;
     try {

@@ -30,9 +30,15 @@ export function describe(e) {
   }
 }
 
+// What was found: "someone" for anyone the detector took for a person (the photo says who),
+// "the glasses" otherwise.
+export function what(d) {
+  return d.category === "person" ? "someone" : the(d.object);
+}
+
 function detections(e) {
-  const seen = (e.detections || []).filter((d) => d.accepted).map((d) => d.object);
-  if (seen.length) return "Found " + seen.map(the).join(" and ") + " on " + the(e.locationName) + ".";
+  const seen = (e.detections || []).filter((d) => d.accepted).map(what);
+  if (seen.length) return "Found " + seen.join(" and ") + " on " + the(e.locationName) + ".";
   return "Looking at " + the(e.locationName) + ": something, but not sure enough.";
 }
 

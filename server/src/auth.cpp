@@ -14,6 +14,8 @@ namespace seekd::server {
 namespace {
 
 constexpr std::string_view kBearerPrefix = "seekd_";
+// The method that shows detection photos: its least role is the server's photo_role.
+constexpr std::string_view kPhotoMethod = "/seekd.v1.SearchService/GetDetectionImage";
 constexpr std::size_t kSecretBytes = 32;
 
 std::string Sha256(std::string_view bytes) {
@@ -306,18 +308,20 @@ grpc::Status AuthProcessor::Process(const InputMetadata& metadata, grpc::AuthCon
     return grpc::Status(grpc::StatusCode::UNIMPLEMENTED, "seekd has no method " + Quoted(method));
   }
   if (!access->second.least) return grpc::Status::OK;
+  const Role least = method == kPhotoMethod ? std::max(photo_role_, *access->second.least)
+                                            : *access->second.least;
   auto caller = Identify(metadata, method);
   if (!caller.ok()) {
     if (caller.status().code() == StatusCode::kUnauthenticated)
       limiter_.Allow(method, caller.status().message());
     return Refuse(caller.status());
   }
-  if (caller->role < *access->second.least) {
+  if (caller->role < least) {
     spdlog::warn("auth: {} ({}) may not call {}", caller->name, ToString(caller->role), method);
     return Refuse(Status(StatusCode::kPermissionDenied,
                          "token " + Quoted(caller->name) + " has role " +
                              std::string(ToString(caller->role)) + "; " + std::string(method) +
-                             " needs " + std::string(ToString(*access->second.least))));
+                             " needs " + std::string(ToString(least))));
   }
   return grpc::Status::OK;
 }

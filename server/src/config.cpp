@@ -37,6 +37,17 @@ Result<FileConfig> ParseConfigNode(const YAML::Node& root, const std::string& or
       config.db_max_mb = *cap;
       continue;
     }
+    if (key == "photo_retention_days") {
+      double days = -1;
+      if (!entry.second.IsScalar() || !YAML::convert<double>::decode(entry.second, days) ||
+          !(days >= 0 && days <= 3650)) {
+        return Status::InvalidArgument(origin +
+                                       ": 'photo_retention_days' must be a number of days from 0 "
+                                       "(keep every photo) to 3650");
+      }
+      config.photo_retention_days = days;
+      continue;
+    }
     if (key == "insecure_allow_anonymous") {
       bool value = false;
       if (!entry.second.IsScalar() || !YAML::convert<bool>::decode(entry.second, value))
@@ -56,6 +67,8 @@ Result<FileConfig> ParseConfigNode(const YAML::Node& root, const std::string& or
       field = &config.log_level;
     else if (key == "models_dir")
       field = &config.models_dir;
+    else if (key == "photo_role")
+      field = &config.photo_role;
     else if (key == "tls_cert")
       field = &config.tls_cert;
     else if (key == "tls_key")
@@ -67,13 +80,17 @@ Result<FileConfig> ParseConfigNode(const YAML::Node& root, const std::string& or
     else {
       return Status::InvalidArgument(
           origin + ": unknown key " + Quoted(key) +
-          " (known: listen, http_listen, db, db_max_mb, log_level, models_dir, robots, tls_cert, "
-          "tls_key, tls_client_ca, anonymous, insecure_allow_anonymous)");
+          " (known: listen, http_listen, db, db_max_mb, log_level, models_dir, photo_retention_days, "
+          "photo_role, robots, tls_cert, tls_key, tls_client_ca, anonymous, "
+          "insecure_allow_anonymous)");
     }
     if (!entry.second.IsScalar()) {
       return Status::InvalidArgument(origin + ": '" + key + "' must be a string");
     }
     *field = entry.second.as<std::string>();
+  }
+  if (config.photo_role && !ParseRole(*config.photo_role)) {
+    return Status::InvalidArgument(origin + ": 'photo_role' must be viewer, operator or admin");
   }
   if (config.anonymous && *config.anonymous != "none" && !ParseRole(*config.anonymous)) {
     return Status::InvalidArgument(origin +

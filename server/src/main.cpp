@@ -38,8 +38,8 @@ void AddServerFlags(CLI::App& app, Flags& f) {
                  "models)");
   app.add_option("--config", f.config_path,
                  "YAML configuration file (keys: listen, http_listen, db, db_max_mb, log_level, "
-                 "models_dir, robots, tls_cert, tls_key, tls_client_ca, anonymous, "
-                 "insecure_allow_anonymous)");
+                 "models_dir, photo_retention_days, photo_role, robots, tls_cert, tls_key, "
+                 "tls_client_ca, anonymous, insecure_allow_anonymous)");
   app.add_option("--log-level", f.log_level, "trace, debug, info, warn, error (default info)");
   app.add_option("--tls-cert", f.tls_cert, "Server certificate chain (PEM)");
   app.add_option("--tls-key", f.tls_key, "Server private key (PEM)");
@@ -71,6 +71,8 @@ int BuildOptions(const Flags& f, seekd::server::ServerOptions& options, std::str
   options.http_listen = f.http_listen.value_or(config.http_listen.value_or(kDefaultHttp));
   options.db_path = pick(f.db, config.db.value_or(options.db_path.string()));
   options.models_dir = pick(f.models_dir, config.models_dir.value_or(options.models_dir.string()));
+  options.photo_retention_days = config.photo_retention_days.value_or(options.photo_retention_days);
+  if (config.photo_role) options.photo_role = *seekd::server::ParseRole(*config.photo_role);
   if (config.db_max_mb)
     options.db_max_bytes = static_cast<std::int64_t>(*config.db_max_mb * (1 << 20));
   level = pick(f.log_level, config.log_level.value_or("info"));

@@ -728,7 +728,8 @@ std::string SearchRun::Outside(const storage::LocationRecord& location,
 // An accepted detection's photo is stored before the event that names it.
 void SearchRun::KeepPhoto(const hw::Detection& d, v1::Detection& out) {
   if (d.snapshot_jpeg.empty()) return;
-  auto photo = storage::ImageRepository(ctx_.db).AddPhoto(id_, d.object, d.snapshot_jpeg);
+  auto photo = storage::ImageRepository(ctx_.db).AddPhoto(id_, d.object, d.snapshot_jpeg,
+                                                          ctx_.calendar.NowS());
   if (!photo.ok()) {
     spdlog::warn("search {}: the photo of {} is not kept: {}", id_, d.object,
                  photo.status().message());

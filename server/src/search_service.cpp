@@ -135,6 +135,11 @@ grpc::Status SearchServiceImpl::GetDetectionImage(grpc::ServerContext*,
                          " (photos are kept for accepted detections by the image-based detector)"));
   }
   auto photo = storage::ImageRepository(db_).GetPhoto(photo_id);
+  if (photo.status().code() == StatusCode::kNotFound) {
+    return ToGrpc(Status::NotFound(where + "'s photo " + photo_id +
+                                   " is no longer kept (photos are deleted after "
+                                   "photo_retention_days, 30 by default)"));
+  }
   if (!photo.ok()) return ToGrpc(photo.status());
   response->set_photo_id(photo->id);
   response->set_object(photo->object);

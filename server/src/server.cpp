@@ -1,4 +1,5 @@
 #include "seekd/server/server.hpp"
+#include "seekd/server/photo_retention.hpp"
 
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
@@ -26,7 +27,8 @@ struct Server::Impl {
   std::unique_ptr<MapServiceImpl> maps;
   std::unique_ptr<LocationServiceImpl> locations;
   std::unique_ptr<ObjectModels> models;
-  Clock::Ptr calendar = std::make_shared<SystemClock>();  // dates the memory of searches
+  Clock::Ptr calendar;  // dates photos and the memory of searches
+  std::unique_ptr<PhotoRetention> retention;
   std::unique_ptr<ObjectServiceImpl> objects;
   std::unique_ptr<CostmapCache> costmaps;
   std::unique_ptr<RobotRegistry> robots;
@@ -120,7 +122,8 @@ Result<std::shared_ptr<grpc::ServerCredentials>> Credentials(const ServerOptions
                  options.insecure_allow_anonymous ? "--insecure-allow-anonymous" : "loopback only");
   }
   auth =
-      std::make_shared<AuthProcessor>(tokens, options.anonymous, options.auth_failures_per_minute);
+      std::make_shared<AuthProcessor>(tokens, options.anonymous, options.auth_failures_per_minute,
+                                      options.photo_role);
   credentials->SetAuthMetadataProcessor(auth);
   return credentials;
 }
@@ -158,6 +161,9 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
       storage::Database::Open(options.db_path, storage::SeekdMigrations(), options.db_max_bytes);
   if (!db.ok()) return db.status();
   impl->db = std::move(db).value();
+  impl->calendar = options.calendar ? options.calendar : std::make_shared<SystemClock>();
+  impl->retention = std::make_unique<PhotoRetention>(*impl->db, impl->calendar,
+                                                     options.photo_retention_days);
   impl->maps = std::make_unique<MapServiceImpl>(*impl->db, options.import_limits);
   impl->locations = std::make_unique<LocationServiceImpl>(*impl->db);
   impl->models = std::make_unique<ObjectModels>(*impl->db);

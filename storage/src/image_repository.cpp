@@ -10,6 +10,8 @@ using internal::ForEachRow;
 using internal::ResolveObject;
 
 constexpr const char* kNow = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
+// The same format for a bound Unix time.
+constexpr const char* kAt = "strftime('%Y-%m-%dT%H:%M:%fZ', ?, 'unixepoch')";
 
 ObjectImageRecord ReadImage(const Statement& st) {
   return {FormatId("img", st.ColumnInt(0)),
@@ -106,7 +108,7 @@ Result<ObjectImage> ImageRepository::GetObjectImage(std::string_view image_id) {
 }
 
 Result<std::string> ImageRepository::AddPhoto(std::string_view search_id, std::string_view object,
-                                              std::string_view jpeg) {
+                                              std::string_view jpeg, double taken_at_s) {
   const auto search_row = ParseId("search", search_id);
   if (!search_row) return Status::NotFound("no search " + Quoted(search_id));
   Transaction tx(db_);
@@ -114,9 +116,9 @@ Result<std::string> ImageRepository::AddPhoto(std::string_view search_id, std::s
   auto st = db_.Prepare(
       std::string("INSERT INTO detection_photos(search_id, object, jpeg, created_at) VALUES (?, ?, "
                   "?, ") +
-      kNow + ")");
+      kAt + ")");
   if (!st.ok()) return st.status();
-  st->Bind(1, *search_row).Bind(2, object).BindBlob(3, jpeg);
+  st->Bind(1, *search_row).Bind(2, object).BindBlob(3, jpeg).Bind(4, taken_at_s);
   if (Status s = st->Run(); !s.ok()) {
     if (s.code() == StatusCode::kFailedPrecondition ||
         s.message().find("FOREIGN KEY") != std::string::npos)
@@ -126,6 +128,18 @@ Result<std::string> ImageRepository::AddPhoto(std::string_view search_id, std::s
   const std::int64_t photo = db_.LastInsertId();
   SEEKD_RETURN_IF_ERROR(tx.Commit());
   return FormatId("photo", photo);
+}
+
+Result<int> ImageRepository::DeletePhotosBefore(double cutoff_s) {
+  Transaction tx(db_);
+  SEEKD_RETURN_IF_ERROR(tx.begin_status());
+  auto st = db_.Prepare(std::string("DELETE FROM detection_photos WHERE created_at < ") + kAt);
+  if (!st.ok()) return st.status();
+  st->Bind(1, cutoff_s);
+  SEEKD_RETURN_IF_ERROR(st->Run());
+  const int deleted = db_.Changes();
+  SEEKD_RETURN_IF_ERROR(tx.Commit());
+  return deleted;
 }
 
 Result<PhotoRecord> ImageRepository::GetPhoto(std::string_view photo_id) {

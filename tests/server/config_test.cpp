@@ -54,6 +54,9 @@ TEST(ConfigTest, RefusesWhatItCannotBuild) {
       {"robots:\n  - {id: r1, adapter: sim, detector: category}\n",
        "detector category needs a camera that sees real objects: adapter remote"},
       {"models_dir: [a]\n", "'models_dir' must be a string"},
+      {"photo_retention_days: -1\n", "'photo_retention_days' must be a number of days from 0"},
+      {"photo_retention_days: forever\n", "'photo_retention_days' must be a number"},
+      {"photo_role: nobody\n", "'photo_role' must be viewer, operator or admin"},
       {"robots:\n  - {id: r1, adapter: sim, camera: {zoom: 2}}\n", "unknown key 'zoom'"},
       {"robots:\n  - {id: r1, adapter: sim, pose_updates_hz: 50}\n", "pose_updates_hz"},
       {"robots:\n  - {id: r1, adapter: sim, camera: {height_m: 9}}\n", "camera.height_m"},
@@ -110,7 +113,8 @@ TEST(ConfigTest, ReadsADetectorAndItsCamera) {
                      "  - {id: c, adapter: remote, address: 'h:1', detector: opencv}\n"
                      "  - {id: d, adapter: remote, address: 'h:2', detector: category}\n"
                      "  - {id: e, adapter: remote, address: 'h:3', detector: combined}\n"
-                     "models_dir: /opt/seekd/models\n");
+                     "models_dir: /opt/seekd/models\n"
+                     "photo_retention_days: 7\nphoto_role: admin\n");
   ASSERT_TRUE(config.ok()) << config.status().ToString();
   EXPECT_EQ(config->robots[0].detector, "sim");
   EXPECT_EQ(config->robots[1].detector, "opencv");
@@ -121,6 +125,8 @@ TEST(ConfigTest, ReadsADetectorAndItsCamera) {
   EXPECT_EQ(config->robots[3].detector, "category");
   EXPECT_EQ(config->robots[4].detector, "combined");
   EXPECT_EQ(config->models_dir, "/opt/seekd/models");
+  EXPECT_EQ(config->photo_retention_days, 7);
+  EXPECT_EQ(config->photo_role, "admin");
 }
 
 }  // namespace

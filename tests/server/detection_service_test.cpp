@@ -53,6 +53,40 @@ struct DetectionServiceTest : testing::ServerTest {
     EXPECT_TRUE(objects->ListObjectImages(Ctx().get(), request, &response).ok());
     return response.images_size();
   }
+  // Searches for the targets (their photos uploaded) with the opencv detector; the events.
+  std::vector<v1::SearchEvent> SearchFor(const std::vector<std::string>& targets) {
+    v1::ObjectImage image;
+    v1::StartSearchRequest request;
+    for (const auto& t : targets) {
+      EXPECT_TRUE(Add(t, Picture(t), &image).ok()) << t;
+      request.add_targets(t);
+    }
+    request.set_map("arena");
+    request.set_robot("sim-1");
+    request.set_stop_when_found(true);
+    v1::Search s;
+    EXPECT_TRUE(search->StartSearch(Ctx().get(), request, &s).ok());
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(100));
+    v1::WatchSearchRequest watch;
+    watch.set_id(s.id());
+    auto reader = search->WatchSearch(&ctx, watch);
+    std::vector<v1::SearchEvent> events;
+    for (v1::SearchEvent e; reader->Read(&e);) events.push_back(e);
+    EXPECT_TRUE(reader->Finish().ok());
+    return events;
+  }
+  // The photo of each accepted detection: the event's sequence and the detection.
+  static std::map<std::string, std::pair<std::int64_t, v1::Detection>> PhotosOf(
+      const std::vector<v1::SearchEvent>& events) {
+    std::map<std::string, std::pair<std::int64_t, v1::Detection>> photos;
+    for (const auto& e : events) {
+      for (const auto& d : e.detections()) {
+        if (d.accepted() && !d.photo_id().empty()) photos.emplace(d.object(), std::pair{e.sequence(), d});
+      }
+    }
+    return photos;
+  }
   std::unique_ptr<v1::SearchService::Stub> search;
 };
 
@@ -112,35 +146,11 @@ TEST_F(DetectionServiceTest, ASearchForAnObjectWithoutAPhotoIsRefused) {
 }
 
 TEST_F(DetectionServiceTest, TheSearchRecognisesTheObjectsAndKeepsTheirPhotos) {
-  v1::ObjectImage image;
-  ASSERT_TRUE(Add("glasses", Picture("glasses"), &image).ok());
-  ASSERT_TRUE(Add("keys", Picture("keys"), &image).ok());
-  v1::StartSearchRequest request;
-  request.set_map("arena");
-  request.add_targets("glasses");
-  request.add_targets("keys");
-  request.set_robot("sim-1");
-  request.set_stop_when_found(true);
-  v1::Search s;
-  ASSERT_TRUE(search->StartSearch(Ctx().get(), request, &s).ok());
-
-  grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(100));
-  v1::WatchSearchRequest watch;
-  watch.set_id(s.id());
-  auto reader = search->WatchSearch(&ctx, watch);
-  std::vector<v1::SearchEvent> events;
-  for (v1::SearchEvent e; reader->Read(&e);) events.push_back(e);
-  ASSERT_TRUE(reader->Finish().ok());
+  const auto events = SearchFor({"glasses", "keys"});
   ASSERT_FALSE(events.empty());
   EXPECT_EQ(events.back().state(), v1::SUCCEEDED) << events.back().message();
-
-  std::map<std::string, std::pair<std::int64_t, v1::Detection>> photos;
-  for (const auto& e : events) {
-    for (const auto& d : e.detections()) {
-      if (d.accepted() && !d.photo_id().empty()) photos.emplace(d.object(), std::pair{e.sequence(), d});
-    }
-  }
+  const std::string search_id = events.back().search_id();
+  auto photos = PhotosOf(events);
   ASSERT_EQ(photos.size(), 2u);
   // Placed on the furniture where they lie (side table, bar).
   EXPECT_LT(std::hypot(photos["glasses"].second.position().x() - 0.55,
@@ -149,7 +159,7 @@ TEST_F(DetectionServiceTest, TheSearchRecognisesTheObjectsAndKeepsTheirPhotos) {
                        photos["keys"].second.position().y() - 3.3), 0.4);
 
   v1::GetDetectionImageRequest get;
-  get.set_search_id(s.id());
+  get.set_search_id(search_id);
   get.set_sequence(photos["keys"].first);
   get.set_object("keys");
   v1::DetectionImage photo;
@@ -169,6 +179,68 @@ TEST_F(DetectionServiceTest, TheSearchRecognisesTheObjectsAndKeepsTheirPhotos) {
   get.set_sequence(0);
   EXPECT_EQ(search->GetDetectionImage(Ctx().get(), get, &photo).error_code(),
             grpc::StatusCode::INVALID_ARGUMENT);
+}
+
+// Photos may show people: kept photo_retention_days (counted on the server's calendar), shown
+// only to photo_role and above.
+struct PhotoPolicyTest : DetectionServiceTest {
+  void ConfigureOptions(server::ServerOptions& options) override {
+    DetectionServiceTest::ConfigureOptions(options);
+    options.calendar = calendar;
+    options.photo_role = server::Role::kOperator;
+    if (tokens.empty()) tokens = CreateRoleTokens(options);
+  }
+  grpc::Status Get(const v1::GetDetectionImageRequest& get, server::Role role) {
+    auto ctx = Ctx();
+    ctx->AddMetadata("authorization", "Bearer " + tokens.at(role));
+    v1::DetectionImage photo;
+    return search->GetDetectionImage(ctx.get(), get, &photo);
+  }
+  void Restart() {
+    search.reset();
+    StopServer();
+    StartServer();
+    search = v1::SearchService::NewStub(channel);
+  }
+  std::shared_ptr<VirtualClock> calendar = [] {
+    auto c = std::make_shared<VirtualClock>();
+    c->Advance(1.8e9);  // 2027
+    return c;
+  }();
+  std::map<server::Role, std::string> tokens;
+};
+
+TEST_F(PhotoPolicyTest, PhotosAreShownToTheirRoleAndDeletedAfterTheRetention) {
+  const auto events = SearchFor({"keys"});
+  auto photos = PhotosOf(events);
+  ASSERT_EQ(photos.count("keys"), 1u);
+  v1::GetDetectionImageRequest get;
+  get.set_search_id(events.back().search_id());
+  get.set_sequence(photos["keys"].first);
+  const grpc::Status viewer = Get(get, server::Role::kViewer);
+  EXPECT_EQ(viewer.error_code(), grpc::StatusCode::PERMISSION_DENIED);
+  EXPECT_NE(viewer.error_message().find("needs operator"), std::string::npos)
+      << viewer.error_message();
+  EXPECT_TRUE(Get(get, server::Role::kOperator).ok());
+
+  calendar->Advance(29 * 86400.0);  // younger than 30 days: kept across a restart
+  Restart();
+  EXPECT_TRUE(Get(get, server::Role::kAdmin).ok());
+  calendar->Advance(2 * 86400.0);
+  Restart();  // the sweep at start
+  const grpc::Status gone = Get(get, server::Role::kAdmin);
+  EXPECT_EQ(gone.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_NE(gone.error_message().find("is no longer kept"), std::string::npos)
+      << gone.error_message();
+  // The search's story is unchanged: the event still names the photo it had.
+  auto ctx = Ctx();
+  v1::WatchSearchRequest watch;
+  watch.set_id(events.back().search_id());
+  auto reader = search->WatchSearch(ctx.get(), watch);
+  std::vector<v1::SearchEvent> stored;
+  for (v1::SearchEvent e; reader->Read(&e);) stored.push_back(e);
+  ASSERT_TRUE(reader->Finish().ok());
+  EXPECT_EQ(PhotosOf(stored)["keys"].second.photo_id(), photos["keys"].second.photo_id());
 }
 
 }  // namespace

@@ -54,7 +54,7 @@ TEST_F(ImageRepositoryTest, AddListLoadDelete) {
 
 TEST_F(ImageRepositoryTest, PhotosBelongToASearch) {
   ImageRepository images(*db);
-  EXPECT_EQ(images.AddPhoto("search-9", "glasses", "jpeg").status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(images.AddPhoto("search-9", "glasses", "jpeg", 0).status().code(), StatusCode::kNotFound);
   EXPECT_EQ(images.GetPhoto("photo-1").status().code(), StatusCode::kNotFound);
   EXPECT_EQ(images.GetPhoto("nonsense").status().code(), StatusCode::kNotFound);
 }

@@ -7,6 +7,7 @@
 #include <future>
 #include <thread>
 
+#include "seekd/storage/image_repository.hpp"
 #include "seekd/storage/memory_repository.hpp"
 #include "seekd/storage/search_repository.hpp"
 #include "test_support.hpp"
@@ -442,6 +443,25 @@ TEST_F(RepositoriesTest, AnObjectsCategoriesAreStoredInOrderAndReplaced) {
   ASSERT_TRUE(objects.SetCategories("slippers", {}).ok());
   EXPECT_TRUE(objects.Get("slippers")->categories.empty());
   EXPECT_EQ(objects.SetCategories("boots", {"shoes"}).status().code(), StatusCode::kNotFound);
+}
+
+TEST_F(RepositoriesTest, PhotosOlderThanACutoffAreDeletedAndNoOthers) {
+  auto map = MapRepository(*db).Create(ArenaMap());
+  ASSERT_TRUE(map.ok());
+  auto search =
+      SearchRepository(*db).Create({map->id, "sim-1", {"mum"}, "step-by-step", "normal", "{}", ""});
+  ASSERT_TRUE(search.ok());
+  ImageRepository images(*db);
+  const double day = 86400, t0 = 1.8e9;  // 2027
+  auto old = images.AddPhoto(search->id, "mum", "jpeg-old", t0);
+  auto recent = images.AddPhoto(search->id, "mum", "jpeg-new", t0 + 29.5 * day);
+  ASSERT_TRUE(old.ok() && recent.ok());
+  auto deleted = images.DeletePhotosBefore(t0 + 29.5 * day - 1);  // 30 days kept, at t0 + 59.5
+  ASSERT_TRUE(deleted.ok()) << deleted.status().ToString();
+  EXPECT_EQ(*deleted, 1);
+  EXPECT_EQ(images.GetPhoto(*old).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(images.GetPhoto(*recent)->jpeg, "jpeg-new");
+  EXPECT_EQ(*images.DeletePhotosBefore(t0 + 29.5 * day - 1), 0);
 }
 
 TEST_F(RepositoriesTest, EverythingSurvivesAReopen) {

@@ -113,11 +113,16 @@ class FailureLimiter {
 
 // The check: runs in gRPC before the call reaches a handler. UNAUTHENTICATED for a missing,
 // malformed, unknown or revoked token (a missing one is the anonymous role when `anonymous` is
-// set), PERMISSION_DENIED for a role below the method's.
+// set), PERMISSION_DENIED for a role below the method's (for GetDetectionImage, `photo_role`:
+// the photos may show people).
 class AuthProcessor final : public grpc::AuthMetadataProcessor {
  public:
-  AuthProcessor(TokenRegistry& tokens, std::optional<Role> anonymous, int failures_per_minute)
-      : tokens_(tokens), anonymous_(anonymous), limiter_(failures_per_minute) {}
+  AuthProcessor(TokenRegistry& tokens, std::optional<Role> anonymous, int failures_per_minute,
+                Role photo_role = Role::kViewer)
+      : tokens_(tokens),
+        anonymous_(anonymous),
+        limiter_(failures_per_minute),
+        photo_role_(photo_role) {}
   bool IsBlocking() const override { return false; }
   grpc::Status Process(const InputMetadata& metadata, grpc::AuthContext* context,
                        OutputMetadata* consumed, OutputMetadata* response) override;
@@ -127,6 +132,7 @@ class AuthProcessor final : public grpc::AuthMetadataProcessor {
   TokenRegistry& tokens_;
   std::optional<Role> anonymous_;
   FailureLimiter limiter_;
+  Role photo_role_;
 };
 
 // Logs every mutating call once it is answered: method, caller, role and outcome (one spdlog

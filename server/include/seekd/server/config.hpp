@@ -19,6 +19,8 @@ struct FileConfig {
   std::optional<double> db_max_mb;  // cap on the database's size, MiB
   std::optional<std::string> log_level;
   std::optional<std::string> models_dir;
+  std::optional<double> photo_retention_days;  // 0: photos are kept
+  std::optional<std::string> photo_role;        // viewer, operator or admin
   std::vector<RobotConfig> robots;
   // Access (docs/security.md): PEM files, and the role of callers without a token ("none" is
   // stored as an empty string: a token is required).

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "seekd/core/clock.hpp"
 #include "seekd/core/status.hpp"
 #include "seekd/server/grpc_settings.hpp"
 #include "seekd/maps/occupancy_grid.hpp"
@@ -53,6 +54,12 @@ struct ServerOptions {
   std::chrono::milliseconds http_heartbeat{15000};
   // Failed authentications per minute past which bad tokens are refused unchecked.
   int auth_failures_per_minute = 10;
+  // Detection photos are deleted after this many days (0: kept); the least role that may see
+  // them (GetDetectionImage).
+  double photo_retention_days = 30;
+  Role photo_role = Role::kViewer;
+  // Unix seconds: dates photos and what searches remember (null: the system's clock).
+  Clock::Ptr calendar;
 };
 
 class Server {

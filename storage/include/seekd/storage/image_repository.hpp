@@ -46,9 +46,11 @@ class ImageRepository {
   // One image with its data. NOT_FOUND for an unknown image.
   [[nodiscard]] Result<ObjectImage> GetObjectImage(std::string_view image_id);
 
-  // NOT_FOUND for an unknown search.
+  // Taken at `taken_at_s` (Unix seconds). NOT_FOUND for an unknown search.
   [[nodiscard]] Result<std::string> AddPhoto(std::string_view search_id, std::string_view object,
-                                             std::string_view jpeg);
+                                             std::string_view jpeg, double taken_at_s);
+  // Deletes the photos taken before `cutoff_s` (Unix seconds); returns how many.
+  [[nodiscard]] Result<int> DeletePhotosBefore(double cutoff_s);
   // NOT_FOUND for an unknown photo.
   [[nodiscard]] Result<PhotoRecord> GetPhoto(std::string_view photo_id);
 
