@@ -17,11 +17,11 @@ target_link_libraries(seekd_planner_study PUBLIC seekd_homes seekd_planner seekd
 
 # The detector on generated frames.
 add_library(seekd_detection_study src/detection_study.cpp src/detection_report.cpp
-  src/photo_study.cpp src/photo_report.cpp)
+  src/photo_study.cpp src/photo_report.cpp src/category_study.cpp src/category_report.cpp)
 target_include_directories(seekd_detection_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(seekd_detection_study PUBLIC seekd_vision seekd_experiments
   PRIVATE seekd_warnings nlohmann_json::nlohmann_json OpenCV::imgcodecs OpenCV::imgproc
-  OpenCV::calib3d)
+  OpenCV::calib3d fmt::fmt)
 
 # The runner drives the server's executor in-process, on the simulator's virtual clock.
 add_library(seekd_lab src/lab.cpp)

@@ -39,7 +39,7 @@ seekd_test(driver_test
   LIBS seekd_driver seekd_hw_remote seekd_hw_vision OpenCV::imgcodecs)
 seekd_test(experiments_test
   SOURCES experiments/statistics_test.cpp experiments/box_plot_test.cpp
-    experiments/photo_study_test.cpp
+    experiments/photo_study_test.cpp experiments/category_study_test.cpp
   LIBS seekd_experiments seekd_detection_study OpenCV::imgcodecs OpenCV::imgproc)
 seekd_test(lab_test
   SOURCES experiments/lab_test.cpp experiments/home_generator_test.cpp

@@ -14,6 +14,7 @@
 #include "seekd/experiments/habit_study.hpp"
 #include "seekd/experiments/home_generator.hpp"
 #include "seekd/experiments/lab.hpp"
+#include "seekd/experiments/category_study.hpp"
 #include "seekd/experiments/photo_study.hpp"
 #include "seekd/experiments/planner_study.hpp"
 #include "seekd/vision/memory.hpp"
@@ -86,6 +87,34 @@ int RunPhotoStudy(int frames, const std::string& features, const std::string& im
   std::cout << report << "\nwrote";
   for (const auto& w : wrote) std::cout << " " << w;
   std::cout << "\n";
+  return 0;
+}
+
+int RunCategoryStudy(const std::string& images, const std::string& models_dir,
+                     const std::string& out) {
+  const std::string dir = images + "/categories";
+  auto photos = seekd::experiments::LoadCategoryStudy(dir);
+  seekd::vision::SsdDecodeOptions decode;
+  decode.min_score = 0.2;  // the whole curve; the report reads it at 0.5 as well
+  auto detector =
+      seekd::vision::CategoryDetector::Load(models_dir, seekd::vision::OidV4Detector(), decode);
+  if (!photos.ok() || !detector.ok()) {
+    std::cerr << "seekd-lab: "
+              << (photos.ok() ? detector.status() : photos.status()).ToString() << "\n";
+    return 1;
+  }
+  auto outcomes = seekd::experiments::RunCategoryStudy(*photos, dir, **detector);
+  if (!outcomes.ok()) {
+    std::cerr << "seekd-lab: " << outcomes.status().ToString() << "\n";
+    return 1;
+  }
+  const std::filesystem::path out_dir(out);
+  std::filesystem::create_directories(out_dir);
+  std::ofstream(out_dir / "categories.csv") << seekd::experiments::CategoryStudyCsv(*outcomes);
+  const std::string report = seekd::experiments::CategoryStudyReport(*outcomes);
+  std::ofstream(out_dir / "categories.md") << report;
+  std::cout << report << "\nwrote " << (out_dir / "categories.csv").string() << " "
+            << (out_dir / "categories.md").string() << "\n";
   return 0;
 }
 
@@ -178,6 +207,14 @@ int main(int argc, char** argv) {
                  "into this folder instead of running the study");
   int detection_study = 0;
   int photo_study = 0;
+  bool category_study = false;
+  std::string models_dir = "models";
+  app.add_flag("--category-study", category_study,
+               "Instead: run the category detector on the real photos of data/images/categories "
+               "with their boxes written down by hand (precision, recall, false positives per "
+               "negative photo, against the score threshold)");
+  app.add_option("--models-dir", models_dir, "With --category-study: the installed model")
+      ->capture_default_str();
   app.add_option("--photo-study", photo_study,
                  "Instead: run the OpenCV detector on this many frames made of real photos: "
                  "objects learnt from one photo and looked for in another (recall, false reports "
@@ -219,6 +256,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   seekd::vision::KeepFrameBuffers();
   options.images = images;
+  if (category_study) return RunCategoryStudy(images, models_dir, out);
   if (photo_study > 0) {
     return RunPhotoStudy(photo_study, features, images, options.seed, out, study.recogniser);
   }

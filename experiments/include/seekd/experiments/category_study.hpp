@@ -1,0 +1,73 @@
+#pragma once
+// The category detector on real photographs nobody here took (data/images/categories/): photos
+// from Debian's packages with the boxes of what they show written down by looking
+// (study.json), and photos that show none of the categories (negatives/). Per category, the
+// precision and recall at IoU >= 0.5; on the negatives, the false positives per image; both at
+// a range of score thresholds, so that the curve can be read, and at the detector's 0.5, which
+// was fixed before the study (MediaPipe's default), not tuned on it.
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "seekd/core/status.hpp"
+#include "seekd/vision/category_detector.hpp"
+
+namespace seekd::experiments {
+
+struct TruthBox {
+  std::string category;  // a vision/categories.hpp word
+  cv::Rect2d box;        // px
+  bool ignore = false;   // found or not, it counts neither way
+};
+
+struct StudyImage {
+  std::string file;  // relative to the categories folder
+  std::string source;
+  std::vector<TruthBox> boxes;  // empty for a negative
+  bool negative = false;
+};
+
+// Reads `categories_dir`/study.json and lists `categories_dir`/negatives/*.jpg. INVALID_ARGUMENT
+// naming the file for a photo that is missing, a category that is not known, or a box that is
+// empty or outside its photo.
+Result<std::vector<StudyImage>> LoadCategoryStudy(const std::string& categories_dir);
+
+struct Scored {
+  std::string category;
+  double score = 0;
+  cv::Rect2d box;
+};
+
+struct ImageOutcome {
+  StudyImage image;
+  std::vector<Scored> detections;  // every box of a category's label, at any score kept
+  double latency_ms = 0;
+};
+
+// Runs `detector` (load it with a low min_score to see the whole curve) on every photo.
+Result<std::vector<ImageOutcome>> RunCategoryStudy(const std::vector<StudyImage>& images,
+                                                   const std::string& categories_dir,
+                                                   vision::CategoryDetector& detector);
+
+struct Counts {
+  int tp = 0, fp = 0, fn = 0;
+  double Precision() const { return tp + fp > 0 ? static_cast<double>(tp) / (tp + fp) : 0; }
+  double Recall() const { return tp + fn > 0 ? static_cast<double>(tp) / (tp + fn) : 0; }
+};
+
+// The counts per category over the photos with boxes, keeping detections scoring >= threshold:
+// each is matched, best first, to the true box of its category it overlaps most at IoU >= 0.5
+// not matched yet; one that matches none is ignored when at least half of it lies in an ignore
+// box of its category, and a false positive otherwise. "all" sums them.
+std::map<std::string, Counts> CountAt(const std::vector<ImageOutcome>& outcomes, double threshold);
+
+// False positives per negative photo at `threshold`.
+double FalsePositivesPerNegative(const std::vector<ImageOutcome>& outcomes, double threshold);
+
+std::string CategoryStudyCsv(const std::vector<ImageOutcome>& outcomes);
+std::string CategoryStudyReport(const std::vector<ImageOutcome>& outcomes);
+
+}  // namespace seekd::experiments

@@ -1,0 +1,171 @@
+#include "seekd/experiments/category_study.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "seekd/vision/categories.hpp"
+
+namespace seekd::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+Result<TruthBox> ParseBox(const json& b, const cv::Size& size, const std::string& where) {
+  if (!b.is_object() || !b.contains("category") || !b.contains("box") || !b["box"].is_array() ||
+      b["box"].size() != 4) {
+    return Status::InvalidArgument(where + ": a box needs a category and [x, y, width, height]");
+  }
+  TruthBox t;
+  t.category = b["category"].get<std::string>();
+  SEEKD_RETURN_IF_ERROR(vision::ValidateCategories({t.category}).WithPrefix(where));
+  const auto& v = b["box"];
+  t.box = {v[0].get<double>(), v[1].get<double>(), v[2].get<double>(), v[3].get<double>()};
+  t.ignore = b.value("ignore", false);
+  const cv::Rect2d frame(0, 0, size.width, size.height);
+  if (t.box.width <= 0 || t.box.height <= 0 || (t.box & frame) != t.box) {
+    return Status::InvalidArgument(fmt::format("{}: the {} box [{}, {}, {}, {}] is empty or "
+                                               "outside the {} x {} photo", where, t.category,
+                                               t.box.x, t.box.y, t.box.width, t.box.height,
+                                               size.width, size.height));
+  }
+  return t;
+}
+
+Result<StudyImage> ParseImage(const json& entry, const fs::path& dir) {
+  StudyImage image;
+  image.file = entry.value("file", "");
+  image.source = entry.value("source", "");
+  const std::string where = (dir / "study.json").string() + ": " + image.file;
+  const cv::Mat photo = cv::imread((dir / image.file).string());
+  if (photo.empty() || image.source.empty()) {
+    return Status::InvalidArgument(where + ": the photo cannot be read or has no source");
+  }
+  for (const auto& b : entry.value("boxes", json::array())) {
+    auto box = ParseBox(b, photo.size(), where);
+    if (!box.ok()) return box.status();
+    image.boxes.push_back(std::move(box).value());
+  }
+  return image;
+}
+
+double Iou(const cv::Rect2d& a, const cv::Rect2d& b) {
+  const double inter = (a & b).area();
+  return inter > 0 ? inter / (a.area() + b.area() - inter) : 0;
+}
+
+// Counts one photo's detections of `category` into `c`.
+void CountImage(const ImageOutcome& o, const std::string& category, double threshold, Counts& c) {
+  std::vector<const Scored*> kept;
+  for (const auto& d : o.detections) {
+    if (d.category == category && d.score >= threshold) kept.push_back(&d);
+  }
+  std::sort(kept.begin(), kept.end(), [](auto* a, auto* b) { return a->score > b->score; });
+  std::vector<bool> matched(o.image.boxes.size(), false);
+  for (const Scored* d : kept) {
+    int best = -1;
+    double best_iou = 0.5;
+    bool ignored = false;
+    for (size_t i = 0; i < o.image.boxes.size(); ++i) {
+      const TruthBox& t = o.image.boxes[i];
+      if (t.category != category) continue;
+      if (t.ignore) {
+        ignored = ignored || (d->box & t.box).area() >= 0.5 * d->box.area();
+        continue;
+      }
+      if (const double iou = Iou(d->box, t.box); !matched[i] && iou >= best_iou) {
+        best = static_cast<int>(i), best_iou = iou;
+      }
+    }
+    if (best >= 0) {
+      matched[static_cast<size_t>(best)] = true, ++c.tp;
+    } else if (!ignored) {
+      ++c.fp;
+    }
+  }
+  for (size_t i = 0; i < o.image.boxes.size(); ++i) {
+    const TruthBox& t = o.image.boxes[i];
+    if (t.category == category && !t.ignore && !matched[i]) ++c.fn;
+  }
+}
+
+}  // namespace
+
+Result<std::vector<StudyImage>> LoadCategoryStudy(const std::string& categories_dir) {
+  const fs::path dir(categories_dir);
+  std::ifstream in(dir / "study.json");
+  const json root = json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (root.is_discarded() || !root.contains("images")) {
+    return Status::InvalidArgument((dir / "study.json").string() +
+                                   " is missing or not JSON with an images list");
+  }
+  std::vector<StudyImage> out;
+  for (const auto& entry : root["images"]) {
+    auto image = ParseImage(entry, dir);
+    if (!image.ok()) return image.status();
+    out.push_back(std::move(image).value());
+  }
+  std::vector<fs::path> negatives;
+  for (const auto& e : fs::directory_iterator(dir / "negatives")) {
+    if (e.path().extension() == ".jpg") negatives.push_back(e.path());
+  }
+  std::sort(negatives.begin(), negatives.end());
+  for (const auto& p : negatives) {
+    out.push_back({"negatives/" + p.filename().string(), "negatives (data/images/README.md)", {},
+                   true});
+  }
+  return out;
+}
+
+Result<std::vector<ImageOutcome>> RunCategoryStudy(const std::vector<StudyImage>& images,
+                                                   const std::string& categories_dir,
+                                                   vision::CategoryDetector& detector) {
+  std::vector<ImageOutcome> out;
+  for (const auto& image : images) {
+    const cv::Mat photo = cv::imread((fs::path(categories_dir) / image.file).string());
+    const auto start = std::chrono::steady_clock::now();
+    auto boxes = detector.Detect(photo);
+    const auto end = std::chrono::steady_clock::now();
+    if (!boxes.ok()) return boxes.status().WithPrefix(image.file);
+    ImageOutcome o{image, {}, std::chrono::duration<double, std::milli>(end - start).count()};
+    for (const auto& b : *boxes) {
+      const std::string_view category =
+          vision::CategoryOfLabel(detector.labels().at(static_cast<size_t>(b.label)));
+      if (!category.empty()) o.detections.push_back({std::string(category), b.score, b.box});
+    }
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
+std::map<std::string, Counts> CountAt(const std::vector<ImageOutcome>& outcomes, double threshold) {
+  std::map<std::string, Counts> out;
+  for (const auto& c : vision::KnownCategories()) {
+    Counts& counts = out[std::string(c.name)];
+    for (const auto& o : outcomes) {
+      if (!o.image.negative) CountImage(o, std::string(c.name), threshold, counts);
+    }
+    Counts& all = out["all"];
+    all.tp += counts.tp, all.fp += counts.fp, all.fn += counts.fn;
+  }
+  return out;
+}
+
+double FalsePositivesPerNegative(const std::vector<ImageOutcome>& outcomes, double threshold) {
+  int negatives = 0, fp = 0;
+  for (const auto& o : outcomes) {
+    if (!o.image.negative) continue;
+    ++negatives;
+    for (const auto& d : o.detections) fp += d.score >= threshold ? 1 : 0;
+  }
+  return negatives > 0 ? static_cast<double>(fp) / negatives : 0;
+}
+
+}  // namespace seekd::experiments
