@@ -108,13 +108,22 @@ int RunCategoryStudy(const std::string& images, const std::string& models_dir,
     std::cerr << "seekd-lab: " << outcomes.status().ToString() << "\n";
     return 1;
   }
+  auto sizes = seekd::experiments::RunSizeStudy(*photos, dir, **detector);
+  if (!sizes.ok()) {
+    std::cerr << "seekd-lab: " << sizes.status().ToString() << "\n";
+    return 1;
+  }
+  const auto curve = seekd::experiments::SizeCurve(*sizes);
   const std::filesystem::path out_dir(out);
   std::filesystem::create_directories(out_dir);
   std::ofstream(out_dir / "categories.csv") << seekd::experiments::CategoryStudyCsv(*outcomes);
-  const std::string report = seekd::experiments::CategoryStudyReport(*outcomes);
+  const std::string report = seekd::experiments::CategoryStudyReport(*outcomes, curve);
   std::ofstream(out_dir / "categories.md") << report;
+  std::ofstream(out_dir / "category-detector.json")
+      << seekd::experiments::DetectorCurveJson(curve, *outcomes);
   std::cout << report << "\nwrote " << (out_dir / "categories.csv").string() << " "
-            << (out_dir / "categories.md").string() << "\n";
+            << (out_dir / "categories.md").string() << " "
+            << (out_dir / "category-detector.json").string() << "\n";
   return 0;
 }
 
@@ -171,6 +180,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "Folder for runs.csv, report.md and the PNGs")
       ->capture_default_str();
   app.add_flag("--no-noise", quiet_noise, "Turn the simulator's noise off");
+  app.add_option("--detection-curve", options.detection_curve,
+                 "The coin toss follows this measured detector (e.g. data/category-detector.json, "
+                 "written by --category-study) instead of a fixed probability");
   app.add_option("--detector", options.detector,
                  "sim (the simulator's coin toss) or opencv (recognition in rendered frames)")
       ->check(CLI::IsMember({"sim", "opencv"}))

@@ -78,7 +78,8 @@ std::string CategoryStudyCsv(const std::vector<ImageOutcome>& outcomes) {
   return csv.str();
 }
 
-std::string CategoryStudyReport(const std::vector<ImageOutcome>& outcomes) {
+std::string CategoryStudyReport(const std::vector<ImageOutcome>& outcomes,
+                                const std::vector<CurvePoint>& size_curve) {
   std::vector<double> latency;
   int boxes = 0, ignored = 0;
   for (const auto& o : outcomes) {
@@ -106,6 +107,13 @@ std::string CategoryStudyReport(const std::vector<ImageOutcome>& outcomes) {
                       Seen(o, kDefaultThreshold));
   }
   md << "\n(Negative photos where nothing was detected are left out of this table.)\n";
+  md << fmt::format("\n## Against the object's size\n\nEach true box's photo shrunk (scales 1 "
+                    "to 0.09) onto a mid-grey frame of its size; detected at {:.2f} and IoU >= "
+                    "0.5.\n\n| width share of the frame | boxes | detected |\n|---|---|---|\n",
+                    kDefaultThreshold);
+  for (const auto& p : size_curve) {
+    md << fmt::format("| {:.3f} | {} | {:.2f} |\n", p.width_share, p.samples, p.probability);
+  }
   return md.str();
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -9,6 +10,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "seekd/vision/categories.hpp"
 
@@ -166,6 +168,79 @@ double FalsePositivesPerNegative(const std::vector<ImageOutcome>& outcomes, doub
     for (const auto& d : o.detections) fp += d.score >= threshold ? 1 : 0;
   }
   return negatives > 0 ? static_cast<double>(fp) / negatives : 0;
+}
+
+Result<std::vector<SizeSample>> RunSizeStudy(const std::vector<StudyImage>& images,
+                                             const std::string& categories_dir,
+                                             vision::CategoryDetector& detector,
+                                             double threshold) {
+  static constexpr double kScales[] = {1.0, 0.7, 0.5, 0.35, 0.25, 0.18, 0.125, 0.09};
+  std::vector<SizeSample> out;
+  for (const auto& image : images) {
+    if (image.negative) continue;
+    const cv::Mat photo = cv::imread((fs::path(categories_dir) / image.file).string());
+    for (double s : kScales) {
+      cv::Mat frame(photo.size(), photo.type(), cv::Scalar::all(128)), small;
+      cv::resize(photo, small, cv::Size(), s, s, cv::INTER_AREA);
+      const cv::Point2d at((photo.cols - small.cols) / 2, (photo.rows - small.rows) / 2);
+      small.copyTo(frame(cv::Rect(cv::Point(at), small.size())));
+      auto boxes = detector.Detect(frame);
+      if (!boxes.ok()) return boxes.status().WithPrefix(image.file);
+      for (const auto& t : image.boxes) {
+        if (t.ignore) continue;
+        const cv::Rect2d shrunk(at.x + t.box.x * s, at.y + t.box.y * s, t.box.width * s,
+                                t.box.height * s);
+        const bool seen = std::any_of(boxes->begin(), boxes->end(), [&](const auto& b) {
+          return b.score >= threshold && Iou(b.box, shrunk) >= 0.5 &&
+                 vision::CategoryOfLabel(detector.labels().at(static_cast<size_t>(b.label))) ==
+                     t.category;
+        });
+        out.push_back({t.category, shrunk.width / photo.cols, seen});
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<CurvePoint> SizeCurve(const std::vector<SizeSample>& samples) {
+  std::vector<CurvePoint> out;
+  for (double lo = 0.02; lo < 1.0; lo *= 2) {
+    const double hi = lo * 2 >= 1.0 ? 1.0001 : lo * 2;
+    CurvePoint p{std::sqrt(lo * std::min(hi, 1.0)), 0, 0};
+    int hits = 0;
+    for (const auto& s : samples) {
+      if (s.width_share < lo || s.width_share >= hi) continue;
+      ++p.samples, hits += s.detected ? 1 : 0;
+    }
+    p.probability = p.samples > 0 ? static_cast<double>(hits) / p.samples : 0;
+    if (p.samples > 0) out.push_back(p);
+  }
+  return out;
+}
+
+std::string DetectorCurveJson(const std::vector<CurvePoint>& curve,
+                              const std::vector<ImageOutcome>& outcomes, double threshold) {
+  const int fp = CountAt(outcomes, threshold).at("all").fp;
+  const double negatives_fp = FalsePositivesPerNegative(outcomes, threshold);
+  int negatives = 0;
+  for (const auto& o : outcomes) negatives += o.image.negative ? 1 : 0;
+  const double per_photo =
+      (fp + negatives_fp * negatives) / std::max<double>(1, static_cast<double>(outcomes.size()));
+  json points = json::array();
+  for (const auto& p : curve) {
+    points.push_back({{"width_share", std::round(p.width_share * 1e4) / 1e4},
+                      {"probability", std::round(p.probability * 1e4) / 1e4},
+                      {"samples", p.samples}});
+  }
+  json root = {{"about", "The category detector's measured detection probability against the "
+                         "object's width as a share of the frame's, and its false positives per "
+                         "photo, at its threshold: written by seekd-lab --category-study "
+                         "(docs/detection.md). The simulator's coin toss reads it "
+                         "(detection_curve)."},
+               {"threshold", threshold},
+               {"false_alarm_rate", std::round(per_photo * 1e4) / 1e4},
+               {"curve", points}};
+  return root.dump(2) + "\n";
 }
 
 }  // namespace seekd::experiments

@@ -83,6 +83,7 @@ struct Settings {
   std::uint64_t seed = 1;
   std::string detector = "sim";
   std::filesystem::path images;
+  hw::SimOptions sim;  // the detection curve's part of the simulator's options
 };
 
 // In experiment 2 the search stops once every location holding a target has been reached:
@@ -181,6 +182,7 @@ Status RunHome(const Home& home, const Settings& settings, std::vector<RunRow>& 
         server::RobotConfig robot;
         robot.id = "lab-" + std::to_string(si) + "-" + variant + "-" + std::to_string(rep);
         robot.adapter = "sim";
+        robot.sim = settings.sim;
         robot.sim.noise = settings.noise;
         robot.sim.seed = seed;
         robot.sim.max_linear_mps = settings.speed_mps;
@@ -398,6 +400,9 @@ Result<LabResult> RunExperiment(const LabOptions& options) {
   settings.seed = options.seed;
   settings.detector = options.detector;
   settings.images = options.images;
+  if (!options.detection_curve.empty()) {
+    SEEKD_RETURN_IF_ERROR(server::LoadDetectionCurve(options.detection_curve, settings.sim));
+  }
   LabResult result;
   if (options.homes <= 0) {
     auto home = LoadScenarioFile(options, settings);
@@ -596,8 +601,12 @@ std::string Report(const LabResult& result, const LabOptions& options) {
            std::to_string(options.repetitions) + " repetitions per cell, seed " +
            std::to_string(options.seed);
   }
-  out += ", simulator noise " + std::string(options.noise ? "on" : "off") + ", " +
-         std::to_string(result.rows.size()) +
+  out += ", simulator noise " + std::string(options.noise ? "on" : "off") +
+         (options.detection_curve.empty()
+              ? ""
+              : ", detections as the measured detector `" +
+                    options.detection_curve.filename().string() + "` makes them") +
+         ", " + std::to_string(result.rows.size()) +
          " runs. Runs of the same scenario and repetition share their seed across variants, so the "
          "tests are paired (Wilcoxon signed-rank, two-sided; pairs with equal values drop out, as "
          "in R).\n";

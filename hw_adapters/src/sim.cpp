@@ -331,6 +331,25 @@ Status SimRobot::Stop() {
   return Status::Ok();
 }
 
+double DetectionProbability(const std::vector<DetectionPoint>& curve, double width_share) {
+  if (width_share <= curve.front().width_share) return curve.front().probability;
+  for (size_t i = 1; i < curve.size(); ++i) {
+    const DetectionPoint& a = curve[i - 1];
+    const DetectionPoint& b = curve[i];
+    if (width_share > b.width_share) continue;
+    const double t = (width_share - a.width_share) / (b.width_share - a.width_share);
+    return a.probability + t * (b.probability - a.probability);
+  }
+  return curve.back().probability;
+}
+
+double SimRobot::DetectProbability(const SimObject& object) const {
+  if (options_.detection_curve.empty()) return options_.detect_probability;
+  const double d = std::max(0.05, (object.xy - true_pose_.xy()).norm());
+  const double frame_width = 2 * d * std::tan(options_.camera_fov_rad / 2);
+  return DetectionProbability(options_.detection_curve, options_.object_width_m / frame_width);
+}
+
 bool SimRobot::InView(const SimObject& object) const {
   const Eigen::Vector2d eye = true_pose_.xy();
   const Eigen::Vector2d to = object.xy - eye;
@@ -381,7 +400,7 @@ Result<std::vector<Detection>> SimRobot::Look(const std::vector<std::string>& ta
   for (const auto& object : world_.objects) {
     if (std::find(targets.begin(), targets.end(), object.name) == targets.end()) continue;
     if (!InView(object)) continue;
-    if (options_.noise && !std::bernoulli_distribution(options_.detect_probability)(rng_)) continue;
+    if (options_.noise && !std::bernoulli_distribution(DetectProbability(object))(rng_)) continue;
     out.push_back({object.name,
                    options_.noise ? std::uniform_real_distribution<double>(0.7, 0.98)(rng_) : 0.9,
                    object.xy - offset_ + Eigen::Vector2d(Normal(0.03), Normal(0.03))});

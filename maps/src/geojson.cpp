@@ -138,8 +138,32 @@ Result<std::vector<LocationSpec>> ParseLocationsGeoJson(std::string_view text, c
   return specs;
 }
 
+Result<ObjectCategories> ParseObjectCategories(std::string_view text) {
+  const json root = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  ObjectCategories out;
+  if (!root.is_object() || !root.contains("objects")) return out;
+  const json& objects = root["objects"];
+  if (!objects.is_object()) {
+    return Status::InvalidArgument("objects must be an object {name: {categories: [...]}}");
+  }
+  for (const auto& [name, entry] : objects.items()) {
+    const std::string where = "objects." + name;
+    SEEKD_RETURN_IF_ERROR(ValidateObjectName(name).WithPrefix(where));
+    const auto categories = entry.is_object() ? entry.find("categories") : entry.end();
+    if (!entry.is_object() || categories == entry.end() || !categories->is_array()) {
+      return Status::InvalidArgument(where + " needs categories: a list of words");
+    }
+    for (const auto& c : *categories) {
+      if (!c.is_string()) return Status::InvalidArgument(where + ": a category is not a word");
+      out[name].push_back(c.get<std::string>());
+    }
+  }
+  return out;
+}
+
 std::string WriteLocationsGeoJson(std::string_view map_name,
-                                  const std::vector<LocationSpec>& specs) {
+                                  const std::vector<LocationSpec>& specs,
+                                  const ObjectCategories& categories) {
   nlohmann::ordered_json root;
   root["type"] = "FeatureCollection";
   root["map"] = std::string(map_name);
@@ -156,6 +180,10 @@ std::string WriteLocationsGeoJson(std::string_view map_name,
                            {"coordinates", nlohmann::ordered_json::array({ring})}};
     feature["properties"] = {{"name", spec.name}, {"height_m", spec.height_m}, {"priors", priors}};
     root["features"].push_back(std::move(feature));
+  }
+  if (!categories.empty()) {
+    root["objects"] = nlohmann::ordered_json::object();
+    for (const auto& [object, words] : categories) root["objects"][object] = {{"categories", words}};
   }
   return root.dump(1) + "\n";
 }

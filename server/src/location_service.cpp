@@ -2,6 +2,7 @@
 
 #include "convert.hpp"
 #include "seekd/storage/repositories.hpp"
+#include "seekd/vision/categories.hpp"
 #include "services.hpp"
 #include "status_mapping.hpp"
 
@@ -107,6 +108,35 @@ grpc::Status LocationServiceImpl::DeleteLocation(grpc::ServerContext*,
   return grpc::Status::OK;
 }
 
+namespace {
+
+// The objects' categories an imported document names, the words checked.
+Result<maps::ObjectCategories> ImportedCategories(std::string_view geojson) {
+  auto categories = maps::ParseObjectCategories(geojson);
+  if (!categories.ok()) return categories.status();
+  for (const auto& [object, words] : *categories) {
+    SEEKD_RETURN_IF_ERROR(vision::ValidateCategories(words).WithPrefix("objects." + object));
+  }
+  return categories;
+}
+
+}  // namespace
+
+// The categories of the objects the specs' priors name, for those that have some.
+Result<maps::ObjectCategories> LocationServiceImpl::CategoriesOfPriors(
+    const std::vector<maps::LocationSpec>& specs) {
+  maps::ObjectCategories out;
+  for (const auto& spec : specs) {
+    for (const auto& [object, category] : spec.priors) {
+      if (out.count(object)) continue;
+      auto record = storage::ObjectRepository(db_).Get(object);
+      if (!record.ok()) return record.status();
+      if (!record->categories.empty()) out[object] = record->categories;
+    }
+  }
+  return out;
+}
+
 grpc::Status LocationServiceImpl::ImportLocations(grpc::ServerContext* context,
                                                   const v1::ImportLocationsRequest* request,
                                                   v1::ImportLocationsResponse* response) {
@@ -118,11 +148,13 @@ grpc::Status LocationServiceImpl::ImportLocations(grpc::ServerContext* context,
   auto specs = maps::ParseLocationsGeoJson(request->geojson(), &map->info,
                                            [context] { return CallIsOver(*context); });
   if (!specs.ok()) return ToGrpc(specs.status());
+  auto categories = ImportedCategories(request->geojson());
+  if (!categories.ok()) return ToGrpc(categories.status());
   if (CallIsOver(*context)) {  // the client has gone: store nothing it will not hear about
     return ToGrpc(Status(StatusCode::kCancelled, "import cancelled; nothing was stored"));
   }
-  auto result =
-      storage::LocationRepository(db_).Import(map->id, *specs, request->replace_existing());
+  auto result = storage::LocationRepository(db_).Import(map->id, *specs,
+                                                        request->replace_existing(), *categories);
   if (!result.ok()) return ToGrpc(result.status());
   spdlog::info("locations imported: map={} count={} new objects={}", map->id,
                result->locations.size(), result->created_objects.size());
@@ -143,7 +175,9 @@ grpc::Status LocationServiceImpl::ExportLocations(grpc::ServerContext*,
   if (!records.ok()) return ToGrpc(records.status());
   std::vector<maps::LocationSpec> specs;
   for (const auto& r : *records) specs.push_back(r.spec);
-  response->set_geojson(maps::WriteLocationsGeoJson(map->name, specs));
+  auto categories = CategoriesOfPriors(specs);
+  if (!categories.ok()) return ToGrpc(categories.status());
+  response->set_geojson(maps::WriteLocationsGeoJson(map->name, specs, *categories));
   return grpc::Status::OK;
 }
 

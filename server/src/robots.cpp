@@ -1,7 +1,9 @@
 #include "seekd/server/robots.hpp"
 
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -78,6 +80,8 @@ Status ParseSimKey(const std::string& key, const YAML::Node& v, const std::strin
     return ParsePose(v, field, *c.start);
   } else if (key == "objects") {
     return ParseObjects(v, field, c.objects);
+  } else if (key == "detection_curve") {
+    return LoadDetectionCurve(v.as<std::string>(), o).WithPrefix(field);
   } else {
     const std::map<std::string, std::tuple<double*, double, double>> numbers = {
         {"time_scale", {&o.time_scale, 0, 1e6}},
@@ -92,6 +96,7 @@ Status ParseSimKey(const std::string& key, const YAML::Node& v, const std::strin
         {"correction_per_m", {&o.correction_per_m, 0, 10}},
         {"relocalise_keep", {&o.relocalise_keep, 0, 1}},
         {"recovery_s", {&o.recovery_s, 0, 600}},
+        {"object_width_m", {&o.object_width_m, 0.01, 5}},
     };
     auto it = numbers.find(key);
     if (it == numbers.end()) {
@@ -258,11 +263,43 @@ Result<RobotConfig> ParseRobot(const YAML::Node& r, std::size_t index) {
     return Status::InvalidArgument(where + ": adapter remote needs an address (host:port)");
   }
   SEEKD_RETURN_IF_ERROR(CheckDetector(c).WithPrefix(where));
+  if (r["detection_curve"] && r["false_alarm_rate"]) {
+    return Status::InvalidArgument(where + ": detection_curve sets the false alarm rate too; "
+                                   "drop false_alarm_rate");
+  }
   c.remote.robot_id = c.id;
   return c;
 }
 
 }  // namespace
+
+Status LoadDetectionCurve(const std::string& path, hw::SimOptions& options) {
+  std::ifstream in(path);
+  const nlohmann::json root = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  const std::string where = "detection curve '" + path + "'";
+  if (!in.is_open()) return Status::InvalidArgument(where + " cannot be read");
+  const auto number = [](const nlohmann::json& j, const char* key) {
+    return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : -1.0;
+  };
+  if (root.is_discarded() || !root.contains("curve") || !root["curve"].is_array() ||
+      root["curve"].empty() || !(number(root, "false_alarm_rate") >= 0)) {
+    return Status::InvalidArgument(where + " is not a curve with a false_alarm_rate (as "
+                                   "seekd-lab --category-study writes)");
+  }
+  std::vector<hw::DetectionPoint> curve;
+  for (const auto& p : root["curve"]) {
+    const hw::DetectionPoint point{number(p, "width_share"), number(p, "probability")};
+    const bool sorted = curve.empty() || point.width_share > curve.back().width_share;
+    if (!(point.width_share > 0 && point.probability >= 0 && point.probability <= 1 && sorted)) {
+      return Status::InvalidArgument(where + ": points need width_share > 0, increasing, and a "
+                                     "probability in [0, 1]");
+    }
+    curve.push_back(point);
+  }
+  options.detection_curve = std::move(curve);
+  options.false_alarm_rate = std::clamp(root["false_alarm_rate"].get<double>(), 0.0, 1.0);
+  return Status::Ok();
+}
 
 Result<std::vector<RobotConfig>> ParseRobots(const YAML::Node& robots) {
   std::vector<RobotConfig> out;

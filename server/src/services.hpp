@@ -58,6 +58,8 @@ class LocationServiceImpl final : public v1::LocationService::Service {
                                v1::ExportLocationsResponse*) override;
 
  private:
+  Result<maps::ObjectCategories> CategoriesOfPriors(const std::vector<maps::LocationSpec>& specs);
+
   storage::Database& db_;
 };
 

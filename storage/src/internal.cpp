@@ -1,5 +1,7 @@
 #include "internal.hpp"
 
+#include <algorithm>
+
 namespace seekd::storage::internal {
 namespace {
 
@@ -62,6 +64,29 @@ Result<std::int64_t> EnsureObject(Database& db, const std::string& name,
   SEEKD_RETURN_IF_ERROR(insert->Run());
   if (created != nullptr) created->push_back(name);
   return db.LastInsertId();
+}
+
+std::string JoinCategories(const std::vector<std::string>& categories) {
+  std::string out;
+  for (const auto& c : categories) out += (out.empty() ? "" : ",") + c;
+  return out;
+}
+
+std::vector<std::string> SplitCategories(const std::string& joined) {
+  std::vector<std::string> out;
+  for (size_t start = 0; start < joined.size();) {
+    const size_t end = std::min(joined.find(',', start), joined.size());
+    out.push_back(joined.substr(start, end - start));
+    start = end + 1;
+  }
+  return out;
+}
+
+Status StoreCategories(Database& db, std::int64_t row, const std::vector<std::string>& categories) {
+  auto st = db.Prepare("UPDATE objects SET categories = ? WHERE id = ?");
+  if (!st.ok()) return st.status();
+  st->Bind(1, JoinCategories(categories)).Bind(2, row);
+  return st->Run();
 }
 
 }  // namespace seekd::storage::internal

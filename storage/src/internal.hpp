@@ -21,6 +21,13 @@ Result<std::int64_t> ResolveLocation(Database& db, std::string_view id);
 Result<std::int64_t> EnsureObject(Database& db, const std::string& name,
                                   std::vector<std::string>* created);
 
+// An object's categories as stored: comma-separated in the order given.
+std::string JoinCategories(const std::vector<std::string>& categories);
+std::vector<std::string> SplitCategories(const std::string& joined);
+// Replaces the categories of the object in `row`.
+[[nodiscard]] Status StoreCategories(Database& db, std::int64_t row,
+                                     const std::vector<std::string>& categories);
+
 // Stores what an event adds to the memory of objects (in the caller's transaction).
 Status RecordMemory(Database& db, const Memory& memory);
 

@@ -208,7 +208,8 @@ Status LocationRepository::Delete(std::string_view id) {
 
 Result<ImportResult> LocationRepository::Import(std::string_view map_id,
                                                 const std::vector<maps::LocationSpec>& specs,
-                                                bool replace_existing) {
+                                                bool replace_existing,
+                                                const maps::ObjectCategories& categories) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
   auto map_row = ResolveMap(db_, map_id);
@@ -227,6 +228,11 @@ Result<ImportResult> LocationRepository::Import(std::string_view map_id,
       return row.status().WithPrefix("feature " + std::to_string(i) + " ('" + specs[i].name + "')");
     }
     rows.push_back(*row);
+  }
+  for (const auto& [name, words] : categories) {
+    auto object = internal::EnsureObject(db_, name, &result.created_objects);
+    if (!object.ok()) return object.status();
+    SEEKD_RETURN_IF_ERROR(internal::StoreCategories(db_, *object, words).WithPrefix("objects." + name));
   }
   for (std::int64_t row : rows) {
     auto record = GetByRow(db_, row);

@@ -9,28 +9,14 @@ namespace seekd::storage {
 namespace {
 
 using internal::ForEachRow;
+using internal::JoinCategories;
+using internal::SplitCategories;
 using internal::ResolveLocation;
 using internal::ResolveObject;
 
 constexpr const char* kPriorSelect =
     "SELECT l.id, l.name, l.map_id, o.name, p.category FROM priors p "
     "JOIN locations l ON l.id = p.location_id JOIN objects o ON o.id = p.object_id ";
-
-std::string JoinCategories(const std::vector<std::string>& categories) {
-  std::string out;
-  for (const auto& c : categories) out += (out.empty() ? "" : ",") + c;
-  return out;
-}
-
-std::vector<std::string> SplitCategories(const std::string& joined) {
-  std::vector<std::string> out;
-  for (size_t start = 0; start < joined.size();) {
-    const size_t end = std::min(joined.find(',', start), joined.size());
-    out.push_back(joined.substr(start, end - start));
-    start = end + 1;
-  }
-  return out;
-}
 
 // id, name, categories
 ObjectRecord ReadObject(const Statement& st) {
@@ -86,10 +72,7 @@ Result<ObjectRecord> ObjectRepository::SetCategories(std::string_view reference,
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
   auto row = ResolveObject(db_, reference);
   if (!row.ok()) return row.status();
-  auto st = db_.Prepare("UPDATE objects SET categories = ? WHERE id = ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, JoinCategories(categories)).Bind(2, *row);
-  SEEKD_RETURN_IF_ERROR(st->Run());
+  SEEKD_RETURN_IF_ERROR(internal::StoreCategories(db_, *row, categories));
   auto name = db_.Prepare("SELECT name FROM objects WHERE id = ?");
   if (!name.ok()) return name.status();
   name->Bind(1, *row);

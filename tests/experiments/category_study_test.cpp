@@ -109,7 +109,7 @@ TEST(CategoryStudy, RunsOnTheShippedPhotos) {
   // Lower thresholds find more and wrongly more: the curve is monotone.
   EXPECT_GE(CountAt(*outcomes, 0.3)["all"].tp, at["all"].tp);
   EXPECT_GE(FalsePositivesPerNegative(*outcomes, 0.3), FalsePositivesPerNegative(*outcomes, 0.5));
-  const std::string report = CategoryStudyReport(*outcomes);
+  const std::string report = CategoryStudyReport(*outcomes, {});
   EXPECT_NE(report.find("| dog.jpg | dog, bicycle | dog 0.70, bicycle 0.69 |"), std::string::npos)
       << report;
 }

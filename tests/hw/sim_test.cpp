@@ -88,6 +88,38 @@ TEST_F(SimTest, CameraSeesOnlyWhatIsInViewInRangeAndNotBehindAWall) {
   EXPECT_TRUE(SimDetector(far).Detect({"keys"}, 6.0, Soon())->empty());
 }
 
+TEST(DetectionProbability, IsLinearBetweenPointsAndFlatBeyondThem) {
+  const std::vector<DetectionPoint> curve{{0.05, 0.1}, {0.2, 0.4}, {0.4, 0.6}};
+  EXPECT_DOUBLE_EQ(DetectionProbability(curve, 0.01), 0.1);
+  EXPECT_DOUBLE_EQ(DetectionProbability(curve, 0.05), 0.1);
+  EXPECT_NEAR(DetectionProbability(curve, 0.125), 0.25, 1e-12);
+  EXPECT_NEAR(DetectionProbability(curve, 0.3), 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(DetectionProbability(curve, 0.9), 0.6);
+}
+
+// A measured curve: the same object is seen far more often from near than from far. A 0.2 m
+// object in a 60-degree view is 0.346 of the frame at 0.5 m (P = 0.55 on this curve) and 0.087
+// at 2 m (P = 0.17).
+TEST_F(SimTest, AMeasuredCurveMakesNearObjectsEasierToSeeThanFarOnes) {
+  SimOptions o;
+  o.noise = true;
+  o.false_alarm_rate = 0;
+  o.detection_curve = {{0.05, 0.1}, {0.2, 0.4}, {0.4, 0.6}};
+  auto seen_from = [&](double x) {
+    auto robot = Make(o, {x, 1.5, 0});
+    SimDetector eye(robot);
+    int seen = 0;
+    for (int i = 0; i < 400; ++i) seen += eye.Detect({"keys"}, 1.0, Soon())->empty() ? 0 : 1;
+    return seen;
+  };
+  const double near = 0.4 + (0.3464 - 0.2) / 0.2 * 0.2;   // 0.5 m
+  const double far = 0.1 + (0.0866 - 0.05) / 0.15 * 0.3;  // 2 m
+  const int from_near = seen_from(6.0), from_far = seen_from(4.5);
+  // Within four standard deviations of 400 tosses.
+  EXPECT_NEAR(from_near, 400 * near, 4 * std::sqrt(400 * near * (1 - near))) << near;
+  EXPECT_NEAR(from_far, 400 * far, 4 * std::sqrt(400 * far * (1 - far))) << far;
+}
+
 TEST_F(SimTest, NoiseIsSeededAndCausesLosses) {
   SimOptions noisy;
   noisy.noise = true;

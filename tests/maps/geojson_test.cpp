@@ -57,6 +57,21 @@ TEST(GeoJsonTest, WriteThenParseGivesEqualSpecs) {
   EXPECT_EQ(WriteLocationsGeoJson("arena", *again), text);
 }
 
+TEST(GeoJsonTest, ObjectsCategoriesAreReadBesideTheFeaturesAndWrittenBack) {
+  const std::string text = R"({"type": "FeatureCollection", "features": [],
+      "objects": {"mum": {"categories": ["person"]}, "slippers": {"categories": ["shoes", "box"]}}})";
+  auto categories = ParseObjectCategories(text);
+  ASSERT_TRUE(categories.ok()) << categories.status().ToString();
+  EXPECT_EQ(*categories, (ObjectCategories{{"mum", {"person"}}, {"slippers", {"shoes", "box"}}}));
+  EXPECT_TRUE(ParseObjectCategories(R"({"type": "FeatureCollection", "features": []})")->empty());
+  EXPECT_EQ(*ParseObjectCategories(WriteLocationsGeoJson("arena", {}, *categories)), *categories);
+  for (const char* bad : {R"({"objects": []})", R"({"objects": {"Mum": {"categories": []}}})",
+                          R"({"objects": {"mum": {"categories": "person"}}})",
+                          R"({"objects": {"mum": {"categories": [7]}}})"}) {
+    EXPECT_EQ(ParseObjectCategories(bad).status().code(), StatusCode::kInvalidArgument) << bad;
+  }
+}
+
 TEST(GeoJsonTest, NamesTheBadFeatureAndWhy) {
   const GridInfo grid = ArenaGrid();
   const std::string text = Collection(Feature("good", kSquare) + "," +

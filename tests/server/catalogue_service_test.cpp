@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "grpc/health/v1/health.grpc.pb.h"
+#include "seekd/maps/geojson.hpp"
 #include "seekd/maps/image_codec.hpp"
 #include "server_fixture.hpp"
 
@@ -366,6 +367,9 @@ std::vector<BadRequest> BadRequests() {
        import_locations(
            R"({"type": "FeatureCollection", "features": [{"type": "Feature", "geometry": {"type": "Polygon", "coordinates": [[[4, 5], [4.5, 5], [4.5, 5.5]]]}, "properties": {"name": "x", "priors": {"keys": "often"}}}]})")},
       {"GeoJSON that is not JSON", C::INVALID_ARGUMENT, import_locations("{feature")},
+      {"GeoJSON naming an object's unknown category", C::INVALID_ARGUMENT,
+       import_locations(R"({"type": "FeatureCollection", "features": [)" + feature_ok +
+                        R"(], "objects": {"mum": {"categories": ["granny"]}}})")},
       {"GeoJSON feature named like an existing location", C::ALREADY_EXISTS,
        import_locations(
            R"({"type": "FeatureCollection", "features": [)" + feature_ok +
@@ -560,6 +564,36 @@ TEST_F(CatalogueServiceTest, ObjectsNameTheCategoriesTheyAreFoundAs) {
   EXPECT_NE(refused.error_message().find("unknown category 'glasses' (known: mug, shoes, person"),
             std::string::npos)
       << refused.error_message();
+}
+
+TEST_F(CatalogueServiceTest, AnImportSetsObjectsCategoriesAndTheExportKeepsThem) {
+  ImportArena();
+  v1::ImportLocationsRequest request;
+  request.set_map("arena");
+  request.set_replace_existing(true);
+  std::string geojson = ReadFile(ReferenceData("arena.geojson"));
+  geojson.insert(geojson.rfind('}'), R"(, "objects": {"cup": {"categories": ["mug"]},
+      "mum": {"categories": ["person"]}})");
+  request.set_geojson(geojson);
+  v1::ImportLocationsResponse imported;
+  ASSERT_TRUE(locations->ImportLocations(Ctx().get(), request, &imported).ok());
+  EXPECT_EQ(std::vector<std::string>(imported.created_objects().begin(),
+                                     imported.created_objects().end()),
+            std::vector<std::string>{"mum"});
+  v1::ListObjectsResponse listed;
+  ASSERT_TRUE(objects->ListObjects(Ctx().get(), {}, &listed).ok());
+  std::map<std::string, std::string> categories;
+  for (const auto& o : listed.objects()) categories[o.name()] = o.DebugString();
+  EXPECT_NE(categories["cup"].find("categories: \"mug\""), std::string::npos);
+  EXPECT_NE(categories["mum"].find("categories: \"person\""), std::string::npos);
+  // The export names the categories of the objects its priors name (the cup; mum has none).
+  v1::ExportLocationsRequest e;
+  e.set_map("arena");
+  v1::ExportLocationsResponse exported;
+  ASSERT_TRUE(locations->ExportLocations(Ctx().get(), e, &exported).ok());
+  auto reread = maps::ParseObjectCategories(exported.geojson());
+  ASSERT_TRUE(reread.ok());
+  EXPECT_EQ(*reread, (maps::ObjectCategories{{"cup", {"mug"}}}));
 }
 
 TEST_F(CatalogueServiceTest, EverythingIsThereAfterARestart) {

@@ -57,6 +57,8 @@ TEST(ConfigTest, RefusesWhatItCannotBuild) {
       {"photo_retention_days: -1\n", "'photo_retention_days' must be a number of days from 0"},
       {"photo_retention_days: forever\n", "'photo_retention_days' must be a number"},
       {"photo_role: nobody\n", "'photo_role' must be viewer, operator or admin"},
+      {"robots:\n  - {id: r1, adapter: sim, detection_curve: /nonexistent.json}\n",
+       "detection curve '/nonexistent.json' cannot be read"},
       {"robots:\n  - {id: r1, adapter: sim, camera: {zoom: 2}}\n", "unknown key 'zoom'"},
       {"robots:\n  - {id: r1, adapter: sim, pose_updates_hz: 50}\n", "pose_updates_hz"},
       {"robots:\n  - {id: r1, adapter: sim, camera: {height_m: 9}}\n", "camera.height_m"},
@@ -99,6 +101,33 @@ TEST(ConfigTest, ReadsARobotBehindADriver) {
   EXPECT_DOUBLE_EQ(r.remote.reconnect_wait_s, 30);
   EXPECT_DOUBLE_EQ(r.call_timeout_s, 60);
   EXPECT_DOUBLE_EQ(r.pose_updates_hz, 5);
+}
+
+TEST(ConfigTest, ReadsAMeasuredDetectionCurveForTheSimulator) {
+  TempDir dir;
+  const std::string curve = std::string(SEEKD_DATA_DIR) + "/category-detector.json";
+  auto config = Load(dir, "robots:\n  - {id: a, adapter: sim, object_width_m: 0.1, "
+                          "detection_curve: '" + curve + "'}\n");
+  ASSERT_TRUE(config.ok()) << config.status().ToString();
+  const hw::SimOptions& o = config->robots[0].sim;
+  ASSERT_GE(o.detection_curve.size(), 4u);
+  for (size_t i = 1; i < o.detection_curve.size(); ++i) {
+    EXPECT_GT(o.detection_curve[i].width_share, o.detection_curve[i - 1].width_share);
+  }
+  EXPECT_GT(o.false_alarm_rate, 0.0);
+  EXPECT_LT(o.false_alarm_rate, 0.1);
+  EXPECT_DOUBLE_EQ(o.object_width_m, 0.1);
+  auto both = Load(dir, "robots:\n  - {id: a, adapter: sim, false_alarm_rate: 0.1, "
+                        "detection_curve: '" + curve + "'}\n");
+  EXPECT_NE(both.status().message().find("detection_curve sets the false alarm rate too"),
+            std::string::npos)
+      << both.status().message();
+  std::ofstream(dir.path() / "bad.json") << R"({"curve": [{"width_share": 0.2, "probability": 2}],
+      "false_alarm_rate": 0})";
+  auto bad = Load(dir, "robots:\n  - {id: a, adapter: sim, detection_curve: '" +
+                           (dir.path() / "bad.json").string() + "'}\n");
+  EXPECT_NE(bad.status().message().find("a probability in [0, 1]"), std::string::npos)
+      << bad.status().message();
 }
 
 TEST(ConfigTest, ReadsADetectorAndItsCamera) {

@@ -67,7 +67,34 @@ std::map<std::string, Counts> CountAt(const std::vector<ImageOutcome>& outcomes,
 // False positives per negative photo at `threshold`.
 double FalsePositivesPerNegative(const std::vector<ImageOutcome>& outcomes, double threshold);
 
+// The detector against the object's size: each true box's photo shrunk by a series of scales,
+// centred on a mid-grey frame of the photo's size; a box counts as detected at a scale when a
+// detection of its category scoring >= threshold overlaps the shrunk box at IoU >= 0.5.
+struct SizeSample {
+  std::string category;
+  double width_share = 0;  // the box's width over the frame's
+  bool detected = false;
+};
+Result<std::vector<SizeSample>> RunSizeStudy(const std::vector<StudyImage>& images,
+                                             const std::string& categories_dir,
+                                             vision::CategoryDetector& detector,
+                                             double threshold = 0.5);
+
+// P(detected) per octave of width share (2-4 %, 4-8 %, ... 64-100 % of the frame's width).
+struct CurvePoint {
+  double width_share = 0;  // the octave's geometric middle
+  double probability = 0;
+  int samples = 0;
+};
+std::vector<CurvePoint> SizeCurve(const std::vector<SizeSample>& samples);
+
+// The table the simulator's coin toss reads (hw::SimOptions::detection_curve): the curve, and
+// as its false alarm rate the false positives per photo over every photo of the study.
+std::string DetectorCurveJson(const std::vector<CurvePoint>& curve,
+                              const std::vector<ImageOutcome>& outcomes, double threshold = 0.5);
+
 std::string CategoryStudyCsv(const std::vector<ImageOutcome>& outcomes);
-std::string CategoryStudyReport(const std::vector<ImageOutcome>& outcomes);
+std::string CategoryStudyReport(const std::vector<ImageOutcome>& outcomes,
+                                const std::vector<CurvePoint>& size_curve);
 
 }  // namespace seekd::experiments

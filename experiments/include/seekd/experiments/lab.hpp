@@ -38,6 +38,9 @@ struct LabOptions {
   // frames, each object's reference image read from images/objects/<object>.jpg.
   std::string detector = "sim";
   std::filesystem::path images = "data/images";
+  // With detector sim: the coin toss follows this measured detector instead of
+  // detect_probability (server::LoadDetectionCurve; data/category-detector.json); empty: none.
+  std::filesystem::path detection_curve;
 };
 
 enum class Experiment { kStrategies, kCostFunctions };

@@ -25,6 +25,14 @@
 
 namespace seekd::hw {
 
+struct DetectionPoint {
+  double width_share = 0;  // of the frame's width
+  double probability = 0;
+};
+
+// P(detected) at `width_share` on `curve` (sorted by width_share, not empty).
+double DetectionProbability(const std::vector<DetectionPoint>& curve, double width_share);
+
 struct SimOptions {
   double max_linear_mps = 0.3;   // m/s
   double max_angular_rps = 0.8;  // rad/s
@@ -47,6 +55,11 @@ struct SimOptions {
   double relocalise_keep = 0.2;
   double detect_probability = 0.85;  // per look, per target in view
   double false_alarm_rate = 0.02;    // per look
+  // A measured detector instead of detect_probability (with noise on): P(detected) against the
+  // object's width over the frame's width at its distance (camera_fov_rad across), linear
+  // between the points, the end points' beyond them; empty: detect_probability.
+  std::vector<DetectionPoint> detection_curve;
+  double object_width_m = 0.2;  // how wide the objects are, for detection_curve
   std::uint64_t seed = 1;
 
   // 0: as fast as possible. k > 0: actions also take 1/k of their simulated time in wall time,
@@ -158,6 +171,7 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
   double FreeRun(const Eigen::Vector2d& from, double yaw, double range_m) const;
   Result<std::vector<Detection>> Look(const std::vector<std::string>& targets, double budget_s);
   bool InView(const SimObject& object) const;  // under mutex_
+  double DetectProbability(const SimObject& object) const;  // under mutex_, the object in view
 
   mutable std::mutex mutex_;
   SimWorld world_;

@@ -36,8 +36,17 @@ using StopRequested = std::function<bool()>;
 [[nodiscard]] Result<std::vector<LocationSpec>> ParseLocationsGeoJson(
     std::string_view text, const GridInfo* grid, const StopRequested& stop = {});
 
-// Writes a FeatureCollection that ParseLocationsGeoJson reads back to equal specs.
+// The objects' categories a FeatureCollection may carry beside its features, as a member of its
+// own: "objects": {"mum": {"categories": ["person"]}}. Empty without one. INVALID_ARGUMENT
+// naming the object for a bad object name or categories that are not a list of strings (which
+// words are categories is the caller's to check).
+using ObjectCategories = std::map<std::string, std::vector<std::string>>;
+[[nodiscard]] Result<ObjectCategories> ParseObjectCategories(std::string_view text);
+
+// Writes a FeatureCollection that ParseLocationsGeoJson (and ParseObjectCategories) read back
+// to equal specs (and categories).
 std::string WriteLocationsGeoJson(std::string_view map_name,
-                                  const std::vector<LocationSpec>& specs);
+                                  const std::vector<LocationSpec>& specs,
+                                  const ObjectCategories& categories = {});
 
 }  // namespace seekd::maps

@@ -46,6 +46,12 @@ struct RobotConfig {
 // does not take, or a TLS file that cannot be read.
 [[nodiscard]] Result<std::vector<RobotConfig>> ParseRobots(const YAML::Node& robots);
 
+// Reads a measured detector's curve (the category-detector.json that seekd-lab
+// --category-study writes; data/category-detector.json is one) into the simulator's
+// detection_curve and false_alarm_rate. INVALID_ARGUMENT naming the file when it cannot be read
+// or is not such a curve.
+[[nodiscard]] Status LoadDetectionCurve(const std::string& path, hw::SimOptions& options);
+
 // A robot ready to run a search: guarded adapters and the clock its time is measured on.
 struct ActiveRobot {
   std::string id;

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string_view>
 
+#include "seekd/maps/geojson.hpp"
 #include "seekd/storage/database.hpp"
 #include "seekd/storage/records.hpp"
 
@@ -49,10 +50,12 @@ class LocationRepository {
   [[nodiscard]] Result<LocationRecord> Update(std::string_view id, const maps::LocationSpec& spec);
   [[nodiscard]] Status Delete(std::string_view id);
   // All or nothing. ALREADY_EXISTS naming the feature whose name the map already has (unless
-  // replace_existing, which first deletes the map's locations).
+  // replace_existing, which first deletes the map's locations). `categories` replace the named
+  // objects' categories (creating objects not there yet); the caller validates the words.
   [[nodiscard]] Result<ImportResult> Import(std::string_view map_id,
                                             const std::vector<maps::LocationSpec>& specs,
-                                            bool replace_existing);
+                                            bool replace_existing,
+                                            const maps::ObjectCategories& categories = {});
 
  private:
   Database& db_;
