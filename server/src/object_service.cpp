@@ -10,6 +10,17 @@
 #include "status_mapping.hpp"
 
 namespace seekd::server {
+namespace {
+
+// A request's categories, checked (vision/categories.hpp).
+Result<std::vector<std::string>> Categories(
+    const google::protobuf::RepeatedPtrField<std::string>& words) {
+  std::vector<std::string> out(words.begin(), words.end());
+  SEEKD_RETURN_IF_ERROR(vision::ValidateCategories(out));
+  return out;
+}
+
+}  // namespace
 
 grpc::Status ObjectServiceImpl::CreateObject(grpc::ServerContext*,
                                              const v1::CreateObjectRequest* request,
@@ -19,10 +30,9 @@ grpc::Status ObjectServiceImpl::CreateObject(grpc::ServerContext*,
     return ToGrpc(Status::InvalidArgument("object name '" + request->name() +
                                           "' looks like an object id; choose another"));
   }
-  const std::vector<std::string> categories(request->categories().begin(),
-                                            request->categories().end());
-  if (Status s = vision::ValidateCategories(categories); !s.ok()) return ToGrpc(s);
-  auto record = storage::ObjectRepository(db_).Create(request->name(), categories);
+  auto categories = Categories(request->categories());
+  if (!categories.ok()) return ToGrpc(categories.status());
+  auto record = storage::ObjectRepository(db_).Create(request->name(), *categories);
   if (!record.ok()) return ToGrpc(record.status());
   spdlog::info("object created: id={} name='{}' categories='{}'", record->id, record->name,
                fmt::join(record->categories, ","));
@@ -36,10 +46,9 @@ grpc::Status ObjectServiceImpl::SetObjectCategories(grpc::ServerContext*,
   if (request->object().empty()) {
     return ToGrpc(Status::InvalidArgument("object must name an object (id or name)"));
   }
-  const std::vector<std::string> categories(request->categories().begin(),
-                                            request->categories().end());
-  if (Status s = vision::ValidateCategories(categories); !s.ok()) return ToGrpc(s);
-  auto record = storage::ObjectRepository(db_).SetCategories(request->object(), categories);
+  auto categories = Categories(request->categories());
+  if (!categories.ok()) return ToGrpc(categories.status());
+  auto record = storage::ObjectRepository(db_).SetCategories(request->object(), *categories);
   if (!record.ok()) return ToGrpc(record.status());
   spdlog::info("object {} '{}': categories '{}'", record->id, record->name,
                fmt::join(record->categories, ","));
