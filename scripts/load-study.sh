@@ -17,7 +17,27 @@ BUILD_DIR=${BUILD_DIR:-build}
 [ "${SEEKD_NO_BUILD:-0}" = "1" ] || bash scripts/build.sh >/dev/null
 BIN="$BUILD_DIR"
 LOADGEN="$BIN/bench/seekd-loadgen"
-PORT=${SEEKD_LOAD_PORT:-50171}
+# Three consecutive free loopback ports below Linux's ephemeral range (32768 up), where no
+# client connection of a test running beside this one can take them.
+free_ports() {
+  python3 - <<'PY'
+import random, socket
+for _ in range(200):
+    p, socks = random.randrange(20000, 32000), []
+    try:
+        for q in (p, p + 1, p + 2):
+            socks.append(socket.socket())
+            socks[-1].bind(("127.0.0.1", q))
+        print(p)
+        break
+    except OSError:
+        pass
+    finally:
+        for s in socks:
+            s.close()
+PY
+}
+PORT=${SEEKD_LOAD_PORT:-$(free_ports)}
 BASE_PORT=$((PORT + 1))
 FEED_PORT=$((PORT + 2))
 WORK=$(mktemp -d)
@@ -52,6 +72,11 @@ SEEKD_PID=$!
 BASE_PID=$!
 SEEKCTL="$BIN/client/seekctl --server 127.0.0.1:$PORT"
 for _ in $(seq 1 100); do $SEEKCTL --timeout 1 map list >/dev/null 2>&1 && break; sleep 0.1; done
+if ! $SEEKCTL --timeout 1 map list >/dev/null 2>&1; then
+  echo "load-study: seekd did not answer on 127.0.0.1:$PORT; its log:" >&2
+  cat "$WORK/seekd.log" >&2
+  exit 1
+fi
 $SEEKCTL map import arena data/arena.yaml >/dev/null
 $SEEKCTL location import arena data/arena.geojson >/dev/null
 

@@ -142,6 +142,6 @@ endif()
 if(SEEKD_BUILD_BENCH)
   add_test(NAME load_study_smoke_test
     COMMAND ${CMAKE_COMMAND} -E env SEEKD_NO_BUILD=1 BUILD_DIR=${CMAKE_BINARY_DIR}
-      SEEKD_LOAD_PORT=50271 bash ${CMAKE_SOURCE_DIR}/scripts/load-study.sh --smoke)
+      bash ${CMAKE_SOURCE_DIR}/scripts/load-study.sh --smoke)
   set_tests_properties(load_study_smoke_test PROPERTIES TIMEOUT 300)
 endif()

@@ -177,7 +177,6 @@ Status ParseRemoteKey(const std::string& key, const YAML::Node& v, const std::st
   return Status::Ok();
 }
 
-// The pieces of furniture as the image-based detector and the simulated camera see them.
 bool UsesCategories(const std::string& detector) {
   return detector == "category" || detector == "combined";
 }
@@ -199,24 +198,29 @@ Result<std::map<std::string, std::vector<std::string>>> CategoriesOf(
   return out;
 }
 
+// The pieces of furniture as the image-based detector and the simulated camera see them.
 std::vector<vision::Surface> Furniture(const std::vector<storage::LocationRecord>& locations) {
   std::vector<vision::Surface> out;
   for (const auto& l : locations) out.push_back({l.spec.polygon, l.spec.height_m});
   return out;
 }
 
-// The simulator cannot show the category detector real objects: its camera draws pictures.
+// The robot's detector, its adapter's own when none is named. The simulator cannot show the
+// category detector real objects (its camera draws pictures); its coin toss can follow the
+// category detector's measured curve instead.
 Status CheckDetector(RobotConfig& c) {
   const std::string own = c.adapter == "sim" ? "sim" : "driver";
   if (c.detector.empty()) c.detector = own;
-  const bool camera_only = c.detector == "category" || c.detector == "combined";
-  if (c.detector == own || c.detector == "opencv" || (camera_only && c.adapter == "remote")) {
+  const bool categories = UsesCategories(c.detector);
+  if (c.detector == own || c.detector == "opencv" || (categories && c.adapter == "remote")) {
     return Status::Ok();
   }
-  if (camera_only) {
-    return Status::InvalidArgument("detector " + c.detector +
-                                   " needs a camera that sees real objects: adapter remote "
-                                   "(the simulator's camera draws pictures; use sim or opencv)");
+  if (categories) {
+    return Status::InvalidArgument(
+        "detector " + c.detector +
+        " needs a camera that sees real objects: adapter remote (for the category detector's "
+        "measured curve in the simulator: detector sim with detection_curve: "
+        "data/category-detector.json)");
   }
   const std::string known =
       c.adapter == "remote" ? "driver, opencv, category or combined" : "sim or opencv";
@@ -501,7 +505,10 @@ Status RobotRegistry::CheckTargets(const std::string& robot_id,
         "robot '" + robot_id + "' finds objects by category" +
         (detector == "combined" ? " or by their reference images" : "") + ", and '" + target +
         "' has no category; give it one with: seekctl object categories " + target +
-        " CATEGORY (known: " + vision::KnownCategoryNames() + ")");
+        " CATEGORY (known: " + vision::KnownCategoryNames() + ")" +
+        (detector == "combined" ? ", or a photo with: seekctl object image add " + target +
+                                      " PHOTO.jpg"
+                                : ""));
   }
   return Status::Ok();
 }

@@ -278,5 +278,46 @@ TEST_F(RemoteRobotTest, APoseOffTheMapIsNotBelievedAndTheSearchSaysSo) {
       << events.back().message();
 }
 
+// A robot that finds objects by category: a target it cannot find, and then a model that is not
+// installed, are each refused before anything moves, with what to do.
+struct CategoryRobotTest : RemoteRobotTest {
+  void ConfigureOptions(server::ServerOptions& options) override {
+    RemoteRobotTest::ConfigureOptions(options);
+    options.robots.back().detector = "combined";
+    options.models_dir = "/nonexistent-models";
+  }
+  grpc::Status SetCategories(const std::string& object, const std::string& category) {
+    v1::SetObjectCategoriesRequest request;
+    request.set_object(object);
+    request.add_categories(category);
+    v1::Object out;
+    return objects->SetObjectCategories(Ctx().get(), request, &out);
+  }
+};
+
+TEST_F(CategoryRobotTest, ATargetItCannotFindAndAMissingModelAreRefusedWithWhatToDo) {
+  ASSERT_TRUE(BecomesIdle("remote-1")) << Robot("remote-1").message();
+  v1::Search s;
+  grpc::Status refused = Start(Request("remote-1"), &s);  // no category, no photo
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_NE(refused.error_message().find("finds objects by category or by their reference "
+                                         "images, and 'glasses' has no category; give it one "
+                                         "with: seekctl object categories glasses"),
+            std::string::npos)
+      << refused.error_message();
+  ASSERT_TRUE(SetCategories("glasses", "book").ok());
+  ASSERT_TRUE(SetCategories("keys", "box").ok());
+  refused = Start(Request("remote-1"), &s);
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_NE(refused.error_message().find("robot 'remote-1': detector combined cannot find "
+                                         "objects by category"),
+            std::string::npos)
+      << refused.error_message();
+  EXPECT_NE(refused.error_message().find("install-models.sh"), std::string::npos)
+      << refused.error_message();
+  EXPECT_EQ(Robot("remote-1").state(), v1::IDLE);
+  for (const auto& a : sim->actions()) EXPECT_EQ(a, "stop") << "nothing moved";
+}
+
 }  // namespace
 }  // namespace seekd::testing

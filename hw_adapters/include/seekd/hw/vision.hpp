@@ -81,7 +81,6 @@ class VisionDetector final : public Detector {
   vision::Recogniser recogniser_;
 };
 
-
 // Where the ray through `pixel` meets a piece of furniture's top: the nearest top plane it hits
 // inside its polygon; when it hits none, the nearest point of the polygon nearest to where the
 // ray meets that piece's height. nullopt without furniture or when the ray points up.
