@@ -1,4 +1,4 @@
--- Access tokens (issue 12): only a SHA-256 of each token's secret is kept. A token is never
+-- Access tokens: only a SHA-256 of each token's secret is kept. A token is never
 -- deleted, only revoked, so that the audit trail keeps its name.
 CREATE TABLE tokens (
   id            INTEGER PRIMARY KEY AUTOINCREMENT,

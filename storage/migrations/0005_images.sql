@@ -1,5 +1,5 @@
 -- Reference images of objects for the image-based detector, and the photos that accepted
--- detections keep as evidence (issue 14). Both go with what owns them.
+-- detections keep as evidence. Both go with what owns them.
 CREATE TABLE object_images (
   id         INTEGER PRIMARY KEY AUTOINCREMENT,
   object_id  INTEGER NOT NULL REFERENCES objects(id) ON DELETE CASCADE,

@@ -1,4 +1,4 @@
--- What the home remembers of its objects (issue 17): where each was seen, and what each search
+-- What the home remembers of its objects: where each was seen, and what each search
 -- for it found or did not find. Both go with their map and with their object. Locations are
 -- named, not referenced: the memory outlives a re-import of the furniture.
 CREATE TABLE sightings (

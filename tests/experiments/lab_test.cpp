@@ -86,7 +86,7 @@ TEST(LabTest, CostFunctionsExperimentMeasuresNavigationToTheTargets) {
   EXPECT_FALSE(cv::imread(plots->front().string()).empty());
 }
 
-// Issue 18: on large generated homes with the simulator's noise on, every search reaches every
+// On large generated homes with the simulator's noise on, every search reaches every
 // location that holds a target (recoveries, retries and a bounded localisation error). Before,
 // 67-74 of 250 such runs per cost function ended without reaching them, labelled EXHAUSTED.
 // (Each run is stopped once they are reached, so it ends CANCELLED.)
@@ -130,7 +130,7 @@ std::filesystem::path FullSearchScenario(const std::filesystem::path& dir,
   return out;
 }
 
-// Issue 18: long searches with the simulator's noise on, each strategy searching the pieces of
+// Long searches with the simulator's noise on, each strategy searching the pieces of
 // large generated homes (about 35 each) one after the other: every one is searched, and the
 // search is EXHAUSTED, not INCOMPLETE.
 TEST(LabTest, LongNoisyFullSearchesOnLargeHomesSearchEveryLocation) {

@@ -1,4 +1,4 @@
-// Issue 12: who may call what. A real server on loopback with the token check on (no anonymous
+// Who may call what. A real server on loopback with the token check on (no anonymous
 // role), tokens of each role made offline before it starts, and every RPC called with each.
 #include <grpcpp/generic/generic_stub.h>
 #include <gtest/gtest.h>
