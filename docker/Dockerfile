@@ -4,10 +4,11 @@
 # uses) and builds seekd and seekctl in Release, through ccache with a cache mount (BuildKit's
 # and buildah's RUN --mount=type=cache). The runtime stage is the same base plus exactly
 # the shared libraries those two executables load (scripts/runtime-libs.sh), tini, the
-# configuration and the reference homes.
+# configuration, the reference homes and the category detector's model (the context's models/,
+# put there by scripts/install-models.sh, which scripts/build.sh runs; checked by its SHA-256).
 #
 # With --build-arg SEEKD_BINARIES=prebuilt the runtime stage takes instead the binaries and
-# libraries in the context's prebuilt/ (bin/ and runtime/, as the builder's /out has them):
+# libraries in the context's prebuilt/ (bin/, runtime/ and models/, as the builder's /out has them):
 # scripts/container-test.sh gathers there the very executables the test suite ran, built on
 # this Debian release, so that the image it checks is what was tested and nothing is compiled
 # twice.
@@ -30,6 +31,10 @@ RUN --mount=type=cache,target=/root/.cache/ccache \
  && cp /build/server/seekd /build/client/seekctl /out/bin/ \
  && strip /out/bin/seekd /out/bin/seekctl \
  && bash /src/scripts/runtime-libs.sh /base-packages.txt /out/runtime /out/bin/seekd /out/bin/seekctl
+# The model comes from the context, never from the network; install-models.sh only checks it here.
+RUN mkdir -p /out/models && cp -r /src/models/. /out/models/ 2>/dev/null; \
+    bash /src/scripts/install-models.sh /out/models \
+ || { echo "the image carries the category detector's model: run scripts/install-models.sh first" >&2; exit 1; }
 
 FROM debian:bookworm-slim AS prebuilt
 COPY prebuilt/ /out/
@@ -52,6 +57,7 @@ RUN echo /usr/local/lib/seekd > /etc/ld.so.conf.d/seekd.conf && ldconfig \
  && ! ldd /usr/local/bin/seekd /usr/local/bin/seekctl | grep "not found"
 COPY docker/seekd.yaml /etc/seekd/seekd.yaml
 COPY data/ /usr/share/seekd/data/
+COPY --from=binaries /out/models/ /usr/share/seekd/models/
 USER seekd
 WORKDIR /var/lib/seekd
 VOLUME /var/lib/seekd

@@ -10,6 +10,7 @@ listen: 0.0.0.0:50051
 http_listen: 0.0.0.0:8080
 db: /var/lib/seekd/seekd.db
 log_level: info
+models_dir: /usr/share/seekd/models   # the category detector's model, in the image
 robots:
   - id: sim-1
     adapter: sim

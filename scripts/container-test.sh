@@ -31,6 +31,7 @@ compose=(podman-compose -f docker/compose.yaml -p "$project")
 ctl=("$SEEKCTL" --server "127.0.0.1:$port" --timeout 5)
 watch=("$SEEKCTL" --server "127.0.0.1:$port" --timeout 120)
 work=$(mktemp -d /tmp/seekd-container-test.XXXXXX)
+container=""
 cleanup() {
   "${compose[@]}" down -v -t 0 >/dev/null 2>&1 || true
   rm -rf "$work"
@@ -58,6 +59,8 @@ prebuilt_context() {
   podman run --rm debian:bookworm-slim dpkg-query -W -f='${Package}\n' | sort >"$work/base.txt"
   bash scripts/runtime-libs.sh "$work/base.txt" "$ctx/prebuilt/runtime" "$ctx/prebuilt/bin/"*
   cp docker/Dockerfile docker/seekd.yaml "$ctx/docker/"
+  bash scripts/install-models.sh  # in place already after scripts/build.sh; checked here
+  cp -r models "$ctx/prebuilt/models"
   cp -r data "$ctx/"
   echo "$ctx"
 }
@@ -76,6 +79,12 @@ echo "image build (${SEEKD_IMAGE_FROM:-binaries}): $(since "$t0") s"
 size=$(podman image inspect --format '{{.Size}}' "$image")
 echo "image size: $((size / 1000000)) MB"
 [ "$size" -lt 250000000 ] || fail "the runtime image is $((size / 1000000)) MB (target < 250 MB)"
+# The category detector's model is in the image where docker/seekd.yaml's models_dir says.
+model_sha=$(sed -n 's/^MODEL_SHA256=//p' scripts/install-models.sh)
+models_dir=$(sed -n 's/^models_dir: *\([^ ]*\).*/\1/p' docker/seekd.yaml)
+podman run --rm --entrypoint sha256sum "$image" "$models_dir/ssd_mobilenetv2_oidv4_fp16.tflite" \
+  2>&1 | grep -q "^$model_sha " || fail "the image has no category model in $models_dir"
+echo "category model in the image: $models_dir"
 
 t0=$(now)
 "${compose[@]}" up -d >"$work/up.log" 2>&1 || { cat "$work/up.log"; echo "FAIL: compose up"; exit 1; }
