@@ -1,5 +1,6 @@
 // seekd-lab: reruns the paper's experiments in simulation and writes a CSV, a Markdown report
 // and box plots. See docs/experiments.md.
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -7,14 +8,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-
 #include <opencv2/imgcodecs.hpp>
 
+#include "seekd/experiments/category_study.hpp"
 #include "seekd/experiments/detection_study.hpp"
 #include "seekd/experiments/habit_study.hpp"
 #include "seekd/experiments/home_generator.hpp"
 #include "seekd/experiments/lab.hpp"
-#include "seekd/experiments/category_study.hpp"
 #include "seekd/experiments/photo_study.hpp"
 #include "seekd/experiments/planner_study.hpp"
 #include "seekd/vision/memory.hpp"
@@ -95,20 +95,34 @@ int RunCategoryStudy(const std::string& images, const std::string& models_dir,
   const std::string dir = images + "/categories";
   auto photos = seekd::experiments::LoadCategoryStudy(dir);
   seekd::vision::SsdDecodeOptions decode;
-  decode.min_score = 0.2;  // the whole curve; the report reads it at 0.5 as well
+  decode.min_score = 0.2;  // the whole curve
   auto detector =
       seekd::vision::CategoryDetector::Load(models_dir, seekd::vision::OidV4Detector(), decode);
   if (!photos.ok() || !detector.ok()) {
-    std::cerr << "seekd-lab: "
-              << (photos.ok() ? detector.status() : photos.status()).ToString() << "\n";
+    std::cerr << "seekd-lab: " << (photos.ok() ? detector.status() : photos.status()).ToString()
+              << "\n";
     return 1;
   }
-  auto outcomes = seekd::experiments::RunCategoryStudy(*photos, dir, **detector);
-  if (!outcomes.ok()) {
-    std::cerr << "seekd-lab: " << outcomes.status().ToString() << "\n";
-    return 1;
+  std::vector<seekd::experiments::StudyRun> runs;
+  for (const int tiles : {1, 2}) {
+    auto outcomes = seekd::experiments::RunCategoryStudy(*photos, dir, **detector, tiles);
+    if (!outcomes.ok()) {
+      std::cerr << "seekd-lab: " << outcomes.status().ToString() << "\n";
+      return 1;
+    }
+    runs.push_back(
+        {tiles == 1 ? "whole frame" : fmt::format("whole frame and {0} x {0} tiles", tiles), tiles,
+         std::move(outcomes).value()});
   }
-  auto sizes = seekd::experiments::RunSizeStudy(*photos, dir, **detector);
+  // The simulator's curve at the threshold chosen on the tuning split, the service's default.
+  const double threshold =
+      seekd::experiments::ChooseThreshold(seekd::experiments::Split(runs.front().outcomes, false));
+  if (std::abs(threshold - seekd::vision::SsdDecodeOptions{}.min_score) > 1e-9) {
+    std::cerr << "seekd-lab: the tuning split chose the threshold " << threshold
+              << " but the detector's default (SsdDecodeOptions::min_score) is "
+              << seekd::vision::SsdDecodeOptions{}.min_score << "\n";
+  }
+  auto sizes = seekd::experiments::RunSizeStudy(*photos, dir, **detector, threshold);
   if (!sizes.ok()) {
     std::cerr << "seekd-lab: " << sizes.status().ToString() << "\n";
     return 1;
@@ -116,11 +130,11 @@ int RunCategoryStudy(const std::string& images, const std::string& models_dir,
   const auto curve = seekd::experiments::SizeCurve(*sizes);
   const std::filesystem::path out_dir(out);
   std::filesystem::create_directories(out_dir);
-  std::ofstream(out_dir / "categories.csv") << seekd::experiments::CategoryStudyCsv(*outcomes);
-  const std::string report = seekd::experiments::CategoryStudyReport(*outcomes, curve);
+  std::ofstream(out_dir / "categories.csv") << seekd::experiments::CategoryStudyCsv(runs);
+  const std::string report = seekd::experiments::CategoryStudyReport(runs, curve, threshold);
   std::ofstream(out_dir / "categories.md") << report;
   std::ofstream(out_dir / "category-detector.json")
-      << seekd::experiments::DetectorCurveJson(curve, *outcomes);
+      << seekd::experiments::DetectorCurveJson(curve, runs.front().outcomes, threshold);
   std::cout << report << "\nwrote " << (out_dir / "categories.csv").string() << " "
             << (out_dir / "categories.md").string() << " "
             << (out_dir / "category-detector.json").string() << "\n";

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -46,6 +47,11 @@ Result<StudyImage> ParseImage(const json& entry, const fs::path& dir) {
   image.file = entry.value("file", "");
   image.source = entry.value("source", "");
   const std::string where = (dir / "study.json").string() + ": " + image.file;
+  const std::string split = entry.value("split", "");
+  if (split != "tuning" && split != "reported") {
+    return Status::InvalidArgument(where + ": the split must be \"tuning\" or \"reported\"");
+  }
+  image.reported = split == "reported";
   const cv::Mat photo = cv::imread((dir / image.file).string());
   if (photo.empty() || image.source.empty()) {
     return Status::InvalidArgument(where + ": the photo cannot be read or has no source");
@@ -114,26 +120,32 @@ Result<std::vector<StudyImage>> LoadCategoryStudy(const std::string& categories_
     if (!image.ok()) return image.status();
     out.push_back(std::move(image).value());
   }
-  std::vector<fs::path> negatives;
-  for (const auto& e : fs::directory_iterator(dir / "negatives")) {
-    if (e.path().extension() == ".jpg") negatives.push_back(e.path());
-  }
-  std::sort(negatives.begin(), negatives.end());
-  for (const auto& p : negatives) {
-    out.push_back({"negatives/" + p.filename().string(), "negatives (data/images/README.md)", {},
-                   true});
+  for (const std::string split : {"tuning", "reported"}) {
+    std::vector<fs::path> negatives;
+    std::error_code error;
+    for (const auto& e : fs::directory_iterator(dir / "negatives" / split, error)) {
+      if (e.path().extension() == ".jpg") negatives.push_back(e.path());
+    }
+    if (error) return Status::InvalidArgument((dir / "negatives" / split).string() + ": " +
+                                              error.message());
+    std::sort(negatives.begin(), negatives.end());
+    for (const auto& p : negatives) {
+      out.push_back({"negatives/" + split + "/" + p.filename().string(),
+                     "negatives (data/images/README.md)", {}, true, split == "reported"});
+    }
   }
   return out;
 }
 
 Result<std::vector<ImageOutcome>> RunCategoryStudy(const std::vector<StudyImage>& images,
                                                    const std::string& categories_dir,
-                                                   vision::CategoryDetector& detector) {
+                                                   vision::CategoryDetector& detector,
+                                                   int tiles) {
   std::vector<ImageOutcome> out;
   for (const auto& image : images) {
     const cv::Mat photo = cv::imread((fs::path(categories_dir) / image.file).string());
     const auto start = std::chrono::steady_clock::now();
-    auto boxes = detector.Detect(photo);
+    auto boxes = detector.Detect(photo, tiles);
     const auto end = std::chrono::steady_clock::now();
     if (!boxes.ok()) return boxes.status().WithPrefix(image.file);
     ImageOutcome o{image, {}, std::chrono::duration<double, std::milli>(end - start).count()};
@@ -158,6 +170,24 @@ std::map<std::string, Counts> CountAt(const std::vector<ImageOutcome>& outcomes,
     all.tp += counts.tp, all.fp += counts.fp, all.fn += counts.fn;
   }
   return out;
+}
+
+std::vector<ImageOutcome> Split(const std::vector<ImageOutcome>& outcomes, bool reported) {
+  std::vector<ImageOutcome> out;
+  std::copy_if(outcomes.begin(), outcomes.end(), std::back_inserter(out),
+               [reported](const ImageOutcome& o) { return o.image.reported == reported; });
+  return out;
+}
+
+double ChooseThreshold(const std::vector<ImageOutcome>& tuning) {
+  double chosen = 0.5, best_recall = -1;
+  for (int i = 4; i <= 16; ++i) {
+    const double t = i * 0.05;
+    const Counts all = CountAt(tuning, t).at("all");
+    if (all.Precision() < 0.8 || FalsePositivesPerNegative(tuning, t) > 0.05) continue;
+    if (all.Recall() >= best_recall) best_recall = all.Recall(), chosen = t;
+  }
+  return chosen;
 }
 
 double FalsePositivesPerNegative(const std::vector<ImageOutcome>& outcomes, double threshold) {

@@ -17,28 +17,39 @@ const std::string kCategories = std::string(SEEKD_DATA_DIR) + "/images/categorie
 TEST(CategoryStudy, LoadsEveryPhotoWithBoxesInsideItAndSources) {
   auto images = LoadCategoryStudy(kCategories);
   ASSERT_TRUE(images.ok()) << images.status().ToString();
-  int positives = 0, negatives = 0;
+  int positives[2] = {0, 0}, negatives[2] = {0, 0};
   for (const auto& i : *images) {
     SCOPED_TRACE(i.file);
     EXPECT_FALSE(i.source.empty());
-    (i.negative ? negatives : positives) += 1;
+    (i.negative ? negatives : positives)[i.reported] += 1;
     EXPECT_EQ(i.negative, i.boxes.empty());
+    if (i.negative) {
+      EXPECT_EQ(i.reported, i.file.starts_with("negatives/reported/"));
+    }
   }
-  EXPECT_EQ(positives, 11);
-  EXPECT_EQ(negatives, 28);
+  EXPECT_EQ(positives[0], 11);  // tuning
+  EXPECT_EQ(negatives[0], 28);
+  EXPECT_EQ(positives[1], 8);  // reported
+  EXPECT_EQ(negatives[1], 16);
 }
 
 TEST(CategoryStudy, AStudyFileWithABadBoxSaysWhichPhotoAndWhy) {
   const fs::path dir = fs::temp_directory_path() / "seekd-category-study-test";
-  fs::create_directories(dir / "negatives");
+  fs::create_directories(dir / "negatives" / "tuning");
+  fs::create_directories(dir / "negatives" / "reported");
   cv::imwrite((dir / "p.jpg").string(), cv::Mat(100, 200, CV_8UC3, cv::Scalar(1, 2, 3)));
-  auto write = [&](const std::string& boxes) {
+  auto write = [&](const std::string& boxes, const std::string& split = "tuning") {
     std::ofstream(dir / "study.json")
-        << R"({"images": [{"file": "p.jpg", "source": "made here", "boxes": [)" << boxes
-        << "]}]}";
+        << R"({"images": [{"file": "p.jpg", "source": "made here", "split": ")" << split
+        << R"(", "boxes": [)" << boxes << "]}]}";
     return LoadCategoryStudy(dir.string());
   };
   EXPECT_TRUE(write(R"({"category": "mug", "box": [10, 10, 50, 50]})").ok());
+  auto no_split = write(R"({"category": "mug", "box": [10, 10, 50, 50]})", "training");
+  EXPECT_NE(no_split.status().message().find(
+                "p.jpg: the split must be \"tuning\" or \"reported\""),
+            std::string::npos)
+      << no_split.status().message();
   auto outside = write(R"({"category": "mug", "box": [180, 10, 50, 50]})");
   EXPECT_NE(outside.status().message().find("p.jpg: the mug box [180, 10, 50, 50] is empty or "
                                             "outside the 200 x 100 photo"),
@@ -47,9 +58,13 @@ TEST(CategoryStudy, AStudyFileWithABadBoxSaysWhichPhotoAndWhy) {
   auto unknown = write(R"({"category": "spoon", "box": [10, 10, 50, 50]})");
   EXPECT_NE(unknown.status().message().find("unknown category 'spoon'"), std::string::npos);
   std::ofstream(dir / "study.json")
-      << R"({"images": [{"file": "gone.jpg", "source": "x", "boxes": []}]})";
+      << R"({"images": [{"file": "gone.jpg", "source": "x", "split": "tuning", "boxes": []}]})";
   EXPECT_NE(LoadCategoryStudy(dir.string()).status().message().find("gone.jpg: the photo cannot "
                                                                     "be read"),
+            std::string::npos);
+  ASSERT_TRUE(write(R"({"category": "mug", "box": [10, 10, 50, 50]})").ok());
+  fs::remove_all(dir / "negatives" / "reported");
+  EXPECT_NE(LoadCategoryStudy(dir.string()).status().message().find("negatives/reported"),
             std::string::npos);
   fs::remove_all(dir);
 }
@@ -87,6 +102,32 @@ TEST(CategoryStudy, CountsMatchesBestFirstIgnoresWhatCountsNeitherWayAndHonoursT
   EXPECT_DOUBLE_EQ(FalsePositivesPerNegative(outcomes, 0.25), 2.0);
 }
 
+// The threshold is read on the tuning split only: a reported photo that would favour another
+// threshold changes nothing, and the rule (best recall at precision >= 0.8 and at most 0.05
+// false positives per negative photo) picks the lowest threshold that keeps the negatives clean.
+TEST(CategoryStudy, ChoosesTheThresholdOnTheTuningSplitAlone) {
+  ImageOutcome person;
+  person.image.boxes = {{"person", {0, 0, 100, 200}, false}};
+  person.detections = {{"person", 0.42, {0, 0, 100, 200}}};
+  ImageOutcome negative;
+  negative.image.negative = true;
+  negative.detections = {{"mug", 0.33, {0, 0, 10, 10}}};
+  std::vector<ImageOutcome> tuning{person, negative};
+  // 0.20-0.30: the negative's mug (1 per negative photo); 0.35-0.40: the person, clean; above,
+  // nothing found: 0.40 is the highest of the best.
+  EXPECT_DOUBLE_EQ(ChooseThreshold(tuning), 0.4);
+  ImageOutcome reported = person;
+  reported.image.reported = true;
+  reported.detections = {{"person", 0.22, {0, 0, 100, 200}}};
+  auto both = tuning;
+  both.push_back(reported);
+  EXPECT_DOUBLE_EQ(ChooseThreshold(Split(both, false)), 0.4);
+  EXPECT_EQ(Split(both, true).size(), 1U);
+  // Nothing qualifies (a false positive on the negative at every threshold): 0.5.
+  negative.detections = {{"mug", 0.95, {0, 0, 10, 10}}};
+  EXPECT_DOUBLE_EQ(ChooseThreshold({person, negative}), 0.5);
+}
+
 // The study on the shipped photos with the installed model: both dogs found where they are
 // written down, at the detector's threshold, and nothing on the negatives there.
 TEST(CategoryStudy, RunsOnTheShippedPhotos) {
@@ -103,15 +144,16 @@ TEST(CategoryStudy, RunsOnTheShippedPhotos) {
   auto outcomes = RunCategoryStudy(*images, kCategories, **detector);
   ASSERT_TRUE(outcomes.ok()) << outcomes.status().ToString();
   auto at = CountAt(*outcomes, 0.5);
-  EXPECT_EQ(at["dog"].tp, 2);
+  EXPECT_EQ(at["dog"].tp, 3);
   EXPECT_EQ(at["dog"].fp, 0);
   EXPECT_EQ(FalsePositivesPerNegative(*outcomes, 0.5), 0.0);
   // Lower thresholds find more and wrongly more: the curve is monotone.
   EXPECT_GE(CountAt(*outcomes, 0.3)["all"].tp, at["all"].tp);
   EXPECT_GE(FalsePositivesPerNegative(*outcomes, 0.3), FalsePositivesPerNegative(*outcomes, 0.5));
-  const std::string report = CategoryStudyReport(*outcomes, {});
+  const std::string report = CategoryStudyReport({{"whole frame", 1, *outcomes}}, {}, 0.4);
   EXPECT_NE(report.find("| dog.jpg | dog, bicycle | dog 0.70, bicycle 0.69 |"), std::string::npos)
       << report;
+  EXPECT_NE(report.find("the reported split: 8 photos"), std::string::npos) << report;
 }
 
 }  // namespace

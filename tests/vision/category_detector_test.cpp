@@ -49,7 +49,7 @@ TEST_F(CategoryDetectorTest, FindsTheDogTheBicycleAndTheCarAndTheirBoxesAreInThe
   ASSERT_TRUE(boxes.ok()) << boxes.status().ToString();
   EXPECT_EQ(Labels(*boxes), (std::set<std::string>{"Dog", "Bicycle", "Car"}));
   for (const auto& b : *boxes) {
-    EXPECT_GE(b.score, 0.5);
+    EXPECT_GE(b.score, SsdDecodeOptions{}.min_score);
     // Boxes are in the frame's pixels (768 x 576), not the model's 300 x 300.
     EXPECT_GT(b.box.br().x, 300) << detector_->labels()[b.label];
     EXPECT_LT(b.box.x, photo.cols);
@@ -75,6 +75,39 @@ TEST_F(CategoryDetectorTest, AFrameItCannotReadIsRefusedWithTheReason) {
   auto tiny = detector_->Detect(cv::Mat(1, 1, CV_8UC3, cv::Scalar(90, 120, 200)));
   ASSERT_TRUE(tiny.ok());
   EXPECT_TRUE(tiny->empty());
+}
+
+TEST(CategoryDetectorTiles, CoverTheFrameEdgeToEdgeAndOverlapByAQuarter) {
+  const auto tiles = CategoryDetector::Tiles({768, 576}, 2);
+  ASSERT_EQ(tiles.size(), 4U);
+  EXPECT_EQ(tiles[0], cv::Rect(0, 0, 480, 360));
+  EXPECT_EQ(tiles[1], cv::Rect(288, 0, 480, 360));
+  EXPECT_EQ(tiles[3].br(), cv::Point(768, 576));
+  const auto three = CategoryDetector::Tiles({900, 300}, 3);
+  ASSERT_EQ(three.size(), 9U);
+  EXPECT_EQ(three[1].x, (900 - 375) / 2);
+  EXPECT_EQ(three[8].br(), cv::Point(900, 300));
+}
+
+TEST_F(CategoryDetectorTest, TiledTheDogIsFoundOnceInTheFramesPixels) {
+  const cv::Mat photo = Dog();
+  auto boxes = detector_->Detect(photo, 2);
+  ASSERT_TRUE(boxes.ok()) << boxes.status().ToString();
+  int dogs = 0;
+  for (const auto& b : *boxes) {
+    if (detector_->labels()[b.label] != "Dog") continue;
+    ++dogs;
+    // The dog sits at (132, 222, 176, 318) in study.json: the merged box is the whole dog, not a
+    // tile's part of it.
+    EXPECT_GT((b.box & cv::Rect2d(132, 222, 176, 318)).area(), 0.5 * 176 * 318);
+  }
+  EXPECT_EQ(dogs, 1);
+  for (int bad : {0, CategoryDetector::kMaxTiles + 1}) {
+    auto refused = detector_->Detect(photo, bad);
+    ASSERT_FALSE(refused.ok());
+    EXPECT_EQ(refused.status().code(), StatusCode::kInvalidArgument);
+    EXPECT_NE(refused.status().message().find("tiles must be 1"), std::string::npos);
+  }
 }
 
 TEST_F(CategoryDetectorTest, CallsFromTwoThreadsGiveTheSameBoxes) {

@@ -61,7 +61,7 @@ std::vector<CategoryBox> DecodeSsd(const cv::Mat& boxes, const cv::Mat& scores,
                                    const SsdDecodeOptions& o) {
   const int n = std::min<int>(boxes.size[1], static_cast<int>(anchors.size()));
   const int classes = scores.size[2];
-  std::map<int, std::pair<std::vector<cv::Rect2d>, std::vector<float>>> by_class;
+  std::vector<CategoryBox> found;
   for (int i = 0; i < n; ++i) {
     const float* s = scores.ptr<float>(0, i);
     int best = -1;
@@ -75,16 +75,24 @@ std::vector<CategoryBox> DecodeSsd(const cv::Mat& boxes, const cv::Mat& scores,
     const SsdAnchor& a = anchors[i];
     const double cy = b[0] / o.y_scale * a.h + a.y, cx = b[1] / o.x_scale * a.w + a.x;
     const double h = std::exp(b[2] / o.h_scale) * a.h, w = std::exp(b[3] / o.w_scale) * a.w;
-    auto& [rects, ps] = by_class[best];
-    rects.emplace_back((cx - w / 2) * frame.width, (cy - h / 2) * frame.height, w * frame.width,
-                       h * frame.height);
-    ps.push_back(static_cast<float>(p));
+    found.push_back({best,
+                     p,
+                     {(cx - w / 2) * frame.width, (cy - h / 2) * frame.height, w * frame.width,
+                      h * frame.height}});
+  }
+  return SuppressOverlaps(std::move(found), o.nms_iou);
+}
+
+std::vector<CategoryBox> SuppressOverlaps(std::vector<CategoryBox> boxes, double nms_iou) {
+  std::map<int, std::pair<std::vector<cv::Rect2d>, std::vector<float>>> by_class;
+  for (const auto& b : boxes) {
+    by_class[b.label].first.push_back(b.box);
+    by_class[b.label].second.push_back(static_cast<float>(b.score));
   }
   std::vector<CategoryBox> out;
   for (const auto& [label, found] : by_class) {
     std::vector<int> keep;
-    cv::dnn::NMSBoxes(found.first, found.second, static_cast<float>(o.min_score),
-                      static_cast<float>(o.nms_iou), keep);
+    cv::dnn::NMSBoxes(found.first, found.second, 0.0F, static_cast<float>(nms_iou), keep);
     for (int k : keep) out.push_back({label, found.second[k], found.first[k]});
   }
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.score > b.score; });

@@ -3,8 +3,9 @@
 // from Debian's packages with the boxes of what they show written down by looking
 // (study.json), and photos that show none of the categories (negatives/). Per category, the
 // precision and recall at IoU >= 0.5; on the negatives, the false positives per image; both at
-// a range of score thresholds, so that the curve can be read, and at the detector's 0.5, which
-// was fixed before the study (MediaPipe's default), not tuned on it.
+// a range of score thresholds. The photos are in two splits: the threshold is chosen on the
+// tuning split and measured on the reported one, so that no figure is read on the photos it was
+// chosen on.
 
 #include <map>
 #include <string>
@@ -28,11 +29,13 @@ struct StudyImage {
   std::string source;
   std::vector<TruthBox> boxes;  // empty for a negative
   bool negative = false;
+  bool reported = false;  // the reported split; else the tuning split
 };
 
-// Reads `categories_dir`/study.json and lists `categories_dir`/negatives/*.jpg. INVALID_ARGUMENT
-// naming the file for a photo that is missing, a category that is not known, or a box that is
-// empty or outside its photo.
+// Reads `categories_dir`/study.json and lists `categories_dir`/negatives/{tuning,reported}/*.jpg.
+// INVALID_ARGUMENT naming the file for a photo that is missing, a split that is neither
+// "tuning" nor "reported", a category that is not known, or a box that is empty or outside its
+// photo.
 Result<std::vector<StudyImage>> LoadCategoryStudy(const std::string& categories_dir);
 
 struct Scored {
@@ -47,10 +50,20 @@ struct ImageOutcome {
   double latency_ms = 0;
 };
 
-// Runs `detector` (load it with a low min_score to see the whole curve) on every photo.
+// Runs `detector` (load it with a low min_score to see the whole curve) on every photo, with
+// `tiles` as CategoryDetector::Detect takes it.
 Result<std::vector<ImageOutcome>> RunCategoryStudy(const std::vector<StudyImage>& images,
                                                    const std::string& categories_dir,
-                                                   vision::CategoryDetector& detector);
+                                                   vision::CategoryDetector& detector,
+                                                   int tiles = 1);
+
+// The outcomes of one split.
+std::vector<ImageOutcome> Split(const std::vector<ImageOutcome>& outcomes, bool reported);
+
+// The score threshold chosen on `tuning`: of 0.20, 0.25, ... 0.80, the one with the highest
+// recall while precision >= 0.8 and false positives per negative photo <= 0.05 (half the
+// target, a margin for photos not seen); the higher one on a tie; 0.5 when none qualifies.
+double ChooseThreshold(const std::vector<ImageOutcome>& tuning);
 
 struct Counts {
   int tp = 0, fp = 0, fn = 0;
@@ -78,7 +91,7 @@ struct SizeSample {
 Result<std::vector<SizeSample>> RunSizeStudy(const std::vector<StudyImage>& images,
                                              const std::string& categories_dir,
                                              vision::CategoryDetector& detector,
-                                             double threshold = 0.5);
+                                             double threshold);
 
 // P(detected) per octave of width share (2-4 %, 4-8 %, ... 64-100 % of the frame's width).
 struct CurvePoint {
@@ -91,10 +104,17 @@ std::vector<CurvePoint> SizeCurve(const std::vector<SizeSample>& samples);
 // The table the simulator's coin toss reads (hw::SimOptions::detection_curve): the curve, and
 // as its false alarm rate the false positives per photo over every photo of the study.
 std::string DetectorCurveJson(const std::vector<CurvePoint>& curve,
-                              const std::vector<ImageOutcome>& outcomes, double threshold = 0.5);
+                              const std::vector<ImageOutcome>& outcomes, double threshold);
 
-std::string CategoryStudyCsv(const std::vector<ImageOutcome>& outcomes);
-std::string CategoryStudyReport(const std::vector<ImageOutcome>& outcomes,
-                                const std::vector<CurvePoint>& size_curve);
+// The report: per detector setting (whole frame; tiled), the tuning split's curve, the threshold
+// chosen on it and the reported split's figures at that threshold.
+struct StudyRun {
+  std::string name;  // "whole frame", "2 x 2 tiles"
+  int tiles = 1;
+  std::vector<ImageOutcome> outcomes;
+};
+std::string CategoryStudyCsv(const std::vector<StudyRun>& runs);
+std::string CategoryStudyReport(const std::vector<StudyRun>& runs,
+                                const std::vector<CurvePoint>& size_curve, double threshold);
 
 }  // namespace seekd::experiments

@@ -36,7 +36,8 @@ struct CategoryBox {
 
 struct SsdDecodeOptions {
   double x_scale = 10, y_scale = 10, w_scale = 5, h_scale = 5;  // the box coder's
-  double min_score = 0.5;
+  // Chosen on the category study's tuning split (seekd-lab --category-study, docs/detection.md).
+  double min_score = 0.4;
   double nms_iou = 0.45;  // boxes of a class overlapping more than this keep the best
   int background = 0;     // the class that is no object
 };
@@ -46,5 +47,9 @@ struct SsdDecodeOptions {
 std::vector<CategoryBox> DecodeSsd(const cv::Mat& boxes, const cv::Mat& scores,
                                    const std::vector<SsdAnchor>& anchors, cv::Size frame,
                                    const SsdDecodeOptions& options = {});
+
+// Per class, the boxes that overlap a better one of their class at IoU > nms_iou are dropped;
+// the rest, best first.
+std::vector<CategoryBox> SuppressOverlaps(std::vector<CategoryBox> boxes, double nms_iou);
 
 }  // namespace seekd::vision
