@@ -82,7 +82,7 @@ struct ImportLimits {
   std::size_t max_image_bytes = 64u << 20;  // 64 MiB
 };
 
-// Bounds on a map YAML (documented in the README's API section).
+// Bounds on a map YAML (documented in docs/api.md).
 inline constexpr std::size_t kMaxYamlBytes = 16 * 1024;
 inline constexpr double kMinResolution = 0.001;      // m per cell
 inline constexpr double kMaxResolution = 10.0;       // m per cell
