@@ -1,5 +1,6 @@
 # All of the API's generated code lives in one target that everything links.
 set(SEEKD_PROTOS
+  seekd/v1/access.proto
   seekd/v1/common.proto
   seekd/v1/maps.proto
   seekd/v1/locations.proto

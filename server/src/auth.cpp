@@ -7,8 +7,16 @@
 
 #include <algorithm>
 #include <cctype>
+#include <vector>
 
 #include "seekd/storage/records.hpp"
+#include "seekd/v1/access.pb.h"
+#include "seekd/v1/locations.pb.h"
+#include "seekd/v1/maps.pb.h"
+#include "seekd/v1/objects.pb.h"
+#include "seekd/v1/robots.pb.h"
+#include "seekd/v1/search.pb.h"
+#include "seekd/v1/tokens.pb.h"
 
 namespace seekd::server {
 namespace {
@@ -95,48 +103,59 @@ std::optional<Role> ParseRole(std::string_view word) {
   return std::nullopt;
 }
 
+namespace {
+
+// The files that define seekd's services; naming a message of each links its descriptor in.
+std::vector<const google::protobuf::FileDescriptor*> SeekdApiFiles() {
+  return {v1::ImportMapRequest::descriptor()->file(),
+          v1::ImportLocationsRequest::descriptor()->file(),
+          v1::CreateObjectRequest::descriptor()->file(),
+          v1::StartSearchRequest::descriptor()->file(),
+          v1::ListRobotsRequest::descriptor()->file(),
+          v1::CreateTokenRequest::descriptor()->file()};
+}
+
+std::optional<Role> FromProto(v1::Role role) {
+  switch (role) {
+    case v1::VIEWER:
+      return Role::kViewer;
+    case v1::OPERATOR:
+      return Role::kOperator;
+    case v1::ADMIN:
+      return Role::kAdmin;
+    default:
+      return std::nullopt;
+  }
+}
+
+// One entry per rpc of `file` that names its least role; an rpc without one gets no entry, so
+// every call to it is refused (and AccessTableTest fails for it).
+void AddMethods(const google::protobuf::FileDescriptor& file,
+                std::map<std::string, MethodAccess, std::less<>>& table) {
+  for (int s = 0; s < file.service_count(); ++s) {
+    const auto& service = *file.service(s);
+    for (int m = 0; m < service.method_count(); ++m) {
+      const auto& method = *service.method(m);
+      const v1::Access& access = method.options().GetExtension(v1::access);
+      const auto least = FromProto(access.least_role());
+      if (!least) continue;
+      table["/" + service.full_name() + "/" + method.name()] = {least, access.mutating()};
+    }
+  }
+}
+
+}  // namespace
+
 const std::map<std::string, MethodAccess, std::less<>>& AccessTable() {
-  constexpr auto kView = Role::kViewer, kOperate = Role::kOperator, kAdmin = Role::kAdmin;
-  static const std::map<std::string, MethodAccess, std::less<>> table = {
-      {"/grpc.health.v1.Health/Check", {std::nullopt, false}},
-      {"/grpc.health.v1.Health/Watch", {std::nullopt, false}},
-      {"/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", {kView, false}},
-      {"/seekd.v1.MapService/ImportMap", {kAdmin, true}},
-      {"/seekd.v1.MapService/GetMap", {kView, false}},
-      {"/seekd.v1.MapService/ListMaps", {kView, false}},
-      {"/seekd.v1.MapService/DeleteMap", {kAdmin, true}},
-      {"/seekd.v1.MapService/GetMapImage", {kView, false}},
-      {"/seekd.v1.MapService/RenderMap", {kView, false}},
-      {"/seekd.v1.LocationService/CreateLocation", {kAdmin, true}},
-      {"/seekd.v1.LocationService/GetLocation", {kView, false}},
-      {"/seekd.v1.LocationService/ListLocations", {kView, false}},
-      {"/seekd.v1.LocationService/UpdateLocation", {kAdmin, true}},
-      {"/seekd.v1.LocationService/DeleteLocation", {kAdmin, true}},
-      {"/seekd.v1.LocationService/ImportLocations", {kAdmin, true}},
-      {"/seekd.v1.LocationService/ExportLocations", {kView, false}},
-      {"/seekd.v1.ObjectService/CreateObject", {kAdmin, true}},
-      {"/seekd.v1.ObjectService/SetObjectCategories", {kOperate, true}},
-      {"/seekd.v1.ObjectService/ListObjects", {kView, false}},
-      {"/seekd.v1.ObjectService/DeleteObject", {kAdmin, true}},
-      {"/seekd.v1.ObjectService/SetPrior", {kOperate, true}},
-      {"/seekd.v1.ObjectService/GetPriors", {kView, false}},
-      {"/seekd.v1.ObjectService/WhereIs", {kView, false}},
-      {"/seekd.v1.ObjectService/AddObjectImage", {kOperate, true}},
-      {"/seekd.v1.ObjectService/ListObjectImages", {kView, false}},
-      {"/seekd.v1.ObjectService/DeleteObjectImage", {kOperate, true}},
-      {"/seekd.v1.SearchService/PlanSearch", {kOperate, false}},
-      {"/seekd.v1.SearchService/StartSearch", {kOperate, true}},
-      {"/seekd.v1.SearchService/GetSearch", {kView, false}},
-      {"/seekd.v1.SearchService/ListSearches", {kView, false}},
-      {"/seekd.v1.SearchService/CancelSearch", {kOperate, true}},
-      {"/seekd.v1.SearchService/WatchSearch", {kView, false}},
-      {"/seekd.v1.SearchService/GetDetectionImage", {kView, false}},
-      {"/seekd.v1.RobotService/ListRobots", {kView, false}},
-      {"/seekd.v1.RobotService/GetRobot", {kView, false}},
-      {"/seekd.v1.TokenService/CreateToken", {kAdmin, true}},
-      {"/seekd.v1.TokenService/ListTokens", {kAdmin, false}},
-      {"/seekd.v1.TokenService/RevokeToken", {kAdmin, true}},
-  };
+  static const auto table = [] {
+    std::map<std::string, MethodAccess, std::less<>> out = {
+        {"/grpc.health.v1.Health/Check", {std::nullopt, false}},
+        {"/grpc.health.v1.Health/Watch", {std::nullopt, false}},
+        {"/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", {Role::kViewer, false}},
+    };
+    for (const auto* file : SeekdApiFiles()) AddMethods(*file, out);
+    return out;
+  }();
   return table;
 }
 
@@ -308,8 +327,8 @@ grpc::Status AuthProcessor::Process(const InputMetadata& metadata, grpc::AuthCon
     return grpc::Status(grpc::StatusCode::UNIMPLEMENTED, "seekd has no method " + Quoted(method));
   }
   if (!access->second.least) return grpc::Status::OK;
-  const Role least = method == kPhotoMethod ? std::max(photo_role_, *access->second.least)
-                                            : *access->second.least;
+  const Role least =
+      method == kPhotoMethod ? std::max(photo_role_, *access->second.least) : *access->second.least;
   auto caller = Identify(metadata, method);
   if (!caller.ok()) {
     if (caller.status().code() == StatusCode::kUnauthenticated)

@@ -11,6 +11,7 @@
 #include "seekd/server/auth.hpp"
 #include "seekd/storage/repositories.hpp"
 #include "seekd/storage/token_repository.hpp"
+#include "seekd/v1/access.pb.h"
 #include "seekd/v1/locations.grpc.pb.h"
 #include "seekd/v1/maps.grpc.pb.h"
 #include "seekd/v1/objects.grpc.pb.h"
@@ -71,6 +72,28 @@ TEST(AccessTableTest, EveryMethodOfEveryServiceHasAnEntry) {
   }
 }
 
+// The table comes from the protos: each rpc names its least role as a method option, and a
+// few entries read back as the protos state them.
+TEST(AccessTableTest, EveryRpcNamesItsLeastRoleInTheProto) {
+  for (const auto* s : SeekdServices()) {
+    for (int i = 0; i < s->method_count(); ++i) {
+      const auto& options = s->method(i)->options();
+      EXPECT_TRUE(options.HasExtension(v1::access)) << s->method(i)->full_name();
+      EXPECT_NE(options.GetExtension(v1::access).least_role(), v1::ROLE_UNSPECIFIED)
+          << s->method(i)->full_name();
+    }
+  }
+  const auto& table = server::AccessTable();
+  const auto entry = [&](const std::string& m) { return table.at(m); };
+  EXPECT_EQ(entry("/seekd.v1.MapService/ImportMap").least, Role::kAdmin);
+  EXPECT_TRUE(entry("/seekd.v1.MapService/ImportMap").mutating);
+  EXPECT_EQ(entry("/seekd.v1.SearchService/PlanSearch").least, Role::kOperator);
+  EXPECT_FALSE(entry("/seekd.v1.SearchService/PlanSearch").mutating);
+  EXPECT_EQ(entry("/seekd.v1.SearchService/WatchSearch").least, Role::kViewer);
+  EXPECT_EQ(entry("/seekd.v1.TokenService/ListTokens").least, Role::kAdmin);
+  EXPECT_FALSE(entry("/seekd.v1.TokenService/ListTokens").mutating);
+}
+
 TEST(AccessTableTest, LoopbackAddresses) {
   EXPECT_TRUE(IsLoopbackAddress("127.0.0.1:50051"));
   EXPECT_TRUE(IsLoopbackAddress("127.3.4.5:1"));
@@ -85,7 +108,7 @@ TEST(AccessTableTest, LoopbackAddresses) {
 
 struct AccessTest : ServerTest {
   void SetUp() override {
-    robot = std::make_shared<hw::MockRobot>(hw::Pose2D{8.5, 6.5, 0});
+    robot = std::make_shared<hw::MockRobot>(Pose2D{8.5, 6.5, 0});
     ServerTest::SetUp();
     secure = grpc::CreateChannel("127.0.0.1:" + std::to_string(server->port()),
                                  grpc::experimental::LocalCredentials(LOCAL_TCP));
