@@ -104,7 +104,7 @@ void BM_ArenaSearch(benchmark::State& state) {
   sim.sim.time_scale = scale;
   sim.id = "sim-1";
   sim.adapter = "sim";
-  sim.start = hw::Pose2D{8.5, 6.5, 3.14159};
+  sim.start = Pose2D{8.5, 6.5, 3.14159};
   sim.objects = {{"glasses", {0.55, 3.65}}, {"keys", {7.2, 3.3}}};
   auto world = driver::LoadSimWorld(Data("arena.yaml"), Data("arena.geojson"), sim.objects);
   auto clock = std::make_shared<VirtualClock>();

@@ -1,3 +1,4 @@
 add_library(seekd_core INTERFACE)
 target_include_directories(seekd_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(seekd_core INTERFACE cxx_std_20)
+target_link_libraries(seekd_core INTERFACE Eigen3::Eigen)

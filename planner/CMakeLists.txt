@@ -6,7 +6,7 @@ add_library(seekd_planner
   src/greedy.cpp
   src/path_oracle.cpp
   src/field_cache.cpp
-  src/strategies.cpp
+  src/strategy.cpp
 )
 target_include_directories(seekd_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(seekd_planner PUBLIC seekd_core seekd_maps seekd_hw Eigen3::Eigen PRIVATE seekd_warnings)
+target_link_libraries(seekd_planner PUBLIC seekd_core seekd_maps Eigen3::Eigen PRIVATE seekd_warnings)

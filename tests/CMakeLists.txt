@@ -16,15 +16,22 @@ function(seekd_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 endfunction()
 
+seekd_test(core_test
+  SOURCES core/status_test.cpp
+  LIBS seekd_core)
 seekd_test(maps_test
   SOURCES maps/occupancy_grid_test.cpp maps/image_codec_test.cpp maps/polygon_test.cpp
     maps/geojson_test.cpp
-    maps/costmap_test.cpp
+    maps/costmap_test.cpp maps/path_distance_test.cpp maps/viewpoints_test.cpp
   LIBS seekd_maps OpenCV::imgcodecs)
 seekd_test(planner_test
-  SOURCES planner/greedy_test.cpp planner/path_oracle_test.cpp planner/strategies_test.cpp
-    planner/expected_time_test.cpp planner/learning_test.cpp
+  SOURCES planner/greedy_test.cpp planner/cost_test.cpp planner/path_oracle_test.cpp
+    planner/field_cache_test.cpp
+    planner/expected_time_test.cpp planner/belief_test.cpp planner/learning_test.cpp
   LIBS seekd_planner)
+seekd_test(search_test
+  SOURCES search/strategies_test.cpp
+  LIBS seekd_search)
 seekd_test(vision_test
   SOURCES vision/recogniser_test.cpp vision/scene_test.cpp vision/model_file_test.cpp
     vision/tflite_graph_test.cpp vision/tflite_net_test.cpp

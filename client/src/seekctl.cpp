@@ -11,7 +11,6 @@
 #include "choices.hpp"
 #include "errors.hpp"
 #include "health_command.hpp"
-#include "where_command.hpp"
 #include "image_commands.hpp"
 #include "plan_drawing.hpp"
 #include "search_commands.hpp"
@@ -20,6 +19,7 @@
 #include "seekd/v1/objects.grpc.pb.h"
 #include "seekd/v1/search.grpc.pb.h"
 #include "table.hpp"
+#include "where_command.hpp"
 
 namespace seekd::client {
 namespace {
@@ -133,9 +133,29 @@ void Seekctl::Register(CLI::App& app) {
   AddAccessFlags(app, access_);
   app.require_subcommand(1);
 
-  auto context = [this] { return CallContext(timeout_s_); };
+  CLI::App& map = AddMapCommands(app);
+  AddLocationCommands(app);
+  CLI::App& object = AddObjectCommands(app);
+  AddPlanCommand(app);
+  const auto channel = [this] { return Channel(); };
+  RegisterSearchCommands(app, channel, server_, timeout_s_, command_);
+  RegisterImageCommands(map, object, *app.get_subcommand("search"), channel, server_, timeout_s_,
+                        command_);
+  RegisterHealthCommand(app, channel, server_, timeout_s_, command_);
+  RegisterWhereCommand(app, channel, server_, timeout_s_, command_);
+  RegisterTokenCommands(app, channel, server_, timeout_s_, command_);
+  AddPriorCommands(app);
+}
 
-  // ---- map ----
+// The subcommand, when chosen, sets the command that Run() runs after parsing.
+void Seekctl::Bind(CLI::App& subcommand, int (Seekctl::*command)()) {
+  subcommand.callback(
+      [this, command] { command_ = [this, command] { return (this->*command)(); }; });
+}
+
+std::unique_ptr<grpc::ClientContext> Seekctl::Context() const { return CallContext(timeout_s_); }
+
+CLI::App& Seekctl::AddMapCommands(CLI::App& app) {
   CLI::App* map = app.add_subcommand("map", "Maps (homes as occupancy grids)");
   map->require_subcommand(1);
 
@@ -147,94 +167,23 @@ void Seekctl::Register(CLI::App& app) {
   map_import->add_option("--image", image_,
                          "The PGM/PNG image (default: the YAML's 'image', "
                          "relative to the YAML file)");
-  map_import->callback([this, context] {
-    command_ = [this, context] {
-      v1::ImportMapRequest request;
-      request.set_name(name_);
-      if (!ReadFile(file_, request.mutable_yaml())) return 2;
-      std::string image = image_;
-      if (image.empty()) {
-        try {
-          image = YAML::Load(request.yaml())["image"].as<std::string>("");
-        } catch (const YAML::Exception&) {
-        }
-        if (image.empty()) {
-          std::cerr << "seekctl: the YAML names no image; pass --image\n";
-          return 2;
-        }
-        if (fs::path(image).is_relative()) image = (fs::path(file_).parent_path() / image).string();
-      }
-      if (!ReadFile(image, request.mutable_image_data())) return 2;
-      v1::Map response;
-      auto status =
-          v1::MapService::NewStub(Channel())->ImportMap(context().get(), request, &response);
-      if (!status.ok()) return Fail(status, server_);
-      PrintMaps({response});
-      return 0;
-    };
-  });
+  Bind(*map_import, &Seekctl::ImportMap);
 
   CLI::App* map_list = map->add_subcommand("list", "List maps");
-  map_list->callback([this, context] {
-    command_ = [this, context] {
-      auto stub = v1::MapService::NewStub(Channel());
-      std::vector<v1::Map> all;
-      v1::ListMapsRequest request;
-      do {
-        v1::ListMapsResponse response;
-        auto status = stub->ListMaps(context().get(), request, &response);
-        if (!status.ok()) return Fail(status, server_);
-        all.insert(all.end(), response.maps().begin(), response.maps().end());
-        request.set_page_token(response.next_page_token());
-      } while (!request.page_token().empty());
-      PrintMaps(all);
-      return 0;
-    };
-  });
+  Bind(*map_list, &Seekctl::ListMaps);
 
   CLI::App* map_show = map->add_subcommand("show", "Show a map, its locations and their priors");
   map_show->add_option("map", map_, "Map id or name")->required();
-  map_show->callback([this, context] {
-    command_ = [this, context] {
-      v1::GetMapRequest request;
-      request.set_map(map_);
-      v1::Map m;
-      auto status = v1::MapService::NewStub(Channel())->GetMap(context().get(), request, &m);
-      if (!status.ok()) return Fail(status, server_);
-      std::cout << "map " << m.id() << " '" << m.name() << "': " << m.width() << " x " << m.height()
-                << " cells at " << m.resolution() << " m (" << Fixed(m.width() * m.resolution(), 2)
-                << " x " << Fixed(m.height() * m.resolution(), 2) << " m), origin ("
-                << m.origin().x() << ", " << m.origin().y() << ", " << m.origin().yaw()
-                << "), mode " << m.mode() << "\n  cells: " << m.free_cells() << " free, "
-                << m.occupied_cells() << " occupied, " << m.unknown_cells() << " unknown\n\n";
-      std::vector<v1::Location> all;
-      status = ListAllLocations(m.id(), &all);
-      if (!status.ok()) return Fail(status, server_);
-      std::cout << all.size() << " location(s):\n";
-      PrintLocations(all);
-      return 0;
-    };
-  });
+  Bind(*map_show, &Seekctl::ShowMap);
 
   CLI::App* map_delete = map->add_subcommand("delete", "Delete a map");
   map_delete->add_option("map", map_, "Map id or name")->required();
   map_delete->add_flag("--force", force_, "Also delete the map's locations");
-  map_delete->callback([this, context] {
-    command_ = [this, context] {
-      v1::DeleteMapRequest request;
-      request.set_map(map_);
-      request.set_force(force_);
-      v1::DeleteMapResponse response;
-      auto status =
-          v1::MapService::NewStub(Channel())->DeleteMap(context().get(), request, &response);
-      if (!status.ok()) return Fail(status, server_);
-      std::cout << "deleted map '" << map_ << "' and " << response.deleted_locations()
-                << " location(s)\n";
-      return 0;
-    };
-  });
+  Bind(*map_delete, &Seekctl::DeleteMap);
+  return *map;
+}
 
-  // ---- location ----
+void Seekctl::AddLocationCommands(CLI::App& app) {
   CLI::App* location = app.add_subcommand("location", "Locations (furniture polygons)");
   location->require_subcommand(1);
 
@@ -242,158 +191,44 @@ void Seekctl::Register(CLI::App& app) {
   loc_import->add_option("map", map_, "Map id or name")->required();
   loc_import->add_option("file", file_, "GeoJSON file")->required()->check(CLI::ExistingFile);
   loc_import->add_flag("--replace", replace_, "Replace the map's existing locations");
-  loc_import->callback([this, context] {
-    command_ = [this, context] {
-      v1::ImportLocationsRequest request;
-      request.set_map(map_);
-      request.set_replace_existing(replace_);
-      if (!ReadFile(file_, request.mutable_geojson())) return 2;
-      v1::ImportLocationsResponse response;
-      auto status = v1::LocationService::NewStub(Channel())->ImportLocations(context().get(),
-                                                                             request, &response);
-      if (!status.ok()) return Fail(status, server_);
-      PrintLocations({response.locations().begin(), response.locations().end()});
-      if (response.created_objects_size() > 0) {
-        std::cout << "created objects:";
-        for (const auto& o : response.created_objects()) std::cout << " " << o;
-        std::cout << "\n";
-      }
-      return 0;
-    };
-  });
+  Bind(*loc_import, &Seekctl::ImportLocations);
 
   CLI::App* loc_export = location->add_subcommand("export", "Export a map's locations as GeoJSON");
   loc_export->add_option("map", map_, "Map id or name")->required();
   loc_export->add_option("-o,--output", output_, "File to write (default: standard output)");
-  loc_export->callback([this, context] {
-    command_ = [this, context] {
-      v1::ExportLocationsRequest request;
-      request.set_map(map_);
-      v1::ExportLocationsResponse response;
-      auto status = v1::LocationService::NewStub(Channel())->ExportLocations(context().get(),
-                                                                             request, &response);
-      if (!status.ok()) return Fail(status, server_);
-      if (output_.empty()) {
-        std::cout << response.geojson();
-      } else {
-        std::ofstream out(output_, std::ios::binary);
-        out << response.geojson();
-        if (!out) {
-          std::cerr << "seekctl: cannot write '" << output_ << "'\n";
-          return 2;
-        }
-      }
-      return 0;
-    };
-  });
+  Bind(*loc_export, &Seekctl::ExportLocations);
 
   CLI::App* loc_list = location->add_subcommand("list", "List a map's locations");
   loc_list->add_option("map", map_, "Map id or name")->required();
-  loc_list->callback([this, context] {
-    command_ = [this, context] {
-      std::vector<v1::Location> all;
-      if (auto status = ListAllLocations(map_, &all); !status.ok()) return Fail(status, server_);
-      PrintLocations(all);
-      return 0;
-    };
-  });
+  Bind(*loc_list, &Seekctl::ListLocations);
 
   CLI::App* loc_show = location->add_subcommand("show", "Show one location with its vertices");
   loc_show->add_option("id", id_, "Location id, e.g. loc-3")->required();
-  loc_show->callback([this, context] {
-    command_ = [this, context] {
-      v1::GetLocationRequest request;
-      request.set_id(id_);
-      v1::Location l;
-      auto status =
-          v1::LocationService::NewStub(Channel())->GetLocation(context().get(), request, &l);
-      if (!status.ok()) return Fail(status, server_);
-      PrintLocations({l});
-      std::cout << "\nvertices (m):\n";
-      Table t({"#", "X", "Y"});
-      for (int i = 0; i < l.polygon_size(); ++i) {
-        t.AddRow({std::to_string(i), Fixed(l.polygon(i).x(), 3), Fixed(l.polygon(i).y(), 3)});
-      }
-      t.Print(std::cout);
-      return 0;
-    };
-  });
+  Bind(*loc_show, &Seekctl::ShowLocation);
 
   CLI::App* loc_delete = location->add_subcommand("delete", "Delete a location and its priors");
   loc_delete->add_option("id", id_, "Location id")->required();
-  loc_delete->callback([this, context] {
-    command_ = [this, context] {
-      v1::DeleteLocationRequest request;
-      request.set_id(id_);
-      v1::DeleteLocationResponse response;
-      auto status = v1::LocationService::NewStub(Channel())->DeleteLocation(context().get(),
-                                                                            request, &response);
-      if (!status.ok()) return Fail(status, server_);
-      std::cout << "deleted location " << id_ << "\n";
-      return 0;
-    };
-  });
+  Bind(*loc_delete, &Seekctl::DeleteLocation);
+}
 
-  // ---- object ----
+CLI::App& Seekctl::AddObjectCommands(CLI::App& app) {
   CLI::App* object = app.add_subcommand("object", "Objects that can be searched for");
   object->require_subcommand(1);
   CLI::App* obj_list = object->add_subcommand("list", "List objects");
-  obj_list->callback([this, context] {
-    command_ = [this, context] {
-      auto stub = v1::ObjectService::NewStub(Channel());
-      Table t({"ID", "NAME", "CATEGORIES"});
-      v1::ListObjectsRequest request;
-      do {
-        v1::ListObjectsResponse response;
-        auto status = stub->ListObjects(context().get(), request, &response);
-        if (!status.ok()) return Fail(status, server_);
-        for (const auto& o : response.objects()) {
-          t.AddRow({o.id(), o.name(), Joined(o.categories())});
-        }
-        request.set_page_token(response.next_page_token());
-      } while (!request.page_token().empty());
-      t.Print(std::cout);
-      return 0;
-    };
-  });
+  Bind(*obj_list, &Seekctl::ListObjects);
   CLI::App* obj_create = object->add_subcommand("create", "Create an object");
   obj_create->add_option("name", name_, "Object name (lower case)")->required();
   obj_create->add_option("--categories", categories_, kCategoriesHelp)->delimiter(',');
-  obj_create->callback([this, context] {
-    command_ = [this, context] {
-      v1::CreateObjectRequest request;
-      request.set_name(name_);
-      for (const auto& c : categories_) request.add_categories(c);
-      v1::Object o;
-      auto status =
-          v1::ObjectService::NewStub(Channel())->CreateObject(context().get(), request, &o);
-      if (!status.ok()) return Fail(status, server_);
-      std::cout << "created object " << o.id() << " '" << o.name() << "'"
-                << (o.categories().empty() ? "" : ", found as " + Joined(o.categories())) << "\n";
-      return 0;
-    };
-  });
+  Bind(*obj_create, &Seekctl::CreateObject);
   CLI::App* obj_categories = object->add_subcommand(
       "categories", "Set what the category detector finds an object as (none: clear them)");
   obj_categories->add_option("object", object_, "Object name or id")->required();
   obj_categories->add_option("categories", categories_, kCategoriesHelp)->delimiter(',');
-  obj_categories->callback([this, context] {
-    command_ = [this, context] {
-      v1::SetObjectCategoriesRequest request;
-      request.set_object(object_);
-      for (const auto& c : categories_) request.add_categories(c);
-      v1::Object o;
-      auto status = v1::ObjectService::NewStub(Channel())->SetObjectCategories(context().get(),
-                                                                             request, &o);
-      if (!status.ok()) return Fail(status, server_);
-      std::cout << "object '" << o.name() << "' "
-                << (o.categories().empty() ? "has no category" : "is found as " + Joined(o.categories()))
-                << "\n";
-      return 0;
-    };
-  });
+  Bind(*obj_categories, &Seekctl::SetObjectCategories);
+  return *object;
+}
 
-  // ---- plan ----
+void Seekctl::AddPlanCommand(CLI::App& app) {
   CLI::App* plan =
       app.add_subcommand("plan", "Plan where and in which order to look (moves no robot)");
   plan->add_option("--map", map_, "Map id or name")->required();
@@ -429,108 +264,10 @@ void Seekctl::Register(CLI::App& app) {
   plan->add_option("--weight", weight_, "Weight of prob for the weighted cost (default 0.6)");
   plan->add_option("--seed", seed_, "Viewpoint sampling seed (default 1)");
   plan->add_option("--png", output_, "Also draw the plan to this PNG file");
-  plan->callback([this, context] {
-    command_ = [this, context] {
-      v1::PlanSearchRequest request;
-      request.set_map(map_);
-      for (const auto& o : objects_) request.add_targets(o);
-      request.mutable_start()->set_x(start_[0]);
-      request.mutable_start()->set_y(start_[1]);
-      if (start_.size() > 2) request.mutable_start()->set_yaw(start_[2]);
-      request.set_cost_function(CostFunctions().at(cost_));
-      request.set_strategy(Strategies().at(strategy_));
-      request.set_distance(distance_ == "path" ? v1::PATH : v1::EUCLIDEAN);
-      auto* p = request.mutable_parameters();
-      p->set_time_budget_s(budget_s_);
-      p->set_nearest_by(nearest_by_ == "path" ? v1::PATH : v1::EUCLIDEAN);
-      p->set_robot_radius_m(radius_);
-      if (band_.size() == 2) {
-        p->set_thresh_min_m(band_[0]);
-        p->set_thresh_max_m(band_[1]);
-      }
-      p->set_speed_mps(speed_);
-      p->set_weight(weight_);
-      p->set_seed(seed_);
-      v1::SearchPlan response;
-      auto status =
-          v1::SearchService::NewStub(Channel())->PlanSearch(context().get(), request, &response);
-      if (!status.ok()) return Fail(status, server_);
+  Bind(*plan, &Seekctl::Plan);
+}
 
-      std::string targets;
-      for (const auto& t : response.targets()) targets += (targets.empty() ? "" : ", ") + t;
-      const std::string distance = Lower(v1::DistanceKind_Name(response.distance()));
-      std::cout << "plan on " << map_ << " for " << targets << " (cost " << cost_ << ", distance "
-                << distance << "): " << response.steps_size() << " steps, "
-                << Fixed(response.total_distance_m(), 2) << " m, "
-                << Fixed(response.total_time_s(), 1) << " s at "
-                << Fixed(response.parameters().speed_mps(), 2) << " m/s\n";
-      Table t({"STEP", "LOCATION", "VIEWPOINT (m)", "DISTANCE (m)", "TIME (s)", "VALUE", "COST"});
-      for (int i = 0; i < response.steps_size(); ++i) {
-        const auto& s = response.steps(i);
-        t.AddRow({std::to_string(i + 1), s.location_name(),
-                  "(" + Fixed(s.viewpoint().x(), 2) + ", " + Fixed(s.viewpoint().y(), 2) + ")",
-                  Fixed(s.distance_m(), 2), Fixed(s.travel_time_s(), 1),
-                  Fixed(s.location_value(), 2), Fixed(s.cost(), 2)});
-      }
-      t.Print(std::cout);
-      for (const auto& o : response.omitted()) {
-        std::cout << "omitted: " << o.location_name() << " (" << o.reason() << ")\n";
-      }
-      if (response.cost_function() == v1::EXPECTED_TIME) {
-        // VALUE is the probability summed over the targets, COST the expected end of that search.
-        for (const auto& e : response.expected()) {
-          std::cout << "expected time to find " << e.object() << ": "
-                    << Fixed(e.expected_time_s(), 1) << " s (on a planned location with p "
-                    << Fixed(e.probability(), 2) << ")\n";
-        }
-        std::cout << "expected total: " << Fixed(response.expected_time_s(), 1) << " s"
-                  << (response.optimal() ? " (optimal)" : " (heuristic)");
-        if (response.parameters().time_budget_s() > 0) {
-          std::cout << "; probability found within "
-                    << Fixed(response.parameters().time_budget_s(), 0)
-                    << " s: " << Fixed(response.within_budget(), 2);
-        }
-        std::cout << "\n";
-      }
-      if (!output_.empty()) {
-        v1::GetMapRequest get;
-        get.set_map(response.map_id());
-        v1::Map m;
-        status = v1::MapService::NewStub(Channel())->GetMap(context().get(), get, &m);
-        if (!status.ok()) return Fail(status, server_);
-        v1::GetMapImageRequest get_image;
-        get_image.set_map(response.map_id());
-        v1::MapImage image;
-        status =
-            v1::MapService::NewStub(Channel())->GetMapImage(context().get(), get_image, &image);
-        if (!status.ok()) return Fail(status, server_);
-        std::vector<v1::Location> locations;
-        status = ListAllLocations(response.map_id(), &locations);
-        if (!status.ok()) return Fail(status, server_);
-        const std::string error = DrawPlan(m, image, locations, response, request.start(), output_);
-        if (!error.empty()) {
-          std::cerr << "seekctl: " << error << "\n";
-          return 2;
-        }
-        std::cout << "wrote " << output_ << "\n";
-      }
-      return 0;
-    };
-  });
-
-  RegisterSearchCommands(
-      app, [this] { return Channel(); }, server_, timeout_s_, command_);
-  RegisterImageCommands(
-      *app.get_subcommand("map"), *object, *app.get_subcommand("search"),
-      [this] { return Channel(); }, server_, timeout_s_, command_);
-  RegisterHealthCommand(
-      app, [this] { return Channel(); }, server_, timeout_s_, command_);
-  RegisterWhereCommand(
-      app, [this] { return Channel(); }, server_, timeout_s_, command_);
-  RegisterTokenCommands(
-      app, [this] { return Channel(); }, server_, timeout_s_, command_);
-
-  // ---- prior ----
+void Seekctl::AddPriorCommands(CLI::App& app) {
   CLI::App* prior = app.add_subcommand("prior", "Object priors per location");
   prior->require_subcommand(1);
   CLI::App* prior_set = prior->add_subcommand("set", "Set (or with 'none', clear) one prior");
@@ -539,47 +276,325 @@ void Seekctl::Register(CLI::App& app) {
   prior_set->add_option("category", category_, "guaranteed, likely, unlikely, impossible or none")
       ->required()
       ->check(CLI::IsMember({"guaranteed", "likely", "unlikely", "impossible", "none"}));
-  prior_set->callback([this, context] {
-    command_ = [this, context] {
-      v1::SetPriorRequest request;
-      request.set_location_id(location_);
-      request.set_object(object_);
-      const std::map<std::string, v1::PriorCategory> words = {
-          {"guaranteed", v1::GUARANTEED},
-          {"likely", v1::LIKELY},
-          {"unlikely", v1::UNLIKELY},
-          {"impossible", v1::IMPOSSIBLE},
-          {"none", v1::PRIOR_CATEGORY_UNSPECIFIED}};
-      request.set_category(words.at(category_));
-      v1::Prior p;
-      auto status = v1::ObjectService::NewStub(Channel())->SetPrior(context().get(), request, &p);
-      if (!status.ok()) return Fail(status, server_);
-      std::cout << p.location_name() << " (" << p.location_id() << "): " << p.object() << " = "
-                << CategoryWord(p.category()) << "\n";
-      return 0;
-    };
-  });
+  Bind(*prior_set, &Seekctl::SetPrior);
   CLI::App* prior_list = prior->add_subcommand("list", "List priors, by location and/or object");
   prior_list->add_option("--location", location_, "Location id");
   prior_list->add_option("--object", object_, "Object name or id");
-  prior_list->callback([this, context] {
-    command_ = [this, context] {
-      v1::GetPriorsRequest request;
-      request.set_location_id(location_);
-      request.set_object(object_);
-      v1::GetPriorsResponse response;
-      auto status =
-          v1::ObjectService::NewStub(Channel())->GetPriors(context().get(), request, &response);
-      if (!status.ok()) return Fail(status, server_);
-      Table t({"MAP", "LOCATION", "NAME", "OBJECT", "CATEGORY"});
-      for (const auto& p : response.priors()) {
-        t.AddRow({p.map_id(), p.location_id(), p.location_name(), p.object(),
-                  CategoryWord(p.category())});
-      }
-      t.Print(std::cout);
-      return 0;
-    };
-  });
+  Bind(*prior_list, &Seekctl::ListPriors);
+}
+
+int Seekctl::ImportMap() {
+  v1::ImportMapRequest request;
+  request.set_name(name_);
+  if (!ReadFile(file_, request.mutable_yaml())) return 2;
+  std::string image = image_;
+  if (image.empty()) {
+    try {
+      image = YAML::Load(request.yaml())["image"].as<std::string>("");
+    } catch (const YAML::Exception&) {
+    }
+    if (image.empty()) {
+      std::cerr << "seekctl: the YAML names no image; pass --image\n";
+      return 2;
+    }
+    if (fs::path(image).is_relative()) image = (fs::path(file_).parent_path() / image).string();
+  }
+  if (!ReadFile(image, request.mutable_image_data())) return 2;
+  v1::Map response;
+  auto status = v1::MapService::NewStub(Channel())->ImportMap(Context().get(), request, &response);
+  if (!status.ok()) return Fail(status, server_);
+  PrintMaps({response});
+  return 0;
+}
+
+int Seekctl::ListMaps() {
+  auto stub = v1::MapService::NewStub(Channel());
+  std::vector<v1::Map> all;
+  v1::ListMapsRequest request;
+  do {
+    v1::ListMapsResponse response;
+    auto status = stub->ListMaps(Context().get(), request, &response);
+    if (!status.ok()) return Fail(status, server_);
+    all.insert(all.end(), response.maps().begin(), response.maps().end());
+    request.set_page_token(response.next_page_token());
+  } while (!request.page_token().empty());
+  PrintMaps(all);
+  return 0;
+}
+
+int Seekctl::ShowMap() {
+  v1::GetMapRequest request;
+  request.set_map(map_);
+  v1::Map m;
+  auto status = v1::MapService::NewStub(Channel())->GetMap(Context().get(), request, &m);
+  if (!status.ok()) return Fail(status, server_);
+  std::cout << "map " << m.id() << " '" << m.name() << "': " << m.width() << " x " << m.height()
+            << " cells at " << m.resolution() << " m (" << Fixed(m.width() * m.resolution(), 2)
+            << " x " << Fixed(m.height() * m.resolution(), 2) << " m), origin (" << m.origin().x()
+            << ", " << m.origin().y() << ", " << m.origin().yaw() << "), mode " << m.mode()
+            << "\n  cells: " << m.free_cells() << " free, " << m.occupied_cells() << " occupied, "
+            << m.unknown_cells() << " unknown\n\n";
+  std::vector<v1::Location> all;
+  status = ListAllLocations(m.id(), &all);
+  if (!status.ok()) return Fail(status, server_);
+  std::cout << all.size() << " location(s):\n";
+  PrintLocations(all);
+  return 0;
+}
+
+int Seekctl::DeleteMap() {
+  v1::DeleteMapRequest request;
+  request.set_map(map_);
+  request.set_force(force_);
+  v1::DeleteMapResponse response;
+  auto status = v1::MapService::NewStub(Channel())->DeleteMap(Context().get(), request, &response);
+  if (!status.ok()) return Fail(status, server_);
+  std::cout << "deleted map '" << map_ << "' and " << response.deleted_locations()
+            << " location(s)\n";
+  return 0;
+}
+
+int Seekctl::ImportLocations() {
+  v1::ImportLocationsRequest request;
+  request.set_map(map_);
+  request.set_replace_existing(replace_);
+  if (!ReadFile(file_, request.mutable_geojson())) return 2;
+  v1::ImportLocationsResponse response;
+  auto status =
+      v1::LocationService::NewStub(Channel())->ImportLocations(Context().get(), request, &response);
+  if (!status.ok()) return Fail(status, server_);
+  PrintLocations({response.locations().begin(), response.locations().end()});
+  if (response.created_objects_size() > 0) {
+    std::cout << "created objects:";
+    for (const auto& o : response.created_objects()) std::cout << " " << o;
+    std::cout << "\n";
+  }
+  return 0;
+}
+
+int Seekctl::ExportLocations() {
+  v1::ExportLocationsRequest request;
+  request.set_map(map_);
+  v1::ExportLocationsResponse response;
+  auto status =
+      v1::LocationService::NewStub(Channel())->ExportLocations(Context().get(), request, &response);
+  if (!status.ok()) return Fail(status, server_);
+  if (output_.empty()) {
+    std::cout << response.geojson();
+  } else {
+    std::ofstream out(output_, std::ios::binary);
+    out << response.geojson();
+    if (!out) {
+      std::cerr << "seekctl: cannot write '" << output_ << "'\n";
+      return 2;
+    }
+  }
+  return 0;
+}
+
+int Seekctl::ListLocations() {
+  std::vector<v1::Location> all;
+  if (auto status = ListAllLocations(map_, &all); !status.ok()) return Fail(status, server_);
+  PrintLocations(all);
+  return 0;
+}
+
+int Seekctl::ShowLocation() {
+  v1::GetLocationRequest request;
+  request.set_id(id_);
+  v1::Location l;
+  auto status = v1::LocationService::NewStub(Channel())->GetLocation(Context().get(), request, &l);
+  if (!status.ok()) return Fail(status, server_);
+  PrintLocations({l});
+  std::cout << "\nvertices (m):\n";
+  Table t({"#", "X", "Y"});
+  for (int i = 0; i < l.polygon_size(); ++i) {
+    t.AddRow({std::to_string(i), Fixed(l.polygon(i).x(), 3), Fixed(l.polygon(i).y(), 3)});
+  }
+  t.Print(std::cout);
+  return 0;
+}
+
+int Seekctl::DeleteLocation() {
+  v1::DeleteLocationRequest request;
+  request.set_id(id_);
+  v1::DeleteLocationResponse response;
+  auto status =
+      v1::LocationService::NewStub(Channel())->DeleteLocation(Context().get(), request, &response);
+  if (!status.ok()) return Fail(status, server_);
+  std::cout << "deleted location " << id_ << "\n";
+  return 0;
+}
+
+int Seekctl::ListObjects() {
+  auto stub = v1::ObjectService::NewStub(Channel());
+  Table t({"ID", "NAME", "CATEGORIES"});
+  v1::ListObjectsRequest request;
+  do {
+    v1::ListObjectsResponse response;
+    auto status = stub->ListObjects(Context().get(), request, &response);
+    if (!status.ok()) return Fail(status, server_);
+    for (const auto& o : response.objects()) {
+      t.AddRow({o.id(), o.name(), Joined(o.categories())});
+    }
+    request.set_page_token(response.next_page_token());
+  } while (!request.page_token().empty());
+  t.Print(std::cout);
+  return 0;
+}
+
+int Seekctl::CreateObject() {
+  v1::CreateObjectRequest request;
+  request.set_name(name_);
+  for (const auto& c : categories_) request.add_categories(c);
+  v1::Object o;
+  auto status = v1::ObjectService::NewStub(Channel())->CreateObject(Context().get(), request, &o);
+  if (!status.ok()) return Fail(status, server_);
+  std::cout << "created object " << o.id() << " '" << o.name() << "'"
+            << (o.categories().empty() ? "" : ", found as " + Joined(o.categories())) << "\n";
+  return 0;
+}
+
+int Seekctl::SetObjectCategories() {
+  v1::SetObjectCategoriesRequest request;
+  request.set_object(object_);
+  for (const auto& c : categories_) request.add_categories(c);
+  v1::Object o;
+  auto status =
+      v1::ObjectService::NewStub(Channel())->SetObjectCategories(Context().get(), request, &o);
+  if (!status.ok()) return Fail(status, server_);
+  std::cout << "object '" << o.name() << "' "
+            << (o.categories().empty() ? "has no category"
+                                       : "is found as " + Joined(o.categories()))
+            << "\n";
+  return 0;
+}
+
+int Seekctl::Plan() {
+  const v1::PlanSearchRequest request = PlanRequest();
+  v1::SearchPlan plan;
+  auto status = v1::SearchService::NewStub(Channel())->PlanSearch(Context().get(), request, &plan);
+  if (!status.ok()) return Fail(status, server_);
+  PrintPlan(plan);
+  return output_.empty() ? 0 : DrawPlanPng(request, plan);
+}
+
+v1::PlanSearchRequest Seekctl::PlanRequest() const {
+  v1::PlanSearchRequest request;
+  request.set_map(map_);
+  for (const auto& o : objects_) request.add_targets(o);
+  request.mutable_start()->set_x(start_[0]);
+  request.mutable_start()->set_y(start_[1]);
+  if (start_.size() > 2) request.mutable_start()->set_yaw(start_[2]);
+  request.set_cost_function(CostFunctions().at(cost_));
+  request.set_strategy(Strategies().at(strategy_));
+  request.set_distance(distance_ == "path" ? v1::PATH : v1::EUCLIDEAN);
+  auto* p = request.mutable_parameters();
+  p->set_time_budget_s(budget_s_);
+  p->set_nearest_by(nearest_by_ == "path" ? v1::PATH : v1::EUCLIDEAN);
+  p->set_robot_radius_m(radius_);
+  if (band_.size() == 2) {
+    p->set_thresh_min_m(band_[0]);
+    p->set_thresh_max_m(band_[1]);
+  }
+  p->set_speed_mps(speed_);
+  p->set_weight(weight_);
+  p->set_seed(seed_);
+  return request;
+}
+
+void Seekctl::PrintPlan(const v1::SearchPlan& plan) const {
+  std::string targets;
+  for (const auto& t : plan.targets()) targets += (targets.empty() ? "" : ", ") + t;
+  const std::string distance = Lower(v1::DistanceKind_Name(plan.distance()));
+  std::cout << "plan on " << map_ << " for " << targets << " (cost " << cost_ << ", distance "
+            << distance << "): " << plan.steps_size() << " steps, "
+            << Fixed(plan.total_distance_m(), 2) << " m, " << Fixed(plan.total_time_s(), 1)
+            << " s at " << Fixed(plan.parameters().speed_mps(), 2) << " m/s\n";
+  Table t({"STEP", "LOCATION", "VIEWPOINT (m)", "DISTANCE (m)", "TIME (s)", "VALUE", "COST"});
+  for (int i = 0; i < plan.steps_size(); ++i) {
+    const auto& s = plan.steps(i);
+    t.AddRow({std::to_string(i + 1), s.location_name(),
+              "(" + Fixed(s.viewpoint().x(), 2) + ", " + Fixed(s.viewpoint().y(), 2) + ")",
+              Fixed(s.distance_m(), 2), Fixed(s.travel_time_s(), 1), Fixed(s.location_value(), 2),
+              Fixed(s.cost(), 2)});
+  }
+  t.Print(std::cout);
+  for (const auto& o : plan.omitted()) {
+    std::cout << "omitted: " << o.location_name() << " (" << o.reason() << ")\n";
+  }
+  if (plan.cost_function() == v1::EXPECTED_TIME) {
+    // VALUE is the probability summed over the targets, COST the expected end of that search.
+    for (const auto& e : plan.expected()) {
+      std::cout << "expected time to find " << e.object() << ": " << Fixed(e.expected_time_s(), 1)
+                << " s (on a planned location with p " << Fixed(e.probability(), 2) << ")\n";
+    }
+    std::cout << "expected total: " << Fixed(plan.expected_time_s(), 1) << " s"
+              << (plan.optimal() ? " (optimal)" : " (heuristic)");
+    if (plan.parameters().time_budget_s() > 0) {
+      std::cout << "; probability found within " << Fixed(plan.parameters().time_budget_s(), 0)
+                << " s: " << Fixed(plan.within_budget(), 2);
+    }
+    std::cout << "\n";
+  }
+}
+
+int Seekctl::DrawPlanPng(const v1::PlanSearchRequest& request, const v1::SearchPlan& plan) {
+  v1::GetMapRequest get;
+  get.set_map(plan.map_id());
+  v1::Map m;
+  grpc::Status status = v1::MapService::NewStub(Channel())->GetMap(Context().get(), get, &m);
+  if (!status.ok()) return Fail(status, server_);
+  v1::GetMapImageRequest get_image;
+  get_image.set_map(plan.map_id());
+  v1::MapImage image;
+  status = v1::MapService::NewStub(Channel())->GetMapImage(Context().get(), get_image, &image);
+  if (!status.ok()) return Fail(status, server_);
+  std::vector<v1::Location> locations;
+  status = ListAllLocations(plan.map_id(), &locations);
+  if (!status.ok()) return Fail(status, server_);
+  const std::string error = DrawPlan(m, image, locations, plan, request.start(), output_);
+  if (!error.empty()) {
+    std::cerr << "seekctl: " << error << "\n";
+    return 2;
+  }
+  std::cout << "wrote " << output_ << "\n";
+  return 0;
+}
+
+int Seekctl::SetPrior() {
+  v1::SetPriorRequest request;
+  request.set_location_id(location_);
+  request.set_object(object_);
+  const std::map<std::string, v1::PriorCategory> words = {{"guaranteed", v1::GUARANTEED},
+                                                          {"likely", v1::LIKELY},
+                                                          {"unlikely", v1::UNLIKELY},
+                                                          {"impossible", v1::IMPOSSIBLE},
+                                                          {"none", v1::PRIOR_CATEGORY_UNSPECIFIED}};
+  request.set_category(words.at(category_));
+  v1::Prior p;
+  auto status = v1::ObjectService::NewStub(Channel())->SetPrior(Context().get(), request, &p);
+  if (!status.ok()) return Fail(status, server_);
+  std::cout << p.location_name() << " (" << p.location_id() << "): " << p.object() << " = "
+            << CategoryWord(p.category()) << "\n";
+  return 0;
+}
+
+int Seekctl::ListPriors() {
+  v1::GetPriorsRequest request;
+  request.set_location_id(location_);
+  request.set_object(object_);
+  v1::GetPriorsResponse response;
+  auto status =
+      v1::ObjectService::NewStub(Channel())->GetPriors(Context().get(), request, &response);
+  if (!status.ok()) return Fail(status, server_);
+  Table t({"MAP", "LOCATION", "NAME", "OBJECT", "CATEGORY"});
+  for (const auto& p : response.priors()) {
+    t.AddRow(
+        {p.map_id(), p.location_id(), p.location_name(), p.object(), CategoryWord(p.category())});
+  }
+  t.Print(std::cout);
+  return 0;
 }
 
 }  // namespace seekd::client

@@ -12,6 +12,7 @@
 
 #include "access.hpp"
 #include "seekd/v1/locations.pb.h"
+#include "seekd/v1/search.pb.h"
 
 namespace seekd::client {
 
@@ -23,7 +24,35 @@ class Seekctl {
   int Run();
 
  private:
+  // The subcommands by noun; each command is a method, bound to its subcommand by Bind().
+  CLI::App& AddMapCommands(CLI::App& app);
+  void AddLocationCommands(CLI::App& app);
+  CLI::App& AddObjectCommands(CLI::App& app);
+  void AddPlanCommand(CLI::App& app);
+  void AddPriorCommands(CLI::App& app);
+  void Bind(CLI::App& subcommand, int (Seekctl::*command)());
+
+  int ImportMap();
+  int ListMaps();
+  int ShowMap();
+  int DeleteMap();
+  int ImportLocations();
+  int ExportLocations();
+  int ListLocations();
+  int ShowLocation();
+  int DeleteLocation();
+  int ListObjects();
+  int CreateObject();
+  int SetObjectCategories();
+  int Plan();
+  v1::PlanSearchRequest PlanRequest() const;
+  void PrintPlan(const v1::SearchPlan& plan) const;
+  int DrawPlanPng(const v1::PlanSearchRequest& request, const v1::SearchPlan& plan);
+  int SetPrior();
+  int ListPriors();
+
   std::shared_ptr<grpc::Channel> Channel();
+  std::unique_ptr<grpc::ClientContext> Context() const;
   // Every location of a map, through all pages.
   grpc::Status ListAllLocations(const std::string& map, std::vector<v1::Location>* out);
 

@@ -14,13 +14,13 @@ Status StatusOf(const Outcome& o) {
 
 }  // namespace
 
-Result<hw::Pose2D> Ros1Robot::GetPose(hw::Deadline deadline) {
+Result<Pose2D> Ros1Robot::GetPose(hw::Deadline deadline) {
   Pose p;
   SEEKD_RETURN_IF_ERROR(StatusOf(backend_.GetPose(p, SecondsUntil(deadline))));
-  return hw::Pose2D{p.x, p.y, p.yaw};
+  return Pose2D{p.x, p.y, p.yaw};
 }
 
-Status Ros1Robot::NavigateTo(const hw::Pose2D& goal, hw::Deadline deadline, std::stop_token stop) {
+Status Ros1Robot::NavigateTo(const Pose2D& goal, hw::Deadline deadline, std::stop_token stop) {
   return StatusOf(backend_.Navigate({goal.x, goal.y, goal.yaw}, SecondsUntil(deadline),
                                     [&stop] { return stop.stop_requested(); }));
 }

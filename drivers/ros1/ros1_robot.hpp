@@ -12,8 +12,8 @@ class Ros1Robot final : public hw::RobotAdapter, public hw::Camera {
  public:
   explicit Ros1Robot(Options options) : backend_(std::move(options)) {}
 
-  Result<hw::Pose2D> GetPose(hw::Deadline deadline) override;
-  Status NavigateTo(const hw::Pose2D& goal, hw::Deadline deadline, std::stop_token stop) override;
+  Result<Pose2D> GetPose(hw::Deadline deadline) override;
+  Status NavigateTo(const Pose2D& goal, hw::Deadline deadline, std::stop_token stop) override;
   Status Rotate(double angle_rad, hw::Deadline deadline) override;
   Status DriveStraight(double distance_m, hw::Deadline deadline) override;
   Status ApproachSurface(double distance_m, hw::Deadline deadline) override;

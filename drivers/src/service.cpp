@@ -21,13 +21,13 @@ hw::Deadline DeadlineOf(const grpc::ServerContext* context) {
                                    wall - std::chrono::system_clock::now());
 }
 
-void SetPose(const hw::Pose2D& p, pb::Pose2D* out) {
+void SetPose(const Pose2D& p, pb::Pose2D* out) {
   out->set_x(p.x);
   out->set_y(p.y);
   out->set_yaw(p.yaw);
 }
 
-hw::Pose2D PoseOf(const pb::Pose2D& p) { return {p.x(), p.y(), p.yaw()}; }
+Pose2D PoseOf(const pb::Pose2D& p) { return {p.x(), p.y(), p.yaw()}; }
 
 bool Finite(const pb::Pose2D& p) {
   return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.yaw());
@@ -214,7 +214,7 @@ grpc::Status DriverService::NavigateTo(grpc::ServerContext* context,
                                        pb::MotionReply* reply) {
   ++calls_;
   if (!Finite(request->goal())) return {grpc::StatusCode::INVALID_ARGUMENT, "goal is not finite"};
-  const hw::Pose2D goal = PoseOf(request->goal());
+  const Pose2D goal = PoseOf(request->goal());
   return RunMotion(
       context, request->session(), "NavigateTo",
       [&](hw::Deadline d, std::stop_token stop) { return robot_->NavigateTo(goal, d, stop); },
@@ -270,7 +270,7 @@ grpc::Status DriverService::PlaceAt(grpc::ServerContext* context, const pb::Plac
     return {grpc::StatusCode::UNIMPLEMENTED, "this robot cannot be placed; it starts where it is"};
   }
   if (!Finite(request->pose())) return {grpc::StatusCode::INVALID_ARGUMENT, "pose is not finite"};
-  const hw::Pose2D pose = PoseOf(request->pose());
+  const Pose2D pose = PoseOf(request->pose());
   return RunMotion(
       context, request->session(), "PlaceAt",
       [&](hw::Deadline d, std::stop_token) { return robot_->PlaceAt(pose, d); }, reply);

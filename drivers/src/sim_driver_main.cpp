@@ -99,7 +99,7 @@ int Serve(const Flags& f) {
   auto clock = std::make_shared<seekd::VirtualClock>();
   const std::vector<seekd::maps::Polygon> furniture = world->furniture;
   auto sim = std::make_shared<seekd::hw::SimRobot>(
-      std::move(world).value(), robot->sim, robot->start.value_or(seekd::hw::Pose2D{}), clock);
+      std::move(world).value(), robot->sim, robot->start.value_or(seekd::Pose2D{}), clock);
   seekd::driver::DriverIdentity identity = IdentityOf(*robot);
   seekd::hw::Camera::Ptr camera;
   if (!f.pictures.empty()) {

@@ -58,7 +58,7 @@ struct Scenario {
   std::vector<std::string> targets;
   std::vector<hw::SimObject> truth;
   std::map<std::string, std::string> truth_location;  // object -> location name
-  hw::Pose2D start;
+  Pose2D start;
   std::map<std::string, std::map<std::string, std::string>> priors_override;
 };
 

@@ -15,7 +15,7 @@
 #include "seekd/planner/cost.hpp"
 #include "seekd/planner/expected_time.hpp"
 #include "seekd/planner/path_oracle.hpp"
-#include "seekd/planner/strategies.hpp"
+#include "seekd/planner/strategy.hpp"
 
 namespace seekd::experiments {
 namespace {

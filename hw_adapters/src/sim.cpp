@@ -31,6 +31,17 @@ std::string Format(const char* fmt, double a, double b = 0) {
 
 double Wrap(double a) { return std::remainder(a, 2 * M_PI); }
 
+// A grid path's corners: string-pulled to straight runs.
+std::vector<Eigen::Vector2d> Corners(const std::vector<Eigen::Vector2d>& path) {
+  std::vector<Eigen::Vector2d> corners = {path.front()};
+  for (size_t i = 1; i + 1 < path.size(); ++i) {
+    const Eigen::Vector2d a = path[i] - path[i - 1], b = path[i + 1] - path[i];
+    if (std::abs(a.x() * b.y() - a.y() * b.x()) > 1e-9) corners.push_back(path[i]);
+  }
+  corners.push_back(path.back());
+  return corners;
+}
+
 }  // namespace
 
 SimRobot::SimRobot(SimWorld world, SimOptions options, Pose2D start,
@@ -195,45 +206,11 @@ Status SimRobot::NavigateTo(const Pose2D& goal, Deadline, std::stop_token stop) 
   auto path = field.PathTo(goal.xy());
   path.front() = believed;
   path.back() = goal.xy();
-  // Rotate and drive along the path's corners (string-pulled to straight runs).
-  std::vector<Eigen::Vector2d> corners = {path.front()};
-  for (size_t i = 1; i + 1 < path.size(); ++i) {
-    const Eigen::Vector2d a = path[i] - path[i - 1], b = path[i + 1] - path[i];
-    if (std::abs(a.x() * b.y() - a.y() * b.x()) > 1e-9) corners.push_back(path[i]);
-  }
-  corners.push_back(path.back());
-  // The motion's timeline: a turn to each run's heading, then the run.
-  Motion motion{{0}, {{corners.front().x(), corners.front().y(), true_pose_.yaw}}};
-  auto reach = [&](const Eigen::Vector2d& xy, double yaw, double dt_s) {
-    motion.t_s.push_back(motion.t_s.back() + dt_s);
-    motion.poses.push_back({xy.x(), xy.y(), yaw});
-  };
-  for (size_t i = 1; i < corners.size(); ++i) {
-    if (stop.stop_requested()) return Status(StatusCode::kCancelled, "navigation cancelled");
-    const Eigen::Vector2d d = corners[i] - corners[i - 1];
-    if (d.norm() < 1e-9) continue;
-    const double heading = std::atan2(d.y(), d.x());
-    reach(corners[i - 1], heading,
-          std::abs(Wrap(heading - motion.poses.back().yaw)) / options_.max_angular_rps);
-    reach(corners[i], heading, d.norm() / options_.max_linear_mps);
-  }
-  reach(goal.xy(), goal.yaw,
-        std::abs(Wrap(goal.yaw - motion.poses.back().yaw)) / options_.max_angular_rps);
-  double time = motion.t_s.back();
+  // Rotate and drive along the path's corners.
+  auto motion = MotionAlong(Corners(path), goal, stop);
+  if (!motion) return Status(StatusCode::kCancelled, "navigation cancelled");
   stats_.distance_m += *length;
-  // Noise: drift grows with the distance, and the localiser corrects part of the error on the
-  // way; a loss costs a recovery and leaves an offset.
-  offset_ *= std::exp(-options_.correction_per_m * *length);
-  offset_ += Eigen::Vector2d(Normal(options_.drift_per_m * std::sqrt(*length)),
-                             Normal(options_.drift_per_m * std::sqrt(*length)));
-  if (options_.noise &&
-      std::bernoulli_distribution(1 - std::exp(-options_.loss_per_m * *length))(rng_)) {
-    ++stats_.localisation_losses;
-    Record("localisation lost");
-    time += options_.recovery_s;
-    offset_ +=
-        Eigen::Vector2d(Normal(options_.recovery_offset_m), Normal(options_.recovery_offset_m));
-  }
+  const double time = motion->t_s.back() + Drift(*length);
   const Eigen::Vector2d arrived = goal.xy() + offset_;
   Spend(time);
   if (!FreeAt(arrived)) {
@@ -244,8 +221,47 @@ Status SimRobot::NavigateTo(const Pose2D& goal, Deadline, std::stop_token stop) 
         Format("could not reach (%.2f, %.2f): the robot is mis-localised", goal.x, goal.y));
   }
   true_pose_ = {arrived.x(), arrived.y(), goal.yaw};
-  if (options_.time_scale > 0) motion_ = std::move(motion);
+  if (options_.time_scale > 0) motion_ = std::move(*motion);
   return Status::Ok();
+}
+
+std::optional<SimRobot::Motion> SimRobot::MotionAlong(const std::vector<Eigen::Vector2d>& corners,
+                                                      const Pose2D& goal,
+                                                      std::stop_token stop) const {
+  // The motion's timeline: a turn to each run's heading, then the run.
+  Motion motion{{0}, {{corners.front().x(), corners.front().y(), true_pose_.yaw}}};
+  auto reach = [&](const Eigen::Vector2d& xy, double yaw, double dt_s) {
+    motion.t_s.push_back(motion.t_s.back() + dt_s);
+    motion.poses.push_back({xy.x(), xy.y(), yaw});
+  };
+  for (size_t i = 1; i < corners.size(); ++i) {
+    if (stop.stop_requested()) return std::nullopt;
+    const Eigen::Vector2d d = corners[i] - corners[i - 1];
+    if (d.norm() < 1e-9) continue;
+    const double heading = std::atan2(d.y(), d.x());
+    reach(corners[i - 1], heading,
+          std::abs(Wrap(heading - motion.poses.back().yaw)) / options_.max_angular_rps);
+    reach(corners[i], heading, d.norm() / options_.max_linear_mps);
+  }
+  reach(goal.xy(), goal.yaw,
+        std::abs(Wrap(goal.yaw - motion.poses.back().yaw)) / options_.max_angular_rps);
+  return motion;
+}
+
+// Drift grows with the distance, and the localiser corrects part of the error on the way; a
+// loss costs a recovery and leaves an offset.
+double SimRobot::Drift(double length_m) {
+  offset_ *= std::exp(-options_.correction_per_m * length_m);
+  offset_ += Eigen::Vector2d(Normal(options_.drift_per_m * std::sqrt(length_m)),
+                             Normal(options_.drift_per_m * std::sqrt(length_m)));
+  if (!options_.noise ||
+      !std::bernoulli_distribution(1 - std::exp(-options_.loss_per_m * length_m))(rng_))
+    return 0;
+  ++stats_.localisation_losses;
+  Record("localisation lost");
+  offset_ +=
+      Eigen::Vector2d(Normal(options_.recovery_offset_m), Normal(options_.recovery_offset_m));
+  return options_.recovery_s;
 }
 
 Status SimRobot::Rotate(double angle_rad, Deadline) {

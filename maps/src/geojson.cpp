@@ -19,26 +19,19 @@ std::string TypeOf(const json& object) {
   return type != object.end() && type->is_string() ? type->get<std::string>() : "";
 }
 
-Result<LocationSpec> ParseFeature(const json& feature) {
-  if (!feature.is_object() || TypeOf(feature) != "Feature") {
-    return Status::InvalidArgument("is not a GeoJSON Feature object");
-  }
-  LocationSpec spec;
-  const auto props = feature.find("properties");
-  if (props == feature.end() || !props->is_object()) {
-    return Status::InvalidArgument("has no properties object (it needs at least a name)");
-  }
-  const auto name = props->find("name");
-  if (name == props->end() || !name->is_string()) {
+// The name, the height and the priors of a Feature's properties.
+Status ParseProperties(const json& props, LocationSpec& spec) {
+  const auto name = props.find("name");
+  if (name == props.end() || !name->is_string()) {
     return Status::InvalidArgument("properties.name must be a string");
   }
   spec.name = name->get<std::string>();
 
-  if (const auto h = props->find("height_m"); h != props->end() && !h->is_null()) {
+  if (const auto h = props.find("height_m"); h != props.end() && !h->is_null()) {
     if (!h->is_number()) return Status::InvalidArgument("properties.height_m must be a number");
     spec.height_m = h->get<double>();
   }
-  if (const auto priors = props->find("priors"); priors != props->end() && !priors->is_null()) {
+  if (const auto priors = props.find("priors"); priors != props.end() && !priors->is_null()) {
     if (!priors->is_object()) {
       return Status::InvalidArgument("properties.priors must be an object {object: category}");
     }
@@ -55,7 +48,11 @@ Result<LocationSpec> ParseFeature(const json& feature) {
       spec.priors[object] = *c;
     }
   }
+  return Status::Ok();
+}
 
+// The outer ring of a Feature's Polygon geometry.
+Result<Polygon> ParsePolygon(const json& feature) {
   const auto geometry = feature.find("geometry");
   if (geometry == feature.end() || !geometry->is_object()) {
     return Status::InvalidArgument("has no geometry");
@@ -86,6 +83,20 @@ Result<LocationSpec> ParseFeature(const json& feature) {
     }
     polygon.emplace_back(position[0].get<double>(), position[1].get<double>());
   }
+  return polygon;
+}
+
+Result<LocationSpec> ParseFeature(const json& feature) {
+  if (!feature.is_object() || TypeOf(feature) != "Feature") {
+    return Status::InvalidArgument("is not a GeoJSON Feature object");
+  }
+  const auto props = feature.find("properties");
+  if (props == feature.end() || !props->is_object()) {
+    return Status::InvalidArgument("has no properties object (it needs at least a name)");
+  }
+  LocationSpec spec;
+  SEEKD_RETURN_IF_ERROR(ParseProperties(*props, spec));
+  SEEKD_ASSIGN_OR_RETURN(Polygon polygon, ParsePolygon(feature));
   spec.polygon = Normalised(std::move(polygon));
   return spec;
 }
@@ -161,8 +172,7 @@ Result<ObjectCategories> ParseObjectCategories(std::string_view text) {
   return out;
 }
 
-std::string WriteLocationsGeoJson(std::string_view map_name,
-                                  const std::vector<LocationSpec>& specs,
+std::string WriteLocationsGeoJson(std::string_view map_name, const std::vector<LocationSpec>& specs,
                                   const ObjectCategories& categories) {
   nlohmann::ordered_json root;
   root["type"] = "FeatureCollection";
@@ -183,7 +193,8 @@ std::string WriteLocationsGeoJson(std::string_view map_name,
   }
   if (!categories.empty()) {
     root["objects"] = nlohmann::ordered_json::object();
-    for (const auto& [object, words] : categories) root["objects"][object] = {{"categories", words}};
+    for (const auto& [object, words] : categories)
+      root["objects"][object] = {{"categories", words}};
   }
   return root.dump(1) + "\n";
 }

@@ -124,7 +124,10 @@ Status CheckBounds(const MapYaml& yaml) {
 
 }  // namespace
 
-Result<MapYaml> ParseMapYaml(std::string_view yaml_text) {
+namespace {
+
+// The YAML document, refused when too long, not a mapping or with a key given twice.
+Result<YAML::Node> LoadMapYaml(std::string_view yaml_text) {
   if (yaml_text.size() > kMaxYamlBytes) {
     return Status::InvalidArgument("map YAML is " + std::to_string(yaml_text.size()) +
                                    " bytes; a map_server YAML is a few lines (limit " +
@@ -142,7 +145,10 @@ Result<MapYaml> ParseMapYaml(std::string_view yaml_text) {
         "occupied_thresh and free_thresh");
   }
   SEEKD_RETURN_IF_ERROR(CheckUniqueKeys(root));
-  MapYaml yaml;
+  return root;
+}
+
+Status ReadResolution(const YAML::Node& root, MapYaml& yaml) {
   auto resolution = ReadNumber(root, "resolution");
   if (!resolution.ok()) return resolution.status();
   if (!std::isfinite(*resolution) || *resolution <= 0) {
@@ -152,7 +158,10 @@ Result<MapYaml> ParseMapYaml(std::string_view yaml_text) {
         root["resolution"].as<std::string>());
   }
   yaml.resolution = *resolution;
+  return Status::Ok();
+}
 
+Status ReadOrigin(const YAML::Node& root, MapYaml& yaml) {
   const YAML::Node origin = root["origin"];
   if (!origin) return Status::InvalidArgument("map YAML: missing field 'origin'");
   if (!origin.IsSequence() || origin.size() != 3) {
@@ -168,7 +177,10 @@ Result<MapYaml> ParseMapYaml(std::string_view yaml_text) {
       return Status::InvalidArgument("map YAML: origin values must be finite");
     }
   }
+  return Status::Ok();
+}
 
+Status ReadThresholds(const YAML::Node& root, MapYaml& yaml) {
   auto occupied = ReadNumber(root, "occupied_thresh");
   if (!occupied.ok()) return occupied.status();
   auto free = ReadNumber(root, "free_thresh");
@@ -187,7 +199,11 @@ Result<MapYaml> ParseMapYaml(std::string_view yaml_text) {
   }
   yaml.occupied_thresh = *occupied;
   yaml.free_thresh = *free;
+  return Status::Ok();
+}
 
+// The optional negate and mode.
+Status ReadInterpretation(const YAML::Node& root, MapYaml& yaml) {
   if (const YAML::Node negate = root["negate"]) {
     try {
       yaml.negate = negate.as<int>() != 0;
@@ -212,6 +228,18 @@ Result<MapYaml> ParseMapYaml(std::string_view yaml_text) {
                                      " (use trinary, scale or raw)");
     }
   }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<MapYaml> ParseMapYaml(std::string_view yaml_text) {
+  SEEKD_ASSIGN_OR_RETURN(const YAML::Node root, LoadMapYaml(yaml_text));
+  MapYaml yaml;
+  SEEKD_RETURN_IF_ERROR(ReadResolution(root, yaml));
+  SEEKD_RETURN_IF_ERROR(ReadOrigin(root, yaml));
+  SEEKD_RETURN_IF_ERROR(ReadThresholds(root, yaml));
+  SEEKD_RETURN_IF_ERROR(ReadInterpretation(root, yaml));
   SEEKD_RETURN_IF_ERROR(CheckBounds(yaml));
   return yaml;
 }

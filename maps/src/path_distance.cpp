@@ -49,24 +49,33 @@ DistanceField::DistanceField(const Costmap& costmap, const Eigen::Vector2d& sour
   const auto start = costmap.CellAt(source);
   if (!start || !costmap.IsFree(*start)) return;
   source_valid_ = true;
+  Search(static_cast<std::int32_t>(*PaddedIndex(source)), targets, hooks);
+}
 
-  const std::uint8_t* free = costmap.PaddedFree().data();
+std::unordered_multimap<std::int64_t, size_t> DistanceField::MarkTargets(
+    const std::vector<Eigen::Vector2d>& targets) {
+  const std::uint8_t* free = costmap_.PaddedFree().data();
+  std::unordered_multimap<std::int64_t, size_t> cells;
+  for (size_t k = 0; k < targets.size(); ++k) {
+    const auto i = PaddedIndex(targets[k]);
+    if (!i || !free[*i]) continue;
+    ws_->target_[*i] = generation_;
+    cells.emplace(*i, k);
+  }
+  return cells;
+}
+
+void DistanceField::Search(std::int32_t s, const std::vector<Eigen::Vector2d>& targets,
+                           const SearchHooks& hooks) {
+  const std::uint8_t* free = costmap_.PaddedFree().data();
   std::uint32_t* seen = ws_->seen_.data();
   std::uint32_t* settled = ws_->settled_.data();
   std::uint32_t* distance = ws_->distance_.data();
   std::int32_t* parent = ws_->parent_.data();
   const std::uint32_t gen = generation_;
 
-  // Targets by padded index; several targets may share a cell.
-  std::unordered_multimap<std::int64_t, size_t> target_cells;
-  size_t targets_left = 0;
-  for (size_t k = 0; k < targets.size(); ++k) {
-    const auto i = PaddedIndex(targets[k]);
-    if (!i || !free[*i]) continue;
-    ws_->target_[*i] = gen;
-    target_cells.emplace(*i, k);
-    ++targets_left;
-  }
+  const auto target_cells = MarkTargets(targets);
+  size_t targets_left = target_cells.size();
   const bool has_targets = !targets.empty();
 
   const std::int32_t pw = padded_width_;
@@ -75,7 +84,6 @@ DistanceField::DistanceField(const Costmap& costmap, const Eigen::Vector2d& sour
   const std::array<std::int32_t, 8> side_x = {0, 0, 0, 0, 1, -1, 1, -1};
   const std::array<std::int32_t, 8> side_y = {0, 0, 0, 0, pw, pw, -pw, -pw};
   std::array<std::vector<std::int32_t>, kRing> buckets;
-  const auto s = static_cast<std::int32_t>(*PaddedIndex(source));
   seen[s] = gen;
   distance[s] = 0;
   parent[s] = -1;

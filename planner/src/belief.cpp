@@ -1,5 +1,6 @@
 #include "seekd/planner/belief.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -77,6 +78,31 @@ void Belief::Miss(size_t j, const DetectorModel& model) {
 
 void Belief::Detection(size_t j, const DetectorModel& model) {
   Update(j, model.detection, model.false_alarm);
+}
+
+void UpdateAfterLook(BeliefTable& belief, std::string_view location_id,
+                     std::span<const LookOutcome> outcomes, const DetectorModel& model) {
+  std::vector<std::string_view> ids;
+  for (const auto& [id, p] : belief) ids.push_back(id);
+  const auto at = std::find(ids.begin(), ids.end(), location_id);
+  const size_t j = static_cast<size_t>(at - ids.begin());
+  for (size_t t = 0; t < outcomes.size(); ++t) {
+    std::vector<double> column;
+    for (const auto& [id, p] : belief) column.push_back(p.at(t));
+    if (outcomes[t] == LookOutcome::kFound) {
+      std::fill(column.begin(), column.end(), 0.0);
+    } else if (at != ids.end()) {
+      Belief b(std::move(column));
+      if (outcomes[t] == LookOutcome::kWeakDetection) {
+        b.Detection(j, model);
+      } else {
+        b.Miss(j, model);
+      }
+      column = b.p();
+    }
+    size_t i = 0;
+    for (auto& [id, p] : belief) p[t] = column[i++];
+  }
 }
 
 }  // namespace seekd::planner

@@ -208,70 +208,88 @@ TimedOrder HeuristicExpectedTimeOrder(const TimeInstance& in, const HeuristicOpt
   return result;
 }
 
+namespace {
+
+// The most probability within the budget, exactly: a dynamic programme over the subsets.
+std::vector<size_t> ExactBudgetSet(const TimeInstance& in, const std::vector<size_t>& loc,
+                                   double budget_s) {
+  const size_t m = loc.size();
+  // g(S, last): the least time to have searched S, ending at last.
+  const size_t full = (size_t{1} << m) - 1;
+  std::vector<double> g((full + 1) * m, kInf);
+  std::vector<std::uint8_t> parent((full + 1) * m, 0xff);
+  for (size_t j = 0; j < m; ++j)
+    g[(size_t{1} << j) * m + j] = in.travel(0, loc[j] + 1) + in.search_s[loc[j]];
+  const std::vector<double> masses = SubsetMass(in, loc);
+  size_t best_set = 0, best_last = 0;
+  double best_mass = 0, best_time = kInf;
+  for (size_t set = 1; set <= full; ++set) {
+    const double mass = masses[set];
+    for (size_t last = 0; last < m; ++last) {
+      const double base = g[set * m + last];
+      if (!(base <= budget_s)) continue;
+      if (mass > best_mass + 1e-12 || (mass > best_mass - 1e-12 && base < best_time)) {
+        best_mass = mass;
+        best_time = base;
+        best_set = set;
+        best_last = last;
+      }
+      for (size_t j = 0; j < m; ++j) {
+        if (set & (size_t{1} << j)) continue;
+        const double value = base + in.travel(loc[last] + 1, loc[j] + 1) + in.search_s[loc[j]];
+        const size_t next = (set | (size_t{1} << j)) * m + j;
+        if (value < g[next]) {
+          g[next] = value;
+          parent[next] = static_cast<std::uint8_t>(last);
+        }
+      }
+    }
+  }
+  return Reconstruct(parent, loc, best_set, best_last);
+}
+
+// The expected-time order's prefix within the budget, then cheapest insertions of the rest
+// while the budget allows, most probable first.
+std::vector<size_t> HeuristicBudgetSet(const TimeInstance& in, double budget_s,
+                                       const HeuristicOptions& options) {
+  std::vector<size_t> chosen;
+  const TimedOrder base = HeuristicExpectedTimeOrder(in, options);
+  std::vector<double> completion;
+  ExpectedTimeObjective(in, base.order, &completion);
+  size_t k = 0;
+  while (k < base.order.size() && completion[k] <= budget_s) ++k;
+  chosen.assign(base.order.begin(), base.order.begin() + static_cast<std::ptrdiff_t>(k));
+  std::vector<size_t> rest(base.order.begin() + static_cast<std::ptrdiff_t>(k), base.order.end());
+  std::stable_sort(rest.begin(), rest.end(),
+                   [&](size_t a, size_t b) { return in.probability[a] > in.probability[b]; });
+  for (size_t j : rest) {
+    std::vector<size_t> best;
+    double best_end = kInf;
+    for (size_t pos = 0; pos <= chosen.size(); ++pos) {
+      std::vector<size_t> trial = chosen;
+      trial.insert(trial.begin() + static_cast<std::ptrdiff_t>(pos), j);
+      ExpectedTimeObjective(in, trial, &completion);
+      if (completion.back() <= budget_s && completion.back() < best_end) {
+        best_end = completion.back();
+        best = std::move(trial);
+      }
+    }
+    if (!best.empty()) chosen = std::move(best);
+  }
+  return chosen;
+}
+
+}  // namespace
+
 TimedOrder TimeBudgetOrder(const TimeInstance& in, double budget_s, int exact_max,
                            const HeuristicOptions& options, double* within) {
   const std::vector<size_t> loc = Candidates(in);
   const size_t m = loc.size();
   std::vector<size_t> chosen;
   if (m > 0 && static_cast<int>(m) <= exact_max) {
-    // g(S, last): the least time to have searched S, ending at last.
-    const size_t full = (size_t{1} << m) - 1;
-    std::vector<double> g((full + 1) * m, kInf);
-    std::vector<std::uint8_t> parent((full + 1) * m, 0xff);
-    for (size_t j = 0; j < m; ++j)
-      g[(size_t{1} << j) * m + j] = in.travel(0, loc[j] + 1) + in.search_s[loc[j]];
-    const std::vector<double> masses = SubsetMass(in, loc);
-    size_t best_set = 0, best_last = 0;
-    double best_mass = 0, best_time = kInf;
-    for (size_t set = 1; set <= full; ++set) {
-      const double mass = masses[set];
-      for (size_t last = 0; last < m; ++last) {
-        const double base = g[set * m + last];
-        if (!(base <= budget_s)) continue;
-        if (mass > best_mass + 1e-12 || (mass > best_mass - 1e-12 && base < best_time)) {
-          best_mass = mass;
-          best_time = base;
-          best_set = set;
-          best_last = last;
-        }
-        for (size_t j = 0; j < m; ++j) {
-          if (set & (size_t{1} << j)) continue;
-          const double value = base + in.travel(loc[last] + 1, loc[j] + 1) + in.search_s[loc[j]];
-          const size_t next = (set | (size_t{1} << j)) * m + j;
-          if (value < g[next]) {
-            g[next] = value;
-            parent[next] = static_cast<std::uint8_t>(last);
-          }
-        }
-      }
-    }
-    chosen = Reconstruct(parent, loc, best_set, best_last);
+    chosen = ExactBudgetSet(in, loc, budget_s);
   } else if (m > 0) {
-    // The expected-time order's prefix within the budget, then cheapest insertions of the rest
-    // while the budget allows, most probable first.
-    const TimedOrder base = HeuristicExpectedTimeOrder(in, options);
-    std::vector<double> completion;
-    ExpectedTimeObjective(in, base.order, &completion);
-    size_t k = 0;
-    while (k < base.order.size() && completion[k] <= budget_s) ++k;
-    chosen.assign(base.order.begin(), base.order.begin() + static_cast<std::ptrdiff_t>(k));
-    std::vector<size_t> rest(base.order.begin() + static_cast<std::ptrdiff_t>(k), base.order.end());
-    std::stable_sort(rest.begin(), rest.end(),
-                     [&](size_t a, size_t b) { return in.probability[a] > in.probability[b]; });
-    for (size_t j : rest) {
-      std::vector<size_t> best;
-      double best_end = kInf;
-      for (size_t pos = 0; pos <= chosen.size(); ++pos) {
-        std::vector<size_t> trial = chosen;
-        trial.insert(trial.begin() + static_cast<std::ptrdiff_t>(pos), j);
-        ExpectedTimeObjective(in, trial, &completion);
-        if (completion.back() <= budget_s && completion.back() < best_end) {
-          best_end = completion.back();
-          best = std::move(trial);
-        }
-      }
-      if (!best.empty()) chosen = std::move(best);
-    }
+    chosen = HeuristicBudgetSet(in, budget_s, options);
   }
   double mass = 0;
   for (size_t i : chosen) mass += in.probability[i];

@@ -40,6 +40,58 @@ std::vector<GroupNearest> DistanceOracle::NearestPerGroup(
   return out;
 }
 
+namespace {
+
+// The viewpoints of the remaining locations, each with its owner (an index into `remaining`),
+// and each location's bonus for an oracle that prunes.
+struct Candidates {
+  std::vector<Eigen::Vector2d> points;
+  std::vector<size_t> owner;
+  std::vector<double> bonus;
+};
+
+Candidates CollectCandidates(const std::vector<PlanInput>& inputs,
+                             const std::vector<size_t>& remaining, const std::vector<double>& prob,
+                             double prob_factor) {
+  Candidates c;
+  for (size_t r = 0; r < remaining.size(); ++r) {
+    for (const auto& v : inputs[remaining[r]].viewpoints) {
+      c.points.push_back(v);
+      c.owner.push_back(r);
+    }
+    c.bonus.push_back(prob_factor * prob[remaining[r]]);
+  }
+  return c;
+}
+
+// pos_i and d(current, pos_i) for each remaining location; with two oracles, pos_i by
+// `nearest` and d by `distance`, measuring only the chosen viewpoints.
+std::vector<GroupNearest> NearestViewpoints(const Eigen::Vector2d& current, const Candidates& c,
+                                            size_t groups, DistanceOracle& distance,
+                                            DistanceOracle& nearest) {
+  if (&distance == &nearest)
+    return distance.NearestPerGroup(current, c.points, c.owner, groups, &c.bonus);
+  const auto pos = nearest.NearestPerGroup(current, c.points, c.owner, groups, nullptr);
+  std::vector<Eigen::Vector2d> chosen_points;
+  std::vector<size_t> chosen_group, point_of;
+  for (size_t r = 0; r < groups; ++r) {
+    if (!pos[r].point) continue;
+    chosen_points.push_back(c.points[*pos[r].point]);
+    chosen_group.push_back(r);
+    point_of.push_back(*pos[r].point);
+  }
+  const auto measured =
+      distance.NearestPerGroup(current, chosen_points, chosen_group, groups, &c.bonus);
+  std::vector<GroupNearest> near(groups);
+  for (size_t r = 0; r < groups; ++r) {
+    near[r] = measured[r];
+    if (measured[r].point) near[r].point = point_of[*measured[r].point];
+  }
+  return near;
+}
+
+}  // namespace
+
 Plan PlanGreedy(const std::vector<PlanInput>& inputs, const Eigen::Vector2d& start,
                 const GreedyOptions& options, DistanceOracle& distance, DistanceOracle& nearest) {
   Plan plan;
@@ -59,40 +111,8 @@ Plan PlanGreedy(const std::vector<PlanInput>& inputs, const Eigen::Vector2d& sta
   const double prob_factor = options.cost == CostFunction::kWeighted ? options.weight : 1.0;
   Eigen::Vector2d current = start;
   while (!remaining.empty()) {
-    std::vector<Eigen::Vector2d> candidates;
-    std::vector<size_t> owner;  // index into remaining
-    std::vector<double> bonus;
-    for (size_t r = 0; r < remaining.size(); ++r) {
-      for (const auto& v : inputs[remaining[r]].viewpoints) {
-        candidates.push_back(v);
-        owner.push_back(r);
-      }
-      bonus.push_back(prob_factor * prob[remaining[r]]);
-    }
-    // pos_i and d(current, pos_i) for each remaining location.
-    std::vector<GroupNearest> near;
-    if (&distance == &nearest) {
-      near = distance.NearestPerGroup(current, candidates, owner, remaining.size(), &bonus);
-    } else {
-      // pos_i by one measure, d by the other: measure only the chosen viewpoints.
-      const auto pos =
-          nearest.NearestPerGroup(current, candidates, owner, remaining.size(), nullptr);
-      std::vector<Eigen::Vector2d> chosen_points;
-      std::vector<size_t> chosen_group, point_of;
-      for (size_t r = 0; r < remaining.size(); ++r) {
-        if (!pos[r].point) continue;
-        chosen_points.push_back(candidates[*pos[r].point]);
-        chosen_group.push_back(r);
-        point_of.push_back(*pos[r].point);
-      }
-      const auto measured =
-          distance.NearestPerGroup(current, chosen_points, chosen_group, remaining.size(), &bonus);
-      near.assign(remaining.size(), {});
-      for (size_t r = 0; r < remaining.size(); ++r) {
-        near[r] = measured[r];
-        if (measured[r].point) near[r].point = point_of[*measured[r].point];
-      }
-    }
+    const Candidates candidates = CollectCandidates(inputs, remaining, prob, prob_factor);
+    const auto near = NearestViewpoints(current, candidates, remaining.size(), distance, nearest);
     std::optional<size_t> chosen;  // index into remaining
     double chosen_cost = -std::numeric_limits<double>::infinity();
     for (size_t r = 0; r < remaining.size(); ++r) {
@@ -107,10 +127,9 @@ Plan PlanGreedy(const std::vector<PlanInput>& inputs, const Eigen::Vector2d& sta
       for (size_t i : remaining) plan.omitted.push_back({i, OmitReason::kUnreachable});
       break;
     }
-    const size_t k = *near[*chosen].point;
     PlanStep step;
     step.location = remaining[*chosen];
-    step.viewpoint = candidates[k];
+    step.viewpoint = candidates.points[*near[*chosen].point];
     step.distance_m = near[*chosen].distance_m;
     step.travel_time_s = step.distance_m / options.speed_mps;
     step.prob = prob[step.location];

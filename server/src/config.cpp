@@ -18,6 +18,65 @@ Result<double> ParseSizeCap(const YAML::Node& node) {
   return mb;
 }
 
+Result<double> ParseRetentionDays(const YAML::Node& node) {
+  double days = -1;
+  if (!node.IsScalar() || !YAML::convert<double>::decode(node, days) ||
+      !(days >= 0 && days <= 3650)) {
+    return Status::InvalidArgument(
+        "'photo_retention_days' must be a number of days from 0 (keep every photo) to 3650");
+  }
+  return days;
+}
+
+Result<bool> ParseAllowAnonymous(const YAML::Node& node) {
+  bool value = false;
+  if (!node.IsScalar() || !YAML::convert<bool>::decode(node, value))
+    return Status::InvalidArgument("'insecure_allow_anonymous' must be true or false");
+  return value;
+}
+
+// The keys whose value is one string, or nullptr for a key that is not one of them.
+std::optional<std::string>* StringField(FileConfig& config, const std::string& key) {
+  const std::pair<const char*, std::optional<std::string> FileConfig::*> fields[] = {
+      {"listen", &FileConfig::listen},
+      {"http_listen", &FileConfig::http_listen},
+      {"db", &FileConfig::db},
+      {"log_level", &FileConfig::log_level},
+      {"models_dir", &FileConfig::models_dir},
+      {"photo_role", &FileConfig::photo_role},
+      {"tls_cert", &FileConfig::tls_cert},
+      {"tls_key", &FileConfig::tls_key},
+      {"tls_client_ca", &FileConfig::tls_client_ca},
+      {"anonymous", &FileConfig::anonymous}};
+  for (const auto& [name, member] : fields) {
+    if (key == name) return &(config.*member);
+  }
+  return nullptr;
+}
+
+// One top-level key and its value into `config`.
+Status ParseEntry(const std::string& key, const YAML::Node& value, FileConfig& config) {
+  if (key == "robots") {
+    SEEKD_ASSIGN_OR_RETURN(config.robots, ParseRobots(value));
+  } else if (key == "db_max_mb") {
+    SEEKD_ASSIGN_OR_RETURN(config.db_max_mb, ParseSizeCap(value));
+  } else if (key == "photo_retention_days") {
+    SEEKD_ASSIGN_OR_RETURN(config.photo_retention_days, ParseRetentionDays(value));
+  } else if (key == "insecure_allow_anonymous") {
+    SEEKD_ASSIGN_OR_RETURN(config.insecure_allow_anonymous, ParseAllowAnonymous(value));
+  } else if (auto* field = StringField(config, key)) {
+    if (!value.IsScalar()) return Status::InvalidArgument("'" + key + "' must be a string");
+    *field = value.as<std::string>();
+  } else {
+    return Status::InvalidArgument(
+        "unknown key " + Quoted(key) +
+        " (known: listen, http_listen, db, db_max_mb, log_level, models_dir, photo_retention_days, "
+        "photo_role, robots, tls_cert, tls_key, tls_client_ca, anonymous, "
+        "insecure_allow_anonymous)");
+  }
+  return Status::Ok();
+}
+
 Result<FileConfig> ParseConfigNode(const YAML::Node& root, const std::string& origin) {
   FileConfig config;
   if (root.IsNull()) return config;
@@ -25,69 +84,7 @@ Result<FileConfig> ParseConfigNode(const YAML::Node& root, const std::string& or
   for (const auto& entry : root) {
     if (!entry.first.IsScalar()) return Status::InvalidArgument(origin + ": a key is not a name");
     const std::string key = entry.first.as<std::string>();
-    if (key == "robots") {
-      auto robots = ParseRobots(entry.second);
-      if (!robots.ok()) return robots.status().WithPrefix(origin);
-      config.robots = std::move(robots).value();
-      continue;
-    }
-    if (key == "db_max_mb") {
-      auto cap = ParseSizeCap(entry.second);
-      if (!cap.ok()) return cap.status().WithPrefix(origin);
-      config.db_max_mb = *cap;
-      continue;
-    }
-    if (key == "photo_retention_days") {
-      double days = -1;
-      if (!entry.second.IsScalar() || !YAML::convert<double>::decode(entry.second, days) ||
-          !(days >= 0 && days <= 3650)) {
-        return Status::InvalidArgument(origin +
-                                       ": 'photo_retention_days' must be a number of days from 0 "
-                                       "(keep every photo) to 3650");
-      }
-      config.photo_retention_days = days;
-      continue;
-    }
-    if (key == "insecure_allow_anonymous") {
-      bool value = false;
-      if (!entry.second.IsScalar() || !YAML::convert<bool>::decode(entry.second, value))
-        return Status::InvalidArgument(origin +
-                                       ": 'insecure_allow_anonymous' must be true or false");
-      config.insecure_allow_anonymous = value;
-      continue;
-    }
-    std::optional<std::string>* field = nullptr;
-    if (key == "listen")
-      field = &config.listen;
-    else if (key == "http_listen")
-      field = &config.http_listen;
-    else if (key == "db")
-      field = &config.db;
-    else if (key == "log_level")
-      field = &config.log_level;
-    else if (key == "models_dir")
-      field = &config.models_dir;
-    else if (key == "photo_role")
-      field = &config.photo_role;
-    else if (key == "tls_cert")
-      field = &config.tls_cert;
-    else if (key == "tls_key")
-      field = &config.tls_key;
-    else if (key == "tls_client_ca")
-      field = &config.tls_client_ca;
-    else if (key == "anonymous")
-      field = &config.anonymous;
-    else {
-      return Status::InvalidArgument(
-          origin + ": unknown key " + Quoted(key) +
-          " (known: listen, http_listen, db, db_max_mb, log_level, models_dir, photo_retention_days, "
-          "photo_role, robots, tls_cert, tls_key, tls_client_ca, anonymous, "
-          "insecure_allow_anonymous)");
-    }
-    if (!entry.second.IsScalar()) {
-      return Status::InvalidArgument(origin + ": '" + key + "' must be a string");
-    }
-    *field = entry.second.as<std::string>();
+    SEEKD_RETURN_IF_ERROR(ParseEntry(key, entry.second, config).WithPrefix(origin));
   }
   if (config.photo_role && !ParseRole(*config.photo_role)) {
     return Status::InvalidArgument(origin + ": 'photo_role' must be viewer, operator or admin");

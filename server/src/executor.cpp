@@ -21,32 +21,17 @@ void SearchExecutor::Reap() {
   }
 }
 
-Result<storage::SearchRecord> SearchExecutor::Start(const StartRequest& request) {
-  SEEKD_RETURN_IF_ERROR(ValidatePlanRequest(request.plan));
-  if (request.robot.empty()) return Status::InvalidArgument("robot must name a robot");
-  auto map = storage::MapRepository(db_).Get(request.plan.map);
-  if (!map.ok()) return map.status();
-  auto resolved_targets = ResolveTargets(db_, request.plan.targets);
-  if (!resolved_targets.ok()) return resolved_targets.status();
-  const std::vector<std::string>& targets = *resolved_targets;
-  if (request.has_start && !map->info.Contains(request.plan.start)) {
-    return Status::InvalidArgument("start lies outside map '" + map->name + "'");
-  }
-  SEEKD_RETURN_IF_ERROR(robots_.CheckTargets(request.robot, targets));
-  // Starts are serialised here, and a robot is only freed (never taken) elsewhere, so checking
-  // it under the lock makes a refused start store nothing.
-  std::scoped_lock lock(mutex_);
-  if (shut_down_) return Status::Unavailable("the server is shutting down");
-  {
-    auto robot = robots_.Get(request.robot);
-    if (!robot.ok()) return robot.status();
-    if (!robot->current_search.empty()) {
-      return Status::FailedPrecondition("robot '" + request.robot + "' is busy with " +
-                                        robot->current_search +
-                                        "; cancel it or wait for it to end");
-    }
-  }
-  Reap();
+namespace {
+
+Status RequireIdle(RobotRegistry& robots, const std::string& robot_id) {
+  SEEKD_ASSIGN_OR_RETURN(const auto robot, robots.Get(robot_id));
+  if (robot.current_search.empty()) return Status::Ok();
+  return Status::FailedPrecondition("robot '" + robot_id + "' is busy with " +
+                                    robot.current_search + "; cancel it or wait for it to end");
+}
+
+// What the search record keeps of the request, beyond its columns.
+std::string StoredParameters(const StartRequest& request) {
   nlohmann::json params = {
       {"distance", request.plan.distance == DistanceKind::kPath ? "path" : "euclidean"},
       {"stop_when_found", request.stop_when_found},
@@ -54,23 +39,43 @@ Result<storage::SearchRecord> SearchExecutor::Start(const StartRequest& request)
   if (request.has_start) {
     params["start"] = {request.plan.start.x(), request.plan.start.y(), request.start_yaw};
   }
-  storage::NewSearch record{map->id,
+  return params.dump();
+}
+
+}  // namespace
+
+Result<storage::SearchRecord> SearchExecutor::Start(const StartRequest& request) {
+  SEEKD_RETURN_IF_ERROR(ValidatePlanRequest(request.plan));
+  if (request.robot.empty()) return Status::InvalidArgument("robot must name a robot");
+  SEEKD_ASSIGN_OR_RETURN(const auto map, storage::MapRepository(db_).Get(request.plan.map));
+  SEEKD_ASSIGN_OR_RETURN(const auto targets, ResolveTargets(db_, request.plan.targets));
+  if (request.has_start && !map.info.Contains(request.plan.start)) {
+    return Status::InvalidArgument("start lies outside map '" + map.name + "'");
+  }
+  SEEKD_RETURN_IF_ERROR(robots_.CheckTargets(request.robot, targets));
+  // Starts are serialised here, and a robot is only freed (never taken) elsewhere, so checking
+  // it under the lock makes a refused start store nothing.
+  std::scoped_lock lock(mutex_);
+  if (shut_down_) return Status::Unavailable("the server is shutting down");
+  SEEKD_RETURN_IF_ERROR(RequireIdle(robots_, request.robot));
+  Reap();
+  storage::NewSearch record{map.id,
                             request.robot,
                             targets,
                             std::string(planner::ToString(request.strategy)),
                             std::string(planner::ToString(request.plan.cost)),
-                            params.dump(),
+                            StoredParameters(request),
                             request.started_by};
   auto search = storage::SearchRepository(db_).Create(record);
   if (!search.ok()) return search.status();
-  auto robot = robots_.Acquire(request.robot, map->id, search->id);
+  auto robot = robots_.Acquire(request.robot, map.id, search->id);
   if (!robot.ok()) {
     (void)storage::SearchRepository(db_).Update(search->id, storage::SearchState::kFailed, {},
                                                 robot.status().message());
     return robot.status();
   }
   StartRequest resolved = request;
-  resolved.plan.map = map->id;
+  resolved.plan.map = map.id;
   resolved.plan.targets = targets;
   auto running = std::make_unique<Running>();
   Running* raw = running.get();
@@ -78,7 +83,7 @@ Result<storage::SearchRecord> SearchExecutor::Start(const StartRequest& request)
                                   raw](std::stop_token st) { Run(st, id, resolved, active, raw); });
   running_[search->id] = std::move(running);
   spdlog::info("search {}: started on robot {} for {} on map {} ({}, {})", search->id,
-               request.robot, fmt::join(targets, ","), map->id, planner::ToString(request.strategy),
+               request.robot, fmt::join(targets, ","), map.id, planner::ToString(request.strategy),
                planner::ToString(request.plan.cost));
   return search;
 }

@@ -13,7 +13,7 @@
 namespace seekd::server {
 
 // OK, or ABORTED naming the pose when it lies off `map`.
-inline Status CheckOnTheMap(const hw::Pose2D& p, const maps::GridInfo& map) {
+inline Status CheckOnTheMap(const Pose2D& p, const maps::GridInfo& map) {
   if (map.Contains(p.xy())) return Status::Ok();
   return Status(StatusCode::kAborted, "the robot reports a pose off the map (" +
                                           std::to_string(p.x) + ", " + std::to_string(p.y) +
@@ -24,12 +24,12 @@ class OnTheMap final : public hw::RobotAdapter {
  public:
   OnTheMap(hw::RobotAdapter& inner, const maps::GridInfo& map, std::function<Status()> recorded)
       : inner_(inner), map_(map), recorded_(std::move(recorded)) {}
-  Result<hw::Pose2D> GetPose(hw::Deadline d) override {
+  Result<Pose2D> GetPose(hw::Deadline d) override {
     auto p = inner_.GetPose(d);
     if (p.ok()) SEEKD_RETURN_IF_ERROR(CheckOnTheMap(*p, map_));
     return p;
   }
-  Status NavigateTo(const hw::Pose2D& goal, hw::Deadline d, std::stop_token stop) override {
+  Status NavigateTo(const Pose2D& goal, hw::Deadline d, std::stop_token stop) override {
     SEEKD_RETURN_IF_ERROR(recorded_());
     return inner_.NavigateTo(goal, d, stop);
   }
@@ -49,7 +49,7 @@ class OnTheMap final : public hw::RobotAdapter {
     return inner_.ObstructionAhead(m, d);
   }
   Status Stop() override { return inner_.Stop(); }
-  Status PlaceAt(const hw::Pose2D& p, hw::Deadline d) override {
+  Status PlaceAt(const Pose2D& p, hw::Deadline d) override {
     SEEKD_RETURN_IF_ERROR(recorded_());
     return inner_.PlaceAt(p, d);
   }

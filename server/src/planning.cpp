@@ -138,63 +138,57 @@ Result<std::vector<std::string>> ResolveTargets(storage::Database& db,
   return names;
 }
 
-Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
-                             const PlanRequest& request) {
-  SEEKD_RETURN_IF_ERROR(ValidatePlanRequest(request));
-  PlanOutcome out;
+namespace {
+
+// The map, the targets and the costmap into `out`; the start's connected component, once the
+// start is checked to lie on the map, in free space.
+Result<std::int32_t> LoadGround(storage::Database& db, CostmapCache& cache,
+                                const PlanRequest& request, PlanOutcome& out) {
   storage::MapRepository map_repo(db);
-  auto map = map_repo.Get(request.map);
-  if (!map.ok()) return map.status();
-  out.map = *map;
-
-  auto targets = ResolveTargets(db, request.targets);
-  if (!targets.ok()) return targets.status();
-  out.targets = std::move(targets).value();
-
-  if (!map->info.Contains(request.start)) {
+  SEEKD_ASSIGN_OR_RETURN(out.map, map_repo.Get(request.map));
+  SEEKD_ASSIGN_OR_RETURN(out.targets, ResolveTargets(db, request.targets));
+  const storage::MapRecord& map = out.map;
+  if (!map.info.Contains(request.start)) {
     return Status::InvalidArgument("start " + Fmt(request.start) + " lies outside map '" +
-                                   map->name + "'");
+                                   map.name + "'");
   }
   Status load_status;
-  auto costmap = cache.Get(
-      map->id, request.costmap, [&] { return map_repo.LoadGrid(map->id); }, &load_status);
-  if (!costmap) return load_status;
-  const auto start_cell = costmap->CellAt(request.start);
-  if (!start_cell || !costmap->IsFree(*start_cell)) {
+  out.costmap = cache.Get(
+      map.id, request.costmap, [&] { return map_repo.LoadGrid(map.id); }, &load_status);
+  if (!out.costmap) return load_status;
+  const auto start_cell = out.costmap->CellAt(request.start);
+  if (!start_cell || !out.costmap->IsFree(*start_cell)) {
     return Status::FailedPrecondition(
         "start " + Fmt(request.start) + " is inside an obstacle or closer than the robot radius (" +
         std::to_string(request.costmap.robot_radius_m) + " m) to one");
   }
-  const std::int32_t component = costmap->Components()[costmap->Index(*start_cell)];
+  return out.costmap->Components()[out.costmap->Index(*start_cell)];
+}
 
-  auto locations = storage::LocationRepository(db).ListAll(map->id);
-  if (!locations.ok()) return locations.status();
-  if (locations->empty()) {
-    return Status::FailedPrecondition("map '" + map->name + "' has no locations to search");
-  }
-  // P(target at location) over the whole map, for the expected-time planner.
-  const bool expected_time = request.cost == planner::CostFunction::kExpectedTime;
-  if (expected_time) {
-    const LearningInput learning{request.probabilities, request.detector, request.learning,
-                                 request.now_s};
-    for (const auto& target : out.targets) {
-      auto beliefs = LearnedBeliefs(db, target, map->id, *locations, learning);
-      if (!beliefs.ok()) return beliefs.status();
-      for (const auto& b : beliefs->locations) {
-        out.probabilities[b.location_id].push_back(
-            request.priors == PriorSource::kLearned ? b.learned : b.annotated);
-      }
-    }
-    for (const auto& [id, p] : request.belief) {
-      if (p.size() == out.targets.size() && out.probabilities.count(id)) out.probabilities[id] = p;
+// P(target at location) over the whole map, for the expected-time planner: the learned or the
+// annotated beliefs, overridden by the search's own belief where it has one.
+Status AddProbabilities(storage::Database& db, const PlanRequest& request,
+                        const std::vector<storage::LocationRecord>& locations, PlanOutcome& out) {
+  const LearningInput learning{request.probabilities, request.detector, request.learning,
+                               request.now_s};
+  for (const auto& target : out.targets) {
+    SEEKD_ASSIGN_OR_RETURN(const auto beliefs,
+                           LearnedBeliefs(db, target, out.map.id, locations, learning));
+    for (const auto& b : beliefs.locations) {
+      out.probabilities[b.location_id].push_back(
+          request.priors == PriorSource::kLearned ? b.learned : b.annotated);
     }
   }
-  for (auto& location : *locations) {
-    if (!request.exclude_location_ids.count(location.id))
-      out.locations.push_back(std::move(location));
+  for (const auto& [id, p] : request.belief) {
+    if (p.size() == out.targets.size() && out.probabilities.count(id)) out.probabilities[id] = p;
   }
-  out.costmap = costmap;
+  return Status::Ok();
+}
 
+// One planner input per location left to search: its categories for the targets and its
+// viewpoints (kept in out.candidates).
+std::vector<planner::PlanInput> MakeInputs(const PlanRequest& request, std::int32_t component,
+                                           PlanOutcome& out) {
   std::vector<planner::PlanInput> inputs;
   for (const auto& location : out.locations) {
     planner::PlanInput input;
@@ -207,67 +201,97 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
                                                                          : it->second);
     }
     std::mt19937_64 rng(LocationSeed(request.seed, location.spec.name));
-    input.viewpoints = maps::GenerateViewpoints(location.spec.polygon, *costmap, component,
+    input.viewpoints = maps::GenerateViewpoints(location.spec.polygon, *out.costmap, component,
                                                 request.viewpoints, rng);
     AvoidFailedViewpoints(request, location.id, input.viewpoints);
     out.candidates.push_back(input.viewpoints);
     inputs.push_back(std::move(input));
   }
+  return inputs;
+}
 
+// The expected-time planner, on travel times along paths (whatever `distance` says: the model
+// is about time) unless the map is too large for one path search per location.
+void PlanExpectedTime(CostmapCache& cache, const PlanRequest& request,
+                      const std::vector<planner::PlanInput>& inputs, PlanOutcome& out) {
+  std::vector<planner::ExpectedTimeInput> timed;
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    planner::ExpectedTimeInput in;
+    in.id = inputs[i].id;
+    in.name = inputs[i].name;
+    in.target_probabilities = out.probabilities.at(in.id);
+    in.viewpoints = inputs[i].viewpoints;
+    in.search_s = planner::EstimateSearchSeconds(request.strategy, request.strategy_options,
+                                                 out.locations[i].spec.polygon, request.speed_mps);
+    timed.push_back(std::move(in));
+  }
+  planner::ExpectedTimeOptions et;
+  et.speed_mps = request.speed_mps;
+  if (request.time_budget_s > 0) {
+    et.mode = planner::ExpectedTimeMode::kTimeBudget;
+    et.time_budget_s = request.time_budget_s;
+  }
+  // More than 50 M cells searched in all (e.g. 100 locations on 2000 x 2000 cells): straight
+  // lines.
+  const double cells = static_cast<double>(out.costmap->width()) * out.costmap->height();
+  const bool by_path = (static_cast<double>(timed.size()) + 1) * cells <= 5e7;
+  if (!by_path) {
+    spdlog::info("plan on {}: {} locations on {:.0f} cells, travel times in straight lines",
+                 out.map.id, timed.size(), cells);
+  }
+  out.expected_by_path = by_path;
+  planner::EuclideanOracle euclidean;
+  planner::CachedPathOracle cached(cache.FieldsFor(out.costmap));
+  out.expected = planner::PlanExpectedTime(
+      timed, request.start, et,
+      by_path ? static_cast<planner::DistanceOracle&>(cached) : euclidean);
+  out.plan = out.expected->plan;
+}
+
+// The paper's greedy planner, with the request's distances for the cost and the viewpoint.
+void PlanGreedily(const PlanRequest& request, const std::vector<planner::PlanInput>& inputs,
+                  PlanOutcome& out) {
   planner::GreedyOptions options;
   options.cost = request.cost;
   options.weight = request.weight;
   options.speed_mps = request.speed_mps;
   planner::EuclideanOracle euclidean;
-  planner::PathOracle path(*costmap);
-  planner::DistanceOracle& distance = request.distance == DistanceKind::kPath
-                                          ? static_cast<planner::DistanceOracle&>(path)
-                                          : euclidean;
-  planner::DistanceOracle& nearest = request.nearest_by == DistanceKind::kPath
-                                         ? static_cast<planner::DistanceOracle&>(path)
-                                         : euclidean;
-  if (expected_time) {
-    // Travel along paths, whatever `distance` says: the model is about time (see below).
-    std::vector<planner::ExpectedTimeInput> timed;
-    for (size_t i = 0; i < inputs.size(); ++i) {
-      planner::ExpectedTimeInput in;
-      in.id = inputs[i].id;
-      in.name = inputs[i].name;
-      in.target_probabilities = out.probabilities.at(in.id);
-      in.viewpoints = inputs[i].viewpoints;
-      in.search_s =
-          planner::EstimateSearchSeconds(request.strategy, request.strategy_options,
-                                         out.locations[i].spec.polygon, request.speed_mps);
-      timed.push_back(std::move(in));
-    }
-    planner::ExpectedTimeOptions et;
-    et.speed_mps = request.speed_mps;
-    if (request.time_budget_s > 0) {
-      et.mode = planner::ExpectedTimeMode::kTimeBudget;
-      et.time_budget_s = request.time_budget_s;
-    }
-    // One path search per location: on maps too large for that (more than 50 M cells searched
-    // in all, e.g. 100 locations on 2000 x 2000 cells) travel is estimated in straight lines.
-    const double cells = static_cast<double>(costmap->width()) * costmap->height();
-    const bool by_path = (static_cast<double>(timed.size()) + 1) * cells <= 5e7;
-    if (!by_path) {
-      spdlog::info("plan on {}: {} locations on {:.0f} cells, travel times in straight lines",
-                   map->id, timed.size(), cells);
-    }
-    out.expected_by_path = by_path;
-    planner::CachedPathOracle cached(cache.FieldsFor(costmap));
-    out.expected = planner::PlanExpectedTime(
-        timed, request.start, et,
-        by_path ? static_cast<planner::DistanceOracle&>(cached) : euclidean);
-    out.plan = out.expected->plan;
-  } else {
-    out.plan = planner::PlanGreedy(inputs, request.start, options, distance, nearest);
-  }
+  planner::PathOracle path(*out.costmap);
+  const auto oracle = [&](DistanceKind kind) -> planner::DistanceOracle& {
+    if (kind == DistanceKind::kPath) return path;
+    return euclidean;
+  };
+  out.plan = planner::PlanGreedy(inputs, request.start, options, oracle(request.distance),
+                                 oracle(request.nearest_by));
+}
 
+}  // namespace
+
+Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
+                             const PlanRequest& request) {
+  SEEKD_RETURN_IF_ERROR(ValidatePlanRequest(request));
+  PlanOutcome out;
+  SEEKD_ASSIGN_OR_RETURN(const std::int32_t component, LoadGround(db, cache, request, out));
+  SEEKD_ASSIGN_OR_RETURN(auto locations, storage::LocationRepository(db).ListAll(out.map.id));
+  if (locations.empty()) {
+    return Status::FailedPrecondition("map '" + out.map.name + "' has no locations to search");
+  }
+  const bool expected_time = request.cost == planner::CostFunction::kExpectedTime;
+  if (expected_time) SEEKD_RETURN_IF_ERROR(AddProbabilities(db, request, locations, out));
+  for (auto& location : locations) {
+    if (!request.exclude_location_ids.count(location.id))
+      out.locations.push_back(std::move(location));
+  }
+  const std::vector<planner::PlanInput> inputs = MakeInputs(request, component, out);
+  if (expected_time) {
+    PlanExpectedTime(cache, request, inputs, out);
+  } else {
+    PlanGreedily(request, inputs, out);
+  }
   const bool any_viewpoint = std::any_of(out.candidates.begin(), out.candidates.end(),
                                          [](const auto& c) { return !c.empty(); });
   if (out.plan.steps.empty() && !any_viewpoint && !out.locations.empty()) {
-    return Status::FailedPrecondition("no location of map '" + map->name +
+    return Status::FailedPrecondition("no location of map '" + out.map.name +
                                       "' can be reached from start " + Fmt(request.start));
   }
   return out;

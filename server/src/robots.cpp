@@ -40,7 +40,7 @@ Status Set(double& target, const YAML::Node& v, const std::string& field, double
   return Status::Ok();
 }
 
-Status ParsePose(const YAML::Node& v, const std::string& field, hw::Pose2D& out) {
+Status ParsePose(const YAML::Node& v, const std::string& field, Pose2D& out) {
   if (!v.IsSequence() || v.size() < 2)
     return Status::InvalidArgument(field + " must be [x, y, yaw]");
   out.x = v[0].as<double>();
@@ -419,7 +419,7 @@ Status RobotRegistry::PlaceSim(Entry& e, const std::string& robot_id, const std:
   for (const auto& l : *locations) world.furniture.push_back(l.spec.polygon);
   world.objects = e.config->objects;
   auto clock = std::make_shared<VirtualClock>();
-  const hw::Pose2D start = e.config->start.value_or(hw::Pose2D{});
+  const Pose2D start = e.config->start.value_or(Pose2D{});
   auto sim = std::make_shared<hw::SimRobot>(std::move(world), e.config->sim, start, clock);
   hw::Detector::Ptr detector = std::make_shared<hw::SimDetector>(sim);
   if (e.detector == "opencv") {

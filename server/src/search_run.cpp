@@ -23,13 +23,13 @@ v1::SearchState StateToProto(storage::SearchState s) {
   return static_cast<v1::SearchState>(static_cast<int>(s) + 1);
 }
 
-void SetPose(const hw::Pose2D& p, v1::Pose2D* out) {
+void SetPose(const Pose2D& p, v1::Pose2D* out) {
   out->set_x(p.x);
   out->set_y(p.y);
   out->set_yaw(p.yaw);
 }
 
-std::string Coordinates(const hw::Pose2D& p) {
+std::string Coordinates(const Pose2D& p) {
   return "(" + std::to_string(p.x).substr(0, 5) + ", " + std::to_string(p.y).substr(0, 5) + ")";
 }
 
@@ -363,7 +363,7 @@ SearchRun::Next SearchRun::VisitNext() {
   const storage::LocationRecord location = plan_.locations[step.location];
   request_.plan.exclude_location_ids.insert(location.id);
   const Eigen::Vector2d centre = maps::Centroid(location.spec.polygon);
-  hw::Pose2D goal{step.viewpoint.x(), step.viewpoint.y(),
+  Pose2D goal{step.viewpoint.x(), step.viewpoint.y(),
                   std::atan2(centre.y() - step.viewpoint.y(), centre.x() - step.viewpoint.x())};
   const Status reached = Navigate(location, goal, step.distance_m, plan_.candidates[step.location]);
   if (halt_.stop_requested()) {
@@ -418,7 +418,7 @@ SearchRun::Next SearchRun::VisitNext() {
 }
 
 // Navigates to the viewpoint; when that fails, tries the recoveries before giving up on it.
-Status SearchRun::Navigate(const storage::LocationRecord& location, hw::Pose2D& goal,
+Status SearchRun::Navigate(const storage::LocationRecord& location, Pose2D& goal,
                            double distance_m, const std::vector<Eigen::Vector2d>& alternatives) {
   v1::SearchEvent nav = LocationEvent(v1::SearchEvent::NAVIGATING, location);
   nav.set_message("to " + Coordinates(goal));
@@ -455,7 +455,7 @@ Status SearchRun::Navigate(const storage::LocationRecord& location, hw::Pose2D& 
 
 // A robot whose driver went away cannot recover by moving: wait for the driver to come back
 // (at most reconnect_wait_s) and try the goal again once.
-Status SearchRun::AwaitDriver(const storage::LocationRecord& location, const hw::Pose2D& goal,
+Status SearchRun::AwaitDriver(const storage::LocationRecord& location, const Pose2D& goal,
                               const Status& failure) {
   if (!robot_.await_driver) return failure;
   v1::SearchEvent e = LocationEvent(v1::SearchEvent::RECOVERY, location);
@@ -474,7 +474,7 @@ Status SearchRun::AwaitDriver(const storage::LocationRecord& location, const hw:
 // The recoveries of a navigation stack (move_base, Nav2), cheapest first, each announced: wait
 // for localisation, turn in place, back up, and then another of the location's viewpoints;
 // after each the goal is tried again. `goal` becomes the viewpoint that was reached.
-Status SearchRun::Recover(const storage::LocationRecord& location, hw::Pose2D& goal,
+Status SearchRun::Recover(const storage::LocationRecord& location, Pose2D& goal,
                           const std::vector<Eigen::Vector2d>& alternatives, const Status& failure) {
   struct Recovery {
     const char* name;
@@ -486,7 +486,7 @@ Status SearchRun::Recover(const storage::LocationRecord& location, hw::Pose2D& g
       {"turning in place", [&] { return robot.Rotate(2 * M_PI, DeadlineFor(10)); }},
       {"backing up", [&] { return robot.DriveStraight(-0.3, DeadlineFor(2)); }},
   };
-  const std::optional<hw::Pose2D> other = OtherViewpoint(location, goal, alternatives);
+  const std::optional<Pose2D> other = OtherViewpoint(location, goal, alternatives);
   if (other) {
     recoveries.push_back({"trying another viewpoint", [&] {
                             goal = *other;
@@ -518,7 +518,7 @@ Status SearchRun::Recover(const storage::LocationRecord& location, hw::Pose2D& g
 
 // The reporter reads the run's counters while this thread waits for NavigateTo, which changes
 // none of them; it is idle again when NavigateTo's result is used.
-Status SearchRun::DriveTo(const storage::LocationRecord& location, const hw::Pose2D& goal,
+Status SearchRun::DriveTo(const storage::LocationRecord& location, const Pose2D& goal,
                           hw::Deadline deadline) {
   SEEKD_RETURN_IF_ERROR(Recorded());
   if (robot_.pose_update_s <= 0) return robot_.robot->NavigateTo(goal, deadline, halt_.get_token());
@@ -546,7 +546,7 @@ void SearchRun::ReportPoses(std::stop_token stop) {
   const auto interval = std::chrono::milliseconds(std::lround(robot_.pose_update_s * 1000));
   std::unique_lock lock(reporter_.mutex);
   std::uint64_t drive = 0;
-  hw::Pose2D told;
+  Pose2D told;
   for (;;) {
     if (!reporter_.changed.wait(lock, stop, [&] { return reporter_.location != nullptr; })) return;
     if (reporter_.drive != drive) {
@@ -568,7 +568,7 @@ void SearchRun::ReportPoses(std::stop_token stop) {
   }
 }
 
-void SearchRun::ReportPose(const storage::LocationRecord& location, hw::Pose2D& told,
+void SearchRun::ReportPose(const storage::LocationRecord& location, Pose2D& told,
                            std::chrono::milliseconds timeout) {
   const auto pose = robot_.robot->GetPose(std::chrono::steady_clock::now() + timeout);
   if (!pose.ok() || (pose->xy() - told.xy()).norm() < 0.02) return;
@@ -578,15 +578,15 @@ void SearchRun::ReportPose(const storage::LocationRecord& location, hw::Pose2D& 
   Emit(std::move(e));
 }
 
-hw::Deadline SearchRun::NavigationDeadline(const hw::Pose2D& goal) const {
+hw::Deadline SearchRun::NavigationDeadline(const Pose2D& goal) const {
   // Three times the straight line (paths in homes are rarely longer) at 0.05 m/s.
   return DeadlineFor(3 * (goal.xy() - pose_.xy()).norm() / 0.05);
 }
 
 // The candidate viewpoint of the location nearest the robot that is not within 0.5 m of
 // `goal`, facing the location; nullopt when there is none.
-std::optional<hw::Pose2D> SearchRun::OtherViewpoint(
-    const storage::LocationRecord& location, const hw::Pose2D& goal,
+std::optional<Pose2D> SearchRun::OtherViewpoint(
+    const storage::LocationRecord& location, const Pose2D& goal,
     const std::vector<Eigen::Vector2d>& alternatives) const {
   const Eigen::Vector2d* best = nullptr;
   for (const auto& c : alternatives) {
@@ -595,13 +595,13 @@ std::optional<hw::Pose2D> SearchRun::OtherViewpoint(
   }
   if (!best) return std::nullopt;
   const Eigen::Vector2d centre = maps::Centroid(location.spec.polygon);
-  return hw::Pose2D{best->x(), best->y(),
+  return Pose2D{best->x(), best->y(),
                     std::atan2(centre.y() - best->y(), centre.x() - best->x())};
 }
 
 std::string SearchRun::SearchAt(const storage::LocationRecord& location, Next& next, bool& partly) {
   OnTheMap robot(*robot_.robot, plan_.costmap->info(), [this] { return Recorded(); });
-  planner::StrategyContext ctx{
+  search::StrategyContext ctx{
       location.spec.name,
       location.spec.polygon,
       request_.plan.targets,
@@ -611,15 +611,15 @@ std::string SearchRun::SearchAt(const storage::LocationRecord& location, Next& n
       rng_,
       halt_.get_token(),
       [this](double expected_s) { return DeadlineFor(expected_s); },
-      [&](const planner::StrategyEvent& se) { HearStrategy(location, se); },
+      [&](const search::StrategyEvent& se) { HearStrategy(location, se); },
       [this] { return request_.stop_when_found && found_.size() == request_.plan.targets.size(); },
-      [&](const hw::Pose2D& goal, const Status& failure) {
+      [&](const Pose2D& goal, const Status& failure) {
         if (!request_.recovery.enabled) return failure;
-        hw::Pose2D to = goal;  // the start point: no other viewpoint stands in for it
+        Pose2D to = goal;  // the start point: no other viewpoint stands in for it
         return Recover(location, to, {}, failure);
       }};
-  const planner::StrategyReport report =
-      planner::SearchLocation(request_.strategy, ctx, request_.strategy_options);
+  const search::StrategyReport report =
+      search::SearchLocation(request_.strategy, ctx, request_.strategy_options);
   RefreshPose();
   // Only our own stop ends the search; a step a driver cancelled (it went away) just failed.
   if (halt_.stop_requested()) {
@@ -638,17 +638,17 @@ std::string SearchRun::SearchAt(const storage::LocationRecord& location, Next& n
 }
 
 void SearchRun::HearStrategy(const storage::LocationRecord& location,
-                             const planner::StrategyEvent& se) {
+                             const search::StrategyEvent& se) {
   pose_ = se.pose;
   bool newly_found = false;
   storage::Memory memory;
   v1::SearchEvent e;
   switch (se.kind) {
-    case planner::StrategyEvent::Kind::kLooked:
+    case search::StrategyEvent::Kind::kLooked:
       e = Event(se.detections.empty() ? v1::SearchEvent::LOOKED : v1::SearchEvent::DETECTION);
       newly_found = AddDetections(location, se, e, memory);
       break;
-    case planner::StrategyEvent::Kind::kPointSkipped:
+    case search::StrategyEvent::Kind::kPointSkipped:
       e = Event(v1::SearchEvent::VIEWPOINT_SKIPPED);
       break;
     default:
@@ -681,7 +681,7 @@ void SearchRun::HearStrategy(const storage::LocationRecord& location,
 // The look's detections into the event; true when a target is found for the first time (its
 // sighting goes into `memory`).
 bool SearchRun::AddDetections(const storage::LocationRecord& location,
-                              const planner::StrategyEvent& se, v1::SearchEvent& e,
+                              const search::StrategyEvent& se, v1::SearchEvent& e,
                               storage::Memory& memory) {
   bool newly_found = false;
   for (const auto& d : se.detections) {
@@ -743,29 +743,15 @@ void SearchRun::KeepPhoto(const hw::Detection& d, v1::Detection& out) {
 // Bayes' rule for each target not yet found: a miss lowers this location's probability, a weak
 // detection raises it and allows one more search of the location.
 void SearchRun::UpdateBelief(const storage::LocationRecord& location) {
-  std::vector<std::string> ids;
-  for (const auto& [lid, p] : belief_) ids.push_back(lid);
-  const size_t j =
-      static_cast<size_t>(std::find(ids.begin(), ids.end(), location.id) - ids.begin());
-  bool search_again = false;
-  for (size_t t = 0; t < request_.plan.targets.size(); ++t) {
-    const std::string& target = request_.plan.targets[t];
-    std::vector<double> column;
-    for (const auto& lid : ids) column.push_back(belief_[lid][t]);
-    if (found_.count(target)) {
-      std::fill(column.begin(), column.end(), 0.0);  // nothing left to find
-    } else {
-      planner::Belief b(std::move(column));
-      if (weak_.count(target)) {
-        b.Detection(j, request_.plan.detector);
-        search_again = true;
-      } else {
-        b.Miss(j, request_.plan.detector);
-      }
-      column = b.p();
-    }
-    for (size_t i = 0; i < ids.size(); ++i) belief_[ids[i]][t] = column[i];
+  std::vector<planner::LookOutcome> outcomes;
+  for (const auto& target : request_.plan.targets) {
+    outcomes.push_back(found_.count(target)  ? planner::LookOutcome::kFound
+                       : weak_.count(target) ? planner::LookOutcome::kWeakDetection
+                                             : planner::LookOutcome::kMiss);
   }
+  planner::UpdateAfterLook(belief_, location.id, outcomes, request_.plan.detector);
+  const bool search_again = std::count(outcomes.begin(), outcomes.end(),
+                                       planner::LookOutcome::kWeakDetection) > 0;
   if (search_again && revisited_.insert(location.id).second) {
     request_.plan.exclude_location_ids.erase(location.id);
     spdlog::info("search {}: weak detection at {}; it may be searched again", id_,

@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "seekd/search/strategies.hpp"
 #include "seekd/server/executor.hpp"
 
 namespace seekd::server {
@@ -74,26 +75,26 @@ class SearchRun {
 
   bool MakeFirstPlan();
   Next VisitNext();
-  Status Navigate(const storage::LocationRecord& location, hw::Pose2D& goal, double distance_m,
+  Status Navigate(const storage::LocationRecord& location, Pose2D& goal, double distance_m,
                   const std::vector<Eigen::Vector2d>& alternatives);
-  Status AwaitDriver(const storage::LocationRecord& location, const hw::Pose2D& goal,
+  Status AwaitDriver(const storage::LocationRecord& location, const Pose2D& goal,
                      const Status& failure);
-  Status Recover(const storage::LocationRecord& location, hw::Pose2D& goal,
+  Status Recover(const storage::LocationRecord& location, Pose2D& goal,
                  const std::vector<Eigen::Vector2d>& alternatives, const Status& failure);
-  hw::Deadline NavigationDeadline(const hw::Pose2D& goal) const;
+  hw::Deadline NavigationDeadline(const Pose2D& goal) const;
   // The robot's NavigateTo, with the pose reported while it drives.
-  Status DriveTo(const storage::LocationRecord& location, const hw::Pose2D& goal,
+  Status DriveTo(const storage::LocationRecord& location, const Pose2D& goal,
                  hw::Deadline deadline);
   void SetReporting(const storage::LocationRecord* location);
   void ReportPoses(std::stop_token stop);
-  void ReportPose(const storage::LocationRecord& location, hw::Pose2D& told,
+  void ReportPose(const storage::LocationRecord& location, Pose2D& told,
                   std::chrono::milliseconds timeout);
-  std::optional<hw::Pose2D> OtherViewpoint(const storage::LocationRecord& location,
-                                           const hw::Pose2D& goal,
+  std::optional<Pose2D> OtherViewpoint(const storage::LocationRecord& location,
+                                           const Pose2D& goal,
                                            const std::vector<Eigen::Vector2d>& alternatives) const;
   std::string SearchAt(const storage::LocationRecord& location, Next& next, bool& partly);
-  void HearStrategy(const storage::LocationRecord& location, const planner::StrategyEvent& se);
-  bool AddDetections(const storage::LocationRecord& location, const planner::StrategyEvent& se,
+  void HearStrategy(const storage::LocationRecord& location, const search::StrategyEvent& se);
+  bool AddDetections(const storage::LocationRecord& location, const search::StrategyEvent& se,
                      v1::SearchEvent& e, storage::Memory& memory);
   void KeepPhoto(const hw::Detection& d, v1::Detection& out);
   std::string Outside(const storage::LocationRecord& location, const Eigen::Vector2d& p) const;
@@ -124,12 +125,12 @@ class SearchRun {
   std::map<std::string, FoundAt> found_at_;  // by target
   std::vector<std::string> searched_;        // names of the locations searched in full
   int done_ = 0, total_ = 0;
-  hw::Pose2D pose_;
+  Pose2D pose_;
   PlanOutcome plan_;
   std::mt19937_64 rng_;
   // The expected-time planner's belief: P(target k at location), updated by Bayes' rule.
   bool bayes_ = false;
-  std::map<std::string, std::vector<double>> belief_;
+  planner::BeliefTable belief_;
   std::set<std::string> weak_;       // targets seen below min_confidence at this location
   std::set<std::string> revisited_;  // location ids searched a second time
   bool reached_ = false;             // the current location's viewpoint was reached

@@ -1,5 +1,4 @@
 #include "seekd/server/server.hpp"
-#include "seekd/server/photo_retention.hpp"
 
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
@@ -14,6 +13,7 @@
 #include "seekd/core/address.hpp"
 #include "seekd/server/grpc_settings.hpp"
 #include "seekd/server/instance_lock.hpp"
+#include "seekd/server/photo_retention.hpp"
 #include "seekd/storage/repositories.hpp"
 #include "seekd/storage/search_repository.hpp"
 #include "services.hpp"
@@ -40,10 +40,15 @@ struct Server::Impl {
   std::unique_ptr<TokenServiceImpl> token_service;
   std::unique_ptr<grpc::Server> grpc_server;
   std::unique_ptr<WatchStreams> watch_streams;  // stopped after the server's shutdown
-  std::shared_ptr<AuthProcessor> auth;  // null: no access control at all
+  std::shared_ptr<AuthProcessor> auth;          // null: no access control at all
   std::unique_ptr<HttpGateway> http;
   int port = 0;
   std::once_flag shutdown_once;
+
+  // The start, in its order: the database, the services over it, the listening ports.
+  Status OpenStorage(const ServerOptions& options);
+  Status MakeServices(const ServerOptions& options);
+  Status Listen(const ServerOptions& options);
 };
 
 namespace {
@@ -121,9 +126,8 @@ Result<std::shared_ptr<grpc::ServerCredentials>> Credentials(const ServerOptions
     spdlog::warn("seekd lets callers without a token act as {} ({})", ToString(*options.anonymous),
                  options.insecure_allow_anonymous ? "--insecure-allow-anonymous" : "loopback only");
   }
-  auth =
-      std::make_shared<AuthProcessor>(tokens, options.anonymous, options.auth_failures_per_minute,
-                                      options.photo_role);
+  auth = std::make_shared<AuthProcessor>(tokens, options.anonymous,
+                                         options.auth_failures_per_minute, options.photo_role);
   credentials->SetAuthMetadataProcessor(auth);
   return credentials;
 }
@@ -154,79 +158,10 @@ Server::~Server() { Shutdown(std::chrono::milliseconds(0)); }
 
 Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   auto impl = std::make_unique<Impl>();
-  auto lock = InstanceLock::Acquire(options.db_path);
-  if (!lock.ok()) return lock.status();
-  impl->lock = std::move(lock).value();
-  auto db =
-      storage::Database::Open(options.db_path, storage::SeekdMigrations(), options.db_max_bytes);
-  if (!db.ok()) return db.status();
-  impl->db = std::move(db).value();
-  impl->calendar = options.calendar ? options.calendar : std::make_shared<SystemClock>();
-  impl->retention = std::make_unique<PhotoRetention>(*impl->db, impl->calendar,
-                                                     options.photo_retention_days);
-  impl->maps = std::make_unique<MapServiceImpl>(*impl->db, options.import_limits);
-  impl->locations = std::make_unique<LocationServiceImpl>(*impl->db);
-  impl->models = std::make_unique<ObjectModels>(*impl->db);
-  impl->objects = std::make_unique<ObjectServiceImpl>(*impl->db, *impl->models, *impl->calendar);
-  // Searches that were running when the server last stopped cannot resume.
-  auto interrupted = storage::SearchRepository(*impl->db).InterruptUnfinished();
-  if (!interrupted.ok()) return interrupted.status();
-  for (const auto& id : *interrupted)
-    spdlog::warn("search {}: INTERRUPTED (the server had stopped)", id);
-  impl->costmaps = std::make_unique<CostmapCache>();
-  impl->robots = std::make_unique<RobotRegistry>(*impl->db, *impl->models, options.models_dir);
-  for (const auto& robot : options.robots) {
-    if (Status s = impl->robots->AddConfigured(robot); !s.ok()) return s;
-    spdlog::info("robot {}: {} adapter configured", robot.id, robot.adapter);
-  }
-  if (options.add_robots) {
-    if (Status s = options.add_robots(*impl->robots); !s.ok()) return s;
-  }
-  impl->events = std::make_unique<EventLog>(*impl->db);
-  impl->executor = std::make_unique<SearchExecutor>(*impl->db, *impl->costmaps, *impl->robots,
-                                                    *impl->events, impl->calendar);
-  impl->tokens = std::make_unique<TokenRegistry>(*impl->db, options.anonymous);
-  if (Status s = impl->tokens->Load(); !s.ok()) return s;
-  impl->tokens->SetOnRevoke([events = impl->events.get()] { events->WakeAll(); });
-  impl->token_service = std::make_unique<TokenServiceImpl>(*impl->tokens);
-  impl->searches = std::make_unique<SearchServiceImpl>(*impl->db, *impl->costmaps, *impl->executor,
-                                                       *impl->events, *impl->tokens);
-  impl->robot_service = std::make_unique<RobotServiceImpl>(*impl->robots);
-
+  SEEKD_RETURN_IF_ERROR(impl->OpenStorage(options));
+  SEEKD_RETURN_IF_ERROR(impl->MakeServices(options));
   ApplyProcessSettings();
-
-  auto credentials = Credentials(options, *impl->tokens, impl->auth);
-  if (!credentials.ok()) return credentials.status();
-  grpc::ServerBuilder builder;
-  builder.AddListeningPort(options.listen, *credentials, &impl->port);
-  ApplyBuilderSettings(builder, options.max_message_bytes);
-  std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> guards;
-  guards.push_back(MakeStatusGuardFactory());
-  guards.push_back(MakeAuditFactory(*impl->tokens));
-  builder.experimental().SetInterceptorCreators(std::move(guards));
-  builder.RegisterService(impl->maps.get());
-  builder.RegisterService(impl->locations.get());
-  builder.RegisterService(impl->objects.get());
-  builder.RegisterService(impl->searches.get());
-  auto watch_queue = builder.AddCompletionQueue();
-  builder.RegisterService(impl->robot_service.get());
-  builder.RegisterService(impl->token_service.get());
-  impl->grpc_server = builder.BuildAndStart();
-  if (!impl->grpc_server || impl->port == 0) {
-    return Status::Unavailable("cannot listen on '" + options.listen +
-                               "' (address in use or not valid?)");
-  }
-  impl->watch_streams = std::make_unique<WatchStreams>(
-      *impl->searches, std::move(watch_queue), *impl->db, *impl->events, *impl->tokens);
-  impl->watch_streams->Start(kWatchThreads);
-  if (!options.http_listen.empty()) {
-    auto http = StartHttp(options, *impl->grpc_server, impl->auth);
-    if (!http.ok()) {
-      impl->grpc_server->Shutdown();
-      return http.status();
-    }
-    impl->http = std::move(http).value();
-  }
+  SEEKD_RETURN_IF_ERROR(impl->Listen(options));
   spdlog::info("seekd listening on {} (port {}), database {}", options.listen, impl->port,
                impl->db->path().string());
   spdlog::info("access: {}; {}", options.tls_cert.empty() ? "no TLS" : "TLS",
@@ -234,6 +169,80 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
                    ? "callers without a token are " + std::string(ToString(*options.anonymous))
                    : std::string("every call but health needs a token"));
   return std::unique_ptr<Server>(new Server(std::move(impl)));
+}
+
+Status Server::Impl::OpenStorage(const ServerOptions& options) {
+  SEEKD_ASSIGN_OR_RETURN(lock, InstanceLock::Acquire(options.db_path));
+  SEEKD_ASSIGN_OR_RETURN(db, storage::Database::Open(options.db_path, storage::SeekdMigrations(),
+                                                     options.db_max_bytes));
+  calendar = options.calendar ? options.calendar : std::make_shared<SystemClock>();
+  retention = std::make_unique<PhotoRetention>(*db, calendar, options.photo_retention_days);
+  // Searches that were running when the server last stopped cannot resume.
+  auto interrupted = storage::SearchRepository(*db).InterruptUnfinished();
+  if (!interrupted.ok()) return interrupted.status();
+  for (const auto& id : *interrupted)
+    spdlog::warn("search {}: INTERRUPTED (the server had stopped)", id);
+  return Status::Ok();
+}
+
+Status Server::Impl::MakeServices(const ServerOptions& options) {
+  maps = std::make_unique<MapServiceImpl>(*db, options.import_limits);
+  locations = std::make_unique<LocationServiceImpl>(*db);
+  models = std::make_unique<ObjectModels>(*db);
+  objects = std::make_unique<ObjectServiceImpl>(*db, *models, *calendar);
+  costmaps = std::make_unique<CostmapCache>();
+  robots = std::make_unique<RobotRegistry>(*db, *models, options.models_dir);
+  for (const auto& robot : options.robots) {
+    if (Status s = robots->AddConfigured(robot); !s.ok()) return s;
+    spdlog::info("robot {}: {} adapter configured", robot.id, robot.adapter);
+  }
+  if (options.add_robots) {
+    if (Status s = options.add_robots(*robots); !s.ok()) return s;
+  }
+  events = std::make_unique<EventLog>(*db);
+  executor = std::make_unique<SearchExecutor>(*db, *costmaps, *robots, *events, calendar);
+  tokens = std::make_unique<TokenRegistry>(*db, options.anonymous);
+  if (Status s = tokens->Load(); !s.ok()) return s;
+  tokens->SetOnRevoke([log = events.get()] { log->WakeAll(); });
+  token_service = std::make_unique<TokenServiceImpl>(*tokens);
+  searches = std::make_unique<SearchServiceImpl>(*db, *costmaps, *executor, *events, *tokens);
+  robot_service = std::make_unique<RobotServiceImpl>(*robots);
+  return Status::Ok();
+}
+
+Status Server::Impl::Listen(const ServerOptions& options) {
+  SEEKD_ASSIGN_OR_RETURN(const auto credentials, Credentials(options, *tokens, auth));
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(options.listen, credentials, &port);
+  ApplyBuilderSettings(builder, options.max_message_bytes);
+  std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> guards;
+  guards.push_back(MakeStatusGuardFactory());
+  guards.push_back(MakeAuditFactory(*tokens));
+  builder.experimental().SetInterceptorCreators(std::move(guards));
+  builder.RegisterService(maps.get());
+  builder.RegisterService(locations.get());
+  builder.RegisterService(objects.get());
+  builder.RegisterService(searches.get());
+  auto watch_queue = builder.AddCompletionQueue();
+  builder.RegisterService(robot_service.get());
+  builder.RegisterService(token_service.get());
+  grpc_server = builder.BuildAndStart();
+  if (!grpc_server || port == 0) {
+    return Status::Unavailable("cannot listen on '" + options.listen +
+                               "' (address in use or not valid?)");
+  }
+  watch_streams =
+      std::make_unique<WatchStreams>(*searches, std::move(watch_queue), *db, *events, *tokens);
+  watch_streams->Start(kWatchThreads);
+  if (!options.http_listen.empty()) {
+    auto started = StartHttp(options, *grpc_server, auth);
+    if (!started.ok()) {
+      grpc_server->Shutdown();
+      return started.status();
+    }
+    http = std::move(started).value();
+  }
+  return Status::Ok();
 }
 
 int Server::port() const { return impl_->port; }

@@ -3,7 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "convert.hpp"
-#include "seekd/planner/strategies.hpp"
+#include "seekd/planner/strategy.hpp"
 
 namespace seekd::server {
 
@@ -91,28 +91,22 @@ v1::DistanceKind DistanceToProto(DistanceKind kind) {
   return kind == DistanceKind::kPath ? v1::PATH : v1::EUCLIDEAN;
 }
 
-}  // namespace
-
-void ToProto(const PlanRequest& request, const PlanOutcome& in, v1::SearchPlan* out) {
-  out->set_map_id(in.map.id);
-  for (const auto& t : in.targets) out->add_targets(t);
-  switch (request.cost) {
+v1::CostFunction CostToProto(planner::CostFunction cost) {
+  switch (cost) {
     case planner::CostFunction::kNormal:
-      out->set_cost_function(v1::NORMAL);
-      break;
+      return v1::NORMAL;
     case planner::CostFunction::kWeighted:
-      out->set_cost_function(v1::WEIGHTED);
-      break;
+      return v1::WEIGHTED;
     case planner::CostFunction::kQuadratic:
-      out->set_cost_function(v1::QUADRATIC);
-      break;
+      return v1::QUADRATIC;
     case planner::CostFunction::kExpectedTime:
-      out->set_cost_function(v1::EXPECTED_TIME);
-      break;
+      return v1::EXPECTED_TIME;
   }
-  // The expected-time planner measures travel along paths whatever was asked (see planning.cpp).
-  out->set_distance(in.expected ? (in.expected_by_path ? v1::PATH : v1::EUCLIDEAN)
-                                : DistanceToProto(request.distance));
+  return v1::COST_FUNCTION_UNSPECIFIED;
+}
+
+// The steps, the omitted locations and every location's candidate viewpoints.
+void StepsToProto(const PlanOutcome& in, v1::SearchPlan* out) {
   for (const auto& step : in.plan.steps) {
     const auto& location = in.locations[step.location];
     auto* s = out->add_steps();
@@ -131,14 +125,15 @@ void ToProto(const PlanRequest& request, const PlanOutcome& in, v1::SearchPlan* 
     o->set_location_name(in.locations[omitted.location].spec.name);
     o->set_reason(std::string(planner::ToString(omitted.reason)));
   }
-  out->set_total_distance_m(in.plan.total_distance_m);
-  out->set_total_time_s(in.plan.total_time_s);
   for (size_t i = 0; i < in.locations.size(); ++i) {
     auto* c = out->add_candidates();
     c->set_location_id(in.locations[i].id);
     for (const auto& v : in.candidates[i]) SetPoint(v, c->add_viewpoints());
   }
-  auto* p = out->mutable_parameters();
+}
+
+// The parameters the plan was made with, the defaults filled in.
+void ParametersToProto(const PlanRequest& request, bool expected, v1::PlanParameters* p) {
   p->set_robot_radius_m(request.costmap.robot_radius_m);
   p->set_thresh_min_m(request.viewpoints.thresh_min_m);
   p->set_thresh_max_m(request.viewpoints.thresh_max_m);
@@ -148,7 +143,7 @@ void ToProto(const PlanRequest& request, const PlanOutcome& in, v1::SearchPlan* 
   p->set_seed(request.seed);
   p->set_nearest_by(DistanceToProto(request.nearest_by));
   p->set_unknown_is_free(!request.costmap.unknown_is_blocked);
-  if (in.expected) {
+  if (expected) {
     p->set_time_budget_s(request.time_budget_s);
     p->set_detection_probability(request.detector.detection);
     p->set_false_alarm_rate(request.detector.false_alarm);
@@ -157,16 +152,32 @@ void ToProto(const PlanRequest& request, const PlanOutcome& in, v1::SearchPlan* 
     c->set_likely(request.probabilities.likely);
     c->set_guaranteed(request.probabilities.guaranteed);
     c->set_elsewhere(request.probabilities.elsewhere);
-    for (size_t t = 0; t < in.targets.size(); ++t) {
-      auto* e = out->add_expected();
-      e->set_object(in.targets[t]);
-      e->set_expected_time_s(in.expected->target_expected_s[t]);
-      e->set_probability(in.expected->target_found[t]);
-    }
-    out->set_expected_time_s(in.expected->expected_s);
-    out->set_within_budget(in.expected->within_budget);
-    out->set_optimal(in.expected->optimal);
   }
+}
+
+}  // namespace
+
+void ToProto(const PlanRequest& request, const PlanOutcome& in, v1::SearchPlan* out) {
+  out->set_map_id(in.map.id);
+  for (const auto& t : in.targets) out->add_targets(t);
+  out->set_cost_function(CostToProto(request.cost));
+  // The expected-time planner measures travel along paths whatever was asked (see planning.cpp).
+  out->set_distance(in.expected ? (in.expected_by_path ? v1::PATH : v1::EUCLIDEAN)
+                                : DistanceToProto(request.distance));
+  StepsToProto(in, out);
+  out->set_total_distance_m(in.plan.total_distance_m);
+  out->set_total_time_s(in.plan.total_time_s);
+  ParametersToProto(request, in.expected.has_value(), out->mutable_parameters());
+  if (!in.expected) return;
+  for (size_t t = 0; t < in.targets.size(); ++t) {
+    auto* e = out->add_expected();
+    e->set_object(in.targets[t]);
+    e->set_expected_time_s(in.expected->target_expected_s[t]);
+    e->set_probability(in.expected->target_found[t]);
+  }
+  out->set_expected_time_s(in.expected->expected_s);
+  out->set_within_budget(in.expected->within_budget);
+  out->set_optimal(in.expected->optimal);
 }
 
 }  // namespace seekd::server
@@ -213,8 +224,8 @@ void ToProto(const RobotStatus& in, v1::Robot* out) {
   out->set_id(in.id);
   out->set_adapter(in.adapter);
   out->set_state(!in.current_search.empty() ? v1::BUSY
-                 : in.unavailable.empty()    ? v1::IDLE
-                                             : v1::UNAVAILABLE);
+                 : in.unavailable.empty()   ? v1::IDLE
+                                            : v1::UNAVAILABLE);
   out->set_current_search(in.current_search);
   out->set_message(in.unavailable);
   if (in.pose) {

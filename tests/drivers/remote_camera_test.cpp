@@ -28,7 +28,7 @@ struct RemoteCameraTest : ::testing::Test {
     table = b.Table(6.0, 1.0, 7.0, 1.6);
     auto clock = std::make_shared<VirtualClock>();
     sim = std::make_shared<hw::SimRobot>(hw::SimWorld{b.Build(), {table}, {{"medicine", {6.5, 1.3}}}},
-                                         hw::SimOptions{}, hw::Pose2D{5.0, 1.3, 0}, clock);
+                                         hw::SimOptions{}, Pose2D{5.0, 1.3, 0}, clock);
     furniture = {{table, 0.7}};
     auto camera = std::make_shared<hw::SimCamera>(sim, furniture, [](const std::string& o) {
       return o == "medicine" ? Picture() : cv::Mat();

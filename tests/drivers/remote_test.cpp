@@ -37,9 +37,9 @@ bool Called(const hw::MockRobot& robot, const std::string& call) {
 // A robot whose localisation reports whatever the test says.
 class PoseRobot final : public hw::RobotAdapter {
  public:
-  hw::Pose2D pose;
-  Result<hw::Pose2D> GetPose(hw::Deadline) override { return pose; }
-  Status NavigateTo(const hw::Pose2D&, hw::Deadline, std::stop_token) override {
+  Pose2D pose;
+  Result<Pose2D> GetPose(hw::Deadline) override { return pose; }
+  Status NavigateTo(const Pose2D&, hw::Deadline, std::stop_token) override {
     return Status::Ok();
   }
   Status Rotate(double, hw::Deadline) override { return Status::Ok(); }

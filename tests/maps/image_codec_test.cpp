@@ -64,8 +64,12 @@ TEST(ImageCodecTest, NamesTheFormatsItRefusesWithoutDecoding) {
   // A TIFF header claiming 30000 x 30000 pixels, as in a decompression bomb: refused by name.
   const std::string tiff("II*\0\x08\0\0\0", 8);
   const std::pair<std::string, std::string> cases[] = {
-      {tiff, "TIFF"},    {"\xFF\xD8\xFF\xE0 jfif", "JPEG"}, {"BM\x36\0\0\0", "BMP"},
-      {"GIF89a", "GIF"}, {"P6\n2 2\n255\n", "PPM"},         {"hello", "unknown format"},
+      {tiff, "TIFF"},
+      {"\xFF\xD8\xFF\xE0 jfif", "JPEG"},
+      {"BM\x36\0\0\0", "BMP"},
+      {"GIF89a", "GIF"},
+      {"P6\n2 2\n255\n", "PPM"},
+      {"hello", "unknown format"},
       {std::string("RIFF\0\0\0\0WEBPVP8 ", 16), "WebP"},
       // Found by fuzz_map_import: a RIFF header shorter than 12 bytes threw out_of_range.
       {std::string("RIFF\0d\x82", 7), "unknown format"}};

@@ -7,25 +7,6 @@ namespace {
 
 using C = PriorCategory;
 
-TEST(CostTest, ObjectValuesPerFunction) {
-  // normal and weighted use the category value c; quadratic (c / 4)^2 * 4 = c^2 / 4.
-  EXPECT_DOUBLE_EQ(ObjectValue(CostFunction::kNormal, C::kGuaranteed), 3);
-  EXPECT_DOUBLE_EQ(ObjectValue(CostFunction::kWeighted, C::kLikely), 2);
-  EXPECT_DOUBLE_EQ(ObjectValue(CostFunction::kQuadratic, C::kGuaranteed), 2.25);
-  EXPECT_DOUBLE_EQ(ObjectValue(CostFunction::kQuadratic, C::kLikely), 1.0);
-  EXPECT_DOUBLE_EQ(ObjectValue(CostFunction::kQuadratic, C::kUnlikely), 0.25);
-  EXPECT_DOUBLE_EQ(ObjectValue(CostFunction::kQuadratic, C::kImpossible), 0);
-}
-
-TEST(CostTest, CostPerFunction) {
-  const C cats[] = {C::kLikely, C::kUnlikely};  // values 2 + 1
-  EXPECT_DOUBLE_EQ(LocationValue(CostFunction::kNormal, cats), 3);
-  EXPECT_DOUBLE_EQ(LocationValue(CostFunction::kQuadratic, cats), 1.25);
-  EXPECT_DOUBLE_EQ(Cost(CostFunction::kNormal, 3, 1.5), 1.5);
-  EXPECT_DOUBLE_EQ(Cost(CostFunction::kWeighted, 3, 1.5), 0.6 * 3 - 1.5);
-  EXPECT_DOUBLE_EQ(Cost(CostFunction::kQuadratic, 1.25, 1.5), -0.25);
-}
-
 // Three locations, two targets, the robot at the origin, one viewpoint each:
 //   X at (0, 2.5), priors (likely, likely):        normal 4, weighted 2.4, quadratic 2
 //   Y at (-2.6, 0), priors (guaranteed, impossible): normal 3, weighted 1.8, quadratic 2.25

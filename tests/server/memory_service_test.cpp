@@ -23,7 +23,7 @@ struct MemoryServiceTest : ServerTest {
       robot.id = "sim-1";
       robot.adapter = "sim";
       robot.sim.noise = false;
-      robot.start = hw::Pose2D{8.5, 6.5, 3.14159};
+      robot.start = Pose2D{8.5, 6.5, 3.14159};
       robot.objects = {{"glasses", {1.0, 7.5}}};
       return registry.AddConfigured(robot);
     };

@@ -22,11 +22,11 @@ using namespace std::chrono_literals;
 class OffTheMap final : public hw::RobotAdapter {
  public:
   explicit OffTheMap(std::shared_ptr<hw::SimRobot> sim) : sim_(std::move(sim)) {}
-  Result<hw::Pose2D> GetPose(hw::Deadline d) override {
-    if (moved_) return hw::Pose2D{500, 500, 0};
+  Result<Pose2D> GetPose(hw::Deadline d) override {
+    if (moved_) return Pose2D{500, 500, 0};
     return sim_->GetPose(d);
   }
-  Status NavigateTo(const hw::Pose2D& goal, hw::Deadline d, std::stop_token stop) override {
+  Status NavigateTo(const Pose2D& goal, hw::Deadline d, std::stop_token stop) override {
     moved_ = true;
     return sim_->NavigateTo(goal, d, stop);
   }
@@ -37,7 +37,7 @@ class OffTheMap final : public hw::RobotAdapter {
     return sim_->ObstructionAhead(m, d);
   }
   Status Stop() override { return sim_->Stop(); }
-  Status PlaceAt(const hw::Pose2D& p, hw::Deadline d) override { return sim_->PlaceAt(p, d); }
+  Status PlaceAt(const Pose2D& p, hw::Deadline d) override { return sim_->PlaceAt(p, d); }
 
  private:
   std::shared_ptr<hw::SimRobot> sim_;

@@ -17,7 +17,7 @@ namespace {
 
 struct SearchServiceTest : ServerTest {
   void SetUp() override {
-    robot = std::make_shared<hw::MockRobot>(hw::Pose2D{8.5, 6.5, 0});
+    robot = std::make_shared<hw::MockRobot>(Pose2D{8.5, 6.5, 0});
     detector = std::make_shared<hw::MockDetector>();
     // The glasses lie on the side table; the mock sees them from within 1.5 m.
     detector->PlaceObject(robot, "glasses", {0.55, 3.65}, 1.5);

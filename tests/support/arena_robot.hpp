@@ -12,7 +12,7 @@ inline server::RobotConfig ArenaSimRobot() {
   robot.id = "sim-1";
   robot.adapter = "sim";
   robot.sim.noise = false;
-  robot.start = hw::Pose2D{8.5, 6.5, 3.14159};
+  robot.start = Pose2D{8.5, 6.5, 3.14159};
   robot.objects = {{"glasses", {0.55, 3.65}}, {"keys", {7.2, 3.3}}};
   return robot;
 }

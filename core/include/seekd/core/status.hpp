@@ -157,3 +157,16 @@ inline std::string Status::ToString() const {
     ::seekd::Status seekd_status_ = (expr);        \
     if (!seekd_status_.ok()) return seekd_status_; \
   } while (false)
+
+// Evaluates `...` (a Result<T>): a failed one returns its Status from the enclosing function,
+// else its value is moved into `lhs` (a declaration, "auto x", or an lvalue).
+//
+//   SEEKD_ASSIGN_OR_RETURN(auto record, repo.Get(id));
+#define SEEKD_ASSIGN_OR_RETURN(lhs, ...) \
+  SEEKD_ASSIGN_OR_RETURN_(SEEKD_STATUS_CONCAT_(seekd_result_, __LINE__), lhs, __VA_ARGS__)
+#define SEEKD_ASSIGN_OR_RETURN_(result, lhs, ...) \
+  auto result = (__VA_ARGS__);                    \
+  if (!result.ok()) return result.status();       \
+  lhs = std::move(result).value()
+#define SEEKD_STATUS_CONCAT_(a, b) SEEKD_STATUS_CONCAT_INNER_(a, b)
+#define SEEKD_STATUS_CONCAT_INNER_(a, b) a##b

@@ -9,23 +9,16 @@
 // FAILED_PRECONDITION (e.g. no path). Implementations must not throw; GuardedRobot turns a
 // throw into INTERNAL all the same.
 
-#include <Eigen/Core>
 #include <chrono>
 #include <memory>
 #include <stop_token>
 #include <string>
 #include <vector>
 
+#include "seekd/core/pose.hpp"
 #include "seekd/core/status.hpp"
 
 namespace seekd::hw {
-
-struct Pose2D {
-  double x = 0;    // m, map frame
-  double y = 0;    // m
-  double yaw = 0;  // rad
-  Eigen::Vector2d xy() const { return {x, y}; }
-};
 
 using Deadline = std::chrono::steady_clock::time_point;
 

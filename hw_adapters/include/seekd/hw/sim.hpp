@@ -163,14 +163,21 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
     double spent_s = 0;
   };
   Pose2D MotionPose() const;  // under mutex_, with motion_ set
-  Pose2D Believed() const;    // under mutex_: the true pose less the localisation error
+  // Under mutex_: the turns and runs from the current heading along `corners` to `goal`;
+  // nullopt when `stop` is requested on the way.
+  std::optional<Motion> MotionAlong(const std::vector<Eigen::Vector2d>& corners, const Pose2D& goal,
+                                    std::stop_token stop) const;
+  // Under mutex_: the localisation error after a drive of `length_m`; the seconds a loss of
+  // localisation adds.
+  double Drift(double length_m);
+  Pose2D Believed() const;  // under mutex_: the true pose less the localisation error
   double Normal(double sd);
   bool FreeAt(const Eigen::Vector2d& p) const;
   std::optional<Eigen::Vector2d> NearestFree(const Eigen::Vector2d& p, double radius_m) const;
   // The first distance along the ray where the inflated costmap is blocked, up to range_m.
   double FreeRun(const Eigen::Vector2d& from, double yaw, double range_m) const;
   Result<std::vector<Detection>> Look(const std::vector<std::string>& targets, double budget_s);
-  bool InView(const SimObject& object) const;  // under mutex_
+  bool InView(const SimObject& object) const;               // under mutex_
   double DetectProbability(const SimObject& object) const;  // under mutex_, the object in view
 
   mutable std::mutex mutex_;

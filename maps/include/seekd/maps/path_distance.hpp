@@ -11,6 +11,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 #include "seekd/maps/costmap.hpp"
@@ -70,6 +71,14 @@ class DistanceField {
   friend class DistanceTable;
   std::optional<std::int64_t> PaddedIndex(const Eigen::Vector2d& p_map) const;
   bool Settled(std::int64_t i) const { return ws_->settled_[i] == generation_; }
+  // The targets' cells marked in the workspace: padded index -> target (several targets may
+  // share a cell; a target off the map or in an obstacle has none).
+  std::unordered_multimap<std::int64_t, size_t> MarkTargets(
+      const std::vector<Eigen::Vector2d>& targets);
+  // Dial's algorithm from padded cell `source` until every target is settled, a hook stops it
+  // or no cell is left.
+  void Search(std::int32_t source, const std::vector<Eigen::Vector2d>& targets,
+              const SearchHooks& hooks);
 
   const Costmap& costmap_;
   std::shared_ptr<SearchWorkspace> ws_;

@@ -3,7 +3,10 @@
 // P(object at location), and a detector model updates that belief by Bayes' rule after each
 // look.
 
+#include <map>
 #include <span>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "seekd/core/prior.hpp"
@@ -60,5 +63,22 @@ class Belief {
   void Update(size_t j, double at_j, double not_at_j);
   std::vector<double> p_;
 };
+
+// The belief over a home during a search: location id -> P(target k there), in the targets'
+// order.
+using BeliefTable = std::map<std::string, std::vector<double>>;
+
+// What one look at a location showed of one target.
+enum class LookOutcome {
+  kMiss,           // not seen: Belief::Miss
+  kWeakDetection,  // reported below the acceptance threshold: Belief::Detection
+  kFound,          // accepted: nothing is left to find, so its column becomes all zero
+};
+
+// Bayes' rule for every target after a look at `location_id`, outcomes[k] for target k. A
+// location the table does not hold leaves the misses and detections out (nothing to update at
+// it) but still zeroes the found targets' columns.
+void UpdateAfterLook(BeliefTable& belief, std::string_view location_id,
+                     std::span<const LookOutcome> outcomes, const DetectorModel& model);
 
 }  // namespace seekd::planner

@@ -16,7 +16,7 @@
 #include <thread>
 
 #include "seekd/core/clock.hpp"
-#include "seekd/planner/strategies.hpp"
+#include "seekd/planner/strategy.hpp"
 #include "seekd/server/event_log.hpp"
 #include "seekd/server/planning.hpp"
 #include "seekd/server/robots.hpp"

@@ -18,7 +18,7 @@
 #include "seekd/planner/expected_time.hpp"
 #include "seekd/planner/field_cache.hpp"
 #include "seekd/planner/greedy.hpp"
-#include "seekd/planner/strategies.hpp"
+#include "seekd/planner/strategy.hpp"
 #include "seekd/server/learned.hpp"
 #include "seekd/storage/database.hpp"
 #include "seekd/storage/records.hpp"
@@ -56,7 +56,7 @@ struct PlanRequest {
   planner::StrategyOptions strategy_options;
   // The belief during a search: location id -> P(target k there), in the targets' order. When
   // empty, the priors through `probabilities`.
-  std::map<std::string, std::vector<double>> belief;
+  planner::BeliefTable belief;
 };
 
 struct PlanOutcome {
@@ -70,7 +70,7 @@ struct PlanOutcome {
   // (visited ones too), by location id.
   std::optional<planner::ExpectedTimePlan> expected;
   bool expected_by_path = true;  // travel measured along paths (else straight lines)
-  std::map<std::string, std::vector<double>> probabilities;
+  planner::BeliefTable probabilities;
 };
 
 // Costmaps of immutable maps, kept for reuse by (map, robot radius, unknown handling).

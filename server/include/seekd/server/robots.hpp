@@ -28,7 +28,7 @@ struct RobotConfig {
   std::string adapter;  // "sim" or "remote"
   hw::SimOptions sim;
   hw::RemoteOptions remote;         // for adapter remote: the driver's address, TLS, session lease
-  std::optional<hw::Pose2D> start;  // where the simulated robot is put on a new map
+  std::optional<Pose2D> start;  // where the simulated robot is put on a new map
   std::vector<hw::SimObject> objects;  // the simulator's ground truth
   double call_timeout_s = 30;          // wall seconds allowed per adapter call, on top of its
                                        // expected duration
@@ -75,7 +75,7 @@ struct RobotStatus {
   std::string id;
   std::string adapter;
   std::string current_search;  // empty when idle
-  std::optional<hw::Pose2D> pose;
+  std::optional<Pose2D> pose;
   std::string unavailable;  // why the adapter cannot be used now; empty when it can
 };
 

@@ -1,10 +1,10 @@
-#include "seekd/planner/strategies.hpp"
+#include "seekd/search/strategies.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
 
-namespace seekd::planner {
+namespace seekd::search {
 namespace {
 
 double Wrap(double a) { return std::remainder(a, 2 * M_PI); }
@@ -72,9 +72,25 @@ Result<std::string> DriveStep(StrategyContext& ctx, const StrategyOptions& optio
   return std::string(drive.code() == StatusCode::kAborted ? "obstruction ahead" : "");
 }
 
+// One turn by the strategy's angle (direction -1: right, +1: left), then one step ahead: why
+// the step stopped short ("" when it did not).
+Result<std::string> TurnAndStep(StrategyContext& ctx, const StrategyOptions& options,
+                                double direction) {
+  const Status turn = Move(ctx, [&] {
+    return ctx.robot.Rotate(direction * options.turn_rad, ctx.deadline(options.turn_rad / 0.3));
+  });
+  if (!turn.ok()) return turn;
+  return DriveStep(ctx, options);
+}
+
+std::string LapDone(const StrategyOptions& options, int stops) {
+  return "lap done: within " + std::to_string(options.lap_radius_m).substr(0, 4) +
+         " m of the start after " + std::to_string(stops) + " stops";
+}
+
 // The paper's "go back to the start position"; when that fails, the executor's recoveries
 // are tried, and a robot that still cannot get back ends the location searched only in part.
-bool ReturnToStart(StrategyContext& ctx, const hw::Pose2D& start, StrategyReport& report) {
+bool ReturnToStart(StrategyContext& ctx, const Pose2D& start, StrategyReport& report) {
   Status back = ctx.robot.NavigateTo(start, ctx.deadline(60), ctx.stop);
   if (!back.ok() && !Fatal(back) && !ctx.stop.stop_requested()) back = ctx.recover(start, back);
   if (back.ok()) return true;
@@ -91,7 +107,7 @@ bool ReturnToStart(StrategyContext& ctx, const hw::Pose2D& start, StrategyReport
 
 }  // namespace
 
-bool CostmapBlocksDrive(const maps::Costmap& costmap, const hw::Pose2D& from, double distance_m) {
+bool CostmapBlocksDrive(const maps::Costmap& costmap, const Pose2D& from, double distance_m) {
   const auto first = costmap.CellAt(from.xy());
   const bool start_free = first && costmap.IsFree(*first);
   const Eigen::Vector2d direction(std::cos(from.yaw), std::sin(from.yaw));
@@ -102,25 +118,6 @@ bool CostmapBlocksDrive(const maps::Costmap& costmap, const hw::Pose2D& from, do
     if (start_free ? !costmap.IsFree(*cell) : costmap.IsObstacle(*cell)) return true;
   }
   return false;
-}
-
-std::string_view ToString(Strategy s) {
-  switch (s) {
-    case Strategy::kStepByStep:
-      return "step-by-step";
-    case Strategy::kPrecomputedPoints:
-      return "precomputed-points";
-    case Strategy::kVisitOnly:
-      return "visit-only";
-  }
-  return "step-by-step";
-}
-
-std::optional<Strategy> ParseStrategy(std::string_view word) {
-  if (word == "step-by-step") return Strategy::kStepByStep;
-  if (word == "precomputed-points") return Strategy::kPrecomputedPoints;
-  if (word == "visit-only") return Strategy::kVisitOnly;
-  return std::nullopt;
 }
 
 StrategyReport SearchStepByStep(StrategyContext& ctx, const StrategyOptions& options) {
@@ -152,21 +149,10 @@ StrategyReport SearchStepByStep(StrategyContext& ctx, const StrategyOptions& opt
     }
     if (stops >= options.min_stops_for_lap &&
         (pose->xy() - start->xy()).norm() <= options.lap_radius_m) {
-      report.ended_because = "lap done: within " +
-                             std::to_string(options.lap_radius_m).substr(0, 4) +
-                             " m of the start after " + std::to_string(stops) + " stops";
+      report.ended_because = LapDone(options, stops);
       return report;
     }
-    if (Status s = Move(ctx,
-                        [&] {
-                          return ctx.robot.Rotate(direction * options.turn_rad,
-                                                  ctx.deadline(options.turn_rad / 0.3));
-                        });
-        !s.ok()) {
-      report.status = s;
-      return report;
-    }
-    auto obstruction = DriveStep(ctx, options);
+    auto obstruction = TurnAndStep(ctx, options, direction);
     if (!obstruction.ok()) {
       report.status = obstruction.status();
       return report;
@@ -218,7 +204,7 @@ StrategyReport SearchPrecomputedPoints(StrategyContext& ctx, const StrategyOptio
       report.status = Status(StatusCode::kCancelled, "search cancelled");
       return report;
     }
-    hw::Pose2D goal{p.x(), p.y(), angle(p) + M_PI};
+    Pose2D goal{p.x(), p.y(), angle(p) + M_PI};
     const Status nav = ctx.robot.NavigateTo(goal, ctx.deadline(60), ctx.stop);
     if (Fatal(nav)) {
       report.status = nav;
@@ -244,32 +230,6 @@ StrategyReport SearchPrecomputedPoints(StrategyContext& ctx, const StrategyOptio
   return report;
 }
 
-double EstimateSearchSeconds(Strategy strategy, const StrategyOptions& options,
-                             const maps::Polygon& polygon, double speed_mps, double angular_rps) {
-  double perimeter = 0;
-  for (size_t i = 0; i < polygon.size(); ++i)
-    perimeter += (polygon[(i + 1) % polygon.size()] - polygon[i]).norm();
-  switch (strategy) {
-    case Strategy::kVisitOnly:
-      return 0;
-    case Strategy::kStepByStep: {
-      const double loop = perimeter + 2 * M_PI * options.approach_distance_m;
-      const int stops = std::clamp(static_cast<int>(std::ceil(loop / options.step_m)),
-                                   options.min_stops_for_lap, options.max_stops);
-      return stops * (options.detect_timeout_s + 2 * options.turn_rad / angular_rps) +
-             loop / speed_mps;
-    }
-    case Strategy::kPrecomputedPoints: {
-      const double middle =
-          (options.points_band.thresh_min_m + options.points_band.thresh_max_m) / 2;
-      const double loop = perimeter + 2 * M_PI * middle;
-      return options.precomputed_points * (options.detect_timeout_s + M_PI / angular_rps) +
-             loop / speed_mps;
-    }
-  }
-  return 0;
-}
-
 StrategyReport SearchLocation(Strategy strategy, StrategyContext& ctx,
                               const StrategyOptions& options) {
   switch (strategy) {
@@ -285,4 +245,4 @@ StrategyReport SearchLocation(Strategy strategy, StrategyContext& ctx,
   return report;
 }
 
-}  // namespace seekd::planner
+}  // namespace seekd::search

@@ -1,20 +1,20 @@
 // The paper's two strategies on the simulator with noise off: each test asserts the sequence of
 // robot actions that the rules imply.
-#include "seekd/planner/strategies.hpp"
+#include "seekd/search/strategies.hpp"
 
 #include <gtest/gtest.h>
 
 #include "grid_builder.hpp"
 #include "seekd/hw/sim.hpp"
 
-namespace seekd::planner {
+namespace seekd::search {
 namespace {
 
 using seekd::testing::GridBuilder;
 
 struct Rig {
   // `planned` is the map the costmap is made from, when it is not the world the robot is in.
-  Rig(std::shared_ptr<const maps::OccupancyGrid> grid, maps::Polygon table, hw::Pose2D start,
+  Rig(std::shared_ptr<const maps::OccupancyGrid> grid, maps::Polygon table, Pose2D start,
       std::vector<hw::SimObject> objects = {},
       std::shared_ptr<const maps::OccupancyGrid> planned = nullptr)
       : polygon(table),
@@ -240,4 +240,4 @@ TEST(PrecomputedPointsTest, SkipsPointsItCannotReach) {
 }
 
 }  // namespace
-}  // namespace seekd::planner
+}  // namespace seekd::search
