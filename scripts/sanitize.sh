@@ -34,7 +34,7 @@ configure() {  # dir, extra cmake arguments...
 asan() {
   configure build-asan -DSEEKD_SANITIZE=address,undefined -DSEEKD_BUILD_FUZZERS=ON
   cmake --build build-asan -j"$jobs"
-  (cd build-asan && ctest --output-on-failure -j"$jobs" -LE slow)
+  (cd build-asan && ctest --output-on-failure -j"$jobs" -LE 'slow|figures')
 }
 
 fuzz_one() {  # target, seconds: runs one fuzzer from a copy of its seeds, prints its figures

@@ -68,6 +68,13 @@ seekd_test(executor_test
   SOURCES server/executor_test.cpp server/event_log_test.cpp
   LIBS seekd_server)
 
+# The committed figures' CSVs, rerun and compared byte for byte (not under the sanitizers:
+# their builds are for memory and races, and the lab's code runs there in lab_test).
+add_test(NAME figures_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/experiments/figures_test.sh $<TARGET_FILE:seekd-lab>
+    ${CMAKE_SOURCE_DIR})
+set_tests_properties(figures_test PROPERTIES TIMEOUT 300 LABELS figures)
+
 # The caregiver app's words, with Node's test runner (node is on every machine seekd builds on).
 find_program(SEEKD_NODE node REQUIRED)
 add_test(NAME web_words_test
