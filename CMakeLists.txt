@@ -74,6 +74,10 @@ add_subdirectory(drivers)
 add_subdirectory(client)
 add_subdirectory(experiments)
 
+if(SEEKD_BUILD_TESTS OR SEEKD_BUILD_BENCH)
+  add_subdirectory(tests/support)
+endif()
+
 if(SEEKD_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

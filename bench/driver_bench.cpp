@@ -14,7 +14,7 @@
 
 #include "seekd/driver/service.hpp"
 #include "seekd/driver/sim_world.hpp"
-#include "seekd/hw/mock.hpp"
+#include "mock_robot.hpp"
 #include "seekd/hw/remote.hpp"
 #include "seekd/server/server.hpp"
 #include "seekd/v1/locations.grpc.pb.h"

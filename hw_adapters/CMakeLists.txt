@@ -1,7 +1,6 @@
 add_library(seekd_hw
   src/camera.cpp
   src/guarded.cpp
-  src/mock.cpp
   src/sim.cpp
 )
 target_include_directories(seekd_hw PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

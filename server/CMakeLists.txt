@@ -39,6 +39,7 @@ add_library(seekd_server
   src/robots.cpp
   src/executor.cpp
   src/event_log.cpp
+  src/stored_event.cpp
   src/watch_stream.cpp
   src/search_run.cpp
   src/auth.cpp

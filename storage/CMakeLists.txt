@@ -20,6 +20,7 @@ add_library(seekd_storage
   src/location_repository.cpp
   src/object_repository.cpp
   src/search_repository.cpp
+  src/event_payload.cpp
   src/token_repository.cpp
   src/image_repository.cpp
   src/memory_repository.cpp

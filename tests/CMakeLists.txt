@@ -6,7 +6,8 @@ target_include_directories(seekd_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_D
 target_compile_definitions(seekd_test_support INTERFACE
   SEEKD_DATA_DIR="${SEEKD_DATA_DIR}" SEEKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   SEEKD_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
-target_link_libraries(seekd_test_support INTERFACE GTest::gtest GTest::gtest_main seekd_warnings)
+target_link_libraries(seekd_test_support INTERFACE GTest::gtest GTest::gtest_main seekd_warnings
+  seekd_mock)
 
 # One executable per module; tests are registered with CTest one by one.
 function(seekd_test name)
@@ -54,6 +55,7 @@ seekd_test(lab_test
   LIBS seekd_lab seekd_homes seekd_planner_study OpenCV::imgcodecs nlohmann_json::nlohmann_json)
 seekd_test(storage_test
   SOURCES storage/repositories_test.cpp storage/image_repository_test.cpp
+    storage/event_payload_test.cpp
   LIBS seekd_storage)
 seekd_test(server_test
   SOURCES server/catalogue_service_test.cpp server/plan_service_test.cpp

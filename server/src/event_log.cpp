@@ -1,10 +1,11 @@
 #include "seekd/server/event_log.hpp"
 
-#include <google/protobuf/util/json_util.h>
 #include <google/protobuf/util/time_util.h>
 
 #include <algorithm>
 #include <thread>
+
+#include "stored_event.hpp"
 
 namespace seekd::server {
 
@@ -16,16 +17,25 @@ struct EventLog::Subscription {
   FeedSubscriber* subscriber;
 };
 
-std::string EventLog::ToJson(const std::string& search_id, v1::SearchEvent& event) {
+namespace {
+
+// The API's event from a stored row (the row's kind where an old payload left it out).
+Result<v1::SearchEvent> StoredEvent(const storage::SearchEventRecord& row) {
+  SEEKD_ASSIGN_OR_RETURN(auto payload, storage::DecodeEventPayload(row.payload_json));
+  if (payload.kind.empty()) payload.kind = row.kind;
+  return FromPayload(payload);
+}
+
+}  // namespace
+
+std::string EventLog::StoredPayload(const std::string& search_id, v1::SearchEvent& event) {
   event.set_search_id(search_id);
   event.clear_sequence();
   // Not TimeUtil::GetCurrentTime(): in protobuf 3.21 it has whole seconds only.
   const auto now = std::chrono::system_clock::now().time_since_epoch();
   *event.mutable_time() = google::protobuf::util::TimeUtil::NanosecondsToTimestamp(
       std::chrono::duration_cast<std::chrono::nanoseconds>(now).count());
-  std::string json;
-  google::protobuf::util::MessageToJsonString(event, &json);
-  return json;
+  return storage::EncodeEventPayload(ToPayload(event));
 }
 
 EventLog::Feed& EventLog::FeedOf(const std::string& search_id) {
@@ -90,8 +100,8 @@ void EventLog::Tell(std::vector<std::shared_ptr<Subscription>> subscribers, cons
 storage::PendingEvent EventLog::Pending(const std::string& search_id, v1::SearchEvent& event) {
   storage::PendingEvent stored;
   stored.search_id = search_id;
-  stored.kind = v1::SearchEvent::Kind_Name(event.kind());
-  stored.payload_json = ToJson(search_id, event);
+  stored.kind = std::string(KindWord(event.kind()));
+  stored.payload_json = StoredPayload(search_id, event);
   return stored;
 }
 
@@ -248,14 +258,13 @@ Result<std::vector<v1::SearchEvent>> EventLog::After(const std::string& search_i
   if (!records.ok()) return records.status();
   std::vector<v1::SearchEvent> out;
   for (const auto& r : *records) {
-    v1::SearchEvent e;
-    if (!google::protobuf::util::JsonStringToMessage(r.payload_json, &e).ok()) {
-      return Status(StatusCode::kDataLoss,
-                    "event " + std::to_string(r.sequence) + " of " + search_id + " does not parse");
+    auto e = StoredEvent(r);
+    if (!e.ok()) {
+      return e.status().WithPrefix("event " + std::to_string(r.sequence) + " of " + search_id);
     }
-    e.set_search_id(search_id);
-    e.set_sequence(r.sequence);
-    out.push_back(std::move(e));
+    e->set_search_id(search_id);
+    e->set_sequence(r.sequence);
+    out.push_back(std::move(e).value());
   }
   return out;
 }

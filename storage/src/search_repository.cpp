@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "internal.hpp"
+#include "seekd/storage/event_payload.hpp"
 
 namespace seekd::storage {
 namespace {
@@ -310,7 +311,7 @@ namespace {
 constexpr const char* kStoppedMessage = "the server stopped while the search ran";
 
 // The FINISHED event for a search the server left running: what its last stored event knew
-// (robot time, pose, progress; as protobuf JSON), the found list of its row, and the time now.
+// (robot time, pose, progress), the found list of its row, and the time now.
 Result<std::string> InterruptedEvent(Database& db, std::int64_t row, const std::string& found) {
   auto st = db.Prepare(
       "SELECT (SELECT payload FROM search_events WHERE search_id = ?1 ORDER BY sequence DESC "
@@ -318,21 +319,24 @@ Result<std::string> InterruptedEvent(Database& db, std::int64_t row, const std::
   if (!st.ok()) return st.status();
   st->Bind(1, row);
   if (auto r = st->Step(); !r.ok()) return r.status();
-  nlohmann::json last = nlohmann::json::parse(st->ColumnText(0), nullptr, false);
-  nlohmann::json event = nlohmann::json::object();
-  if (last.is_object()) {
-    for (const char* kept :
-         {"searchId", "elapsedS", "robotPose", "locationsDone", "locationsTotal"}) {
-      if (last.contains(kept)) event[kept] = last[kept];
+  EventPayload event;
+  if (auto last = DecodeEventPayload(st->ColumnText(0)); last.ok()) {
+    event.elapsed_s = last->elapsed_s;
+    event.robot_pose = last->robot_pose;
+    event.locations_done = last->locations_done;
+    event.locations_total = last->locations_total;
+  }
+  event.kind = "FINISHED";
+  event.state = SearchState::kInterrupted;
+  event.message = kStoppedMessage;
+  const nlohmann::json found_list = nlohmann::json::parse(found, nullptr, false);
+  if (found_list.is_array()) {
+    for (const auto& f : found_list) {
+      if (f.is_string()) event.found.push_back(f.get<std::string>());
     }
   }
-  event["kind"] = "FINISHED";
-  event["state"] = "INTERRUPTED";
-  event["message"] = kStoppedMessage;
-  const nlohmann::json found_list = nlohmann::json::parse(found, nullptr, false);
-  event["found"] = found_list.is_array() ? found_list : nlohmann::json::array();
-  event["time"] = st->ColumnText(1);
-  return event.dump();
+  event.time = st->ColumnText(1);
+  return EncodeEventPayload(event);
 }
 
 }  // namespace

@@ -11,7 +11,7 @@
 #include <thread>
 
 #include "driver_fixture.hpp"
-#include "seekd/hw/mock.hpp"
+#include "mock_robot.hpp"
 
 namespace seekd::testing {
 namespace {

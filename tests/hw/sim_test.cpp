@@ -15,7 +15,7 @@
 
 #include "grid_builder.hpp"
 #include "seekd/hw/guarded.hpp"
-#include "seekd/hw/mock.hpp"
+#include "mock_robot.hpp"
 
 namespace seekd::hw {
 namespace {

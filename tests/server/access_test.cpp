@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "seekd/core/address.hpp"
-#include "seekd/hw/mock.hpp"
+#include "mock_robot.hpp"
 #include "seekd/server/auth.hpp"
 #include "seekd/storage/repositories.hpp"
 #include "seekd/storage/token_repository.hpp"

@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
 #include <thread>
 #include <vector>
 
 #include "seekd/storage/repositories.hpp"
+#include "seekd/storage/search_repository.hpp"
 #include "test_support.hpp"
 
 namespace seekd::server {
@@ -61,6 +63,102 @@ class EventLogTest : public ::testing::Test {
   std::vector<std::string> searches;
   std::unique_ptr<EventLog> log;
 };
+
+// Every field of an event, as a search fills them.
+v1::SearchEvent FullEvent() {
+  v1::SearchEvent e;
+  e.set_kind(v1::SearchEvent::FINISHED);
+  e.set_elapsed_s(93.662);
+  e.mutable_robot_pose()->set_x(1.5);
+  e.mutable_robot_pose()->set_y(-2.25);
+  e.mutable_robot_pose()->set_yaw(0.5);
+  e.set_location_id("loc-2");
+  e.set_location_name("kitchen table");
+  auto* d = e.add_detections();
+  d->set_object("keys");
+  d->set_confidence(0.91);
+  d->mutable_position()->set_x(2.0);
+  d->set_accepted(true);
+  d->set_photo_id("photo-1");
+  d->set_category("mug");
+  d->set_reason("seen twice");
+  d->mutable_box()->set_width(64);
+  e.set_message("1 location not searched");
+  e.set_state(v1::INCOMPLETE);
+  e.set_locations_done(3);
+  e.set_locations_total(4);
+  e.add_found("keys");
+  e.add_order("bar");
+  auto* u = e.add_unsearched();
+  u->set_location_id("loc-4");
+  u->set_location_name("bed");
+  u->set_reason("viewpoint not reached");
+  u->set_attempts(2);
+  e.set_recovery_s(4.25);
+  return e;
+}
+
+// The log stores seekd's own form, with none of the API's JSON names, so renaming a field of
+// the API leaves stored rows readable; what is read back is the event that was stored.
+TEST_F(EventLogTest, AnEventIsStoredInSeekdsOwnFormAndReadBackWhole) {
+  const v1::SearchEvent sent = FullEvent();
+  ASSERT_TRUE(log->Append(searches[0], sent).ok());
+  std::string payload;
+  {
+    auto read = db->Read();
+    auto st = db->Prepare("SELECT payload FROM search_events");
+    ASSERT_TRUE(st.ok());
+    ASSERT_TRUE(st->Step().ok());
+    payload = st->ColumnText(0);
+  }
+  EXPECT_EQ(payload.rfind(R"({"detections":)", 0), 0u) << payload;
+  EXPECT_NE(payload.find(R"("v":1)"), std::string::npos) << payload;
+  for (const char* api_name : {"elapsedS", "robotPose", "locationName", "photoId", "locationsDone",
+                               "recoveryS", "searchId"}) {
+    EXPECT_EQ(payload.find(api_name), std::string::npos) << api_name << " in " << payload;
+  }
+  auto events = log->After(searches[0], 0, 10);
+  ASSERT_TRUE(events.ok()) << events.status().ToString();
+  ASSERT_EQ(events->size(), 1u);
+  v1::SearchEvent read = events->front();
+  EXPECT_EQ(read.sequence(), 1);
+  EXPECT_EQ(read.search_id(), searches[0]);
+  EXPECT_GT(read.time().seconds(), 1'700'000'000);
+  read.clear_sequence();
+  read.clear_search_id();
+  read.clear_time();
+  EXPECT_EQ(read.SerializeAsString(), sent.SerializeAsString()) << read.DebugString();
+}
+
+// Every field of the API's event (and of its detections and unsearched locations) is set by
+// FullEvent, so a field added to the API and left out of the stored form fails the test above.
+TEST_F(EventLogTest, TheFullEventSetsEveryFieldTheApiHas) {
+  const auto set_everywhere = [](const google::protobuf::Message& m,
+                                 std::set<std::string> row_fields) {
+    const auto* d = m.GetDescriptor();
+    const auto* r = m.GetReflection();
+    for (int i = 0; i < d->field_count(); ++i) {
+      const auto* f = d->field(i);
+      if (row_fields.count(f->name())) continue;
+      const bool set = f->is_repeated() ? r->FieldSize(m, f) > 0 : r->HasField(m, f);
+      EXPECT_TRUE(set) << f->full_name() << " is not in FullEvent (nor, perhaps, stored)";
+    }
+  };
+  const v1::SearchEvent e = FullEvent();
+  set_everywhere(e, {"sequence", "search_id", "time"});  // the row's and the log's own
+  set_everywhere(e.detections(0), {});
+  set_everywhere(e.unsearched(0), {});
+}
+
+// A row this seekd cannot read is reported as lost data, naming the event, not skipped.
+TEST_F(EventLogTest, AnUnreadableStoredEventIsDataLoss) {
+  ASSERT_TRUE(storage::SearchRepository(*db).AppendEvent(searches[1], "NOTE", R"({"v":9})").ok());
+  auto events = log->After(searches[1], 0, 10);
+  ASSERT_FALSE(events.ok());
+  EXPECT_EQ(events.status().code(), StatusCode::kDataLoss);
+  EXPECT_NE(events.status().message().find("event 1 of " + searches[1]), std::string::npos)
+      << events.status().message();
+}
 
 TEST_F(EventLogTest, PostedEventsKeepTheirOrderAmongAppendedOnesAndFlushWaitsForThem) {
   constexpr int kEvents = 200;

@@ -5,7 +5,7 @@
 
 #include <thread>
 
-#include "seekd/hw/mock.hpp"
+#include "mock_robot.hpp"
 #include "seekd/storage/repositories.hpp"
 #include "seekd/storage/search_repository.hpp"
 #include "seekd/v1/robots.grpc.pb.h"
@@ -179,8 +179,7 @@ TEST_F(SearchServiceTest, ADetectionPlacedOutsideTheLocationSearchedIsNotFoundTh
       ++keys_seen;
       EXPECT_FALSE(d.accepted()) << e.location_name();
       EXPECT_NE(d.reason().find("(1.60, 3.65)"), std::string::npos) << d.reason();
-      EXPECT_NE(d.reason().find("m outside " + e.location_name()), std::string::npos)
-          << d.reason();
+      EXPECT_NE(d.reason().find("m outside " + e.location_name()), std::string::npos) << d.reason();
     }
   }
   EXPECT_GT(keys_seen, 0);
@@ -606,13 +605,13 @@ TEST_F(SearchServiceTest, ASearchLeftRunningByACrashIsInterruptedAtStart) {
     storage::SearchRepository repo(*db);
     auto s = repo.Create({"arena", "mock-1", {"keys"}, "step-by-step", "normal", "{}", ""}).value();
     ASSERT_TRUE(repo.Update(s.id, storage::SearchState::kRunning, {"keys"}, "").ok());
-    ASSERT_TRUE(
-        repo.AppendEvent(s.id, "STATE_CHANGED", R"({"kind": "STATE_CHANGED", "state": "RUNNING"})")
-            .ok());
+    ASSERT_TRUE(repo.AppendEvent(s.id, "STATE_CHANGED",
+                                 R"({"v": 1, "kind": "STATE_CHANGED", "state": "RUNNING"})")
+                    .ok());
     ASSERT_TRUE(repo.AppendEvent(s.id, "DETECTION",
-                                 R"({"kind": "DETECTION", "elapsedS": 42.5, "locationsDone": 2,
-                                     "locationsTotal": 5, "robotPose": {"x": 1.5, "y": 2.5},
-                                     "found": ["keys"]})")
+                                 R"({"v": 1, "kind": "DETECTION", "elapsed_s": 42.5,
+                                     "locations_done": 2, "locations_total": 5,
+                                     "robot_pose": {"x": 1.5, "y": 2.5}, "found": ["keys"]})")
                     .ok());
   }
   StartServer();

@@ -126,8 +126,10 @@ class EventLog {
     std::size_t queued = 0;
     Status failure;
   };
-  std::string ToJson(const std::string& search_id, v1::SearchEvent& event);
-  // The event as stored: its search, kind and JSON (stamped with the time now).
+  // The event stamped with its search and the time now, in its stored form
+  // (storage/event_payload.hpp).
+  std::string StoredPayload(const std::string& search_id, v1::SearchEvent& event);
+  // The event as stored: its search, kind and payload.
   storage::PendingEvent Pending(const std::string& search_id, v1::SearchEvent& event);
   // Queues the event and waits for its commit, leading the commit when none is running.
   Result<std::int64_t> Store(v1::SearchEvent event, storage::PendingEvent stored);

@@ -1,4 +1,4 @@
-#include "seekd/hw/mock.hpp"
+#include "mock_robot.hpp"
 
 #include <cmath>
 #include <cstdio>

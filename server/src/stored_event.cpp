@@ -1,0 +1,170 @@
+#include "stored_event.hpp"
+
+#include <google/protobuf/util/time_util.h>
+
+#include <array>
+#include <utility>
+
+namespace seekd::server {
+namespace {
+
+using Kind = v1::SearchEvent::Kind;
+
+// Spelled out, not the enum's names: a renamed API value keeps its stored word.
+constexpr std::array<std::pair<Kind, std::string_view>, 13> kKinds = {{
+    {v1::SearchEvent::STATE_CHANGED, "STATE_CHANGED"},
+    {v1::SearchEvent::PLAN_MADE, "PLAN_MADE"},
+    {v1::SearchEvent::NAVIGATING, "NAVIGATING"},
+    {v1::SearchEvent::ARRIVED, "ARRIVED"},
+    {v1::SearchEvent::VIEWPOINT_SKIPPED, "VIEWPOINT_SKIPPED"},
+    {v1::SearchEvent::LOOKED, "LOOKED"},
+    {v1::SearchEvent::DETECTION, "DETECTION"},
+    {v1::SearchEvent::LOCATION_DONE, "LOCATION_DONE"},
+    {v1::SearchEvent::REPLANNED, "REPLANNED"},
+    {v1::SearchEvent::FINISHED, "FINISHED"},
+    {v1::SearchEvent::NOTE, "NOTE"},
+    {v1::SearchEvent::RECOVERY, "RECOVERY"},
+    {v1::SearchEvent::POSE, "POSE"},
+}};
+
+constexpr std::array<std::pair<v1::SearchState, storage::SearchState>, 9> kStates = {{
+    {v1::PENDING, storage::SearchState::kPending},
+    {v1::PLANNING, storage::SearchState::kPlanning},
+    {v1::RUNNING, storage::SearchState::kRunning},
+    {v1::SUCCEEDED, storage::SearchState::kSucceeded},
+    {v1::EXHAUSTED, storage::SearchState::kExhausted},
+    {v1::CANCELLED, storage::SearchState::kCancelled},
+    {v1::FAILED, storage::SearchState::kFailed},
+    {v1::INTERRUPTED, storage::SearchState::kInterrupted},
+    {v1::INCOMPLETE, storage::SearchState::kIncomplete},
+}};
+
+std::optional<storage::SearchState> StoredState(v1::SearchState state) {
+  for (const auto& [api, stored] : kStates) {
+    if (api == state) return stored;
+  }
+  return std::nullopt;
+}
+
+v1::SearchState ApiState(storage::SearchState state) {
+  for (const auto& [api, stored] : kStates) {
+    if (stored == state) return api;
+  }
+  return v1::SEARCH_STATE_UNSPECIFIED;
+}
+
+storage::EventDetection ToPayload(const v1::Detection& d) {
+  storage::EventDetection out;
+  out.object = d.object();
+  out.confidence = d.confidence();
+  if (d.has_position()) out.position = Eigen::Vector2d(d.position().x(), d.position().y());
+  out.accepted = d.accepted();
+  out.photo_id = d.photo_id();
+  out.reason = d.reason();
+  out.category = d.category();
+  if (d.has_box()) {
+    out.box = storage::EventBox{d.box().x(), d.box().y(), d.box().width(), d.box().height()};
+  }
+  return out;
+}
+
+void FromPayload(const storage::EventDetection& d, v1::Detection* out) {
+  out->set_object(d.object);
+  out->set_confidence(d.confidence);
+  if (d.position) {
+    out->mutable_position()->set_x(d.position->x());
+    out->mutable_position()->set_y(d.position->y());
+  }
+  out->set_accepted(d.accepted);
+  out->set_photo_id(d.photo_id);
+  out->set_reason(d.reason);
+  out->set_category(d.category);
+  if (d.box) {
+    auto* box = out->mutable_box();
+    box->set_x(d.box->x);
+    box->set_y(d.box->y);
+    box->set_width(d.box->width);
+    box->set_height(d.box->height);
+  }
+}
+
+// Where the robot is, what it is at and what it saw.
+void WhereFromPayload(const storage::EventPayload& p, v1::SearchEvent& e) {
+  e.set_elapsed_s(p.elapsed_s);
+  if (p.robot_pose) {
+    e.mutable_robot_pose()->set_x(p.robot_pose->x);
+    e.mutable_robot_pose()->set_y(p.robot_pose->y);
+    e.mutable_robot_pose()->set_yaw(p.robot_pose->yaw);
+  }
+  e.set_location_id(p.location_id);
+  e.set_location_name(p.location_name);
+  for (const auto& d : p.detections) FromPayload(d, e.add_detections());
+}
+
+// The search's progress and outcome.
+void ProgressFromPayload(const storage::EventPayload& p, v1::SearchEvent& e) {
+  e.set_message(p.message);
+  if (p.state) e.set_state(ApiState(*p.state));
+  e.set_locations_done(p.locations_done);
+  e.set_locations_total(p.locations_total);
+  for (const auto& f : p.found) e.add_found(f);
+  for (const auto& o : p.order) e.add_order(o);
+  for (const auto& u : p.unsearched) {
+    auto* out = e.add_unsearched();
+    out->set_location_id(u.location_id);
+    out->set_location_name(u.location_name);
+    out->set_reason(u.reason);
+    out->set_attempts(u.attempts);
+  }
+  e.set_recovery_s(p.recovery_s);
+}
+
+}  // namespace
+
+std::string_view KindWord(Kind kind) {
+  for (const auto& [k, word] : kKinds) {
+    if (k == kind) return word;
+  }
+  return "KIND_UNSPECIFIED";
+}
+
+storage::EventPayload ToPayload(const v1::SearchEvent& e) {
+  storage::EventPayload p;
+  p.kind = std::string(KindWord(e.kind()));
+  p.elapsed_s = e.elapsed_s();
+  if (e.has_robot_pose())
+    p.robot_pose = storage::EventPose{e.robot_pose().x(), e.robot_pose().y(), e.robot_pose().yaw()};
+  p.location_id = e.location_id();
+  p.location_name = e.location_name();
+  for (const auto& d : e.detections()) p.detections.push_back(ToPayload(d));
+  p.message = e.message();
+  p.state = StoredState(e.state());
+  p.locations_done = e.locations_done();
+  p.locations_total = e.locations_total();
+  p.found.assign(e.found().begin(), e.found().end());
+  p.order.assign(e.order().begin(), e.order().end());
+  if (e.has_time()) p.time = google::protobuf::util::TimeUtil::ToString(e.time());
+  for (const auto& u : e.unsearched()) {
+    p.unsearched.push_back({u.location_id(), u.location_name(), u.reason(), u.attempts()});
+  }
+  p.recovery_s = e.recovery_s();
+  return p;
+}
+
+Result<v1::SearchEvent> FromPayload(const storage::EventPayload& p) {
+  v1::SearchEvent e;
+  const auto kind =
+      std::find_if(kKinds.begin(), kKinds.end(), [&](const auto& k) { return k.second == p.kind; });
+  if (kind == kKinds.end()) {
+    return Status(StatusCode::kDataLoss, "a stored event has the unknown kind " + Quoted(p.kind));
+  }
+  e.set_kind(kind->first);
+  WhereFromPayload(p, e);
+  ProgressFromPayload(p, e);
+  if (!p.time.empty() && !google::protobuf::util::TimeUtil::FromString(p.time, e.mutable_time())) {
+    return Status(StatusCode::kDataLoss, "a stored event has the time " + Quoted(p.time));
+  }
+  return e;
+}
+
+}  // namespace seekd::server
