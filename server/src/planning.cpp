@@ -12,10 +12,10 @@
 namespace seekd::server {
 namespace {
 
-void AvoidFailedViewpoints(const PlanRequest& request, const std::string& location_id,
+void AvoidFailedViewpoints(const SearchProgress& progress, const std::string& location_id,
                            std::vector<Eigen::Vector2d>& candidates) {
-  const auto failed = request.avoid_viewpoints.find(location_id);
-  if (failed == request.avoid_viewpoints.end()) return;
+  const auto failed = progress.avoid_viewpoints.find(location_id);
+  if (failed == progress.avoid_viewpoints.end()) return;
   std::vector<Eigen::Vector2d> kept;
   for (const auto& c : candidates) {
     const bool near_a_failure = std::any_of(failed->second.begin(), failed->second.end(),
@@ -140,54 +140,64 @@ Result<std::vector<std::string>> ResolveTargets(storage::Database& db,
 
 namespace {
 
-// The map, the targets and the costmap into `out`; the start's connected component, once the
-// start is checked to lie on the map, in free space.
-Result<std::int32_t> LoadGround(storage::Database& db, CostmapCache& cache,
-                                const PlanRequest& request, PlanOutcome& out) {
-  storage::MapRepository map_repo(db);
-  SEEKD_ASSIGN_OR_RETURN(out.map, map_repo.Get(request.map));
-  SEEKD_ASSIGN_OR_RETURN(out.targets, ResolveTargets(db, request.targets));
-  const storage::MapRecord& map = out.map;
-  if (!map.info.Contains(request.start)) {
+// The start's connected component on the world's costmap, once the start is checked to lie on
+// the map, in free space.
+Result<std::int32_t> StartComponent(const World& world, const PlanRequest& request) {
+  if (!world.map.info.Contains(request.start)) {
     return Status::InvalidArgument("start " + Fmt(request.start) + " lies outside map '" +
-                                   map.name + "'");
+                                   world.map.name + "'");
   }
-  Status load_status;
-  out.costmap = cache.Get(
-      map.id, request.costmap, [&] { return map_repo.LoadGrid(map.id); }, &load_status);
-  if (!out.costmap) return load_status;
-  const auto start_cell = out.costmap->CellAt(request.start);
-  if (!start_cell || !out.costmap->IsFree(*start_cell)) {
+  const auto start_cell = world.costmap->CellAt(request.start);
+  if (!start_cell || !world.costmap->IsFree(*start_cell)) {
     return Status::FailedPrecondition(
         "start " + Fmt(request.start) + " is inside an obstacle or closer than the robot radius (" +
         std::to_string(request.costmap.robot_radius_m) + " m) to one");
   }
-  return out.costmap->Components()[out.costmap->Index(*start_cell)];
+  return world.costmap->Components()[world.costmap->Index(*start_cell)];
 }
 
 // P(target at location) over the whole map, for the expected-time planner: the learned or the
-// annotated beliefs, overridden by the search's own belief where it has one.
-Status AddProbabilities(storage::Database& db, const PlanRequest& request,
-                        const std::vector<storage::LocationRecord>& locations, PlanOutcome& out) {
+// annotated beliefs.
+Status AddProbabilities(storage::Database& db, const PlanRequest& request, World& world) {
   const LearningInput learning{request.probabilities, request.detector, request.learning,
                                request.now_s};
-  for (const auto& target : out.targets) {
+  for (const auto& target : world.targets) {
     SEEKD_ASSIGN_OR_RETURN(const auto beliefs,
-                           LearnedBeliefs(db, target, out.map.id, locations, learning));
+                           LearnedBeliefs(db, target, world.map.id, world.locations, learning));
     for (const auto& b : beliefs.locations) {
-      out.probabilities[b.location_id].push_back(
+      world.probabilities[b.location_id].push_back(
           request.priors == PriorSource::kLearned ? b.learned : b.annotated);
     }
-  }
-  for (const auto& [id, p] : request.belief) {
-    if (p.size() == out.targets.size() && out.probabilities.count(id)) out.probabilities[id] = p;
   }
   return Status::Ok();
 }
 
+// The world's probabilities, overridden by the search's own belief where it has one.
+planner::BeliefTable Probabilities(const World& world, const SearchProgress& progress) {
+  planner::BeliefTable out = world.probabilities;
+  for (const auto& [id, p] : progress.belief) {
+    if (p.size() == world.targets.size() && out.count(id)) out[id] = p;
+  }
+  return out;
+}
+
+// A location's viewpoint candidates from a start in `component`: generated once, then kept.
+const std::vector<Eigen::Vector2d>& Viewpoints(World& world, const PlanRequest& request,
+                                               const storage::LocationRecord& location,
+                                               std::int32_t component) {
+  auto [it, fresh] = world.viewpoints.try_emplace({location.id, component});
+  if (fresh) {
+    std::mt19937_64 rng(LocationSeed(request.seed, location.spec.name));
+    it->second = maps::GenerateViewpoints(location.spec.polygon, *world.costmap, component,
+                                          request.viewpoints, rng);
+  }
+  return it->second;
+}
+
 // One planner input per location left to search: its categories for the targets and its
 // viewpoints (kept in out.candidates).
-std::vector<planner::PlanInput> MakeInputs(const PlanRequest& request, std::int32_t component,
+std::vector<planner::PlanInput> MakeInputs(World& world, const PlanRequest& request,
+                                           const SearchProgress& progress, std::int32_t component,
                                            PlanOutcome& out) {
   std::vector<planner::PlanInput> inputs;
   for (const auto& location : out.locations) {
@@ -200,10 +210,8 @@ std::vector<planner::PlanInput> MakeInputs(const PlanRequest& request, std::int3
       input.target_categories.push_back(it == location.spec.priors.end() ? PriorCategory::kUnlikely
                                                                          : it->second);
     }
-    std::mt19937_64 rng(LocationSeed(request.seed, location.spec.name));
-    input.viewpoints = maps::GenerateViewpoints(location.spec.polygon, *out.costmap, component,
-                                                request.viewpoints, rng);
-    AvoidFailedViewpoints(request, location.id, input.viewpoints);
+    input.viewpoints = Viewpoints(world, request, location, component);
+    AvoidFailedViewpoints(progress, location.id, input.viewpoints);
     out.candidates.push_back(input.viewpoints);
     inputs.push_back(std::move(input));
   }
@@ -267,22 +275,44 @@ void PlanGreedily(const PlanRequest& request, const std::vector<planner::PlanInp
 
 }  // namespace
 
-Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
-                             const PlanRequest& request) {
-  SEEKD_RETURN_IF_ERROR(ValidatePlanRequest(request));
+Result<World> LoadWorld(storage::Database& db, CostmapCache& cache, const PlanRequest& request) {
+  World world;
+  storage::MapRepository map_repo(db);
+  SEEKD_ASSIGN_OR_RETURN(world.map, map_repo.Get(request.map));
+  SEEKD_ASSIGN_OR_RETURN(world.targets, ResolveTargets(db, request.targets));
+  if (!world.map.info.Contains(request.start)) {  // before the costmap is built for it
+    return Status::InvalidArgument("start " + Fmt(request.start) + " lies outside map '" +
+                                   world.map.name + "'");
+  }
+  Status load_status;
+  world.costmap = cache.Get(
+      world.map.id, request.costmap, [&] { return map_repo.LoadGrid(world.map.id); },
+      &load_status);
+  if (!world.costmap) return load_status;
+  SEEKD_RETURN_IF_ERROR(StartComponent(world, request).status());
+  SEEKD_ASSIGN_OR_RETURN(world.locations, storage::LocationRepository(db).ListAll(world.map.id));
+  if (world.locations.empty()) {
+    return Status::FailedPrecondition("map '" + world.map.name + "' has no locations to search");
+  }
+  if (request.cost == planner::CostFunction::kExpectedTime)
+    SEEKD_RETURN_IF_ERROR(AddProbabilities(db, request, world));
+  return world;
+}
+
+Result<PlanOutcome> PlanOn(World& world, CostmapCache& cache, const PlanRequest& request,
+                           const SearchProgress& progress) {
+  SEEKD_ASSIGN_OR_RETURN(const std::int32_t component, StartComponent(world, request));
   PlanOutcome out;
-  SEEKD_ASSIGN_OR_RETURN(const std::int32_t component, LoadGround(db, cache, request, out));
-  SEEKD_ASSIGN_OR_RETURN(auto locations, storage::LocationRepository(db).ListAll(out.map.id));
-  if (locations.empty()) {
-    return Status::FailedPrecondition("map '" + out.map.name + "' has no locations to search");
-  }
+  out.map = world.map;
+  out.targets = world.targets;
+  out.costmap = world.costmap;
   const bool expected_time = request.cost == planner::CostFunction::kExpectedTime;
-  if (expected_time) SEEKD_RETURN_IF_ERROR(AddProbabilities(db, request, locations, out));
-  for (auto& location : locations) {
-    if (!request.exclude_location_ids.count(location.id))
-      out.locations.push_back(std::move(location));
+  if (expected_time) out.probabilities = Probabilities(world, progress);
+  for (const auto& location : world.locations) {
+    if (!progress.exclude_location_ids.count(location.id)) out.locations.push_back(location);
   }
-  const std::vector<planner::PlanInput> inputs = MakeInputs(request, component, out);
+  const std::vector<planner::PlanInput> inputs =
+      MakeInputs(world, request, progress, component, out);
   if (expected_time) {
     PlanExpectedTime(cache, request, inputs, out);
   } else {
@@ -295,6 +325,13 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
                                       "' can be reached from start " + Fmt(request.start));
   }
   return out;
+}
+
+Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
+                             const PlanRequest& request) {
+  SEEKD_RETURN_IF_ERROR(ValidatePlanRequest(request));
+  SEEKD_ASSIGN_OR_RETURN(World world, LoadWorld(db, cache, request));
+  return PlanOn(world, cache, request);
 }
 
 }  // namespace seekd::server

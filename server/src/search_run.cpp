@@ -345,13 +345,19 @@ bool SearchRun::MakeFirstPlan() {
   request_.plan.strategy = request_.strategy;
   request_.plan.strategy_options = request_.strategy_options;
   request_.plan.now_s = ctx_.calendar.NowS();  // the memory of searches as of now
-  auto plan = MakePlan(ctx_.db, ctx_.costmaps, request_.plan);
+  auto world = LoadWorld(ctx_.db, ctx_.costmaps, request_.plan);  // validated at the start
+  if (!world.ok()) {
+    Finish(storage::SearchState::kFailed, world.status().message());
+    return false;
+  }
+  world_ = std::move(world).value();
+  auto plan = PlanOn(*world_, ctx_.costmaps, request_.plan, progress_);
   if (!plan.ok()) {
     Finish(storage::SearchState::kFailed, plan.status().message());
     return false;
   }
   plan_ = std::move(plan).value();
-  belief_ = plan_.probabilities;
+  progress_.belief = plan_.probabilities;
   total_ = static_cast<int>(plan_.plan.steps.size());
   UpdateOmitted();
   return true;
@@ -361,7 +367,7 @@ bool SearchRun::MakeFirstPlan() {
 SearchRun::Next SearchRun::VisitNext() {
   const planner::PlanStep step = plan_.plan.steps.front();
   const storage::LocationRecord location = plan_.locations[step.location];
-  request_.plan.exclude_location_ids.insert(location.id);
+  progress_.exclude_location_ids.insert(location.id);
   const Eigen::Vector2d centre = maps::Centroid(location.spec.polygon);
   Pose2D goal{step.viewpoint.x(), step.viewpoint.y(),
                   std::atan2(centre.y() - step.viewpoint.y(), centre.x() - step.viewpoint.x())};
@@ -412,7 +418,7 @@ SearchRun::Next SearchRun::VisitNext() {
     }
     return Next::kDone;
   }
-  if (bayes_ && reached_ && !partly && belief_.count(location.id)) UpdateBelief(location);
+  if (bayes_ && reached_ && !partly && progress_.belief.count(location.id)) UpdateBelief(location);
   last_viewpoint_ = reached_ ? goal.xy() : step.viewpoint;
   return Replan(*last_viewpoint_) ? Next::kGoOn : Next::kEnded;
 }
@@ -749,26 +755,25 @@ void SearchRun::UpdateBelief(const storage::LocationRecord& location) {
                        : weak_.count(target) ? planner::LookOutcome::kWeakDetection
                                              : planner::LookOutcome::kMiss);
   }
-  planner::UpdateAfterLook(belief_, location.id, outcomes, request_.plan.detector);
+  planner::UpdateAfterLook(progress_.belief, location.id, outcomes, request_.plan.detector);
   const bool search_again = std::count(outcomes.begin(), outcomes.end(),
                                        planner::LookOutcome::kWeakDetection) > 0;
   if (search_again && revisited_.insert(location.id).second) {
-    request_.plan.exclude_location_ids.erase(location.id);
+    progress_.exclude_location_ids.erase(location.id);
     spdlog::info("search {}: weak detection at {}; it may be searched again", id_,
                  location.spec.name);
   }
-  request_.plan.belief = belief_;
 }
 
 // Replans the rest from where the robot is, with the same cost function.
 bool SearchRun::Replan(std::optional<Eigen::Vector2d> fallback_start) {
   request_.plan.start = pose_.xy();
-  auto next = MakePlan(ctx_.db, ctx_.costmaps, request_.plan);
+  auto next = PlanOn(*world_, ctx_.costmaps, request_.plan, progress_);
   if (!next.ok() && fallback_start) {
     // The robot may stand where the costmap says it cannot (e.g. mis-localised): plan from the
     // last viewpoint instead.
     request_.plan.start = *fallback_start;
-    next = MakePlan(ctx_.db, ctx_.costmaps, request_.plan);
+    next = PlanOn(*world_, ctx_.costmaps, request_.plan, progress_);
   }
   if (!next.ok()) {
     Finish(storage::SearchState::kFailed, "replanning failed: " + next.status().message());
@@ -809,8 +814,8 @@ bool SearchRun::RetryUnreached(bool& ended) {
     return true;
   }
   for (const auto& lid : retry) {
-    request_.plan.exclude_location_ids.erase(lid);
-    request_.plan.avoid_viewpoints[lid] = unreached_[lid].viewpoints;
+    progress_.exclude_location_ids.erase(lid);
+    progress_.avoid_viewpoints[lid] = unreached_[lid].viewpoints;
   }
   done_ -= static_cast<int>(retry.size());  // they count as done once searched
   ended = !Replan(last_viewpoint_);
@@ -821,7 +826,7 @@ bool SearchRun::RetryUnreached(bool& ended) {
                     [&](const auto& s) { return plan_.locations[s.location].id == lid; });
     if (!planned) {
       unreached_[lid].attempts = request_.recovery.location_attempts;
-      request_.plan.exclude_location_ids.insert(lid);
+      progress_.exclude_location_ids.insert(lid);
       ++done_;
     }
   }

@@ -126,11 +126,12 @@ class SearchRun {
   std::vector<std::string> searched_;        // names of the locations searched in full
   int done_ = 0, total_ = 0;
   Pose2D pose_;
+  std::optional<World> world_;  // loaded at the first plan
+  SearchProgress progress_;      // what the replans leave out and the belief they plan on
   PlanOutcome plan_;
   std::mt19937_64 rng_;
-  // The expected-time planner's belief: P(target k at location), updated by Bayes' rule.
+  // The expected-time planner's belief (progress_.belief) is updated by Bayes' rule.
   bool bayes_ = false;
-  planner::BeliefTable belief_;
   std::set<std::string> weak_;       // targets seen below min_confidence at this location
   std::set<std::string> revisited_;  // location ids searched a second time
   bool reached_ = false;             // the current location's viewpoint was reached

@@ -39,11 +39,6 @@ struct PlanRequest {
   double speed_mps = 0.3;
   double weight = 0.6;
   std::uint64_t seed = 1;
-  // Locations already visited, left out of the plan (replanning during a search).
-  std::set<std::string> exclude_location_ids;
-  // Viewpoints the robot failed to reach, by location id: candidates within 0.5 m of them are
-  // dropped (unless that leaves the location none), so that a retry comes from elsewhere.
-  std::map<std::string, std::vector<Eigen::Vector2d>> avoid_viewpoints;
   // kExpectedTime only:
   planner::ProbabilityTable probabilities;
   planner::DetectorModel detector;  // for the belief updates of a search
@@ -54,9 +49,31 @@ struct PlanRequest {
   double time_budget_s = 0;  // > 0: maximise the probability found within it
   planner::Strategy strategy = planner::Strategy::kStepByStep;  // for the search durations
   planner::StrategyOptions strategy_options;
-  // The belief during a search: location id -> P(target k there), in the targets' order. When
-  // empty, the priors through `probabilities`.
+};
+
+// What a search has learnt as it runs, kept apart from what it was asked.
+struct SearchProgress {
+  // Locations already searched, left out of the plan.
+  std::set<std::string> exclude_location_ids;
+  // Viewpoints the robot failed to reach, by location id: candidates within 0.5 m of them are
+  // dropped (unless that leaves the location none), so that a retry comes from elsewhere.
+  std::map<std::string, std::vector<Eigen::Vector2d>> avoid_viewpoints;
+  // The belief after each look: location id -> P(target k there), in the targets' order. When
+  // empty, the world's probabilities.
   planner::BeliefTable belief;
+};
+
+// What a search plans on, loaded once: the map, the targets (by name), the costmap, every
+// location of the map, and for kExpectedTime P(target k at location) from the priors; each
+// location's viewpoint candidates are generated at their first plan and kept.
+struct World {
+  storage::MapRecord map;
+  std::vector<std::string> targets;
+  std::shared_ptr<const maps::Costmap> costmap;
+  std::vector<storage::LocationRecord> locations;
+  planner::BeliefTable probabilities;
+  // (location id, the start's connected component) -> candidates
+  std::map<std::pair<std::string, std::int32_t>, std::vector<Eigen::Vector2d>> viewpoints;
 };
 
 struct PlanOutcome {
@@ -102,8 +119,20 @@ class CostmapCache {
 [[nodiscard]] Result<std::vector<std::string>> ResolveTargets(
     storage::Database& db, const std::vector<std::string>& targets);
 
-// NOT_FOUND for an unknown map; INVALID_ARGUMENT for an unknown object or a start off the map;
-// FAILED_PRECONDITION for a start in an obstacle or one that reaches no location.
+// The world of a request that ValidatePlanRequest accepted. NOT_FOUND for an unknown map;
+// INVALID_ARGUMENT for an unknown object or a start off the map; FAILED_PRECONDITION for a
+// start in an obstacle or a map without locations.
+[[nodiscard]] Result<World> LoadWorld(storage::Database& db, CostmapCache& cache,
+                                      const PlanRequest& request);
+
+// A plan on `world` from request.start, leaving out what `progress` has searched.
+// INVALID_ARGUMENT for a start off the map; FAILED_PRECONDITION for a start in an obstacle or
+// one that reaches no location.
+[[nodiscard]] Result<PlanOutcome> PlanOn(World& world, CostmapCache& cache,
+                                         const PlanRequest& request,
+                                         const SearchProgress& progress = {});
+
+// PlanSearch: the request validated, its world loaded, one plan on it.
 [[nodiscard]] Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
                                            const PlanRequest& request);
 
