@@ -34,6 +34,7 @@ add_library(seekd_server
   src/object_service.cpp
   src/object_memory.cpp
   src/search_service.cpp
+  src/robot_service.cpp
   src/planning.cpp
   src/learned.cpp
   src/robots.cpp

@@ -77,6 +77,13 @@ add_test(NAME figures_test
     ${CMAKE_SOURCE_DIR})
 set_tests_properties(figures_test PROPERTIES TIMEOUT 300 LABELS figures)
 
+# The house rule on function length, in the libraries that hold seekd's logic.
+find_program(SEEKD_PYTHON3 NAMES python3 REQUIRED)
+add_test(NAME function_length_test
+  COMMAND ${SEEKD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/style/function_length_test.py
+    --source ${CMAKE_SOURCE_DIR})
+set_tests_properties(function_length_test PROPERTIES TIMEOUT 60)
+
 # The caregiver app's words, with Node's test runner (node is on every machine seekd builds on).
 find_program(SEEKD_NODE node REQUIRED)
 add_test(NAME web_words_test

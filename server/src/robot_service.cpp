@@ -1,0 +1,22 @@
+// RobotService: the robots this seekd drives, their state and pose.
+#include "convert.hpp"
+#include "services.hpp"
+#include "status_mapping.hpp"
+
+namespace seekd::server {
+
+grpc::Status RobotServiceImpl::ListRobots(grpc::ServerContext*, const v1::ListRobotsRequest*,
+                                          v1::ListRobotsResponse* response) {
+  for (const auto& r : robots_.List()) ToProto(r, response->add_robots());
+  return grpc::Status::OK;
+}
+
+grpc::Status RobotServiceImpl::GetRobot(grpc::ServerContext*, const v1::GetRobotRequest* request,
+                                        v1::Robot* response) {
+  auto robot = robots_.Get(request->id());
+  if (!robot.ok()) return ToGrpc(robot.status());
+  ToProto(*robot, response);
+  return grpc::Status::OK;
+}
+
+}  // namespace seekd::server
