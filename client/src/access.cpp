@@ -100,14 +100,65 @@ std::shared_ptr<grpc::ChannelCredentials> ChannelCredentials(const AccessOptions
       channel, grpc::MetadataCredentialsFromPlugin(std::make_unique<BearerToken>(access.token)));
 }
 
+namespace {
+
+struct TokenArgs {
+  std::string name, role = "viewer";
+};
+
+// What a token command needs to call seekd.
+struct TokenCall {
+  std::function<std::shared_ptr<grpc::Channel>()> channel;
+  const std::string& server;
+  const double& timeout_s;
+};
+
+int CreateToken(const TokenCall& call, const TokenArgs& args) {
+  v1::CreateTokenRequest request;
+  request.set_name(args.name);
+  v1::Role role = v1::VIEWER;
+  std::string upper = args.role;
+  for (auto& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  v1::Role_Parse(upper, &role);
+  request.set_role(role);
+  v1::CreateTokenResponse response;
+  auto status = v1::TokenService::NewStub(call.channel())
+                    ->CreateToken(CallContext(call.timeout_s).get(), request, &response);
+  if (!status.ok()) return Fail(status, call.server);
+  PrintTokens({response.token()});
+  std::cerr << "the token (shown only now; keep it safe):\n";
+  std::cout << response.secret() << "\n";
+  return 0;
+}
+
+int ListTokens(const TokenCall& call) {
+  v1::ListTokensResponse response;
+  auto status =
+      v1::TokenService::NewStub(call.channel())
+          ->ListTokens(CallContext(call.timeout_s).get(), v1::ListTokensRequest(), &response);
+  if (!status.ok()) return Fail(status, call.server);
+  PrintTokens({response.tokens().begin(), response.tokens().end()});
+  return 0;
+}
+
+int RevokeToken(const TokenCall& call, const TokenArgs& args) {
+  v1::RevokeTokenRequest request;
+  request.set_token(args.name);
+  v1::Token response;
+  auto status = v1::TokenService::NewStub(call.channel())
+                    ->RevokeToken(CallContext(call.timeout_s).get(), request, &response);
+  if (!status.ok()) return Fail(status, call.server);
+  PrintTokens({response});
+  return 0;
+}
+
+}  // namespace
+
 void RegisterTokenCommands(CLI::App& app, std::function<std::shared_ptr<grpc::Channel>()> channel,
                            const std::string& server, const double& timeout_s,
                            std::function<int()>& command) {
-  struct Args {
-    std::string name, role = "viewer";
-  };
-  auto args = std::make_shared<Args>();
-  auto context = [&timeout_s] { return CallContext(timeout_s); };
+  auto args = std::make_shared<TokenArgs>();
+  auto call = std::make_shared<TokenCall>(TokenCall{std::move(channel), server, timeout_s});
   CLI::App* token = app.add_subcommand("token", "Access tokens (admin only)");
   token->require_subcommand(1);
 
@@ -116,52 +167,14 @@ void RegisterTokenCommands(CLI::App& app, std::function<std::shared_ptr<grpc::Ch
   create->add_option("--role", args->role, "viewer, operator or admin")
       ->capture_default_str()
       ->check(CLI::IsMember({"viewer", "operator", "admin"}));
-  create->callback([=, &command, &server] {
-    command = [=, &server] {
-      v1::CreateTokenRequest request;
-      request.set_name(args->name);
-      v1::Role role = v1::VIEWER;
-      std::string upper = args->role;
-      for (auto& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-      v1::Role_Parse(upper, &role);
-      request.set_role(role);
-      v1::CreateTokenResponse response;
-      auto status =
-          v1::TokenService::NewStub(channel())->CreateToken(context().get(), request, &response);
-      if (!status.ok()) return Fail(status, server);
-      PrintTokens({response.token()});
-      std::cerr << "the token (shown only now; keep it safe):\n";
-      std::cout << response.secret() << "\n";
-      return 0;
-    };
-  });
+  create->callback([=, &command] { command = [=] { return CreateToken(*call, *args); }; });
 
   CLI::App* list = token->add_subcommand("list", "List tokens (never their secrets)");
-  list->callback([=, &command, &server] {
-    command = [=, &server] {
-      v1::ListTokensResponse response;
-      auto status = v1::TokenService::NewStub(channel())->ListTokens(
-          context().get(), v1::ListTokensRequest(), &response);
-      if (!status.ok()) return Fail(status, server);
-      PrintTokens({response.tokens().begin(), response.tokens().end()});
-      return 0;
-    };
-  });
+  list->callback([=, &command] { command = [=] { return ListTokens(*call); }; });
 
   CLI::App* revoke = token->add_subcommand("revoke", "Revoke a token (id or name)");
   revoke->add_option("token", args->name, "Token id or name")->required();
-  revoke->callback([=, &command, &server] {
-    command = [=, &server] {
-      v1::RevokeTokenRequest request;
-      request.set_token(args->name);
-      v1::Token response;
-      auto status =
-          v1::TokenService::NewStub(channel())->RevokeToken(context().get(), request, &response);
-      if (!status.ok()) return Fail(status, server);
-      PrintTokens({response});
-      return 0;
-    };
-  });
+  revoke->callback([=, &command] { command = [=] { return RevokeToken(*call, *args); }; });
 }
 
 }  // namespace seekd::client

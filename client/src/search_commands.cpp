@@ -140,160 +140,193 @@ struct SearchArgs {
   std::int64_t after = 0;
 };
 
+// The search and robot commands: their flags, and one method per command, bound to its
+// subcommand; the parsed flags live here until the chosen command runs.
+class SearchCommands : public std::enable_shared_from_this<SearchCommands> {
+ public:
+  SearchCommands(std::function<std::shared_ptr<grpc::Channel>()> channel, const std::string& server,
+                 const double& timeout_s, std::function<int()>& command)
+      : channel_(std::move(channel)), server_(server), timeout_s_(timeout_s), command_(command) {}
+
+  void Add(CLI::App& app) {
+    CLI::App* search = app.add_subcommand("search", "Searches: start, watch, list, show, cancel");
+    search->require_subcommand(1);
+    AddStart(*search);
+    AddWatch(*search);
+    CLI::App* list = search->add_subcommand("list", "List searches, newest first");
+    list->add_option("--state", args_.state, "Only this state, e.g. RUNNING");
+    Bind(*list, &SearchCommands::List);
+    CLI::App* show = search->add_subcommand("show", "Show a search and its events");
+    show->add_option("id", args_.id, "Search id")->required();
+    Bind(*show, &SearchCommands::Show);
+    CLI::App* cancel = search->add_subcommand("cancel", "Cancel a running search");
+    cancel->add_option("id", args_.id, "Search id")->required();
+    Bind(*cancel, &SearchCommands::Cancel);
+    CLI::App* robot = app.add_subcommand("robot", "Robots declared in the server's configuration");
+    robot->require_subcommand(1);
+    Bind(*robot->add_subcommand("list", "List robots with their state and pose"),
+         &SearchCommands::ListRobots);
+  }
+
+ private:
+  void Bind(CLI::App& subcommand, int (SearchCommands::*run)()) {
+    subcommand.callback([self = shared_from_this(), run] {
+      self->command_ = [self, run] { return (self.get()->*run)(); };
+    });
+  }
+
+  void AddStart(CLI::App& search) {
+    CLI::App* start = search.add_subcommand("start", "Start a search on a robot");
+    start->add_option("--map", args_.map, "Map id or name")->capture_default_str();
+    start->add_option("--objects", args_.objects, "Target objects, comma-separated")
+        ->required()
+        ->delimiter(',');
+    start->add_option("--robot", args_.robot, "Robot id")->capture_default_str();
+    start
+        ->add_option("--strategy", args_.strategy, "step-by-step, precomputed-points or visit-only")
+        ->capture_default_str()
+        ->check(CLI::IsMember(Words(Strategies())));
+    start->add_option("--cost", args_.cost, kCostHelp)
+        ->capture_default_str()
+        ->check(CLI::IsMember(Words(CostFunctions())));
+    start->add_option("--distance", args_.distance, "euclidean or path")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"euclidean", "path"}));
+    start->add_option("--start", args_.start, "Start pose x,y[,yaw] (default: the robot's pose)")
+        ->delimiter(',')
+        ->expected(2, 3);
+    start->add_flag("--stop-when-found", args_.stop_when_found, "End once every target is found");
+    start->add_flag("--watch", args_.watch, "Follow the search live until it ends");
+    start->add_flag("-v,--verbose", args_.verbose, "With --watch: one line per event");
+    Bind(*start, &SearchCommands::Start);
+  }
+
+  void AddWatch(CLI::App& search) {
+    CLI::App* watch =
+        search.add_subcommand("watch", "Follow a search live (or replay a finished one)");
+    watch->add_option("id", args_.id, "Search id")->required();
+    watch->add_option("--after", args_.after, "Only events after this sequence number");
+    watch->add_flag("-v,--verbose", args_.verbose, "One line per event");
+    Bind(*watch, &SearchCommands::WatchOne);
+  }
+
+  std::unique_ptr<grpc::ClientContext> Context() const { return CallContext(timeout_s_); }
+
+  v1::StartSearchRequest StartRequest() const {
+    v1::StartSearchRequest request;
+    request.set_map(args_.map);
+    for (const auto& o : args_.objects) request.add_targets(o);
+    request.set_robot(args_.robot);
+    request.set_strategy(Strategies().at(args_.strategy));
+    request.set_cost_function(CostFunctions().at(args_.cost));
+    request.set_distance(args_.distance == "path" ? v1::PATH : v1::EUCLIDEAN);
+    if (args_.start.size() >= 2) {
+      request.mutable_start()->set_x(args_.start[0]);
+      request.mutable_start()->set_y(args_.start[1]);
+      if (args_.start.size() > 2) request.mutable_start()->set_yaw(args_.start[2]);
+    }
+    request.set_stop_when_found(args_.stop_when_found);
+    return request;
+  }
+
+  int Start() {
+    auto stub = v1::SearchService::NewStub(channel_());
+    v1::Search s;
+    if (auto status = stub->StartSearch(Context().get(), StartRequest(), &s); !status.ok())
+      return Fail(status, server_);
+    std::cout << "started " << s.id() << " on " << s.robot_id() << ": " << Join(s.targets())
+              << "\n";
+    if (!args_.watch) return 0;
+    return Watch(*stub, s.id(), 0, args_.verbose, server_);
+  }
+
+  int WatchOne() {
+    auto stub = v1::SearchService::NewStub(channel_());
+    return Watch(*stub, args_.id, args_.after, args_.verbose, server_);
+  }
+
+  int List() {
+    v1::ListSearchesRequest request;
+    if (!args_.state.empty()) {
+      v1::SearchState state;
+      std::string upper = args_.state;
+      for (auto& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+      if (!v1::SearchState_Parse(upper, &state)) {
+        std::cerr << "seekctl: unknown state '" << args_.state << "'\n";
+        return 2;
+      }
+      request.set_state(state);
+    }
+    auto stub = v1::SearchService::NewStub(channel_());
+    std::vector<v1::Search> all;
+    do {
+      v1::ListSearchesResponse response;
+      if (auto s = stub->ListSearches(Context().get(), request, &response); !s.ok())
+        return Fail(s, server_);
+      all.insert(all.end(), response.searches().begin(), response.searches().end());
+      request.set_page_token(response.next_page_token());
+    } while (!request.page_token().empty());
+    PrintSearches(all);
+    return 0;
+  }
+
+  int Show() {
+    auto stub = v1::SearchService::NewStub(channel_());
+    v1::GetSearchRequest get;
+    get.set_id(args_.id);
+    v1::Search s;
+    if (auto status = stub->GetSearch(Context().get(), get, &s); !status.ok())
+      return Fail(status, server_);
+    PrintSearches({s});
+    if (!s.message().empty()) std::cout << s.message() << "\n";
+    std::cout << "\n";
+    return Watch(*stub, s.id(), 0, true, server_);
+  }
+
+  int Cancel() {
+    v1::CancelSearchRequest request;
+    request.set_id(args_.id);
+    v1::Search s;
+    auto stub = v1::SearchService::NewStub(channel_());
+    if (auto status = stub->CancelSearch(Context().get(), request, &s); !status.ok())
+      return Fail(status, server_);
+    std::cout << "cancel requested for " << s.id() << " (" << v1::SearchState_Name(s.state())
+              << ")\n";
+    return 0;
+  }
+
+  int ListRobots() {
+    v1::ListRobotsResponse response;
+    auto stub = v1::RobotService::NewStub(channel_());
+    if (auto s = stub->ListRobots(Context().get(), {}, &response); !s.ok()) return Fail(s, server_);
+    Table t({"ID", "ADAPTER", "STATE", "SEARCH", "POSE (m, m, rad)"});
+    for (const auto& r : response.robots()) {
+      t.AddRow({r.id(), r.adapter(), v1::RobotState_Name(r.state()),
+                r.current_search().empty() ? "-" : r.current_search(),
+                r.has_pose() ? "(" + Fixed(r.pose().x(), 2) + ", " + Fixed(r.pose().y(), 2) + ", " +
+                                   Fixed(r.pose().yaw(), 2) + ")"
+                             : "-"});
+    }
+    t.Print(std::cout);
+    for (const auto& r : response.robots()) {
+      if (!r.message().empty()) std::cout << r.id() << ": " << r.message() << "\n";
+    }
+    return 0;
+  }
+
+  SearchArgs args_;
+  std::function<std::shared_ptr<grpc::Channel>()> channel_;
+  const std::string& server_;
+  const double& timeout_s_;
+  std::function<int()>& command_;
+};
+
 }  // namespace
 
 void RegisterSearchCommands(CLI::App& app, std::function<std::shared_ptr<grpc::Channel>()> channel,
                             const std::string& server, const double& timeout_s,
                             std::function<int()>& command) {
-  auto args = std::make_shared<SearchArgs>();
-  auto ctx = [&timeout_s] { return CallContext(timeout_s); };
-  CLI::App* search = app.add_subcommand("search", "Searches: start, watch, list, show, cancel");
-  search->require_subcommand(1);
-
-  CLI::App* start = search->add_subcommand("start", "Start a search on a robot");
-  start->add_option("--map", args->map, "Map id or name")->capture_default_str();
-  start->add_option("--objects", args->objects, "Target objects, comma-separated")
-      ->required()
-      ->delimiter(',');
-  start->add_option("--robot", args->robot, "Robot id")->capture_default_str();
-  start->add_option("--strategy", args->strategy, "step-by-step, precomputed-points or visit-only")
-      ->capture_default_str()
-      ->check(CLI::IsMember(Words(Strategies())));
-  start->add_option("--cost", args->cost, kCostHelp)
-      ->capture_default_str()
-      ->check(CLI::IsMember(Words(CostFunctions())));
-  start->add_option("--distance", args->distance, "euclidean or path")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"euclidean", "path"}));
-  start->add_option("--start", args->start, "Start pose x,y[,yaw] (default: the robot's pose)")
-      ->delimiter(',')
-      ->expected(2, 3);
-  start->add_flag("--stop-when-found", args->stop_when_found, "End once every target is found");
-  start->add_flag("--watch", args->watch, "Follow the search live until it ends");
-  start->add_flag("-v,--verbose", args->verbose, "With --watch: one line per event");
-  start->callback([=, &command, &server] {
-    command = [=, &server] {
-      v1::StartSearchRequest request;
-      request.set_map(args->map);
-      for (const auto& o : args->objects) request.add_targets(o);
-      request.set_robot(args->robot);
-      request.set_strategy(Strategies().at(args->strategy));
-      request.set_cost_function(CostFunctions().at(args->cost));
-      request.set_distance(args->distance == "path" ? v1::PATH : v1::EUCLIDEAN);
-      if (args->start.size() >= 2) {
-        request.mutable_start()->set_x(args->start[0]);
-        request.mutable_start()->set_y(args->start[1]);
-        if (args->start.size() > 2) request.mutable_start()->set_yaw(args->start[2]);
-      }
-      request.set_stop_when_found(args->stop_when_found);
-      auto stub = v1::SearchService::NewStub(channel());
-      v1::Search s;
-      if (auto status = stub->StartSearch(ctx().get(), request, &s); !status.ok())
-        return Fail(status, server);
-      std::cout << "started " << s.id() << " on " << s.robot_id() << ": " << Join(s.targets())
-                << "\n";
-      if (!args->watch) return 0;
-      return Watch(*stub, s.id(), 0, args->verbose, server);
-    };
-  });
-
-  CLI::App* watch =
-      search->add_subcommand("watch", "Follow a search live (or replay a finished one)");
-  watch->add_option("id", args->id, "Search id")->required();
-  watch->add_option("--after", args->after, "Only events after this sequence number");
-  watch->add_flag("-v,--verbose", args->verbose, "One line per event");
-  watch->callback([=, &command, &server] {
-    command = [=, &server] {
-      auto stub = v1::SearchService::NewStub(channel());
-      return Watch(*stub, args->id, args->after, args->verbose, server);
-    };
-  });
-
-  CLI::App* list = search->add_subcommand("list", "List searches, newest first");
-  list->add_option("--state", args->state, "Only this state, e.g. RUNNING");
-  list->callback([=, &command, &server] {
-    command = [=, &server] {
-      v1::ListSearchesRequest request;
-      if (!args->state.empty()) {
-        v1::SearchState state;
-        std::string upper = args->state;
-        for (auto& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-        if (!v1::SearchState_Parse(upper, &state)) {
-          std::cerr << "seekctl: unknown state '" << args->state << "'\n";
-          return 2;
-        }
-        request.set_state(state);
-      }
-      auto stub = v1::SearchService::NewStub(channel());
-      std::vector<v1::Search> all;
-      do {
-        v1::ListSearchesResponse response;
-        if (auto s = stub->ListSearches(ctx().get(), request, &response); !s.ok())
-          return Fail(s, server);
-        all.insert(all.end(), response.searches().begin(), response.searches().end());
-        request.set_page_token(response.next_page_token());
-      } while (!request.page_token().empty());
-      PrintSearches(all);
-      return 0;
-    };
-  });
-
-  CLI::App* show = search->add_subcommand("show", "Show a search and its events");
-  show->add_option("id", args->id, "Search id")->required();
-  show->callback([=, &command, &server] {
-    command = [=, &server] {
-      auto stub = v1::SearchService::NewStub(channel());
-      v1::GetSearchRequest get;
-      get.set_id(args->id);
-      v1::Search s;
-      if (auto status = stub->GetSearch(ctx().get(), get, &s); !status.ok())
-        return Fail(status, server);
-      PrintSearches({s});
-      if (!s.message().empty()) std::cout << s.message() << "\n";
-      std::cout << "\n";
-      return Watch(*stub, s.id(), 0, true, server);
-    };
-  });
-
-  CLI::App* cancel = search->add_subcommand("cancel", "Cancel a running search");
-  cancel->add_option("id", args->id, "Search id")->required();
-  cancel->callback([=, &command, &server] {
-    command = [=, &server] {
-      v1::CancelSearchRequest request;
-      request.set_id(args->id);
-      v1::Search s;
-      auto stub = v1::SearchService::NewStub(channel());
-      if (auto status = stub->CancelSearch(ctx().get(), request, &s); !status.ok())
-        return Fail(status, server);
-      std::cout << "cancel requested for " << s.id() << " (" << v1::SearchState_Name(s.state())
-                << ")\n";
-      return 0;
-    };
-  });
-
-  CLI::App* robot = app.add_subcommand("robot", "Robots declared in the server's configuration");
-  robot->require_subcommand(1);
-  CLI::App* robots = robot->add_subcommand("list", "List robots with their state and pose");
-  robots->callback([=, &command, &server] {
-    command = [=, &server] {
-      v1::ListRobotsResponse response;
-      auto stub = v1::RobotService::NewStub(channel());
-      if (auto s = stub->ListRobots(ctx().get(), {}, &response); !s.ok()) return Fail(s, server);
-      Table t({"ID", "ADAPTER", "STATE", "SEARCH", "POSE (m, m, rad)"});
-      for (const auto& r : response.robots()) {
-        t.AddRow({r.id(), r.adapter(), v1::RobotState_Name(r.state()),
-                  r.current_search().empty() ? "-" : r.current_search(),
-                  r.has_pose() ? "(" + Fixed(r.pose().x(), 2) + ", " + Fixed(r.pose().y(), 2) +
-                                     ", " + Fixed(r.pose().yaw(), 2) + ")"
-                               : "-"});
-      }
-      t.Print(std::cout);
-      for (const auto& r : response.robots()) {
-        if (!r.message().empty()) std::cout << r.id() << ": " << r.message() << "\n";
-      }
-      return 0;
-    };
-  });
+  std::make_shared<SearchCommands>(std::move(channel), server, timeout_s, command)->Add(app);
 }
 
 }  // namespace seekd::client

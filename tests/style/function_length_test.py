@@ -11,7 +11,8 @@ import re
 import sys
 
 LIMIT = 60
-DIRS = ["server", "search", "planner", "hw_adapters", "storage", "maps", "vision"]
+DIRS = ["server", "search", "planner", "hw_adapters", "storage", "maps", "vision", "core", "client",
+        "drivers"]
 NOT_A_FUNCTION = re.compile(r"^(namespace|class|struct|enum|union|using|template|typedef|extern|"
                             r"static_assert|#|//)")
 SIGNATURE_LINES = 8
