@@ -7,7 +7,7 @@ target_link_libraries(seekd_driver PUBLIC seekd_hw seekd_maps seekd_driver_proto
 
 # The simulator as a driver: the same robot as `adapter: sim`, in its own process.
 add_executable(seekd-sim-driver src/sim_driver_main.cpp)
-target_link_libraries(seekd-sim-driver PRIVATE seekd_driver seekd_server seekd_hw_vision
+target_link_libraries(seekd-sim-driver PRIVATE seekd_driver seekd_hw_vision
   OpenCV::imgcodecs seekd_warnings
   spdlog::spdlog CLI11::CLI11 yaml-cpp)
 

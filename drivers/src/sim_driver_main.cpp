@@ -5,17 +5,22 @@
 
 #include <CLI/CLI.hpp>
 #include <iostream>
-
-#include "seekd/driver/serve.hpp"
-#include "seekd/driver/service.hpp"
-#include "seekd/driver/sim_world.hpp"
-#include "seekd/server/robots.hpp"
-#include "seekd/hw/vision.hpp"
-
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 
+#include "seekd/core/names.hpp"
+#include "seekd/driver/serve.hpp"
+#include "seekd/driver/service.hpp"
+#include "seekd/driver/sim_world.hpp"
+#include "seekd/hw/sim_config.hpp"
+#include "seekd/hw/vision.hpp"
+
 namespace {
+
+// The robot this driver serves: an `adapter: sim` entry of seekd.yaml's `robots:`.
+struct SimRobotEntry : seekd::hw::SimConfig {
+  std::string id;
+};
 
 struct Flags {
   std::string listen = "127.0.0.1:50061";
@@ -23,7 +28,7 @@ struct Flags {
 };
 
 // A camera that renders what the robot sees, the objects shown as DIR/<object>.jpg (or .png).
-seekd::hw::Camera::Ptr CameraFor(const Flags& f, const seekd::server::RobotConfig& robot,
+seekd::hw::Camera::Ptr CameraFor(const Flags& f, const SimRobotEntry& robot,
                                  std::shared_ptr<seekd::hw::SimRobot> sim,
                                  const std::vector<seekd::maps::Polygon>& furniture,
                                  const std::vector<double>& heights) {
@@ -48,8 +53,31 @@ seekd::hw::Camera::Ptr CameraFor(const Flags& f, const seekd::server::RobotConfi
       robot.camera);
 }
 
+// The robot file's keys into `robot`: the simulator's own; the keys seekd's entry takes for
+// every kind of robot (detector, call_timeout_s, pose_updates_hz) mean nothing here.
+seekd::Status ReadKeys(const YAML::Node& entry, SimRobotEntry& robot) {
+  const std::string where = "robot '" + robot.id + "'";
+  for (const auto& item : entry) {
+    const std::string key = item.first.as<std::string>();
+    if (key == "id" || key == "detector" || key == "call_timeout_s" || key == "pose_updates_hz")
+      continue;
+    if (key == "adapter") {
+      if (item.second.as<std::string>() != "sim")
+        return seekd::Status::InvalidArgument(where + ": adapter must be sim");
+      continue;
+    }
+    bool known = true;
+    SEEKD_RETURN_IF_ERROR(
+        seekd::hw::ParseSimKey(key, item.second, where + ": " + key, robot, known));
+    if (!known) {
+      return seekd::Status::InvalidArgument(where + ": unknown key '" + key + "' for adapter sim");
+    }
+  }
+  return seekd::hw::CheckSimEntry(entry).WithPrefix(where);
+}
+
 // The robot file holds one entry of seekd.yaml's `robots:` list (adapter sim is assumed).
-seekd::Result<seekd::server::RobotConfig> ReadRobot(const Flags& f) {
+seekd::Result<SimRobotEntry> ReadRobot(const Flags& f) {
   YAML::Node entry = YAML::Node(YAML::NodeType::Map);
   if (!f.robot_file.empty()) {
     try {
@@ -59,20 +87,14 @@ seekd::Result<seekd::server::RobotConfig> ReadRobot(const Flags& f) {
     }
     if (!entry.IsMap()) return seekd::Status::InvalidArgument(f.robot_file + " must be a mapping");
   }
-  if (!f.id.empty()) entry["id"] = f.id;
-  if (!entry["id"]) entry["id"] = "sim";
-  if (!entry["adapter"]) entry["adapter"] = "sim";
-  YAML::Node list(YAML::NodeType::Sequence);
-  list.push_back(entry);
-  auto parsed = seekd::server::ParseRobots(list);
-  if (!parsed.ok()) return parsed.status();
-  if ((*parsed)[0].adapter != "sim") {
-    return seekd::Status::InvalidArgument(f.robot_file + ": adapter must be sim");
-  }
-  return (*parsed)[0];
+  SimRobotEntry robot;
+  robot.id = !f.id.empty() ? f.id : entry["id"] ? entry["id"].as<std::string>() : "sim";
+  SEEKD_RETURN_IF_ERROR(seekd::ValidateDisplayName(robot.id, "robot id"));
+  SEEKD_RETURN_IF_ERROR(ReadKeys(entry, robot));
+  return robot;
 }
 
-seekd::driver::DriverIdentity IdentityOf(const seekd::server::RobotConfig& robot) {
+seekd::driver::DriverIdentity IdentityOf(const SimRobotEntry& robot) {
   seekd::driver::DriverIdentity id;
   id.robot_id = robot.id;
   id.driver = "seekd-sim-driver 0.1.0";
@@ -98,17 +120,16 @@ int Serve(const Flags& f) {
   }
   auto clock = std::make_shared<seekd::VirtualClock>();
   const std::vector<seekd::maps::Polygon> furniture = world->furniture;
-  auto sim = std::make_shared<seekd::hw::SimRobot>(
-      std::move(world).value(), robot->sim, robot->start.value_or(seekd::Pose2D{}), clock);
+  auto sim = std::make_shared<seekd::hw::SimRobot>(std::move(world).value(), robot->sim,
+                                                   robot->start.value_or(seekd::Pose2D{}), clock);
   seekd::driver::DriverIdentity identity = IdentityOf(*robot);
   seekd::hw::Camera::Ptr camera;
   if (!f.pictures.empty()) {
     camera = CameraFor(f, *robot, sim, furniture, heights);
     identity.capabilities.push_back(seekd::driver::pb::CAPTURE);
   }
-  seekd::driver::DriverService service(identity, sim,
-                                       std::make_shared<seekd::hw::SimDetector>(sim), clock,
-                                       camera);
+  seekd::driver::DriverService service(identity, sim, std::make_shared<seekd::hw::SimDetector>(sim),
+                                       clock, camera);
   return seekd::driver::ServeUntilSignalled(service, *sim, "seekd-sim-driver", robot->id, f.listen,
                                             f.tls_cert, f.tls_key);
 }

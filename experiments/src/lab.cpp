@@ -401,7 +401,7 @@ Result<LabResult> RunExperiment(const LabOptions& options) {
   settings.detector = options.detector;
   settings.images = options.images;
   if (!options.detection_curve.empty()) {
-    SEEKD_RETURN_IF_ERROR(server::LoadDetectionCurve(options.detection_curve, settings.sim));
+    SEEKD_RETURN_IF_ERROR(hw::LoadDetectionCurve(options.detection_curve, settings.sim));
   }
   LabResult result;
   if (options.homes <= 0) {

@@ -1,17 +1,20 @@
 #include "seekd/server/robots.hpp"
 
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <tuple>
 
 #include "seekd/core/names.hpp"
+#include "seekd/hw/config_values.hpp"
 #include "seekd/hw/guarded.hpp"
+#include "seekd/hw/remote_config.hpp"
+#include "seekd/hw/sim_config.hpp"
 #include "seekd/server/object_models.hpp"
 #include "seekd/storage/repositories.hpp"
 #include "seekd/vision/categories.hpp"
@@ -19,162 +22,38 @@
 namespace seekd::server {
 namespace {
 
-Result<double> Number(const YAML::Node& node, const std::string& where, double lo, double hi) {
-  double v = 0;
-  try {
-    v = node.as<double>();
-  } catch (const YAML::Exception&) {
-    return Status::InvalidArgument(where + " must be a number");
+// The kinds of robot a configuration entry can name (`adapter:`), each reading its own keys.
+struct RobotKind {
+  std::string_view name;
+  std::string_view own_detector;  // the detector it has of its own
+  std::string_view detectors;     // the detectors it takes, as an error message lists them
+  bool real_camera;               // its frames show real objects: the category detector reads them
+  bool placed_per_map;            // built for each map a search runs on (else connected once)
+  Status (*parse_key)(const std::string& key, const YAML::Node& value, const std::string& field,
+                      RobotConfig& config, bool& known);
+  Status (*check)(const YAML::Node& entry, const RobotConfig& config);
+};
+
+constexpr RobotKind kKinds[] = {
+    {"sim", "sim", "sim or opencv", false, true,
+     [](const std::string& key, const YAML::Node& value, const std::string& field,
+        RobotConfig& config,
+        bool& known) { return hw::ParseSimKey(key, value, field, config, known); },
+     [](const YAML::Node& entry, const RobotConfig&) { return hw::CheckSimEntry(entry); }},
+    {"remote", "driver", "driver, opencv, category or combined", true, false,
+     [](const std::string& key, const YAML::Node& value, const std::string& field,
+        RobotConfig& config,
+        bool& known) { return hw::ParseRemoteKey(key, value, field, config.remote, known); },
+     [](const YAML::Node&, const RobotConfig& config) {
+       return hw::CheckRemoteOptions(config.remote);
+     }},
+};
+
+const RobotKind* KindOf(std::string_view name) {
+  for (const auto& kind : kKinds) {
+    if (kind.name == name) return &kind;
   }
-  if (!std::isfinite(v) || v < lo || v > hi) {
-    return Status::InvalidArgument(where + " must lie in [" + std::to_string(lo) + ", " +
-                                   std::to_string(hi) + "]");
-  }
-  return v;
-}
-
-Status Set(double& target, const YAML::Node& v, const std::string& field, double lo, double hi) {
-  auto n = Number(v, field, lo, hi);
-  if (!n.ok()) return n.status();
-  target = *n;
-  return Status::Ok();
-}
-
-Status ParsePose(const YAML::Node& v, const std::string& field, Pose2D& out) {
-  if (!v.IsSequence() || v.size() < 2)
-    return Status::InvalidArgument(field + " must be [x, y, yaw]");
-  out.x = v[0].as<double>();
-  out.y = v[1].as<double>();
-  out.yaw = v.size() > 2 ? v[2].as<double>() : 0.0;
-  return Status::Ok();
-}
-
-Status ParseObjects(const YAML::Node& v, const std::string& field,
-                    std::vector<hw::SimObject>& out) {
-  if (!v.IsSequence()) return Status::InvalidArgument(field + " must be a list of {object, xy}");
-  for (const auto& o : v) {
-    if (!o["object"] || !o["xy"] || !o["xy"].IsSequence() || o["xy"].size() != 2) {
-      return Status::InvalidArgument(field + " entries need object and xy: [x, y]");
-    }
-    out.push_back(
-        {o["object"].as<std::string>(), {o["xy"][0].as<double>(), o["xy"][1].as<double>()}});
-  }
-  return Status::Ok();
-}
-
-// One key of an `adapter: sim` entry; `known` is false for a key sim does not take.
-Status ParseSimKey(const std::string& key, const YAML::Node& v, const std::string& field,
-                   RobotConfig& c, bool& known) {
-  known = true;
-  hw::SimOptions& o = c.sim;
-  if (key == "noise") {
-    o.noise = v.as<bool>(false);
-  } else if (key == "seed") {
-    o.seed = v.as<std::uint64_t>(1);
-  } else if (key == "camera_fov_deg") {
-    double deg = 60;
-    SEEKD_RETURN_IF_ERROR(Set(deg, v, field, 1, 360));
-    o.camera_fov_rad = deg * M_PI / 180;
-  } else if (key == "start") {
-    c.start.emplace();
-    return ParsePose(v, field, *c.start);
-  } else if (key == "objects") {
-    return ParseObjects(v, field, c.objects);
-  } else if (key == "detection_curve") {
-    return LoadDetectionCurve(v.as<std::string>(), o).WithPrefix(field);
-  } else {
-    const std::map<std::string, std::tuple<double*, double, double>> numbers = {
-        {"time_scale", {&o.time_scale, 0, 1e6}},
-        {"max_linear_mps", {&o.max_linear_mps, 0.01, 5}},
-        {"max_angular_rps", {&o.max_angular_rps, 0.01, 10}},
-        {"robot_radius_m", {&o.robot_radius_m, 0.05, 2}},
-        {"camera_range_m", {&o.camera_range_m, 0.1, 20}},
-        {"detect_probability", {&o.detect_probability, 0, 1}},
-        {"false_alarm_rate", {&o.false_alarm_rate, 0, 1}},
-        {"loss_per_m", {&o.loss_per_m, 0, 1}},
-        {"drift_per_m", {&o.drift_per_m, 0, 1}},
-        {"correction_per_m", {&o.correction_per_m, 0, 10}},
-        {"relocalise_keep", {&o.relocalise_keep, 0, 1}},
-        {"recovery_s", {&o.recovery_s, 0, 600}},
-        {"object_width_m", {&o.object_width_m, 0.01, 5}},
-    };
-    auto it = numbers.find(key);
-    if (it == numbers.end()) {
-      known = false;
-      return Status::Ok();
-    }
-    const auto& [target, lo, hi] = it->second;
-    return Set(*target, v, field, lo, hi);
-  }
-  return Status::Ok();
-}
-
-// The simulated camera of a robot with detector opencv.
-Status ParseCamera(const YAML::Node& v, const std::string& field, hw::SimCameraOptions& o) {
-  if (!v.IsMap()) return Status::InvalidArgument(field + " must be a map of camera settings");
-  double pitch_deg = o.pitch_rad * 180 / M_PI;
-  const std::map<std::string, std::tuple<double*, double, double>> numbers = {
-      {"height_m", {&o.height_m, 0.1, 3}},
-      {"pitch_deg", {&pitch_deg, -30, 80}},
-      {"object_width_m", {&o.object_width_m, 0.02, 2}},
-      {"capture_s", {&o.capture_s, 0, 10}},
-      {"blur_px", {&o.conditions.blur_sigma_px, 0, 10}},
-      {"noise_sd", {&o.conditions.noise_sd, 0, 100}},
-  };
-  for (const auto& entry : v) {
-    const std::string key = entry.first.as<std::string>();
-    auto it = numbers.find(key);
-    if (it == numbers.end()) {
-      return Status::InvalidArgument(field + ": unknown key '" + key +
-                                     "' (known: height_m, pitch_deg, object_width_m, capture_s, "
-                                     "blur_px, noise_sd)");
-    }
-    const auto& [target, lo, hi] = it->second;
-    SEEKD_RETURN_IF_ERROR(Set(*target, entry.second, field + "." + key, lo, hi));
-  }
-  o.pitch_rad = pitch_deg * M_PI / 180;
-  return Status::Ok();
-}
-
-Result<std::string> ReadPem(const YAML::Node& v, const std::string& field) {
-  const std::string path = v.as<std::string>();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::InvalidArgument(field + ": cannot read '" + path + "'");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// One key of an `adapter: remote` entry; `known` is false for a key remote does not take.
-Status ParseRemoteKey(const std::string& key, const YAML::Node& v, const std::string& field,
-                      RobotConfig& c, bool& known) {
-  known = true;
-  hw::RemoteOptions& o = c.remote;
-  std::string* pem = key == "tls_ca"     ? &o.tls_ca_pem
-                     : key == "tls_cert" ? &o.tls_cert_pem
-                     : key == "tls_key"  ? &o.tls_key_pem
-                                         : nullptr;
-  if (key == "address") {
-    o.address = v.as<std::string>();
-    if (o.address.empty()) return Status::InvalidArgument(field + " must be host:port");
-  } else if (pem) {
-    auto text = ReadPem(v, field);
-    if (!text.ok()) return text.status();
-    *pem = std::move(text).value();
-  } else if (key == "tls_server_name") {
-    o.tls_server_name = v.as<std::string>();
-  } else if (key == "lease_s") {
-    return Set(o.lease_s, v, field, 0.1, 1);
-  } else if (key == "connect_timeout_s") {
-    return Set(o.connect_timeout_s, v, field, 0.1, 60);
-  } else if (key == "reconnect_wait_s") {
-    return Set(o.reconnect_wait_s, v, field, 0, 3600);
-  } else if (key == "backoff_max_s") {
-    return Set(o.backoff_max_s, v, field, 0.1, 300);
-  } else {
-    known = false;
-  }
-  return Status::Ok();
+  return nullptr;
 }
 
 bool UsesCategories(const std::string& detector) {
@@ -208,11 +87,11 @@ std::vector<vision::Surface> Furniture(const std::vector<storage::LocationRecord
 // The robot's detector, its adapter's own when none is named. The simulator cannot show the
 // category detector real objects (its camera draws pictures); its coin toss can follow the
 // category detector's measured curve instead.
-Status CheckDetector(RobotConfig& c) {
-  const std::string own = c.adapter == "sim" ? "sim" : "driver";
-  if (c.detector.empty()) c.detector = own;
+Status CheckDetector(const RobotKind& kind, RobotConfig& c) {
+  if (c.detector.empty()) c.detector = std::string(kind.own_detector);
   const bool categories = UsesCategories(c.detector);
-  if (c.detector == own || c.detector == "opencv" || (categories && c.adapter == "remote")) {
+  if (c.detector == kind.own_detector || c.detector == "opencv" ||
+      (categories && kind.real_camera)) {
     return Status::Ok();
   }
   if (categories) {
@@ -222,9 +101,23 @@ Status CheckDetector(RobotConfig& c) {
         "measured curve in the simulator: detector sim with detection_curve: "
         "data/category-detector.json)");
   }
-  const std::string known =
-      c.adapter == "remote" ? "driver, opencv, category or combined" : "sim or opencv";
-  return Status::InvalidArgument("detector must be " + known + ", not '" + c.detector + "'");
+  return Status::InvalidArgument("detector must be " + std::string(kind.detectors) + ", not '" +
+                                 c.detector + "'");
+}
+
+// A key every kind takes; `known` is false for one that is not.
+Status ParseCommonKey(const std::string& key, const YAML::Node& value, const std::string& field,
+                      RobotConfig& c, bool& known) {
+  known = true;
+  if (key == "call_timeout_s")
+    return hw::SetConfigNumber(c.call_timeout_s, value, field, 0.01, 3600);
+  if (key == "pose_updates_hz") return hw::SetConfigNumber(c.pose_updates_hz, value, field, 0, 10);
+  if (key == "detector") {
+    c.detector = value.as<std::string>();
+    return Status::Ok();
+  }
+  known = false;
+  return Status::Ok();
 }
 
 Result<RobotConfig> ParseRobot(const YAML::Node& r, std::size_t index) {
@@ -237,73 +130,30 @@ Result<RobotConfig> ParseRobot(const YAML::Node& r, std::size_t index) {
   const std::string where = "robot '" + c.id + "'";
   SEEKD_RETURN_IF_ERROR(ValidateDisplayName(c.id, "robot id").WithPrefix(where));
   c.adapter = r["adapter"].as<std::string>();
-  if (c.adapter != "sim" && c.adapter != "remote") {
+  const RobotKind* kind = KindOf(c.adapter);
+  if (!kind) {
     return Status::InvalidArgument(where + ": unknown adapter type '" + c.adapter +
                                    "' (known: sim, remote)");
   }
-  const auto parse_key = c.adapter == "sim" ? ParseSimKey : ParseRemoteKey;
   for (const auto& entry : r) {
     const std::string key = entry.first.as<std::string>();
     if (key == "id" || key == "adapter") continue;
     const std::string field = where + ": " + key;
     bool known = true;
-    if (key == "call_timeout_s") {
-      SEEKD_RETURN_IF_ERROR(Set(c.call_timeout_s, entry.second, field, 0.01, 3600));
-    } else if (key == "pose_updates_hz") {
-      SEEKD_RETURN_IF_ERROR(Set(c.pose_updates_hz, entry.second, field, 0, 10));
-    } else if (key == "detector") {
-      c.detector = entry.second.as<std::string>();
-    } else if (key == "camera" && c.adapter == "sim") {
-      SEEKD_RETURN_IF_ERROR(ParseCamera(entry.second, field, c.camera));
-    } else {
-      SEEKD_RETURN_IF_ERROR(parse_key(key, entry.second, field, c, known));
-    }
+    SEEKD_RETURN_IF_ERROR(ParseCommonKey(key, entry.second, field, c, known));
+    if (!known) SEEKD_RETURN_IF_ERROR(kind->parse_key(key, entry.second, field, c, known));
     if (!known) {
       return Status::InvalidArgument(where + ": unknown key '" + key + "' for adapter " +
                                      c.adapter);
     }
   }
-  if (c.adapter == "remote" && c.remote.address.empty()) {
-    return Status::InvalidArgument(where + ": adapter remote needs an address (host:port)");
-  }
-  SEEKD_RETURN_IF_ERROR(CheckDetector(c).WithPrefix(where));
-  if (r["detection_curve"] && r["false_alarm_rate"]) {
-    return Status::InvalidArgument(where + ": detection_curve sets the false alarm rate too; "
-                                   "drop false_alarm_rate");
-  }
+  SEEKD_RETURN_IF_ERROR(kind->check(r, c).WithPrefix(where));
+  SEEKD_RETURN_IF_ERROR(CheckDetector(*kind, c).WithPrefix(where));
   c.remote.robot_id = c.id;
   return c;
 }
 
 }  // namespace
-
-Status LoadDetectionCurve(const std::string& path, hw::SimOptions& options) {
-  std::ifstream in(path);
-  const nlohmann::json root = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  const std::string where = "detection curve '" + path + "'";
-  if (!in.is_open()) return Status::InvalidArgument(where + " cannot be read");
-  const auto number = [](const nlohmann::json& j, const char* key) {
-    return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : -1.0;
-  };
-  if (root.is_discarded() || !root.contains("curve") || !root["curve"].is_array() ||
-      root["curve"].empty() || !(number(root, "false_alarm_rate") >= 0)) {
-    return Status::InvalidArgument(where + " is not a curve with a false_alarm_rate (as "
-                                   "seekd-lab --category-study writes)");
-  }
-  std::vector<hw::DetectionPoint> curve;
-  for (const auto& p : root["curve"]) {
-    const hw::DetectionPoint point{number(p, "width_share"), number(p, "probability")};
-    const bool sorted = curve.empty() || point.width_share > curve.back().width_share;
-    if (!(point.width_share > 0 && point.probability >= 0 && point.probability <= 1 && sorted)) {
-      return Status::InvalidArgument(where + ": points need width_share > 0, increasing, and a "
-                                     "probability in [0, 1]");
-    }
-    curve.push_back(point);
-  }
-  options.detection_curve = std::move(curve);
-  options.false_alarm_rate = std::clamp(root["false_alarm_rate"].get<double>(), 0.0, 1.0);
-  return Status::Ok();
-}
 
 Result<std::vector<RobotConfig>> ParseRobots(const YAML::Node& robots) {
   std::vector<RobotConfig> out;
@@ -329,14 +179,16 @@ Status RobotRegistry::AddConfigured(const RobotConfig& config) {
   e.detector = config.detector;
   if (UsesCategories(e.detector)) {
     if (const auto& model = CategoryModel(); !model.ok()) {
-      spdlog::error("robot {}: detector {} cannot find objects by category until the model is "
-                    "installed: {}", config.id, e.detector, model.status().message());
+      spdlog::error(
+          "robot {}: detector {} cannot find objects by category until the model is "
+          "installed: {}",
+          config.id, e.detector, model.status().message());
     }
   }
   e.active.id = config.id;
   e.active.call_timeout_s = config.call_timeout_s;
   e.active.pose_update_s = config.pose_updates_hz > 0 ? 1 / config.pose_updates_hz : 0;
-  if (config.adapter == "remote") {
+  if (const RobotKind* kind = KindOf(config.adapter); kind && !kind->placed_per_map) {
     // Connects in the background; the robot is UNAVAILABLE until its driver answers.
     e.remote = std::make_shared<hw::RemoteRobot>(config.remote);
     e.active.robot = std::make_shared<hw::GuardedRobot>(e.remote);
@@ -469,8 +321,8 @@ Result<hw::Detector::Ptr> RobotRegistry::VisionDetector(const std::string& kind,
   if (UsesCategories(kind)) {
     const auto& model = CategoryModel();
     if (!model.ok()) {
-      return Status::FailedPrecondition("detector " + kind + " cannot find objects by category: " +
-                                        model.status().message());
+      return Status::FailedPrecondition(
+          "detector " + kind + " cannot find objects by category: " + model.status().message());
     }
     categories = {*model, [&db = db_](const std::vector<std::string>& objects) {
                     return CategoriesOf(db, objects);
@@ -506,9 +358,9 @@ Status RobotRegistry::CheckTargets(const std::string& robot_id,
         (detector == "combined" ? " or by their reference images" : "") + ", and '" + target +
         "' has no category; give it one with: seekctl object categories " + target +
         " CATEGORY (known: " + vision::KnownCategoryNames() + ")" +
-        (detector == "combined" ? ", or a photo with: seekctl object image add " + target +
-                                      " PHOTO.jpg"
-                                : ""));
+        (detector == "combined"
+             ? ", or a photo with: seekctl object image add " + target + " PHOTO.jpg"
+             : ""));
   }
   return Status::Ok();
 }

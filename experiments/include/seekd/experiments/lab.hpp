@@ -39,7 +39,7 @@ struct LabOptions {
   std::string detector = "sim";
   std::filesystem::path images = "data/images";
   // With detector sim: the coin toss follows this measured detector instead of
-  // detect_probability (server::LoadDetectionCurve; data/category-detector.json); empty: none.
+  // detect_probability (hw::LoadDetectionCurve; data/category-detector.json); empty: none.
   std::filesystem::path detection_curve;
 };
 

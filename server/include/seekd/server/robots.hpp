@@ -18,39 +18,33 @@
 #include "seekd/hw/remote.hpp"
 #include "seekd/hw/robot_adapter.hpp"
 #include "seekd/hw/sim.hpp"
+#include "seekd/hw/sim_config.hpp"
 #include "seekd/hw/vision.hpp"
 #include "seekd/storage/database.hpp"
 
 namespace seekd::server {
 
-struct RobotConfig {
+// A robot of the configuration: the keys every kind takes, and each kind's own (adapter sim:
+// hw::SimConfig's sim, start, objects and camera, read by the simulator; adapter remote:
+// `remote`, read by the remote adapter).
+struct RobotConfig : hw::SimConfig {
   std::string id;
-  std::string adapter;  // "sim" or "remote"
-  hw::SimOptions sim;
-  hw::RemoteOptions remote;         // for adapter remote: the driver's address, TLS, session lease
-  std::optional<Pose2D> start;  // where the simulated robot is put on a new map
-  std::vector<hw::SimObject> objects;  // the simulator's ground truth
-  double call_timeout_s = 30;          // wall seconds allowed per adapter call, on top of its
-                                       // expected duration
+  std::string adapter;         // "sim" or "remote"
+  hw::RemoteOptions remote;    // for adapter remote: the driver's address, TLS, session lease
+  double call_timeout_s = 30;  // wall seconds allowed per adapter call, on top of its
+                               // expected duration
   // "sim" (the simulator's seeded coin toss), "driver" (a remote driver's own detector),
   // "opencv" (recognition of the objects' reference images in camera frames: the simulator's
   // rendered camera, or a driver's CAPTURE), and for a driver's CAPTURE only "category" (the
   // objects' categories, by the category detector) or "combined" (both: hw::VisionDetector).
   std::string detector;
-  hw::SimCameraOptions camera;  // the simulated camera, for adapter sim with detector opencv
-  double pose_updates_hz = 2;   // POSE events a second at most while the robot drives; 0: none
+  double pose_updates_hz = 2;  // POSE events a second at most while the robot drives; 0: none
 };
 
 // Parses the `robots:` list of the configuration file. INVALID_ARGUMENT naming the robot and
 // the field for an unknown adapter type, a duplicate id, a bad parameter, a key the adapter
 // does not take, or a TLS file that cannot be read.
 [[nodiscard]] Result<std::vector<RobotConfig>> ParseRobots(const YAML::Node& robots);
-
-// Reads a measured detector's curve (the category-detector.json that seekd-lab
-// --category-study writes; data/category-detector.json is one) into the simulator's
-// detection_curve and false_alarm_rate. INVALID_ARGUMENT naming the file when it cannot be read
-// or is not such a curve.
-[[nodiscard]] Status LoadDetectionCurve(const std::string& path, hw::SimOptions& options);
 
 // A robot ready to run a search: guarded adapters and the clock its time is measured on.
 struct ActiveRobot {
