@@ -3,12 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <cmath>
-#include <fstream>
 #include <map>
-#include <nlohmann/json.hpp>
-#include <sstream>
-#include <tuple>
 
 #include "seekd/core/names.hpp"
 #include "seekd/hw/config_values.hpp"

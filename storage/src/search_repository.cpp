@@ -329,12 +329,7 @@ Result<std::string> InterruptedEvent(Database& db, std::int64_t row, const std::
   event.kind = "FINISHED";
   event.state = SearchState::kInterrupted;
   event.message = kStoppedMessage;
-  const nlohmann::json found_list = nlohmann::json::parse(found, nullptr, false);
-  if (found_list.is_array()) {
-    for (const auto& f : found_list) {
-      if (f.is_string()) event.found.push_back(f.get<std::string>());
-    }
-  }
+  event.found = StringsFromJson(found);
   event.time = st->ColumnText(1);
   return EncodeEventPayload(event);
 }
