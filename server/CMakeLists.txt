@@ -41,6 +41,7 @@ add_library(seekd_server
   src/executor.cpp
   src/event_log.cpp
   src/stored_event.cpp
+  src/log_sink.cpp
   src/watch_stream.cpp
   src/search_run.cpp
   src/auth.cpp

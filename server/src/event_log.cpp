@@ -22,7 +22,9 @@ namespace {
 // The API's event from a stored row (the row's kind where an old payload left it out).
 Result<v1::SearchEvent> StoredEvent(const storage::SearchEventRecord& row) {
   SEEKD_ASSIGN_OR_RETURN(auto payload, storage::DecodeEventPayload(row.payload_json));
-  if (payload.kind.empty()) payload.kind = row.kind;
+  if (payload.kind == EventKind::kUnknown) {
+    payload.kind = ParseEventKind(row.kind).value_or(EventKind::kUnknown);
+  }
   return FromPayload(payload);
 }
 

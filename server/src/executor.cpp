@@ -6,6 +6,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "log_sink.hpp"
 #include "search_run.hpp"
 #include "seekd/storage/repositories.hpp"
 
@@ -115,7 +116,8 @@ void SearchExecutor::Shutdown() {
 
 void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest request,
                          ActiveRobot robot, Running* running) {
-  SearchRun(RunContext{db_, costmaps_, robots_, log_, *calendar_}, std::move(id),
+  LogSink events(log_, id);
+  SearchRun(RunContext{db_, costmaps_, robots_, events, *calendar_}, std::move(id),
             std::move(request), std::move(robot), std::move(stop), running->interrupted)
       .Execute();
   running->done = true;

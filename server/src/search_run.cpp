@@ -1,13 +1,11 @@
 #include "search_run.hpp"
 
-#include <google/protobuf/util/time_util.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
 #include <condition_variable>
 #include <mutex>
-#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "on_the_map.hpp"
@@ -17,46 +15,19 @@
 namespace seekd::server {
 namespace {
 
-// storage::SearchState and v1::SearchState list the states in the same order; the proto's 0 is
-// UNSPECIFIED.
-v1::SearchState StateToProto(storage::SearchState s) {
-  return static_cast<v1::SearchState>(static_cast<int>(s) + 1);
-}
-
-void SetPose(const Pose2D& p, v1::Pose2D* out) {
-  out->set_x(p.x);
-  out->set_y(p.y);
-  out->set_yaw(p.yaw);
-}
-
 std::string Coordinates(const Pose2D& p) {
   return "(" + std::to_string(p.x).substr(0, 5) + ", " + std::to_string(p.y).substr(0, 5) + ")";
 }
 
-// The FINISHED event's unsearched list as the search row keeps it.
-std::string UnsearchedJson(const v1::SearchEvent& e) {
-  nlohmann::json out = nlohmann::json::array();
-  for (const auto& u : e.unsearched()) {
-    out.push_back({{"location_id", u.location_id()},
-                   {"location_name", u.location_name()},
-                   {"reason", u.reason()},
-                   {"attempts", u.attempts()}});
-  }
-  return out.dump();
-}
-
 // What the detector said; the search adds whether it counts.
-void ToProto(const hw::Detection& d, v1::Detection* out) {
-  out->set_object(d.object);
-  out->set_confidence(d.confidence);
-  out->mutable_position()->set_x(d.position.x());
-  out->mutable_position()->set_y(d.position.y());
-  out->set_category(d.category);
-  if (d.box) {
-    auto* box = out->mutable_box();
-    box->set_x(d.box->x), box->set_y(d.box->y);
-    box->set_width(d.box->width), box->set_height(d.box->height);
-  }
+EventDetection ToEvent(const hw::Detection& d) {
+  EventDetection out;
+  out.object = d.object;
+  out.confidence = d.confidence;
+  out.position = d.position;
+  out.category = d.category;
+  if (d.box) out.box = EventBox{d.box->x, d.box->y, d.box->width, d.box->height};
+  return out;
 }
 
 }  // namespace
@@ -86,22 +57,22 @@ hw::Deadline SearchRun::DeadlineFor(double expected_robot_s) const {
              (robot_.call_timeout_s + robot_.wall_per_robot_s * expected_robot_s) * 1000));
 }
 
-v1::SearchEvent SearchRun::Event(v1::SearchEvent::Kind kind) const {
-  v1::SearchEvent e;
-  e.set_kind(kind);
-  e.set_elapsed_s(robot_.clock->NowS() - t0_);
-  SetPose(pose_, e.mutable_robot_pose());
-  e.set_locations_done(done_);
-  e.set_locations_total(total_);
-  for (const auto& f : found_) e.add_found(f);
+SearchEvent SearchRun::Event(EventKind kind) const {
+  SearchEvent e;
+  e.kind = kind;
+  e.elapsed_s = robot_.clock->NowS() - t0_;
+  e.robot_pose = pose_;
+  e.locations_done = done_;
+  e.locations_total = total_;
+  e.found.assign(found_.begin(), found_.end());
   return e;
 }
 
-v1::SearchEvent SearchRun::LocationEvent(v1::SearchEvent::Kind kind,
-                                         const storage::LocationRecord& location) const {
-  v1::SearchEvent e = Event(kind);
-  e.set_location_id(location.id);
-  e.set_location_name(location.spec.name);
+SearchEvent SearchRun::LocationEvent(EventKind kind,
+                                     const storage::LocationRecord& location) const {
+  SearchEvent e = Event(kind);
+  e.location_id = location.id;
+  e.location_name = location.spec.name;
   return e;
 }
 
@@ -112,7 +83,7 @@ void SearchRun::Stored(const Status& status, std::string_view what) {
   storage_failure_ = status;
   // Only a full disk clears by itself; anything else is a fault to report as what it is.
   const bool full = status.code() == StatusCode::kResourceExhausted;
-  ctx_.log.Halt(id_, full ? Status::Unavailable("search " + id_ +
+  ctx_.events.Halt(full ? Status::Unavailable("search " + id_ +
                                                 " stopped: its events cannot be stored (" +
                                                 status.message() +
                                                 "); its final state is stored once there is space")
@@ -123,73 +94,61 @@ void SearchRun::Stored(const Status& status, std::string_view what) {
 }
 
 // Told events are posted; Recorded stores them before the robot moves.
-void SearchRun::Emit(v1::SearchEvent event) { ctx_.log.Post(id_, std::move(event)); }
+void SearchRun::Emit(SearchEvent event) { ctx_.events.Post(std::move(event)); }
 
 Status SearchRun::Recorded() {
-  const Status flushed = ctx_.log.Flush(id_);
+  const Status flushed = ctx_.events.Flush();
   Stored(flushed, "an event");
   return flushed;
 }
 
-v1::SearchEvent SearchRun::StateEvent(v1::SearchEvent::Kind kind, storage::SearchState state,
-                                      const std::string& message) const {
-  v1::SearchEvent e = Event(kind);
-  e.set_state(StateToProto(state));
-  e.set_message(message);
+SearchEvent SearchRun::StateEvent(EventKind kind, SearchState state,
+                                  const std::string& message) const {
+  SearchEvent e = Event(kind);
+  e.state = state;
+  e.message = message;
   return e;
 }
 
-void SearchRun::SetState(storage::SearchState state, const std::string& message) {
-  std::vector<std::string> found(found_.begin(), found_.end());
-  Stored(ctx_.log
-             .AppendWithState(id_, StateEvent(v1::SearchEvent::STATE_CHANGED, state, message),
-                              state, found, message)
-             .status(),
+void SearchRun::SetState(SearchState state, const std::string& message) {
+  SearchEvent e = StateEvent(EventKind::kStateChanged, state, message);
+  Stored(ctx_.events.Record(std::move(e), {state, {found_.begin(), found_.end()}, message, {}}),
          "a state change");
 }
 
 // The final state is retried until it is stored; at a shutdown the next start writes it
 // (INTERRUPTED, from the stored events).
-bool SearchRun::StoreFinal(storage::SearchState state, const std::string& message) {
+bool SearchRun::StoreFinal(SearchState state, const std::string& message) {
   const std::vector<std::string> found(found_.begin(), found_.end());
-  v1::SearchEvent finished = StateEvent(v1::SearchEvent::FINISHED, state, message);
-  finished.set_recovery_s(recovery_s_);
+  SearchEvent finished = StateEvent(EventKind::kFinished, state, message);
+  finished.recovery_s = recovery_s_;
   for (const auto& [lid, u] : unreached_) {
-    auto* out = finished.add_unsearched();
-    out->set_location_id(lid);
-    out->set_location_name(u.name);
-    out->set_reason(u.reason);
-    out->set_attempts(u.attempts);
+    finished.unsearched.push_back({lid, u.name, u.reason, u.attempts});
   }
   for (const auto& [lid, o] : omitted_) {
-    auto* out = finished.add_unsearched();
-    out->set_location_id(lid);
-    out->set_location_name(o.first);
-    out->set_reason("left out of the plan: " + o.second);
+    finished.unsearched.push_back({lid, o.first, "left out of the plan: " + o.second, 0});
   }
-  const std::string unsearched = UnsearchedJson(finished);
   for (int attempt = 0;; ++attempt) {
-    auto seq =
-        ctx_.log.AppendWithState(id_, finished, state, found, message, unsearched, Outcomes());
-    if (seq.ok()) break;
+    const Status stored = ctx_.events.Record(finished, {state, found, message, Outcomes()});
+    if (stored.ok()) break;
     if (attempt == 0) {
       spdlog::error("search {}: cannot store its final state {}; retrying: {}", id_,
-                    storage::ToString(state), seq.status().message());
+                    ToString(state), stored.message());
     }
     if (interrupted_) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(250));
   }
-  ctx_.log.ClearHalt(id_);
+  ctx_.events.ClearHalt();
   return true;
 }
 
 // What the search found, or did not, of each target, for the memory of objects: nothing for a
 // target that it neither found nor looked for anywhere.
-storage::Memory SearchRun::Outcomes() const {
-  storage::Memory memory;
+Memory SearchRun::Outcomes() const {
+  Memory memory;
   if (plan_.map.id.empty()) return memory;  // it never planned
   for (const auto& target : request_.plan.targets) {
-    storage::SearchOutcome o;
+    SearchOutcome o;
     o.search_id = id_;
     o.object = target;
     o.map_id = plan_.map.id;
@@ -205,22 +164,22 @@ storage::Memory SearchRun::Outcomes() const {
   return memory;
 }
 
-void SearchRun::Finish(storage::SearchState state, std::string message) {
+void SearchRun::Finish(SearchState state, std::string message) {
   // Free the robot before announcing the end: a client that starts the next search as soon as
   // it sees FINISHED must find the robot idle. This thread does not touch it again.
   ctx_.robots.Release(robot_.id);
   if (!storage_failure_.ok()) {
-    state = storage::SearchState::kFailed;
+    state = SearchState::kFailed;
     message = "stopped: events could not be stored (" + storage_failure_.message() + ")";
   }
   if (StoreFinal(state, message)) {
-    spdlog::info("search {}: {} ({}), found {} of {}", id_, storage::ToString(state), message,
+    spdlog::info("search {}: {} ({}), found {} of {}", id_, ToString(state), message,
                  found_.size(), request_.plan.targets.size());
   } else {
     spdlog::warn(
         "search {}: final state {} not stored before the shutdown; the next start records it "
         "as INTERRUPTED",
-        id_, storage::ToString(state));
+        id_, ToString(state));
   }
 }
 
@@ -229,13 +188,13 @@ void SearchRun::Finish(storage::SearchState state, std::string message) {
 void SearchRun::FinishWithOutcome() {
   const size_t targets = request_.plan.targets.size();
   if (found_.size() == targets) {
-    Finish(storage::SearchState::kSucceeded, "found every target");
+    Finish(SearchState::kSucceeded, "found every target");
   } else if (unreached_.empty() && omitted_.empty()) {
-    Finish(storage::SearchState::kExhausted, "searched every location; found " +
+    Finish(SearchState::kExhausted, "searched every location; found " +
                                                  std::to_string(found_.size()) + " of " +
                                                  std::to_string(targets));
   } else {
-    Finish(storage::SearchState::kIncomplete,
+    Finish(SearchState::kIncomplete,
            (stuck_.empty() ? "" : stuck_ + "; ") + "found " + std::to_string(found_.size()) +
                " of " + std::to_string(targets) + "; " + UnsearchedSummary());
   }
@@ -254,8 +213,8 @@ std::string SearchRun::UnsearchedSummary() const {
   return out;
 }
 
-storage::SearchState SearchRun::StoppedState() const {
-  return interrupted_ ? storage::SearchState::kInterrupted : storage::SearchState::kCancelled;
+SearchState SearchRun::StoppedState() const {
+  return interrupted_ ? SearchState::kInterrupted : SearchState::kCancelled;
 }
 
 // A pose off the map (a driver that is not localised on this map, or garbage) is not
@@ -267,8 +226,8 @@ void SearchRun::RefreshPose() {
     if (Status on = CheckOnTheMap(*p, plan_.costmap->info()); !on.ok()) {
       if (!off_map_reported_) {
         off_map_reported_ = true;
-        v1::SearchEvent e = Event(v1::SearchEvent::NOTE);
-        e.set_message(on.message());
+        SearchEvent e = Event(EventKind::kNote);
+        e.message = on.message();
         Emit(std::move(e));
         spdlog::warn("search {}: robot {}: {}", id_, robot_.id, on.message());
       }
@@ -278,14 +237,13 @@ void SearchRun::RefreshPose() {
   pose_ = *p;
 }
 
-void SearchRun::OrderEvent(v1::SearchEvent::Kind kind) {
-  v1::SearchEvent e = Event(kind);
-  for (const auto& s : plan_.plan.steps) e.add_order(plan_.locations[s.location].spec.name);
+void SearchRun::OrderEvent(EventKind kind) {
+  SearchEvent e = Event(kind);
+  for (const auto& s : plan_.plan.steps) e.order.push_back(plan_.locations[s.location].spec.name);
   for (const auto& o : plan_.plan.omitted) {
     const std::string& name = plan_.locations[o.location].spec.name;
-    if (!e.message().empty()) e.set_message(e.message() + "; ");
-    e.set_message(e.message() + "left out " + name + ": " +
-                  std::string(planner::ToString(o.reason)));
+    if (!e.message.empty()) e.message += "; ";
+    e.message += "left out " + name + ": " + std::string(planner::ToString(o.reason));
   }
   Emit(std::move(e));
 }
@@ -305,10 +263,10 @@ void SearchRun::UpdateOmitted() {
 void SearchRun::Execute() {
   t0_ = robot_.clock->NowS();
   bayes_ = request_.plan.cost == planner::CostFunction::kExpectedTime;
-  SetState(storage::SearchState::kPlanning, "");
+  SetState(SearchState::kPlanning, "");
   if (!MakeFirstPlan()) return;
-  OrderEvent(v1::SearchEvent::PLAN_MADE);
-  SetState(storage::SearchState::kRunning, "");
+  OrderEvent(EventKind::kPlanMade);
+  SetState(SearchState::kRunning, "");
   while (true) {
     if (plan_.plan.steps.empty()) {
       bool ended = false;
@@ -347,13 +305,13 @@ bool SearchRun::MakeFirstPlan() {
   request_.plan.now_s = ctx_.calendar.NowS();  // the memory of searches as of now
   auto world = LoadWorld(ctx_.db, ctx_.costmaps, request_.plan);  // validated at the start
   if (!world.ok()) {
-    Finish(storage::SearchState::kFailed, world.status().message());
+    Finish(SearchState::kFailed, world.status().message());
     return false;
   }
   world_ = std::move(world).value();
   auto plan = PlanOn(*world_, ctx_.costmaps, request_.plan, progress_);
   if (!plan.ok()) {
-    Finish(storage::SearchState::kFailed, plan.status().message());
+    Finish(SearchState::kFailed, plan.status().message());
     return false;
   }
   plan_ = std::move(plan).value();
@@ -382,7 +340,7 @@ SearchRun::Next SearchRun::VisitNext() {
   Next next = Next::kGoOn;
   bool partly = false;
   if (reached_) {
-    Emit(LocationEvent(v1::SearchEvent::ARRIVED, location));
+    Emit(LocationEvent(EventKind::kArrived, location));
     ended = SearchAt(location, next, partly);
     if (next == Next::kEnded) return next;
   }
@@ -403,8 +361,8 @@ SearchRun::Next SearchRun::VisitNext() {
     if (!reached_) ended = "viewpoint not reached";
   }
   ++done_;
-  v1::SearchEvent location_done = LocationEvent(v1::SearchEvent::LOCATION_DONE, location);
-  location_done.set_message(ended);
+  SearchEvent location_done = LocationEvent(EventKind::kLocationDone, location);
+  location_done.message = ended;
   Emit(std::move(location_done));
   if (request_.stop_when_found && found_.size() == request_.plan.targets.size()) {
     return Next::kDone;
@@ -426,8 +384,8 @@ SearchRun::Next SearchRun::VisitNext() {
 // Navigates to the viewpoint; when that fails, tries the recoveries before giving up on it.
 Status SearchRun::Navigate(const storage::LocationRecord& location, Pose2D& goal,
                            double distance_m, const std::vector<Eigen::Vector2d>& alternatives) {
-  v1::SearchEvent nav = LocationEvent(v1::SearchEvent::NAVIGATING, location);
-  nav.set_message("to " + Coordinates(goal));
+  SearchEvent nav = LocationEvent(EventKind::kNavigating, location);
+  nav.message = "to " + Coordinates(goal);
   Emit(std::move(nav));
   Status reached = DriveTo(location, goal, DeadlineFor(distance_m / 0.05));
   RefreshPose();
@@ -446,8 +404,8 @@ Status SearchRun::Navigate(const storage::LocationRecord& location, Pose2D& goal
     return reached;
   }
   if (halt_.stop_requested()) return reached;
-  v1::SearchEvent skipped = LocationEvent(v1::SearchEvent::VIEWPOINT_SKIPPED, location);
-  skipped.set_message(reached.ToString());
+  SearchEvent skipped = LocationEvent(EventKind::kViewpointSkipped, location);
+  skipped.message = reached.ToString();
   Emit(std::move(skipped));
   spdlog::warn("search {}: viewpoint of {} skipped: {}", id_, location.spec.name,
                reached.ToString());
@@ -464,9 +422,9 @@ Status SearchRun::Navigate(const storage::LocationRecord& location, Pose2D& goal
 Status SearchRun::AwaitDriver(const storage::LocationRecord& location, const Pose2D& goal,
                               const Status& failure) {
   if (!robot_.await_driver) return failure;
-  v1::SearchEvent e = LocationEvent(v1::SearchEvent::RECOVERY, location);
-  e.set_message("waiting up to " + std::to_string(std::lround(robot_.reconnect_wait_s)) +
-                " s for the robot's driver after: " + failure.ToString());
+  SearchEvent e = LocationEvent(EventKind::kRecovery, location);
+  e.message = "waiting up to " + std::to_string(std::lround(robot_.reconnect_wait_s)) +
+              " s for the robot's driver after: " + failure.ToString();
   Emit(std::move(e));
   spdlog::warn("search {}: robot {} lost its driver; waiting for it: {}", id_, robot_.id,
                failure.message());
@@ -502,8 +460,8 @@ Status SearchRun::Recover(const storage::LocationRecord& location, Pose2D& goal,
   Status last = failure;
   for (const Recovery& r : recoveries) {
     if (halt_.stop_requested()) break;
-    v1::SearchEvent e = LocationEvent(v1::SearchEvent::RECOVERY, location);
-    e.set_message(std::string(r.name) + " after: " + last.ToString());
+    SearchEvent e = LocationEvent(EventKind::kRecovery, location);
+    e.message = std::string(r.name) + " after: " + last.ToString();
     Emit(std::move(e));
     spdlog::info("search {}: recovery for {}: {} ({})", id_, location.spec.name, r.name,
                  last.ToString());
@@ -579,8 +537,8 @@ void SearchRun::ReportPose(const storage::LocationRecord& location, Pose2D& told
   const auto pose = robot_.robot->GetPose(std::chrono::steady_clock::now() + timeout);
   if (!pose.ok() || (pose->xy() - told.xy()).norm() < 0.02) return;
   told = *pose;
-  v1::SearchEvent e = LocationEvent(v1::SearchEvent::POSE, location);
-  SetPose(told, e.mutable_robot_pose());
+  SearchEvent e = LocationEvent(EventKind::kPose, location);
+  e.robot_pose = told;
   Emit(std::move(e));
 }
 
@@ -647,23 +605,23 @@ void SearchRun::HearStrategy(const storage::LocationRecord& location,
                              const search::StrategyEvent& se) {
   pose_ = se.pose;
   bool newly_found = false;
-  storage::Memory memory;
-  v1::SearchEvent e;
+  Memory memory;
+  SearchEvent e;
   switch (se.kind) {
     case search::StrategyEvent::Kind::kLooked:
-      e = Event(se.detections.empty() ? v1::SearchEvent::LOOKED : v1::SearchEvent::DETECTION);
+      e = Event(se.detections.empty() ? EventKind::kLooked : EventKind::kDetection);
       newly_found = AddDetections(location, se, e, memory);
       break;
     case search::StrategyEvent::Kind::kPointSkipped:
-      e = Event(v1::SearchEvent::VIEWPOINT_SKIPPED);
+      e = Event(EventKind::kViewpointSkipped);
       break;
     default:
-      e = Event(v1::SearchEvent::NOTE);
+      e = Event(EventKind::kNote);
       break;
   }
-  e.set_location_id(location.id);
-  e.set_location_name(location.spec.name);
-  if (!se.message.empty()) e.set_message(se.message);
+  e.location_id = location.id;
+  e.location_name = location.spec.name;
+  if (!se.message.empty()) e.message = se.message;
   if (!newly_found) {
     Emit(std::move(e));
     return;
@@ -672,12 +630,8 @@ void SearchRun::HearStrategy(const storage::LocationRecord& location,
   // and not at all when it cannot be stored.
   std::vector<std::string> newly;
   for (const auto& sighting : memory.sightings) newly.push_back(sighting.object);
-  const Status stored =
-      ctx_.log
-          .AppendWithState(id_, std::move(e), storage::SearchState::kRunning,
-                           std::vector<std::string>(found_.begin(), found_.end()), "", "[]",
-                           std::move(memory))
-          .status();
+  const Status stored = ctx_.events.Record(
+      std::move(e), {SearchState::kRunning, {found_.begin(), found_.end()}, "", std::move(memory)});
   if (!stored.ok()) {
     for (const auto& object : newly) found_.erase(object), found_at_.erase(object);
   }
@@ -687,34 +641,32 @@ void SearchRun::HearStrategy(const storage::LocationRecord& location,
 // The look's detections into the event; true when a target is found for the first time (its
 // sighting goes into `memory`).
 bool SearchRun::AddDetections(const storage::LocationRecord& location,
-                              const search::StrategyEvent& se, v1::SearchEvent& e,
-                              storage::Memory& memory) {
+                              const search::StrategyEvent& se, SearchEvent& e,
+                              Memory& memory) {
   bool newly_found = false;
   for (const auto& d : se.detections) {
-    auto* out = e.add_detections();
-    ToProto(d, out);
+    EventDetection& out = e.detections.emplace_back(ToEvent(d));
     const std::string outside = Outside(location, d.position);
-    out->set_accepted(d.confidence >= request_.min_confidence && outside.empty());
+    out.accepted = d.confidence >= request_.min_confidence && outside.empty();
     if (!outside.empty()) {
-      out->set_reason(outside);
+      out.reason = outside;
       spdlog::info("search {}: {} seen but not counted: {}", id_, d.object, outside);
-    } else if (!out->accepted()) {
-      out->set_reason(fmt::format("confidence below {:.2f}", request_.min_confidence));
+    } else if (!out.accepted) {
+      out.reason = fmt::format("confidence below {:.2f}", request_.min_confidence);
       weak_.insert(d.object);
     }
-    if (out->accepted()) KeepPhoto(d, *out);
-    if (!out->accepted() || !found_.insert(d.object).second) continue;
+    if (out.accepted) KeepPhoto(d, out);
+    if (!out.accepted || !found_.insert(d.object).second) continue;
     newly_found = true;
     found_at_[d.object] = {location.spec.name, searched_};
     memory.sightings.push_back({d.object, plan_.map.id, location.spec.name, d.position.x(),
                                 d.position.y(), ctx_.calendar.NowS(), id_, d.confidence,
-                                out->photo_id()});
+                                out.photo_id});
     spdlog::info("search {}: found {} at {} (confidence {:.2f}{}{})", id_, d.object,
                  location.spec.name, d.confidence, d.category.empty() ? "" : ", seen as ",
                  d.category);
   }
-  e.clear_found();
-  for (const auto& f : found_) e.add_found(f);
+  e.found.assign(found_.begin(), found_.end());
   return newly_found;
 }
 
@@ -732,7 +684,7 @@ std::string SearchRun::Outside(const storage::LocationRecord& location,
 }
 
 // An accepted detection's photo is stored before the event that names it.
-void SearchRun::KeepPhoto(const hw::Detection& d, v1::Detection& out) {
+void SearchRun::KeepPhoto(const hw::Detection& d, EventDetection& out) {
   if (d.snapshot_jpeg.empty()) return;
   auto photo = storage::ImageRepository(ctx_.db).AddPhoto(id_, d.object, d.snapshot_jpeg,
                                                           ctx_.calendar.NowS());
@@ -741,7 +693,7 @@ void SearchRun::KeepPhoto(const hw::Detection& d, v1::Detection& out) {
                  photo.status().message());
     return;
   }
-  out.set_photo_id(*photo);
+  out.photo_id = *photo;
   spdlog::info("search {}: photo {} of {} kept ({} bytes)", id_, *photo, d.object,
                d.snapshot_jpeg.size());
 }
@@ -776,13 +728,13 @@ bool SearchRun::Replan(std::optional<Eigen::Vector2d> fallback_start) {
     next = PlanOn(*world_, ctx_.costmaps, request_.plan, progress_);
   }
   if (!next.ok()) {
-    Finish(storage::SearchState::kFailed, "replanning failed: " + next.status().message());
+    Finish(SearchState::kFailed, "replanning failed: " + next.status().message());
     return false;
   }
   plan_ = std::move(next).value();
   total_ = done_ + static_cast<int>(plan_.plan.steps.size());
   UpdateOmitted();
-  if (!plan_.plan.steps.empty()) OrderEvent(v1::SearchEvent::REPLANNED);
+  if (!plan_.plan.steps.empty()) OrderEvent(EventKind::kReplanned);
   return true;
 }
 
@@ -799,9 +751,9 @@ bool SearchRun::RetryUnreached(bool& ended) {
     if (u.attempts < request_.recovery.location_attempts) retry.push_back(lid);
   }
   if (retry.empty()) return false;
-  v1::SearchEvent note = Event(v1::SearchEvent::RECOVERY);
-  note.set_message("retrying " + std::to_string(retry.size()) + " location(s) not reached, after " +
-                   std::to_string(request_.recovery.retry_backoff_s).substr(0, 4) + " s");
+  SearchEvent note = Event(EventKind::kRecovery);
+  note.message = "retrying " + std::to_string(retry.size()) + " location(s) not reached, after " +
+                 std::to_string(request_.recovery.retry_backoff_s).substr(0, 4) + " s";
   Emit(std::move(note));
   const double wait_s = request_.recovery.retry_backoff_s * robot_.wall_per_robot_s;
   std::condition_variable_any cv;

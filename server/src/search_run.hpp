@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "seekd/search/event_sink.hpp"
 #include "seekd/search/strategies.hpp"
 #include "seekd/server/executor.hpp"
 
@@ -29,7 +30,7 @@ struct RunContext {
   storage::Database& db;
   CostmapCache& costmaps;
   RobotRegistry& robots;
-  EventLog& log;
+  search::EventSink& events;  // where the run's events go, stored before anyone hears of them
   const Clock& calendar;  // dates the memory of objects
 };
 
@@ -56,22 +57,20 @@ class SearchRun {
   enum class Next { kGoOn, kDone, kEnded };
 
   hw::Deadline DeadlineFor(double expected_robot_s) const;
-  v1::SearchEvent Event(v1::SearchEvent::Kind kind) const;
-  v1::SearchEvent LocationEvent(v1::SearchEvent::Kind kind,
-                                const storage::LocationRecord& location) const;
+  SearchEvent Event(EventKind kind) const;
+  SearchEvent LocationEvent(EventKind kind, const storage::LocationRecord& location) const;
   void Stored(const Status& status, std::string_view what);
-  void Emit(v1::SearchEvent event);
+  void Emit(SearchEvent event);
   Status Recorded();  // stores the posted events; their failure halts the search
-  v1::SearchEvent StateEvent(v1::SearchEvent::Kind kind, storage::SearchState state,
-                             const std::string& message) const;
-  void SetState(storage::SearchState state, const std::string& message);
-  bool StoreFinal(storage::SearchState state, const std::string& message);
-  storage::Memory Outcomes() const;
-  void Finish(storage::SearchState state, std::string message);
+  SearchEvent StateEvent(EventKind kind, SearchState state, const std::string& message) const;
+  void SetState(SearchState state, const std::string& message);
+  bool StoreFinal(SearchState state, const std::string& message);
+  Memory Outcomes() const;
+  void Finish(SearchState state, std::string message);
   void FinishWithOutcome();
-  storage::SearchState StoppedState() const;
+  SearchState StoppedState() const;
   void RefreshPose();
-  void OrderEvent(v1::SearchEvent::Kind kind);
+  void OrderEvent(EventKind kind);
 
   bool MakeFirstPlan();
   Next VisitNext();
@@ -95,8 +94,8 @@ class SearchRun {
   std::string SearchAt(const storage::LocationRecord& location, Next& next, bool& partly);
   void HearStrategy(const storage::LocationRecord& location, const search::StrategyEvent& se);
   bool AddDetections(const storage::LocationRecord& location, const search::StrategyEvent& se,
-                     v1::SearchEvent& e, storage::Memory& memory);
-  void KeepPhoto(const hw::Detection& d, v1::Detection& out);
+                     SearchEvent& e, Memory& memory);
+  void KeepPhoto(const hw::Detection& d, EventDetection& out);
   std::string Outside(const storage::LocationRecord& location, const Eigen::Vector2d& p) const;
   void UpdateBelief(const storage::LocationRecord& location);
   bool Replan(std::optional<Eigen::Vector2d> fallback_start);

@@ -10,51 +10,64 @@ namespace {
 
 using Kind = v1::SearchEvent::Kind;
 
-// Spelled out, not the enum's names: a renamed API value keeps its stored word.
-constexpr std::array<std::pair<Kind, std::string_view>, 13> kKinds = {{
-    {v1::SearchEvent::STATE_CHANGED, "STATE_CHANGED"},
-    {v1::SearchEvent::PLAN_MADE, "PLAN_MADE"},
-    {v1::SearchEvent::NAVIGATING, "NAVIGATING"},
-    {v1::SearchEvent::ARRIVED, "ARRIVED"},
-    {v1::SearchEvent::VIEWPOINT_SKIPPED, "VIEWPOINT_SKIPPED"},
-    {v1::SearchEvent::LOOKED, "LOOKED"},
-    {v1::SearchEvent::DETECTION, "DETECTION"},
-    {v1::SearchEvent::LOCATION_DONE, "LOCATION_DONE"},
-    {v1::SearchEvent::REPLANNED, "REPLANNED"},
-    {v1::SearchEvent::FINISHED, "FINISHED"},
-    {v1::SearchEvent::NOTE, "NOTE"},
-    {v1::SearchEvent::RECOVERY, "RECOVERY"},
-    {v1::SearchEvent::POSE, "POSE"},
+constexpr std::array<std::pair<Kind, EventKind>, 13> kKinds = {{
+    {v1::SearchEvent::STATE_CHANGED, EventKind::kStateChanged},
+    {v1::SearchEvent::PLAN_MADE, EventKind::kPlanMade},
+    {v1::SearchEvent::NAVIGATING, EventKind::kNavigating},
+    {v1::SearchEvent::ARRIVED, EventKind::kArrived},
+    {v1::SearchEvent::VIEWPOINT_SKIPPED, EventKind::kViewpointSkipped},
+    {v1::SearchEvent::LOOKED, EventKind::kLooked},
+    {v1::SearchEvent::DETECTION, EventKind::kDetection},
+    {v1::SearchEvent::LOCATION_DONE, EventKind::kLocationDone},
+    {v1::SearchEvent::REPLANNED, EventKind::kReplanned},
+    {v1::SearchEvent::FINISHED, EventKind::kFinished},
+    {v1::SearchEvent::NOTE, EventKind::kNote},
+    {v1::SearchEvent::RECOVERY, EventKind::kRecovery},
+    {v1::SearchEvent::POSE, EventKind::kPose},
 }};
 
-constexpr std::array<std::pair<v1::SearchState, storage::SearchState>, 9> kStates = {{
-    {v1::PENDING, storage::SearchState::kPending},
-    {v1::PLANNING, storage::SearchState::kPlanning},
-    {v1::RUNNING, storage::SearchState::kRunning},
-    {v1::SUCCEEDED, storage::SearchState::kSucceeded},
-    {v1::EXHAUSTED, storage::SearchState::kExhausted},
-    {v1::CANCELLED, storage::SearchState::kCancelled},
-    {v1::FAILED, storage::SearchState::kFailed},
-    {v1::INTERRUPTED, storage::SearchState::kInterrupted},
-    {v1::INCOMPLETE, storage::SearchState::kIncomplete},
+EventKind KindOf(Kind kind) {
+  for (const auto& [api, own] : kKinds) {
+    if (api == kind) return own;
+  }
+  return EventKind::kUnknown;
+}
+
+Kind ApiKind(EventKind kind) {
+  for (const auto& [api, own] : kKinds) {
+    if (own == kind) return api;
+  }
+  return v1::SearchEvent::KIND_UNSPECIFIED;
+}
+
+constexpr std::array<std::pair<v1::SearchState, SearchState>, 9> kStates = {{
+    {v1::PENDING, SearchState::kPending},
+    {v1::PLANNING, SearchState::kPlanning},
+    {v1::RUNNING, SearchState::kRunning},
+    {v1::SUCCEEDED, SearchState::kSucceeded},
+    {v1::EXHAUSTED, SearchState::kExhausted},
+    {v1::CANCELLED, SearchState::kCancelled},
+    {v1::FAILED, SearchState::kFailed},
+    {v1::INTERRUPTED, SearchState::kInterrupted},
+    {v1::INCOMPLETE, SearchState::kIncomplete},
 }};
 
-std::optional<storage::SearchState> StoredState(v1::SearchState state) {
+std::optional<SearchState> StoredState(v1::SearchState state) {
   for (const auto& [api, stored] : kStates) {
     if (api == state) return stored;
   }
   return std::nullopt;
 }
 
-v1::SearchState ApiState(storage::SearchState state) {
+v1::SearchState ApiState(SearchState state) {
   for (const auto& [api, stored] : kStates) {
     if (stored == state) return api;
   }
   return v1::SEARCH_STATE_UNSPECIFIED;
 }
 
-storage::EventDetection ToPayload(const v1::Detection& d) {
-  storage::EventDetection out;
+EventDetection ToPayload(const v1::Detection& d) {
+  EventDetection out;
   out.object = d.object();
   out.confidence = d.confidence();
   if (d.has_position()) out.position = Eigen::Vector2d(d.position().x(), d.position().y());
@@ -63,12 +76,12 @@ storage::EventDetection ToPayload(const v1::Detection& d) {
   out.reason = d.reason();
   out.category = d.category();
   if (d.has_box()) {
-    out.box = storage::EventBox{d.box().x(), d.box().y(), d.box().width(), d.box().height()};
+    out.box = EventBox{d.box().x(), d.box().y(), d.box().width(), d.box().height()};
   }
   return out;
 }
 
-void FromPayload(const storage::EventDetection& d, v1::Detection* out) {
+void FromPayload(const EventDetection& d, v1::Detection* out) {
   out->set_object(d.object);
   out->set_confidence(d.confidence);
   if (d.position) {
@@ -89,7 +102,7 @@ void FromPayload(const storage::EventDetection& d, v1::Detection* out) {
 }
 
 // Where the robot is, what it is at and what it saw.
-void WhereFromPayload(const storage::EventPayload& p, v1::SearchEvent& e) {
+void WhereFromPayload(const SearchEvent& p, v1::SearchEvent& e) {
   e.set_elapsed_s(p.elapsed_s);
   if (p.robot_pose) {
     e.mutable_robot_pose()->set_x(p.robot_pose->x);
@@ -102,7 +115,7 @@ void WhereFromPayload(const storage::EventPayload& p, v1::SearchEvent& e) {
 }
 
 // The search's progress and outcome.
-void ProgressFromPayload(const storage::EventPayload& p, v1::SearchEvent& e) {
+void ProgressFromPayload(const SearchEvent& p, v1::SearchEvent& e) {
   e.set_message(p.message);
   if (p.state) e.set_state(ApiState(*p.state));
   e.set_locations_done(p.locations_done);
@@ -122,18 +135,16 @@ void ProgressFromPayload(const storage::EventPayload& p, v1::SearchEvent& e) {
 }  // namespace
 
 std::string_view KindWord(Kind kind) {
-  for (const auto& [k, word] : kKinds) {
-    if (k == kind) return word;
-  }
-  return "KIND_UNSPECIFIED";
+  const EventKind own = KindOf(kind);
+  return own == EventKind::kUnknown ? "KIND_UNSPECIFIED" : ToString(own);
 }
 
-storage::EventPayload ToPayload(const v1::SearchEvent& e) {
-  storage::EventPayload p;
-  p.kind = std::string(KindWord(e.kind()));
+SearchEvent ToPayload(const v1::SearchEvent& e) {
+  SearchEvent p;
+  p.kind = KindOf(e.kind());
   p.elapsed_s = e.elapsed_s();
   if (e.has_robot_pose())
-    p.robot_pose = storage::EventPose{e.robot_pose().x(), e.robot_pose().y(), e.robot_pose().yaw()};
+    p.robot_pose = Pose2D{e.robot_pose().x(), e.robot_pose().y(), e.robot_pose().yaw()};
   p.location_id = e.location_id();
   p.location_name = e.location_name();
   for (const auto& d : e.detections()) p.detections.push_back(ToPayload(d));
@@ -151,20 +162,24 @@ storage::EventPayload ToPayload(const v1::SearchEvent& e) {
   return p;
 }
 
-Result<v1::SearchEvent> FromPayload(const storage::EventPayload& p) {
+v1::SearchEvent ToApi(const SearchEvent& p) {
   v1::SearchEvent e;
-  const auto kind =
-      std::find_if(kKinds.begin(), kKinds.end(), [&](const auto& k) { return k.second == p.kind; });
-  if (kind == kKinds.end()) {
-    return Status(StatusCode::kDataLoss, "a stored event has the unknown kind " + Quoted(p.kind));
-  }
-  e.set_kind(kind->first);
+  e.set_kind(ApiKind(p.kind));
   WhereFromPayload(p, e);
   ProgressFromPayload(p, e);
-  if (!p.time.empty() && !google::protobuf::util::TimeUtil::FromString(p.time, e.mutable_time())) {
+  if (!p.time.empty()) google::protobuf::util::TimeUtil::FromString(p.time, e.mutable_time());
+  return e;
+}
+
+Result<v1::SearchEvent> FromPayload(const SearchEvent& p) {
+  if (ApiKind(p.kind) == v1::SearchEvent::KIND_UNSPECIFIED) {
+    return Status(StatusCode::kDataLoss, "a stored event names no kind");
+  }
+  google::protobuf::Timestamp time;
+  if (!p.time.empty() && !google::protobuf::util::TimeUtil::FromString(p.time, &time)) {
     return Status(StatusCode::kDataLoss, "a stored event has the time " + Quoted(p.time));
   }
-  return e;
+  return ToApi(p);
 }
 
 }  // namespace seekd::server

@@ -1,6 +1,6 @@
 #pragma once
-// A search event as the API has it and as seekd stores it (storage/event_payload.hpp): the
-// stored form is seekd's own, and the API's event is made from it when it is read.
+// A search event as the API has it and as seekd has it (core/search_event.hpp, stored as
+// storage/event_payload.hpp says): the API's event is made from seekd's when it is read.
 
 #include "seekd/core/status.hpp"
 #include "seekd/storage/event_payload.hpp"
@@ -12,8 +12,10 @@ namespace seekd::server {
 std::string_view KindWord(v1::SearchEvent::Kind kind);
 
 // The event's fields but its search id and sequence, which are the row's.
-storage::EventPayload ToPayload(const v1::SearchEvent& event);
-// DATA_LOSS for a kind this seekd does not know.
-[[nodiscard]] Result<v1::SearchEvent> FromPayload(const storage::EventPayload& payload);
+SearchEvent ToPayload(const v1::SearchEvent& event);
+// The API's event; KIND_UNSPECIFIED for kUnknown.
+v1::SearchEvent ToApi(const SearchEvent& event);
+// The API's event from a stored one: DATA_LOSS for one that names no kind or a bad time.
+[[nodiscard]] Result<v1::SearchEvent> FromPayload(const SearchEvent& payload);
 
 }  // namespace seekd::server

@@ -67,12 +67,16 @@ EventUnsearched UnsearchedOf(const json& j) {
 }
 
 // The version 1 keys of `j` into a payload; json's type errors for a value of the wrong type.
-EventPayload PayloadOf(const json& j) {
-  EventPayload p;
-  p.kind = Get<std::string>(j, "kind");
+SearchEvent PayloadOf(const json& j) {
+  SearchEvent p;
+  if (const auto kind = Get<std::string>(j, "kind"); !kind.empty()) {
+    const auto known = ParseEventKind(kind);
+    if (!known) throw std::invalid_argument("unknown kind '" + kind + "'");
+    p.kind = *known;
+  }
   p.elapsed_s = Get<double>(j, "elapsed_s");
   if (const auto r = j.find("robot_pose"); r != j.end() && r->is_object())
-    p.robot_pose = EventPose{Get<double>(*r, "x"), Get<double>(*r, "y"), Get<double>(*r, "yaw")};
+    p.robot_pose = Pose2D{Get<double>(*r, "x"), Get<double>(*r, "y"), Get<double>(*r, "yaw")};
   p.location_id = Get<std::string>(j, "location_id");
   p.location_name = Get<std::string>(j, "location_name");
   for (const auto& d : Get<json>(j, "detections")) p.detections.push_back(DetectionOf(d));
@@ -93,9 +97,9 @@ EventPayload PayloadOf(const json& j) {
 
 }  // namespace
 
-std::string EncodeEventPayload(const EventPayload& p) {
+std::string EncodeEventPayload(const SearchEvent& p) {
   json j = {{"v", kEventPayloadVersion}};
-  Put(j, "kind", p.kind);
+  Put(j, "kind", std::string(ToString(p.kind)));
   Put(j, "elapsed_s", p.elapsed_s);
   if (p.robot_pose) {
     j["robot_pose"] = {{"x", p.robot_pose->x}, {"y", p.robot_pose->y}, {"yaw", p.robot_pose->yaw}};
@@ -115,7 +119,7 @@ std::string EncodeEventPayload(const EventPayload& p) {
   return j.dump();
 }
 
-Result<EventPayload> DecodeEventPayload(std::string_view text) {
+Result<SearchEvent> DecodeEventPayload(std::string_view text) {
   const json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded() || !j.is_object()) {
     return Status(StatusCode::kDataLoss, "a stored event is not a JSON object");

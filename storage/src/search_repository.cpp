@@ -82,43 +82,6 @@ Result<std::int64_t> Append(Database& db, std::int64_t row, const std::string& k
 
 }  // namespace
 
-std::string_view ToString(SearchState s) {
-  switch (s) {
-    case SearchState::kPending:
-      return "PENDING";
-    case SearchState::kPlanning:
-      return "PLANNING";
-    case SearchState::kRunning:
-      return "RUNNING";
-    case SearchState::kSucceeded:
-      return "SUCCEEDED";
-    case SearchState::kExhausted:
-      return "EXHAUSTED";
-    case SearchState::kCancelled:
-      return "CANCELLED";
-    case SearchState::kFailed:
-      return "FAILED";
-    case SearchState::kInterrupted:
-      return "INTERRUPTED";
-    case SearchState::kIncomplete:
-      return "INCOMPLETE";
-  }
-  return "FAILED";
-}
-
-std::optional<SearchState> ParseSearchState(std::string_view w) {
-  for (auto s : {SearchState::kPending, SearchState::kPlanning, SearchState::kRunning,
-                 SearchState::kSucceeded, SearchState::kExhausted, SearchState::kCancelled,
-                 SearchState::kFailed, SearchState::kInterrupted, SearchState::kIncomplete}) {
-    if (ToString(s) == w) return s;
-  }
-  return std::nullopt;
-}
-
-bool IsFinal(SearchState s) {
-  return s != SearchState::kPending && s != SearchState::kPlanning && s != SearchState::kRunning;
-}
-
 Result<SearchRecord> SearchRepository::Create(const NewSearch& search) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
@@ -319,14 +282,14 @@ Result<std::string> InterruptedEvent(Database& db, std::int64_t row, const std::
   if (!st.ok()) return st.status();
   st->Bind(1, row);
   if (auto r = st->Step(); !r.ok()) return r.status();
-  EventPayload event;
+  SearchEvent event;
   if (auto last = DecodeEventPayload(st->ColumnText(0)); last.ok()) {
     event.elapsed_s = last->elapsed_s;
     event.robot_pose = last->robot_pose;
     event.locations_done = last->locations_done;
     event.locations_total = last->locations_total;
   }
-  event.kind = "FINISHED";
+  event.kind = EventKind::kFinished;
   event.state = SearchState::kInterrupted;
   event.message = kStoppedMessage;
   event.found = StringsFromJson(found);

@@ -1,6 +1,7 @@
 // Search events in seekd's own stored form: what version 1 is, byte for byte; its round trip;
 // the refusals; and the migration that converts the API's JSON that earlier versions stored.
 #include "seekd/storage/event_payload.hpp"
+#include "seekd/storage/search_repository.hpp"
 
 #include <gtest/gtest.h>
 
@@ -24,11 +25,11 @@ NewMap ArenaMap() {
   return map;
 }
 
-EventPayload FullPayload() {
-  EventPayload p;
-  p.kind = "FINISHED";
+SearchEvent FullPayload() {
+  SearchEvent p;
+  p.kind = EventKind::kFinished;
   p.elapsed_s = 185.225;
-  p.robot_pose = EventPose{1.5, -2.25, 0.125};
+  p.robot_pose = Pose2D{1.5, -2.25, 0.125};
   p.location_id = "loc-3";
   p.location_name = "side \"table\"";
   EventDetection d;
@@ -53,13 +54,13 @@ EventPayload FullPayload() {
 }
 
 TEST(EventPayloadTest, EveryFieldSurvivesTheRoundTripAndDefaultsAreLeftOut) {
-  const EventPayload p = FullPayload();
+  const SearchEvent p = FullPayload();
   auto back = DecodeEventPayload(EncodeEventPayload(p));
   ASSERT_TRUE(back.ok()) << back.status().ToString();
   EXPECT_EQ(*back, p);
-  EXPECT_EQ(EncodeEventPayload(EventPayload{}), R"({"v":1})");
-  EventPayload note;
-  note.kind = "NOTE";
+  EXPECT_EQ(EncodeEventPayload(SearchEvent{}), R"({"v":1})");
+  SearchEvent note;
+  note.kind = EventKind::kNote;
   note.message = "obstruction ahead";
   EXPECT_EQ(EncodeEventPayload(note), R"({"kind":"NOTE","message":"obstruction ahead","v":1})");
 }
@@ -87,7 +88,8 @@ TEST(EventPayloadTest, AVersionOneRowReadsAsItWasWritten) {
 TEST(EventPayloadTest, WhatIsNotAKnownVersionIsDataLoss) {
   for (const std::string bad :
        {"", "[]", "not json", R"({"kind":"NOTE"})", R"({"v":2,"kind":"NOTE"})", R"({"v":"1"})",
-        R"({"v":1,"elapsed_s":"soon"})", R"({"v":1,"state":"DREAMING"})"}) {
+        R"({"v":1,"elapsed_s":"soon"})", R"({"v":1,"state":"DREAMING"})",
+        R"({"v":1,"kind":"TELEPORTED"})"}) {
     auto read = DecodeEventPayload(bad);
     ASSERT_FALSE(read.ok()) << bad;
     EXPECT_EQ(read.status().code(), StatusCode::kDataLoss) << bad;
@@ -135,7 +137,7 @@ TEST(EventPayloadTest, TheMigrationConvertsTheApisJsonThatEarlierVersionsStored)
   auto rows = SearchRepository(**db).EventsAfter("search-1", 0, 10);
   ASSERT_TRUE(rows.ok()) << rows.status().ToString();
   ASSERT_EQ(rows->size(), old_rows.size());
-  std::vector<EventPayload> read;
+  std::vector<SearchEvent> read;
   for (const auto& r : *rows) {
     auto p = DecodeEventPayload(r.payload_json);
     ASSERT_TRUE(p.ok()) << r.payload_json << ": " << p.status().ToString();
@@ -144,9 +146,9 @@ TEST(EventPayloadTest, TheMigrationConvertsTheApisJsonThatEarlierVersionsStored)
   }
   EXPECT_EQ(read[0].state, SearchState::kRunning);
   EXPECT_EQ(read[0].time, "2026-12-20T10:00:00.5Z");
-  EXPECT_EQ(read[1].kind, "DETECTION");
+  EXPECT_EQ(read[1].kind, EventKind::kDetection);
   EXPECT_EQ(read[1].elapsed_s, 185.22499999999999);  // the number is kept as written
-  EXPECT_EQ(read[1].robot_pose, (EventPose{1.5, -2.25, 0.125}));
+  EXPECT_EQ(read[1].robot_pose, (Pose2D{1.5, -2.25, 0.125}));
   EXPECT_EQ(read[1].location_id, "loc-3");
   EXPECT_EQ(read[1].location_name, "\"locationName\":");  // a value is never taken for a key
   ASSERT_EQ(read[1].detections.size(), 1u);
@@ -157,7 +159,7 @@ TEST(EventPayloadTest, TheMigrationConvertsTheApisJsonThatEarlierVersionsStored)
   ASSERT_EQ(read[2].unsearched.size(), 1u);
   EXPECT_EQ(read[2].unsearched[0], (EventUnsearched{"loc-5", "bed", "", 2}));
   EXPECT_EQ(read[2].recovery_s, 12.5);
-  EXPECT_EQ(read[3], EventPayload{});
+  EXPECT_EQ(read[3], SearchEvent{});
 }
 
 }  // namespace

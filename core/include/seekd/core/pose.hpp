@@ -11,6 +11,7 @@ struct Pose2D {
   double y = 0;    // m
   double yaw = 0;  // rad
   Eigen::Vector2d xy() const { return {x, y}; }
+  bool operator==(const Pose2D&) const = default;
 };
 
 }  // namespace seekd

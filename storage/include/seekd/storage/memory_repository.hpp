@@ -9,36 +9,15 @@
 #include <string_view>
 #include <vector>
 
+#include "seekd/core/search_event.hpp"
 #include "seekd/storage/database.hpp"
 
 namespace seekd::storage {
 
-struct Sighting {
-  std::string object;  // name
-  std::string map_id;
-  std::string location_name;
-  double x = 0, y = 0;   // map position, m
-  double seen_at_s = 0;  // Unix seconds
-  std::string search_id;
-  double confidence = 0;
-  std::string photo_id;  // "" when the detection kept no photo
-};
-
-struct SearchOutcome {
-  std::string search_id;
-  std::string object;  // name
-  std::string map_id;
-  double ended_at_s = 0;                // Unix seconds
-  std::optional<std::string> found_at;  // the location's name
-  std::vector<std::string> searched;    // names of the locations searched
-};
-
-// What one stored event adds to the memory.
-struct Memory {
-  std::vector<Sighting> sightings;
-  std::vector<SearchOutcome> outcomes;
-  bool empty() const { return sightings.empty() && outcomes.empty(); }
-};
+// The memory's types are the search's own (core/search_event.hpp).
+using seekd::Memory;
+using seekd::SearchOutcome;
+using seekd::Sighting;
 
 class MemoryRepository {
  public:

@@ -13,20 +13,10 @@
 
 namespace seekd::storage {
 
-enum class SearchState {
-  kPending,
-  kPlanning,
-  kRunning,
-  kSucceeded,
-  kExhausted,
-  kCancelled,
-  kFailed,
-  kInterrupted,
-  kIncomplete  // not every target found, and locations left unsearched (see `unsearched`)
-};
-std::string_view ToString(SearchState s);
-std::optional<SearchState> ParseSearchState(std::string_view word);
-bool IsFinal(SearchState s);
+using seekd::IsFinal;
+using seekd::ParseSearchState;
+using seekd::SearchState;
+using seekd::ToString;
 
 struct SearchRecord {
   std::string id;  // "search-N"
