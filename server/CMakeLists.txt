@@ -43,7 +43,6 @@ add_library(seekd_server
   src/stored_event.cpp
   src/log_sink.cpp
   src/watch_stream.cpp
-  src/search_run.cpp
   src/auth.cpp
   src/token_service.cpp
   src/object_models.cpp

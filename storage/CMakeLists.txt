@@ -12,9 +12,14 @@ foreach(f ${SEEKD_MIGRATION_FILES})
 endforeach()
 configure_file(src/migrations.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/migrations.cpp @ONLY)
 
+# What the repositories store and return (records.hpp), without SQLite: the search engine plans
+# on these.
+add_library(seekd_records src/records.cpp)
+target_include_directories(seekd_records PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(seekd_records PUBLIC seekd_core seekd_maps PRIVATE seekd_warnings)
+
 add_library(seekd_storage
   src/database.cpp
-  src/records.cpp
   src/internal.cpp
   src/map_repository.cpp
   src/location_repository.cpp
@@ -28,5 +33,5 @@ add_library(seekd_storage
 )
 target_include_directories(seekd_storage PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(seekd_storage
-  PUBLIC seekd_core seekd_maps
+  PUBLIC seekd_core seekd_maps seekd_records
   PRIVATE seekd_warnings SQLite::SQLite3 spdlog::spdlog nlohmann_json::nlohmann_json)

@@ -84,6 +84,13 @@ add_test(NAME function_length_test
     --source ${CMAKE_SOURCE_DIR})
 set_tests_properties(function_length_test PROPERTIES TIMEOUT 60)
 
+# What each library may include and link: the planner is pure, the search engine has no gRPC or
+# SQLite in it.
+add_test(NAME layering_test
+  COMMAND ${SEEKD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/style/layering_test.py
+    --source ${CMAKE_SOURCE_DIR})
+set_tests_properties(layering_test PROPERTIES TIMEOUT 60)
+
 # The caregiver app's words, with Node's test runner (node is on every machine seekd builds on).
 find_program(SEEKD_NODE node REQUIRED)
 add_test(NAME web_words_test

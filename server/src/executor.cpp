@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "log_sink.hpp"
-#include "search_run.hpp"
+#include "seekd/storage/image_repository.hpp"
 #include "seekd/storage/repositories.hpp"
 
 namespace seekd::server {
@@ -23,6 +23,26 @@ void SearchExecutor::Reap() {
 }
 
 namespace {
+
+// The home a search runs in: the server's database and robots.
+class StoredHome final : public search::Home {
+ public:
+  StoredHome(storage::Database& db, CostmapCache& costmaps, RobotRegistry& robots)
+      : db_(db), costmaps_(costmaps), robots_(robots) {}
+  Result<World> LoadWorld(const PlanRequest& request) override {
+    return server::LoadWorld(db_, costmaps_, request);
+  }
+  Result<std::string> KeepPhoto(const std::string& search_id, const std::string& object,
+                                const std::string& jpeg, double taken_at_s) override {
+    return storage::ImageRepository(db_).AddPhoto(search_id, object, jpeg, taken_at_s);
+  }
+  void ReleaseRobot(const std::string& robot_id) override { robots_.Release(robot_id); }
+
+ private:
+  storage::Database& db_;
+  CostmapCache& costmaps_;
+  RobotRegistry& robots_;
+};
 
 Status RequireIdle(RobotRegistry& robots, const std::string& robot_id) {
   SEEKD_ASSIGN_OR_RETURN(const auto robot, robots.Get(robot_id));
@@ -117,8 +137,9 @@ void SearchExecutor::Shutdown() {
 void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest request,
                          ActiveRobot robot, Running* running) {
   LogSink events(log_, id);
-  SearchRun(RunContext{db_, costmaps_, robots_, events, *calendar_}, std::move(id),
-            std::move(request), std::move(robot), std::move(stop), running->interrupted)
+  StoredHome home(db_, costmaps_, robots_);
+  search::SearchRun(search::RunContext{home, costmaps_, events, *calendar_}, std::move(id),
+                    std::move(request), std::move(robot), std::move(stop), running->interrupted)
       .Execute();
   running->done = true;
 }

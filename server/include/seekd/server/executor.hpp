@@ -17,6 +17,7 @@
 
 #include "seekd/core/clock.hpp"
 #include "seekd/planner/strategy.hpp"
+#include "seekd/search/search_run.hpp"
 #include "seekd/server/event_log.hpp"
 #include "seekd/server/planning.hpp"
 #include "seekd/server/robots.hpp"
@@ -25,31 +26,8 @@
 
 namespace seekd::server {
 
-// What a search does when the robot cannot reach a viewpoint (v1::Recovery).
-struct RecoveryOptions {
-  bool enabled = true;         // re-localise, turn, back up, retrying after each
-  int location_attempts = 2;   // tries per location, the first included
-  double retry_backoff_s = 5;  // robot seconds before the retries
-  int stuck_after = 3;         // failed navigations in a row that end the search
-};
-
-struct StartRequest {
-  PlanRequest plan;  // map, targets, start, cost, distance, parameters
-  bool has_start = false;
-  double start_yaw = 0;  // rad, the heading the robot is placed with when has_start
-  std::string robot;
-  planner::Strategy strategy = planner::Strategy::kStepByStep;
-  planner::StrategyOptions strategy_options;
-  bool stop_when_found = false;
-  double min_confidence = 0.5;  // detections at or above count as found
-  // m: a detection placed farther than this outside the polygon of the location being searched
-  // is not counted as found there (an object seen on the next piece of furniture, or a pose
-  // that puts it in the wrong place); the tolerance covers localisation error and the object's
-  // size.
-  double placement_tolerance_m = 0.5;
-  RecoveryOptions recovery;
-  std::string started_by;  // the caller's token name, for the audit trail
-};
+using search::RecoveryOptions;
+using search::StartRequest;
 
 class SearchExecutor {
  public:

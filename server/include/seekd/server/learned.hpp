@@ -13,8 +13,6 @@
 
 namespace seekd::server {
 
-enum class PriorSource { kAnnotated, kLearned };
-
 struct LearningInput {
   planner::ProbabilityTable table;
   planner::DetectorModel detector;

@@ -1,119 +1,25 @@
 #pragma once
-// PlanSearch's work, apart from gRPC: load the map and locations, build (or reuse) the costmap,
-// generate viewpoints and order the locations.
+// PlanSearch's work, apart from gRPC: the world of a request loaded from the home's database;
+// the planning itself is the search engine's (search/planning.hpp).
 
-#include <functional>
-#include <map>
-#include <memory>
-#include <mutex>
-#include <optional>
-#include <set>
 #include <string>
 #include <vector>
 
 #include "seekd/core/status.hpp"
-#include "seekd/maps/costmap.hpp"
-#include "seekd/maps/viewpoints.hpp"
-#include "seekd/planner/belief.hpp"
-#include "seekd/planner/expected_time.hpp"
-#include "seekd/planner/field_cache.hpp"
-#include "seekd/planner/greedy.hpp"
-#include "seekd/planner/strategy.hpp"
+#include "seekd/search/planning.hpp"
 #include "seekd/server/learned.hpp"
 #include "seekd/storage/database.hpp"
-#include "seekd/storage/records.hpp"
 
 namespace seekd::server {
 
-enum class DistanceKind { kEuclidean, kPath };
-
-struct PlanRequest {
-  std::string map;                   // id or name
-  std::vector<std::string> targets;  // object names or ids
-  Eigen::Vector2d start{0, 0};       // m
-  planner::CostFunction cost = planner::CostFunction::kNormal;
-  DistanceKind distance = DistanceKind::kEuclidean;
-  DistanceKind nearest_by = DistanceKind::kEuclidean;
-  maps::CostmapOptions costmap;
-  maps::ViewpointOptions viewpoints;
-  double speed_mps = 0.3;
-  double weight = 0.6;
-  std::uint64_t seed = 1;
-  // kExpectedTime only:
-  planner::ProbabilityTable probabilities;
-  planner::DetectorModel detector;  // for the belief updates of a search
-  // The probabilities from the annotated categories, or learned from the memory of searches.
-  PriorSource priors = PriorSource::kLearned;
-  planner::LearningOptions learning;
-  double now_s = 0;          // Unix seconds: how old the memory is
-  double time_budget_s = 0;  // > 0: maximise the probability found within it
-  planner::Strategy strategy = planner::Strategy::kStepByStep;  // for the search durations
-  planner::StrategyOptions strategy_options;
-};
-
-// What a search has learnt as it runs, kept apart from what it was asked.
-struct SearchProgress {
-  // Locations already searched, left out of the plan.
-  std::set<std::string> exclude_location_ids;
-  // Viewpoints the robot failed to reach, by location id: candidates within 0.5 m of them are
-  // dropped (unless that leaves the location none), so that a retry comes from elsewhere.
-  std::map<std::string, std::vector<Eigen::Vector2d>> avoid_viewpoints;
-  // The belief after each look: location id -> P(target k there), in the targets' order. When
-  // empty, the world's probabilities.
-  planner::BeliefTable belief;
-};
-
-// What a search plans on, loaded once: the map, the targets (by name), the costmap, every
-// location of the map, and for kExpectedTime P(target k at location) from the priors; each
-// location's viewpoint candidates are generated at their first plan and kept.
-struct World {
-  storage::MapRecord map;
-  std::vector<std::string> targets;
-  std::shared_ptr<const maps::Costmap> costmap;
-  std::vector<storage::LocationRecord> locations;
-  planner::BeliefTable probabilities;
-  // (location id, the start's connected component) -> candidates
-  std::map<std::pair<std::string, std::int32_t>, std::vector<Eigen::Vector2d>> viewpoints;
-};
-
-struct PlanOutcome {
-  storage::MapRecord map;
-  std::vector<std::string> targets;  // object names
-  std::vector<storage::LocationRecord> locations;
-  std::vector<std::vector<Eigen::Vector2d>> candidates;  // per location
-  planner::Plan plan;
-  std::shared_ptr<const maps::Costmap> costmap;
-  // kExpectedTime: the expectations, and P(target k at location) for every location of the map
-  // (visited ones too), by location id.
-  std::optional<planner::ExpectedTimePlan> expected;
-  bool expected_by_path = true;  // travel measured along paths (else straight lines)
-  planner::BeliefTable probabilities;
-};
-
-// Costmaps of immutable maps, kept for reuse by (map, robot radius, unknown handling).
-class CostmapCache {
- public:
-  explicit CostmapCache(size_t capacity = 8) : capacity_(capacity) {}
-  std::shared_ptr<const maps::Costmap> Get(const std::string& map_id,
-                                           const maps::CostmapOptions& options,
-                                           const std::function<Result<maps::OccupancyGrid>()>& load,
-                                           Status* status);
-  // The distance fields kept for a costmap this cache holds (a fresh cache for one it does
-  // not): planning by expected time asks for the same fields on every plan.
-  std::shared_ptr<planner::FieldCache> FieldsFor(
-      const std::shared_ptr<const maps::Costmap>& costmap);
-  static constexpr std::size_t kFieldBytesPerCostmap = 32u << 20;
-
- private:
-  size_t capacity_;
-  std::map<const maps::Costmap*, std::shared_ptr<planner::FieldCache>> fields_;
-  std::mutex mutex_;
-  std::map<std::string, std::shared_ptr<const maps::Costmap>> entries_;
-  std::vector<std::string> order_;  // least recently used first
-};
-
-// Checks every parameter; INVALID_ARGUMENT naming the first one out of range.
-[[nodiscard]] Status ValidatePlanRequest(const PlanRequest& request);
+using search::CostmapCache;
+using search::DistanceKind;
+using search::PlanOutcome;
+using search::PlanRequest;
+using search::PriorSource;
+using search::SearchProgress;
+using search::ValidatePlanRequest;
+using search::World;
 
 // Object names or ids -> names. INVALID_ARGUMENT for an unknown or repeated object.
 [[nodiscard]] Result<std::vector<std::string>> ResolveTargets(
@@ -124,13 +30,6 @@ class CostmapCache {
 // start in an obstacle or a map without locations.
 [[nodiscard]] Result<World> LoadWorld(storage::Database& db, CostmapCache& cache,
                                       const PlanRequest& request);
-
-// A plan on `world` from request.start, leaving out what `progress` has searched.
-// INVALID_ARGUMENT for a start off the map; FAILED_PRECONDITION for a start in an obstacle or
-// one that reaches no location.
-[[nodiscard]] Result<PlanOutcome> PlanOn(World& world, CostmapCache& cache,
-                                         const PlanRequest& request,
-                                         const SearchProgress& progress = {});
 
 // PlanSearch: the request validated, its world loaded, one plan on it.
 [[nodiscard]] Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,

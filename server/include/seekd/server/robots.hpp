@@ -20,6 +20,7 @@
 #include "seekd/hw/sim.hpp"
 #include "seekd/hw/sim_config.hpp"
 #include "seekd/hw/vision.hpp"
+#include "seekd/search/search_run.hpp"
 #include "seekd/storage/database.hpp"
 
 namespace seekd::server {
@@ -46,23 +47,10 @@ struct RobotConfig : hw::SimConfig {
 // does not take, or a TLS file that cannot be read.
 [[nodiscard]] Result<std::vector<RobotConfig>> ParseRobots(const YAML::Node& robots);
 
-// A robot ready to run a search: guarded adapters and the clock its time is measured on.
-struct ActiveRobot {
-  std::string id;
-  hw::RobotAdapter::Ptr robot;  // guarded: every call has a deadline
-  hw::Detector::Ptr detector;   // guarded
-  Clock::Ptr clock;
-  double call_timeout_s = 30;
-  // Wall seconds allowed per second of expected robot time, on top of call_timeout_s: 1.5 for
-  // a real robot, 2 / time_scale for a paced simulator, 0 when robot time costs no wall time.
-  double wall_per_robot_s = 1.5;
-  std::shared_ptr<hw::SimRobot> sim;  // set for simulated robots (their statistics)
-  // For a robot behind a driver: waits (at most reconnect_wait_s, or until stopped) for a lost
-  // driver to come back; OK once it has.
-  std::function<Status(std::stop_token)> await_driver;
-  double reconnect_wait_s = 0;
-  // Wall seconds between the pose reports of a driving robot (POSE events); 0: none.
-  double pose_update_s = 0.5;
+// A robot ready to run a search: guarded adapters and the clock its time is measured on (the
+// search's part), and for a simulated robot the simulator behind them (its statistics).
+struct ActiveRobot : search::SearchRobot {
+  std::shared_ptr<hw::SimRobot> sim;
 };
 
 struct RobotStatus {

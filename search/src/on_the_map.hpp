@@ -10,7 +10,7 @@
 #include "seekd/hw/robot_adapter.hpp"
 #include "seekd/maps/occupancy_grid.hpp"
 
-namespace seekd::server {
+namespace seekd::search {
 
 // OK, or ABORTED naming the pose when it lies off `map`.
 inline Status CheckOnTheMap(const Pose2D& p, const maps::GridInfo& map) {
@@ -60,4 +60,4 @@ class OnTheMap final : public hw::RobotAdapter {
   std::function<Status()> recorded_;
 };
 
-}  // namespace seekd::server
+}  // namespace seekd::search

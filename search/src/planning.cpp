@@ -1,0 +1,271 @@
+#include "seekd/search/planning.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "seekd/planner/path_oracle.hpp"
+
+namespace seekd::search {
+namespace {
+
+void AvoidFailedViewpoints(const SearchProgress& progress, const std::string& location_id,
+                           std::vector<Eigen::Vector2d>& candidates) {
+  const auto failed = progress.avoid_viewpoints.find(location_id);
+  if (failed == progress.avoid_viewpoints.end()) return;
+  std::vector<Eigen::Vector2d> kept;
+  for (const auto& c : candidates) {
+    const bool near_a_failure = std::any_of(failed->second.begin(), failed->second.end(),
+                                            [&](const auto& f) { return (c - f).norm() < 0.5; });
+    if (!near_a_failure) kept.push_back(c);
+  }
+  if (!kept.empty()) candidates = std::move(kept);
+}
+
+std::string Fmt(const Eigen::Vector2d& p) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "(%.2f, %.2f)", p.x(), p.y());
+  return buf;
+}
+
+// A location's viewpoints depend on the seed and the location's name only (FNV-1a), so adding
+// a location, or exporting and re-importing them, does not move its viewpoints.
+std::uint64_t LocationSeed(std::uint64_t seed, const std::string& location_name) {
+  std::uint64_t h = 1469598103934665603ull ^ seed;
+  for (char c : location_name) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  return h;
+}
+
+}  // namespace
+
+std::shared_ptr<const maps::Costmap> CostmapCache::Get(
+    const std::string& map_id, const maps::CostmapOptions& options,
+    const std::function<Result<maps::OccupancyGrid>()>& load, Status* status) {
+  char key_buf[128];
+  std::snprintf(key_buf, sizeof key_buf, "%s|%.6f|%d|%d", map_id.c_str(), options.robot_radius_m,
+                options.unknown_is_blocked ? 1 : 0, options.occupied_at_least);
+  const std::string key = key_buf;
+  {
+    std::scoped_lock lock(mutex_);
+    if (auto it = entries_.find(key); it != entries_.end()) {
+      order_.erase(std::find(order_.begin(), order_.end(), key));
+      order_.push_back(key);
+      return it->second;
+    }
+  }
+  auto grid = load();
+  if (!grid.ok()) {
+    *status = grid.status();
+    return nullptr;
+  }
+  auto costmap = std::make_shared<const maps::Costmap>(*grid, options);
+  std::scoped_lock lock(mutex_);
+  if (!entries_.count(key)) {
+    entries_[key] = costmap;
+    order_.push_back(key);
+    while (order_.size() > capacity_) {
+      fields_.erase(entries_[order_.front()].get());
+      entries_.erase(order_.front());
+      order_.erase(order_.begin());
+    }
+  }
+  return costmap;
+}
+
+std::shared_ptr<planner::FieldCache> CostmapCache::FieldsFor(
+    const std::shared_ptr<const maps::Costmap>& costmap) {
+  std::scoped_lock lock(mutex_);
+  const bool held = std::any_of(entries_.begin(), entries_.end(),
+                                [&](const auto& e) { return e.second == costmap; });
+  if (!held) return std::make_shared<planner::FieldCache>(costmap, kFieldBytesPerCostmap);
+  auto& fields = fields_[costmap.get()];
+  if (!fields) fields = std::make_shared<planner::FieldCache>(costmap, kFieldBytesPerCostmap);
+  return fields;
+}
+
+Status ValidatePlanRequest(const PlanRequest& r) {
+  if (r.map.empty()) return Status::InvalidArgument("map must name a map (id or name)");
+  if (r.targets.empty()) return Status::InvalidArgument("targets must name at least one object");
+  if (!std::isfinite(r.start.x()) || !std::isfinite(r.start.y())) {
+    return Status::InvalidArgument("start must have finite coordinates");
+  }
+  auto in_range = [](double v, double lo, double hi) {
+    return std::isfinite(v) && v >= lo && v <= hi;
+  };
+  if (!in_range(r.costmap.robot_radius_m, 0, 2)) {
+    return Status::InvalidArgument("robot_radius_m must lie in [0, 2] m");
+  }
+  if (!in_range(r.viewpoints.thresh_min_m, 0, 10) || !in_range(r.viewpoints.thresh_max_m, 0, 10) ||
+      r.viewpoints.thresh_min_m >= r.viewpoints.thresh_max_m) {
+    return Status::InvalidArgument("need 0 <= thresh_min_m < thresh_max_m <= 10 m, got " +
+                                   std::to_string(r.viewpoints.thresh_min_m) + " and " +
+                                   std::to_string(r.viewpoints.thresh_max_m));
+  }
+  if (r.viewpoints.candidates < 1 || r.viewpoints.candidates > 1000) {
+    return Status::InvalidArgument("candidates_per_location must lie in [1, 1000]");
+  }
+  if (!in_range(r.speed_mps, 1e-3, 10))
+    return Status::InvalidArgument("speed_mps must lie in (0, 10] m/s");
+  if (!in_range(r.weight, 1e-6, 100)) return Status::InvalidArgument("weight must lie in (0, 100]");
+  SEEKD_RETURN_IF_ERROR(r.learning.Validate().WithPrefix("parameters.learning"));
+  if (r.cost == planner::CostFunction::kExpectedTime) {
+    SEEKD_RETURN_IF_ERROR(r.probabilities.Validate().WithPrefix("parameters.probabilities"));
+    SEEKD_RETURN_IF_ERROR(r.detector.Validate().WithPrefix("parameters"));
+    if (!in_range(r.time_budget_s, 0, 1e6))
+      return Status::InvalidArgument("time_budget_s must lie in [0, 1000000] s");
+  }
+  return Status::Ok();
+}
+
+Status CheckStartOnMap(const storage::MapRecord& map, const Eigen::Vector2d& start) {
+  if (map.info.Contains(start)) return Status::Ok();
+  return Status::InvalidArgument("start " + Fmt(start) + " lies outside map '" + map.name + "'");
+}
+
+Result<std::int32_t> StartComponent(const World& world, const PlanRequest& request) {
+  SEEKD_RETURN_IF_ERROR(CheckStartOnMap(world.map, request.start));
+  const auto start_cell = world.costmap->CellAt(request.start);
+  if (!start_cell || !world.costmap->IsFree(*start_cell)) {
+    return Status::FailedPrecondition(
+        "start " + Fmt(request.start) + " is inside an obstacle or closer than the robot radius (" +
+        std::to_string(request.costmap.robot_radius_m) + " m) to one");
+  }
+  return world.costmap->Components()[world.costmap->Index(*start_cell)];
+}
+
+namespace {
+
+// The world's probabilities, overridden by the search's own belief where it has one.
+planner::BeliefTable Probabilities(const World& world, const SearchProgress& progress) {
+  planner::BeliefTable out = world.probabilities;
+  for (const auto& [id, p] : progress.belief) {
+    if (p.size() == world.targets.size() && out.count(id)) out[id] = p;
+  }
+  return out;
+}
+
+// A location's viewpoint candidates from a start in `component`: generated once, then kept.
+const std::vector<Eigen::Vector2d>& Viewpoints(World& world, const PlanRequest& request,
+                                               const storage::LocationRecord& location,
+                                               std::int32_t component) {
+  auto [it, fresh] = world.viewpoints.try_emplace({location.id, component});
+  if (fresh) {
+    std::mt19937_64 rng(LocationSeed(request.seed, location.spec.name));
+    it->second = maps::GenerateViewpoints(location.spec.polygon, *world.costmap, component,
+                                          request.viewpoints, rng);
+  }
+  return it->second;
+}
+
+// One planner input per location left to search: its categories for the targets and its
+// viewpoints (kept in out.candidates).
+std::vector<planner::PlanInput> MakeInputs(World& world, const PlanRequest& request,
+                                           const SearchProgress& progress, std::int32_t component,
+                                           PlanOutcome& out) {
+  std::vector<planner::PlanInput> inputs;
+  for (const auto& location : out.locations) {
+    planner::PlanInput input;
+    input.id = location.id;
+    input.name = location.spec.name;
+    for (const auto& target : out.targets) {
+      const auto it = location.spec.priors.find(target);
+      // No prior for a target on a location: it is not ruled out, so it counts as unlikely.
+      input.target_categories.push_back(it == location.spec.priors.end() ? PriorCategory::kUnlikely
+                                                                         : it->second);
+    }
+    input.viewpoints = Viewpoints(world, request, location, component);
+    AvoidFailedViewpoints(progress, location.id, input.viewpoints);
+    out.candidates.push_back(input.viewpoints);
+    inputs.push_back(std::move(input));
+  }
+  return inputs;
+}
+
+// The expected-time planner, on travel times along paths (whatever `distance` says: the model
+// is about time) unless the map is too large for one path search per location.
+void PlanExpectedTime(CostmapCache& cache, const PlanRequest& request,
+                      const std::vector<planner::PlanInput>& inputs, PlanOutcome& out) {
+  std::vector<planner::ExpectedTimeInput> timed;
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    planner::ExpectedTimeInput in;
+    in.id = inputs[i].id;
+    in.name = inputs[i].name;
+    in.target_probabilities = out.probabilities.at(in.id);
+    in.viewpoints = inputs[i].viewpoints;
+    in.search_s = planner::EstimateSearchSeconds(request.strategy, request.strategy_options,
+                                                 out.locations[i].spec.polygon, request.speed_mps);
+    timed.push_back(std::move(in));
+  }
+  planner::ExpectedTimeOptions et;
+  et.speed_mps = request.speed_mps;
+  if (request.time_budget_s > 0) {
+    et.mode = planner::ExpectedTimeMode::kTimeBudget;
+    et.time_budget_s = request.time_budget_s;
+  }
+  // More than 50 M cells searched in all (e.g. 100 locations on 2000 x 2000 cells): straight
+  // lines.
+  const double cells = static_cast<double>(out.costmap->width()) * out.costmap->height();
+  const bool by_path = (static_cast<double>(timed.size()) + 1) * cells <= 5e7;
+  if (!by_path) {
+    spdlog::info("plan on {}: {} locations on {:.0f} cells, travel times in straight lines",
+                 out.map.id, timed.size(), cells);
+  }
+  out.expected_by_path = by_path;
+  planner::EuclideanOracle euclidean;
+  planner::CachedPathOracle cached(cache.FieldsFor(out.costmap));
+  out.expected = planner::PlanExpectedTime(
+      timed, request.start, et,
+      by_path ? static_cast<planner::DistanceOracle&>(cached) : euclidean);
+  out.plan = out.expected->plan;
+}
+
+// The paper's greedy planner, with the request's distances for the cost and the viewpoint.
+void PlanGreedily(const PlanRequest& request, const std::vector<planner::PlanInput>& inputs,
+                  PlanOutcome& out) {
+  planner::GreedyOptions options;
+  options.cost = request.cost;
+  options.weight = request.weight;
+  options.speed_mps = request.speed_mps;
+  planner::EuclideanOracle euclidean;
+  planner::PathOracle path(*out.costmap);
+  const auto oracle = [&](DistanceKind kind) -> planner::DistanceOracle& {
+    if (kind == DistanceKind::kPath) return path;
+    return euclidean;
+  };
+  out.plan = planner::PlanGreedy(inputs, request.start, options, oracle(request.distance),
+                                 oracle(request.nearest_by));
+}
+
+}  // namespace
+
+Result<PlanOutcome> PlanOn(World& world, CostmapCache& cache, const PlanRequest& request,
+                           const SearchProgress& progress) {
+  SEEKD_ASSIGN_OR_RETURN(const std::int32_t component, StartComponent(world, request));
+  PlanOutcome out;
+  out.map = world.map;
+  out.targets = world.targets;
+  out.costmap = world.costmap;
+  const bool expected_time = request.cost == planner::CostFunction::kExpectedTime;
+  if (expected_time) out.probabilities = Probabilities(world, progress);
+  for (const auto& location : world.locations) {
+    if (!progress.exclude_location_ids.count(location.id)) out.locations.push_back(location);
+  }
+  const std::vector<planner::PlanInput> inputs =
+      MakeInputs(world, request, progress, component, out);
+  if (expected_time) {
+    PlanExpectedTime(cache, request, inputs, out);
+  } else {
+    PlanGreedily(request, inputs, out);
+  }
+  const bool any_viewpoint = std::any_of(out.candidates.begin(), out.candidates.end(),
+                                         [](const auto& c) { return !c.empty(); });
+  if (out.plan.steps.empty() && !any_viewpoint && !out.locations.empty()) {
+    return Status::FailedPrecondition("no location of map '" + out.map.name +
+                                      "' can be reached from start " + Fmt(request.start));
+  }
+  return out;
+}
+
+}  // namespace seekd::search
