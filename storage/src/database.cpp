@@ -149,9 +149,8 @@ Result<bool> Statement::Step() {
 
 Status Statement::Run() {
   while (true) {
-    auto row = Step();
-    if (!row.ok()) return row.status();
-    if (!*row) return Status::Ok();
+    SEEKD_ASSIGN_OR_RETURN(auto row, Step());
+    if (!row) return Status::Ok();
   }
 }
 
@@ -275,18 +274,17 @@ void Database::EndWrite() {
 }
 
 Status Database::CapSize(std::int64_t max_bytes) {
-  auto page_size = writer_->Prepare("PRAGMA page_size");
-  if (!page_size.ok()) return page_size.status();
-  auto row = page_size->Step();
+  SEEKD_ASSIGN_OR_RETURN(auto page_size, writer_->Prepare("PRAGMA page_size"));
+  auto row = page_size.Step();
   if (!row.ok()) return row.status();
-  const std::int64_t pages = std::max<std::int64_t>(1, max_bytes / page_size->ColumnInt(0));
+  const std::int64_t pages = std::max<std::int64_t>(1, max_bytes / page_size.ColumnInt(0));
   // SQLite keeps the cap at or above the current size: a database over it cannot grow at all.
-  auto cap = writer_->Prepare("PRAGMA max_page_count = " + std::to_string(pages));
-  if (!cap.ok()) return cap.status();
-  row = cap->Step();
+  SEEKD_ASSIGN_OR_RETURN(auto cap,
+                         writer_->Prepare("PRAGMA max_page_count = " + std::to_string(pages)));
+  row = cap.Step();
   if (!row.ok()) return row.status();
-  spdlog::info("storage: database size capped at {} pages ({} bytes)", cap->ColumnInt(0),
-               cap->ColumnInt(0) * page_size->ColumnInt(0));
+  spdlog::info("storage: database size capped at {} pages ({} bytes)", cap.ColumnInt(0),
+               cap.ColumnInt(0) * page_size.ColumnInt(0));
   return Status::Ok();
 }
 
@@ -340,15 +338,13 @@ Result<Database::Connection*> Database::Held() const {
 }
 
 Result<Statement> Database::Prepare(std::string_view sql) {
-  auto connection = Held();
-  if (!connection.ok()) return connection.status();
-  return (*connection)->Prepare(sql);
+  SEEKD_ASSIGN_OR_RETURN(auto connection, Held());
+  return (connection)->Prepare(sql);
 }
 
 Status Database::Exec(std::string_view sql) {
-  auto connection = Held();
-  if (!connection.ok()) return connection.status();
-  return (*connection)->Exec(sql);
+  SEEKD_ASSIGN_OR_RETURN(auto connection, Held());
+  return (connection)->Exec(sql);
 }
 
 std::int64_t Database::LastInsertId() const {
@@ -394,14 +390,13 @@ Status Database::Connection::Exec(std::string_view sql) {
 
 Result<std::vector<int>> Database::AppliedMigrations() {
   auto read = Read();
-  auto st = Prepare("SELECT version FROM schema_migrations ORDER BY version");
-  if (!st.ok()) return st.status();
+  SEEKD_ASSIGN_OR_RETURN(auto st,
+                         Prepare("SELECT version FROM schema_migrations ORDER BY version"));
   std::vector<int> versions;
   while (true) {
-    auto row = st->Step();
-    if (!row.ok()) return row.status();
-    if (!*row) break;
-    versions.push_back(static_cast<int>(st->ColumnInt(0)));
+    SEEKD_ASSIGN_OR_RETURN(auto row, st.Step());
+    if (!row) break;
+    versions.push_back(static_cast<int>(st.ColumnInt(0)));
   }
   return versions;
 }
@@ -410,9 +405,8 @@ Status Database::Migrate(const std::vector<Migration>& migrations) {
   SEEKD_RETURN_IF_ERROR(
       writer_->Exec("CREATE TABLE IF NOT EXISTS schema_migrations ("
                     " version INTEGER PRIMARY KEY, name TEXT NOT NULL, applied_at TEXT NOT NULL)"));
-  auto applied = AppliedMigrations();
-  if (!applied.ok()) return applied.status();
-  const int current = applied->empty() ? 0 : applied->back();
+  SEEKD_ASSIGN_OR_RETURN(auto applied, AppliedMigrations());
+  const int current = applied.empty() ? 0 : applied.back();
   // As SQLite prescribes for migrations that rebuild a table: foreign keys off while they run
   // (it cannot change inside a transaction), each checked with foreign_key_check before it
   // commits, and on again after.
@@ -431,20 +425,17 @@ Status Database::ApplyMigrations(const std::vector<Migration>& migrations, int c
       return Status::Internal("migration " + std::to_string(m.version) + " (" + m.name +
                               ") failed: " + s.message());
     }
-    auto violations = Prepare("PRAGMA foreign_key_check");
-    if (!violations.ok()) return violations.status();
-    auto row = violations->Step();
-    if (!row.ok()) return row.status();
-    if (*row) {
+    SEEKD_ASSIGN_OR_RETURN(auto violations, Prepare("PRAGMA foreign_key_check"));
+    SEEKD_ASSIGN_OR_RETURN(auto row, violations.Step());
+    if (row) {
       return Status::Internal("migration " + std::to_string(m.version) + " (" + m.name +
-                              ") breaks a foreign key in table " + violations->ColumnText(0));
+                              ") breaks a foreign key in table " + violations.ColumnText(0));
     }
-    auto st = Prepare(
-        "INSERT INTO schema_migrations(version, name, applied_at) "
-        "VALUES (?, ?, strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))");
-    if (!st.ok()) return st.status();
-    st->Bind(1, static_cast<std::int64_t>(m.version)).Bind(2, m.name);
-    SEEKD_RETURN_IF_ERROR(st->Run());
+    SEEKD_ASSIGN_OR_RETURN(auto st,
+                           Prepare("INSERT INTO schema_migrations(version, name, applied_at) "
+                                   "VALUES (?, ?, strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))"));
+    st.Bind(1, static_cast<std::int64_t>(m.version)).Bind(2, m.name);
+    SEEKD_RETURN_IF_ERROR(st.Run());
     SEEKD_RETURN_IF_ERROR(tx.Commit());
     spdlog::info("storage: applied migration {:04d} {}", m.version, m.name);
   }

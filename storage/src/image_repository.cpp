@@ -38,43 +38,40 @@ Result<ObjectImageRecord> ImageRepository::AddObjectImage(std::string_view objec
                                                           int max_per_object) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto object_row = ResolveObject(db_, object);
-  if (!object_row.ok()) return object_row.status();
-  auto count = db_.Prepare("SELECT COUNT(*) FROM object_images WHERE object_id = ?");
-  if (!count.ok()) return count.status();
-  count->Bind(1, *object_row);
-  if (auto r = count->Step(); !r.ok()) return r.status();
-  if (count->ColumnInt(0) >= max_per_object) {
+  SEEKD_ASSIGN_OR_RETURN(auto object_row, ResolveObject(db_, object));
+  SEEKD_ASSIGN_OR_RETURN(auto count,
+                         db_.Prepare("SELECT COUNT(*) FROM object_images WHERE object_id = ?"));
+  count.Bind(1, object_row);
+  if (auto r = count.Step(); !r.ok()) return r.status();
+  if (count.ColumnInt(0) >= max_per_object) {
     return Status::ResourceExhausted("object '" + std::string(object) + "' has " +
                                      std::to_string(max_per_object) +
                                      " reference images already; delete one first");
   }
-  auto st = db_.Prepare(std::string("INSERT INTO object_images(object_id, media_type, width, "
-                                    "height, data, created_at) VALUES (?, ?, ?, ?, ?, ") +
-                        kNow + ")");
-  if (!st.ok()) return st.status();
-  st->Bind(1, *object_row).Bind(2, media_type).Bind(3, std::int64_t{width});
-  st->Bind(4, std::int64_t{height}).BindBlob(5, data);
-  SEEKD_RETURN_IF_ERROR(st->Run());
-  auto read = db_.Prepare(std::string(kImageSelect) + "WHERE i.id = ?");
-  if (!read.ok()) return read.status();
-  read->Bind(1, db_.LastInsertId());
-  if (auto r = read->Step(); !r.ok()) return r.status();
-  ObjectImageRecord record = ReadImage(*read);
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st, db_.Prepare(std::string("INSERT INTO object_images(object_id, media_type, width, "
+                                       "height, data, created_at) VALUES (?, ?, ?, ?, ?, ") +
+                           kNow + ")"));
+  st.Bind(1, object_row).Bind(2, media_type).Bind(3, std::int64_t{width});
+  st.Bind(4, std::int64_t{height}).BindBlob(5, data);
+  SEEKD_RETURN_IF_ERROR(st.Run());
+  SEEKD_ASSIGN_OR_RETURN(auto read, db_.Prepare(std::string(kImageSelect) + "WHERE i.id = ?"));
+  read.Bind(1, db_.LastInsertId());
+  if (auto r = read.Step(); !r.ok()) return r.status();
+  ObjectImageRecord record = ReadImage(read);
   SEEKD_RETURN_IF_ERROR(tx.Commit());
   return record;
 }
 
 Result<std::vector<ObjectImageRecord>> ImageRepository::ListObjectImages(std::string_view object) {
   auto read = db_.Read();
-  auto object_row = ResolveObject(db_, object);
-  if (!object_row.ok()) return object_row.status();
-  auto st = db_.Prepare(std::string(kImageSelect) + "WHERE i.object_id = ? ORDER BY i.id");
-  if (!st.ok()) return st.status();
-  st->Bind(1, *object_row);
+  SEEKD_ASSIGN_OR_RETURN(auto object_row, ResolveObject(db_, object));
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st, db_.Prepare(std::string(kImageSelect) + "WHERE i.object_id = ? ORDER BY i.id"));
+  st.Bind(1, object_row);
   std::vector<ObjectImageRecord> out;
   SEEKD_RETURN_IF_ERROR(
-      ForEachRow(*st, [&](const Statement& row) { out.push_back(ReadImage(row)); }));
+      ForEachRow(st, [&](const Statement& row) { out.push_back(ReadImage(row)); }));
   return out;
 }
 
@@ -85,10 +82,9 @@ Status ImageRepository::DeleteObjectImage(std::string_view image_id) {
   if (!row) return missing;
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto st = db_.Prepare("DELETE FROM object_images WHERE id = ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, *row);
-  SEEKD_RETURN_IF_ERROR(st->Run());
+  SEEKD_ASSIGN_OR_RETURN(auto st, db_.Prepare("DELETE FROM object_images WHERE id = ?"));
+  st.Bind(1, *row);
+  SEEKD_RETURN_IF_ERROR(st.Run());
   if (db_.Changes() == 0) return missing;
   return tx.Commit();
 }
@@ -98,13 +94,12 @@ Result<ObjectImage> ImageRepository::GetObjectImage(std::string_view image_id) {
   const Status missing = Status::NotFound("no reference image " + Quoted(image_id));
   if (!row) return missing;
   auto read = db_.Read();
-  auto st = db_.Prepare(std::string(kImageWithDataSelect) + "WHERE i.id = ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, *row);
-  auto found = st->Step();
-  if (!found.ok()) return found.status();
-  if (!*found) return missing;
-  return ObjectImage{ReadImage(*st), st->ColumnBlob(7)};
+  SEEKD_ASSIGN_OR_RETURN(auto st,
+                         db_.Prepare(std::string(kImageWithDataSelect) + "WHERE i.id = ?"));
+  st.Bind(1, *row);
+  SEEKD_ASSIGN_OR_RETURN(auto found, st.Step());
+  if (!found) return missing;
+  return ObjectImage{ReadImage(st), st.ColumnBlob(7)};
 }
 
 Result<std::string> ImageRepository::AddPhoto(std::string_view search_id, std::string_view object,
@@ -113,13 +108,15 @@ Result<std::string> ImageRepository::AddPhoto(std::string_view search_id, std::s
   if (!search_row) return Status::NotFound("no search " + Quoted(search_id));
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto st = db_.Prepare(
-      std::string("INSERT INTO detection_photos(search_id, object, jpeg, created_at) VALUES (?, ?, "
-                  "?, ") +
-      kAt + ")");
-  if (!st.ok()) return st.status();
-  st->Bind(1, *search_row).Bind(2, object).BindBlob(3, jpeg).Bind(4, taken_at_s);
-  if (Status s = st->Run(); !s.ok()) {
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st,
+      db_.Prepare(
+          std::string(
+              "INSERT INTO detection_photos(search_id, object, jpeg, created_at) VALUES (?, ?, "
+              "?, ") +
+          kAt + ")"));
+  st.Bind(1, *search_row).Bind(2, object).BindBlob(3, jpeg).Bind(4, taken_at_s);
+  if (Status s = st.Run(); !s.ok()) {
     if (s.code() == StatusCode::kFailedPrecondition ||
         s.message().find("FOREIGN KEY") != std::string::npos)
       return Status::NotFound("no search " + Quoted(search_id));
@@ -133,10 +130,10 @@ Result<std::string> ImageRepository::AddPhoto(std::string_view search_id, std::s
 Result<int> ImageRepository::DeletePhotosBefore(double cutoff_s) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto st = db_.Prepare(std::string("DELETE FROM detection_photos WHERE created_at < ") + kAt);
-  if (!st.ok()) return st.status();
-  st->Bind(1, cutoff_s);
-  SEEKD_RETURN_IF_ERROR(st->Run());
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st, db_.Prepare(std::string("DELETE FROM detection_photos WHERE created_at < ") + kAt));
+  st.Bind(1, cutoff_s);
+  SEEKD_RETURN_IF_ERROR(st.Run());
   const int deleted = db_.Changes();
   SEEKD_RETURN_IF_ERROR(tx.Commit());
   return deleted;
@@ -147,14 +144,13 @@ Result<PhotoRecord> ImageRepository::GetPhoto(std::string_view photo_id) {
   const auto row = ParseId("photo", photo_id);
   if (!row) return missing;
   auto read = db_.Read();
-  auto st = db_.Prepare("SELECT search_id, object, jpeg FROM detection_photos WHERE id = ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, *row);
-  auto found = st->Step();
-  if (!found.ok()) return found.status();
-  if (!*found) return missing;
-  return PhotoRecord{std::string(photo_id), FormatId("search", st->ColumnInt(0)), st->ColumnText(1),
-                     st->ColumnBlob(2)};
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st, db_.Prepare("SELECT search_id, object, jpeg FROM detection_photos WHERE id = ?"));
+  st.Bind(1, *row);
+  SEEKD_ASSIGN_OR_RETURN(auto found, st.Step());
+  if (!found) return missing;
+  return PhotoRecord{std::string(photo_id), FormatId("search", st.ColumnInt(0)), st.ColumnText(1),
+                     st.ColumnBlob(2)};
 }
 
 }  // namespace seekd::storage

@@ -15,16 +15,15 @@ Result<std::int64_t> ResolveByIdOrName(Database& db, std::string_view kind, std:
     if (!found.ok()) return found.status();
     if (*found) return *row;
   }
-  auto st = db.Prepare("SELECT id FROM " + std::string(table) + " WHERE name = ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, reference);
-  auto found = st->Step();
-  if (!found.ok()) return found.status();
-  if (!*found) {
+  SEEKD_ASSIGN_OR_RETURN(auto st,
+                         db.Prepare("SELECT id FROM " + std::string(table) + " WHERE name = ?"));
+  st.Bind(1, reference);
+  SEEKD_ASSIGN_OR_RETURN(auto found, st.Step());
+  if (!found) {
     const std::string what = kind == "map" ? "map" : "object";
     return Status::NotFound("no " + what + " " + Quoted(reference));
   }
-  return st->ColumnInt(0);
+  return st.ColumnInt(0);
 }
 
 }  // namespace
@@ -40,28 +39,23 @@ Result<std::int64_t> ResolveObject(Database& db, std::string_view reference) {
 Result<std::int64_t> ResolveLocation(Database& db, std::string_view id) {
   const auto row = ParseId("loc", id);
   if (row) {
-    auto st = db.Prepare("SELECT id FROM locations WHERE id = ?");
-    if (!st.ok()) return st.status();
-    st->Bind(1, *row);
-    auto found = st->Step();
-    if (!found.ok()) return found.status();
-    if (*found) return *row;
+    SEEKD_ASSIGN_OR_RETURN(auto st, db.Prepare("SELECT id FROM locations WHERE id = ?"));
+    st.Bind(1, *row);
+    SEEKD_ASSIGN_OR_RETURN(auto found, st.Step());
+    if (found) return *row;
   }
   return Status::NotFound("no location " + Quoted(id));
 }
 
 Result<std::int64_t> EnsureObject(Database& db, const std::string& name,
                                   std::vector<std::string>* created) {
-  auto st = db.Prepare("SELECT id FROM objects WHERE name = ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, name);
-  auto found = st->Step();
-  if (!found.ok()) return found.status();
-  if (*found) return st->ColumnInt(0);
-  auto insert = db.Prepare("INSERT INTO objects(name) VALUES (?)");
-  if (!insert.ok()) return insert.status();
-  insert->Bind(1, name);
-  SEEKD_RETURN_IF_ERROR(insert->Run());
+  SEEKD_ASSIGN_OR_RETURN(auto st, db.Prepare("SELECT id FROM objects WHERE name = ?"));
+  st.Bind(1, name);
+  SEEKD_ASSIGN_OR_RETURN(auto found, st.Step());
+  if (found) return st.ColumnInt(0);
+  SEEKD_ASSIGN_OR_RETURN(auto insert, db.Prepare("INSERT INTO objects(name) VALUES (?)"));
+  insert.Bind(1, name);
+  SEEKD_RETURN_IF_ERROR(insert.Run());
   if (created != nullptr) created->push_back(name);
   return db.LastInsertId();
 }
@@ -83,10 +77,9 @@ std::vector<std::string> SplitCategories(const std::string& joined) {
 }
 
 Status StoreCategories(Database& db, std::int64_t row, const std::vector<std::string>& categories) {
-  auto st = db.Prepare("UPDATE objects SET categories = ? WHERE id = ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, JoinCategories(categories)).Bind(2, row);
-  return st->Run();
+  SEEKD_ASSIGN_OR_RETURN(auto st, db.Prepare("UPDATE objects SET categories = ? WHERE id = ?"));
+  st.Bind(1, JoinCategories(categories)).Bind(2, row);
+  return st.Run();
 }
 
 }  // namespace seekd::storage::internal

@@ -28,12 +28,12 @@ maps::Polygon PolygonFromJson(const std::string& text) {
 }
 
 Status LoadPriors(Database& db, std::int64_t location_row, maps::LocationSpec& spec) {
-  auto st = db.Prepare(
-      "SELECT o.name, p.category FROM priors p JOIN objects o ON o.id = p.object_id "
-      "WHERE p.location_id = ? ORDER BY o.name");
-  if (!st.ok()) return st.status();
-  st->Bind(1, location_row);
-  return ForEachRow(*st, [&](const Statement& row) {
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st,
+      db.Prepare("SELECT o.name, p.category FROM priors p JOIN objects o ON o.id = p.object_id "
+                 "WHERE p.location_id = ? ORDER BY o.name"));
+  st.Bind(1, location_row);
+  return ForEachRow(st, [&](const Statement& row) {
     spec.priors[row.ColumnText(0)] =
         ParsePriorCategory(row.ColumnText(1)).value_or(PriorCategory::kImpossible);
   });
@@ -61,23 +61,22 @@ Result<std::vector<LocationRecord>> ReadLocations(Database& db, Statement& st,
 }
 
 Result<LocationRecord> GetByRow(Database& db, std::int64_t row) {
-  auto st = db.Prepare("SELECT id, map_id, name, height_m, polygon FROM locations WHERE id = ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, row);
-  auto records = ReadLocations(db, *st);
-  if (!records.ok()) return records.status();
-  if (records->empty()) return Status::NotFound("no location '" + FormatId("loc", row) + "'");
-  return std::move(records->front());
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st,
+      db.Prepare("SELECT id, map_id, name, height_m, polygon FROM locations WHERE id = ?"));
+  st.Bind(1, row);
+  SEEKD_ASSIGN_OR_RETURN(auto records, ReadLocations(db, st));
+  if (records.empty()) return Status::NotFound("no location '" + FormatId("loc", row) + "'");
+  return std::move(records.front());
 }
 
 Status CheckNameFree(Database& db, std::int64_t map_row, const std::string& name,
                      std::int64_t except_row) {
-  auto st = db.Prepare("SELECT id FROM locations WHERE map_id = ? AND name = ? AND id != ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, map_row).Bind(2, name).Bind(3, except_row);
-  auto taken = st->Step();
-  if (!taken.ok()) return taken.status();
-  if (*taken) {
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st, db.Prepare("SELECT id FROM locations WHERE map_id = ? AND name = ? AND id != ?"));
+  st.Bind(1, map_row).Bind(2, name).Bind(3, except_row);
+  SEEKD_ASSIGN_OR_RETURN(auto taken, st.Step());
+  if (taken) {
     return Status::AlreadyExists("map '" + FormatId("map", map_row) +
                                  "' already has a location named '" + name + "'");
   }
@@ -86,17 +85,16 @@ Status CheckNameFree(Database& db, std::int64_t map_row, const std::string& name
 
 Status WritePriors(Database& db, std::int64_t location_row, const maps::LocationSpec& spec,
                    std::vector<std::string>* created) {
-  auto del = db.Prepare("DELETE FROM priors WHERE location_id = ?");
-  if (!del.ok()) return del.status();
-  del->Bind(1, location_row);
-  SEEKD_RETURN_IF_ERROR(del->Run());
+  SEEKD_ASSIGN_OR_RETURN(auto del, db.Prepare("DELETE FROM priors WHERE location_id = ?"));
+  del.Bind(1, location_row);
+  SEEKD_RETURN_IF_ERROR(del.Run());
   for (const auto& [object, category] : spec.priors) {
-    auto object_row = EnsureObject(db, object, created);
-    if (!object_row.ok()) return object_row.status();
-    auto st = db.Prepare("INSERT INTO priors(location_id, object_id, category) VALUES (?, ?, ?)");
-    if (!st.ok()) return st.status();
-    st->Bind(1, location_row).Bind(2, *object_row).Bind(3, ToString(category));
-    SEEKD_RETURN_IF_ERROR(st->Run());
+    SEEKD_ASSIGN_OR_RETURN(auto object_row, EnsureObject(db, object, created));
+    SEEKD_ASSIGN_OR_RETURN(
+        auto st,
+        db.Prepare("INSERT INTO priors(location_id, object_id, category) VALUES (?, ?, ?)"));
+    st.Bind(1, location_row).Bind(2, object_row).Bind(3, ToString(category));
+    SEEKD_RETURN_IF_ERROR(st.Run());
   }
   return Status::Ok();
 }
@@ -123,38 +121,33 @@ Result<LocationRecord> LocationRepository::Create(std::string_view map_id,
                                                   const maps::LocationSpec& spec) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto map_row = ResolveMap(db_, map_id);
-  if (!map_row.ok()) return map_row.status();
-  auto row = Insert(db_, *map_row, spec, nullptr);
-  if (!row.ok()) return row.status();
-  auto record = GetByRow(db_, *row);
-  if (!record.ok()) return record.status();
+  SEEKD_ASSIGN_OR_RETURN(auto map_row, ResolveMap(db_, map_id));
+  SEEKD_ASSIGN_OR_RETURN(auto row, Insert(db_, map_row, spec, nullptr));
+  SEEKD_ASSIGN_OR_RETURN(auto record, GetByRow(db_, row));
   SEEKD_RETURN_IF_ERROR(tx.Commit());
   return record;
 }
 
 Result<LocationRecord> LocationRepository::Get(std::string_view id) {
   auto read = db_.Read();
-  auto row = ResolveLocation(db_, id);
-  if (!row.ok()) return row.status();
-  return GetByRow(db_, *row);
+  SEEKD_ASSIGN_OR_RETURN(auto row, ResolveLocation(db_, id));
+  return GetByRow(db_, row);
 }
 
 Result<Page<LocationRecord>> LocationRepository::List(std::string_view map_id,
                                                       const PageRequest& page) {
   auto read = db_.Read();
-  auto map_row = ResolveMap(db_, map_id);
-  if (!map_row.ok()) return map_row.status();
-  auto st = db_.Prepare(
-      "SELECT id, map_id, name, height_m, polygon FROM locations WHERE map_id = ? AND id > ? "
-      "ORDER BY id LIMIT ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, *map_row).Bind(2, page.after_row).Bind(3, static_cast<std::int64_t>(page.limit) + 1);
+  SEEKD_ASSIGN_OR_RETURN(auto map_row, ResolveMap(db_, map_id));
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st,
+      db_.Prepare(
+          "SELECT id, map_id, name, height_m, polygon FROM locations WHERE map_id = ? AND id > ? "
+          "ORDER BY id LIMIT ?"));
+  st.Bind(1, map_row).Bind(2, page.after_row).Bind(3, static_cast<std::int64_t>(page.limit) + 1);
   std::vector<std::int64_t> rows;
-  auto records = ReadLocations(db_, *st, &rows);
-  if (!records.ok()) return records.status();
+  SEEKD_ASSIGN_OR_RETURN(auto records, ReadLocations(db_, st, &rows));
   Page<LocationRecord> out;
-  out.items = std::move(records).value();
+  out.items = std::move(records);
   if (static_cast<int>(out.items.size()) > page.limit) {
     out.items.resize(page.limit);
     out.next_after_row = rows[page.limit - 1];
@@ -164,32 +157,28 @@ Result<Page<LocationRecord>> LocationRepository::List(std::string_view map_id,
 
 Result<std::vector<LocationRecord>> LocationRepository::ListAll(std::string_view map_id) {
   auto read = db_.Read();
-  auto map_row = ResolveMap(db_, map_id);
-  if (!map_row.ok()) return map_row.status();
-  auto st = db_.Prepare(
-      "SELECT id, map_id, name, height_m, polygon FROM locations WHERE map_id = ? ORDER BY id");
-  if (!st.ok()) return st.status();
-  st->Bind(1, *map_row);
-  return ReadLocations(db_, *st);
+  SEEKD_ASSIGN_OR_RETURN(auto map_row, ResolveMap(db_, map_id));
+  SEEKD_ASSIGN_OR_RETURN(auto st, db_.Prepare("SELECT id, map_id, name, height_m, polygon FROM "
+                                              "locations WHERE map_id = ? ORDER BY id"));
+  st.Bind(1, map_row);
+  return ReadLocations(db_, st);
 }
 
 Result<LocationRecord> LocationRepository::Update(std::string_view id,
                                                   const maps::LocationSpec& spec) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto row = ResolveLocation(db_, id);
-  if (!row.ok()) return row.status();
-  auto current = GetByRow(db_, *row);
-  if (!current.ok()) return current.status();
-  const auto map_row = ParseId("map", current->map_id).value_or(0);
-  SEEKD_RETURN_IF_ERROR(CheckNameFree(db_, map_row, spec.name, *row));
-  auto st = db_.Prepare("UPDATE locations SET name = ?, height_m = ?, polygon = ? WHERE id = ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, spec.name).Bind(2, spec.height_m).Bind(3, PolygonToJson(spec.polygon)).Bind(4, *row);
-  SEEKD_RETURN_IF_ERROR(st->Run());
-  SEEKD_RETURN_IF_ERROR(WritePriors(db_, *row, spec, nullptr));
-  auto record = GetByRow(db_, *row);
-  if (!record.ok()) return record.status();
+  SEEKD_ASSIGN_OR_RETURN(auto row, ResolveLocation(db_, id));
+  SEEKD_ASSIGN_OR_RETURN(auto current, GetByRow(db_, row));
+  const auto map_row = ParseId("map", current.map_id).value_or(0);
+  SEEKD_RETURN_IF_ERROR(CheckNameFree(db_, map_row, spec.name, row));
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st,
+      db_.Prepare("UPDATE locations SET name = ?, height_m = ?, polygon = ? WHERE id = ?"));
+  st.Bind(1, spec.name).Bind(2, spec.height_m).Bind(3, PolygonToJson(spec.polygon)).Bind(4, row);
+  SEEKD_RETURN_IF_ERROR(st.Run());
+  SEEKD_RETURN_IF_ERROR(WritePriors(db_, row, spec, nullptr));
+  SEEKD_ASSIGN_OR_RETURN(auto record, GetByRow(db_, row));
   SEEKD_RETURN_IF_ERROR(tx.Commit());
   return record;
 }
@@ -197,12 +186,10 @@ Result<LocationRecord> LocationRepository::Update(std::string_view id,
 Status LocationRepository::Delete(std::string_view id) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto row = ResolveLocation(db_, id);
-  if (!row.ok()) return row.status();
-  auto st = db_.Prepare("DELETE FROM locations WHERE id = ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, *row);
-  SEEKD_RETURN_IF_ERROR(st->Run());
+  SEEKD_ASSIGN_OR_RETURN(auto row, ResolveLocation(db_, id));
+  SEEKD_ASSIGN_OR_RETURN(auto st, db_.Prepare("DELETE FROM locations WHERE id = ?"));
+  st.Bind(1, row);
+  SEEKD_RETURN_IF_ERROR(st.Run());
   return tx.Commit();
 }
 
@@ -212,32 +199,29 @@ Result<ImportResult> LocationRepository::Import(std::string_view map_id,
                                                 const maps::ObjectCategories& categories) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto map_row = ResolveMap(db_, map_id);
-  if (!map_row.ok()) return map_row.status();
+  SEEKD_ASSIGN_OR_RETURN(auto map_row, ResolveMap(db_, map_id));
   if (replace_existing) {
-    auto del = db_.Prepare("DELETE FROM locations WHERE map_id = ?");
-    if (!del.ok()) return del.status();
-    del->Bind(1, *map_row);
-    SEEKD_RETURN_IF_ERROR(del->Run());
+    SEEKD_ASSIGN_OR_RETURN(auto del, db_.Prepare("DELETE FROM locations WHERE map_id = ?"));
+    del.Bind(1, map_row);
+    SEEKD_RETURN_IF_ERROR(del.Run());
   }
   ImportResult result;
   std::vector<std::int64_t> rows;
   for (size_t i = 0; i < specs.size(); ++i) {
-    auto row = Insert(db_, *map_row, specs[i], &result.created_objects);
+    auto row = Insert(db_, map_row, specs[i], &result.created_objects);
     if (!row.ok()) {
       return row.status().WithPrefix("feature " + std::to_string(i) + " ('" + specs[i].name + "')");
     }
     rows.push_back(*row);
   }
   for (const auto& [name, words] : categories) {
-    auto object = internal::EnsureObject(db_, name, &result.created_objects);
-    if (!object.ok()) return object.status();
-    SEEKD_RETURN_IF_ERROR(internal::StoreCategories(db_, *object, words).WithPrefix("objects." + name));
+    SEEKD_ASSIGN_OR_RETURN(auto object, internal::EnsureObject(db_, name, &result.created_objects));
+    SEEKD_RETURN_IF_ERROR(
+        internal::StoreCategories(db_, object, words).WithPrefix("objects." + name));
   }
   for (std::int64_t row : rows) {
-    auto record = GetByRow(db_, row);
-    if (!record.ok()) return record.status();
-    result.locations.push_back(std::move(record).value());
+    SEEKD_ASSIGN_OR_RETURN(auto record, GetByRow(db_, row));
+    result.locations.push_back(std::move(record));
   }
   SEEKD_RETURN_IF_ERROR(tx.Commit());
   return result;

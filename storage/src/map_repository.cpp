@@ -46,13 +46,12 @@ MapRecord ReadMap(const Statement& st) {
 }
 
 Result<MapRecord> GetByRow(Database& db, std::int64_t row) {
-  auto st = db.Prepare(std::string("SELECT ") + kMapColumns + " FROM maps m WHERE m.id = ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, row);
-  auto found = st->Step();
-  if (!found.ok()) return found.status();
-  if (!*found) return Status::NotFound("no map '" + FormatId("map", row) + "'");
-  return ReadMap(*st);
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st, db.Prepare(std::string("SELECT ") + kMapColumns + " FROM maps m WHERE m.id = ?"));
+  st.Bind(1, row);
+  SEEKD_ASSIGN_OR_RETURN(auto found, st.Step());
+  if (!found) return Status::NotFound("no map '" + FormatId("map", row) + "'");
+  return ReadMap(st);
 }
 
 // From the cache while no committed change has come since it was read; from SQLite otherwise,
@@ -76,20 +75,21 @@ Result<MapRecord> MapRepository::Create(const NewMap& map) {
     auto st = db_.Prepare("SELECT 1 FROM maps WHERE name = ?");
     if (!st.ok()) return st.status();
     st->Bind(1, map.name);
-    auto taken = st->Step();
-    if (!taken.ok()) return taken.status();
-    if (*taken) return Status::AlreadyExists("a map named '" + map.name + "' exists");
+    SEEKD_ASSIGN_OR_RETURN(auto taken, st->Step());
+    if (taken) return Status::AlreadyExists("a map named '" + map.name + "' exists");
   }
   const maps::GridInfo& info = map.grid.info();
   const maps::CellCounts counts = map.grid.Counts();
-  auto st = db_.Prepare(
-      "INSERT INTO maps(name, resolution, origin_x, origin_y, origin_yaw, width, height, negate, "
-      "occupied_thresh, free_thresh, mode, free_cells, occupied_cells, unknown_cells, yaml, image, "
-      "grid, created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))");
-  if (!st.ok()) return st.status();
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st,
+      db_.Prepare("INSERT INTO maps(name, resolution, origin_x, origin_y, origin_yaw, width, "
+                  "height, negate, "
+                  "occupied_thresh, free_thresh, mode, free_cells, occupied_cells, unknown_cells, "
+                  "yaml, image, "
+                  "grid, created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+                  "strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))"));
   const auto& cells = map.grid.cells();
-  st->Bind(1, map.name)
+  st.Bind(1, map.name)
       .Bind(2, info.resolution)
       .Bind(3, info.origin_x)
       .Bind(4, info.origin_y)
@@ -106,10 +106,9 @@ Result<MapRecord> MapRepository::Create(const NewMap& map) {
       .Bind(15, map.yaml_text)
       .BindBlob(16, map.image)
       .BindBlob(17, std::string_view(reinterpret_cast<const char*>(cells.data()), cells.size()));
-  SEEKD_RETURN_IF_ERROR(st->Run());
+  SEEKD_RETURN_IF_ERROR(st.Run());
   const std::int64_t row = db_.LastInsertId();
-  auto record = GetByRow(db_, row);
-  if (!record.ok()) return record.status();
+  SEEKD_ASSIGN_OR_RETURN(auto record, GetByRow(db_, row));
   SEEKD_RETURN_IF_ERROR(tx.Commit());
   return record;
 }
@@ -121,9 +120,8 @@ Result<MapRecord> MapRepository::Get(std::string_view reference) {
 
 Result<MapRecord> MapRepository::Read(std::string_view reference) {
   auto read = db_.Read();
-  auto row = ResolveMap(db_, reference);
-  if (!row.ok()) return row.status();
-  return GetByRow(db_, *row);
+  SEEKD_ASSIGN_OR_RETURN(auto row, ResolveMap(db_, reference));
+  return GetByRow(db_, row);
 }
 
 Result<Page<MapRecord>> MapRepository::List(const PageRequest& page) {
@@ -133,107 +131,92 @@ Result<Page<MapRecord>> MapRepository::List(const PageRequest& page) {
 
 Result<Page<MapRecord>> MapRepository::ReadPage(const PageRequest& page) {
   auto read = db_.Read();
-  auto st = db_.Prepare(std::string("SELECT ") + kMapColumns +
-                        " FROM maps m WHERE m.id > ? ORDER BY m.id LIMIT ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, page.after_row).Bind(2, static_cast<std::int64_t>(page.limit) + 1);
+  SEEKD_ASSIGN_OR_RETURN(auto st, db_.Prepare(std::string("SELECT ") + kMapColumns +
+                                              " FROM maps m WHERE m.id > ? ORDER BY m.id LIMIT ?"));
+  st.Bind(1, page.after_row).Bind(2, static_cast<std::int64_t>(page.limit) + 1);
   Page<MapRecord> out;
   std::int64_t last = 0;
   while (true) {
-    auto row = st->Step();
-    if (!row.ok()) return row.status();
-    if (!*row) break;
+    SEEKD_ASSIGN_OR_RETURN(auto row, st.Step());
+    if (!row) break;
     if (static_cast<int>(out.items.size()) == page.limit) {
       out.next_after_row = last;
       break;
     }
-    last = st->ColumnInt(0);
-    out.items.push_back(ReadMap(*st));
+    last = st.ColumnInt(0);
+    out.items.push_back(ReadMap(st));
   }
   return out;
 }
 
 Result<maps::OccupancyGrid> MapRepository::LoadGrid(std::string_view map_id) {
   auto read = db_.Read();
-  auto row = ResolveMap(db_, map_id);
-  if (!row.ok()) return row.status();
-  auto record = GetByRow(db_, *row);
-  if (!record.ok()) return record.status();
-  auto st = db_.Prepare("SELECT grid FROM maps WHERE id = ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, *row);
-  auto found = st->Step();
-  if (!found.ok()) return found.status();
-  const std::string blob = st->ColumnBlob(0);
-  if (blob.size() != static_cast<size_t>(record->info.width) * record->info.height) {
+  SEEKD_ASSIGN_OR_RETURN(auto row, ResolveMap(db_, map_id));
+  SEEKD_ASSIGN_OR_RETURN(auto record, GetByRow(db_, row));
+  SEEKD_ASSIGN_OR_RETURN(auto st, db_.Prepare("SELECT grid FROM maps WHERE id = ?"));
+  st.Bind(1, row);
+  SEEKD_RETURN_IF_ERROR(st.Step().status());
+  const std::string blob = st.ColumnBlob(0);
+  if (blob.size() != static_cast<size_t>(record.info.width) * record.info.height) {
     return Status(StatusCode::kDataLoss,
-                  "stored grid of map '" + record->id + "' has the wrong size");
+                  "stored grid of map '" + record.id + "' has the wrong size");
   }
   std::vector<std::int8_t> cells(blob.size());
   std::memcpy(cells.data(), blob.data(), blob.size());
-  return maps::OccupancyGrid(record->info, std::move(cells));
+  return maps::OccupancyGrid(record.info, std::move(cells));
 }
 
 Result<MapSource> MapRepository::LoadSource(std::string_view map_id) {
   auto read = db_.Read();
-  auto row = ResolveMap(db_, map_id);
-  if (!row.ok()) return row.status();
-  auto st = db_.Prepare("SELECT yaml, image FROM maps WHERE id = ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, *row);
-  auto found = st->Step();
-  if (!found.ok()) return found.status();
-  return MapSource{st->ColumnText(0), st->ColumnBlob(1)};
+  SEEKD_ASSIGN_OR_RETURN(auto row, ResolveMap(db_, map_id));
+  SEEKD_ASSIGN_OR_RETURN(auto st, db_.Prepare("SELECT yaml, image FROM maps WHERE id = ?"));
+  st.Bind(1, row);
+  SEEKD_RETURN_IF_ERROR(st.Step().status());
+  return MapSource{st.ColumnText(0), st.ColumnBlob(1)};
 }
 
 Result<int> MapRepository::Delete(std::string_view reference, bool force) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto row = ResolveMap(db_, reference);
-  if (!row.ok()) return row.status();
-  auto count = db_.Prepare("SELECT COUNT(*) FROM locations WHERE map_id = ?");
-  if (!count.ok()) return count.status();
-  count->Bind(1, *row);
-  if (auto r = count->Step(); !r.ok()) return r.status();
-  const int locations = static_cast<int>(count->ColumnInt(0));
+  SEEKD_ASSIGN_OR_RETURN(auto row, ResolveMap(db_, reference));
+  SEEKD_ASSIGN_OR_RETURN(auto count,
+                         db_.Prepare("SELECT COUNT(*) FROM locations WHERE map_id = ?"));
+  count.Bind(1, row);
+  if (auto r = count.Step(); !r.ok()) return r.status();
+  const int locations = static_cast<int>(count.ColumnInt(0));
   // Even force never deletes a search that still drives a robot: the robot would stay owned by
   // a search that no longer exists.
-  auto live = db_.Prepare(
-      "SELECT id FROM searches WHERE map_id = ? AND state IN ('PENDING', 'PLANNING', 'RUNNING') "
-      "ORDER BY id LIMIT 1");
-  if (!live.ok()) return live.status();
-  live->Bind(1, *row);
-  auto has_live = live->Step();
-  if (!has_live.ok()) return has_live.status();
-  if (*has_live) {
-    const std::string id = FormatId("search", live->ColumnInt(0));
+  SEEKD_ASSIGN_OR_RETURN(auto live, db_.Prepare("SELECT id FROM searches WHERE map_id = ? AND "
+                                                "state IN ('PENDING', 'PLANNING', 'RUNNING') "
+                                                "ORDER BY id LIMIT 1"));
+  live.Bind(1, row);
+  SEEKD_ASSIGN_OR_RETURN(auto has_live, live.Step());
+  if (has_live) {
+    const std::string id = FormatId("search", live.ColumnInt(0));
     return Status::FailedPrecondition("search " + id + " is running on map " + Quoted(reference) +
                                       "; cancel it first (seekctl search cancel " + id +
                                       "), then delete the map");
   }
-  auto searches_count = db_.Prepare("SELECT COUNT(*) FROM searches WHERE map_id = ?");
-  if (!searches_count.ok()) return searches_count.status();
-  searches_count->Bind(1, *row);
-  if (auto r = searches_count->Step(); !r.ok()) return r.status();
-  const int searches = static_cast<int>(searches_count->ColumnInt(0));
+  SEEKD_ASSIGN_OR_RETURN(auto searches_count,
+                         db_.Prepare("SELECT COUNT(*) FROM searches WHERE map_id = ?"));
+  searches_count.Bind(1, row);
+  if (auto r = searches_count.Step(); !r.ok()) return r.status();
+  const int searches = static_cast<int>(searches_count.ColumnInt(0));
   if ((locations > 0 || searches > 0) && !force) {
     return Status::FailedPrecondition(
         std::to_string(locations) + " location(s) and " + std::to_string(searches) +
         " search(es) refer to map " + Quoted(reference) +
         "; delete them first or pass force to delete them with the map");
   }
-  auto del_searches = db_.Prepare("DELETE FROM searches WHERE map_id = ?");
-  if (!del_searches.ok()) return del_searches.status();
-  del_searches->Bind(1, *row);
-  SEEKD_RETURN_IF_ERROR(del_searches->Run());
-  auto del_locations = db_.Prepare("DELETE FROM locations WHERE map_id = ?");
-  if (!del_locations.ok()) return del_locations.status();
-  del_locations->Bind(1, *row);
-  SEEKD_RETURN_IF_ERROR(del_locations->Run());
-  auto del_map = db_.Prepare("DELETE FROM maps WHERE id = ?");
-  if (!del_map.ok()) return del_map.status();
-  del_map->Bind(1, *row);
-  SEEKD_RETURN_IF_ERROR(del_map->Run());
+  SEEKD_ASSIGN_OR_RETURN(auto del_searches, db_.Prepare("DELETE FROM searches WHERE map_id = ?"));
+  del_searches.Bind(1, row);
+  SEEKD_RETURN_IF_ERROR(del_searches.Run());
+  SEEKD_ASSIGN_OR_RETURN(auto del_locations, db_.Prepare("DELETE FROM locations WHERE map_id = ?"));
+  del_locations.Bind(1, row);
+  SEEKD_RETURN_IF_ERROR(del_locations.Run());
+  SEEKD_ASSIGN_OR_RETURN(auto del_map, db_.Prepare("DELETE FROM maps WHERE id = ?"));
+  del_map.Bind(1, row);
+  SEEKD_RETURN_IF_ERROR(del_map.Run());
   SEEKD_RETURN_IF_ERROR(tx.Commit());
   return locations;
 }

@@ -39,16 +39,14 @@ Result<ObjectRecord> ObjectRepository::Create(std::string_view name,
                                              const std::vector<std::string>& categories) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto taken = db_.Prepare("SELECT 1 FROM objects WHERE name = ?");
-  if (!taken.ok()) return taken.status();
-  taken->Bind(1, name);
-  auto found = taken->Step();
-  if (!found.ok()) return found.status();
-  if (*found) return Status::AlreadyExists("an object named '" + std::string(name) + "' exists");
-  auto st = db_.Prepare("INSERT INTO objects(name, categories) VALUES (?, ?)");
-  if (!st.ok()) return st.status();
-  st->Bind(1, name).Bind(2, JoinCategories(categories));
-  SEEKD_RETURN_IF_ERROR(st->Run());
+  SEEKD_ASSIGN_OR_RETURN(auto taken, db_.Prepare("SELECT 1 FROM objects WHERE name = ?"));
+  taken.Bind(1, name);
+  SEEKD_ASSIGN_OR_RETURN(auto found, taken.Step());
+  if (found) return Status::AlreadyExists("an object named '" + std::string(name) + "' exists");
+  SEEKD_ASSIGN_OR_RETURN(auto st,
+                         db_.Prepare("INSERT INTO objects(name, categories) VALUES (?, ?)"));
+  st.Bind(1, name).Bind(2, JoinCategories(categories));
+  SEEKD_RETURN_IF_ERROR(st.Run());
   ObjectRecord record{FormatId("obj", db_.LastInsertId()), std::string(name), categories};
   SEEKD_RETURN_IF_ERROR(tx.Commit());
   return record;
@@ -56,41 +54,37 @@ Result<ObjectRecord> ObjectRepository::Create(std::string_view name,
 
 Result<ObjectRecord> ObjectRepository::Get(std::string_view reference) {
   auto read = db_.Read();
-  auto row = ResolveObject(db_, reference);
-  if (!row.ok()) return row.status();
-  auto st = db_.Prepare("SELECT id, name, categories FROM objects WHERE id = ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, *row);
-  auto found = st->Step();
-  if (!found.ok()) return found.status();
-  return ReadObject(*st);
+  SEEKD_ASSIGN_OR_RETURN(auto row, ResolveObject(db_, reference));
+  SEEKD_ASSIGN_OR_RETURN(auto st,
+                         db_.Prepare("SELECT id, name, categories FROM objects WHERE id = ?"));
+  st.Bind(1, row);
+  SEEKD_RETURN_IF_ERROR(st.Step().status());
+  return ReadObject(st);
 }
 
 Result<ObjectRecord> ObjectRepository::SetCategories(std::string_view reference,
                                                      const std::vector<std::string>& categories) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto row = ResolveObject(db_, reference);
-  if (!row.ok()) return row.status();
-  SEEKD_RETURN_IF_ERROR(internal::StoreCategories(db_, *row, categories));
-  auto name = db_.Prepare("SELECT name FROM objects WHERE id = ?");
-  if (!name.ok()) return name.status();
-  name->Bind(1, *row);
-  if (auto found = name->Step(); !found.ok()) return found.status();
-  ObjectRecord record{FormatId("obj", *row), name->ColumnText(0), categories};
+  SEEKD_ASSIGN_OR_RETURN(auto row, ResolveObject(db_, reference));
+  SEEKD_RETURN_IF_ERROR(internal::StoreCategories(db_, row, categories));
+  SEEKD_ASSIGN_OR_RETURN(auto name, db_.Prepare("SELECT name FROM objects WHERE id = ?"));
+  name.Bind(1, row);
+  if (auto found = name.Step(); !found.ok()) return found.status();
+  ObjectRecord record{FormatId("obj", row), name.ColumnText(0), categories};
   SEEKD_RETURN_IF_ERROR(tx.Commit());
   return record;
 }
 
 Result<Page<ObjectRecord>> ObjectRepository::List(const PageRequest& page) {
   auto read = db_.Read();
-  auto st = db_.Prepare(
-      "SELECT id, name, categories FROM objects WHERE id > ? ORDER BY id LIMIT ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, page.after_row).Bind(2, static_cast<std::int64_t>(page.limit) + 1);
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st,
+      db_.Prepare("SELECT id, name, categories FROM objects WHERE id > ? ORDER BY id LIMIT ?"));
+  st.Bind(1, page.after_row).Bind(2, static_cast<std::int64_t>(page.limit) + 1);
   Page<ObjectRecord> out;
   std::vector<std::int64_t> rows;
-  SEEKD_RETURN_IF_ERROR(ForEachRow(*st, [&](const Statement& row) {
+  SEEKD_RETURN_IF_ERROR(ForEachRow(st, [&](const Statement& row) {
     rows.push_back(row.ColumnInt(0));
     out.items.push_back(ReadObject(row));
   }));
@@ -104,13 +98,12 @@ Result<Page<ObjectRecord>> ObjectRepository::List(const PageRequest& page) {
 Result<int> ObjectRepository::Delete(std::string_view reference, bool force) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto row = ResolveObject(db_, reference);
-  if (!row.ok()) return row.status();
-  auto count = db_.Prepare("SELECT COUNT(*) FROM priors WHERE object_id = ?");
-  if (!count.ok()) return count.status();
-  count->Bind(1, *row);
-  if (auto r = count->Step(); !r.ok()) return r.status();
-  const int priors = static_cast<int>(count->ColumnInt(0));
+  SEEKD_ASSIGN_OR_RETURN(auto row, ResolveObject(db_, reference));
+  SEEKD_ASSIGN_OR_RETURN(auto count,
+                         db_.Prepare("SELECT COUNT(*) FROM priors WHERE object_id = ?"));
+  count.Bind(1, row);
+  if (auto r = count.Step(); !r.ok()) return r.status();
+  const int priors = static_cast<int>(count.ColumnInt(0));
   if (priors > 0 && !force) {
     return Status::FailedPrecondition(std::to_string(priors) + " prior(s) name object '" +
                                       std::string(reference) +
@@ -118,10 +111,9 @@ Result<int> ObjectRepository::Delete(std::string_view reference, bool force) {
   }
   for (const char* sql :
        {"DELETE FROM priors WHERE object_id = ?", "DELETE FROM objects WHERE id = ?"}) {
-    auto st = db_.Prepare(sql);
-    if (!st.ok()) return st.status();
-    st->Bind(1, *row);
-    SEEKD_RETURN_IF_ERROR(st->Run());
+    SEEKD_ASSIGN_OR_RETURN(auto st, db_.Prepare(sql));
+    st.Bind(1, row);
+    SEEKD_RETURN_IF_ERROR(st.Run());
   }
   SEEKD_RETURN_IF_ERROR(tx.Commit());
   return priors;
@@ -132,10 +124,8 @@ Result<PriorRecord> ObjectRepository::SetPrior(std::string_view location_id,
                                                std::optional<PriorCategory> category) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto location_row = ResolveLocation(db_, location_id);
-  if (!location_row.ok()) return location_row.status();
-  auto object_row = ResolveObject(db_, object);
-  if (!object_row.ok()) return object_row.status();
+  SEEKD_ASSIGN_OR_RETURN(auto location_row, ResolveLocation(db_, location_id));
+  SEEKD_ASSIGN_OR_RETURN(auto object_row, ResolveObject(db_, object));
   auto st =
       category
           ? db_.Prepare(
@@ -143,21 +133,20 @@ Result<PriorRecord> ObjectRepository::SetPrior(std::string_view location_id,
                 "ON CONFLICT(location_id, object_id) DO UPDATE SET category = excluded.category")
           : db_.Prepare("DELETE FROM priors WHERE location_id = ? AND object_id = ?");
   if (!st.ok()) return st.status();
-  st->Bind(1, *location_row).Bind(2, *object_row);
+  st->Bind(1, location_row).Bind(2, object_row);
   if (category) st->Bind(3, ToString(*category));
   SEEKD_RETURN_IF_ERROR(st->Run());
 
-  auto info = db_.Prepare(
-      "SELECT l.id, l.name, l.map_id, o.name FROM locations l, objects o WHERE l.id = ? AND o.id = "
-      "?");
-  if (!info.ok()) return info.status();
-  info->Bind(1, *location_row).Bind(2, *object_row);
-  if (auto r = info->Step(); !r.ok()) return r.status();
+  SEEKD_ASSIGN_OR_RETURN(auto info, db_.Prepare("SELECT l.id, l.name, l.map_id, o.name FROM "
+                                                "locations l, objects o WHERE l.id = ? AND o.id = "
+                                                "?"));
+  info.Bind(1, location_row).Bind(2, object_row);
+  if (auto r = info.Step(); !r.ok()) return r.status();
   PriorRecord record;
-  record.location_id = FormatId("loc", info->ColumnInt(0));
-  record.location_name = info->ColumnText(1);
-  record.map_id = FormatId("map", info->ColumnInt(2));
-  record.object = info->ColumnText(3);
+  record.location_id = FormatId("loc", info.ColumnInt(0));
+  record.location_name = info.ColumnText(1);
+  record.map_id = FormatId("map", info.ColumnInt(2));
+  record.object = info.ColumnText(3);
   record.category = category.value_or(PriorCategory::kImpossible);
   SEEKD_RETURN_IF_ERROR(tx.Commit());
   return record;
@@ -173,18 +162,17 @@ Result<std::vector<PriorRecord>> ObjectRepository::GetPriors(std::string_view lo
     location_row = *r;
   }
   if (!object.empty()) {
-    auto r = ResolveObject(db_, object);
-    if (!r.ok()) return r.status();
-    object_row = *r;
+    SEEKD_ASSIGN_OR_RETURN(auto r, ResolveObject(db_, object));
+    object_row = r;
   }
-  auto st = db_.Prepare(std::string(kPriorSelect) +
-                        "WHERE (?1 = 0 OR p.location_id = ?1) AND (?2 = 0 OR p.object_id = ?2) "
-                        "ORDER BY l.id, o.name");
-  if (!st.ok()) return st.status();
-  st->Bind(1, location_row).Bind(2, object_row);
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st, db_.Prepare(std::string(kPriorSelect) +
+                           "WHERE (?1 = 0 OR p.location_id = ?1) AND (?2 = 0 OR p.object_id = ?2) "
+                           "ORDER BY l.id, o.name"));
+  st.Bind(1, location_row).Bind(2, object_row);
   std::vector<PriorRecord> out;
   SEEKD_RETURN_IF_ERROR(
-      ForEachRow(*st, [&](const Statement& row) { out.push_back(ReadPrior(row)); }));
+      ForEachRow(st, [&](const Statement& row) { out.push_back(ReadPrior(row)); }));
   return out;
 }
 

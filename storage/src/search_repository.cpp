@@ -55,28 +55,28 @@ Result<std::int64_t> Resolve(std::string_view id) {
 }
 
 Result<SearchRecord> GetByRow(Database& db, std::int64_t row) {
-  auto st = db.Prepare(std::string("SELECT ") + kColumns + " FROM searches s WHERE s.id = ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, row);
-  auto found = st->Step();
-  if (!found.ok()) return found.status();
-  if (!*found) return Status::NotFound("no search '" + FormatId("search", row) + "'");
-  return Read(*st);
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st, db.Prepare(std::string("SELECT ") + kColumns + " FROM searches s WHERE s.id = ?"));
+  st.Bind(1, row);
+  SEEKD_ASSIGN_OR_RETURN(auto found, st.Step());
+  if (!found) return Status::NotFound("no search '" + FormatId("search", row) + "'");
+  return Read(st);
 }
 
 Result<std::int64_t> Append(Database& db, std::int64_t row, const std::string& kind,
                             const std::string& payload) {
-  auto st = db.Prepare(
-      "INSERT INTO search_events(search_id, sequence, kind, payload, created_at) VALUES (?1, "
-      "(SELECT COALESCE(MAX(sequence), 0) + 1 FROM search_events WHERE search_id = ?1), ?2, ?3, "
-      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')) RETURNING sequence");
-  if (!st.ok()) return st.status();
-  st->Bind(1, row).Bind(2, kind).Bind(3, payload);
-  auto stored = st->Step();
-  if (!stored.ok()) return stored.status();
-  if (!*stored) return Status::Internal("the event's insert returned no sequence");
-  const std::int64_t seq = st->ColumnInt(0);
-  SEEKD_RETURN_IF_ERROR(st->Run());  // steps past the RETURNING row, which completes the insert
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st,
+      db.Prepare(
+          "INSERT INTO search_events(search_id, sequence, kind, payload, created_at) VALUES (?1, "
+          "(SELECT COALESCE(MAX(sequence), 0) + 1 FROM search_events WHERE search_id = ?1), ?2, "
+          "?3, "
+          "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')) RETURNING sequence"));
+  st.Bind(1, row).Bind(2, kind).Bind(3, payload);
+  SEEKD_ASSIGN_OR_RETURN(auto stored, st.Step());
+  if (!stored) return Status::Internal("the event's insert returned no sequence");
+  const std::int64_t seq = st.ColumnInt(0);
+  SEEKD_RETURN_IF_ERROR(st.Run());  // steps past the RETURNING row, which completes the insert
   return seq;
 }
 
@@ -85,23 +85,21 @@ Result<std::int64_t> Append(Database& db, std::int64_t row, const std::string& k
 Result<SearchRecord> SearchRepository::Create(const NewSearch& search) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto map_row = internal::ResolveMap(db_, search.map_id);
-  if (!map_row.ok()) return map_row.status();
-  auto st = db_.Prepare(
-      "INSERT INTO searches(map_id, robot_id, targets, strategy, cost_function, request, state, "
-      "created_at, started_by) VALUES (?, ?, ?, ?, ?, ?, 'PENDING', "
-      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), ?)");
-  if (!st.ok()) return st.status();
-  st->Bind(1, *map_row)
+  SEEKD_ASSIGN_OR_RETURN(auto map_row, internal::ResolveMap(db_, search.map_id));
+  SEEKD_ASSIGN_OR_RETURN(auto st,
+                         db_.Prepare("INSERT INTO searches(map_id, robot_id, targets, strategy, "
+                                     "cost_function, request, state, "
+                                     "created_at, started_by) VALUES (?, ?, ?, ?, ?, ?, 'PENDING', "
+                                     "strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), ?)"));
+  st.Bind(1, map_row)
       .Bind(2, search.robot_id)
       .Bind(3, nlohmann::json(search.targets).dump())
       .Bind(4, search.strategy)
       .Bind(5, search.cost_function)
       .Bind(6, search.request_json)
       .Bind(7, search.started_by);
-  SEEKD_RETURN_IF_ERROR(st->Run());
-  auto record = GetByRow(db_, db_.LastInsertId());
-  if (!record.ok()) return record.status();
+  SEEKD_RETURN_IF_ERROR(st.Run());
+  SEEKD_ASSIGN_OR_RETURN(auto record, GetByRow(db_, db_.LastInsertId()));
   SEEKD_RETURN_IF_ERROR(tx.Commit());
   return record;
 }
@@ -109,20 +107,19 @@ Result<SearchRecord> SearchRepository::Create(const NewSearch& search) {
 Status SearchRepository::SetCancelledBy(std::string_view id, std::string_view caller) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto row = Resolve(id);
-  if (!row.ok()) return row.status();
-  auto st = db_.Prepare("UPDATE searches SET cancelled_by = ? WHERE id = ? AND cancelled_by = ''");
-  if (!st.ok()) return st.status();
-  st->Bind(1, caller).Bind(2, *row);
-  SEEKD_RETURN_IF_ERROR(st->Run());
+  SEEKD_ASSIGN_OR_RETURN(auto row, Resolve(id));
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st,
+      db_.Prepare("UPDATE searches SET cancelled_by = ? WHERE id = ? AND cancelled_by = ''"));
+  st.Bind(1, caller).Bind(2, row);
+  SEEKD_RETURN_IF_ERROR(st.Run());
   return tx.Commit();
 }
 
 Result<SearchRecord> SearchRepository::Get(std::string_view id) {
   auto read = db_.Read();
-  auto row = Resolve(id);
-  if (!row.ok()) return row.status();
-  return GetByRow(db_, *row);
+  SEEKD_ASSIGN_OR_RETURN(auto row, Resolve(id));
+  return GetByRow(db_, row);
 }
 
 Result<Page<SearchRecord>> SearchRepository::List(std::optional<SearchState> state,
@@ -154,17 +151,19 @@ namespace {
 Status UpdateRow(Database& db, std::int64_t row, SearchState state,
                  const std::vector<std::string>& found, const std::string& message,
                  const std::string& unsearched_json = "[]") {
-  auto st = db.Prepare(
-      "UPDATE searches SET state = ?, found = ?, message = ?, finished_at = CASE WHEN ? THEN "
-      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now') ELSE finished_at END, unsearched = ? WHERE id = ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, ToString(state))
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st,
+      db.Prepare(
+          "UPDATE searches SET state = ?, found = ?, message = ?, finished_at = CASE WHEN ? THEN "
+          "strftime('%Y-%m-%dT%H:%M:%fZ', 'now') ELSE finished_at END, unsearched = ? WHERE id = "
+          "?"));
+  st.Bind(1, ToString(state))
       .Bind(2, nlohmann::json(found).dump())
       .Bind(3, message)
       .Bind(4, static_cast<std::int64_t>(IsFinal(state)))
       .Bind(5, unsearched_json)
       .Bind(6, row);
-  SEEKD_RETURN_IF_ERROR(st->Run());
+  SEEKD_RETURN_IF_ERROR(st.Run());
   if (db.Changes() == 0) return Status::NotFound("no search '" + FormatId("search", row) + "'");
   return Status::Ok();
 }
@@ -175,9 +174,8 @@ Status SearchRepository::Update(std::string_view id, SearchState state,
                                 const std::vector<std::string>& found, const std::string& message) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto row = Resolve(id);
-  if (!row.ok()) return row.status();
-  SEEKD_RETURN_IF_ERROR(UpdateRow(db_, *row, state, found, message));
+  SEEKD_ASSIGN_OR_RETURN(auto row, Resolve(id));
+  SEEKD_RETURN_IF_ERROR(UpdateRow(db_, row, state, found, message));
   return tx.Commit();
 }
 
@@ -206,13 +204,12 @@ Result<std::int64_t> SearchRepository::AppendEvent(std::string_view id, const st
 namespace {
 
 Result<std::int64_t> StoreOne(Database& db, const PendingEvent& e) {
-  auto row = Resolve(e.search_id);
-  if (!row.ok()) return row.status();
+  SEEKD_ASSIGN_OR_RETURN(auto row, Resolve(e.search_id));
   if (e.state) {
-    SEEKD_RETURN_IF_ERROR(UpdateRow(db, *row, *e.state, e.found, e.message, e.unsearched_json));
+    SEEKD_RETURN_IF_ERROR(UpdateRow(db, row, *e.state, e.found, e.message, e.unsearched_json));
   }
   SEEKD_RETURN_IF_ERROR(internal::RecordMemory(db, e.memory));
-  return Append(db, *row, e.kind, e.payload_json);
+  return Append(db, row, e.kind, e.payload_json);
 }
 
 }  // namespace
@@ -255,15 +252,15 @@ Result<std::vector<SearchEventRecord>> SearchRepository::EventsAfter(std::string
                                                                      std::int64_t after,
                                                                      int limit) {
   auto read = db_.Read();
-  auto row = Resolve(id);
-  if (!row.ok()) return row.status();
-  auto st = db_.Prepare(
-      "SELECT sequence, kind, payload, created_at FROM search_events WHERE search_id = ? AND "
-      "sequence > ? ORDER BY sequence LIMIT ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, *row).Bind(2, after).Bind(3, static_cast<std::int64_t>(limit));
+  SEEKD_ASSIGN_OR_RETURN(auto row, Resolve(id));
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st,
+      db_.Prepare(
+          "SELECT sequence, kind, payload, created_at FROM search_events WHERE search_id = ? AND "
+          "sequence > ? ORDER BY sequence LIMIT ?"));
+  st.Bind(1, row).Bind(2, after).Bind(3, static_cast<std::int64_t>(limit));
   std::vector<SearchEventRecord> out;
-  SEEKD_RETURN_IF_ERROR(ForEachRow(*st, [&](const Statement& r) {
+  SEEKD_RETURN_IF_ERROR(ForEachRow(st, [&](const Statement& r) {
     out.push_back({r.ColumnInt(0), r.ColumnText(1), r.ColumnText(2), r.ColumnText(3)});
   }));
   return out;
@@ -276,14 +273,15 @@ constexpr const char* kStoppedMessage = "the server stopped while the search ran
 // The FINISHED event for a search the server left running: what its last stored event knew
 // (robot time, pose, progress), the found list of its row, and the time now.
 Result<std::string> InterruptedEvent(Database& db, std::int64_t row, const std::string& found) {
-  auto st = db.Prepare(
-      "SELECT (SELECT payload FROM search_events WHERE search_id = ?1 ORDER BY sequence DESC "
-      "LIMIT 1), strftime('%Y-%m-%dT%H:%M:%fZ', 'now')");
-  if (!st.ok()) return st.status();
-  st->Bind(1, row);
-  if (auto r = st->Step(); !r.ok()) return r.status();
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st,
+      db.Prepare(
+          "SELECT (SELECT payload FROM search_events WHERE search_id = ?1 ORDER BY sequence DESC "
+          "LIMIT 1), strftime('%Y-%m-%dT%H:%M:%fZ', 'now')"));
+  st.Bind(1, row);
+  if (auto r = st.Step(); !r.ok()) return r.status();
   SearchEvent event;
-  if (auto last = DecodeEventPayload(st->ColumnText(0)); last.ok()) {
+  if (auto last = DecodeEventPayload(st.ColumnText(0)); last.ok()) {
     event.elapsed_s = last->elapsed_s;
     event.robot_pose = last->robot_pose;
     event.locations_done = last->locations_done;
@@ -293,7 +291,7 @@ Result<std::string> InterruptedEvent(Database& db, std::int64_t row, const std::
   event.state = SearchState::kInterrupted;
   event.message = kStoppedMessage;
   event.found = StringsFromJson(found);
-  event.time = st->ColumnText(1);
+  event.time = st.ColumnText(1);
   return EncodeEventPayload(event);
 }
 
@@ -302,24 +300,22 @@ Result<std::string> InterruptedEvent(Database& db, std::int64_t row, const std::
 Result<std::vector<std::string>> SearchRepository::InterruptUnfinished() {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto st = db_.Prepare(
-      "SELECT id, found FROM searches WHERE state IN ('PENDING', 'PLANNING', 'RUNNING')");
-  if (!st.ok()) return st.status();
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st,
+      db_.Prepare(
+          "SELECT id, found FROM searches WHERE state IN ('PENDING', 'PLANNING', 'RUNNING')"));
   std::vector<std::pair<std::int64_t, std::string>> rows;
   SEEKD_RETURN_IF_ERROR(ForEachRow(
-      *st, [&](const Statement& r) { rows.emplace_back(r.ColumnInt(0), r.ColumnText(1)); }));
+      st, [&](const Statement& r) { rows.emplace_back(r.ColumnInt(0), r.ColumnText(1)); }));
   std::vector<std::string> ids;
   for (const auto& [row, found] : rows) {
-    auto up = db_.Prepare(
-        "UPDATE searches SET state = 'INTERRUPTED', message = ?2, "
-        "finished_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ?1");
-    if (!up.ok()) return up.status();
-    up->Bind(1, row).Bind(2, std::string_view(kStoppedMessage));
-    SEEKD_RETURN_IF_ERROR(up->Run());
-    auto event = InterruptedEvent(db_, row, found);
-    if (!event.ok()) return event.status();
-    auto seq = Append(db_, row, "FINISHED", *event);
-    if (!seq.ok()) return seq.status();
+    SEEKD_ASSIGN_OR_RETURN(
+        auto up, db_.Prepare("UPDATE searches SET state = 'INTERRUPTED', message = ?2, "
+                             "finished_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ?1"));
+    up.Bind(1, row).Bind(2, std::string_view(kStoppedMessage));
+    SEEKD_RETURN_IF_ERROR(up.Run());
+    SEEKD_ASSIGN_OR_RETURN(auto event, InterruptedEvent(db_, row, found));
+    SEEKD_RETURN_IF_ERROR(Append(db_, row, "FINISHED", event).status());
     ids.push_back(FormatId("search", row));
   }
   SEEKD_RETURN_IF_ERROR(tx.Commit());
@@ -328,13 +324,11 @@ Result<std::vector<std::string>> SearchRepository::InterruptUnfinished() {
 
 Result<int> SearchRepository::CountForMap(std::string_view map_id) {
   auto read = db_.Read();
-  auto map_row = internal::ResolveMap(db_, map_id);
-  if (!map_row.ok()) return map_row.status();
-  auto st = db_.Prepare("SELECT COUNT(*) FROM searches WHERE map_id = ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, *map_row);
-  if (auto r = st->Step(); !r.ok()) return r.status();
-  return static_cast<int>(st->ColumnInt(0));
+  SEEKD_ASSIGN_OR_RETURN(auto map_row, internal::ResolveMap(db_, map_id));
+  SEEKD_ASSIGN_OR_RETURN(auto st, db_.Prepare("SELECT COUNT(*) FROM searches WHERE map_id = ?"));
+  st.Bind(1, map_row);
+  if (auto r = st.Step(); !r.ok()) return r.status();
+  return static_cast<int>(st.ColumnInt(0));
 }
 
 }  // namespace seekd::storage

@@ -24,23 +24,20 @@ TokenRecord Read(const Statement& st) {
 
 // The row of a token given by id ("tok-N") or name; NOT_FOUND otherwise.
 Result<std::int64_t> Resolve(Database& db, std::string_view reference) {
-  auto st = db.Prepare("SELECT id FROM tokens WHERE id = ? OR name = ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, ParseId("tok", reference).value_or(-1)).Bind(2, reference);
-  auto found = st->Step();
-  if (!found.ok()) return found.status();
-  if (!*found) return Status::NotFound("no token " + Quoted(reference));
-  return st->ColumnInt(0);
+  SEEKD_ASSIGN_OR_RETURN(auto st, db.Prepare("SELECT id FROM tokens WHERE id = ? OR name = ?"));
+  st.Bind(1, ParseId("tok", reference).value_or(-1)).Bind(2, reference);
+  SEEKD_ASSIGN_OR_RETURN(auto found, st.Step());
+  if (!found) return Status::NotFound("no token " + Quoted(reference));
+  return st.ColumnInt(0);
 }
 
 Result<TokenRecord> GetByRow(Database& db, std::int64_t row) {
-  auto st = db.Prepare(std::string("SELECT ") + kColumns + " FROM tokens WHERE id = ?");
-  if (!st.ok()) return st.status();
-  st->Bind(1, row);
-  auto found = st->Step();
-  if (!found.ok()) return found.status();
-  if (!*found) return Status::NotFound("no token '" + FormatId("tok", row) + "'");
-  return Read(*st);
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st, db.Prepare(std::string("SELECT ") + kColumns + " FROM tokens WHERE id = ?"));
+  st.Bind(1, row);
+  SEEKD_ASSIGN_OR_RETURN(auto found, st.Step());
+  if (!found) return Status::NotFound("no token '" + FormatId("tok", row) + "'");
+  return Read(st);
 }
 
 }  // namespace
@@ -49,46 +46,40 @@ Result<TokenRecord> TokenRepository::Create(std::string_view name, std::string_v
                                             std::string_view secret_sha256) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto taken = db_.Prepare("SELECT 1 FROM tokens WHERE name = ?");
-  if (!taken.ok()) return taken.status();
-  taken->Bind(1, name);
-  auto found = taken->Step();
-  if (!found.ok()) return found.status();
-  if (*found) return Status::AlreadyExists("a token named " + Quoted(name) + " exists");
-  auto st = db_.Prepare(
-      "INSERT INTO tokens(name, role, secret_sha256, created_at) VALUES (?, ?, ?, "
-      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))");
-  if (!st.ok()) return st.status();
-  st->Bind(1, name).Bind(2, role).BindBlob(3, secret_sha256);
-  SEEKD_RETURN_IF_ERROR(st->Run());
-  auto record = GetByRow(db_, db_.LastInsertId());
-  if (!record.ok()) return record.status();
+  SEEKD_ASSIGN_OR_RETURN(auto taken, db_.Prepare("SELECT 1 FROM tokens WHERE name = ?"));
+  taken.Bind(1, name);
+  SEEKD_ASSIGN_OR_RETURN(auto found, taken.Step());
+  if (found) return Status::AlreadyExists("a token named " + Quoted(name) + " exists");
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st,
+      db_.Prepare("INSERT INTO tokens(name, role, secret_sha256, created_at) VALUES (?, ?, ?, "
+                  "strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))"));
+  st.Bind(1, name).Bind(2, role).BindBlob(3, secret_sha256);
+  SEEKD_RETURN_IF_ERROR(st.Run());
+  SEEKD_ASSIGN_OR_RETURN(auto record, GetByRow(db_, db_.LastInsertId()));
   SEEKD_RETURN_IF_ERROR(tx.Commit());
   return record;
 }
 
 Result<std::vector<TokenRecord>> TokenRepository::List() {
   auto read = db_.Read();
-  auto st = db_.Prepare(std::string("SELECT ") + kColumns + " FROM tokens ORDER BY id");
-  if (!st.ok()) return st.status();
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st, db_.Prepare(std::string("SELECT ") + kColumns + " FROM tokens ORDER BY id"));
   std::vector<TokenRecord> out;
-  SEEKD_RETURN_IF_ERROR(ForEachRow(*st, [&](const Statement& row) { out.push_back(Read(row)); }));
+  SEEKD_RETURN_IF_ERROR(ForEachRow(st, [&](const Statement& row) { out.push_back(Read(row)); }));
   return out;
 }
 
 Result<TokenRecord> TokenRepository::Revoke(std::string_view reference) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
-  auto row = Resolve(db_, reference);
-  if (!row.ok()) return row.status();
-  auto st = db_.Prepare(
-      "UPDATE tokens SET revoked_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') "
-      "WHERE id = ? AND revoked_at IS NULL");
-  if (!st.ok()) return st.status();
-  st->Bind(1, *row);
-  SEEKD_RETURN_IF_ERROR(st->Run());
-  auto record = GetByRow(db_, *row);
-  if (!record.ok()) return record.status();
+  SEEKD_ASSIGN_OR_RETURN(auto row, Resolve(db_, reference));
+  SEEKD_ASSIGN_OR_RETURN(
+      auto st, db_.Prepare("UPDATE tokens SET revoked_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') "
+                           "WHERE id = ? AND revoked_at IS NULL"));
+  st.Bind(1, row);
+  SEEKD_RETURN_IF_ERROR(st.Run());
+  SEEKD_ASSIGN_OR_RETURN(auto record, GetByRow(db_, row));
   SEEKD_RETURN_IF_ERROR(tx.Commit());
   return record;
 }
@@ -100,11 +91,12 @@ Status TokenRepository::Touch(const std::vector<std::string>& ids) {
   for (const auto& id : ids) {
     auto row = ParseId("tok", id);
     if (!row) continue;
-    auto one = db_.Prepare(
-        "UPDATE tokens SET last_used_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ?");
-    if (!one.ok()) return one.status();
-    one->Bind(1, *row);
-    SEEKD_RETURN_IF_ERROR(one->Run());
+    SEEKD_ASSIGN_OR_RETURN(
+        auto one,
+        db_.Prepare(
+            "UPDATE tokens SET last_used_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ?"));
+    one.Bind(1, *row);
+    SEEKD_RETURN_IF_ERROR(one.Run());
   }
   return tx.Commit();
 }
