@@ -99,8 +99,7 @@ Result<Report> RunWatch(const Options& o) {
   std::vector<std::unique_ptr<v1::SearchService::Stub>> stubs;
   for (int i = 0; i < o.connections; ++i)
     stubs.push_back(v1::SearchService::NewStub(OpenChannel(o, i)));
-  auto after = LastSequence(*stubs.front(), o);
-  if (!after.ok()) return after.status();
+  SEEKD_ASSIGN_OR_RETURN(auto after, LastSequence(*stubs.front(), o));
   const ProcessSample before = SampleProcess(o.server_pid);
   WatchTally tally;
   tally.measure_from = Clock::now() + Seconds(o.warmup_s);
@@ -108,7 +107,7 @@ Result<Report> RunWatch(const Options& o) {
   tally.live = o.watchers;
   std::vector<std::unique_ptr<Watcher>> watchers;
   for (int i = 0; i < o.watchers; ++i) {
-    watchers.push_back(std::make_unique<Watcher>(stubs[i % stubs.size()].get(), o, *after, tally));
+    watchers.push_back(std::make_unique<Watcher>(stubs[i % stubs.size()].get(), o, after, tally));
   }
   std::this_thread::sleep_until(tally.measure_from);
   const ProcessSample during = SampleProcess(o.server_pid);

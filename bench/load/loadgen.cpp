@@ -184,9 +184,8 @@ Result<Report> RunUnary(const Options& o) {
   std::vector<AsyncCall> calls;
   for (int i = 0; i < std::max(1, o.connections); ++i) {
     stubs.push_back(std::make_unique<Stubs>(OpenChannel(o, i)));
-    auto call = UnaryCall(*stubs.back(), o);
-    if (!call.ok()) return call.status();
-    calls.push_back(*std::move(call));
+    SEEKD_ASSIGN_OR_RETURN(auto call, UnaryCall(*stubs.back(), o));
+    calls.push_back(std::move(call));
   }
   return UnaryRun(std::move(calls), o).Run();
 }

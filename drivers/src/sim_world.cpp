@@ -37,21 +37,17 @@ Result<std::filesystem::path> ImageOf(const std::filesystem::path& map_yaml,
 Result<hw::SimWorld> LoadSimWorld(const std::filesystem::path& map_yaml,
                                   const std::filesystem::path& furniture_geojson,
                                   std::vector<hw::SimObject> objects, std::vector<double>* heights) {
-  auto yaml_text = Slurp(map_yaml);
-  if (!yaml_text.ok()) return yaml_text.status();
-  auto yaml = maps::ParseMapYaml(*yaml_text);
+  SEEKD_ASSIGN_OR_RETURN(auto yaml_text, Slurp(map_yaml));
+  auto yaml = maps::ParseMapYaml(yaml_text);
   if (!yaml.ok()) return yaml.status().WithPrefix(map_yaml.string());
-  auto image_path = ImageOf(map_yaml, *yaml_text);
-  if (!image_path.ok()) return image_path.status();
-  auto image = Slurp(*image_path);
-  if (!image.ok()) return image.status();
-  auto grid = maps::DecodeMapImage(*yaml, *image);
-  if (!grid.ok()) return grid.status().WithPrefix(image_path->string());
+  SEEKD_ASSIGN_OR_RETURN(auto image_path, ImageOf(map_yaml, yaml_text));
+  SEEKD_ASSIGN_OR_RETURN(auto image, Slurp(image_path));
+  auto grid = maps::DecodeMapImage(*yaml, image);
+  if (!grid.ok()) return grid.status().WithPrefix(image_path.string());
   hw::SimWorld world;
   if (!furniture_geojson.empty()) {
-    auto text = Slurp(furniture_geojson);
-    if (!text.ok()) return text.status();
-    auto specs = maps::ParseLocationsGeoJson(*text, &grid->info());
+    SEEKD_ASSIGN_OR_RETURN(auto text, Slurp(furniture_geojson));
+    auto specs = maps::ParseLocationsGeoJson(text, &grid->info());
     if (!specs.ok()) return specs.status().WithPrefix(furniture_geojson.string());
     for (const auto& s : *specs) {
       world.furniture.push_back(s.polygon);

@@ -57,9 +57,8 @@ Result<StudyImage> ParseImage(const json& entry, const fs::path& dir) {
     return Status::InvalidArgument(where + ": the photo cannot be read or has no source");
   }
   for (const auto& b : entry.value("boxes", json::array())) {
-    auto box = ParseBox(b, photo.size(), where);
-    if (!box.ok()) return box.status();
-    image.boxes.push_back(std::move(box).value());
+    SEEKD_ASSIGN_OR_RETURN(auto box, ParseBox(b, photo.size(), where));
+    image.boxes.push_back(std::move(box));
   }
   return image;
 }
@@ -116,9 +115,8 @@ Result<std::vector<StudyImage>> LoadCategoryStudy(const std::string& categories_
   }
   std::vector<StudyImage> out;
   for (const auto& entry : root["images"]) {
-    auto image = ParseImage(entry, dir);
-    if (!image.ok()) return image.status();
-    out.push_back(std::move(image).value());
+    SEEKD_ASSIGN_OR_RETURN(auto image, ParseImage(entry, dir));
+    out.push_back(std::move(image));
   }
   for (const std::string split : {"tuning", "reported"}) {
     std::vector<fs::path> negatives;

@@ -138,15 +138,14 @@ vision::Conditions ConditionsFor(const std::string& name, std::mt19937_64& rng) 
 }
 
 Result<DetectionStudy> RunDetectionStudy(const DetectionStudyOptions& options) {
-  auto objects = LoadPictures(fs::path(options.images_dir) / "objects");
-  if (!objects.ok()) return objects.status();
-  auto distractors = LoadPictures(fs::path(options.images_dir) / "distractors");
-  if (!distractors.ok()) return distractors.status();
-  if (objects->size() < 4) return Status::InvalidArgument("the study needs 4 or more objects");
+  SEEKD_ASSIGN_OR_RETURN(auto objects, LoadPictures(fs::path(options.images_dir) / "objects"));
+  SEEKD_ASSIGN_OR_RETURN(auto distractors,
+                         LoadPictures(fs::path(options.images_dir) / "distractors"));
+  if (objects.size() < 4) return Status::InvalidArgument("the study needs 4 or more objects");
   cv::setNumThreads(1);  // latency on one core
   const vision::Recogniser recogniser(options.recogniser);
   std::vector<vision::ObjectModel> models;
-  for (const auto& p : *objects) {
+  for (const auto& p : objects) {
     auto m = recogniser.Model(p.name, p.name, p.grey);
     if (!m.ok()) return m.status().WithPrefix(p.name);
     models.push_back(std::move(m).value());
@@ -154,12 +153,12 @@ Result<DetectionStudy> RunDetectionStudy(const DetectionStudyOptions& options) {
   DetectionStudy study;
   std::mt19937_64 rng(options.seed);
   for (int i = 0; i < options.frames; ++i) {
-    std::vector<size_t> order(objects->size());
+    std::vector<size_t> order(objects.size());
     std::iota(order.begin(), order.end(), 0);
     std::shuffle(order.begin(), order.end(), rng);
     const std::vector<size_t> targets(order.begin(), order.begin() + 3);
     const std::string& condition = kDetectionConditions[static_cast<size_t>(i) % kDetectionConditions.size()];
-    const Frame frame = MakeFrame(*objects, *distractors, targets, condition, options, rng);
+    const Frame frame = MakeFrame(objects, distractors, targets, condition, options, rng);
     std::vector<const vision::ObjectModel*> looked_for;
     for (size_t t : targets) looked_for.push_back(&models[t]);
     const auto start = std::chrono::steady_clock::now();
@@ -168,7 +167,7 @@ Result<DetectionStudy> RunDetectionStudy(const DetectionStudyOptions& options) {
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
             .count());
     for (size_t t : targets) {
-      DetectionCheck c{condition, frame.distance_m, (*objects)[t].name, false, 0, false};
+      DetectionCheck c{condition, frame.distance_m, (objects)[t].name, false, 0, false};
       c.present = c.target == frame.present;
       for (const auto& r : found) {
         if (r.object != c.target) continue;

@@ -227,9 +227,8 @@ Result<HabitStudy> RunHabitStudy(const HabitStudyOptions& options) {
     ho.rooms_x = 2 + static_cast<int>(k % 2);
     char name[32];
     std::snprintf(name, sizeof name, "habits-%04d", static_cast<int>(k));
-    auto generated = GenerateHome(ho, name);
-    if (!generated.ok()) return generated.status();
-    auto home = Prepare(*generated, options, ho.seed);
+    SEEKD_ASSIGN_OR_RETURN(auto generated, GenerateHome(ho, name));
+    auto home = Prepare(generated, options, ho.seed);
     if (!home) {
       ++study.skipped_homes;
       continue;

@@ -371,12 +371,10 @@ Result<GeneratedHome> GenerateHome(const HomeOptions& o, const std::string& name
                 "occupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n",
                 name.c_str(), res);
   home.yaml_text = yaml;
-  auto parsed = maps::ParseMapYaml(home.yaml_text);
-  if (!parsed.ok()) return parsed.status();
-  home.yaml = *parsed;
-  auto decoded = maps::DecodeMapImage(home.yaml, home.image);
-  if (!decoded.ok()) return decoded.status();
-  home.grid = std::move(*decoded);
+  SEEKD_ASSIGN_OR_RETURN(auto parsed, maps::ParseMapYaml(home.yaml_text));
+  home.yaml = parsed;
+  SEEKD_ASSIGN_OR_RETURN(auto decoded, maps::DecodeMapImage(home.yaml, home.image));
+  home.grid = std::move(decoded);
   for (const auto& spec : home.locations) {
     if (Status s = maps::ValidateLocationSpec(spec, &home.grid.info()); !s.ok()) return s;
   }

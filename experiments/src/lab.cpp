@@ -111,9 +111,8 @@ Status AddPictures(storage::Database& db, server::ObjectModels& models, const Sc
   storage::ImageRepository stored(db);
   for (const auto& o : sc.truth) {
     if (!objects.Get(o.name).ok()) SEEKD_RETURN_IF_ERROR(objects.Create(o.name).status());
-    auto listed = stored.ListObjectImages(o.name);
-    if (!listed.ok()) return listed.status();
-    if (!listed->empty()) continue;
+    SEEKD_ASSIGN_OR_RETURN(auto listed, stored.ListObjectImages(o.name));
+    if (!listed.empty()) continue;
     const auto path = images / "objects" / (o.name + ".jpg");
     std::ifstream in(path, std::ios::binary);
     if (!in) return Status::NotFound("no picture of " + o.name + " at " + path.string());
@@ -127,37 +126,35 @@ Status AddPictures(storage::Database& db, server::ObjectModels& models, const Sc
 
 // Runs every (scenario, variant, repetition) of one home on its own database and executor.
 Status RunHome(const Home& home, const Settings& settings, std::vector<RunRow>& rows) {
-  auto db = storage::Database::Open(":memory:", storage::SeekdMigrations());
-  if (!db.ok()) return db.status();
+  SEEKD_ASSIGN_OR_RETURN(auto db, storage::Database::Open(":memory:", storage::SeekdMigrations()));
   storage::NewMap new_map{"home", home.yaml_text, home.image, home.yaml, home.grid};
-  auto map = storage::MapRepository(**db).Create(new_map);
-  if (!map.ok()) return map.status();
+  SEEKD_ASSIGN_OR_RETURN(auto map, storage::MapRepository(*db).Create(new_map));
 
   server::CostmapCache costmaps;
-  server::ObjectModels models(**db);
-  server::RobotRegistry robots(**db, models);
-  server::EventLog log(**db);
-  server::SearchExecutor executor(**db, costmaps, robots, log);
+  server::ObjectModels models(*db);
+  server::RobotRegistry robots(*db, models);
+  server::EventLog log(*db);
+  server::SearchExecutor executor(*db, costmaps, robots, log);
   StopAtTargets stopper;
   stopper.executor = &executor;
   const bool visit_only = settings.experiment == Experiment::kCostFunctions;
   if (visit_only) {
     log.SetListener([&](const std::string& id, const v1::SearchEvent& e) { stopper.Hear(id, e); });
   }
-  storage::LocationRepository locations(**db);
-  storage::ObjectRepository objects(**db);
-  storage::SearchRepository searches(**db);
+  storage::LocationRepository locations(*db);
+  storage::ObjectRepository objects(*db);
+  storage::SearchRepository searches(*db);
 
   for (size_t si = 0; si < home.scenarios.size(); ++si) {
     const Scenario& sc = home.scenarios[si];
     // Fresh furniture and priors for each scenario, then its overrides.
-    auto imported = locations.Import(map->id, home.specs, /*replace_existing=*/true);
-    if (!imported.ok()) return imported.status();
+    SEEKD_ASSIGN_OR_RETURN(auto imported,
+                           locations.Import(map.id, home.specs, /*replace_existing=*/true));
     for (const auto& [location, priors] : sc.priors_override) {
       const std::string& wanted = location;  // a structured binding cannot be captured (clang 14)
-      const auto it = std::find_if(imported->locations.begin(), imported->locations.end(),
+      const auto it = std::find_if(imported.locations.begin(), imported.locations.end(),
                                    [&](const auto& l) { return l.spec.name == wanted; });
-      if (it == imported->locations.end()) {
+      if (it == imported.locations.end()) {
         return Status::InvalidArgument(sc.name + ": priors_override names unknown location '" +
                                        location + "'");
       }
@@ -165,12 +162,11 @@ Status RunHome(const Home& home, const Settings& settings, std::vector<RunRow>& 
         auto c = ParsePriorCategory(category);
         if (!c) return Status::InvalidArgument(sc.name + ": unknown category '" + category + "'");
         if (!objects.Get(object).ok()) (void)objects.Create(object);
-        auto set = objects.SetPrior(it->id, object, *c);
-        if (!set.ok()) return set.status();
+        SEEKD_ASSIGN_OR_RETURN(auto set, objects.SetPrior(it->id, object, *c));
       }
     }
     if (settings.detector == "opencv") {
-      SEEKD_RETURN_IF_ERROR(AddPictures(**db, models, sc, settings.images));
+      SEEKD_RETURN_IF_ERROR(AddPictures(*db, models, sc, settings.images));
     }
     std::set<std::string> target_locations;
     for (const auto& t : sc.targets) {
@@ -192,7 +188,7 @@ Status RunHome(const Home& home, const Settings& settings, std::vector<RunRow>& 
         SEEKD_RETURN_IF_ERROR(robots.AddConfigured(robot));
 
         server::StartRequest start;
-        start.plan.map = map->id;
+        start.plan.map = map.id;
         start.plan.targets = sc.targets;
         start.plan.start = sc.start.xy();
         start.plan.seed = seed;
@@ -212,16 +208,14 @@ Status RunHome(const Home& home, const Settings& settings, std::vector<RunRow>& 
         if (!search.ok()) return search.status().WithPrefix(sc.name + " " + variant);
         storage::SearchRecord record;
         while (true) {
-          auto now = searches.Get(search->id);
-          if (!now.ok()) return now.status();
-          if (storage::IsFinal(now->state)) {
-            record = *now;
+          SEEKD_ASSIGN_OR_RETURN(auto now, searches.Get(search->id));
+          if (storage::IsFinal(now.state)) {
+            record = now;
             break;
           }
           std::this_thread::sleep_for(std::chrono::microseconds(200));
         }
-        auto events = log.After(search->id, 0, 100000);
-        if (!events.ok()) return events.status();
+        SEEKD_ASSIGN_OR_RETURN(auto events, log.After(search->id, 0, 100000));
 
         RunRow row;
         row.group = home.group;
@@ -233,7 +227,7 @@ Status RunHome(const Home& home, const Settings& settings, std::vector<RunRow>& 
         row.state = std::string(storage::ToString(record.state));
         std::set<std::string> reached;
         double last_target_reached = -1;
-        for (const auto& e : *events) {
+        for (const auto& e : events) {
           if (e.kind() == v1::SearchEvent::PLAN_MADE) {
             for (const auto& name : e.order())
               row.first_plan += (row.first_plan.empty() ? "" : "|") + name;
@@ -277,9 +271,8 @@ Status RunHome(const Home& home, const Settings& settings, std::vector<RunRow>& 
 }
 
 Result<Home> LoadScenarioFile(const LabOptions& options, Settings& settings) {
-  auto text = Read(options.scenarios);
-  if (!text.ok()) return text.status();
-  const json file = json::parse(*text, nullptr, false);
+  SEEKD_ASSIGN_OR_RETURN(auto text, Read(options.scenarios));
+  const json file = json::parse(text, nullptr, false);
   if (!file.is_object() || !file.contains("map") || !file.contains("annotations")) {
     return Status::InvalidArgument("'" + options.scenarios.string() + "' is not a scenario file");
   }
@@ -292,25 +285,19 @@ Result<Home> LoadScenarioFile(const LabOptions& options, Settings& settings) {
   // The home: map and furniture, as a client would import them.
   Home home;
   const auto dir = options.scenarios.parent_path();
-  auto yaml_text = Read(dir / file["map"].get<std::string>());
-  if (!yaml_text.ok()) return yaml_text.status();
-  home.yaml_text = *yaml_text;
-  auto yaml = maps::ParseMapYaml(*yaml_text);
-  if (!yaml.ok()) return yaml.status();
-  home.yaml = *yaml;
+  SEEKD_ASSIGN_OR_RETURN(auto yaml_text, Read(dir / file["map"].get<std::string>()));
+  home.yaml_text = yaml_text;
+  SEEKD_ASSIGN_OR_RETURN(auto yaml, maps::ParseMapYaml(yaml_text));
+  home.yaml = yaml;
   std::string image_name = file["map"].get<std::string>();
   image_name = image_name.substr(0, image_name.rfind('.')) + ".pgm";
-  auto image = Read(dir / image_name);
-  if (!image.ok()) return image.status();
-  home.image = *image;
-  auto grid = maps::DecodeMapImage(*yaml, *image);
-  if (!grid.ok()) return grid.status();
-  home.grid = std::move(*grid);
-  auto geojson = Read(dir / file["annotations"].get<std::string>());
-  if (!geojson.ok()) return geojson.status();
-  auto specs = maps::ParseLocationsGeoJson(*geojson, &home.grid.info());
-  if (!specs.ok()) return specs.status();
-  home.specs = std::move(*specs);
+  SEEKD_ASSIGN_OR_RETURN(auto image, Read(dir / image_name));
+  home.image = image;
+  SEEKD_ASSIGN_OR_RETURN(auto grid, maps::DecodeMapImage(yaml, image));
+  home.grid = std::move(grid);
+  SEEKD_ASSIGN_OR_RETURN(auto geojson, Read(dir / file["annotations"].get<std::string>()));
+  SEEKD_ASSIGN_OR_RETURN(auto specs, maps::ParseLocationsGeoJson(geojson, &home.grid.info()));
+  home.specs = std::move(specs);
 
   const json& list =
       settings.experiment == Experiment::kStrategies ? file["scenarios"] : file["configurations"];
@@ -353,14 +340,13 @@ Result<Home> LoadScenarioFile(const LabOptions& options, Settings& settings) {
 }  // namespace
 
 Result<GeneratedHome> StudyHome(const std::string& layout, int index, std::uint64_t seed) {
-  auto options = HomeLayout(layout);
-  if (!options.ok()) return options.status();
+  SEEKD_ASSIGN_OR_RETURN(auto options, HomeLayout(layout));
   std::uint64_t layout_seed = seed;
   for (char c : layout) layout_seed = layout_seed * 131 + static_cast<unsigned char>(c);
-  options->seed = RunSeed(layout_seed, static_cast<size_t>(index), 0);
+  options.seed = RunSeed(layout_seed, static_cast<size_t>(index), 0);
   char name[64];
   std::snprintf(name, sizeof name, "%s-%04d", layout.c_str(), index);
-  auto generated = GenerateHome(*options, name);
+  auto generated = GenerateHome(options, name);
   if (!generated.ok()) return generated.status().WithPrefix(name);
   return generated;
 }
@@ -369,24 +355,23 @@ namespace {
 
 // A generated home as a one-scenario home.
 Result<Home> GeneratedScenario(const std::string& layout, int index, std::uint64_t seed) {
-  auto generated = StudyHome(layout, index, seed);
-  if (!generated.ok()) return generated.status();
-  const std::string name = generated->name;
+  SEEKD_ASSIGN_OR_RETURN(auto generated, StudyHome(layout, index, seed));
+  const std::string name = generated.name;
   Home home;
   home.group = layout;
-  home.yaml_text = std::move(generated->yaml_text);
-  home.image = std::move(generated->image);
-  home.yaml = generated->yaml;
-  home.grid = std::move(generated->grid);
-  home.specs = std::move(generated->locations);
+  home.yaml_text = std::move(generated.yaml_text);
+  home.image = std::move(generated.image);
+  home.yaml = generated.yaml;
+  home.grid = std::move(generated.grid);
+  home.specs = std::move(generated.locations);
   Scenario sc;
   sc.name = name;
-  sc.targets = generated->targets;
-  for (const auto& t : generated->truth) {
+  sc.targets = generated.targets;
+  for (const auto& t : generated.truth) {
     sc.truth.push_back({t.object, t.xy});
     sc.truth_location[t.object] = t.location;
   }
-  sc.start = {generated->start.x(), generated->start.y(), generated->start.z()};
+  sc.start = {generated.start.x(), generated.start.y(), generated.start.z()};
   home.scenarios.push_back(std::move(sc));
   return home;
 }

@@ -90,9 +90,8 @@ Result<PhotoObject> LoadObject(const json& j, const fs::path& dir) {
     cv::perspectiveTransform(Corners(o.reference), o.outline, h);
     return o;
   }
-  auto q = ReadOutline(view.value("outline", json()), what + " view");
-  if (!q.ok()) return q.status();
-  o.outline = *q;
+  SEEKD_ASSIGN_OR_RETURN(auto q, ReadOutline(view.value("outline", json()), what + " view"));
+  o.outline = q;
   return o;
 }
 
@@ -101,9 +100,8 @@ Result<std::vector<std::pair<std::string, cv::Mat>>> LoadNegatives(const fs::pat
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     if (e.path().extension() != ".jpg") continue;
-    auto grey = ReadGrey(e.path());
-    if (!grey.ok()) return grey.status();
-    out.emplace_back(e.path().filename().string(), *grey);
+    SEEKD_ASSIGN_OR_RETURN(auto grey, ReadGrey(e.path()));
+    out.emplace_back(e.path().filename().string(), grey);
   }
   if (ec || out.size() < 2) return Status::NotFound("fewer than 2 photos in " + dir.string());
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -236,22 +234,20 @@ Result<std::vector<PhotoObject>> LoadPhotoObjects(const std::string& images_dir)
   }
   std::vector<PhotoObject> out;
   for (const auto& o : j["objects"]) {
-    auto object = LoadObject(o, dir);
-    if (!object.ok()) return object.status();
-    out.push_back(std::move(object).value());
+    SEEKD_ASSIGN_OR_RETURN(auto object, LoadObject(o, dir));
+    out.push_back(std::move(object));
   }
   return out;
 }
 
 Result<PhotoStudy> RunPhotoStudy(const PhotoStudyOptions& options) {
-  auto objects = LoadPhotoObjects(options.images_dir);
-  if (!objects.ok()) return objects.status();
-  auto negatives = LoadNegatives(fs::path(options.images_dir) / "study" / "negatives");
-  if (!negatives.ok()) return negatives.status();
+  SEEKD_ASSIGN_OR_RETURN(auto objects, LoadPhotoObjects(options.images_dir));
+  SEEKD_ASSIGN_OR_RETURN(auto negatives,
+                         LoadNegatives(fs::path(options.images_dir) / "study" / "negatives"));
   cv::setNumThreads(1);  // latency on one core
   const vision::Recogniser recogniser(options.recogniser);
   std::vector<vision::ObjectModel> models;
-  for (const auto& o : *objects) {
+  for (const auto& o : objects) {
     auto m = recogniser.Model(o.name, o.name, o.reference);
     if (!m.ok()) return m.status().WithPrefix(o.name);
     models.push_back(std::move(m).value());
@@ -263,12 +259,12 @@ Result<PhotoStudy> RunPhotoStudy(const PhotoStudyOptions& options) {
   std::mt19937_64 rng(options.seed);
   for (int i = 0; i < options.frames; ++i) {
     const bool tuning = i % 2 == 0;  // even photos tune, odd ones report
-    const size_t half = (negatives->size() + (tuning ? 1 : 0)) / 2;
+    const size_t half = (negatives.size() + (tuning ? 1 : 0)) / 2;
     const size_t pick = 2 * std::uniform_int_distribution<size_t>(0, half - 1)(rng) + (tuning ? 0 : 1);
-    const auto& [name, photo] = (*negatives)[pick];
+    const auto& [name, photo] = (negatives)[pick];
     const std::string& condition =
         kDetectionConditions[static_cast<size_t>(i / 2) % kDetectionConditions.size()];
-    const Scene scene = MakeScene(*objects, photo, condition, options, rng);
+    const Scene scene = MakeScene(objects, photo, condition, options, rng);
     const auto start = std::chrono::steady_clock::now();
     const auto found = recogniser.Find(scene.image, all);
     if (i < options.samples) study.samples.push_back(Sample(scene, found));

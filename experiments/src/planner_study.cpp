@@ -78,20 +78,19 @@ Result<PlannerStudy> RunPlannerStudy(const PlannerStudyOptions& options) {
     ho.rooms_y = 2;
     char name[32];
     std::snprintf(name, sizeof name, "home-%04d", static_cast<int>(k));
-    auto home = GenerateHome(ho, name);
-    if (!home.ok()) return home.status();
+    SEEKD_ASSIGN_OR_RETURN(auto home, GenerateHome(ho, name));
 
-    const maps::Costmap costmap(home->grid);
-    const auto start_cell = costmap.CellAt(home->start.head<2>());
+    const maps::Costmap costmap(home.grid);
+    const auto start_cell = costmap.CellAt(home.start.head<2>());
     const auto component = costmap.Components()[costmap.Index(*start_cell)];
     std::mt19937_64 rng(ho.seed);
     std::vector<planner::ExpectedTimeInput> inputs;
     std::vector<std::vector<PriorCategory>> categories;
-    for (const auto& l : home->locations) {
+    for (const auto& l : home.locations) {
       planner::ExpectedTimeInput in;
       in.id = in.name = l.name;
       std::vector<PriorCategory> cats;
-      for (const auto& t : home->targets) cats.push_back(l.priors.at(t));
+      for (const auto& t : home.targets) cats.push_back(l.priors.at(t));
       categories.push_back(cats);
       in.viewpoints = maps::GenerateViewpoints(l.polygon, costmap, component, {}, rng);
       in.search_s = planner::EstimateSearchSeconds(planner::Strategy::kStepByStep, strategy,
@@ -99,7 +98,7 @@ Result<PlannerStudy> RunPlannerStudy(const PlannerStudyOptions& options) {
       inputs.push_back(std::move(in));
     }
     // Per target, P(at location) over the home.
-    for (size_t t = 0; t < home->targets.size(); ++t) {
+    for (size_t t = 0; t < home.targets.size(); ++t) {
       std::vector<PriorCategory> column;
       for (const auto& c : categories) column.push_back(c[t]);
       const auto p = planner::LocationProbabilities(column, table);
@@ -107,7 +106,7 @@ Result<PlannerStudy> RunPlannerStudy(const PlannerStudyOptions& options) {
     }
     planner::PathOracle oracle(costmap);
     const planner::BuiltInstance built =
-        planner::BuildTimeInstance(inputs, home->start.head<2>(), options.speed_mps, oracle);
+        planner::BuildTimeInstance(inputs, home.start.head<2>(), options.speed_mps, oracle);
     const int n = static_cast<int>(built.planned.size());
     if (n < options.min_locations || n > options.max_locations) {
       ++study.skipped_homes;
@@ -116,7 +115,7 @@ Result<PlannerStudy> RunPlannerStudy(const PlannerStudyOptions& options) {
     PlannerStudyRow row;
     row.home = name;
     row.locations = n;
-    row.targets = static_cast<int>(home->targets.size());
+    row.targets = static_cast<int>(home.targets.size());
     const auto& inst = built.instance;
     row.normal_euclidean = planner::ExpectedTimeObjective(
         inst, GreedyOrder(built, categories, planner::CostFunction::kNormal, true));

@@ -220,10 +220,9 @@ Status RemoteRobot::Connect() {
 }
 
 Status RemoteRobot::Beat() {
-  auto session = Session();
-  if (!session.ok()) return session.status();
+  SEEKD_ASSIGN_OR_RETURN(auto session, Session());
   pb::HeartbeatRequest request;
-  request.set_session(*session);
+  request.set_session(session);
   pb::HeartbeatReply reply;
   SEEKD_RETURN_IF_ERROR(link_->Call(&pb::RobotDriver::Stub::Heartbeat, request, &reply,
                                     In(options_.lease_s), "Heartbeat", options_.address));
@@ -273,66 +272,61 @@ Status RemoteRobot::Settle(const std::string& session, Status outcome, double ro
 }
 
 Status RemoteRobot::NavigateTo(const Pose2D& goal, Deadline deadline, std::stop_token stop) {
-  auto session = Session();
-  if (!session.ok()) return session.status();
+  SEEKD_ASSIGN_OR_RETURN(auto session, Session());
   pb::NavigateToRequest request;
-  request.set_session(*session);
+  request.set_session(session);
   *request.mutable_goal() = ToPb(goal);
   pb::MotionReply reply;
   const Status outcome = link_->Call(&pb::RobotDriver::Stub::NavigateTo, request, &reply, deadline,
                                      "NavigateTo", options_.address, stop);
-  return Settle(*session, outcome, reply.robot_time_s());
+  return Settle(session, outcome, reply.robot_time_s());
 }
 
 Status RemoteRobot::Rotate(double angle_rad, Deadline deadline) {
-  auto session = Session();
-  if (!session.ok()) return session.status();
+  SEEKD_ASSIGN_OR_RETURN(auto session, Session());
   pb::RotateRequest request;
-  request.set_session(*session);
+  request.set_session(session);
   request.set_angle_rad(angle_rad);
   pb::MotionReply reply;
   const Status outcome = link_->Call(&pb::RobotDriver::Stub::Rotate, request, &reply, deadline,
                                      "Rotate", options_.address);
-  return Settle(*session, outcome, reply.robot_time_s());
+  return Settle(session, outcome, reply.robot_time_s());
 }
 
 Status RemoteRobot::DriveStraight(double distance_m, Deadline deadline) {
-  auto session = Session();
-  if (!session.ok()) return session.status();
+  SEEKD_ASSIGN_OR_RETURN(auto session, Session());
   pb::DriveStraightRequest request;
-  request.set_session(*session);
+  request.set_session(session);
   request.set_distance_m(distance_m);
   pb::MotionReply reply;
   const Status outcome = link_->Call(&pb::RobotDriver::Stub::DriveStraight, request, &reply,
                                      deadline, "DriveStraight", options_.address);
-  return Settle(*session, outcome, reply.robot_time_s());
+  return Settle(session, outcome, reply.robot_time_s());
 }
 
 Status RemoteRobot::ApproachSurface(double distance_m, Deadline deadline) {
-  auto session = Session();
-  if (!session.ok()) return session.status();
+  SEEKD_ASSIGN_OR_RETURN(auto session, Session());
   pb::ApproachSurfaceRequest request;
-  request.set_session(*session);
+  request.set_session(session);
   request.set_distance_m(distance_m);
   pb::MotionReply reply;
   const Status outcome = link_->Call(&pb::RobotDriver::Stub::ApproachSurface, request, &reply,
                                      deadline, "ApproachSurface", options_.address);
-  return Settle(*session, outcome, reply.robot_time_s());
+  return Settle(session, outcome, reply.robot_time_s());
 }
 
 Status RemoteRobot::PlaceAt(const Pose2D& pose, Deadline deadline) {
   if (auto i = info(); i && !i->place_at) {
     return Status(StatusCode::kUnimplemented, "this robot cannot be placed; it starts where it is");
   }
-  auto session = Session();
-  if (!session.ok()) return session.status();
+  SEEKD_ASSIGN_OR_RETURN(auto session, Session());
   pb::PlaceAtRequest request;
-  request.set_session(*session);
+  request.set_session(session);
   *request.mutable_pose() = ToPb(pose);
   pb::MotionReply reply;
   const Status outcome = link_->Call(&pb::RobotDriver::Stub::PlaceAt, request, &reply, deadline,
                                      "PlaceAt", options_.address);
-  return Settle(*session, outcome, reply.robot_time_s());
+  return Settle(session, outcome, reply.robot_time_s());
 }
 
 Result<bool> RemoteRobot::ObstructionAhead(double range_m, Deadline deadline) {
@@ -357,16 +351,15 @@ Result<std::vector<Detection>> RemoteRobot::Detect(const std::vector<std::string
     return Status::FailedPrecondition("robot " + options_.robot_id + "'s driver (" + i->driver +
                                       ") has no detector of its own (DETECT capability)");
   }
-  auto session = Session();
-  if (!session.ok()) return session.status();
+  SEEKD_ASSIGN_OR_RETURN(auto session, Session());
   pb::DetectRequest request;
-  request.set_session(*session);
+  request.set_session(session);
   for (const auto& t : targets) request.add_targets(t);
   request.set_budget_s(budget_s);
   pb::DetectReply reply;
   const Status outcome = link_->Call(&pb::RobotDriver::Stub::Detect, request, &reply, deadline,
                                      "Detect", options_.address);
-  SEEKD_RETURN_IF_ERROR(Settle(*session, outcome, reply.robot_time_s()));
+  SEEKD_RETURN_IF_ERROR(Settle(session, outcome, reply.robot_time_s()));
   std::vector<Detection> out;
   for (const auto& d : reply.detections()) {
     if (!std::isfinite(d.x()) || !std::isfinite(d.y()) || !std::isfinite(d.confidence())) {

@@ -30,9 +30,8 @@ Status ParseRemoteKey(const std::string& key, const YAML::Node& v, const std::st
     o.address = v.as<std::string>();
     if (o.address.empty()) return Status::InvalidArgument(field + " must be host:port");
   } else if (pem) {
-    auto text = ReadPem(v, field);
-    if (!text.ok()) return text.status();
-    *pem = std::move(text).value();
+    SEEKD_ASSIGN_OR_RETURN(auto text, ReadPem(v, field));
+    *pem = std::move(text);
   } else if (key == "tls_server_name") {
     o.tls_server_name = v.as<std::string>();
   } else if (key == "lease_s") {

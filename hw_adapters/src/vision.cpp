@@ -136,14 +136,12 @@ Eigen::Vector2d VisionDetector::Locate(const CameraFrame& frame, cv::Point2f pix
 Result<VisionDetector::Wanted> VisionDetector::Ask(const std::vector<std::string>& targets) const {
   Wanted wanted;
   if (models_) {
-    auto models = models_(targets);
-    if (!models.ok()) return models.status();
-    wanted.models = std::move(models).value();
+    SEEKD_ASSIGN_OR_RETURN(auto models, models_(targets));
+    wanted.models = std::move(models);
   }
   if (categories_.detector && categories_.of) {
-    auto categories = categories_.of(targets);
-    if (!categories.ok()) return categories.status();
-    wanted.categories = std::move(categories).value();
+    SEEKD_ASSIGN_OR_RETURN(auto categories, categories_.of(targets));
+    wanted.categories = std::move(categories);
   }
   return wanted;
 }
@@ -156,9 +154,8 @@ Result<VisionDetector::Seen> VisionDetector::Look(const CameraFrame& frame,
   if (!image.ok()) return Status::Internal("the camera's frame: " + image.status().message());
   Seen seen{*image, {}, {}};
   if (boxes) {
-    auto found = categories_.detector->Detect(seen.image);
-    if (!found.ok()) return found.status();
-    seen.boxes = std::move(found).value();
+    SEEKD_ASSIGN_OR_RETURN(auto found, categories_.detector->Detect(seen.image));
+    seen.boxes = std::move(found);
   }
   if (!wanted.models.empty()) {
     cv::Mat grey = seen.image;
@@ -219,17 +216,14 @@ std::vector<Detection> VisionDetector::Match(const CameraFrame& frame, const Wan
 
 Result<std::vector<Detection>> VisionDetector::Detect(const std::vector<std::string>& targets,
                                                       double, Deadline deadline) {
-  auto wanted = Ask(targets);
-  if (!wanted.ok()) return wanted.status();
-  if (wanted->Empty()) return std::vector<Detection>{};
-  auto frame = camera_->Capture(deadline);
-  if (!frame.ok()) return frame.status();
-  if (Status s = CheckFrame(*frame, options_.max_frame_pixels); !s.ok()) {
+  SEEKD_ASSIGN_OR_RETURN(auto wanted, Ask(targets));
+  if (wanted.Empty()) return std::vector<Detection>{};
+  SEEKD_ASSIGN_OR_RETURN(auto frame, camera_->Capture(deadline));
+  if (Status s = CheckFrame(frame, options_.max_frame_pixels); !s.ok()) {
     return Status::Internal("the camera sent " + s.message());
   }
-  auto seen = Look(*frame, *wanted);
-  if (!seen.ok()) return seen.status();
-  return Match(*frame, *wanted, *seen);
+  SEEKD_ASSIGN_OR_RETURN(auto seen, Look(frame, wanted));
+  return Match(frame, wanted, seen);
 }
 
 SimCamera::SimCamera(std::shared_ptr<SimRobot> robot, std::vector<vision::Surface> furniture,
@@ -278,10 +272,9 @@ Result<CameraFrame> SimCamera::Capture(Deadline) {
   const cv::Mat image =
       vision::Render(options_.pinhole, pose, furniture_, cards, options_.conditions, rng_);
   lock.unlock();
-  auto png = vision::EncodePng(image);
-  if (!png.ok()) return png.status();
+  SEEKD_ASSIGN_OR_RETURN(auto png, vision::EncodePng(image));
   CameraFrame f;
-  f.data = std::move(png).value();
+  f.data = std::move(png);
   f.media_type = "image/png";
   const vision::Pinhole& k = options_.pinhole;
   f.width = k.width, f.height = k.height, f.fx = k.fx, f.fy = k.fy, f.cx = k.cx, f.cy = k.cy;

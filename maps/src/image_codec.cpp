@@ -103,9 +103,8 @@ Result<ImageHeader> ReadPngHeader(std::string_view b) {
 }
 
 Result<Image8> DecodePgm(std::string_view b) {
-  auto header = ParsePgmHeader(b);
-  if (!header.ok()) return header.status();
-  const PgmHeader& h = *header;
+  SEEKD_ASSIGN_OR_RETURN(auto header, ParsePgmHeader(b));
+  const PgmHeader& h = header;
   Image8 image{static_cast<int>(h.width), static_cast<int>(h.height), 1, {}};
   const std::size_t n = static_cast<std::size_t>(h.width * h.height);
   image.pixels.resize(n);
@@ -157,21 +156,19 @@ Result<Image8> DecodePng(std::string_view b) {
 Result<ImageHeader> ReadImageHeader(std::string_view bytes) {
   if (bytes.substr(0, kPngSignature.size()) == kPngSignature) return ReadPngHeader(bytes);
   if (IsPgm(bytes)) {
-    auto h = ParsePgmHeader(bytes);
-    if (!h.ok()) return h.status();
-    return ImageHeader{ImageFormat::kPgm, h->width, h->height};
+    SEEKD_ASSIGN_OR_RETURN(auto h, ParsePgmHeader(bytes));
+    return ImageHeader{ImageFormat::kPgm, h.width, h.height};
   }
   return NotPgmOrPng(bytes);
 }
 
 Result<Image8> DecodeImage(std::string_view bytes) {
-  auto header = ReadImageHeader(bytes);
-  if (!header.ok()) return header.status();
-  if (header->width > kMaxSide || header->height > kMaxSide) {
-    return Status::InvalidArgument("map image: the header claims " + std::to_string(header->width) +
-                                   " x " + std::to_string(header->height) + " pixels");
+  SEEKD_ASSIGN_OR_RETURN(auto header, ReadImageHeader(bytes));
+  if (header.width > kMaxSide || header.height > kMaxSide) {
+    return Status::InvalidArgument("map image: the header claims " + std::to_string(header.width) +
+                                   " x " + std::to_string(header.height) + " pixels");
   }
-  if (header->format == ImageFormat::kPng) return DecodePng(bytes);
+  if (header.format == ImageFormat::kPng) return DecodePng(bytes);
   return DecodePgm(bytes);
 }
 

@@ -30,12 +30,11 @@ Result<cv::Mat> DecodeGrey(std::string_view bytes) {
 
 Result<MapPicture> MapPicture::FromImage(std::string_view bytes, const GridInfo& info,
                                          int longest_px, int header_px) {
-  auto grey = DecodeGrey(bytes);
-  if (!grey.ok()) return grey.status();
+  SEEKD_ASSIGN_OR_RETURN(auto grey, DecodeGrey(bytes));
   const int scale = std::max(1, static_cast<int>(std::lround(static_cast<double>(longest_px) /
-                                                             std::max(grey->cols, grey->rows))));
+                                                             std::max(grey.cols, grey.rows))));
   cv::Mat base;
-  cv::resize(*grey, base, {}, scale, scale, cv::INTER_NEAREST);
+  cv::resize(grey, base, {}, scale, scale, cv::INTER_NEAREST);
   base.convertTo(base, -1, 0.45, 140);  // lighter, so that the drawing stands out
   cv::Mat canvas;
   cv::cvtColor(base, canvas, cv::COLOR_GRAY2BGR);

@@ -149,15 +149,14 @@ Result<YAML::Node> LoadMapYaml(std::string_view yaml_text) {
 }
 
 Status ReadResolution(const YAML::Node& root, MapYaml& yaml) {
-  auto resolution = ReadNumber(root, "resolution");
-  if (!resolution.ok()) return resolution.status();
-  if (!std::isfinite(*resolution) || *resolution <= 0) {
+  SEEKD_ASSIGN_OR_RETURN(auto resolution, ReadNumber(root, "resolution"));
+  if (!std::isfinite(resolution) || resolution <= 0) {
     return Status::InvalidArgument(
         "map YAML: resolution must be a positive finite number of "
         "metres per cell, got " +
         root["resolution"].as<std::string>());
   }
-  yaml.resolution = *resolution;
+  yaml.resolution = resolution;
   return Status::Ok();
 }
 
@@ -181,24 +180,21 @@ Status ReadOrigin(const YAML::Node& root, MapYaml& yaml) {
 }
 
 Status ReadThresholds(const YAML::Node& root, MapYaml& yaml) {
-  auto occupied = ReadNumber(root, "occupied_thresh");
-  if (!occupied.ok()) return occupied.status();
-  auto free = ReadNumber(root, "free_thresh");
-  if (!free.ok()) return free.status();
-  for (auto [name, v] :
-       {std::pair{"occupied_thresh", *occupied}, std::pair{"free_thresh", *free}}) {
+  SEEKD_ASSIGN_OR_RETURN(auto occupied, ReadNumber(root, "occupied_thresh"));
+  SEEKD_ASSIGN_OR_RETURN(auto free, ReadNumber(root, "free_thresh"));
+  for (auto [name, v] : {std::pair{"occupied_thresh", occupied}, std::pair{"free_thresh", free}}) {
     if (!std::isfinite(v) || v < 0 || v > 1) {
       return Status::InvalidArgument(std::string("map YAML: ") + name +
                                      " must lie in [0, 1], got " + std::to_string(v));
     }
   }
-  if (*free >= *occupied) {
-    return Status::InvalidArgument("map YAML: free_thresh (" + std::to_string(*free) +
-                                   ") must be below occupied_thresh (" + std::to_string(*occupied) +
+  if (free >= occupied) {
+    return Status::InvalidArgument("map YAML: free_thresh (" + std::to_string(free) +
+                                   ") must be below occupied_thresh (" + std::to_string(occupied) +
                                    ")");
   }
-  yaml.occupied_thresh = *occupied;
-  yaml.free_thresh = *free;
+  yaml.occupied_thresh = occupied;
+  yaml.free_thresh = free;
   return Status::Ok();
 }
 
@@ -253,13 +249,11 @@ Result<OccupancyGrid> DecodeMapImage(const MapYaml& yaml, std::string_view image
                                      std::to_string(limits.max_image_bytes));
   }
   // Refuse anything but PGM and PNG, and an oversized image, from the header alone.
-  auto header = ReadImageHeader(image_bytes);
-  if (!header.ok()) return header.status();
-  SEEKD_RETURN_IF_ERROR(CheckSize(header->width, header->height, limits));
-  auto decoded = DecodeImage(image_bytes);
-  if (!decoded.ok()) return decoded.status();
-  const std::vector<std::uint8_t> grey = ToGrey(*decoded);
-  const int cols = decoded->width, rows = decoded->height;
+  SEEKD_ASSIGN_OR_RETURN(auto header, ReadImageHeader(image_bytes));
+  SEEKD_RETURN_IF_ERROR(CheckSize(header.width, header.height, limits));
+  SEEKD_ASSIGN_OR_RETURN(auto decoded, DecodeImage(image_bytes));
+  const std::vector<std::uint8_t> grey = ToGrey(decoded);
+  const int cols = decoded.width, rows = decoded.height;
 
   GridInfo info;
   info.resolution = yaml.resolution;

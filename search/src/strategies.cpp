@@ -26,10 +26,9 @@ Status Move(const StrategyContext& ctx, const std::function<Status()>& motion) {
 
 // Turns to face the polygon's centroid.
 Status FaceCentre(StrategyContext& ctx, const Eigen::Vector2d& centre) {
-  auto pose = ctx.robot.GetPose(ctx.deadline(0));
-  if (!pose.ok()) return pose.status();
-  const Eigen::Vector2d to = centre - pose->xy();
-  const double turn = Wrap(std::atan2(to.y(), to.x()) - pose->yaw);
+  SEEKD_ASSIGN_OR_RETURN(auto pose, ctx.robot.GetPose(ctx.deadline(0)));
+  const Eigen::Vector2d to = centre - pose.xy();
+  const double turn = Wrap(std::atan2(to.y(), to.x()) - pose.yaw);
   return ctx.robot.Rotate(turn, ctx.deadline(std::abs(turn) / 0.3));
 }
 
@@ -42,13 +41,11 @@ Status LookFromHere(StrategyContext& ctx, const Eigen::Vector2d& centre,
     return ctx.robot.ApproachSurface(options.approach_distance_m, ctx.deadline(10));
   });
   if (Fatal(approach)) return approach;
-  auto seen = ctx.detector.Detect(ctx.targets, options.detect_timeout_s,
-                                  ctx.deadline(options.detect_timeout_s));
-  if (!seen.ok()) return seen.status();
+  SEEKD_ASSIGN_OR_RETURN(auto seen, ctx.detector.Detect(ctx.targets, options.detect_timeout_s,
+                                                        ctx.deadline(options.detect_timeout_s)));
   ++report.looks;
-  auto pose = ctx.robot.GetPose(ctx.deadline(0));
-  if (!pose.ok()) return pose.status();
-  ctx.emit({StrategyEvent::Kind::kLooked, *pose, *seen,
+  SEEKD_ASSIGN_OR_RETURN(auto pose, ctx.robot.GetPose(ctx.deadline(0)));
+  ctx.emit({StrategyEvent::Kind::kLooked, pose, seen,
             approach.ok() ? "" : "no surface to approach: " + approach.message()});
   return Status::Ok();
 }
@@ -57,14 +54,12 @@ Status LookFromHere(StrategyContext& ctx, const Eigen::Vector2d& centre,
 // blocked. Returns what blocked it ("" when the robot drove), or the failure that ends the
 // strategy.
 Result<std::string> DriveStep(StrategyContext& ctx, const StrategyOptions& options) {
-  auto pose = ctx.robot.GetPose(ctx.deadline(0));
-  if (!pose.ok()) return pose.status();
-  if (CostmapBlocksDrive(ctx.costmap, *pose, options.step_m)) {
+  SEEKD_ASSIGN_OR_RETURN(auto pose, ctx.robot.GetPose(ctx.deadline(0)));
+  if (CostmapBlocksDrive(ctx.costmap, pose, options.step_m)) {
     return std::string("the costmap shows an obstacle ahead");
   }
-  auto blocked = ctx.robot.ObstructionAhead(options.step_m, ctx.deadline(0));
-  if (!blocked.ok()) return blocked.status();
-  if (*blocked) return std::string("obstruction ahead");
+  SEEKD_ASSIGN_OR_RETURN(auto blocked, ctx.robot.ObstructionAhead(options.step_m, ctx.deadline(0)));
+  if (blocked) return std::string("obstruction ahead");
   const Status drive = Move(ctx, [&] {
     return ctx.robot.DriveStraight(options.step_m, ctx.deadline(options.step_m / 0.1));
   });

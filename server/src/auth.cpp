@@ -177,11 +177,10 @@ Result<NewToken> CreateToken(storage::Database& db, std::string_view name, Role 
 }
 
 Status TokenRegistry::Load() {
-  auto all = storage::TokenRepository(db_).List();
-  if (!all.ok()) return all.status();
+  SEEKD_ASSIGN_OR_RETURN(auto all, storage::TokenRepository(db_).List());
   std::scoped_lock lock(mutex_);
   by_id_.clear();
-  for (const auto& t : *all) {
+  for (const auto& t : all) {
     by_id_[t.id] = {t.name, ParseRole(t.role).value_or(Role::kViewer), t.secret_sha256,
                     !t.revoked_at.empty()};
   }
@@ -219,19 +218,17 @@ Caller TokenRegistry::CallerOf(const grpc::ServerContextBase& context) {
 }
 
 Result<NewToken> TokenRegistry::Create(std::string_view name, Role role) {
-  auto made = CreateToken(db_, name, role);
-  if (!made.ok()) return made.status();
+  SEEKD_ASSIGN_OR_RETURN(auto made, CreateToken(db_, name, role));
   std::scoped_lock lock(mutex_);
-  by_id_[made->record.id] = {made->record.name, role, made->record.secret_sha256, false};
+  by_id_[made.record.id] = {made.record.name, role, made.record.secret_sha256, false};
   return made;
 }
 
 Result<storage::TokenRecord> TokenRegistry::Revoke(std::string_view reference) {
-  auto revoked = storage::TokenRepository(db_).Revoke(reference);
-  if (!revoked.ok()) return revoked.status();
+  SEEKD_ASSIGN_OR_RETURN(auto revoked, storage::TokenRepository(db_).Revoke(reference));
   {
     std::scoped_lock lock(mutex_);
-    by_id_[revoked->id].revoked = true;
+    by_id_[revoked.id].revoked = true;
   }
   if (on_revoke_) on_revoke_();
   return revoked;

@@ -256,10 +256,10 @@ void EventLog::CommitPosted(std::stop_token stop) {
 
 Result<std::vector<v1::SearchEvent>> EventLog::After(const std::string& search_id,
                                                      std::int64_t after, int limit) {
-  auto records = storage::SearchRepository(db_).EventsAfter(search_id, after, limit);
-  if (!records.ok()) return records.status();
+  SEEKD_ASSIGN_OR_RETURN(auto records,
+                         storage::SearchRepository(db_).EventsAfter(search_id, after, limit));
   std::vector<v1::SearchEvent> out;
-  for (const auto& r : *records) {
+  for (const auto& r : records) {
     auto e = StoredEvent(r);
     if (!e.ok()) {
       return e.status().WithPrefix("event " + std::to_string(r.sequence) + " of " + search_id);
@@ -292,9 +292,8 @@ Result<EventLog::Batch> EventLog::Next(const std::string& search_id, std::int64_
     }
   }
   // Older than the feed holds: a catch-up from SQLite.
-  auto stored = After(search_id, after, limit);
-  if (!stored.ok()) return stored.status();
-  for (auto& e : *stored)
+  SEEKD_ASSIGN_OR_RETURN(auto stored, After(search_id, after, limit));
+  for (auto& e : stored)
     batch.events.push_back(std::make_shared<const v1::SearchEvent>(std::move(e)));
   return batch;
 }

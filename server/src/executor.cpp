@@ -87,11 +87,10 @@ Result<storage::SearchRecord> SearchExecutor::Start(const StartRequest& request)
                             std::string(planner::ToString(request.plan.cost)),
                             StoredParameters(request),
                             request.started_by};
-  auto search = storage::SearchRepository(db_).Create(record);
-  if (!search.ok()) return search.status();
-  auto robot = robots_.Acquire(request.robot, map.id, search->id);
+  SEEKD_ASSIGN_OR_RETURN(auto search, storage::SearchRepository(db_).Create(record));
+  auto robot = robots_.Acquire(request.robot, map.id, search.id);
   if (!robot.ok()) {
-    (void)storage::SearchRepository(db_).Update(search->id, storage::SearchState::kFailed, {},
+    (void)storage::SearchRepository(db_).Update(search.id, storage::SearchState::kFailed, {},
                                                 robot.status().message());
     return robot.status();
   }
@@ -100,18 +99,17 @@ Result<storage::SearchRecord> SearchExecutor::Start(const StartRequest& request)
   resolved.plan.targets = targets;
   auto running = std::make_unique<Running>();
   Running* raw = running.get();
-  running->thread = std::jthread([this, id = search->id, resolved, active = *robot,
+  running->thread = std::jthread([this, id = search.id, resolved, active = *robot,
                                   raw](std::stop_token st) { Run(st, id, resolved, active, raw); });
-  running_[search->id] = std::move(running);
-  spdlog::info("search {}: started on robot {} for {} on map {} ({}, {})", search->id,
-               request.robot, fmt::join(targets, ","), map.id, planner::ToString(request.strategy),
+  running_[search.id] = std::move(running);
+  spdlog::info("search {}: started on robot {} for {} on map {} ({}, {})", search.id, request.robot,
+               fmt::join(targets, ","), map.id, planner::ToString(request.strategy),
                planner::ToString(request.plan.cost));
   return search;
 }
 
 Result<storage::SearchRecord> SearchExecutor::Cancel(const std::string& id) {
-  auto search = storage::SearchRepository(db_).Get(id);
-  if (!search.ok()) return search.status();
+  SEEKD_ASSIGN_OR_RETURN(auto search, storage::SearchRepository(db_).Get(id));
   std::scoped_lock lock(mutex_);
   if (auto it = running_.find(id); it != running_.end() && !it->second->done) {
     it->second->thread.request_stop();

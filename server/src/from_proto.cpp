@@ -30,9 +30,8 @@ Result<maps::LocationSpec> FromProto(const v1::Location& in) {
   for (const auto& p : in.polygon()) polygon.emplace_back(p.x(), p.y());
   spec.polygon = maps::Normalised(std::move(polygon));
   for (const auto& [object, category] : in.priors()) {
-    auto c = FromProto(category, object);
-    if (!c.ok()) return c.status();
-    spec.priors[object] = *c;
+    SEEKD_ASSIGN_OR_RETURN(auto c, FromProto(category, object));
+    spec.priors[object] = c;
   }
   return spec;
 }
@@ -136,16 +135,13 @@ Result<PlanRequest> FromProto(const v1::PlanSearchRequest& in) {
       return Status::InvalidArgument(
           "cost_function must be NORMAL, WEIGHTED, QUADRATIC or EXPECTED_TIME");
   }
-  auto strategy = StrategyFromProto(in.strategy());
-  if (!strategy.ok()) return strategy.status();
-  r.strategy = *strategy;
-  auto distance = DistanceFromProto(in.distance(), "distance");
-  if (!distance.ok()) return distance.status();
-  r.distance = *distance;
+  SEEKD_ASSIGN_OR_RETURN(auto strategy, StrategyFromProto(in.strategy()));
+  r.strategy = strategy;
+  SEEKD_ASSIGN_OR_RETURN(auto distance, DistanceFromProto(in.distance(), "distance"));
+  r.distance = distance;
   const v1::PlanParameters& p = in.parameters();
-  auto nearest = DistanceFromProto(p.nearest_by(), "parameters.nearest_by");
-  if (!nearest.ok()) return nearest.status();
-  r.nearest_by = *nearest;
+  SEEKD_ASSIGN_OR_RETURN(auto nearest, DistanceFromProto(p.nearest_by(), "parameters.nearest_by"));
+  r.nearest_by = nearest;
   if (p.robot_radius_m() != 0) r.costmap.robot_radius_m = p.robot_radius_m();
   r.costmap.unknown_is_blocked = !p.unknown_is_free();
   if (p.thresh_min_m() != 0) r.viewpoints.thresh_min_m = p.thresh_min_m();
@@ -162,9 +158,8 @@ Result<PlanRequest> FromProto(const v1::PlanSearchRequest& in) {
   if (c.likely() != 0) r.probabilities.likely = c.likely();
   if (c.guaranteed() != 0) r.probabilities.guaranteed = c.guaranteed();
   if (c.elsewhere() != 0) r.probabilities.elsewhere = c.elsewhere();
-  auto priors = PriorsFromProto(p.priors());
-  if (!priors.ok()) return priors.status();
-  r.priors = *priors;
+  SEEKD_ASSIGN_OR_RETURN(auto priors, PriorsFromProto(p.priors()));
+  r.priors = priors;
   r.learning = FromProto(p.learning());
   return r;
 }
@@ -200,10 +195,9 @@ Result<StartRequest> FromProto(const v1::StartSearchRequest& in) {
   plan.set_distance(in.distance());
   *plan.mutable_parameters() = in.parameters();
   plan.set_strategy(in.strategy());
-  auto plan_request = FromProto(plan);
-  if (!plan_request.ok()) return plan_request.status();
+  SEEKD_ASSIGN_OR_RETURN(auto plan_request, FromProto(plan));
   StartRequest r;
-  r.plan = std::move(plan_request).value();
+  r.plan = std::move(plan_request);
   r.has_start = in.has_start();
   r.start_yaw = in.start().yaw();
   if (!std::isfinite(r.start_yaw)) {
@@ -212,9 +206,8 @@ Result<StartRequest> FromProto(const v1::StartSearchRequest& in) {
   r.robot = in.robot();
   r.strategy = r.plan.strategy;
   r.stop_when_found = in.stop_when_found();
-  auto recovery = FromProto(in.recovery());
-  if (!recovery.ok()) return recovery.status();
-  r.recovery = *recovery;
+  SEEKD_ASSIGN_OR_RETURN(auto recovery, FromProto(in.recovery()));
+  r.recovery = recovery;
   return r;
 }
 

@@ -400,13 +400,11 @@ HttpGateway::~HttpGateway() { Stop(); }
 
 Result<std::unique_ptr<HttpGateway>> HttpGateway::Start(const HttpOptions& options,
                                                         grpc::Server& grpc_server) {
-  auto address = SplitAddress(options.listen);
-  if (!address.ok()) return address.status();
-  auto made = MakeHttpServer(options);
-  if (!made.ok()) return made.status();
+  SEEKD_ASSIGN_OR_RETURN(auto address, SplitAddress(options.listen));
+  SEEKD_ASSIGN_OR_RETURN(auto made, MakeHttpServer(options));
   auto impl = std::make_unique<Impl>();
   impl->options = options;
-  impl->http = std::move(made).value();
+  impl->http = std::move(made);
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(options.max_body_bytes * 2);
   args.SetMaxSendMessageSize(options.max_body_bytes * 2);
@@ -433,7 +431,7 @@ Result<std::unique_ptr<HttpGateway>> HttpGateway::Start(const HttpOptions& optio
       return httplib::Server::HandlerResponse::Handled;
     });
   }
-  const auto& [host, port] = *address;
+  const auto& [host, port] = address;
   impl->port =
       port == 0 ? http.bind_to_any_port(host) : (http.bind_to_port(host, port) ? port : -1);
   if (impl->port <= 0) {

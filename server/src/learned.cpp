@@ -53,8 +53,7 @@ Result<LearnedMap> LearnedBeliefs(storage::Database& db, const std::string& obje
                                   const std::string& map_id,
                                   const std::vector<storage::LocationRecord>& locations,
                                   const LearningInput& input) {
-  auto outcomes = storage::MemoryRepository(db).Outcomes(object, map_id);
-  if (!outcomes.ok()) return outcomes.status();
+  SEEKD_ASSIGN_OR_RETURN(auto outcomes, storage::MemoryRepository(db).Outcomes(object, map_id));
   std::vector<LocationBelief> beliefs(locations.size());
   const std::vector<double> annotated = Annotated(object, locations, input.table);
   for (std::size_t i = 0; i < locations.size(); ++i) {
@@ -62,7 +61,7 @@ Result<LearnedMap> LearnedBeliefs(storage::Database& db, const std::string& obje
     beliefs[i].location_name = locations[i].spec.name;
     beliefs[i].annotated = beliefs[i].learned = annotated[i];
   }
-  const auto past = Evidence(*outcomes, beliefs);
+  const auto past = Evidence(outcomes, beliefs);
   if (!past.empty()) {  // else nothing learned: the annotated values exactly
     const planner::LearnedPrior learned =
         planner::Learn(annotated, past, input.detector, input.options, input.now_s);

@@ -31,23 +31,21 @@ grpc::Status LocationServiceImpl::CreateLocation(grpc::ServerContext*,
   if (in.map_id().empty()) {
     return ToGrpc(Status::InvalidArgument("location.map_id must name a map (id or name)"));
   }
-  auto spec = FromProto(in);
-  if (!spec.ok()) return ToGrpc(spec.status());
-  if (Status s = ValidateOnMap(db_, in.map_id(), *spec); !s.ok()) return ToGrpc(s);
-  auto record = storage::LocationRepository(db_).Create(in.map_id(), *spec);
-  if (!record.ok()) return ToGrpc(record.status());
-  spdlog::info("location created: id={} map={} name='{}' {} vertices", record->id, record->map_id,
-               record->spec.name, record->spec.polygon.size());
-  ToProto(*record, response);
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto spec, FromProto(in));
+  SEEKD_GRPC_RETURN_IF_ERROR(ValidateOnMap(db_, in.map_id(), spec));
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto record,
+                              storage::LocationRepository(db_).Create(in.map_id(), spec));
+  spdlog::info("location created: id={} map={} name='{}' {} vertices", record.id, record.map_id,
+               record.spec.name, record.spec.polygon.size());
+  ToProto(record, response);
   return grpc::Status::OK;
 }
 
 grpc::Status LocationServiceImpl::GetLocation(grpc::ServerContext*,
                                               const v1::GetLocationRequest* request,
                                               v1::Location* response) {
-  auto record = storage::LocationRepository(db_).Get(request->id());
-  if (!record.ok()) return ToGrpc(record.status());
-  ToProto(*record, response);
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto record, storage::LocationRepository(db_).Get(request->id()));
+  ToProto(record, response);
   return grpc::Status::OK;
 }
 
@@ -57,12 +55,12 @@ grpc::Status LocationServiceImpl::ListLocations(grpc::ServerContext*,
   if (request->map().empty()) {
     return ToGrpc(Status::InvalidArgument("map must name a map (id or name)"));
   }
-  auto page = PageFromProto(request->page_size(), request->page_token());
-  if (!page.ok()) return ToGrpc(page.status());
-  auto records = storage::LocationRepository(db_).List(request->map(), *page);
-  if (!records.ok()) return ToGrpc(records.status());
-  for (const auto& r : records->items) ToProto(r, response->add_locations());
-  response->set_next_page_token(MakePageToken(records->next_after_row));
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto page,
+                              PageFromProto(request->page_size(), request->page_token()));
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto records,
+                              storage::LocationRepository(db_).List(request->map(), page));
+  for (const auto& r : records.items) ToProto(r, response->add_locations());
+  response->set_next_page_token(MakePageToken(records.next_after_row));
   return grpc::Status::OK;
 }
 
@@ -70,12 +68,10 @@ grpc::Status LocationServiceImpl::UpdateLocation(grpc::ServerContext*,
                                                  const v1::UpdateLocationRequest* request,
                                                  v1::Location* response) {
   storage::LocationRepository repo(db_);
-  auto current = repo.Get(request->location().id());
-  if (!current.ok()) return ToGrpc(current.status());
-  auto patch = FromProto(request->location());
-  if (!patch.ok()) return ToGrpc(patch.status());
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto current, repo.Get(request->location().id()));
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto patch, FromProto(request->location()));
 
-  maps::LocationSpec spec = current->spec;
+  maps::LocationSpec spec = current.spec;
   const auto& paths = request->update_mask().paths();
   const bool all = paths.empty();
   for (const auto& path : paths) {
@@ -87,23 +83,22 @@ grpc::Status LocationServiceImpl::UpdateLocation(grpc::ServerContext*,
   auto has = [&](std::string_view p) {
     return all || std::find(paths.begin(), paths.end(), p) != paths.end();
   };
-  if (has("name")) spec.name = patch->name;
-  if (has("polygon")) spec.polygon = patch->polygon;
-  if (has("height_m")) spec.height_m = patch->height_m;
-  if (has("priors")) spec.priors = patch->priors;
+  if (has("name")) spec.name = patch.name;
+  if (has("polygon")) spec.polygon = patch.polygon;
+  if (has("height_m")) spec.height_m = patch.height_m;
+  if (has("priors")) spec.priors = patch.priors;
 
-  if (Status s = ValidateOnMap(db_, current->map_id, spec); !s.ok()) return ToGrpc(s);
-  auto record = repo.Update(current->id, spec);
-  if (!record.ok()) return ToGrpc(record.status());
-  spdlog::info("location updated: id={} name='{}'", record->id, record->spec.name);
-  ToProto(*record, response);
+  SEEKD_GRPC_RETURN_IF_ERROR(ValidateOnMap(db_, current.map_id, spec));
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto record, repo.Update(current.id, spec));
+  spdlog::info("location updated: id={} name='{}'", record.id, record.spec.name);
+  ToProto(record, response);
   return grpc::Status::OK;
 }
 
 grpc::Status LocationServiceImpl::DeleteLocation(grpc::ServerContext*,
                                                  const v1::DeleteLocationRequest* request,
                                                  v1::DeleteLocationResponse*) {
-  if (Status s = storage::LocationRepository(db_).Delete(request->id()); !s.ok()) return ToGrpc(s);
+  SEEKD_GRPC_RETURN_IF_ERROR(storage::LocationRepository(db_).Delete(request->id()));
   spdlog::info("location deleted: id={}", request->id());
   return grpc::Status::OK;
 }
@@ -148,18 +143,17 @@ grpc::Status LocationServiceImpl::ImportLocations(grpc::ServerContext* context,
   auto specs = maps::ParseLocationsGeoJson(request->geojson(), &map->info,
                                            [context] { return CallIsOver(*context); });
   if (!specs.ok()) return ToGrpc(specs.status());
-  auto categories = ImportedCategories(request->geojson());
-  if (!categories.ok()) return ToGrpc(categories.status());
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto categories, ImportedCategories(request->geojson()));
   if (CallIsOver(*context)) {  // the client has gone: store nothing it will not hear about
     return ToGrpc(Status(StatusCode::kCancelled, "import cancelled; nothing was stored"));
   }
-  auto result = storage::LocationRepository(db_).Import(map->id, *specs,
-                                                        request->replace_existing(), *categories);
-  if (!result.ok()) return ToGrpc(result.status());
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto result,
+                              storage::LocationRepository(db_).Import(
+                                  map->id, *specs, request->replace_existing(), categories));
   spdlog::info("locations imported: map={} count={} new objects={}", map->id,
-               result->locations.size(), result->created_objects.size());
-  for (const auto& r : result->locations) ToProto(r, response->add_locations());
-  for (const auto& o : result->created_objects) response->add_created_objects(o);
+               result.locations.size(), result.created_objects.size());
+  for (const auto& r : result.locations) ToProto(r, response->add_locations());
+  for (const auto& o : result.created_objects) response->add_created_objects(o);
   return grpc::Status::OK;
 }
 
@@ -169,15 +163,12 @@ grpc::Status LocationServiceImpl::ExportLocations(grpc::ServerContext*,
   if (request->map().empty()) {
     return ToGrpc(Status::InvalidArgument("map must name a map (id or name)"));
   }
-  auto map = storage::MapRepository(db_).Get(request->map());
-  if (!map.ok()) return ToGrpc(map.status());
-  auto records = storage::LocationRepository(db_).ListAll(map->id);
-  if (!records.ok()) return ToGrpc(records.status());
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto map, storage::MapRepository(db_).Get(request->map()));
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto records, storage::LocationRepository(db_).ListAll(map.id));
   std::vector<maps::LocationSpec> specs;
-  for (const auto& r : *records) specs.push_back(r.spec);
-  auto categories = CategoriesOfPriors(specs);
-  if (!categories.ok()) return ToGrpc(categories.status());
-  response->set_geojson(maps::WriteLocationsGeoJson(map->name, specs, *categories));
+  for (const auto& r : records) specs.push_back(r.spec);
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto categories, CategoriesOfPriors(specs));
+  response->set_geojson(maps::WriteLocationsGeoJson(map.name, specs, categories));
   return grpc::Status::OK;
 }
 

@@ -21,17 +21,15 @@ Result<storage::MapRecord> MapToAsk(storage::Database& db, const std::string& ob
                                     const std::string& map) {
   storage::MapRepository maps(db);
   if (!map.empty()) return maps.Get(map);
-  auto last = storage::MemoryRepository(db).LastSighting(object, "");
-  if (!last.ok()) return last.status();
-  if (*last) return maps.Get((*last)->map_id);
+  SEEKD_ASSIGN_OR_RETURN(auto last, storage::MemoryRepository(db).LastSighting(object, ""));
+  if (last) return maps.Get((last)->map_id);
   storage::PageRequest two;
   two.limit = 2;
-  auto page = maps.List(two);
-  if (!page.ok()) return page.status();
-  if (page->items.size() == 1) return page->items[0];
+  SEEKD_ASSIGN_OR_RETURN(auto page, maps.List(two));
+  if (page.items.size() == 1) return page.items[0];
   return Status::FailedPrecondition(
-      page->items.empty() ? "there is no map yet; import one first"
-                          : "'" + object + "' was never seen; name the map to ask about (map)");
+      page.items.empty() ? "there is no map yet; import one first"
+                         : "'" + object + "' was never seen; name the map to ask about (map)");
 }
 
 void ToProto(const storage::Sighting& s, double now_s, v1::Sighting* out) {
@@ -54,22 +52,18 @@ Status WhereIs(storage::Database& db, double now_s, const v1::WhereIsRequest& re
   input.now_s = now_s;
   SEEKD_RETURN_IF_ERROR(input.options.Validate().WithPrefix("learning"));
   auto read = db.Read();  // one snapshot for the whole answer
-  auto object = storage::ObjectRepository(db).Get(request.object());
-  if (!object.ok()) return object.status();
-  auto map = MapToAsk(db, object->name, request.map());
-  if (!map.ok()) return map.status();
-  auto last = storage::MemoryRepository(db).LastSighting(object->name, map->id);
-  if (!last.ok()) return last.status();
-  auto locations = storage::LocationRepository(db).ListAll(map->id);
-  if (!locations.ok()) return locations.status();
-  auto learned = LearnedBeliefs(db, object->name, map->id, *locations, input);
-  if (!learned.ok()) return learned.status();
-  std::stable_sort(learned->locations.begin(), learned->locations.end(),
+  SEEKD_ASSIGN_OR_RETURN(auto object, storage::ObjectRepository(db).Get(request.object()));
+  SEEKD_ASSIGN_OR_RETURN(auto map, MapToAsk(db, object.name, request.map()));
+  SEEKD_ASSIGN_OR_RETURN(auto last,
+                         storage::MemoryRepository(db).LastSighting(object.name, map.id));
+  SEEKD_ASSIGN_OR_RETURN(auto locations, storage::LocationRepository(db).ListAll(map.id));
+  SEEKD_ASSIGN_OR_RETURN(auto learned, LearnedBeliefs(db, object.name, map.id, locations, input));
+  std::stable_sort(learned.locations.begin(), learned.locations.end(),
                    [](const auto& a, const auto& b) { return a.learned > b.learned; });
-  response->set_object(object->name);
-  response->set_map_id(map->id);
-  if (*last) ToProto(**last, now_s, response->mutable_last_seen());
-  for (const auto& b : learned->locations) {
+  response->set_object(object.name);
+  response->set_map_id(map.id);
+  if (last) ToProto(*last, now_s, response->mutable_last_seen());
+  for (const auto& b : learned.locations) {
     auto* out = response->add_locations();
     out->set_location_id(b.location_id);
     out->set_location_name(b.location_name);
@@ -78,7 +72,7 @@ Status WhereIs(storage::Database& db, double now_s, const v1::WhereIsRequest& re
     out->set_times_found(b.found);
     out->set_times_missed(b.missed);
   }
-  response->set_searches(learned->searches);
+  response->set_searches(learned.searches);
   return Status::Ok();
 }
 
@@ -98,12 +92,12 @@ Status ObjectServiceImpl::AddLearned(v1::GetPriorsResponse* response) {
     auto key = std::make_pair(prior.object(), prior.map_id());
     auto it = known.find(key);
     if (it == known.end()) {
-      auto locations = storage::LocationRepository(db_).ListAll(prior.map_id());
-      if (!locations.ok()) return locations.status();
-      auto learned = LearnedBeliefs(db_, prior.object(), prior.map_id(), *locations, input);
-      if (!learned.ok()) return learned.status();
+      SEEKD_ASSIGN_OR_RETURN(auto locations,
+                             storage::LocationRepository(db_).ListAll(prior.map_id()));
+      SEEKD_ASSIGN_OR_RETURN(auto learned,
+                             LearnedBeliefs(db_, prior.object(), prior.map_id(), locations, input));
       std::map<std::string, LocationBelief> by_id;
-      for (auto& b : learned->locations) by_id[b.location_id] = b;
+      for (auto& b : learned.locations) by_id[b.location_id] = b;
       it = known.emplace(key, std::move(by_id)).first;
     }
     const LocationBelief& b = it->second[prior.location_id()];

@@ -12,12 +12,10 @@ Result<CheckedImage> ObjectModels::Check(const std::string& object, std::string_
                                    " bytes; at most " + std::to_string(kMaxImageBytes) +
                                    " are accepted");
   }
-  auto grey = vision::DecodeGrey(data, kMaxImagePixels);
-  if (!grey.ok()) return grey.status();
-  auto model = recogniser_.Model(object, "", *grey);
-  if (!model.ok()) return model.status();
+  SEEKD_ASSIGN_OR_RETURN(auto grey, vision::DecodeGrey(data, kMaxImagePixels));
+  SEEKD_ASSIGN_OR_RETURN(auto model, recogniser_.Model(object, "", grey));
   const bool png = data.substr(0, 4) == "\x89PNG";
-  return CheckedImage{png ? "image/png" : "image/jpeg", *grey, std::move(model).value()};
+  return CheckedImage{png ? "image/png" : "image/jpeg", grey, std::move(model)};
 }
 
 void ObjectModels::Remember(const std::string& image_id, CheckedImage checked) {
@@ -32,11 +30,10 @@ Result<storage::ObjectImageRecord> ObjectModels::Add(const std::string& object,
   auto checked = Check(object, data);
   if (!checked.ok()) return checked.status().WithPrefix("reference image");
   if (features) *features = static_cast<int>(checked->model.keypoints.size());
-  auto record = storage::ImageRepository(db_).AddObjectImage(
-      object, checked->media_type, checked->grey.cols, checked->grey.rows, data,
-      kMaxImagesPerObject);
-  if (!record.ok()) return record.status();
-  Remember(record->id, std::move(checked).value());
+  SEEKD_ASSIGN_OR_RETURN(auto record, storage::ImageRepository(db_).AddObjectImage(
+                                          object, checked->media_type, checked->grey.cols,
+                                          checked->grey.rows, data, kMaxImagesPerObject));
+  Remember(record.id, std::move(checked).value());
   return record;
 }
 

@@ -25,18 +25,18 @@ Result<std::vector<std::string>> Categories(
 grpc::Status ObjectServiceImpl::CreateObject(grpc::ServerContext*,
                                              const v1::CreateObjectRequest* request,
                                              v1::Object* response) {
-  if (Status s = ValidateObjectName(request->name()); !s.ok()) return ToGrpc(s);
+  SEEKD_GRPC_RETURN_IF_ERROR(ValidateObjectName(request->name()));
   if (storage::ParseId("obj", request->name())) {
     return ToGrpc(Status::InvalidArgument("object name '" + request->name() +
                                           "' looks like an object id; choose another"));
   }
   auto categories = Categories(request->categories());
   if (!categories.ok()) return ToGrpc(categories.status());
-  auto record = storage::ObjectRepository(db_).Create(request->name(), *categories);
-  if (!record.ok()) return ToGrpc(record.status());
-  spdlog::info("object created: id={} name='{}' categories='{}'", record->id, record->name,
-               fmt::join(record->categories, ","));
-  ToProto(*record, response);
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto record,
+                              storage::ObjectRepository(db_).Create(request->name(), *categories));
+  spdlog::info("object created: id={} name='{}' categories='{}'", record.id, record.name,
+               fmt::join(record.categories, ","));
+  ToProto(record, response);
   return grpc::Status::OK;
 }
 
@@ -46,25 +46,23 @@ grpc::Status ObjectServiceImpl::SetObjectCategories(grpc::ServerContext*,
   if (request->object().empty()) {
     return ToGrpc(Status::InvalidArgument("object must name an object (id or name)"));
   }
-  auto categories = Categories(request->categories());
-  if (!categories.ok()) return ToGrpc(categories.status());
-  auto record = storage::ObjectRepository(db_).SetCategories(request->object(), *categories);
-  if (!record.ok()) return ToGrpc(record.status());
-  spdlog::info("object {} '{}': categories '{}'", record->id, record->name,
-               fmt::join(record->categories, ","));
-  ToProto(*record, response);
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto categories, Categories(request->categories()));
+  SEEKD_GRPC_ASSIGN_OR_RETURN(
+      auto record, storage::ObjectRepository(db_).SetCategories(request->object(), categories));
+  spdlog::info("object {} '{}': categories '{}'", record.id, record.name,
+               fmt::join(record.categories, ","));
+  ToProto(record, response);
   return grpc::Status::OK;
 }
 
 grpc::Status ObjectServiceImpl::ListObjects(grpc::ServerContext*,
                                             const v1::ListObjectsRequest* request,
                                             v1::ListObjectsResponse* response) {
-  auto page = PageFromProto(request->page_size(), request->page_token());
-  if (!page.ok()) return ToGrpc(page.status());
-  auto records = storage::ObjectRepository(db_).List(*page);
-  if (!records.ok()) return ToGrpc(records.status());
-  for (const auto& r : records->items) ToProto(r, response->add_objects());
-  response->set_next_page_token(MakePageToken(records->next_after_row));
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto page,
+                              PageFromProto(request->page_size(), request->page_token()));
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto records, storage::ObjectRepository(db_).List(page));
+  for (const auto& r : records.items) ToProto(r, response->add_objects());
+  response->set_next_page_token(MakePageToken(records.next_after_row));
   return grpc::Status::OK;
 }
 
@@ -74,10 +72,10 @@ grpc::Status ObjectServiceImpl::DeleteObject(grpc::ServerContext*,
   if (request->object().empty()) {
     return ToGrpc(Status::InvalidArgument("object must name an object (id or name)"));
   }
-  auto deleted = storage::ObjectRepository(db_).Delete(request->object(), request->force());
-  if (!deleted.ok()) return ToGrpc(deleted.status());
-  spdlog::info("object deleted: '{}' with {} prior(s)", request->object(), *deleted);
-  response->set_deleted_priors(static_cast<std::uint32_t>(*deleted));
+  SEEKD_GRPC_ASSIGN_OR_RETURN(
+      auto deleted, storage::ObjectRepository(db_).Delete(request->object(), request->force()));
+  spdlog::info("object deleted: '{}' with {} prior(s)", request->object(), deleted);
+  response->set_deleted_priors(static_cast<std::uint32_t>(deleted));
   return grpc::Status::OK;
 }
 
@@ -137,14 +135,12 @@ grpc::Status ObjectServiceImpl::AddObjectImage(grpc::ServerContext*,
   if (request->object().empty()) {
     return ToGrpc(Status::InvalidArgument("object must name an object (id or name)"));
   }
-  auto object = storage::ObjectRepository(db_).Get(request->object());
-  if (!object.ok()) return ToGrpc(object.status());
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto object, storage::ObjectRepository(db_).Get(request->object()));
   int features = 0;
-  auto record = models_.Add(object->name, request->data(), &features);
-  if (!record.ok()) return ToGrpc(record.status());
-  spdlog::info("object {}: reference image {} added ({}x{}, {} bytes, {} features)", object->name,
-               record->id, record->width, record->height, record->bytes, features);
-  ToProto(*record, response);
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto record, models_.Add(object.name, request->data(), &features));
+  spdlog::info("object {}: reference image {} added ({}x{}, {} bytes, {} features)", object.name,
+               record.id, record.width, record.height, record.bytes, features);
+  ToProto(record, response);
   response->set_features(features);
   return grpc::Status::OK;
 }
@@ -155,11 +151,10 @@ grpc::Status ObjectServiceImpl::ListObjectImages(grpc::ServerContext*,
   if (request->object().empty()) {
     return ToGrpc(Status::InvalidArgument("object must name an object (id or name)"));
   }
-  auto object = storage::ObjectRepository(db_).Get(request->object());
-  if (!object.ok()) return ToGrpc(object.status());
-  auto images = storage::ImageRepository(db_).ListObjectImages(object->name);
-  if (!images.ok()) return ToGrpc(images.status());
-  for (const auto& r : *images) ToProto(r, response->add_images());
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto object, storage::ObjectRepository(db_).Get(request->object()));
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto images,
+                              storage::ImageRepository(db_).ListObjectImages(object.name));
+  for (const auto& r : images) ToProto(r, response->add_images());
   return grpc::Status::OK;
 }
 

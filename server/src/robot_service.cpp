@@ -13,9 +13,8 @@ grpc::Status RobotServiceImpl::ListRobots(grpc::ServerContext*, const v1::ListRo
 
 grpc::Status RobotServiceImpl::GetRobot(grpc::ServerContext*, const v1::GetRobotRequest* request,
                                         v1::Robot* response) {
-  auto robot = robots_.Get(request->id());
-  if (!robot.ok()) return ToGrpc(robot.status());
-  ToProto(*robot, response);
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto robot, robots_.Get(request->id()));
+  ToProto(robot, response);
   return grpc::Status::OK;
 }
 

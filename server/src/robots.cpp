@@ -65,9 +65,8 @@ Result<std::map<std::string, std::vector<std::string>>> CategoriesOf(
     storage::Database& db, const std::vector<std::string>& objects) {
   std::map<std::string, std::vector<std::string>> out;
   for (const auto& name : objects) {
-    auto record = storage::ObjectRepository(db).Get(name);
-    if (!record.ok()) return record.status();
-    if (!record->categories.empty()) out[name] = record->categories;
+    SEEKD_ASSIGN_OR_RETURN(auto record, storage::ObjectRepository(db).Get(name));
+    if (!record.categories.empty()) out[name] = record.categories;
   }
   return out;
 }
@@ -155,13 +154,12 @@ Result<std::vector<RobotConfig>> ParseRobots(const YAML::Node& robots) {
   if (!robots) return out;
   if (!robots.IsSequence()) return Status::InvalidArgument("robots must be a list");
   for (size_t i = 0; i < robots.size(); ++i) {
-    auto c = ParseRobot(robots[i], i);
-    if (!c.ok()) return c.status();
+    SEEKD_ASSIGN_OR_RETURN(auto c, ParseRobot(robots[i], i));
     for (const auto& other : out) {
-      if (other.id == c->id)
-        return Status::InvalidArgument("robot '" + c->id + "' is declared twice");
+      if (other.id == c.id)
+        return Status::InvalidArgument("robot '" + c.id + "' is declared twice");
     }
-    out.push_back(std::move(c).value());
+    out.push_back(std::move(c));
   }
   return out;
 }
@@ -243,10 +241,9 @@ Result<ActiveRobot> RobotRegistry::Acquire(const std::string& robot_id, const st
     SEEKD_RETURN_IF_ERROR(PlaceSim(e, robot_id, map_id));
   }
   if (e.remote && ReadsFrames(e.detector) && e.active_map != map_id) {
-    auto locations = storage::LocationRepository(db_).ListAll(map_id);
-    if (!locations.ok()) return locations.status();
+    SEEKD_ASSIGN_OR_RETURN(auto locations, storage::LocationRepository(db_).ListAll(map_id));
     auto detector = VisionDetector(e.detector, std::make_shared<hw::RemoteCamera>(e.remote),
-                                   Furniture(*locations));
+                                   Furniture(locations));
     if (!detector.ok()) return detector.status().WithPrefix("robot '" + robot_id + "'");
     e.active.detector = std::make_shared<hw::GuardedDetector>(std::move(detector).value());
     e.active_map = map_id;
@@ -257,27 +254,24 @@ Result<ActiveRobot> RobotRegistry::Acquire(const std::string& robot_id, const st
 
 Status RobotRegistry::PlaceSim(Entry& e, const std::string& robot_id, const std::string& map_id) {
   // Its world is the stored grid and furniture.
-  auto grid = storage::MapRepository(db_).LoadGrid(map_id);
-  if (!grid.ok()) return grid.status();
-  auto locations = storage::LocationRepository(db_).ListAll(map_id);
-  if (!locations.ok()) return locations.status();
+  SEEKD_ASSIGN_OR_RETURN(auto grid, storage::MapRepository(db_).LoadGrid(map_id));
+  SEEKD_ASSIGN_OR_RETURN(auto locations, storage::LocationRepository(db_).ListAll(map_id));
   hw::SimWorld world;
-  world.grid = std::make_shared<const maps::OccupancyGrid>(std::move(grid).value());
-  for (const auto& l : *locations) world.furniture.push_back(l.spec.polygon);
+  world.grid = std::make_shared<const maps::OccupancyGrid>(std::move(grid));
+  for (const auto& l : locations) world.furniture.push_back(l.spec.polygon);
   world.objects = e.config->objects;
   auto clock = std::make_shared<VirtualClock>();
   const Pose2D start = e.config->start.value_or(Pose2D{});
   auto sim = std::make_shared<hw::SimRobot>(std::move(world), e.config->sim, start, clock);
   hw::Detector::Ptr detector = std::make_shared<hw::SimDetector>(sim);
   if (e.detector == "opencv") {
-    const std::vector<vision::Surface> furniture = Furniture(*locations);
+    const std::vector<vision::Surface> furniture = Furniture(locations);
     auto camera = std::make_shared<hw::SimCamera>(
         sim, furniture,
         [&models = models_](const std::string& object) { return models.Picture(object); },
         e.config->camera);
-    auto vision = VisionDetector(e.detector, std::move(camera), furniture);
-    if (!vision.ok()) return vision.status();
-    detector = std::move(vision).value();
+    SEEKD_ASSIGN_OR_RETURN(auto vision, VisionDetector(e.detector, std::move(camera), furniture));
+    detector = std::move(vision);
   }
   e.active.robot = std::make_shared<hw::GuardedRobot>(sim);
   e.active.detector = std::make_shared<hw::GuardedDetector>(std::move(detector));
@@ -339,10 +333,9 @@ Status RobotRegistry::CheckTargets(const std::string& robot_id,
   }
   if (detector == "opencv") return CheckImages(robot_id, targets);
   if (!UsesCategories(detector)) return Status::Ok();
-  auto categories = CategoriesOf(db_, targets);
-  if (!categories.ok()) return categories.status();
+  SEEKD_ASSIGN_OR_RETURN(auto categories, CategoriesOf(db_, targets));
   for (const auto& target : targets) {
-    if (categories->count(target)) continue;
+    if (categories.count(target)) continue;
     if (detector == "combined") {
       auto missing = models_.WithoutImages({target});
       if (!missing.ok()) return missing.status();
@@ -362,13 +355,12 @@ Status RobotRegistry::CheckTargets(const std::string& robot_id,
 
 Status RobotRegistry::CheckImages(const std::string& robot_id,
                                   const std::vector<std::string>& targets) {
-  auto missing = models_.WithoutImages(targets);
-  if (!missing.ok()) return missing.status();
-  if (missing->empty()) return Status::Ok();
+  SEEKD_ASSIGN_OR_RETURN(auto missing, models_.WithoutImages(targets));
+  if (missing.empty()) return Status::Ok();
   return Status::FailedPrecondition(
       "robot '" + robot_id + "' recognises objects by their reference images, and '" +
-      missing->front() + "' has none; add a photo of it with: seekctl object image add " +
-      missing->front() + " PHOTO.jpg");
+      missing.front() + "' has none; add a photo of it with: seekctl object image add " +
+      missing.front() + " PHOTO.jpg");
 }
 
 void RobotRegistry::Release(const std::string& robot_id) {

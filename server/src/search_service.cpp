@@ -15,18 +15,16 @@ grpc::Status SearchServiceImpl::PlanSearch(grpc::ServerContext*,
                                            const v1::PlanSearchRequest* request,
                                            v1::SearchPlan* response) {
   const auto started = std::chrono::steady_clock::now();
-  auto plan_request = FromProto(*request);
-  if (!plan_request.ok()) return ToGrpc(plan_request.status());
-  plan_request->now_s = executor_.calendar().NowS();
-  auto outcome = MakePlan(db_, costmaps_, *plan_request);
-  if (!outcome.ok()) return ToGrpc(outcome.status());
-  ToProto(*plan_request, *outcome, response);
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto plan_request, FromProto(*request));
+  plan_request.now_s = executor_.calendar().NowS();
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto outcome, MakePlan(db_, costmaps_, plan_request));
+  ToProto(plan_request, outcome, response);
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
   spdlog::info(
       "plan made: map={} targets={} cost={} steps={} omitted={} distance={:.2f} m in {:.1f} ms",
-      outcome->map.id, fmt::join(outcome->targets, ","), planner::ToString(plan_request->cost),
-      outcome->plan.steps.size(), outcome->plan.omitted.size(), outcome->plan.total_distance_m, ms);
+      outcome.map.id, fmt::join(outcome.targets, ","), planner::ToString(plan_request.cost),
+      outcome.plan.steps.size(), outcome.plan.omitted.size(), outcome.plan.total_distance_m, ms);
   return grpc::Status::OK;
 }
 
@@ -37,53 +35,48 @@ namespace seekd::server {
 grpc::Status SearchServiceImpl::StartSearch(grpc::ServerContext* context,
                                             const v1::StartSearchRequest* request,
                                             v1::Search* response) {
-  auto start = FromProto(*request);
-  if (!start.ok()) return ToGrpc(start.status());
-  start->started_by = tokens_.CallerOf(*context).name;
-  auto search = executor_.Start(*start);
-  if (!search.ok()) return ToGrpc(search.status());
-  ToProto(*search, response);
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto start, FromProto(*request));
+  start.started_by = tokens_.CallerOf(*context).name;
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto search, executor_.Start(start));
+  ToProto(search, response);
   return grpc::Status::OK;
 }
 
 grpc::Status SearchServiceImpl::GetSearch(grpc::ServerContext*, const v1::GetSearchRequest* request,
                                           v1::Search* response) {
-  auto search = storage::SearchRepository(db_).Get(request->id());
-  if (!search.ok()) return ToGrpc(search.status());
-  ToProto(*search, response);
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto search, storage::SearchRepository(db_).Get(request->id()));
+  ToProto(search, response);
   return grpc::Status::OK;
 }
 
 grpc::Status SearchServiceImpl::ListSearches(grpc::ServerContext*,
                                              const v1::ListSearchesRequest* request,
                                              v1::ListSearchesResponse* response) {
-  auto page = PageFromProto(request->page_size(), request->page_token());
-  if (!page.ok()) return ToGrpc(page.status());
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto page,
+                              PageFromProto(request->page_size(), request->page_token()));
   std::optional<storage::SearchState> state;
   if (request->state() != v1::SEARCH_STATE_UNSPECIFIED) {
     state = storage::ParseSearchState(v1::SearchState_Name(request->state()));
     if (!state) return ToGrpc(Status::InvalidArgument("state is not a search state"));
   }
-  auto searches = storage::SearchRepository(db_).List(state, *page);
-  if (!searches.ok()) return ToGrpc(searches.status());
-  for (const auto& s : searches->items) ToProto(s, response->add_searches());
-  response->set_next_page_token(MakePageToken(searches->next_after_row));
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto searches, storage::SearchRepository(db_).List(state, page));
+  for (const auto& s : searches.items) ToProto(s, response->add_searches());
+  response->set_next_page_token(MakePageToken(searches.next_after_row));
   return grpc::Status::OK;
 }
 
 grpc::Status SearchServiceImpl::CancelSearch(grpc::ServerContext* context,
                                              const v1::CancelSearchRequest* request,
                                              v1::Search* response) {
-  auto search = executor_.Cancel(request->id());
-  if (!search.ok()) return ToGrpc(search.status());
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto search, executor_.Cancel(request->id()));
   const std::string caller = tokens_.CallerOf(*context).name;
-  if (!storage::IsFinal(search->state)) {
-    if (Status s = storage::SearchRepository(db_).SetCancelledBy(search->id, caller); !s.ok())
+  if (!storage::IsFinal(search.state)) {
+    if (Status s = storage::SearchRepository(db_).SetCancelledBy(search.id, caller); !s.ok())
       return ToGrpc(s);
-    spdlog::info("search {}: cancel asked by {}", search->id, caller);
-    if (search->cancelled_by.empty()) search->cancelled_by = caller;
+    spdlog::info("search {}: cancel asked by {}", search.id, caller);
+    if (search.cancelled_by.empty()) search.cancelled_by = caller;
   }
-  ToProto(*search, response);
+  ToProto(search, response);
   return grpc::Status::OK;
 }
 
@@ -94,16 +87,15 @@ grpc::Status SearchServiceImpl::GetDetectionImage(grpc::ServerContext*,
     return ToGrpc(Status::InvalidArgument(
         "GetDetectionImage needs search_id and the event's sequence (1 or more)"));
   }
-  auto search = storage::SearchRepository(db_).Get(request->search_id());
-  if (!search.ok()) return ToGrpc(search.status());
-  auto events = log_.After(search->id, request->sequence() - 1, 1);
-  if (!events.ok()) return ToGrpc(events.status());
-  const std::string where = "event " + std::to_string(request->sequence()) + " of " + search->id;
-  if (events->empty() || events->front().sequence() != request->sequence()) {
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto search,
+                              storage::SearchRepository(db_).Get(request->search_id()));
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto events, log_.After(search.id, request->sequence() - 1, 1));
+  const std::string where = "event " + std::to_string(request->sequence()) + " of " + search.id;
+  if (events.empty() || events.front().sequence() != request->sequence()) {
     return ToGrpc(Status::NotFound("no " + where));
   }
   std::string photo_id;
-  for (const auto& d : events->front().detections()) {
+  for (const auto& d : events.front().detections()) {
     if (d.photo_id().empty()) continue;
     if (request->object().empty() || d.object() == request->object()) {
       photo_id = d.photo_id();

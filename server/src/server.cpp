@@ -71,16 +71,13 @@ Result<std::string> ReadPem(const std::filesystem::path& path, const char* what)
 Result<std::shared_ptr<grpc::ServerCredentials>> TlsCredentials(const ServerOptions& options) {
   if (options.tls_cert.empty() != options.tls_key.empty())
     return Status::InvalidArgument("give both --tls-cert and --tls-key, or neither");
-  auto cert = ReadPem(options.tls_cert, "the TLS certificate");
-  if (!cert.ok()) return cert.status();
-  auto key = ReadPem(options.tls_key, "the TLS key");
-  if (!key.ok()) return key.status();
+  SEEKD_ASSIGN_OR_RETURN(auto cert, ReadPem(options.tls_cert, "the TLS certificate"));
+  SEEKD_ASSIGN_OR_RETURN(auto key, ReadPem(options.tls_key, "the TLS key"));
   grpc::SslServerCredentialsOptions ssl;
-  ssl.pem_key_cert_pairs.push_back({*key, *cert});
+  ssl.pem_key_cert_pairs.push_back({key, cert});
   if (!options.tls_client_ca.empty()) {
-    auto ca = ReadPem(options.tls_client_ca, "the client CA");
-    if (!ca.ok()) return ca.status();
-    ssl.pem_root_certs = *ca;
+    SEEKD_ASSIGN_OR_RETURN(auto ca, ReadPem(options.tls_client_ca, "the client CA"));
+    ssl.pem_root_certs = ca;
     ssl.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
   }
   return grpc::SslServerCredentials(ssl);
@@ -115,9 +112,8 @@ Result<std::shared_ptr<grpc::ServerCredentials>> Credentials(const ServerOptions
   }
   std::shared_ptr<grpc::ServerCredentials> credentials;
   if (tls) {
-    auto made = TlsCredentials(options);
-    if (!made.ok()) return made.status();
-    credentials = *made;
+    SEEKD_ASSIGN_OR_RETURN(auto made, TlsCredentials(options));
+    credentials = made;
   } else {
     credentials = grpc::experimental::LocalServerCredentials(
         options.listen.rfind("unix:", 0) == 0 ? UDS : LOCAL_TCP);
@@ -178,9 +174,8 @@ Status Server::Impl::OpenStorage(const ServerOptions& options) {
   calendar = options.calendar ? options.calendar : std::make_shared<SystemClock>();
   retention = std::make_unique<PhotoRetention>(*db, calendar, options.photo_retention_days);
   // Searches that were running when the server last stopped cannot resume.
-  auto interrupted = storage::SearchRepository(*db).InterruptUnfinished();
-  if (!interrupted.ok()) return interrupted.status();
-  for (const auto& id : *interrupted)
+  SEEKD_ASSIGN_OR_RETURN(auto interrupted, storage::SearchRepository(*db).InterruptUnfinished());
+  for (const auto& id : interrupted)
     spdlog::warn("search {}: INTERRUPTED (the server had stopped)", id);
   return Status::Ok();
 }

@@ -31,30 +31,28 @@ grpc::Status TokenServiceImpl::CreateToken(grpc::ServerContext* context,
   if (request->role() == v1::ROLE_UNSPECIFIED || !v1::Role_IsValid(request->role())) {
     return ToGrpc(Status::InvalidArgument("role must be VIEWER, OPERATOR or ADMIN"));
   }
-  auto made = tokens_.Create(request->name(), static_cast<Role>(request->role()));
-  if (!made.ok()) return ToGrpc(made.status());
-  spdlog::info("token {} ({}) created by {}", made->record.name, made->record.role,
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto made,
+                              tokens_.Create(request->name(), static_cast<Role>(request->role())));
+  spdlog::info("token {} ({}) created by {}", made.record.name, made.record.role,
                tokens_.CallerOf(*context).name);
-  ToProto(made->record, response->mutable_token());
-  response->set_secret(made->bearer);
+  ToProto(made.record, response->mutable_token());
+  response->set_secret(made.bearer);
   return grpc::Status::OK;
 }
 
 grpc::Status TokenServiceImpl::ListTokens(grpc::ServerContext*, const v1::ListTokensRequest*,
                                           v1::ListTokensResponse* response) {
-  auto all = tokens_.List();
-  if (!all.ok()) return ToGrpc(all.status());
-  for (const auto& t : *all) ToProto(t, response->add_tokens());
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto all, tokens_.List());
+  for (const auto& t : all) ToProto(t, response->add_tokens());
   return grpc::Status::OK;
 }
 
 grpc::Status TokenServiceImpl::RevokeToken(grpc::ServerContext* context,
                                            const v1::RevokeTokenRequest* request,
                                            v1::Token* response) {
-  auto revoked = tokens_.Revoke(request->token());
-  if (!revoked.ok()) return ToGrpc(revoked.status());
-  spdlog::info("token {} revoked by {}", revoked->name, tokens_.CallerOf(*context).name);
-  ToProto(*revoked, response);
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto revoked, tokens_.Revoke(request->token()));
+  spdlog::info("token {} revoked by {}", revoked.name, tokens_.CallerOf(*context).name);
+  ToProto(revoked, response);
   return grpc::Status::OK;
 }
 

@@ -161,13 +161,12 @@ void WatchStream::PumpLocked() {
 }
 
 std::optional<grpc::Status> WatchStream::Refill() {
-  auto batch = streams_.log_.Next(search_id_, last_, kBatch);
-  if (!batch.ok()) return ToGrpc(batch.status());
-  pending_.assign(batch->events.begin(), batch->events.end());
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto batch, streams_.log_.Next(search_id_, last_, kBatch));
+  pending_.assign(batch.events.begin(), batch.events.end());
   if (!pending_.empty()) return std::nullopt;
   // Every stored event is sent; a search that can store no more ends its watchers.
   if (auto halted = streams_.log_.Halted(search_id_)) return ToGrpc(*halted);
-  if (batch->live) return std::nullopt;
+  if (batch.live) return std::nullopt;
   // Not running here (or not yet): it may be over without a FINISHED event (refused at start).
   auto now = storage::SearchRepository(streams_.db_).Get(search_id_);
   if (now.ok() && storage::IsFinal(now->state) && now->last_sequence <= last_) {

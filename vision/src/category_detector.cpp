@@ -17,15 +17,12 @@ constexpr double kTileOverlap = 1.25;
 
 Result<std::unique_ptr<CategoryDetector>> CategoryDetector::Load(
     const std::filesystem::path& models_dir, const ModelSpec& spec, SsdDecodeOptions decode) {
-  auto model = ReadModel(models_dir, spec);
-  if (!model.ok()) return model.status();
-  auto graph = ReadTfliteGraph(model->bytes, model->path.string());
-  if (!graph.ok()) return graph.status();
-  auto net = BuildNet(*graph, model->path.string());
-  if (!net.ok()) return net.status();
+  SEEKD_ASSIGN_OR_RETURN(auto model, ReadModel(models_dir, spec));
+  SEEKD_ASSIGN_OR_RETURN(auto graph, ReadTfliteGraph(model.bytes, model.path.string()));
+  SEEKD_ASSIGN_OR_RETURN(auto net, BuildNet(graph, model.path.string()));
   std::unique_ptr<CategoryDetector> d(new CategoryDetector);
-  d->labels_ = std::move(model->labels);
-  d->net_ = std::move(net).value();
+  d->labels_ = std::move(model.labels);
+  d->net_ = std::move(net);
   d->anchors_ = SsdAnchors({.input_width = kInput, .input_height = kInput});
   d->decode_ = decode;
   return d;
@@ -46,9 +43,8 @@ Result<std::vector<CategoryBox>> CategoryDetector::Detect(const cv::Mat& frame, 
   if (!whole.ok() || tiles == 1) return whole;
   std::vector<CategoryBox> all = std::move(whole).value();
   for (const cv::Rect& tile : Tiles(bgr.size(), tiles)) {
-    auto found = Pass(bgr(tile));
-    if (!found.ok()) return found.status();
-    for (CategoryBox b : *found) {
+    SEEKD_ASSIGN_OR_RETURN(auto found, Pass(bgr(tile)));
+    for (CategoryBox b : found) {
       b.box.x += tile.x, b.box.y += tile.y;
       if (!CutByTile(b.box, tile, bgr.size())) all.push_back(b);
     }

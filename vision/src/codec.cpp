@@ -55,15 +55,12 @@ cv::Mat Convert(const cv::Mat& in, bool colour) {
 }
 
 Result<cv::Mat> DecodePng(std::string_view bytes, long max_pixels, bool colour) {
-  auto header = maps::ReadImageHeader(bytes);
-  if (!header.ok()) return header.status();
-  if (header->width * header->height > static_cast<std::uint64_t>(max_pixels)) {
-    return TooBig(static_cast<long>(header->width), static_cast<long>(header->height), max_pixels);
+  SEEKD_ASSIGN_OR_RETURN(auto header, maps::ReadImageHeader(bytes));
+  if (header.width * header.height > static_cast<std::uint64_t>(max_pixels)) {
+    return TooBig(static_cast<long>(header.width), static_cast<long>(header.height), max_pixels);
   }
-  auto image = maps::DecodeImage(bytes);
-  if (!image.ok()) return image.status();
-  const cv::Mat wrapped(image->height, image->width, CV_8UC(image->channels),
-                        image->pixels.data());
+  SEEKD_ASSIGN_OR_RETURN(auto image, maps::DecodeImage(bytes));
+  const cv::Mat wrapped(image.height, image.width, CV_8UC(image.channels), image.pixels.data());
   return Convert(wrapped, colour);
 }
 

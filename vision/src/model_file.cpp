@@ -64,28 +64,26 @@ std::string Sha256Hex(const std::vector<std::uint8_t>& bytes) {
 Result<ModelFile> ReadModel(const std::filesystem::path& models_dir, const ModelSpec& spec) {
   ModelFile model;
   model.path = models_dir / spec.file;
-  auto bytes = ReadAll(model.path);
-  if (!bytes.ok()) return bytes.status();
-  const std::string sha = Sha256Hex(*bytes);
+  SEEKD_ASSIGN_OR_RETURN(auto bytes, ReadAll(model.path));
+  const std::string sha = Sha256Hex(bytes);
   if (sha != spec.sha256) {
     return Status::FailedPrecondition(
         "model file " + model.path.string() + " is not the model expected (" +
-        std::to_string(bytes->size()) + " bytes with SHA-256 " + sha + ", expected " +
-        spec.sha256 + "): truncated or replaced" + std::string(kReinstall));
+        std::to_string(bytes.size()) + " bytes with SHA-256 " + sha + ", expected " + spec.sha256 +
+        "): truncated or replaced" + std::string(kReinstall));
   }
-  if (bytes->size() < 8 || std::string_view(reinterpret_cast<const char*>(bytes->data()) + 4, 4) !=
-                               "TFL3") {
+  if (bytes.size() < 8 ||
+      std::string_view(reinterpret_cast<const char*>(bytes.data()) + 4, 4) != "TFL3") {
     return Status::FailedPrecondition("model file " + model.path.string() +
                                       " is no TFLite flatbuffer (no TFL3 identifier)");
   }
-  auto labels = ReadAll(models_dir / spec.labels);
-  if (!labels.ok()) return labels.status();
-  model.labels = Lines(*labels);
+  SEEKD_ASSIGN_OR_RETURN(auto labels, ReadAll(models_dir / spec.labels));
+  model.labels = Lines(labels);
   if (model.labels.empty()) {
     return Status::FailedPrecondition("label map " + (models_dir / spec.labels).string() +
                                       " is empty" + std::string(kReinstall));
   }
-  model.bytes = std::move(bytes).value();
+  model.bytes = std::move(bytes);
   return model;
 }
 

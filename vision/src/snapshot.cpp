@@ -32,9 +32,8 @@ Result<std::string> Snapshot(const cv::Mat& frame, const std::array<cv::Point2f,
   cv::putText(colour, label, at, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(60, 220, 60), 1,
               cv::LINE_AA);
   for (int quality = 85; quality >= 25; quality -= 15) {
-    auto jpeg = EncodeJpeg(colour, quality);
-    if (!jpeg.ok()) return jpeg.status();
-    if (jpeg->size() <= options.max_bytes) return jpeg;
+    SEEKD_ASSIGN_OR_RETURN(auto jpeg, EncodeJpeg(colour, quality));
+    if (jpeg.size() <= options.max_bytes) return jpeg;
   }
   return Status::Internal("the snapshot does not fit in " + std::to_string(options.max_bytes) +
                           " bytes");

@@ -132,17 +132,15 @@ Result<TfliteGraph> ReadTfliteGraph(std::span<const std::uint8_t> bytes, const s
     return Broken(what, "it has no graph");
   }
   const fb::SubGraph& graph = *model.subgraphs()->Get(0);
-  auto tensors = ReadTensors(model, graph, what);
-  if (!tensors.ok()) return tensors.status();
+  SEEKD_ASSIGN_OR_RETURN(auto tensors, ReadTensors(model, graph, what));
   TfliteGraph out;
-  out.tensors = std::move(tensors).value();
+  out.tensors = std::move(tensors);
   out.inputs = Ints(graph.inputs());
   out.outputs = Ints(graph.outputs());
   SEEKD_RETURN_IF_ERROR(CheckIndices(out.inputs, out.tensors.size(), what, "the graph's inputs"));
   SEEKD_RETURN_IF_ERROR(CheckIndices(out.outputs, out.tensors.size(), what, "the graph's outputs"));
-  auto operators = ReadOperators(model, graph, out.tensors.size(), what);
-  if (!operators.ok()) return operators.status();
-  out.operators = std::move(operators).value();
+  SEEKD_ASSIGN_OR_RETURN(auto operators, ReadOperators(model, graph, out.tensors.size(), what));
+  out.operators = std::move(operators);
   return out;
 }
 

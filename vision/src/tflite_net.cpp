@@ -118,12 +118,10 @@ class Builder {
 
   Status Convolution(const TfliteOperator& op, const std::string& name, bool depthwise) {
     if (op.inputs.size() < 3) return Fail("has a convolution without its bias");
-    auto w = Constant(op.inputs[1]);
-    if (!w.ok()) return w.status();
-    auto b = Constant(op.inputs[2]);
-    if (!b.ok()) return b.status();
-    if (w->dims != 4) return Fail("has convolution weights of rank " + std::to_string(w->dims));
-    const cv::Mat oihw = ToOihw(*w, depthwise);
+    SEEKD_ASSIGN_OR_RETURN(auto w, Constant(op.inputs[1]));
+    SEEKD_ASSIGN_OR_RETURN(auto b, Constant(op.inputs[2]));
+    if (w.dims != 4) return Fail("has convolution weights of rank " + std::to_string(w.dims));
+    const cv::Mat oihw = ToOihw(w, depthwise);
     cv::dnn::LayerParams p;
     p.set("kernel_h", oihw.size[2]), p.set("kernel_w", oihw.size[3]);
     p.set("stride_h", op.stride_h), p.set("stride_w", op.stride_w);
@@ -131,7 +129,7 @@ class Builder {
     p.set("num_output", oihw.size[0]), p.set("bias_term", true);
     p.set("pad_mode", op.padding == 0 ? "SAME" : "VALID");
     if (depthwise) p.set("group", oihw.size[0] / std::max(1, op.depth_multiplier));
-    p.blobs = {oihw, b->reshape(1, 1)};
+    p.blobs = {oihw, b.reshape(1, 1)};
     const int id = out_.net.addLayer(name, "Convolution", p);
     SEEKD_RETURN_IF_ERROR(Connect(op.inputs[0], id, 0));
     made_[op.outputs[0]] = {Activation(id, op.activation, name), 0};
@@ -163,13 +161,12 @@ class Builder {
   }
 
   Status Reshape(const TfliteOperator& op, const std::string& name) {
-    auto from = InTfliteOrder(op.inputs[0], name + "_nhwc");
-    if (!from.ok()) return from.status();
+    SEEKD_ASSIGN_OR_RETURN(auto from, InTfliteOrder(op.inputs[0], name + "_nhwc"));
     const std::vector<int>& shape = g_.tensors[op.outputs[0]].shape;
     cv::dnn::LayerParams p;
     p.set("dim", cv::dnn::DictValue::arrayInt(shape.data(), static_cast<int>(shape.size())));
     const int id = out_.net.addLayer(name, "Reshape", p);
-    out_.net.connect(from->first, from->second, id, 0);
+    out_.net.connect(from.first, from.second, id, 0);
     made_[op.outputs[0]] = {id, 0};
     return Status::Ok();
   }
@@ -191,9 +188,8 @@ class Builder {
   }
 
   Status Dequantize(const TfliteOperator& op) {
-    auto m = Constant(op.inputs[0]);
-    if (!m.ok()) return m.status();
-    constants_[op.outputs[0]] = *m;
+    SEEKD_ASSIGN_OR_RETURN(auto m, Constant(op.inputs[0]));
+    constants_[op.outputs[0]] = m;
     return Status::Ok();
   }
 
