@@ -91,6 +91,12 @@ add_test(NAME layering_test
     --source ${CMAKE_SOURCE_DIR})
 set_tests_properties(layering_test PROPERTIES TIMEOUT 60)
 
+# Every test suite is named after its file.
+add_test(NAME test_names_test
+  COMMAND ${SEEKD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/style/test_names_test.py
+    --source ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_names_test PROPERTIES TIMEOUT 60)
+
 # The caregiver app's words, with Node's test runner (node is on every machine seekd builds on).
 find_program(SEEKD_NODE node REQUIRED)
 add_test(NAME web_words_test

@@ -49,7 +49,7 @@ class PoseRobot final : public hw::RobotAdapter {
   Status Stop() override { return Status::Ok(); }
 };
 
-struct RemoteAdapterTest : ::testing::Test {
+struct RemoteTest : ::testing::Test {
   hw::RemoteOptions Options(const std::string& robot_id = "robot-1") const {
     hw::RemoteOptions o;
     o.robot_id = robot_id;
@@ -67,7 +67,7 @@ struct RemoteAdapterTest : ::testing::Test {
       std::make_unique<LoopbackDriver>(MockIdentity(), robot, detector, clock);
 };
 
-TEST_F(RemoteAdapterTest, DrivesTheRobotThroughTheDriverOnItsClock) {
+TEST_F(RemoteTest, DrivesTheRobotThroughTheDriverOnItsClock) {
   hw::RemoteRobot remote(Options());
   ASSERT_TRUE(remote.WaitReady(5s).ok()) << remote.Health().ToString();
   EXPECT_EQ(remote.info()->driver, "test driver");
@@ -94,7 +94,7 @@ TEST_F(RemoteAdapterTest, DrivesTheRobotThroughTheDriverOnItsClock) {
   EXPECT_EQ(remote.PlaceAt({0, 0, 0}, In(1s)).code(), StatusCode::kUnimplemented);
 }
 
-TEST_F(RemoteAdapterTest, RefusesADriverThatReportsAnotherRobot) {
+TEST_F(RemoteTest, RefusesADriverThatReportsAnotherRobot) {
   hw::RemoteRobot remote(Options("robot-2"));
   ASSERT_TRUE(Eventually([&] { return remote.Health().code() == StatusCode::kFailedPrecondition; }))
       << remote.Health().ToString();
@@ -105,7 +105,7 @@ TEST_F(RemoteAdapterTest, RefusesADriverThatReportsAnotherRobot) {
   EXPECT_FALSE(Called(*robot, "navigate 1.00 2.00"));
 }
 
-TEST_F(RemoteAdapterTest, ADriverThatIsNotThereMakesTheRobotUnavailable) {
+TEST_F(RemoteTest, ADriverThatIsNotThereMakesTheRobotUnavailable) {
   const hw::RemoteOptions o = Options();
   const std::string address = o.address;
   driver.reset();
@@ -116,7 +116,7 @@ TEST_F(RemoteAdapterTest, ADriverThatIsNotThereMakesTheRobotUnavailable) {
   EXPECT_EQ(remote.Rotate(1, In(1s)).code(), StatusCode::kUnavailable);
 }
 
-TEST_F(RemoteAdapterTest, ADriverThatNeverAnswersFailsTheCallAtItsDeadlineAndIsStopped) {
+TEST_F(RemoteTest, ADriverThatNeverAnswersFailsTheCallAtItsDeadlineAndIsStopped) {
   robot->Script("navigate", {{Status::Ok(), 30}});
   hw::RemoteRobot remote(Options());
   ASSERT_TRUE(remote.WaitReady(5s).ok());
@@ -127,7 +127,7 @@ TEST_F(RemoteAdapterTest, ADriverThatNeverAnswersFailsTheCallAtItsDeadlineAndIsS
   EXPECT_TRUE(Eventually([&] { return Called(*robot, "stop"); }));
 }
 
-TEST_F(RemoteAdapterTest, CancellingANavigationCancelsItAtTheDriver) {
+TEST_F(RemoteTest, CancellingANavigationCancelsItAtTheDriver) {
   robot->Script("navigate", {{Status::Ok(), 30}});
   hw::RemoteRobot remote(Options());
   ASSERT_TRUE(remote.WaitReady(5s).ok());
@@ -142,7 +142,7 @@ TEST_F(RemoteAdapterTest, CancellingANavigationCancelsItAtTheDriver) {
   EXPECT_TRUE(Eventually([&] { return Called(*robot, "stop"); }));
 }
 
-TEST_F(RemoteAdapterTest, PosesThatAreNotPlacesAreRefused) {
+TEST_F(RemoteTest, PosesThatAreNotPlacesAreRefused) {
   auto liar = std::make_shared<PoseRobot>();
   driver = std::make_unique<LoopbackDriver>(MockIdentity(), liar, nullptr, clock);
   hw::RemoteRobot remote(Options());
@@ -167,7 +167,7 @@ class PoseCamera final : public hw::Camera {
 
 // A frame whose camera orientation is not a rotation would place its detections nowhere (a NaN
 // position that no store takes): the adapter refuses it and names what is wrong.
-TEST_F(RemoteAdapterTest, FramesWhoseCameraPoseIsNotARotationAreRefused) {
+TEST_F(RemoteTest, FramesWhoseCameraPoseIsNotARotationAreRefused) {
   auto camera = std::make_shared<PoseCamera>();
   camera->frame.data = "png";
   camera->frame.media_type = "image/png";
@@ -199,7 +199,7 @@ TEST_F(RemoteAdapterTest, FramesWhoseCameraPoseIsNotARotationAreRefused) {
             std::string::npos);
 }
 
-TEST_F(RemoteAdapterTest, ADriverThatGoesAwayMidNavigationFailsTheCallAndIsUsedAgainWhenBack) {
+TEST_F(RemoteTest, ADriverThatGoesAwayMidNavigationFailsTheCallAndIsUsedAgainWhenBack) {
   robot->Script("navigate", {{Status::Ok(), 30}});
   clock->Advance(100);
   hw::RemoteRobot remote(Options());
@@ -227,7 +227,7 @@ TEST_F(RemoteAdapterTest, ADriverThatGoesAwayMidNavigationFailsTheCallAndIsUsedA
 }
 
 // The session rule, from a client that stops sending heartbeats (seekd crashed, network cut).
-TEST_F(RemoteAdapterTest, ALapsedSessionStopsTheRobotAndEndsTheMotion) {
+TEST_F(RemoteTest, ALapsedSessionStopsTheRobotAndEndsTheMotion) {
   robot->Script("navigate", {{Status::Ok(), 30}});
   auto channel = grpc::CreateChannel(driver->address(), grpc::InsecureChannelCredentials());
   auto stub = driver::pb::RobotDriver::NewStub(channel);
@@ -261,7 +261,7 @@ TEST_F(RemoteAdapterTest, ALapsedSessionStopsTheRobotAndEndsTheMotion) {
   EXPECT_NE(late.error_message().find("no live session"), std::string::npos);
 }
 
-TEST_F(RemoteAdapterTest, OneClientDrivesARobotAtATimeAndTheNextGetsItWhenTheLeaseLapses) {
+TEST_F(RemoteTest, OneClientDrivesARobotAtATimeAndTheNextGetsItWhenTheLeaseLapses) {
   auto first = std::make_unique<hw::RemoteRobot>(Options());
   ASSERT_TRUE(first->WaitReady(5s).ok());
   const std::string old_session = driver->service().session();
@@ -276,7 +276,7 @@ TEST_F(RemoteAdapterTest, OneClientDrivesARobotAtATimeAndTheNextGetsItWhenTheLea
   EXPECT_TRUE(Called(*robot, "stop"));  // the lapse stopped the robot
 }
 
-TEST_F(RemoteAdapterTest, BadRequestsAreInvalidArguments) {
+TEST_F(RemoteTest, BadRequestsAreInvalidArguments) {
   auto channel = grpc::CreateChannel(driver->address(), grpc::InsecureChannelCredentials());
   auto stub = driver::pb::RobotDriver::NewStub(channel);
   driver::pb::StartSessionRequest start;

@@ -14,7 +14,7 @@ namespace fs = std::filesystem;
 
 const std::string kCategories = std::string(SEEKD_DATA_DIR) + "/images/categories";
 
-TEST(CategoryStudy, LoadsEveryPhotoWithBoxesInsideItAndSources) {
+TEST(CategoryStudyTest, LoadsEveryPhotoWithBoxesInsideItAndSources) {
   auto images = LoadCategoryStudy(kCategories);
   ASSERT_TRUE(images.ok()) << images.status().ToString();
   int positives[2] = {0, 0}, negatives[2] = {0, 0};
@@ -33,7 +33,7 @@ TEST(CategoryStudy, LoadsEveryPhotoWithBoxesInsideItAndSources) {
   EXPECT_EQ(negatives[1], 16);
 }
 
-TEST(CategoryStudy, AStudyFileWithABadBoxSaysWhichPhotoAndWhy) {
+TEST(CategoryStudyTest, AStudyFileWithABadBoxSaysWhichPhotoAndWhy) {
   const fs::path dir = fs::temp_directory_path() / "seekd-category-study-test";
   fs::create_directories(dir / "negatives" / "tuning");
   fs::create_directories(dir / "negatives" / "reported");
@@ -71,7 +71,7 @@ TEST(CategoryStudy, AStudyFileWithABadBoxSaysWhichPhotoAndWhy) {
 
 // One photo with two people (one small), a crowd that counts neither way, and a dog; the
 // detections are made up so that each rule is exercised once.
-TEST(CategoryStudy, CountsMatchesBestFirstIgnoresWhatCountsNeitherWayAndHonoursTheThreshold) {
+TEST(CategoryStudyTest, CountsMatchesBestFirstIgnoresWhatCountsNeitherWayAndHonoursTheThreshold) {
   ImageOutcome o;
   o.image.boxes = {{"person", {0, 0, 100, 200}, false},
                    {"person", {300, 0, 20, 40}, false},
@@ -105,7 +105,7 @@ TEST(CategoryStudy, CountsMatchesBestFirstIgnoresWhatCountsNeitherWayAndHonoursT
 // The threshold is read on the tuning split only: a reported photo that would favour another
 // threshold changes nothing, and the rule (best recall at precision >= 0.8 and at most 0.05
 // false positives per negative photo) picks the lowest threshold that keeps the negatives clean.
-TEST(CategoryStudy, ChoosesTheThresholdOnTheTuningSplitAlone) {
+TEST(CategoryStudyTest, ChoosesTheThresholdOnTheTuningSplitAlone) {
   ImageOutcome person;
   person.image.boxes = {{"person", {0, 0, 100, 200}, false}};
   person.detections = {{"person", 0.42, {0, 0, 100, 200}}};
@@ -130,7 +130,7 @@ TEST(CategoryStudy, ChoosesTheThresholdOnTheTuningSplitAlone) {
 
 // The study on the shipped photos with the installed model: both dogs found where they are
 // written down, at the detector's threshold, and nothing on the negatives there.
-TEST(CategoryStudy, RunsOnTheShippedPhotos) {
+TEST(CategoryStudyTest, RunsOnTheShippedPhotos) {
   const fs::path models = SEEKD_MODELS_DIR;
   if (!fs::exists(models / vision::OidV4Detector().file)) {
     GTEST_SKIP() << "no model in " << models << ": run scripts/install-models.sh";

@@ -28,9 +28,9 @@ TEST(HomeGeneratorTest, SameSeedSameHomeOtherSeedOtherHome) {
   EXPECT_NE(a->image, c->image);
 }
 
-class EveryLayout : public ::testing::TestWithParam<std::string> {};
+class HomeGeneratorLayoutTest : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(EveryLayout, HomesAreValidAndEveryPieceCanBeReachedFromTheStart) {
+TEST_P(HomeGeneratorLayoutTest, HomesAreValidAndEveryPieceCanBeReachedFromTheStart) {
   auto layout = HomeLayout(GetParam());
   ASSERT_TRUE(layout.ok());
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
@@ -73,7 +73,7 @@ TEST_P(EveryLayout, HomesAreValidAndEveryPieceCanBeReachedFromTheStart) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Layouts, EveryLayout,
+INSTANTIATE_TEST_SUITE_P(Layouts, HomeGeneratorLayoutTest,
                          ::testing::Values("small", "medium", "large", "hall"));
 
 TEST(HomeGeneratorTest, RefusesOptionsOutOfRange) {

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 
 const std::string kImages = std::string(SEEKD_DATA_DIR) + "/images";
 
-TEST(PhotoStudy, LoadsEachObjectWithItsOutlineInsideTheOtherPhoto) {
+TEST(PhotoStudyTest, LoadsEachObjectWithItsOutlineInsideTheOtherPhoto) {
   auto objects = LoadPhotoObjects(kImages);
   ASSERT_TRUE(objects.ok()) << objects.status().ToString();
   ASSERT_EQ(objects->size(), 4u);
@@ -33,7 +33,7 @@ TEST(PhotoStudy, LoadsEachObjectWithItsOutlineInsideTheOtherPhoto) {
   }
 }
 
-TEST(PhotoStudy, AViewsFileNamingAMissingPhotoSaysWhichAndWhere) {
+TEST(PhotoStudyTest, AViewsFileNamingAMissingPhotoSaysWhichAndWhere) {
   const fs::path dir = fs::temp_directory_path() / "seekd-photo-study-test";
   fs::create_directories(dir / "study");
   std::ofstream(dir / "study" / "views.json")
@@ -49,7 +49,7 @@ TEST(PhotoStudy, AViewsFileNamingAMissingPhotoSaysWhichAndWhere) {
   fs::remove_all(dir);
 }
 
-TEST(PhotoStudy, CountsFalseReportsPerFrameAndOnlyCorrectOnesAsFound) {
+TEST(PhotoStudyTest, CountsFalseReportsPerFrameAndOnlyCorrectOnesAsFound) {
   std::vector<PhotoFrame> frames(4);
   frames[0].shown = "mug";
   frames[0].reports = {{"mug", 0.9, true}, {"book", 0.6, false}};
@@ -71,7 +71,7 @@ TEST(PhotoStudy, CountsFalseReportsPerFrameAndOnlyCorrectOnesAsFound) {
   EXPECT_LE(t, 0.9);
 }
 
-TEST(PhotoStudy, FindsPastedViewsWhereTheirOutlinesSayAndSplitsTheBackgrounds) {
+TEST(PhotoStudyTest, FindsPastedViewsWhereTheirOutlinesSayAndSplitsTheBackgrounds) {
   PhotoStudyOptions o;
   o.frames = 16;
   o.images_dir = kImages;

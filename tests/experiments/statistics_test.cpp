@@ -7,7 +7,7 @@
 namespace seekd::experiments {
 namespace {
 
-TEST(SummaryTest, QuartilesByLinearInterpolation) {
+TEST(StatisticsSummaryTest, QuartilesByLinearInterpolation) {
   // R: quantile(c(1, 2, 3, 4, 5, 6, 7, 8)) -> 25% 2.75, 50% 4.5, 75% 6.25.
   const Summary s = Summarise({8, 1, 7, 2, 6, 3, 5, 4});
   EXPECT_EQ(s.n, 8u);
@@ -20,7 +20,7 @@ TEST(SummaryTest, QuartilesByLinearInterpolation) {
   EXPECT_EQ(Summarise({}).n, 0u);
 }
 
-TEST(MannWhitneyTest, CompletelySeparatedSamples) {
+TEST(StatisticsMannWhitneyTest, CompletelySeparatedSamples) {
   // x = {1, 2, 3} below y = {4, 5, 6}: U = 0; of C(6, 3) = 20 equally likely arrangements one
   // gives U = 0 and one U = 9, so the two-sided p = 2 / 20 = 0.1.
   const RankTest t = MannWhitneyU({1, 2, 3}, {4, 5, 6});
@@ -32,7 +32,7 @@ TEST(MannWhitneyTest, CompletelySeparatedSamples) {
   EXPECT_NEAR(MannWhitneyU({5, 6, 7, 8}, {1, 2, 3, 4}).p_value, 2.0 / 70.0, 1e-12);
 }
 
-TEST(MannWhitneyTest, MatchesRsDocumentedExample) {
+TEST(StatisticsMannWhitneyTest, MatchesRsDocumentedExample) {
   // R's ?wilcox.test example: W = 35, one-sided ("greater") p = 0.1272, so two-sided 0.2544.
   const std::vector<double> x = {0.80, 0.83, 1.89, 1.04, 1.45, 1.38, 1.91, 1.64, 0.73, 1.46};
   const std::vector<double> y = {1.15, 0.88, 0.90, 0.74, 1.21};
@@ -43,7 +43,7 @@ TEST(MannWhitneyTest, MatchesRsDocumentedExample) {
   EXPECT_NEAR(t.effect_size, 2.0 * 35 / 50 - 1, 1e-12);
 }
 
-TEST(MannWhitneyTest, NormalApproximationAgreesWithExactForModerateSamples) {
+TEST(StatisticsMannWhitneyTest, NormalApproximationAgreesWithExactForModerateSamples) {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> a(0, 1), b(0.8, 1);
   std::vector<double> x, y;
@@ -58,12 +58,12 @@ TEST(MannWhitneyTest, NormalApproximationAgreesWithExactForModerateSamples) {
   EXPECT_LT(exact.p_value, 0.05);
 }
 
-TEST(MannWhitneyTest, TiedSamplesUseTheTieCorrection) {
+TEST(StatisticsMannWhitneyTest, TiedSamplesUseTheTieCorrection) {
   // All values equal: no evidence of a difference at all.
   EXPECT_DOUBLE_EQ(MannWhitneyU({2, 2, 2}, {2, 2, 2}).p_value, 1.0);
 }
 
-TEST(WilcoxonTest, MatchesRsDocumentedPairedExample) {
+TEST(StatisticsWilcoxonTest, MatchesRsDocumentedPairedExample) {
   // R's ?wilcox.test depression example: V = 40, one-sided p = 0.01953 = 10 / 512 (ten subsets
   // of {1..9} sum to 5 or less), so the two-sided p is 20 / 512 = 0.0390625.
   const std::vector<double> x = {1.83, 0.50, 1.62, 2.48, 1.68, 1.88, 1.55, 3.06, 1.30};
@@ -76,7 +76,7 @@ TEST(WilcoxonTest, MatchesRsDocumentedPairedExample) {
   EXPECT_EQ(t.n, 9u);
 }
 
-TEST(WilcoxonTest, ZeroDifferencesAreDroppedAndIdenticalPairsGiveOne) {
+TEST(StatisticsWilcoxonTest, ZeroDifferencesAreDroppedAndIdenticalPairsGiveOne) {
   const RankTest same = WilcoxonSignedRank({1, 2, 3}, {1, 2, 3});
   EXPECT_EQ(same.n, 0u);
   EXPECT_DOUBLE_EQ(same.p_value, 1.0);

@@ -88,7 +88,7 @@ TEST_F(SimTest, CameraSeesOnlyWhatIsInViewInRangeAndNotBehindAWall) {
   EXPECT_TRUE(SimDetector(far).Detect({"keys"}, 6.0, Soon())->empty());
 }
 
-TEST(DetectionProbability, IsLinearBetweenPointsAndFlatBeyondThem) {
+TEST(SimDetectionProbabilityTest, IsLinearBetweenPointsAndFlatBeyondThem) {
   const std::vector<DetectionPoint> curve{{0.05, 0.1}, {0.2, 0.4}, {0.4, 0.6}};
   EXPECT_DOUBLE_EQ(DetectionProbability(curve, 0.01), 0.1);
   EXPECT_DOUBLE_EQ(DetectionProbability(curve, 0.05), 0.1);
@@ -300,7 +300,7 @@ TEST_F(SimTest, AStopMidWayLeavesAPacedRobotOnItsPath) {
 
 // Calls run on kept workers, not a thread each; one stalled past its deadline holds its worker
 // only, and the next call is served by another.
-TEST(GuardedTest, CallsReuseWorkersAndAStalledOneHoldsOnlyItsOwn) {
+TEST(SimGuardedTest, CallsReuseWorkersAndAStalledOneHoldsOnlyItsOwn) {
   class ThreadRecorder final : public Detector {
    public:
     Result<std::vector<Detection>> Detect(const std::vector<std::string>& targets, double,
@@ -361,7 +361,7 @@ TEST_F(SimTest, TheGuardCallsAnAdapterThatAnswersAtOnceOnTheCallersThread) {
   EXPECT_FALSE(SimDetector(Make(paced)).AnswersAtOnce());
 }
 
-TEST(GuardedTest, StallsAndThrowsBecomeStatuses) {
+TEST(SimGuardedTest, StallsAndThrowsBecomeStatuses) {
   auto stalling = std::make_shared<MockRobot>();
   stalling->Script("rotate", {{Status::Ok(), 1.0}});
   GuardedRobot guarded(stalling);

@@ -97,7 +97,7 @@ TEST_F(VisionDetectorTest, SeesNothingWhenTurnedAwayOrWhenNoTargetHasAPicture) {
   EXPECT_TRUE(seen->empty());
 }
 
-TEST(PlaceOnFurniture, TakesTheTopThatTheRayMeetsOrTheNearestEdge) {
+TEST(VisionDetectorPlacementTest, TakesTheTopThatTheRayMeetsOrTheNearestEdge) {
   const vision::Pinhole k;
   const vision::CameraPose pose = vision::MountedCamera(0, 0, 0, 1.0, 0.35);
   const std::vector<vision::Surface> furniture{

@@ -24,7 +24,7 @@ std::string SmallPgm() {
   return pgm;
 }
 
-TEST(ParseMapYamlTest, ReadsTheReferenceArena) {
+TEST(OccupancyGridYamlTest, ReadsTheReferenceArena) {
   auto yaml = ParseMapYaml(ReadFile(ReferenceData("arena.yaml")));
   ASSERT_TRUE(yaml.ok()) << yaml.status().ToString();
   EXPECT_DOUBLE_EQ(yaml->resolution, 0.05);
@@ -34,7 +34,7 @@ TEST(ParseMapYamlTest, ReadsTheReferenceArena) {
   EXPECT_EQ(yaml->mode, MapMode::kTrinary);
 }
 
-TEST(ParseMapYamlTest, RejectsEachBadField) {
+TEST(OccupancyGridYamlTest, RejectsEachBadField) {
   struct Case {
     std::string yaml;
     std::string expected_message_part;
@@ -83,7 +83,7 @@ TEST(ParseMapYamlTest, RejectsEachBadField) {
   }
 }
 
-TEST(DecodeMapImageTest, TrinaryModeFollowsMapServer) {
+TEST(OccupancyGridDecodeTest, TrinaryModeFollowsMapServer) {
   auto yaml = ParseMapYaml(kYaml);
   ASSERT_TRUE(yaml.ok());
   auto grid = DecodeMapImage(*yaml, SmallPgm());
@@ -104,7 +104,7 @@ TEST(DecodeMapImageTest, TrinaryModeFollowsMapServer) {
   EXPECT_EQ(counts.unknown, 1u);
 }
 
-TEST(DecodeMapImageTest, NegateInvertsOccupancy) {
+TEST(OccupancyGridDecodeTest, NegateInvertsOccupancy) {
   auto yaml = ParseMapYaml(std::string(kYaml) + "");
   ASSERT_TRUE(yaml.ok());
   yaml->negate = true;
@@ -114,7 +114,7 @@ TEST(DecodeMapImageTest, NegateInvertsOccupancy) {
   EXPECT_EQ(grid->at(0, 1), kFree);
 }
 
-TEST(DecodeMapImageTest, ScaleModeKeepsIntermediateValues) {
+TEST(OccupancyGridDecodeTest, ScaleModeKeepsIntermediateValues) {
   auto yaml = ParseMapYaml(kYaml);
   ASSERT_TRUE(yaml.ok());
   yaml->mode = MapMode::kScale;
@@ -126,7 +126,7 @@ TEST(DecodeMapImageTest, ScaleModeKeepsIntermediateValues) {
   EXPECT_EQ(grid->at(0, 0), 48);
 }
 
-TEST(DecodeMapImageTest, ReadsPngLikePgm) {
+TEST(OccupancyGridDecodeTest, ReadsPngLikePgm) {
   auto yaml = ParseMapYaml(kYaml);
   ASSERT_TRUE(yaml.ok());
   cv::Mat image(2, 3, CV_8UC1);
@@ -141,7 +141,7 @@ TEST(DecodeMapImageTest, ReadsPngLikePgm) {
   EXPECT_EQ(from_png->cells(), from_pgm->cells());
 }
 
-TEST(DecodeMapImageTest, RejectsBytesThatDoNotDecode) {
+TEST(OccupancyGridDecodeTest, RejectsBytesThatDoNotDecode) {
   auto yaml = ParseMapYaml(kYaml);
   ASSERT_TRUE(yaml.ok());
   auto grid = DecodeMapImage(*yaml, "this is not an image");
@@ -150,7 +150,7 @@ TEST(DecodeMapImageTest, RejectsBytesThatDoNotDecode) {
   EXPECT_EQ(DecodeMapImage(*yaml, "").status().code(), StatusCode::kInvalidArgument);
 }
 
-TEST(DecodeMapImageTest, RejectsImagesOverTheLimitFromTheHeader) {
+TEST(OccupancyGridDecodeTest, RejectsImagesOverTheLimitFromTheHeader) {
   auto yaml = ParseMapYaml(kYaml);
   ASSERT_TRUE(yaml.ok());
   ImportLimits limits;
@@ -164,7 +164,7 @@ TEST(DecodeMapImageTest, RejectsImagesOverTheLimitFromTheHeader) {
   EXPECT_EQ(huge.status().code(), StatusCode::kResourceExhausted);
 }
 
-TEST(DecodeMapImageTest, ImportsTheReferenceMaps) {
+TEST(OccupancyGridDecodeTest, ImportsTheReferenceMaps) {
   for (const std::string name : {"arena", "hallway"}) {
     auto yaml = ParseMapYaml(ReadFile(ReferenceData(name + ".yaml")));
     ASSERT_TRUE(yaml.ok()) << name;
@@ -188,7 +188,7 @@ TEST(DecodeMapImageTest, ImportsTheReferenceMaps) {
   EXPECT_EQ(arena->at(static_cast<int>(g.x()), static_cast<int>(g.y())), kFree);
 }
 
-TEST(GridInfoTest, WorldAndGridAgreeWithRotatedOrigin) {
+TEST(OccupancyGridInfoTest, WorldAndGridAgreeWithRotatedOrigin) {
   GridInfo info;
   info.resolution = 0.5;
   info.origin_x = 1;

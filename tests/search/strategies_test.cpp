@@ -54,7 +54,7 @@ struct Rig {
   std::vector<StrategyEvent> events;
 };
 
-TEST(StepByStepTest, FullLapEndsWithinTwoMetresAfterFourStops) {
+TEST(StrategiesStepByStepTest, FullLapEndsWithinTwoMetresAfterFourStops) {
   // A 1.2 x 0.8 m table in the middle of an empty 6 x 6 m room; the robot starts 0.8 m below it,
   // facing it.
   GridBuilder b(6, 6);
@@ -97,7 +97,7 @@ TEST(StepByStepTest, FullLapEndsWithinTwoMetresAfterFourStops) {
   EXPECT_GT(rig.clock->NowS(), 6 * 6.0 + 1.5);
 }
 
-TEST(StepByStepTest, ObstructionSendsItBackToTurnLeftThenEnds) {
+TEST(StrategiesStepByStepTest, ObstructionSendsItBackToTurnLeftThenEnds) {
   // The table stands against the right-hand wall: going right (clockwise seen from above, the
   // robot is below the table facing up, so right is east) runs into the wall.
   GridBuilder b(5, 5);
@@ -123,7 +123,7 @@ TEST(StepByStepTest, ObstructionSendsItBackToTurnLeftThenEnds) {
   EXPECT_EQ(returns, 1);
 }
 
-TEST(CostmapBlocksDriveTest, ADriveIsBlockedWhereTheRobotDoesNotFit) {
+TEST(StrategiesCostmapTest, ADriveIsBlockedWhereTheRobotDoesNotFit) {
   // A 5 x 5 m room with a block from x = 2.0 to 2.5 m; the robot's radius is 0.25 m.
   GridBuilder b(5, 5);
   b.Block(2.0, 2.0, 2.5, 3.0);
@@ -137,7 +137,7 @@ TEST(CostmapBlocksDriveTest, ADriveIsBlockedWhereTheRobotDoesNotFit) {
   EXPECT_TRUE(CostmapBlocksDrive(costmap, {1.9, 2.5, 0}, 0.3));
 }
 
-TEST(StepByStepTest, TheCostmapStopsADriveTheSensorDoesNotSee) {
+TEST(StrategiesStepByStepTest, TheCostmapStopsADriveTheSensorDoesNotSee) {
   // The map the robot plans on marks a no-go strip right of the table (say a glass door) that
   // the robot's sensor cannot see: the strategy must not drive into it.
   GridBuilder world(6, 6);
@@ -181,7 +181,7 @@ class StoppingDetector final : public hw::Detector {
 
 // Regression: after a stop requested during a detection, the strategy still
 // turned and drove on to its next stop before it noticed.
-TEST(StepByStepTest, NoMotionStartsAfterAStopIsRequested) {
+TEST(StrategiesStepByStepTest, NoMotionStartsAfterAStopIsRequested) {
   GridBuilder b(6, 6);
   const maps::Polygon table = b.Table(2.4, 2.6, 3.6, 3.4);
   Rig rig(b.Build(), table, {3.0, 1.8, M_PI / 2});
@@ -195,7 +195,7 @@ TEST(StepByStepTest, NoMotionStartsAfterAStopIsRequested) {
   EXPECT_EQ(detect + 1, actions.end()) << "a motion came after the stop: " << *(detect + 1);
 }
 
-TEST(PrecomputedPointsTest, VisitsEightPointsSortedByAngleFromTheNearest) {
+TEST(StrategiesPrecomputedPointsTest, VisitsEightPointsSortedByAngleFromTheNearest) {
   GridBuilder b(6, 6);
   const maps::Polygon table = b.Table(2.4, 2.6, 3.6, 3.4);
   Rig rig(b.Build(), table, {3.0, 1.8, M_PI / 2}, {{"phone", {2.5, 2.7}}});
@@ -219,7 +219,7 @@ TEST(PrecomputedPointsTest, VisitsEightPointsSortedByAngleFromTheNearest) {
   EXPECT_EQ(rig.Count("detect"), 8);
 }
 
-TEST(PrecomputedPointsTest, SkipsPointsItCannotReach) {
+TEST(StrategiesPrecomputedPointsTest, SkipsPointsItCannotReach) {
   // A closed box of free space beside the table holds band points that cannot be reached.
   GridBuilder b(6, 6);
   const maps::Polygon table = b.Table(2.4, 2.6, 3.6, 3.4);

@@ -197,11 +197,11 @@ struct AccessTest : ServerTest {
   int failures_per_minute = 100000;  // the matrix makes hundreds of refused calls
 };
 
-struct LimitedAccessTest : AccessTest {
+struct AccessLimitedTest : AccessTest {
   LimitedAccessTest() { failures_per_minute = 3; }
 };
 
-TEST_F(LimitedAccessTest, RepeatedFailedAuthenticationIsLimitedButValidTokensPass) {
+TEST_F(AccessLimitedTest, RepeatedFailedAuthenticationIsLimitedButValidTokensPass) {
   const std::string method = "/seekd.v1.MapService/ListMaps";
   const std::string guess = "seekd_1_" + std::string(64, 'b');
   for (int i = 0; i < 3; ++i) {
@@ -351,7 +351,7 @@ TEST_F(AccessTest, TokenServiceRefusesBadNamesAndRoles) {
             grpc::StatusCode::NOT_FOUND);
 }
 
-TEST(ExposureTest, ANonLoopbackAddressNeedsTlsOrAnExplicitFlag) {
+TEST(AccessExposureTest, ANonLoopbackAddressNeedsTlsOrAnExplicitFlag) {
   TempDir dir;
   server::ServerOptions options;
   options.listen = "0.0.0.0:0";
@@ -382,7 +382,7 @@ namespace seekd::testing {
 namespace {
 
 // TLS with certificates from scripts/seekd-cert.sh (OpenSSL's command line).
-struct TlsTest : ::testing::Test {
+struct AccessTlsTest : ::testing::Test {
   void SetUp() override {
     if (!MakeCertificates(certs.path()))
       GTEST_SKIP() << "openssl is not installed (scripts/deps/test.txt installs it)";
@@ -426,7 +426,7 @@ struct TlsTest : ::testing::Test {
   std::unique_ptr<server::Server> server;
 };
 
-TEST_F(TlsTest, AClientThatTrustsTheCaConnectsAndOthersFailCleanly) {
+TEST_F(AccessTlsTest, AClientThatTrustsTheCaConnectsAndOthersFailCleanly) {
   Start(/*mutual=*/false);
   EXPECT_EQ(ListMaps(grpc::SslCredentials(Trusting(false))), grpc::StatusCode::OK);
   // The system's roots do not include the home CA.
@@ -437,13 +437,13 @@ TEST_F(TlsTest, AClientThatTrustsTheCaConnectsAndOthersFailCleanly) {
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
 }
 
-TEST_F(TlsTest, MutualTlsNeedsAClientCertificateTheCaSigned) {
+TEST_F(AccessTlsTest, MutualTlsNeedsAClientCertificateTheCaSigned) {
   Start(/*mutual=*/true);
   EXPECT_EQ(ListMaps(grpc::SslCredentials(Trusting(true))), grpc::StatusCode::OK);
   EXPECT_EQ(ListMaps(grpc::SslCredentials(Trusting(false))), grpc::StatusCode::UNAVAILABLE);
 }
 
-TEST_F(TlsTest, UnreadableOrNonPemFilesAreRefusedAtStart) {
+TEST_F(AccessTlsTest, UnreadableOrNonPemFilesAreRefusedAtStart) {
   server::ServerOptions options;
   options.listen = "127.0.0.1:0";
   options.db_path = db.path() / "seekd.db";

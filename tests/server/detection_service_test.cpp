@@ -183,7 +183,7 @@ TEST_F(DetectionServiceTest, TheSearchRecognisesTheObjectsAndKeepsTheirPhotos) {
 
 // Photos may show people: kept photo_retention_days (counted on the server's calendar), shown
 // only to photo_role and above.
-struct PhotoPolicyTest : DetectionServiceTest {
+struct DetectionServicePhotoPolicyTest : DetectionServiceTest {
   void ConfigureOptions(server::ServerOptions& options) override {
     DetectionServiceTest::ConfigureOptions(options);
     options.calendar = calendar;
@@ -210,7 +210,7 @@ struct PhotoPolicyTest : DetectionServiceTest {
   std::map<server::Role, std::string> tokens;
 };
 
-TEST_F(PhotoPolicyTest, PhotosAreShownToTheirRoleAndDeletedAfterTheRetention) {
+TEST_F(DetectionServicePhotoPolicyTest, PhotosAreShownToTheirRoleAndDeletedAfterTheRetention) {
   const auto events = SearchFor({"keys"});
   auto photos = PhotosOf(events);
   ASSERT_EQ(photos.count("keys"), 1u);

@@ -195,7 +195,7 @@ TEST_F(HttpGatewayTest, AWatchStreamsEveryEventOnceAndResumesFromLastEventId) {
 
 // A stream whose search is idle gets heartbeat comments, so that a proxy keeps it open and a
 // browser that has gone is noticed before the next event.
-struct HttpHeartbeatTest : HttpGatewayTest {
+struct HttpGatewayHeartbeatTest : HttpGatewayTest {
   void ConfigureOptions(server::ServerOptions& options) override {
     HttpGatewayTest::ConfigureOptions(options);
     options.robots[0].sim.time_scale = 1;  // real time: seconds between events
@@ -203,7 +203,7 @@ struct HttpHeartbeatTest : HttpGatewayTest {
   }
 };
 
-TEST_F(HttpHeartbeatTest, AnIdleStreamGetsKeepAliveComments) {
+TEST_F(HttpGatewayHeartbeatTest, AnIdleStreamGetsKeepAliveComments) {
   ImportArenaOverHttp(token[Role::kAdmin]);
   v1::StartSearchRequest start;
   start.set_map("arena");
@@ -234,7 +234,7 @@ TEST_F(HttpHeartbeatTest, AnIdleStreamGetsKeepAliveComments) {
 }
 
 // HTTPS with the gRPC port's certificate files (scripts/seekd-cert.sh), mutual TLS included.
-struct HttpsTest : ::testing::Test {
+struct HttpGatewayTlsTest : ::testing::Test {
   void SetUp() override {
     if (!testing::MakeCertificates(certs.path()))
       GTEST_SKIP() << "openssl is not installed (scripts/deps/test.txt installs it)";
@@ -272,7 +272,7 @@ struct HttpsTest : ::testing::Test {
   std::unique_ptr<server::Server> server;
 };
 
-TEST_F(HttpsTest, TheHttpPortServesTlsWithTheSameCertificate) {
+TEST_F(HttpGatewayTlsTest, TheHttpPortServesTlsWithTheSameCertificate) {
   Start(/*mutual=*/false);
   EXPECT_EQ(ListMaps(false), 200);
   httplib::Client plain("127.0.0.1", server->http_port());
@@ -281,7 +281,7 @@ TEST_F(HttpsTest, TheHttpPortServesTlsWithTheSameCertificate) {
   EXPECT_TRUE(!res || res->status >= 400) << "plain HTTP to the HTTPS port was answered";
 }
 
-TEST_F(HttpsTest, MutualTlsNeedsAClientCertificateTheCaSigned) {
+TEST_F(HttpGatewayTlsTest, MutualTlsNeedsAClientCertificateTheCaSigned) {
   Start(/*mutual=*/true);
   EXPECT_EQ(ListMaps(true), 200);
   EXPECT_EQ(ListMaps(false), 0);

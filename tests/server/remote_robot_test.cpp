@@ -280,7 +280,7 @@ TEST_F(RemoteRobotTest, APoseOffTheMapIsNotBelievedAndTheSearchSaysSo) {
 
 // A robot that finds objects by category: a target it cannot find, and then a model that is not
 // installed, are each refused before anything moves, with what to do.
-struct CategoryRobotTest : RemoteRobotTest {
+struct RemoteRobotCategoryTest : RemoteRobotTest {
   void ConfigureOptions(server::ServerOptions& options) override {
     RemoteRobotTest::ConfigureOptions(options);
     options.robots.back().detector = "combined";
@@ -295,7 +295,7 @@ struct CategoryRobotTest : RemoteRobotTest {
   }
 };
 
-TEST_F(CategoryRobotTest, ATargetItCannotFindAndAMissingModelAreRefusedWithWhatToDo) {
+TEST_F(RemoteRobotCategoryTest, ATargetItCannotFindAndAMissingModelAreRefusedWithWhatToDo) {
   ASSERT_TRUE(BecomesIdle("remote-1")) << Robot("remote-1").message();
   v1::Search s;
   grpc::Status refused = Start(Request("remote-1"), &s);  // no category, no photo

@@ -379,11 +379,11 @@ TEST_F(SearchServiceTest, ARobotThatIsStuckEndsTheSearchNamingEveryLocationLeft)
   EXPECT_NE(done.message().find("5 locations not searched"), std::string::npos) << done.message();
 }
 
-struct StallingSearchServiceTest : SearchServiceTest {
+struct SearchServiceStallingTest : SearchServiceTest {
   StallingSearchServiceTest() { call_timeout_s = 0.2; }
 };
 
-TEST_F(StallingSearchServiceTest, AnAdapterThatStallsFailsTheStepNotTheSearch) {
+TEST_F(SearchServiceStallingTest, AnAdapterThatStallsFailsTheStepNotTheSearch) {
   robot->Script("navigate", {{Status::Ok(), 2.0}});  // answers after 2 s; the deadline is 0.2 s
   const auto t0 = std::chrono::steady_clock::now();
   v1::StartSearchRequest request = Request();

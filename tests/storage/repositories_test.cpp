@@ -477,7 +477,7 @@ TEST_F(RepositoriesTest, EverythingSurvivesAReopen) {
   for (size_t i = 0; i < expected.size(); ++i) EXPECT_EQ((*locations)[i].spec, expected[i]);
 }
 
-TEST(IdTest, FormatAndParse) {
+TEST(RepositoriesIdTest, FormatAndParse) {
   EXPECT_EQ(FormatId("map", 12), "map-12");
   EXPECT_EQ(ParseId("map", "map-12"), 12);
   EXPECT_FALSE(ParseId("map", "loc-12"));

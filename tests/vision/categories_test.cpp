@@ -14,7 +14,7 @@
 namespace seekd::vision {
 namespace {
 
-TEST(Categories, WordsAreCheckedAndNameTheKnownOnes) {
+TEST(CategoriesTest, WordsAreCheckedAndNameTheKnownOnes) {
   EXPECT_TRUE(ValidateCategories({}).ok());
   EXPECT_TRUE(ValidateCategories({"mug", "person"}).ok());
   const Status unknown = ValidateCategories({"mug", "Mug"});
@@ -26,7 +26,7 @@ TEST(Categories, WordsAreCheckedAndNameTheKnownOnes) {
             std::string::npos);
 }
 
-TEST(Categories, LabelsBelongToTheirCategory) {
+TEST(CategoriesTest, LabelsBelongToTheirCategory) {
   EXPECT_EQ(CategoryOfLabel("Coffee cup"), "mug");
   EXPECT_EQ(CategoryOfLabel("High heels"), "shoes");
   EXPECT_EQ(CategoryOfLabel("Cattle"), "");  // no household category
@@ -36,7 +36,7 @@ TEST(Categories, LabelsBelongToTheirCategory) {
 }
 
 // Every label a category names is one the installed model has: a typo would find nothing.
-TEST(Categories, EveryLabelIsInTheInstalledLabelMap) {
+TEST(CategoriesTest, EveryLabelIsInTheInstalledLabelMap) {
   const std::filesystem::path labels =
       std::filesystem::path(SEEKD_MODELS_DIR) / OidV4Detector().labels;
   if (!std::filesystem::exists(labels)) {
@@ -52,7 +52,7 @@ TEST(Categories, EveryLabelIsInTheInstalledLabelMap) {
   }
 }
 
-TEST(Codec, DecodesColourAsBgrAndGreyAsThreeEqualChannels) {
+TEST(CategoriesCodecTest, DecodesColourAsBgrAndGreyAsThreeEqualChannels) {
   cv::Mat bgr(4, 6, CV_8UC3, cv::Scalar(200, 100, 20));  // blue-ish
   auto png = EncodePng(bgr);
   ASSERT_TRUE(png.ok());

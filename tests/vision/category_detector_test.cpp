@@ -77,7 +77,7 @@ TEST_F(CategoryDetectorTest, AFrameItCannotReadIsRefusedWithTheReason) {
   EXPECT_TRUE(tiny->empty());
 }
 
-TEST(CategoryDetectorTiles, CoverTheFrameEdgeToEdgeAndOverlapByAQuarter) {
+TEST(CategoryDetectorTilesTest, CoverTheFrameEdgeToEdgeAndOverlapByAQuarter) {
   const auto tiles = CategoryDetector::Tiles({768, 576}, 2);
   ASSERT_EQ(tiles.size(), 4U);
   EXPECT_EQ(tiles[0], cv::Rect(0, 0, 480, 360));
@@ -127,7 +127,7 @@ TEST_F(CategoryDetectorTest, CallsFromTwoThreadsGiveTheSameBoxes) {
   }
 }
 
-TEST(CategoryDetectorLoad, WithoutTheModelSaysWhereItLooked) {
+TEST(CategoryDetectorLoadTest, WithoutTheModelSaysWhereItLooked) {
   auto d = CategoryDetector::Load("/nonexistent/models");
   ASSERT_FALSE(d.ok());
   EXPECT_EQ(d.status().code(), StatusCode::kNotFound);

@@ -90,7 +90,7 @@ TEST_F(ModelFileTest, AFileWithTheRightHashMustStillBeAFlatbufferWithLabels) {
   EXPECT_NE(unlabelled.status().message().find("is empty"), std::string::npos);
 }
 
-TEST(Sha256, MatchesTheStandardsTestVector) {
+TEST(ModelFileSha256Test, MatchesTheStandardsTestVector) {
   const std::string abc = "abc";
   EXPECT_EQ(Sha256Hex({abc.begin(), abc.end()}),
             "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");

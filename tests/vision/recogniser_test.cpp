@@ -31,9 +31,9 @@ cv::Mat Grey(const std::string& name) {
 // but a detector could say where they are, and a detector's answer is no ground truth.
 const cv::Point2f kVisibleBoxCorner{118.5, 161};
 
-class BoxInScene : public ::testing::TestWithParam<FeatureKind> {};
+class RecogniserBoxTest : public ::testing::TestWithParam<FeatureKind> {};
 
-TEST_P(BoxInScene, FindsTheBoxWithItsVisibleCornerInPlace) {
+TEST_P(RecogniserBoxTest, FindsTheBoxWithItsVisibleCornerInPlace) {
   Recogniser r({.features = GetParam()});
   auto model = r.Model("box", "img-1", Grey("box.png"));
   ASSERT_TRUE(model.ok()) << model.status().ToString();
@@ -52,7 +52,7 @@ TEST_P(BoxInScene, FindsTheBoxWithItsVisibleCornerInPlace) {
 // (H1to3p, as OpenCV's samples ship it): the outline of image 1 is found in image 3 where that
 // homography puts it. SIFT is the feature made for this; ORB and AKAZE
 // are not asked to match a 40-degree turn.
-TEST(Recogniser, FindsTheGraffitiWallWhereThePublishedHomographyPutsIt) {
+TEST(RecogniserTest, FindsTheGraffitiWallWhereThePublishedHomographyPutsIt) {
   cv::FileStorage file(std::string(SEEKD_DATA_DIR) + "/images/graf-H1to3p.xml",
                        cv::FileStorage::READ);
   ASSERT_TRUE(file.isOpened());
@@ -81,7 +81,7 @@ TEST(Recogniser, FindsTheGraffitiWallWhereThePublishedHomographyPutsIt) {
 
 // The box warped into the scene by a known homography: its outline is found on the true
 // corners to within 3 px (ORB's coarser keypoints: 8 px).
-TEST_P(BoxInScene, FindsAWarpedBoxOnItsKnownCorners) {
+TEST_P(RecogniserBoxTest, FindsAWarpedBoxOnItsKnownCorners) {
   Recogniser r({.features = GetParam()});
   const cv::Mat box = Grey("box.png");
   cv::Mat scene = Grey("box_in_scene.png");
@@ -98,19 +98,19 @@ TEST_P(BoxInScene, FindsAWarpedBoxOnItsKnownCorners) {
   for (int i = 0; i < 4; ++i) EXPECT_LT(cv::norm(found[0].corners[i] - to[i]), tolerance) << i;
 }
 
-TEST_P(BoxInScene, DoesNotFindAnotherObjectInTheScene) {
+TEST_P(RecogniserBoxTest, DoesNotFindAnotherObjectInTheScene) {
   Recogniser r({.features = GetParam()});
   auto model = r.Model("cup", "img-2", Grey("objects/cup.jpg"));
   ASSERT_TRUE(model.ok()) << model.status().ToString();
   EXPECT_TRUE(r.Find(Grey("box_in_scene.png"), {&*model}).empty());
 }
 
-INSTANTIATE_TEST_SUITE_P(Features, BoxInScene,
+INSTANTIATE_TEST_SUITE_P(Features, RecogniserBoxTest,
                          ::testing::Values(FeatureKind::kSift, FeatureKind::kOrb,
                                            FeatureKind::kAkaze),
                          [](const auto& info) { return std::string(FeatureKindName(info.param)); });
 
-TEST(Recogniser, RefusesAnImageWithoutFeatures) {
+TEST(RecogniserTest, RefusesAnImageWithoutFeatures) {
   const cv::Mat white(200, 200, CV_8U, cv::Scalar(255));
   auto model = Recogniser().Model("blank", "img-3", white);
   ASSERT_FALSE(model.ok());
@@ -118,7 +118,7 @@ TEST(Recogniser, RefusesAnImageWithoutFeatures) {
   EXPECT_NE(model.status().message().find("features"), std::string::npos);
 }
 
-TEST(DecodeGrey, RefusesWhatIsNotAnImage) {
+TEST(RecogniserDecodeTest, RefusesWhatIsNotAnImage) {
   EXPECT_EQ(DecodeGrey("", 100).status().code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(DecodeGrey("GIF89a....", 100).status().code(), StatusCode::kInvalidArgument);
   std::string png = Slurp(std::string(SEEKD_DATA_DIR) + "/images/box.png");
@@ -127,7 +127,7 @@ TEST(DecodeGrey, RefusesWhatIsNotAnImage) {
   EXPECT_EQ(DecodeGrey(png, 4'000'000).status().code(), StatusCode::kInvalidArgument);
 }
 
-TEST(DecodeGrey, RefusesAHugeImageByItsHeader) {
+TEST(RecogniserDecodeTest, RefusesAHugeImageByItsHeader) {
   std::string png = Slurp(std::string(SEEKD_DATA_DIR) + "/images/box.png");
   ASSERT_TRUE(DecodeGrey(png, 100'000).ok());  // 324 x 223
   auto small = DecodeGrey(png, 50'000);
@@ -144,7 +144,7 @@ TEST(DecodeGrey, RefusesAHugeImageByItsHeader) {
   EXPECT_FALSE(DecodeGrey(std::string(jpeg.begin(), jpeg.end()), 50'000).ok());
 }
 
-TEST(PlausibleOutline, RefusesTwistedAndNeedleShapes) {
+TEST(RecogniserOutlineTest, RefusesTwistedAndNeedleShapes) {
   EXPECT_TRUE(PlausibleOutline({{{0, 0}, {100, 10}, {95, 90}, {5, 80}}}, 300));
   EXPECT_FALSE(PlausibleOutline({{{0, 0}, {100, 100}, {100, 0}, {0, 100}}}, 300));  // twisted
   EXPECT_FALSE(PlausibleOutline({{{0, 0}, {100, 0}, {100, 2}, {0, 2}}}, 300));      // needle

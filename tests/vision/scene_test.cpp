@@ -17,7 +17,7 @@ cv::Mat Picture(const std::string& name) {
   return cv::imread(std::string(SEEKD_DATA_DIR) + "/images/" + name, cv::IMREAD_GRAYSCALE);
 }
 
-TEST(Camera, ARayThroughAProjectedPointGoesBackToIt) {
+TEST(SceneCameraTest, ARayThroughAProjectedPointGoesBackToIt) {
   const Pinhole k;
   const CameraPose pose = MountedCamera(1, 2, 0.7, 1.0, 0.3);
   const Eigen::Vector3d point(2.0, 3.0, 0.6);
@@ -37,7 +37,7 @@ TEST(Camera, ARayThroughAProjectedPointGoesBackToIt) {
   EXPECT_FALSE(HitPlane(level, Ray(k, level, {320, 10}), 0.0));
 }
 
-TEST(Render, AnObjectOnATableIsRecognisedWhereItStands) {
+TEST(SceneRenderTest, AnObjectOnATableIsRecognisedWhereItStands) {
   const Pinhole k;
   const CameraPose pose = MountedCamera(0, 0, 0, 1.0, 0.25);
   const Surface table{{{1.0, -0.5}, {1.8, -0.5}, {1.8, 0.5}, {1.0, 0.5}}, 0.7};
@@ -59,7 +59,7 @@ TEST(Render, AnObjectOnATableIsRecognisedWhereItStands) {
   EXPECT_LT(cv::norm(seen_bottom - *bottom), 4.0);
 }
 
-TEST(Render, APictureSeenFromBehindIsBlank) {
+TEST(SceneRenderTest, APictureSeenFromBehindIsBlank) {
   const Pinhole k;
   const CameraPose pose = MountedCamera(0, 0, 0, 1.0, 0.25);
   std::mt19937_64 rng(3);

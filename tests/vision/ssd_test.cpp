@@ -17,7 +17,7 @@ namespace {
 
 const std::filesystem::path kInstalled = SEEKD_MODELS_DIR;
 
-TEST(SsdAnchors, OneAnchorPerOutputOfTheDetectorInItsLayout) {
+TEST(SsdAnchorsTest, OneAnchorPerOutputOfTheDetectorInItsLayout) {
   const auto anchors = SsdAnchors();
   // 19 x 19 cells with 3 anchors, then 10, 5, 3, 2 and 1 cells a side with 6.
   ASSERT_EQ(anchors.size(), 1917u);
@@ -41,7 +41,7 @@ double Iou(const cv::Rect2d& a, const cv::Rect2d& b) {
 
 // Boxes written down by looking at darknet's dog.jpg (768 x 576): the dog, the bicycle and the
 // pickup truck behind them, each found with the right label at IoU >= 0.5.
-TEST(SsdDecode, FindsEachObjectInDarknetsPhotoWhereItIs) {
+TEST(SsdDecodeTest, FindsEachObjectInDarknetsPhotoWhereItIs) {
   if (!std::filesystem::exists(kInstalled / OidV4Detector().file)) {
     GTEST_SKIP() << "no model in " << kInstalled << ": run scripts/install-models.sh";
   }

@@ -31,7 +31,7 @@ std::vector<double> BestPerClass(const cv::Mat& scores) {
 // darknet's dog.jpg holds a dog, a bicycle and a car (a pickup truck) and nothing else of the
 // model's classes: the network built from the TFLite graph must rank exactly those three first.
 // A weight laid out in the wrong order, a padding off by one or a lost activation gives noise.
-TEST(TfliteNet, TheDetectorSeesTheDogTheBicycleAndTheCarInDarknetsPhoto) {
+TEST(TfliteNetTest, TheDetectorSeesTheDogTheBicycleAndTheCarInDarknetsPhoto) {
   if (!std::filesystem::exists(kInstalled / OidV4Detector().file)) {
     GTEST_SKIP() << "no model in " << kInstalled << ": run scripts/install-models.sh";
   }
@@ -67,7 +67,7 @@ TEST(TfliteNet, TheDetectorSeesTheDogTheBicycleAndTheCarInDarknetsPhoto) {
   EXPECT_LT(ranked[3].first, 0.45);
 }
 
-TEST(TfliteNet, AnOperatorSeekdDoesNotRunIsNamed) {
+TEST(TfliteNetTest, AnOperatorSeekdDoesNotRunIsNamed) {
   TfliteGraph graph;
   graph.tensors.resize(2);
   graph.inputs = {0};
