@@ -266,14 +266,15 @@ grpc::Status DriverService::ApproachSurface(grpc::ServerContext* context,
 grpc::Status DriverService::PlaceAt(grpc::ServerContext* context, const pb::PlaceAtRequest* request,
                                     pb::MotionReply* reply) {
   ++calls_;
-  if (!Has(pb::PLACE_AT)) {
+  hw::Placeable* placeable = robot_->placeable();
+  if (!Has(pb::PLACE_AT) || placeable == nullptr) {
     return {grpc::StatusCode::UNIMPLEMENTED, "this robot cannot be placed; it starts where it is"};
   }
   if (!Finite(request->pose())) return {grpc::StatusCode::INVALID_ARGUMENT, "pose is not finite"};
   const Pose2D pose = PoseOf(request->pose());
   return RunMotion(
       context, request->session(), "PlaceAt",
-      [&](hw::Deadline d, std::stop_token) { return robot_->PlaceAt(pose, d); }, reply);
+      [&](hw::Deadline d, std::stop_token) { return placeable->PlaceAt(pose, d); }, reply);
 }
 
 grpc::Status DriverService::ObstructionAhead(grpc::ServerContext* context,

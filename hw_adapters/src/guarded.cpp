@@ -111,7 +111,7 @@ Status GuardedRobot::NavigateTo(const Pose2D& goal, Deadline deadline, std::stop
 
 Status GuardedRobot::PlaceAt(const Pose2D& pose, Deadline deadline) {
   return RunGuarded<Status>(*inner_, deadline, "PlaceAt", [inner = inner_, pose, deadline] {
-    return inner->PlaceAt(pose, deadline);
+    return inner->placeable()->PlaceAt(pose, deadline);
   });
 }
 

@@ -315,6 +315,11 @@ Status RemoteRobot::ApproachSurface(double distance_m, Deadline deadline) {
   return Settle(session, outcome, reply.robot_time_s());
 }
 
+Placeable* RemoteRobot::placeable() {
+  const auto i = info();
+  return i && !i->place_at ? nullptr : this;
+}
+
 Status RemoteRobot::PlaceAt(const Pose2D& pose, Deadline deadline) {
   if (auto i = info(); i && !i->place_at) {
     return Status(StatusCode::kUnimplemented, "this robot cannot be placed; it starts where it is");

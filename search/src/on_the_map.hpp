@@ -49,10 +49,6 @@ class OnTheMap final : public hw::RobotAdapter {
     return inner_.ObstructionAhead(m, d);
   }
   Status Stop() override { return inner_.Stop(); }
-  Status PlaceAt(const Pose2D& p, hw::Deadline d) override {
-    SEEKD_RETURN_IF_ERROR(recorded_());
-    return inner_.PlaceAt(p, d);
-  }
 
  private:
   hw::RobotAdapter& inner_;

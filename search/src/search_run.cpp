@@ -273,9 +273,13 @@ void SearchRun::Loop::Execute() {
 
 bool SearchRun::Loop::MakeFirstPlan() {
   if (run_.request.has_start) {
-    Status placed = recorder_.Recorded();
+    hw::Placeable* placeable = run_.robot.robot->placeable();
+    Status placed = placeable != nullptr
+                        ? recorder_.Recorded()
+                        : Status(StatusCode::kUnimplemented,
+                                 "this robot cannot be placed; it starts where it is");
     if (placed.ok()) {
-      placed = run_.robot.robot->PlaceAt(
+      placed = placeable->PlaceAt(
           {run_.request.plan.start.x(), run_.request.plan.start.y(), run_.request.start_yaw},
           run_.DeadlineFor(0));
     }

@@ -91,6 +91,7 @@ TEST_F(RemoteTest, DrivesTheRobotThroughTheDriverOnItsClock) {
   EXPECT_DOUBLE_EQ((*seen)[0].position.y(), 3.5);
 
   // Placing is a capability this driver does not have.
+  EXPECT_EQ(remote.placeable(), nullptr);
   EXPECT_EQ(remote.PlaceAt({0, 0, 0}, In(1s)).code(), StatusCode::kUnimplemented);
 }
 

@@ -228,18 +228,18 @@ TEST_F(SimTest, DetectionsArePlacedFromTheBelievedPose) {
       << expected.transpose();
 }
 
-// An adapter that never answers, and one that throws: the guard turns both into statuses.
 // Placing the robot at the start is a capability: the simulator has it, through the guard too;
 // a robot without it says so, and nothing moves it.
 TEST_F(SimTest, PlacingIsASimulatorCapability) {
   auto sim = Make({});
   GuardedRobot guarded(sim);
-  ASSERT_TRUE(guarded.PlaceAt({2.0, 3.0, 1.0}, Soon()).ok());
+  ASSERT_NE(guarded.placeable(), nullptr);
+  ASSERT_TRUE(guarded.placeable()->PlaceAt({2.0, 3.0, 1.0}, Soon()).ok());
   EXPECT_NEAR(sim->true_pose().x, 2.0, 1e-12);
   EXPECT_NEAR(sim->GetPose(Soon())->y, 3.0, 1e-12);
   auto mock = std::make_shared<MockRobot>(Pose2D{1, 1, 0});
   GuardedRobot real(mock);
-  EXPECT_EQ(real.PlaceAt({2.0, 3.0, 1.0}, Soon()).code(), StatusCode::kUnimplemented);
+  EXPECT_EQ(real.placeable(), nullptr);
   EXPECT_NEAR(mock->GetPose(Soon())->x, 1.0, 1e-12);
 }
 

@@ -198,7 +198,7 @@ struct AccessTest : ServerTest {
 };
 
 struct AccessLimitedTest : AccessTest {
-  LimitedAccessTest() { failures_per_minute = 3; }
+  AccessLimitedTest() { failures_per_minute = 3; }
 };
 
 TEST_F(AccessLimitedTest, RepeatedFailedAuthenticationIsLimitedButValidTokensPass) {

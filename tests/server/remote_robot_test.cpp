@@ -37,7 +37,7 @@ class OffTheMap final : public hw::RobotAdapter {
     return sim_->ObstructionAhead(m, d);
   }
   Status Stop() override { return sim_->Stop(); }
-  Status PlaceAt(const Pose2D& p, hw::Deadline d) override { return sim_->PlaceAt(p, d); }
+  hw::Placeable* placeable() override { return sim_->placeable(); }
 
  private:
   std::shared_ptr<hw::SimRobot> sim_;

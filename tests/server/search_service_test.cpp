@@ -380,7 +380,7 @@ TEST_F(SearchServiceTest, ARobotThatIsStuckEndsTheSearchNamingEveryLocationLeft)
 }
 
 struct SearchServiceStallingTest : SearchServiceTest {
-  StallingSearchServiceTest() { call_timeout_s = 0.2; }
+  SearchServiceStallingTest() { call_timeout_s = 0.2; }
 };
 
 TEST_F(SearchServiceStallingTest, AnAdapterThatStallsFailsTheStepNotTheSearch) {

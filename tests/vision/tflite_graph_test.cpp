@@ -74,7 +74,7 @@ TEST_F(TfliteGraphTest, ATruncatedOrScrambledFlatbufferIsAnErrorNotACrash) {
 
 // Each buffer its own allocation of exactly its size, so that a read past its end is caught by
 // AddressSanitizer (the fuzzer found one: the identifier was read from an empty input).
-TEST(TfliteGraphTest, InputsTooShortForAHeaderAreRefusedWithoutReadingPastThem) {
+TEST(TfliteGraphHandWrittenTest, InputsTooShortForAHeaderAreRefusedWithoutReadingPastThem) {
   for (std::size_t n = 0; n < 12; ++n) {
     const std::vector<std::uint8_t> bytes(n, 'T');
     auto graph = ReadTfliteGraph(bytes, "short.tflite");
@@ -85,7 +85,7 @@ TEST(TfliteGraphTest, InputsTooShortForAHeaderAreRefusedWithoutReadingPastThem) 
 
 // A model small enough to write by hand (fuzz/corpus/fuzz_tflite/add-reshape.tflite, made by
 // flatc from JSON): the options and constant data land where the format puts them.
-TEST(TfliteGraphTest, ReadsAHandWrittenModelsOptionsAndData) {
+TEST(TfliteGraphHandWrittenTest, ReadsAHandWrittenModelsOptionsAndData) {
   std::ifstream in(std::string(SEEKD_SOURCE_DIR) + "/fuzz/corpus/fuzz_tflite/add-reshape.tflite",
                    std::ios::binary);
   const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),

@@ -10,7 +10,7 @@
 
 namespace seekd::hw {
 
-class GuardedRobot final : public RobotAdapter {
+class GuardedRobot final : public RobotAdapter, public Placeable {
  public:
   explicit GuardedRobot(RobotAdapter::Ptr inner) : inner_(std::move(inner)) {}
   Result<Pose2D> GetPose(Deadline deadline) override;
@@ -20,6 +20,8 @@ class GuardedRobot final : public RobotAdapter {
   Status ApproachSurface(double distance_m, Deadline deadline) override;
   Result<bool> ObstructionAhead(double range_m, Deadline deadline) override;
   Status Stop() override;
+  // Placeable when the robot it guards is.
+  Placeable* placeable() override { return inner_->placeable() ? this : nullptr; }
   Status PlaceAt(const Pose2D& pose, Deadline deadline) override;
 
  private:

@@ -49,7 +49,7 @@ struct RemoteInfo {
   double time_scale = 1;
 };
 
-class RemoteRobot final : public RobotAdapter {
+class RemoteRobot final : public RobotAdapter, public Placeable {
  public:
   // Starts connecting at once (in the background); Health() says how that went.
   explicit RemoteRobot(RemoteOptions options);
@@ -79,6 +79,9 @@ class RemoteRobot final : public RobotAdapter {
   Status ApproachSurface(double distance_m, Deadline deadline) override;
   Result<bool> ObstructionAhead(double range_m, Deadline deadline) override;
   Status Stop() override;
+  // Placeable while the driver says PLACE_AT (or has not yet said what it can do: PlaceAt then
+  // asks it, and is UNIMPLEMENTED if it cannot).
+  Placeable* placeable() override;
   Status PlaceAt(const Pose2D& pose, Deadline deadline) override;
 
   struct Link;  // the channel and stub (remote.cpp)

@@ -22,6 +22,14 @@ namespace seekd::hw {
 
 using Deadline = std::chrono::steady_clock::time_point;
 
+// A capability of simulators that real robots lack, asked for through RobotAdapter::placeable.
+class Placeable {
+ public:
+  virtual ~Placeable() = default;
+  // Puts the robot at `pose` at once: where it is and where it believes it is.
+  [[nodiscard]] virtual Status PlaceAt(const Pose2D& pose, Deadline deadline) = 0;
+};
+
 class RobotAdapter {
  public:
   using Ptr = std::shared_ptr<RobotAdapter>;
@@ -44,14 +52,9 @@ class RobotAdapter {
   [[nodiscard]] virtual Result<bool> ObstructionAhead(double range_m, Deadline deadline) = 0;
   // Stops any motion now.
   virtual Status Stop() = 0;
-  // Puts the robot at `pose` at once (where it is and where it believes it is): a capability of
-  // simulators that real robots lack. UNIMPLEMENTED unless overridden; a search then starts
-  // from wherever the robot is.
-  [[nodiscard]] virtual Status PlaceAt(const Pose2D& pose, Deadline deadline) {
-    (void)pose;
-    (void)deadline;
-    return Status(StatusCode::kUnimplemented, "this robot cannot be placed; it starts where it is");
-  }
+  // The robot's Placeable side, when it can be put anywhere at once (a simulator, a driver that
+  // says PLACE_AT); null for a real robot, which starts a search wherever it is.
+  virtual Placeable* placeable() { return nullptr; }
   // True when every call returns at once on the caller's thread and cannot stall or block (an
   // unpaced simulator: its calls are computation only). GuardedRobot then makes the calls on
   // the caller's thread instead of handing each to a worker and back.

@@ -101,7 +101,9 @@ class SimDetector final : public Detector {
   std::shared_ptr<SimRobot> robot_;
 };
 
-class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<SimRobot> {
+class SimRobot final : public RobotAdapter,
+                       public Placeable,
+                       public std::enable_shared_from_this<SimRobot> {
  public:
   SimRobot(SimWorld world, SimOptions options, Pose2D start, std::shared_ptr<VirtualClock> clock);
 
@@ -117,6 +119,7 @@ class SimRobot final : public RobotAdapter, public std::enable_shared_from_this<
 
   // Puts the robot at a pose (true and believed), e.g. before a new run.
   void Teleport(const Pose2D& pose);
+  Placeable* placeable() override { return this; }
   Status PlaceAt(const Pose2D& pose, Deadline) override {
     Teleport(pose);
     return Status::Ok();
