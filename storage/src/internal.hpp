@@ -3,6 +3,7 @@
 
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "seekd/storage/database.hpp"
@@ -40,6 +41,21 @@ Status ForEachRow(Statement& st, F&& on_row) {
     if (!*row) return Status::Ok();
     on_row(st);
   }
+}
+
+// The one row `select` finds for `row` (its only parameter), read by `read`; NOT_FOUND naming
+// it as `noun` and its id ("no map 'map-3'") when there is none.
+template <typename Read>
+auto GetRow(Database& db, const std::string& select, std::int64_t row, std::string_view noun,
+            std::string_view id_kind, Read read)
+    -> Result<decltype(read(std::declval<Statement&>()))> {
+  SEEKD_ASSIGN_OR_RETURN(auto st, db.Prepare(select));
+  st.Bind(1, row);
+  SEEKD_ASSIGN_OR_RETURN(auto found, st.Step());
+  if (!found) {
+    return Status::NotFound("no " + std::string(noun) + " '" + FormatId(id_kind, row) + "'");
+  }
+  return read(st);
 }
 
 }  // namespace seekd::storage::internal

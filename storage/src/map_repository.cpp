@@ -46,12 +46,8 @@ MapRecord ReadMap(const Statement& st) {
 }
 
 Result<MapRecord> GetByRow(Database& db, std::int64_t row) {
-  SEEKD_ASSIGN_OR_RETURN(
-      auto st, db.Prepare(std::string("SELECT ") + kMapColumns + " FROM maps m WHERE m.id = ?"));
-  st.Bind(1, row);
-  SEEKD_ASSIGN_OR_RETURN(auto found, st.Step());
-  if (!found) return Status::NotFound("no map '" + FormatId("map", row) + "'");
-  return ReadMap(st);
+  return internal::GetRow(db, std::string("SELECT ") + kMapColumns + " FROM maps m WHERE m.id = ?",
+                          row, "map", "map", ReadMap);
 }
 
 // From the cache while no committed change has come since it was read; from SQLite otherwise,

@@ -55,12 +55,8 @@ Result<std::int64_t> Resolve(std::string_view id) {
 }
 
 Result<SearchRecord> GetByRow(Database& db, std::int64_t row) {
-  SEEKD_ASSIGN_OR_RETURN(
-      auto st, db.Prepare(std::string("SELECT ") + kColumns + " FROM searches s WHERE s.id = ?"));
-  st.Bind(1, row);
-  SEEKD_ASSIGN_OR_RETURN(auto found, st.Step());
-  if (!found) return Status::NotFound("no search '" + FormatId("search", row) + "'");
-  return Read(st);
+  return internal::GetRow(db, std::string("SELECT ") + kColumns + " FROM searches s WHERE s.id = ?",
+                          row, "search", "search", Read);
 }
 
 Result<std::int64_t> Append(Database& db, std::int64_t row, const std::string& kind,

@@ -32,12 +32,8 @@ Result<std::int64_t> Resolve(Database& db, std::string_view reference) {
 }
 
 Result<TokenRecord> GetByRow(Database& db, std::int64_t row) {
-  SEEKD_ASSIGN_OR_RETURN(
-      auto st, db.Prepare(std::string("SELECT ") + kColumns + " FROM tokens WHERE id = ?"));
-  st.Bind(1, row);
-  SEEKD_ASSIGN_OR_RETURN(auto found, st.Step());
-  if (!found) return Status::NotFound("no token '" + FormatId("tok", row) + "'");
-  return Read(st);
+  return internal::GetRow(db, std::string("SELECT ") + kColumns + " FROM tokens WHERE id = ?", row,
+                          "token", "tok", Read);
 }
 
 }  // namespace
