@@ -26,18 +26,10 @@ constexpr std::array<std::pair<Kind, EventKind>, 13> kKinds = {{
     {v1::SearchEvent::POSE, EventKind::kPose},
 }};
 
-EventKind KindOf(Kind kind) {
-  for (const auto& [api, own] : kKinds) {
-    if (api == kind) return own;
-  }
-  return EventKind::kUnknown;
-}
+EventKind KindOf(Kind kind) { return SecondOf(kKinds, kind).value_or(EventKind::kUnknown); }
 
 Kind ApiKind(EventKind kind) {
-  for (const auto& [api, own] : kKinds) {
-    if (own == kind) return api;
-  }
-  return v1::SearchEvent::KIND_UNSPECIFIED;
+  return FirstOf(kKinds, kind).value_or(v1::SearchEvent::KIND_UNSPECIFIED);
 }
 
 constexpr std::array<std::pair<v1::SearchState, SearchState>, 9> kStates = {{
@@ -52,18 +44,10 @@ constexpr std::array<std::pair<v1::SearchState, SearchState>, 9> kStates = {{
     {v1::INCOMPLETE, SearchState::kIncomplete},
 }};
 
-std::optional<SearchState> StoredState(v1::SearchState state) {
-  for (const auto& [api, stored] : kStates) {
-    if (api == state) return stored;
-  }
-  return std::nullopt;
-}
+std::optional<SearchState> StoredState(v1::SearchState state) { return SecondOf(kStates, state); }
 
 v1::SearchState ApiState(SearchState state) {
-  for (const auto& [api, stored] : kStates) {
-    if (stored == state) return api;
-  }
-  return v1::SEARCH_STATE_UNSPECIFIED;
+  return FirstOf(kStates, state).value_or(v1::SEARCH_STATE_UNSPECIFIED);
 }
 
 EventDetection ToPayload(const v1::Detection& d) {

@@ -6,6 +6,7 @@
 namespace seekd::storage {
 namespace {
 
+using internal::Count;
 using internal::ForEachRow;
 using internal::ResolveObject;
 
@@ -39,11 +40,10 @@ Result<ObjectImageRecord> ImageRepository::AddObjectImage(std::string_view objec
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
   SEEKD_ASSIGN_OR_RETURN(auto object_row, ResolveObject(db_, object));
-  SEEKD_ASSIGN_OR_RETURN(auto count,
-                         db_.Prepare("SELECT COUNT(*) FROM object_images WHERE object_id = ?"));
-  count.Bind(1, object_row);
-  if (auto r = count.Step(); !r.ok()) return r.status();
-  if (count.ColumnInt(0) >= max_per_object) {
+  SEEKD_ASSIGN_OR_RETURN(
+      const int images,
+      Count(db_, "SELECT COUNT(*) FROM object_images WHERE object_id = ?", object_row));
+  if (images >= max_per_object) {
     return Status::ResourceExhausted("object '" + std::string(object) + "' has " +
                                      std::to_string(max_per_object) +
                                      " reference images already; delete one first");

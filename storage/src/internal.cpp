@@ -82,4 +82,11 @@ Status StoreCategories(Database& db, std::int64_t row, const std::vector<std::st
   return st.Run();
 }
 
+Result<int> Count(Database& db, const std::string& select, std::int64_t row) {
+  SEEKD_ASSIGN_OR_RETURN(auto st, db.Prepare(select));
+  st.Bind(1, row);
+  SEEKD_RETURN_IF_ERROR(st.Step().status());
+  return static_cast<int>(st.ColumnInt(0));
+}
+
 }  // namespace seekd::storage::internal

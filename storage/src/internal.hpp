@@ -43,6 +43,9 @@ Status ForEachRow(Statement& st, F&& on_row) {
   }
 }
 
+// The count a "SELECT COUNT(*) ... WHERE x = ?" query gives for `row`.
+Result<int> Count(Database& db, const std::string& select, std::int64_t row);
+
 // The one row `select` finds for `row` (its only parameter), read by `read`; NOT_FOUND naming
 // it as `noun` and its id ("no map 'map-3'") when there is none.
 template <typename Read>

@@ -8,6 +8,7 @@
 namespace seekd::storage {
 namespace {
 
+using internal::Count;
 using internal::ResolveMap;
 
 constexpr const char* kMapColumns =
@@ -175,11 +176,8 @@ Result<int> MapRepository::Delete(std::string_view reference, bool force) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
   SEEKD_ASSIGN_OR_RETURN(auto row, ResolveMap(db_, reference));
-  SEEKD_ASSIGN_OR_RETURN(auto count,
-                         db_.Prepare("SELECT COUNT(*) FROM locations WHERE map_id = ?"));
-  count.Bind(1, row);
-  if (auto r = count.Step(); !r.ok()) return r.status();
-  const int locations = static_cast<int>(count.ColumnInt(0));
+  SEEKD_ASSIGN_OR_RETURN(const int locations,
+                         Count(db_, "SELECT COUNT(*) FROM locations WHERE map_id = ?", row));
   // Even force never deletes a search that still drives a robot: the robot would stay owned by
   // a search that no longer exists.
   SEEKD_ASSIGN_OR_RETURN(auto live, db_.Prepare("SELECT id FROM searches WHERE map_id = ? AND "
@@ -193,11 +191,8 @@ Result<int> MapRepository::Delete(std::string_view reference, bool force) {
                                       "; cancel it first (seekctl search cancel " + id +
                                       "), then delete the map");
   }
-  SEEKD_ASSIGN_OR_RETURN(auto searches_count,
-                         db_.Prepare("SELECT COUNT(*) FROM searches WHERE map_id = ?"));
-  searches_count.Bind(1, row);
-  if (auto r = searches_count.Step(); !r.ok()) return r.status();
-  const int searches = static_cast<int>(searches_count.ColumnInt(0));
+  SEEKD_ASSIGN_OR_RETURN(const int searches,
+                         Count(db_, "SELECT COUNT(*) FROM searches WHERE map_id = ?", row));
   if ((locations > 0 || searches > 0) && !force) {
     return Status::FailedPrecondition(
         std::to_string(locations) + " location(s) and " + std::to_string(searches) +

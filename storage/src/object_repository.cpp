@@ -8,6 +8,7 @@
 namespace seekd::storage {
 namespace {
 
+using internal::Count;
 using internal::ForEachRow;
 using internal::JoinCategories;
 using internal::SplitCategories;
@@ -99,11 +100,8 @@ Result<int> ObjectRepository::Delete(std::string_view reference, bool force) {
   Transaction tx(db_);
   SEEKD_RETURN_IF_ERROR(tx.begin_status());
   SEEKD_ASSIGN_OR_RETURN(auto row, ResolveObject(db_, reference));
-  SEEKD_ASSIGN_OR_RETURN(auto count,
-                         db_.Prepare("SELECT COUNT(*) FROM priors WHERE object_id = ?"));
-  count.Bind(1, row);
-  if (auto r = count.Step(); !r.ok()) return r.status();
-  const int priors = static_cast<int>(count.ColumnInt(0));
+  SEEKD_ASSIGN_OR_RETURN(const int priors,
+                         Count(db_, "SELECT COUNT(*) FROM priors WHERE object_id = ?", row));
   if (priors > 0 && !force) {
     return Status::FailedPrecondition(std::to_string(priors) + " prior(s) name object '" +
                                       std::string(reference) +

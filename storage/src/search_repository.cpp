@@ -321,10 +321,7 @@ Result<std::vector<std::string>> SearchRepository::InterruptUnfinished() {
 Result<int> SearchRepository::CountForMap(std::string_view map_id) {
   auto read = db_.Read();
   SEEKD_ASSIGN_OR_RETURN(auto map_row, internal::ResolveMap(db_, map_id));
-  SEEKD_ASSIGN_OR_RETURN(auto st, db_.Prepare("SELECT COUNT(*) FROM searches WHERE map_id = ?"));
-  st.Bind(1, map_row);
-  if (auto r = st.Step(); !r.ok()) return r.status();
-  return static_cast<int>(st.ColumnInt(0));
+  return internal::Count(db_, "SELECT COUNT(*) FROM searches WHERE map_id = ?", map_row);
 }
 
 }  // namespace seekd::storage

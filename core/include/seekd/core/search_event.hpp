@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "seekd/core/pair_table.hpp"
 #include "seekd/core/pose.hpp"
 
 namespace seekd {
@@ -41,17 +42,11 @@ inline constexpr std::array<std::pair<SearchState, std::string_view>, 9> kSearch
 }};
 
 constexpr std::string_view ToString(SearchState s) {
-  for (const auto& [state, word] : kSearchStateWords) {
-    if (state == s) return word;
-  }
-  return "FAILED";
+  return SecondOf(kSearchStateWords, s).value_or("FAILED");
 }
 
 constexpr std::optional<SearchState> ParseSearchState(std::string_view word) {
-  for (const auto& [state, w] : kSearchStateWords) {
-    if (w == word) return state;
-  }
-  return std::nullopt;
+  return FirstOf(kSearchStateWords, word);
 }
 
 constexpr bool IsFinal(SearchState s) {
@@ -94,17 +89,11 @@ inline constexpr std::array<std::pair<EventKind, std::string_view>, 13> kEventKi
 
 // "" for kUnknown.
 constexpr std::string_view ToString(EventKind k) {
-  for (const auto& [kind, word] : kEventKindWords) {
-    if (kind == k) return word;
-  }
-  return "";
+  return SecondOf(kEventKindWords, k).value_or("");
 }
 
 constexpr std::optional<EventKind> ParseEventKind(std::string_view word) {
-  for (const auto& [kind, w] : kEventKindWords) {
-    if (w == word) return kind;
-  }
-  return std::nullopt;
+  return FirstOf(kEventKindWords, word);
 }
 
 struct EventBox {
