@@ -27,7 +27,6 @@ struct RunState {
   std::set<std::string> found;
   std::shared_ptr<const maps::Costmap> costmap;  // the world's, once planned
 
-  bool stopping() const { return halt.stop_requested(); }
   // The deadline of a robot call expected to take `expected_robot_s` of robot time.
   hw::Deadline DeadlineFor(double expected_robot_s) const {
     return std::chrono::steady_clock::now() +
