@@ -37,7 +37,10 @@ add_library(seekd_server
   src/robot_service.cpp
   src/planning.cpp
   src/learned.cpp
+  src/remote_kind.cpp
+  src/robot_kinds.cpp
   src/robots.cpp
+  src/sim_kind.cpp
   src/executor.cpp
   src/event_log.cpp
   src/stored_event.cpp

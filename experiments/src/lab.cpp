@@ -258,10 +258,9 @@ Status RunHome(const Home& home, const Settings& settings, std::vector<RunRow>& 
           // run when one never was).
           if (last_target_reached >= 0) row.duration_s = last_target_reached;
         }
-        if (auto sim = robots.SimOf(robot.id)) {
-          const hw::SimStats stats = sim->stats();
-          row.localisation_losses = stats.localisation_losses;
-          row.distance_m = stats.distance_m;
+        if (const auto stats = robots.StatsOf(robot.id)) {
+          row.localisation_losses = stats->localisation_losses;
+          row.distance_m = stats->distance_m;
         }
         rows.push_back(std::move(row));
       }

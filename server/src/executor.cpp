@@ -133,13 +133,11 @@ void SearchExecutor::Shutdown() {
 }
 
 void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest request,
-                         ActiveRobot robot, Running* running) {
+                         search::SearchRobot robot, Running* running) {
   LogSink events(log_, id);
   StoredHome home(db_, costmaps_, robots_);
-  // The run drives the robot's search part; the simulator behind it stays the registry's.
-  search::SearchRobot driven = std::move(robot);
   search::SearchRun(search::RunContext{home, costmaps_, events, *calendar_}, std::move(id),
-                    std::move(request), std::move(driven), std::move(stop), running->interrupted)
+                    std::move(request), std::move(robot), std::move(stop), running->interrupted)
       .Execute();
   running->done = true;
 }

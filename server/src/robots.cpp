@@ -5,60 +5,16 @@
 #include <algorithm>
 #include <map>
 
+#include "robot_kinds.hpp"
 #include "seekd/core/names.hpp"
 #include "seekd/hw/config_values.hpp"
 #include "seekd/hw/guarded.hpp"
-#include "seekd/hw/remote_config.hpp"
-#include "seekd/hw/sim_config.hpp"
 #include "seekd/server/object_models.hpp"
 #include "seekd/storage/repositories.hpp"
 #include "seekd/vision/categories.hpp"
 
 namespace seekd::server {
 namespace {
-
-// The kinds of robot a configuration entry can name (`adapter:`), each reading its own keys.
-struct RobotKind {
-  std::string_view name;
-  std::string_view own_detector;  // the detector it has of its own
-  std::string_view detectors;     // the detectors it takes, as an error message lists them
-  bool real_camera;               // its frames show real objects: the category detector reads them
-  bool placed_per_map;            // built for each map a search runs on (else connected once)
-  Status (*parse_key)(const std::string& key, const YAML::Node& value, const std::string& field,
-                      RobotConfig& config, bool& known);
-  Status (*check)(const YAML::Node& entry, const RobotConfig& config);
-};
-
-constexpr RobotKind kKinds[] = {
-    {"sim", "sim", "sim or opencv", false, true,
-     [](const std::string& key, const YAML::Node& value, const std::string& field,
-        RobotConfig& config,
-        bool& known) { return hw::ParseSimKey(key, value, field, config, known); },
-     [](const YAML::Node& entry, const RobotConfig&) { return hw::CheckSimEntry(entry); }},
-    {"remote", "driver", "driver, opencv, category or combined", true, false,
-     [](const std::string& key, const YAML::Node& value, const std::string& field,
-        RobotConfig& config,
-        bool& known) { return hw::ParseRemoteKey(key, value, field, config.remote, known); },
-     [](const YAML::Node&, const RobotConfig& config) {
-       return hw::CheckRemoteOptions(config.remote);
-     }},
-};
-
-const RobotKind* KindOf(std::string_view name) {
-  for (const auto& kind : kKinds) {
-    if (kind.name == name) return &kind;
-  }
-  return nullptr;
-}
-
-bool UsesCategories(const std::string& detector) {
-  return detector == "category" || detector == "combined";
-}
-
-// seekd's own detectors, on camera frames (the others are the simulator's and the driver's).
-bool ReadsFrames(const std::string& detector) {
-  return detector == "opencv" || UsesCategories(detector);
-}
 
 // The categories of the named objects that have some.
 Result<std::map<std::string, std::vector<std::string>>> CategoriesOf(
@@ -68,13 +24,6 @@ Result<std::map<std::string, std::vector<std::string>>> CategoriesOf(
     SEEKD_ASSIGN_OR_RETURN(auto record, storage::ObjectRepository(db).Get(name));
     if (!record.categories.empty()) out[name] = record.categories;
   }
-  return out;
-}
-
-// The pieces of furniture as the image-based detector and the simulated camera see them.
-std::vector<vision::Surface> Furniture(const std::vector<storage::LocationRecord>& locations) {
-  std::vector<vision::Surface> out;
-  for (const auto& l : locations) out.push_back({l.spec.polygon, l.spec.height_m});
   return out;
 }
 
@@ -124,10 +73,10 @@ Result<RobotConfig> ParseRobot(const YAML::Node& r, std::size_t index) {
   const std::string where = "robot '" + c.id + "'";
   SEEKD_RETURN_IF_ERROR(ValidateDisplayName(c.id, "robot id").WithPrefix(where));
   c.adapter = r["adapter"].as<std::string>();
-  const RobotKind* kind = KindOf(c.adapter);
+  const RobotKind* kind = FindKind(c.adapter);
   if (!kind) {
     return Status::InvalidArgument(where + ": unknown adapter type '" + c.adapter +
-                                   "' (known: sim, remote)");
+                                   "' (known: " + KnownKinds() + ")");
   }
   for (const auto& entry : r) {
     const std::string key = entry.first.as<std::string>();
@@ -164,127 +113,43 @@ Result<std::vector<RobotConfig>> ParseRobots(const YAML::Node& robots) {
   return out;
 }
 
-Status RobotRegistry::AddConfigured(const RobotConfig& config) {
-  std::scoped_lock lock(mutex_);
-  if (robots_.count(config.id)) return Status::InvalidArgument("robot '" + config.id + "' exists");
-  Entry e;
-  e.adapter = config.adapter;
-  e.detector = config.detector;
-  if (UsesCategories(e.detector)) {
-    if (const auto& model = CategoryModel(); !model.ok()) {
-      spdlog::error(
-          "robot {}: detector {} cannot find objects by category until the model is "
-          "installed: {}",
-          config.id, e.detector, model.status().message());
-    }
-  }
-  e.active.id = config.id;
-  e.active.call_timeout_s = config.call_timeout_s;
-  e.active.pose_update_s = config.pose_updates_hz > 0 ? 1 / config.pose_updates_hz : 0;
-  if (const RobotKind* kind = KindOf(config.adapter); kind && !kind->placed_per_map) {
-    // Connects in the background; the robot is UNAVAILABLE until its driver answers.
-    e.remote = std::make_shared<hw::RemoteRobot>(config.remote);
-    e.active.robot = std::make_shared<hw::GuardedRobot>(e.remote);
-    e.active.detector =
-        std::make_shared<hw::GuardedDetector>(std::make_shared<hw::RemoteDetector>(e.remote));
-    e.active.clock = e.remote->clock();
-    e.active.reconnect_wait_s = config.remote.reconnect_wait_s;
-    e.active.await_driver = [remote = e.remote,
-                             wait_s = config.remote.reconnect_wait_s](std::stop_token stop) {
-      return remote->WaitReady(std::chrono::milliseconds(static_cast<long>(wait_s * 1000)), stop);
-    };
-    spdlog::info("robot {}: driven through the driver at {}", config.id, config.remote.address);
-  } else {
-    e.config = config;
-  }
-  robots_[config.id] = std::move(e);
-  return Status::Ok();
-}
+// The stored maps and furniture, the objects' pictures and the category model, for the kinds.
+class StoredSupport final : public KindSupport {
+ public:
+  StoredSupport(storage::Database& db, ObjectModels& models, std::filesystem::path models_dir)
+      : db_(db), models_(models), models_dir_(std::move(models_dir)) {}
 
-Status RobotRegistry::AddReady(const std::string& id, const std::string& adapter,
-                               hw::RobotAdapter::Ptr robot, hw::Detector::Ptr detector,
-                               Clock::Ptr clock, double call_timeout_s, double wall_per_robot_s) {
-  std::scoped_lock lock(mutex_);
-  if (robots_.count(id)) return Status::InvalidArgument("robot '" + id + "' exists");
-  Entry e;
-  e.adapter = adapter;
-  e.active.id = id;
-  e.active.robot = std::make_shared<hw::GuardedRobot>(std::move(robot));
-  e.active.detector = std::make_shared<hw::GuardedDetector>(std::move(detector));
-  e.active.clock = std::move(clock);
-  e.active.call_timeout_s = call_timeout_s;
-  e.active.wall_per_robot_s = wall_per_robot_s;
-  robots_[id] = std::move(e);
-  return Status::Ok();
-}
+  Result<maps::OccupancyGrid> Grid(const std::string& map_id) override {
+    return storage::MapRepository(db_).LoadGrid(map_id);
+  }
 
-Result<ActiveRobot> RobotRegistry::Acquire(const std::string& robot_id, const std::string& map_id,
-                                           const std::string& search_id) {
-  std::scoped_lock lock(mutex_);
-  auto it = robots_.find(robot_id);
-  if (it == robots_.end()) {
-    return Status::NotFound("no robot " + Quoted(robot_id) + " (seekctl robot list shows them)");
-  }
-  Entry& e = it->second;
-  if (!e.busy_with.empty()) {
-    return Status::FailedPrecondition("robot '" + robot_id + "' is busy with " + e.busy_with +
-                                      "; cancel it or wait for it to end");
-  }
-  if (e.remote) {
-    if (Status health = e.remote->Health(); !health.ok()) {
-      return Status::Unavailable("robot '" + robot_id + "' is unavailable: " + health.message());
-    }
-    const double scale = e.remote->info() ? e.remote->info()->time_scale : 1.0;
-    e.active.wall_per_robot_s = scale > 0 ? 2.0 / scale : 0.0;
-  }
-  if (e.config && (e.active_map != map_id || !e.active.robot)) {
-    SEEKD_RETURN_IF_ERROR(PlaceSim(e, robot_id, map_id));
-  }
-  if (e.remote && ReadsFrames(e.detector) && e.active_map != map_id) {
+  Result<std::vector<vision::Surface>> Furniture(const std::string& map_id) override {
     SEEKD_ASSIGN_OR_RETURN(auto locations, storage::LocationRepository(db_).ListAll(map_id));
-    auto detector = VisionDetector(e.detector, std::make_shared<hw::RemoteCamera>(e.remote),
-                                   Furniture(locations));
-    if (!detector.ok()) return detector.status().WithPrefix("robot '" + robot_id + "'");
-    e.active.detector = std::make_shared<hw::GuardedDetector>(std::move(detector).value());
-    e.active_map = map_id;
+    std::vector<vision::Surface> out;
+    for (const auto& l : locations) out.push_back({l.spec.polygon, l.spec.height_m});
+    return out;
   }
-  e.busy_with = search_id;
-  return e.active;
-}
 
-Status RobotRegistry::PlaceSim(Entry& e, const std::string& robot_id, const std::string& map_id) {
-  // Its world is the stored grid and furniture.
-  SEEKD_ASSIGN_OR_RETURN(auto grid, storage::MapRepository(db_).LoadGrid(map_id));
-  SEEKD_ASSIGN_OR_RETURN(auto locations, storage::LocationRepository(db_).ListAll(map_id));
-  hw::SimWorld world;
-  world.grid = std::make_shared<const maps::OccupancyGrid>(std::move(grid));
-  for (const auto& l : locations) world.furniture.push_back(l.spec.polygon);
-  world.objects = e.config->objects;
-  auto clock = std::make_shared<VirtualClock>();
-  const Pose2D start = e.config->start.value_or(Pose2D{});
-  auto sim = std::make_shared<hw::SimRobot>(std::move(world), e.config->sim, start, clock);
-  hw::Detector::Ptr detector = std::make_shared<hw::SimDetector>(sim);
-  if (e.detector == "opencv") {
-    const std::vector<vision::Surface> furniture = Furniture(locations);
-    auto camera = std::make_shared<hw::SimCamera>(
-        sim, furniture,
-        [&models = models_](const std::string& object) { return models.Picture(object); },
-        e.config->camera);
-    SEEKD_ASSIGN_OR_RETURN(auto vision, VisionDetector(e.detector, std::move(camera), furniture));
-    detector = std::move(vision);
+  hw::SimCamera::PictureSource Pictures() override {
+    return [&models = models_](const std::string& object) { return models.Picture(object); };
   }
-  e.active.robot = std::make_shared<hw::GuardedRobot>(sim);
-  e.active.detector = std::make_shared<hw::GuardedDetector>(std::move(detector));
-  e.active.clock = clock;
-  e.active.sim = sim;
-  e.active.wall_per_robot_s = e.config->sim.time_scale > 0 ? 2.0 / e.config->sim.time_scale : 0.0;
-  e.active_map = map_id;
-  spdlog::info("robot {}: simulated robot placed on map {} (detector {})", robot_id, map_id,
-               e.detector);
-  return Status::Ok();
-}
 
-const Result<std::shared_ptr<vision::CategoryDetector>>& RobotRegistry::CategoryModel() {
+  Result<hw::Detector::Ptr> VisionDetector(const std::string& detector, hw::Camera::Ptr camera,
+                                           std::vector<vision::Surface> furniture) override;
+
+  // The category detector, loaded at the first call; the load's error on every call after a
+  // failed one (a restart after installing the model retries). Called with the registry's
+  // mutex held.
+  const Result<std::shared_ptr<vision::CategoryDetector>>& CategoryModel();
+
+ private:
+  storage::Database& db_;
+  ObjectModels& models_;
+  std::filesystem::path models_dir_;
+  std::optional<Result<std::shared_ptr<vision::CategoryDetector>>> category_model_;
+};
+
+const Result<std::shared_ptr<vision::CategoryDetector>>& StoredSupport::CategoryModel() {
   if (!category_model_) {
     auto loaded = vision::CategoryDetector::Load(models_dir_);
     if (loaded.ok()) {
@@ -297,21 +162,21 @@ const Result<std::shared_ptr<vision::CategoryDetector>>& RobotRegistry::Category
   return *category_model_;
 }
 
-Result<hw::Detector::Ptr> RobotRegistry::VisionDetector(const std::string& kind,
+Result<hw::Detector::Ptr> StoredSupport::VisionDetector(const std::string& detector,
                                                         hw::Camera::Ptr camera,
                                                         std::vector<vision::Surface> furniture) {
   hw::ModelSource images;
-  if (kind == "opencv" || kind == "combined") {
+  if (detector == "opencv" || detector == "combined") {
     images = [&models = models_](const std::vector<std::string>& objects) {
       return models.For(objects);
     };
   }
   hw::CategorySource categories;
-  if (UsesCategories(kind)) {
+  if (UsesCategories(detector)) {
     const auto& model = CategoryModel();
     if (!model.ok()) {
       return Status::FailedPrecondition(
-          "detector " + kind + " cannot find objects by category: " + model.status().message());
+          "detector " + detector + " cannot find objects by category: " + model.status().message());
     }
     categories = {*model, [&db = db_](const std::vector<std::string>& objects) {
                     return CategoriesOf(db, objects);
@@ -320,6 +185,86 @@ Result<hw::Detector::Ptr> RobotRegistry::VisionDetector(const std::string& kind,
   return hw::Detector::Ptr(std::make_shared<hw::VisionDetector>(
       std::move(camera), std::move(images), std::move(furniture), hw::VisionDetectorOptions{},
       std::move(categories)));
+}
+
+namespace {
+
+// A robot handed in ready-made: the same parts on every map.
+class ReadyRobot final : public KindRobot {
+ public:
+  explicit ReadyRobot(search::SearchRobot parts) : parts_(std::move(parts)) {}
+  Result<search::SearchRobot> ForMap(const std::string&, KindSupport&) override { return parts_; }
+  hw::RobotAdapter::Ptr Robot() override { return parts_.robot; }
+
+ private:
+  search::SearchRobot parts_;
+};
+
+}  // namespace
+
+RobotRegistry::RobotRegistry(storage::Database& db, ObjectModels& models,
+                             std::filesystem::path models_dir)
+    : db_(db),
+      models_(models),
+      support_(std::make_unique<StoredSupport>(db, models, std::move(models_dir))) {}
+
+RobotRegistry::~RobotRegistry() = default;
+
+Status RobotRegistry::Add(const std::string& id, Entry e) {
+  if (robots_.count(id)) return Status::InvalidArgument("robot '" + id + "' exists");
+  robots_[id] = std::move(e);
+  return Status::Ok();
+}
+
+Status RobotRegistry::AddConfigured(const RobotConfig& config) {
+  std::scoped_lock lock(mutex_);
+  if (robots_.count(config.id)) return Status::InvalidArgument("robot '" + config.id + "' exists");
+  const RobotKind* kind = FindKind(config.adapter);
+  if (!kind) {
+    return Status::InvalidArgument("robot '" + config.id + "': unknown adapter type '" +
+                                   config.adapter + "' (known: " + KnownKinds() + ")");
+  }
+  if (UsesCategories(config.detector)) {
+    if (const auto& model = support_->CategoryModel(); !model.ok()) {
+      spdlog::error(
+          "robot {}: detector {} cannot find objects by category until the model is "
+          "installed: {}",
+          config.id, config.detector, model.status().message());
+    }
+  }
+  return Add(config.id, {config.adapter, config.detector, kind->build(config), ""});
+}
+
+Status RobotRegistry::AddReady(const std::string& id, const std::string& adapter,
+                               hw::RobotAdapter::Ptr robot, hw::Detector::Ptr detector,
+                               Clock::Ptr clock, double call_timeout_s, double wall_per_robot_s) {
+  std::scoped_lock lock(mutex_);
+  search::SearchRobot parts;
+  parts.id = id;
+  parts.robot = std::make_shared<hw::GuardedRobot>(std::move(robot));
+  parts.detector = std::make_shared<hw::GuardedDetector>(std::move(detector));
+  parts.clock = std::move(clock);
+  parts.call_timeout_s = call_timeout_s;
+  parts.wall_per_robot_s = wall_per_robot_s;
+  return Add(id, {adapter, "", std::make_unique<ReadyRobot>(std::move(parts)), ""});
+}
+
+Result<search::SearchRobot> RobotRegistry::Acquire(const std::string& robot_id,
+                                                   const std::string& map_id,
+                                                   const std::string& search_id) {
+  std::scoped_lock lock(mutex_);
+  auto it = robots_.find(robot_id);
+  if (it == robots_.end()) {
+    return Status::NotFound("no robot " + Quoted(robot_id) + " (seekctl robot list shows them)");
+  }
+  Entry& e = it->second;
+  if (!e.busy_with.empty()) {
+    return Status::FailedPrecondition("robot '" + robot_id + "' is busy with " + e.busy_with +
+                                      "; cancel it or wait for it to end");
+  }
+  SEEKD_ASSIGN_OR_RETURN(auto parts, e.robot->ForMap(map_id, *support_));
+  e.busy_with = search_id;
+  return parts;
 }
 
 Status RobotRegistry::CheckTargets(const std::string& robot_id,
@@ -370,23 +315,22 @@ void RobotRegistry::Release(const std::string& robot_id) {
 
 RobotStatus RobotRegistry::StatusOf(const std::string& id, Entry& e) {
   RobotStatus s{id, e.adapter, e.busy_with, std::nullopt, ""};
-  if (e.remote) {
-    if (Status health = e.remote->Health(); !health.ok()) {
-      s.unavailable = health.message();
-      return s;
-    }
+  if (Status health = e.robot->Health(); !health.ok()) {
+    s.unavailable = health.message();
+    return s;
   }
-  if (e.active.robot) {
-    auto pose = e.active.robot->GetPose(std::chrono::steady_clock::now() + std::chrono::seconds(1));
+  if (auto robot = e.robot->Robot()) {
+    auto pose = robot->GetPose(std::chrono::steady_clock::now() + std::chrono::seconds(1));
     if (pose.ok()) s.pose = *pose;
   }
   return s;
 }
 
-std::shared_ptr<hw::SimRobot> RobotRegistry::SimOf(const std::string& robot_id) {
+std::optional<hw::SimStats> RobotRegistry::StatsOf(const std::string& robot_id) {
   std::scoped_lock lock(mutex_);
   auto it = robots_.find(robot_id);
-  return it == robots_.end() ? nullptr : it->second.active.sim;
+  if (it == robots_.end()) return std::nullopt;
+  return it->second.robot->Stats();
 }
 
 std::vector<RobotStatus> RobotRegistry::List() {

@@ -51,7 +51,7 @@ class SearchExecutor {
     std::atomic<bool> done{false};
     std::atomic<bool> interrupted{false};
   };
-  void Run(std::stop_token stop, std::string id, StartRequest request, ActiveRobot robot,
+  void Run(std::stop_token stop, std::string id, StartRequest request, search::SearchRobot robot,
            Running* running);
   void Reap();  // joins the threads of finished searches
 

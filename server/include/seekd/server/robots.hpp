@@ -5,7 +5,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
-#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -19,7 +18,6 @@
 #include "seekd/hw/robot_adapter.hpp"
 #include "seekd/hw/sim.hpp"
 #include "seekd/hw/sim_config.hpp"
-#include "seekd/hw/vision.hpp"
 #include "seekd/search/search_run.hpp"
 #include "seekd/storage/database.hpp"
 
@@ -30,7 +28,7 @@ namespace seekd::server {
 // `remote`, read by the remote adapter).
 struct RobotConfig : hw::SimConfig {
   std::string id;
-  std::string adapter;         // "sim" or "remote"
+  std::string adapter;         // its kind: "sim" or "remote" (robot_kinds.cpp registers them)
   hw::RemoteOptions remote;    // for adapter remote: the driver's address, TLS, session lease
   double call_timeout_s = 30;  // wall seconds allowed per adapter call, on top of its
                                // expected duration
@@ -47,12 +45,6 @@ struct RobotConfig : hw::SimConfig {
 // does not take, or a TLS file that cannot be read.
 [[nodiscard]] Result<std::vector<RobotConfig>> ParseRobots(const YAML::Node& robots);
 
-// A robot ready to run a search: guarded adapters and the clock its time is measured on (the
-// search's part), and for a simulated robot the simulator behind them (its statistics).
-struct ActiveRobot : search::SearchRobot {
-  std::shared_ptr<hw::SimRobot> sim;
-};
-
 struct RobotStatus {
   std::string id;
   std::string adapter;
@@ -62,14 +54,16 @@ struct RobotStatus {
 };
 
 class ObjectModels;
+class KindRobot;
+class StoredSupport;
 
 class RobotRegistry {
  public:
   // `models`: the objects' reference images, for robots with detector opencv or combined;
   // `models_dir`: where the category detector's model is installed.
   RobotRegistry(storage::Database& db, ObjectModels& models,
-                std::filesystem::path models_dir = "models")
-      : db_(db), models_(models), models_dir_(std::move(models_dir)) {}
+                std::filesystem::path models_dir = "models");
+  ~RobotRegistry();
 
   // FAILED_PRECONDITION when the robot's detector cannot find a target: it recognises objects
   // by their images and the target has none, or by category and the target has none (with
@@ -84,16 +78,18 @@ class RobotRegistry {
                                 Clock::Ptr clock, double call_timeout_s = 30,
                                 double wall_per_robot_s = 1.5);
 
-  // Reserves the robot for a search on `map_id` (building a simulated robot for that map if
-  // needed). NOT_FOUND for an unknown robot, FAILED_PRECONDITION when it is busy, UNAVAILABLE
-  // (with the reason) when its driver is not connected.
-  [[nodiscard]] Result<ActiveRobot> Acquire(const std::string& robot_id, const std::string& map_id,
-                                            const std::string& search_id);
+  // Reserves the robot for a search on `map_id` and gives its guarded parts (its kind builds
+  // them for that map if needed: a simulated robot is placed on it). NOT_FOUND for an unknown
+  // robot, FAILED_PRECONDITION when it is busy, UNAVAILABLE (with the reason) when its driver
+  // is not connected.
+  [[nodiscard]] Result<search::SearchRobot> Acquire(const std::string& robot_id,
+                                                    const std::string& map_id,
+                                                    const std::string& search_id);
   void Release(const std::string& robot_id);
 
-  // The simulator behind a configured robot once placed on a map (for its counters); null
-  // otherwise.
-  std::shared_ptr<hw::SimRobot> SimOf(const std::string& robot_id);
+  // What the simulator behind a robot has measured once placed on a map; nothing for a robot
+  // without one.
+  std::optional<hw::SimStats> StatsOf(const std::string& robot_id);
 
   std::vector<RobotStatus> List();
   [[nodiscard]] Result<RobotStatus> Get(const std::string& robot_id);
@@ -101,30 +97,17 @@ class RobotRegistry {
  private:
   struct Entry {
     std::string adapter;
-    std::string detector;                     // sim, driver, opencv, category or combined
-    std::optional<RobotConfig> config;        // for configured simulated robots
-    std::shared_ptr<hw::RemoteRobot> remote;  // for remote robots
-    ActiveRobot active;                       // built (for sim: on active_map)
-    std::string active_map;
+    std::string detector;              // sim, driver, opencv, category or combined
+    std::unique_ptr<KindRobot> robot;  // built by its kind (or handed in ready-made)
     std::string busy_with;
   };
   RobotStatus StatusOf(const std::string& id, Entry& e);
-  // Puts a configured simulated robot on the map, with its detector.
-  [[nodiscard]] Status PlaceSim(Entry& e, const std::string& robot_id, const std::string& map_id);
-  // The image-based detector of `kind` (opencv, category, combined) on `camera`, placing what
-  // it sees on `furniture`. FAILED_PRECONDITION when it needs the category model and that
-  // cannot be loaded.
-  Result<hw::Detector::Ptr> VisionDetector(const std::string& kind, hw::Camera::Ptr camera,
-                                           std::vector<vision::Surface> furniture);
-  // The category detector, loaded at the first call; the load's error on every call after a
-  // failed one (a restart after installing the model retries). Called with mutex_ held.
-  const Result<std::shared_ptr<vision::CategoryDetector>>& CategoryModel();
+  [[nodiscard]] Status Add(const std::string& id, Entry e);
   Status CheckImages(const std::string& robot_id, const std::vector<std::string>& targets);
 
   storage::Database& db_;
   ObjectModels& models_;
-  std::filesystem::path models_dir_;
-  std::optional<Result<std::shared_ptr<vision::CategoryDetector>>> category_model_;
+  std::unique_ptr<StoredSupport> support_;  // what the kinds build their robots with
   std::mutex mutex_;
   std::map<std::string, Entry> robots_;
 };

@@ -1,0 +1,89 @@
+#pragma once
+// The kinds of robot a configuration entry names (`adapter:`). Each kind reads its own keys and
+// builds its robots; the registry keeps them without knowing which kind they are. A kind is
+// registered in the table of robot_kinds.cpp.
+
+#include <yaml-cpp/yaml.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "seekd/core/status.hpp"
+#include "seekd/hw/camera.hpp"
+#include "seekd/hw/detector.hpp"
+#include "seekd/hw/sim.hpp"
+#include "seekd/hw/vision.hpp"
+#include "seekd/maps/occupancy_grid.hpp"
+#include "seekd/search/search_run.hpp"
+#include "seekd/server/robots.hpp"
+
+namespace seekd::server {
+
+// What a kind builds its robots with: the stored maps, their furniture, the objects' pictures
+// and seekd's image-based detectors.
+class KindSupport {
+ public:
+  virtual ~KindSupport() = default;
+  [[nodiscard]] virtual Result<maps::OccupancyGrid> Grid(const std::string& map_id) = 0;
+  // The map's furniture as a camera sees it.
+  [[nodiscard]] virtual Result<std::vector<vision::Surface>> Furniture(
+      const std::string& map_id) = 0;
+  // The objects' reference pictures, as a simulated camera draws them.
+  virtual hw::SimCamera::PictureSource Pictures() = 0;
+  // The image-based detector `detector` (opencv, category, combined) on `camera`, placing what
+  // it sees on `furniture`. FAILED_PRECONDITION when it needs the category model and that
+  // cannot be loaded.
+  [[nodiscard]] virtual Result<hw::Detector::Ptr> VisionDetector(
+      const std::string& detector, hw::Camera::Ptr camera,
+      std::vector<vision::Surface> furniture) = 0;
+};
+
+// A configured robot as its kind keeps it between searches.
+class KindRobot {
+ public:
+  virtual ~KindRobot() = default;
+  // Why it cannot be used now (its driver is not connected); OK when it can.
+  [[nodiscard]] virtual Status Health() { return Status::Ok(); }
+  // Its guarded parts for a search on `map_id`, built again when the map is not the last
+  // search's. UNAVAILABLE (with the reason) when it cannot be used now.
+  [[nodiscard]] virtual Result<search::SearchRobot> ForMap(const std::string& map_id,
+                                                           KindSupport& support) = 0;
+  // Its guarded robot now (for its pose); null before a simulated robot is first placed.
+  virtual hw::RobotAdapter::Ptr Robot() = 0;
+  // What the simulator behind it has measured; nothing for a robot without one.
+  virtual std::optional<hw::SimStats> Stats() const { return std::nullopt; }
+};
+
+struct RobotKind {
+  std::string_view name;
+  std::string_view own_detector;  // the detector it has of its own
+  std::string_view detectors;     // the detectors it takes, as an error message lists them
+  bool real_camera;               // its frames show real objects: the category detector reads them
+  // One of its own keys into `config`; `known` is false for a key it does not take.
+  Status (*parse_key)(const std::string& key, const YAML::Node& value, const std::string& field,
+                      RobotConfig& config, bool& known);
+  // What its keys must satisfy together, once all are read.
+  Status (*check)(const YAML::Node& entry, const RobotConfig& config);
+  std::unique_ptr<KindRobot> (*build)(const RobotConfig& config);
+};
+
+const RobotKind& SimKind();     // sim_kind.cpp
+const RobotKind& RemoteKind();  // remote_kind.cpp
+
+// The registered kind named `name`; null for none.
+const RobotKind* FindKind(std::string_view name);
+// The registered kinds' names, as an error message lists them ("sim, remote").
+std::string KnownKinds();
+
+// Detectors that find objects by category (category, combined).
+bool UsesCategories(const std::string& detector);
+// seekd's own detectors, on camera frames (the others are the simulator's and the driver's).
+bool ReadsFrames(const std::string& detector);
+
+// The parts every kind's robot has from the configuration: its id, call timeout and pose rate.
+search::SearchRobot CommonParts(const RobotConfig& config);
+
+}  // namespace seekd::server
