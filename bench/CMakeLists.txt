@@ -14,7 +14,7 @@ target_link_libraries(access_bench PRIVATE seekd_server seekd_storage seekd_warn
 
 add_executable(driver_bench driver_bench.cpp)
 target_compile_definitions(driver_bench PRIVATE SEEKD_DATA_DIR="${SEEKD_DATA_DIR}")
-target_link_libraries(driver_bench PRIVATE seekd_server seekd_driver seekd_hw_remote seekd_mock
+target_link_libraries(driver_bench PRIVATE seekd_server seekd_driver seekd_sim_world seekd_hw_remote seekd_mock
   seekd_warnings gRPC::grpc++ benchmark::benchmark)
 
 add_executable(vision_bench vision_bench.cpp)

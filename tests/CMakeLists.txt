@@ -32,7 +32,7 @@ seekd_test(planner_test
   LIBS seekd_planner)
 seekd_test(search_test
   SOURCES search/strategies_test.cpp
-  LIBS seekd_search)
+  LIBS seekd_search seekd_sim)
 seekd_test(vision_test
   SOURCES vision/recogniser_test.cpp vision/scene_test.cpp vision/model_file_test.cpp
     vision/tflite_graph_test.cpp vision/tflite_net_test.cpp
@@ -40,11 +40,11 @@ seekd_test(vision_test
   LIBS seekd_vision OpenCV::imgcodecs OpenCV::imgproc)
 seekd_test(hw_test
   SOURCES hw/sim_test.cpp hw/vision_detector_test.cpp hw/category_vision_test.cpp
-  LIBS seekd_hw seekd_hw_vision)
+  LIBS seekd_hw seekd_hw_vision seekd_sim)
 # The robot driver protocol: the remote adapter against a driver on a loopback port.
 seekd_test(driver_test
   SOURCES drivers/remote_test.cpp drivers/remote_camera_test.cpp
-  LIBS seekd_driver seekd_hw_remote seekd_hw_vision OpenCV::imgcodecs)
+  LIBS seekd_driver seekd_hw_remote seekd_hw_vision seekd_sim OpenCV::imgcodecs)
 seekd_test(experiments_test
   SOURCES experiments/statistics_test.cpp experiments/box_plot_test.cpp
     experiments/photo_study_test.cpp experiments/category_study_test.cpp
@@ -63,7 +63,7 @@ seekd_test(server_test
     server/instance_lock_test.cpp server/every_method_test.cpp server/disk_full_test.cpp
     server/access_test.cpp server/remote_robot_test.cpp server/detection_service_test.cpp
     server/http_gateway_test.cpp server/memory_service_test.cpp
-  LIBS seekd_server seekd_planner seekd_driver nlohmann_json::nlohmann_json OpenCV::imgcodecs
+  LIBS seekd_server seekd_planner seekd_driver seekd_sim_world nlohmann_json::nlohmann_json OpenCV::imgcodecs
     PkgConfig::HTTPLIB SQLite::SQLite3)
 # The executor and event log on their own threads, without gRPC (also run under TSan).
 seekd_test(executor_test

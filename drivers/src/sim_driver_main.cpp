@@ -12,8 +12,8 @@
 #include "seekd/driver/serve.hpp"
 #include "seekd/driver/service.hpp"
 #include "seekd/driver/sim_world.hpp"
-#include "seekd/hw/sim_config.hpp"
-#include "seekd/hw/vision.hpp"
+#include "seekd/hw/sim/camera.hpp"
+#include "seekd/hw/sim/config.hpp"
 
 namespace {
 

@@ -176,4 +176,18 @@ double PointPolygonDistance(const Polygon& polygon, const Eigen::Vector2d& p) {
   return best;
 }
 
+Eigen::Vector2d NearestOnBoundary(const Polygon& polygon, const Eigen::Vector2d& p) {
+  Eigen::Vector2d best = polygon.front();
+  double best_d = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < polygon.size(); ++i) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d& b = polygon[(i + 1) % polygon.size()];
+    const double len2 = (b - a).squaredNorm();
+    const double t = len2 > 0 ? std::clamp((p - a).dot(b - a) / len2, 0.0, 1.0) : 0.0;
+    const Eigen::Vector2d q = a + t * (b - a);
+    if ((q - p).norm() < best_d) best_d = (q - p).norm(), best = q;
+  }
+  return best;
+}
+
 }  // namespace seekd::maps

@@ -5,7 +5,7 @@
 
 #include "robot_kinds.hpp"
 #include "seekd/hw/guarded.hpp"
-#include "seekd/hw/sim_config.hpp"
+#include "seekd/hw/sim/config.hpp"
 
 namespace seekd::server {
 namespace {

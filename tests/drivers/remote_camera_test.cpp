@@ -7,6 +7,7 @@
 #include "driver_fixture.hpp"
 #include "grid_builder.hpp"
 #include "seekd/hw/remote.hpp"
+#include "seekd/hw/sim/camera.hpp"
 #include "seekd/hw/vision.hpp"
 
 namespace seekd {

@@ -1,7 +1,5 @@
 // The simulator: exact with noise off, seeded with noise on, and a camera that sees only what is
 // in its field of view, in range and not behind a wall.
-#include "seekd/hw/sim.hpp"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -14,8 +12,9 @@
 #include <vector>
 
 #include "grid_builder.hpp"
-#include "seekd/hw/guarded.hpp"
 #include "mock_robot.hpp"
+#include "seekd/hw/guarded.hpp"
+#include "seekd/hw/sim/robot.hpp"
 
 namespace seekd::hw {
 namespace {

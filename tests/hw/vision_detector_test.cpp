@@ -1,7 +1,5 @@
 // The image-based detector on the simulator's camera: the object in view is recognised and
 // placed on its table, with a photo; what is behind a wall or out of view is not.
-#include "seekd/hw/vision.hpp"
-
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -9,6 +7,8 @@
 #include <sstream>
 
 #include "grid_builder.hpp"
+#include "seekd/hw/sim/camera.hpp"
+#include "seekd/hw/vision.hpp"
 
 namespace seekd::hw {
 namespace {

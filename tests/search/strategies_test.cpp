@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "grid_builder.hpp"
-#include "seekd/hw/sim.hpp"
+#include "seekd/hw/sim/robot.hpp"
 
 namespace seekd::search {
 namespace {

@@ -2,8 +2,9 @@
 """The libraries keep to their layer: what each may include and link.
 
 The planner is pure (no hardware, storage or server); the search engine speaks domain types
-(no gRPC, no SQLite, no server; of storage only the records it plans on); maps, vision and core
-know nothing of the service. Reads every source and header of each library and its
+(no gRPC, no SQLite, no server, no simulator; of storage only the records it plans on); the
+hardware layer's interfaces know nothing of the simulator (hw_adapters/src/sim); maps, vision
+and core know nothing of the service. Reads every source and header of each library and its
 CMakeLists.txt; prints each include or link that breaks the rule; exits 1 if any.
 """
 import argparse
@@ -15,15 +16,17 @@ SERVICE = ["seekd/server/", "seekd/v1/", "grpc", "google/protobuf", "sqlite3"]
 # folder -> include prefixes it may not use, and the ones allowed despite them
 RULES = {
     "planner": (SERVICE + ["seekd/hw/", "seekd/storage/", "seekd/search/"], []),
-    "search": (SERVICE + ["seekd/storage/"], ["seekd/storage/records.hpp"]),
+    "search": (SERVICE + ["seekd/storage/", "seekd/hw/sim/"], ["seekd/storage/records.hpp"]),
     "maps": (SERVICE + ["seekd/storage/", "seekd/hw/", "seekd/search/"], []),
     "vision": (SERVICE + ["seekd/storage/", "seekd/search/"], []),
     "core": (SERVICE + ["seekd/storage/", "seekd/hw/", "seekd/search/", "seekd/planner/"], []),
 }
 FORBIDDEN_LINKS = {
     "planner": ["seekd_hw", "seekd_storage", "seekd_server", "seekd_proto", "gRPC::", "SQLite::"],
-    "search": ["seekd_storage", "seekd_server", "seekd_proto", "gRPC::", "SQLite::"],
+    "search": ["seekd_storage", "seekd_server", "seekd_proto", "gRPC::", "SQLite::", "seekd_sim"],
 }
+# the hardware layer outside the simulator's folder: its interfaces, the guard, the adapters
+HW_OUTSIDE_SIM = ["hw_adapters/include/seekd/hw", "hw_adapters/src"]
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]', re.M)
 LINK = re.compile(r"target_link_libraries\(([^)]*)\)", re.S)
 
@@ -36,6 +39,15 @@ def broken_includes(root, folder, forbidden, allowed):
             if include in allowed:
                 continue
             if any(include.startswith(f) for f in forbidden):
+                yield f"{path.relative_to(root)} includes {include}"
+
+
+def includes_of_sim(root, folder):
+    for path in sorted((root / folder).glob("*")):
+        if path.suffix not in (".cpp", ".hpp") or not path.is_file():
+            continue
+        for include in INCLUDE.findall(path.read_text(encoding="utf-8")):
+            if include.startswith("seekd/hw/sim/"):
                 yield f"{path.relative_to(root)} includes {include}"
 
 
@@ -56,6 +68,8 @@ def main():
         problems += broken_includes(root, folder, forbidden, allowed)
     for folder, forbidden in FORBIDDEN_LINKS.items():
         problems += broken_links(root, folder, forbidden)
+    for folder in HW_OUTSIDE_SIM:
+        problems += includes_of_sim(root, folder)
     for p in problems:
         print(p)
     if problems:

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "seekd/core/status.hpp"
-#include "seekd/hw/sim.hpp"
+#include "seekd/hw/sim/robot.hpp"
 
 namespace seekd::driver {
 

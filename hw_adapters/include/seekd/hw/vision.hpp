@@ -1,21 +1,17 @@
 #pragma once
 // Image-based detection: a detector that finds the targets in the camera's frame (seekd::vision),
-// by their reference images, by their categories or by both, and places them on the furniture;
-// and the simulator's camera, which renders what the simulated robot sees so that a whole
-// search runs with real recognition.
+// by their reference images, by their categories or by both, and places them on the furniture.
 
 #include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
-#include <opencv2/core.hpp>
-
 #include "seekd/hw/camera.hpp"
 #include "seekd/hw/detector.hpp"
-#include "seekd/hw/sim.hpp"
 #include "seekd/vision/category_detector.hpp"
 #include "seekd/vision/recogniser.hpp"
 #include "seekd/vision/scene.hpp"
@@ -87,40 +83,6 @@ class VisionDetector final : public Detector {
 std::optional<Eigen::Vector2d> PlaceOnFurniture(const vision::Pinhole& k,
                                                 const vision::CameraPose& pose, cv::Point2f pixel,
                                                 const std::vector<vision::Surface>& furniture);
-
-struct SimCameraOptions {
-  vision::Pinhole pinhole;
-  double height_m = 1.0;    // above the floor
-  double pitch_rad = 0.35;  // tilted down, when no furniture is ahead
-  double object_width_m = 0.22;
-  double capture_s = 0.3;  // robot time a frame takes
-  vision::Conditions conditions{.blur_sigma_px = 0.5, .noise_sd = 2};
-  std::uint64_t seed = 1;
-};
-
-// The simulator's camera: the objects in view, each shown as its picture standing on the
-// furniture (facing the camera, turned by a fixed angle of its own), on a floor with the
-// furniture's tops, rendered from the robot's true pose. PNG frames. Its head tilts to the
-// nearest furniture ahead (a little above its top), as a searching robot looks at the surface
-// it searches; a fixed tilt would miss a bar top above the camera or a low table below it.
-class SimCamera final : public Camera {
- public:
-  // An object's look (grey), asked at each frame; objects without one (empty) are not drawn.
-  using PictureSource = std::function<cv::Mat(const std::string& object)>;
-  SimCamera(std::shared_ptr<SimRobot> robot, std::vector<vision::Surface> furniture,
-            PictureSource pictures, SimCameraOptions options = {});
-  Result<CameraFrame> Capture(Deadline deadline) override;
-
- private:
-  double Tilt(const Pose2D& robot) const;
-
-  std::shared_ptr<SimRobot> robot_;
-  std::vector<vision::Surface> furniture_;
-  PictureSource pictures_;
-  SimCameraOptions options_;
-  std::mutex mutex_;  // guards rng_
-  std::mt19937_64 rng_;
-};
 
 // The camera's pose in a frame, and the frame's intrinsics.
 vision::CameraPose PoseOf(const CameraFrame& frame);

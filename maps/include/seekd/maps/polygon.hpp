@@ -66,6 +66,9 @@ double PointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& v,
 // algorithm 2.1 returns after the first edge; this does not.)
 double PointPolygonDistance(const Polygon& polygon, const Eigen::Vector2d& p);
 
+// The point of the polygon's boundary nearest to p (its first vertex for a polygon of one).
+Eigen::Vector2d NearestOnBoundary(const Polygon& polygon, const Eigen::Vector2d& p);
+
 // True when the closed segments [a, b] and [c, d] share at least one point (exact, as
 // FindSelfContact).
 bool SegmentsIntersect(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,

@@ -16,8 +16,8 @@
 #include "seekd/hw/detector.hpp"
 #include "seekd/hw/remote.hpp"
 #include "seekd/hw/robot_adapter.hpp"
-#include "seekd/hw/sim.hpp"
-#include "seekd/hw/sim_config.hpp"
+#include "seekd/hw/sim/config.hpp"
+#include "seekd/hw/sim/robot.hpp"
 #include "seekd/search/search_run.hpp"
 #include "seekd/storage/database.hpp"
 

@@ -1,4 +1,4 @@
-#include "seekd/hw/sim_config.hpp"
+#include "seekd/hw/sim/config.hpp"
 
 #include <algorithm>
 #include <cmath>

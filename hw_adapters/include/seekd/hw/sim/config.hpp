@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "seekd/hw/sim.hpp"
-#include "seekd/hw/vision.hpp"
+#include "seekd/hw/sim/camera.hpp"
+#include "seekd/hw/sim/robot.hpp"
 
 namespace seekd::hw {
 

@@ -1,4 +1,4 @@
-#include "seekd/hw/sim.hpp"
+#include "seekd/hw/sim/robot.hpp"
 
 #include <algorithm>
 #include <chrono>
