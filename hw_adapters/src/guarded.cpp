@@ -69,12 +69,10 @@ R Caught(const char* what, F& call) {
 }
 
 // Runs `call` on a worker; waits for it until `deadline`. The shared state outlives an
-// abandoned call, which may finish (and be ignored) later. An adapter that answers at once
-// is called on this thread: it cannot stall, and a hand-off to a worker and back would cost
-// more than the call.
-template <typename R, typename Adapter, typename F>
-R RunGuarded(const Adapter& adapter, Deadline deadline, const char* what, F call) {
-  if (adapter.AnswersAtOnce()) return Caught<R>(what, call);
+// abandoned call, which may finish (and be ignored) later. With kOnCallersThread, runs it here.
+template <typename R, typename F>
+R RunGuarded(GuardCalls calls, Deadline deadline, const char* what, F call) {
+  if (calls == GuardCalls::kOnCallersThread) return Caught<R>(what, call);
   struct Shared {
     std::mutex mutex;
     std::condition_variable done;
@@ -98,38 +96,37 @@ R RunGuarded(const Adapter& adapter, Deadline deadline, const char* what, F call
 }  // namespace
 
 Result<Pose2D> GuardedRobot::GetPose(Deadline deadline) {
-  return RunGuarded<Result<Pose2D>>(*inner_, deadline, "GetPose", [inner = inner_, deadline] {
-    return inner->GetPose(deadline);
-  });
+  return RunGuarded<Result<Pose2D>>(
+      calls_, deadline, "GetPose", [inner = inner_, deadline] { return inner->GetPose(deadline); });
 }
 
 Status GuardedRobot::NavigateTo(const Pose2D& goal, Deadline deadline, std::stop_token stop) {
-  return RunGuarded<Status>(
-      *inner_, deadline, "NavigateTo",
-      [inner = inner_, goal, deadline, stop] { return inner->NavigateTo(goal, deadline, stop); });
+  return RunGuarded<Status>(calls_, deadline, "NavigateTo", [inner = inner_, goal, deadline, stop] {
+    return inner->NavigateTo(goal, deadline, stop);
+  });
 }
 
 Status GuardedRobot::PlaceAt(const Pose2D& pose, Deadline deadline) {
-  return RunGuarded<Status>(*inner_, deadline, "PlaceAt", [inner = inner_, pose, deadline] {
+  return RunGuarded<Status>(calls_, deadline, "PlaceAt", [inner = inner_, pose, deadline] {
     return inner->placeable()->PlaceAt(pose, deadline);
   });
 }
 
 Status GuardedRobot::Rotate(double angle_rad, Deadline deadline) {
-  return RunGuarded<Status>(*inner_, deadline, "Rotate", [inner = inner_, angle_rad, deadline] {
+  return RunGuarded<Status>(calls_, deadline, "Rotate", [inner = inner_, angle_rad, deadline] {
     return inner->Rotate(angle_rad, deadline);
   });
 }
 
 Status GuardedRobot::DriveStraight(double distance_m, Deadline deadline) {
-  return RunGuarded<Status>(*inner_, deadline, "DriveStraight",
+  return RunGuarded<Status>(calls_, deadline, "DriveStraight",
                             [inner = inner_, distance_m, deadline] {
                               return inner->DriveStraight(distance_m, deadline);
                             });
 }
 
 Status GuardedRobot::ApproachSurface(double distance_m, Deadline deadline) {
-  return RunGuarded<Status>(*inner_, deadline, "ApproachSurface",
+  return RunGuarded<Status>(calls_, deadline, "ApproachSurface",
                             [inner = inner_, distance_m, deadline] {
                               return inner->ApproachSurface(distance_m, deadline);
                             });
@@ -137,19 +134,19 @@ Status GuardedRobot::ApproachSurface(double distance_m, Deadline deadline) {
 
 Result<bool> GuardedRobot::ObstructionAhead(double range_m, Deadline deadline) {
   return RunGuarded<Result<bool>>(
-      *inner_, deadline, "ObstructionAhead",
+      calls_, deadline, "ObstructionAhead",
       [inner = inner_, range_m, deadline] { return inner->ObstructionAhead(range_m, deadline); });
 }
 
 Status GuardedRobot::Stop() {
-  return RunGuarded<Status>(*inner_, std::chrono::steady_clock::now() + std::chrono::seconds(2),
+  return RunGuarded<Status>(calls_, std::chrono::steady_clock::now() + std::chrono::seconds(2),
                             "Stop", [inner = inner_] { return inner->Stop(); });
 }
 
 Result<std::vector<Detection>> GuardedDetector::Detect(const std::vector<std::string>& targets,
                                                        double budget_s, Deadline deadline) {
   return RunGuarded<Result<std::vector<Detection>>>(
-      *inner_, deadline, "Detect", [inner = inner_, targets, budget_s, deadline] {
+      calls_, deadline, "Detect", [inner = inner_, targets, budget_s, deadline] {
         return inner->Detect(targets, budget_s, deadline);
       });
 }

@@ -124,13 +124,14 @@ Status CheckStartOnMap(const storage::MapRecord& map, const Eigen::Vector2d& sta
   return Status::InvalidArgument("start " + Fmt(start) + " lies outside map '" + map.name + "'");
 }
 
-Result<std::int32_t> StartComponent(const World& world, const PlanRequest& request) {
-  SEEKD_RETURN_IF_ERROR(CheckStartOnMap(world.map, request.start));
-  const auto start_cell = world.costmap->CellAt(request.start);
+Result<std::int32_t> StartComponent(const World& world, const Eigen::Vector2d& start,
+                                    double robot_radius_m) {
+  SEEKD_RETURN_IF_ERROR(CheckStartOnMap(world.map, start));
+  const auto start_cell = world.costmap->CellAt(start);
   if (!start_cell || !world.costmap->IsFree(*start_cell)) {
-    return Status::FailedPrecondition(
-        "start " + Fmt(request.start) + " is inside an obstacle or closer than the robot radius (" +
-        std::to_string(request.costmap.robot_radius_m) + " m) to one");
+    return Status::FailedPrecondition("start " + Fmt(start) +
+                                      " is inside an obstacle or closer than the robot radius (" +
+                                      std::to_string(robot_radius_m) + " m) to one");
   }
   return world.costmap->Components()[world.costmap->Index(*start_cell)];
 }
@@ -185,7 +186,7 @@ std::vector<planner::PlanInput> MakeInputs(World& world, const PlanRequest& requ
 
 // The expected-time planner, on travel times along paths (whatever `distance` says: the model
 // is about time) unless the map is too large for one path search per location.
-void PlanExpectedTime(CostmapCache& cache, const PlanRequest& request,
+void PlanExpectedTime(CostmapCache& cache, const PlanRequest& request, const Eigen::Vector2d& start,
                       const std::vector<planner::PlanInput>& inputs, PlanOutcome& out) {
   std::vector<planner::ExpectedTimeInput> timed;
   for (size_t i = 0; i < inputs.size(); ++i) {
@@ -216,14 +217,13 @@ void PlanExpectedTime(CostmapCache& cache, const PlanRequest& request,
   planner::EuclideanOracle euclidean;
   planner::CachedPathOracle cached(cache.FieldsFor(out.costmap));
   out.expected = planner::PlanExpectedTime(
-      timed, request.start, et,
-      by_path ? static_cast<planner::DistanceOracle&>(cached) : euclidean);
+      timed, start, et, by_path ? static_cast<planner::DistanceOracle&>(cached) : euclidean);
   out.plan = out.expected->plan;
 }
 
 // The paper's greedy planner, with the request's distances for the cost and the viewpoint.
-void PlanGreedily(const PlanRequest& request, const std::vector<planner::PlanInput>& inputs,
-                  PlanOutcome& out) {
+void PlanGreedily(const PlanRequest& request, const Eigen::Vector2d& start,
+                  const std::vector<planner::PlanInput>& inputs, PlanOutcome& out) {
   planner::GreedyOptions options;
   options.cost = request.cost;
   options.weight = request.weight;
@@ -234,15 +234,16 @@ void PlanGreedily(const PlanRequest& request, const std::vector<planner::PlanInp
     if (kind == DistanceKind::kPath) return path;
     return euclidean;
   };
-  out.plan = planner::PlanGreedy(inputs, request.start, options, oracle(request.distance),
+  out.plan = planner::PlanGreedy(inputs, start, options, oracle(request.distance),
                                  oracle(request.nearest_by));
 }
 
 }  // namespace
 
 Result<PlanOutcome> PlanOn(World& world, CostmapCache& cache, const PlanRequest& request,
-                           const SearchProgress& progress) {
-  SEEKD_ASSIGN_OR_RETURN(const std::int32_t component, StartComponent(world, request));
+                           const Eigen::Vector2d& start, const SearchProgress& progress) {
+  SEEKD_ASSIGN_OR_RETURN(const std::int32_t component,
+                         StartComponent(world, start, request.costmap.robot_radius_m));
   PlanOutcome out;
   out.map = world.map;
   out.targets = world.targets;
@@ -255,15 +256,15 @@ Result<PlanOutcome> PlanOn(World& world, CostmapCache& cache, const PlanRequest&
   const std::vector<planner::PlanInput> inputs =
       MakeInputs(world, request, progress, component, out);
   if (expected_time) {
-    PlanExpectedTime(cache, request, inputs, out);
+    PlanExpectedTime(cache, request, start, inputs, out);
   } else {
-    PlanGreedily(request, inputs, out);
+    PlanGreedily(request, start, inputs, out);
   }
   const bool any_viewpoint = std::any_of(out.candidates.begin(), out.candidates.end(),
                                          [](const auto& c) { return !c.empty(); });
   if (out.plan.steps.empty() && !any_viewpoint && !out.locations.empty()) {
     return Status::FailedPrecondition("no location of map '" + out.map.name +
-                                      "' can be reached from start " + Fmt(request.start));
+                                      "' can be reached from start " + Fmt(start));
   }
   return out;
 }

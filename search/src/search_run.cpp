@@ -289,6 +289,8 @@ bool SearchRun::Loop::MakeFirstPlan() {
     }
   }
   navigator_.RefreshPose();
+  // The search plans from where the robot stands (where it was placed, or where it was); the
+  // request, so completed, is the run's for the rest of it, and replans start from the pose.
   run_.request.plan.start = run_.pose.xy();
   run_.request.plan.strategy = run_.request.strategy;
   run_.request.plan.strategy_options = run_.request.strategy_options;
@@ -299,7 +301,7 @@ bool SearchRun::Loop::MakeFirstPlan() {
     return false;
   }
   world_ = std::move(world).value();
-  auto plan = PlanOn(*world_, ctx_.costmaps, run_.request.plan, progress_);
+  auto plan = PlanOn(*world_, ctx_.costmaps, run_.request.plan, run_.request.plan.start, progress_);
   if (!plan.ok()) {
     Finish(SearchState::kFailed, plan.status().message());
     return false;
@@ -531,13 +533,11 @@ void SearchRun::Loop::UpdateBelief(const storage::LocationRecord& location) {
 
 // Replans the rest from where the robot is, with the same cost function.
 bool SearchRun::Loop::Replan(std::optional<Eigen::Vector2d> fallback_start) {
-  run_.request.plan.start = run_.pose.xy();
-  auto next = PlanOn(*world_, ctx_.costmaps, run_.request.plan, progress_);
+  auto next = PlanOn(*world_, ctx_.costmaps, run_.request.plan, run_.pose.xy(), progress_);
   if (!next.ok() && fallback_start) {
     // The robot may stand where the costmap says it cannot (e.g. mis-localised): plan from the
     // last viewpoint instead.
-    run_.request.plan.start = *fallback_start;
-    next = PlanOn(*world_, ctx_.costmaps, run_.request.plan, progress_);
+    next = PlanOn(*world_, ctx_.costmaps, run_.request.plan, *fallback_start, progress_);
   }
   if (!next.ok()) {
     Finish(SearchState::kFailed, "replanning failed: " + next.status().message());

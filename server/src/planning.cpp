@@ -55,7 +55,8 @@ Result<World> LoadWorld(storage::Database& db, CostmapCache& cache, const PlanRe
   world.costmap = cache.Get(
       world.map.id, request.costmap, [&] { return map_repo.LoadGrid(world.map.id); }, &load_status);
   if (!world.costmap) return load_status;
-  SEEKD_RETURN_IF_ERROR(search::StartComponent(world, request).status());
+  SEEKD_RETURN_IF_ERROR(
+      search::StartComponent(world, request.start, request.costmap.robot_radius_m).status());
   SEEKD_ASSIGN_OR_RETURN(world.locations, storage::LocationRepository(db).ListAll(world.map.id));
   if (world.locations.empty()) {
     return Status::FailedPrecondition("map '" + world.map.name + "' has no locations to search");
@@ -69,7 +70,7 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
                              const PlanRequest& request) {
   SEEKD_RETURN_IF_ERROR(ValidatePlanRequest(request));
   SEEKD_ASSIGN_OR_RETURN(World world, LoadWorld(db, cache, request));
-  return search::PlanOn(world, cache, request);
+  return search::PlanOn(world, cache, request, request.start);
 }
 
 }  // namespace seekd::server

@@ -332,10 +332,11 @@ TEST(SimGuardedTest, CallsReuseWorkersAndAStalledOneHoldsOnlyItsOwn) {
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(400));
 }
 
-// An adapter that answers at once (the unpaced simulator) is called on the caller's thread,
-// and a throw still becomes INTERNAL; a paced simulator is handed to a worker as any other.
-TEST_F(SimTest, TheGuardCallsAnAdapterThatAnswersAtOnceOnTheCallersThread) {
-  class AtOnce final : public Detector {
+// A guard told to call on the caller's thread (for the unpaced simulator) does, and a throw
+// still becomes INTERNAL; by default it hands each call to a worker. Only the unpaced simulator
+// answers at once.
+TEST_F(SimTest, TheGuardCallsOnTheCallersThreadWhenToldTo) {
+  class Recording final : public Detector {
    public:
     Result<std::vector<Detection>> Detect(const std::vector<std::string>& targets, double,
                                           Deadline) override {
@@ -343,21 +344,23 @@ TEST_F(SimTest, TheGuardCallsAnAdapterThatAnswersAtOnceOnTheCallersThread) {
       if (!targets.empty() && targets[0] == "throw") throw std::runtime_error("bad frame");
       return std::vector<Detection>{};
     }
-    bool AnswersAtOnce() const override { return true; }
     pid_t thread = 0;
   };
-  auto at_once = std::make_shared<AtOnce>();
-  GuardedDetector detector(at_once);
-  ASSERT_TRUE(detector.Detect({"keys"}, 1.0, Soon()).ok());
-  EXPECT_EQ(at_once->thread, gettid());
-  auto thrown = detector.Detect({"throw"}, 1.0, Soon());
+  auto inner = std::make_shared<Recording>();
+  GuardedDetector at_once(inner, GuardCalls::kOnCallersThread);
+  ASSERT_TRUE(at_once.Detect({"keys"}, 1.0, Soon()).ok());
+  EXPECT_EQ(inner->thread, gettid());
+  auto thrown = at_once.Detect({"throw"}, 1.0, Soon());
   EXPECT_EQ(thrown.status().code(), StatusCode::kInternal);
   EXPECT_NE(thrown.status().message().find("bad frame"), std::string::npos);
+  GuardedDetector on_worker(inner);
+  ASSERT_TRUE(on_worker.Detect({"keys"}, 1.0, Soon()).ok());
+  EXPECT_NE(inner->thread, gettid());
 
   SimOptions paced;
   paced.time_scale = 25;
-  EXPECT_TRUE(SimDetector(Make({})).AnswersAtOnce());
-  EXPECT_FALSE(SimDetector(Make(paced)).AnswersAtOnce());
+  EXPECT_TRUE(Make({})->AnswersAtOnce());
+  EXPECT_FALSE(Make(paced)->AnswersAtOnce());
 }
 
 TEST(SimGuardedTest, StallsAndThrowsBecomeStatuses) {

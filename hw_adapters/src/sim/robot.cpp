@@ -437,6 +437,4 @@ Result<std::vector<Detection>> SimDetector::Detect(const std::vector<std::string
   return robot_->Look(targets, budget_s);
 }
 
-bool SimDetector::AnswersAtOnce() const { return robot_->AnswersAtOnce(); }
-
 }  // namespace seekd::hw

@@ -34,8 +34,6 @@ class Detector {
   // may return early once something is detected. Empty when nothing was seen.
   [[nodiscard]] virtual Result<std::vector<Detection>> Detect(
       const std::vector<std::string>& targets, double budget_s, Deadline deadline) = 0;
-  // As RobotAdapter::AnswersAtOnce: GuardedDetector then calls on the caller's thread.
-  virtual bool AnswersAtOnce() const { return false; }
 };
 
 }  // namespace seekd::hw

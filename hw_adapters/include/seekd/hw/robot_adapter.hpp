@@ -55,10 +55,6 @@ class RobotAdapter {
   // The robot's Placeable side, when it can be put anywhere at once (a simulator, a driver that
   // says PLACE_AT); null for a real robot, which starts a search wherever it is.
   virtual Placeable* placeable() { return nullptr; }
-  // True when every call returns at once on the caller's thread and cannot stall or block (an
-  // unpaced simulator: its calls are computation only). GuardedRobot then makes the calls on
-  // the caller's thread instead of handing each to a worker and back.
-  virtual bool AnswersAtOnce() const { return false; }
 };
 
 }  // namespace seekd::hw

@@ -121,15 +121,17 @@ class CostmapCache {
 // OK, or INVALID_ARGUMENT when `start` lies outside the map.
 [[nodiscard]] Status CheckStartOnMap(const storage::MapRecord& map, const Eigen::Vector2d& start);
 
-// The start's connected component on the world's costmap: INVALID_ARGUMENT for a start off the
-// map, FAILED_PRECONDITION for one in an obstacle (or closer than the robot radius to one).
-[[nodiscard]] Result<std::int32_t> StartComponent(const World& world, const PlanRequest& request);
+// The connected component of `start` on the world's costmap (built for a robot of
+// `robot_radius_m`): INVALID_ARGUMENT for a start off the map, FAILED_PRECONDITION for one in an
+// obstacle (or closer than the robot radius to one).
+[[nodiscard]] Result<std::int32_t> StartComponent(const World& world, const Eigen::Vector2d& start,
+                                                  double robot_radius_m);
 
-// A plan on `world` from request.start, leaving out what `progress` has searched.
-// INVALID_ARGUMENT for a start off the map; FAILED_PRECONDITION for a start in an obstacle or
-// one that reaches no location.
+// A plan on `world` from `start` (the request's for a first plan; where the robot stands for a
+// replan), leaving out what `progress` has searched. INVALID_ARGUMENT for a start off the map;
+// FAILED_PRECONDITION for a start in an obstacle or one that reaches no location.
 [[nodiscard]] Result<PlanOutcome> PlanOn(World& world, CostmapCache& cache,
-                                         const PlanRequest& request,
+                                         const PlanRequest& request, const Eigen::Vector2d& start,
                                          const SearchProgress& progress = {});
 
 }  // namespace seekd::search

@@ -95,7 +95,6 @@ class SimDetector final : public Detector {
   explicit SimDetector(std::shared_ptr<SimRobot> robot) : robot_(std::move(robot)) {}
   Result<std::vector<Detection>> Detect(const std::vector<std::string>& targets, double budget_s,
                                         Deadline deadline) override;
-  bool AnswersAtOnce() const override;
 
  private:
   std::shared_ptr<SimRobot> robot_;
@@ -114,8 +113,9 @@ class SimRobot final : public RobotAdapter,
   Status ApproachSurface(double distance_m, Deadline deadline) override;
   Result<bool> ObstructionAhead(double range_m, Deadline deadline) override;
   Status Stop() override;
-  // Unpaced (time_scale 0), a call is computation only.
-  bool AnswersAtOnce() const override { return options_.time_scale <= 0; }
+  // Unpaced (time_scale 0), a call is computation only: its guard may call it on the caller's
+  // thread (hw::GuardCalls::kOnCallersThread).
+  bool AnswersAtOnce() const { return options_.time_scale <= 0; }
 
   // Puts the robot at a pose (true and believed), e.g. before a new run.
   void Teleport(const Pose2D& pose);
