@@ -1,0 +1,65 @@
+#pragma once
+// What a robot's camera sees of a piece of furniture with several levels (a bookcase's shelves,
+// a TV cabinet's, the cubby under a coffee table): from a viewpoint and a pitch, which part of
+// each level is in view. A level is seen from above only, with the camera higher than it and
+// far enough back to look down at it; a level under another is seen through the space between
+// them (from low and close), and the level above hides the rest. A level's closed sides (a
+// bookcase's back and ends) are walls up to the level above.
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <vector>
+
+#include "seekd/core/pose.hpp"
+#include "seekd/maps/polygon.hpp"
+
+namespace seekd::planner {
+
+// A robot's camera: its mount, the pitches its head can take (equal for a fixed camera), its
+// fields of view and its range. Pitch is measured below the horizontal.
+struct CameraModel {
+  double mount_height_m = 1.0;
+  double pitch_min_rad = 0.35;
+  double pitch_max_rad = 0.35;
+  double horizontal_fov_rad = 1.047;  // 60 degrees
+  double vertical_fov_rad = 0.82;
+  double range_m = 3.0;
+  // A surface looked at more shallowly than this is not searched: what lies on it hides itself.
+  double min_elevation_rad = 0.1;
+};
+
+// One surface of a piece of furniture.
+struct Level {
+  double height_m = 0;
+  maps::Polygon polygon;  // m, map frame
+  // Per edge i (vertex i to i + 1): true when the camera can look in through it; empty: every
+  // edge is open. A closed edge is a wall from this level up to the next one.
+  std::vector<bool> open_edges;
+};
+
+// A piece's levels, the lowest first (heights increasing).
+using LevelStack = std::vector<Level>;
+
+// True when the camera at `viewpoint` (its yaw the camera's heading) tilted by `pitch_rad` sees
+// the point `p` of level `index`: within range and both fields of view, looked down at by at
+// least min_elevation_rad, and the sight line reaching it through an open side or from above,
+// not through a level over it.
+bool Sees(const CameraModel& camera, const Pose2D& viewpoint, double pitch_rad,
+          const LevelStack& levels, std::size_t index, const Eigen::Vector2d& p);
+
+// The share of level `index`'s area that the camera sees, over a grid of points `spacing_m`
+// apart (its centroid for a level smaller than one cell).
+double SeenShare(const CameraModel& camera, const Pose2D& viewpoint, double pitch_rad,
+                 const LevelStack& levels, std::size_t index, double spacing_m = 0.02);
+
+struct Look {
+  double pitch_rad = 0;
+  double share = 0;  // of the level's area seen at that pitch
+};
+
+// The pitch within the camera's range (in steps of `pitch_step_rad`, both ends included) that
+// sees the most of level `index`; the lowest such pitch on a tie.
+Look BestLook(const CameraModel& camera, const Pose2D& viewpoint, const LevelStack& levels,
+              std::size_t index, double pitch_step_rad = 0.02, double spacing_m = 0.02);
+
+}  // namespace seekd::planner

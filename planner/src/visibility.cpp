@@ -1,0 +1,124 @@
+#include "seekd/planner/visibility.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+namespace seekd::planner {
+namespace {
+
+constexpr double kEps = 1e-9;
+
+// Where the segment a -> b meets the segment c -> d, as a fraction of a -> b; nullopt when they
+// do not meet or are parallel.
+std::optional<double> Crossing(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                               const Eigen::Vector2d& c, const Eigen::Vector2d& d) {
+  const Eigen::Vector2d r = b - a, s = d - c, ca = c - a;
+  const double denom = r.x() * s.y() - r.y() * s.x();
+  if (std::abs(denom) < kEps) return std::nullopt;
+  const double t = (ca.x() * s.y() - ca.y() * s.x()) / denom;
+  const double u = (ca.x() * r.y() - ca.y() * r.x()) / denom;
+  if (t < 0 || t > 1 || u < 0 || u > 1) return std::nullopt;
+  return t;
+}
+
+// Within range and both fields of view, and looked down at steeply enough.
+bool InView(const CameraModel& camera, const Pose2D& viewpoint, double pitch_rad,
+            const Eigen::Vector3d& eye, const Eigen::Vector3d& q) {
+  const Eigen::Vector3d d = q - eye;
+  if (d.norm() > camera.range_m) return false;
+  const double elevation = std::atan2(-d.z(), d.head<2>().norm());
+  if (elevation < camera.min_elevation_rad) return false;
+  if (std::abs(elevation - pitch_rad) > camera.vertical_fov_rad / 2) return false;
+  const double bearing = std::remainder(std::atan2(d.y(), d.x()) - viewpoint.yaw, 2 * M_PI);
+  return std::abs(bearing) <= camera.horizontal_fov_rad / 2;
+}
+
+// True when a level above `index` lies across the sight line from q up to the eye.
+bool UnderALevel(const LevelStack& levels, std::size_t index, const Eigen::Vector3d& q,
+                 const Eigen::Vector3d& eye) {
+  for (std::size_t j = index + 1; j < levels.size(); ++j) {
+    const double z = levels[j].height_m;
+    if (eye.z() <= z) continue;
+    const double s = (z - q.z()) / (eye.z() - q.z());
+    const Eigen::Vector2d at = q.head<2>() + s * (eye.head<2>() - q.head<2>());
+    if (maps::ContainsEvenOdd(levels[j].polygon, at)) return true;
+  }
+  return false;
+}
+
+// True when the sight line from q leaves the space over level `index` through a closed side:
+// the first side it crosses, below the level above (the top level has no walls).
+bool ThroughAWall(const LevelStack& levels, std::size_t index, const Eigen::Vector3d& q,
+                  const Eigen::Vector3d& eye) {
+  const Level& level = levels[index];
+  if (level.open_edges.empty() || index + 1 == levels.size()) return false;
+  const std::size_t n = level.polygon.size();
+  double first = std::numeric_limits<double>::infinity();
+  bool closed = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto s =
+        Crossing(q.head<2>(), eye.head<2>(), level.polygon[i], level.polygon[(i + 1) % n]);
+    if (!s || *s <= kEps || *s >= first) continue;
+    first = *s;
+    closed = i < level.open_edges.size() && !level.open_edges[i];
+  }
+  return closed && q.z() + first * (eye.z() - q.z()) < levels[index + 1].height_m;
+}
+
+// Points of the polygon on a grid `spacing` apart (cell centres); its centroid when none.
+std::vector<Eigen::Vector2d> SamplePoints(const maps::Polygon& polygon, double spacing) {
+  std::vector<Eigen::Vector2d> out;
+  if (polygon.empty()) return out;
+  Eigen::Vector2d lo = polygon.front(), hi = polygon.front();
+  for (const auto& v : polygon) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  for (double x = lo.x() + spacing / 2; x < hi.x(); x += spacing) {
+    for (double y = lo.y() + spacing / 2; y < hi.y(); y += spacing) {
+      if (maps::ContainsEvenOdd(polygon, {x, y})) out.emplace_back(x, y);
+    }
+  }
+  if (out.empty()) out.push_back(maps::Centroid(polygon));
+  return out;
+}
+
+double ShareOf(const CameraModel& camera, const Pose2D& viewpoint, double pitch_rad,
+               const LevelStack& levels, std::size_t index,
+               const std::vector<Eigen::Vector2d>& points) {
+  if (points.empty()) return 0;
+  const auto seen = std::count_if(points.begin(), points.end(), [&](const Eigen::Vector2d& p) {
+    return Sees(camera, viewpoint, pitch_rad, levels, index, p);
+  });
+  return static_cast<double>(seen) / static_cast<double>(points.size());
+}
+
+}  // namespace
+
+bool Sees(const CameraModel& camera, const Pose2D& viewpoint, double pitch_rad,
+          const LevelStack& levels, std::size_t index, const Eigen::Vector2d& p) {
+  const Eigen::Vector3d eye(viewpoint.x, viewpoint.y, camera.mount_height_m);
+  const Eigen::Vector3d q(p.x(), p.y(), levels[index].height_m);
+  return InView(camera, viewpoint, pitch_rad, eye, q) && !UnderALevel(levels, index, q, eye) &&
+         !ThroughAWall(levels, index, q, eye);
+}
+
+double SeenShare(const CameraModel& camera, const Pose2D& viewpoint, double pitch_rad,
+                 const LevelStack& levels, std::size_t index, double spacing_m) {
+  return ShareOf(camera, viewpoint, pitch_rad, levels, index,
+                 SamplePoints(levels[index].polygon, spacing_m));
+}
+
+Look BestLook(const CameraModel& camera, const Pose2D& viewpoint, const LevelStack& levels,
+              std::size_t index, double pitch_step_rad, double spacing_m) {
+  const auto points = SamplePoints(levels[index].polygon, spacing_m);
+  Look best{camera.pitch_min_rad, -1};
+  for (double pitch = camera.pitch_min_rad;; pitch += pitch_step_rad) {
+    pitch = std::min(pitch, camera.pitch_max_rad);
+    const double share = ShareOf(camera, viewpoint, pitch, levels, index, points);
+    if (share > best.share) best = {pitch, share};
+    if (pitch >= camera.pitch_max_rad || pitch_step_rad <= 0) break;
+  }
+  return best;
+}
+
+}  // namespace seekd::planner

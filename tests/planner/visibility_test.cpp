@@ -1,0 +1,93 @@
+#include "seekd/planner/visibility.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace seekd::planner {
+namespace {
+
+// Counter-clockwise from (x0, y0): edge 0 along y0, 1 along x1, 2 along y1, 3 along x0.
+maps::Polygon Box(double x0, double y0, double x1, double y1) {
+  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+}
+
+CameraModel Fixed(double pitch, double vertical_fov) {
+  CameraModel c;
+  c.mount_height_m = 1.0;
+  c.pitch_min_rad = c.pitch_max_rad = pitch;
+  c.horizontal_fov_rad = 1.6;
+  c.vertical_fov_rad = vertical_fov;
+  c.range_m = 3.0;
+  c.min_elevation_rad = 0.1;
+  return c;
+}
+
+// A strip of table top 0.75 m high, 1.5 to 2.5 m ahead of a camera 1 m up: it is searched where
+// the camera looks down at it by 0.1 rad or more, i.e. up to 0.25 / tan(0.1) = 2.4916 m away.
+TEST(VisibilityTest, ATableTopIsSeenWhereTheCameraLooksDownAtItSteeplyEnough) {
+  const LevelStack table = {{0.75, Box(1.5, -0.01, 2.5, 0.01), {}}};
+  CameraModel camera = Fixed(0.1, 1.0);
+  EXPECT_NEAR(SeenShare(camera, {0, 0, 0}, 0.1, table, 0, 0.001), 0.9916, 0.002);
+  // Steeper than the whole strip is seen from here (0.25 / tan(0.2) = 1.23 m): nothing.
+  camera.min_elevation_rad = 0.2;
+  EXPECT_EQ(SeenShare(camera, {0, 0, 0}, 0.1, table, 0, 0.001), 0.0);
+  // Turned away from it: nothing.
+  camera.min_elevation_rad = 0.1;
+  EXPECT_EQ(SeenShare(camera, {0, 0, M_PI}, 0.1, table, 0, 0.001), 0.0);
+}
+
+TEST(VisibilityTest, ALevelAboveTheCameraIsNeverSeen) {
+  const LevelStack shelf = {{1.8, Box(1.0, -0.4, 1.3, 0.4), {}}};
+  CameraModel camera = Fixed(0, 1.0);
+  camera.pitch_min_rad = -0.6;
+  camera.pitch_max_rad = 1.0;
+  EXPECT_EQ(BestLook(camera, {0, 0, 0}, shelf, 0).share, 0.0);
+}
+
+// From 1 to 1.6 m ahead the table's elevations span 0.152 to 0.245 rad. A camera fixed at 0.9
+// rad with a 0.2 rad field sees none of it; a head that tilts from 0 to 0.9 sees all of it from
+// 0.16 rad (the lowest step whose field spans both: 0.14 + 0.1 < 0.245).
+TEST(VisibilityTest, AHeadThatTiltsFindsThePitchAFixedCameraMisses) {
+  const LevelStack table = {{0.75, Box(1.0, -0.3, 1.6, 0.3), {}}};
+  CameraModel camera = Fixed(0.9, 0.2);
+  EXPECT_EQ(BestLook(camera, {0, 0, 0}, table, 0).share, 0.0);
+  camera.pitch_min_rad = 0;
+  const Look look = BestLook(camera, {0, 0, 0}, table, 0);
+  EXPECT_NEAR(look.pitch_rad, 0.16, 1e-9);
+  EXPECT_DOUBLE_EQ(look.share, 1.0);
+}
+
+// Shelves at 0.1 and 0.5 m, 0.3 m deep, the camera 0.3 m in front of them and 1 m up. The sight
+// line to a point x of the low shelf meets the height 0.5 at 0.556 x + 0.311, over the upper
+// shelf from x = 1.24 on: the upper shelf hides the back 0.06 m, 20 %, of the low one.
+TEST(VisibilityTest, TheLevelAboveHidesTheBackOfTheOneUnderIt) {
+  const maps::Polygon strip = Box(1.0, -0.01, 1.3, 0.01);
+  const LevelStack shelves = {{0.1, strip, {}}, {0.5, strip, {}}};
+  const CameraModel camera = Fixed(1.1, 0.6);
+  EXPECT_NEAR(SeenShare(camera, {0.7, 0, 0}, 1.1, shelves, 0, 0.001), 0.8, 0.005);
+  EXPECT_FALSE(Sees(camera, {0.7, 0, 0}, 1.1, shelves, 0, {1.28, 0}));
+  EXPECT_TRUE(Sees(camera, {0.7, 0, 0}, 1.1, shelves, 0, {1.2, 0}));
+  const LevelStack low_only = {{0.1, strip, {}}};
+  EXPECT_NEAR(SeenShare(camera, {0.7, 0, 0}, 1.1, low_only, 0, 0.001), 1.0, 1e-9);
+}
+
+// A bookcase open at its front (x = 1) only. From its end, the sight line to any point of the
+// low shelf leaves through the end's wall (below 0.48 m, under the shelf at 0.5): nothing is
+// seen; open all round, all of it; from the front, all of it despite its walls.
+TEST(VisibilityTest, AClosedSideIsAWallUpToTheLevelAbove) {
+  const maps::Polygon outline = Box(1.0, -0.4, 1.3, 0.4);
+  LevelStack bookcase = {{0.1, outline, {false, false, false, true}}, {0.5, outline, {}}};
+  const CameraModel camera = Fixed(0.55, 0.6);
+  const Pose2D at_its_end{1.15, -1.5, M_PI / 2};
+  EXPECT_EQ(SeenShare(camera, at_its_end, 0.55, bookcase, 0), 0.0);
+  CameraModel tilting = camera;
+  tilting.pitch_min_rad = 0;
+  tilting.pitch_max_rad = 1.2;
+  EXPECT_DOUBLE_EQ(BestLook(tilting, {0.4, 0, 0}, bookcase, 0).share, 1.0);
+  bookcase[0].open_edges.clear();
+  EXPECT_DOUBLE_EQ(SeenShare(camera, at_its_end, 0.55, bookcase, 0), 1.0);
+}
+
+}  // namespace
+}  // namespace seekd::planner
