@@ -77,11 +77,22 @@ void PrintMaps(const std::vector<v1::Map>& maps) {
   t.Print(std::cout);
 }
 
+// The height, or each level's from the lowest ("0.10 / 0.50 / 1.20").
+std::string HeightText(const v1::Location& l) {
+  if (l.levels_size() == 0) return Fixed(l.height_m(), 2);
+  std::string out;
+  for (const auto& level : l.levels()) {
+    if (!out.empty()) out += " / ";
+    out += Fixed(level.height_m(), 2);
+  }
+  return out;
+}
+
 void PrintLocations(const std::vector<v1::Location>& locations) {
   Table t({"ID", "NAME", "VERTICES", "BOUNDS (m)", "HEIGHT (m)", "PRIORS"});
   for (const auto& l : locations) {
-    t.AddRow({l.id(), l.name(), std::to_string(l.polygon_size()), BoundsText(l),
-              Fixed(l.height_m(), 2), PriorsText(l)});
+    t.AddRow({l.id(), l.name(), std::to_string(l.polygon_size()), BoundsText(l), HeightText(l),
+              PriorsText(l)});
   }
   t.Print(std::cout);
 }

@@ -1,5 +1,6 @@
 #include "seekd/maps/geojson.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -19,7 +20,115 @@ std::string TypeOf(const json& object) {
   return type != object.end() && type->is_string() ? type->get<std::string>() : "";
 }
 
-// The name, the height and the priors of a Feature's properties.
+// {object: category} into `out`; `field` names the member in errors.
+Status ParsePriors(const json& priors, const std::string& field,
+                   std::map<std::string, PriorCategory>& out) {
+  if (!priors.is_object()) {
+    return Status::InvalidArgument(field + " must be an object {object: category}");
+  }
+  for (const auto& [object, category] : priors.items()) {
+    if (!category.is_string()) {
+      return Status::InvalidArgument("prior for '" + object + "' must be a category word");
+    }
+    const auto c = ParsePriorCategory(category.get<std::string>());
+    if (!c) {
+      return Status::InvalidArgument("prior for '" + object + "' has unknown category '" +
+                                     category.get<std::string>() +
+                                     "' (use guaranteed, likely, unlikely or impossible)");
+    }
+    out[object] = *c;
+  }
+  return Status::Ok();
+}
+
+// [x, y] number pairs.
+Status ParsePositions(const json& ring, Polygon& polygon) {
+  for (const auto& position : ring) {
+    if (!position.is_array() || position.size() < 2 || !position[0].is_number() ||
+        !position[1].is_number()) {
+      return Status::InvalidArgument("Polygon positions must be [x, y] number pairs");
+    }
+    polygon.emplace_back(position[0].get<double>(), position[1].get<double>());
+  }
+  return Status::Ok();
+}
+
+// A list of edge numbers.
+Status ParseSides(const json& sides, std::vector<int>& out) {
+  if (!sides.is_array()) return Status::InvalidArgument("open_sides must be a list of edges");
+  for (const auto& side : sides) {
+    if (!side.is_number_integer()) {
+      return Status::InvalidArgument(
+          "open_sides must be whole edge numbers (edge i runs from "
+          "vertex i to vertex i + 1)");
+    }
+    out.push_back(side.get<int>());
+  }
+  return Status::Ok();
+}
+
+Result<LevelSpec> ParseLevel(const json& level) {
+  if (!level.is_object()) return Status::InvalidArgument("must be an object with a height_m");
+  const auto height = level.find("height_m");
+  if (height == level.end() || !height->is_number()) {
+    return Status::InvalidArgument("height_m must be a number");
+  }
+  LevelSpec out;
+  out.height_m = height->get<double>();
+  if (const auto polygon = level.find("polygon"); polygon != level.end()) {
+    if (!polygon->is_array() || polygon->size() > kMaxPolygonVertices) {
+      return Status::InvalidArgument("polygon must be a list of at most " +
+                                     std::to_string(kMaxPolygonVertices) + " [x, y] positions");
+    }
+    SEEKD_RETURN_IF_ERROR(ParsePositions(*polygon, out.polygon).WithPrefix("polygon"));
+    out.polygon = Normalised(std::move(out.polygon));
+  }
+  if (const auto sides = level.find("open_sides"); sides != level.end()) {
+    SEEKD_RETURN_IF_ERROR(ParseSides(*sides, out.open_sides));
+  }
+  if (const auto priors = level.find("priors"); priors != level.end()) {
+    SEEKD_RETURN_IF_ERROR(ParsePriors(*priors, "priors", out.priors));
+  }
+  return out;
+}
+
+Result<std::vector<LevelSpec>> ParseLevels(const json& levels) {
+  if (!levels.is_array()) return Status::InvalidArgument("levels must be a list of levels");
+  if (levels.size() > kMaxLevels) {
+    return Status::InvalidArgument("levels: at most " + std::to_string(kMaxLevels) +
+                                   " levels, got " + std::to_string(levels.size()));
+  }
+  std::vector<LevelSpec> out;
+  for (std::size_t i = 0; i < levels.size(); ++i) {
+    auto level = ParseLevel(levels[i]);
+    if (!level.ok()) return level.status().WithPrefix("levels[" + std::to_string(i) + "]");
+    out.push_back(std::move(level).value());
+  }
+  return out;
+}
+
+nlohmann::ordered_json PriorsJson(const std::map<std::string, PriorCategory>& priors) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  for (const auto& [object, category] : priors) out[object] = ToString(category);
+  return out;
+}
+
+nlohmann::ordered_json LevelsJson(const std::vector<LevelSpec>& levels) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const auto& level : levels) {
+    nlohmann::ordered_json entry = {{"height_m", level.height_m}};
+    if (!level.polygon.empty()) {
+      entry["polygon"] = nlohmann::ordered_json::array();
+      for (const auto& v : level.polygon) entry["polygon"].push_back({v.x(), v.y()});
+    }
+    if (!level.open_sides.empty()) entry["open_sides"] = level.open_sides;
+    if (!level.priors.empty()) entry["priors"] = PriorsJson(level.priors);
+    out.push_back(std::move(entry));
+  }
+  return out;
+}
+
+// The name, the height, the priors and the levels of a Feature's properties.
 Status ParseProperties(const json& props, LocationSpec& spec) {
   const auto name = props.find("name");
   if (name == props.end() || !name->is_string()) {
@@ -32,21 +141,10 @@ Status ParseProperties(const json& props, LocationSpec& spec) {
     spec.height_m = h->get<double>();
   }
   if (const auto priors = props.find("priors"); priors != props.end() && !priors->is_null()) {
-    if (!priors->is_object()) {
-      return Status::InvalidArgument("properties.priors must be an object {object: category}");
-    }
-    for (const auto& [object, category] : priors->items()) {
-      if (!category.is_string()) {
-        return Status::InvalidArgument("prior for '" + object + "' must be a category word");
-      }
-      const auto c = ParsePriorCategory(category.get<std::string>());
-      if (!c) {
-        return Status::InvalidArgument("prior for '" + object + "' has unknown category '" +
-                                       category.get<std::string>() +
-                                       "' (use guaranteed, likely, unlikely or impossible)");
-      }
-      spec.priors[object] = *c;
-    }
+    SEEKD_RETURN_IF_ERROR(ParsePriors(*priors, "properties.priors", spec.priors));
+  }
+  if (const auto levels = props.find("levels"); levels != props.end() && !levels->is_null()) {
+    SEEKD_ASSIGN_OR_RETURN(spec.levels, ParseLevels(*levels));
   }
   return Status::Ok();
 }
@@ -76,13 +174,7 @@ Result<Polygon> ParsePolygon(const json& feature) {
                                    " vertices are accepted");
   }
   Polygon polygon;
-  for (const auto& position : ring) {
-    if (!position.is_array() || position.size() < 2 || !position[0].is_number() ||
-        !position[1].is_number()) {
-      return Status::InvalidArgument("Polygon positions must be [x, y] number pairs");
-    }
-    polygon.emplace_back(position[0].get<double>(), position[1].get<double>());
-  }
+  SEEKD_RETURN_IF_ERROR(ParsePositions(ring, polygon));
   return polygon;
 }
 
@@ -98,20 +190,98 @@ Result<LocationSpec> ParseFeature(const json& feature) {
   SEEKD_RETURN_IF_ERROR(ParseProperties(*props, spec));
   SEEKD_ASSIGN_OR_RETURN(Polygon polygon, ParsePolygon(feature));
   spec.polygon = Normalised(std::move(polygon));
+  NormaliseLevels(spec);
   return spec;
+}
+
+// A level's outline lies inside (or on) the location's.
+Status CheckInside(const Polygon& level, const Polygon& location) {
+  for (std::size_t i = 0; i < level.size(); ++i) {
+    const Eigen::Vector2d& v = level[i];
+    if (ContainsEvenOdd(location, v) || PointPolygonDistance(location, v) < 1e-6) continue;
+    return Status::InvalidArgument("polygon vertex " + std::to_string(i) + " (" +
+                                   std::to_string(v.x()) + ", " + std::to_string(v.y()) +
+                                   ") lies outside the location's outline");
+  }
+  return Status::Ok();
+}
+
+Status ValidateLevel(const LevelSpec& level, const LocationSpec& spec, const GridInfo* grid) {
+  if (!std::isfinite(level.height_m) || level.height_m < 0 || level.height_m > kMaxLevelHeightM) {
+    return Status::InvalidArgument("height_m " + std::to_string(level.height_m) +
+                                   " must be a number of metres in [0, 3]");
+  }
+  if (!level.polygon.empty()) {
+    SEEKD_RETURN_IF_ERROR(ValidatePolygon(level.polygon, grid).WithPrefix("polygon"));
+    SEEKD_RETURN_IF_ERROR(CheckInside(level.polygon, spec.polygon));
+  }
+  const int edges = static_cast<int>((level.polygon.empty() ? spec.polygon : level.polygon).size());
+  std::set<int> sides;
+  for (const int side : level.open_sides) {
+    if (side < 0 || side >= edges) {
+      return Status::InvalidArgument("open_sides: " + std::to_string(side) +
+                                     " is not an edge of its outline (0 to " +
+                                     std::to_string(edges - 1) + ")");
+    }
+    if (!sides.insert(side).second) {
+      return Status::InvalidArgument("open_sides names edge " + std::to_string(side) + " twice");
+    }
+  }
+  for (const auto& [object, category] : level.priors) {
+    SEEKD_RETURN_IF_ERROR(ValidateObjectName(object));
+  }
+  return Status::Ok();
+}
+
+Status ValidateLevels(const LocationSpec& spec, const GridInfo* grid) {
+  if (spec.levels.size() > kMaxLevels) {
+    return Status::InvalidArgument("at most " + std::to_string(kMaxLevels) + " levels, got " +
+                                   std::to_string(spec.levels.size()));
+  }
+  for (std::size_t i = 0; i < spec.levels.size(); ++i) {
+    const std::string where = "levels[" + std::to_string(i) + "]";
+    SEEKD_RETURN_IF_ERROR(ValidateLevel(spec.levels[i], spec, grid).WithPrefix(where));
+    for (std::size_t j = 0; j < i; ++j) {
+      if (spec.levels[j].height_m != spec.levels[i].height_m) continue;
+      return Status::InvalidArgument("levels[" + std::to_string(j) + "] and " + where +
+                                     " are both at " + std::to_string(spec.levels[i].height_m) +
+                                     " m; each level needs a height of its own");
+    }
+  }
+  return Status::Ok();
 }
 
 }  // namespace
 
+void NormaliseLevels(LocationSpec& spec) {
+  if (spec.levels.empty()) return;
+  std::stable_sort(spec.levels.begin(), spec.levels.end(),
+                   [](const LevelSpec& a, const LevelSpec& b) { return a.height_m < b.height_m; });
+  spec.height_m = spec.levels.back().height_m;
+}
+
+std::string WriteLevelsJson(const std::vector<LevelSpec>& levels) {
+  return LevelsJson(levels).dump();
+}
+
+Result<std::vector<LevelSpec>> ParseLevelsJson(std::string_view text) {
+  const json root = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (root.is_discarded()) return Status::InvalidArgument("levels do not parse as JSON");
+  return ParseLevels(root);
+}
+
 Status ValidateLocationSpec(const LocationSpec& spec, const GridInfo* grid) {
   SEEKD_RETURN_IF_ERROR(ValidateDisplayName(spec.name, "location name"));
-  if (!std::isfinite(spec.height_m) || spec.height_m < 0 || spec.height_m > 10) {
+  // With levels, height_m is the highest level's, checked with the levels.
+  if (spec.levels.empty() &&
+      (!std::isfinite(spec.height_m) || spec.height_m < 0 || spec.height_m > 10)) {
     return Status::InvalidArgument("height_m must be a finite number of metres in [0, 10]");
   }
   for (const auto& [object, category] : spec.priors) {
     SEEKD_RETURN_IF_ERROR(ValidateObjectName(object));
   }
-  return ValidatePolygon(spec.polygon, grid);
+  SEEKD_RETURN_IF_ERROR(ValidatePolygon(spec.polygon, grid));
+  return ValidateLevels(spec, grid);
 }
 
 Result<std::vector<LocationSpec>> ParseLocationsGeoJson(std::string_view text, const GridInfo* grid,
@@ -182,13 +352,13 @@ std::string WriteLocationsGeoJson(std::string_view map_name, const std::vector<L
     nlohmann::ordered_json ring = nlohmann::ordered_json::array();
     for (const auto& v : spec.polygon) ring.push_back({v.x(), v.y()});
     if (!spec.polygon.empty()) ring.push_back({spec.polygon.front().x(), spec.polygon.front().y()});
-    nlohmann::ordered_json priors = nlohmann::ordered_json::object();
-    for (const auto& [object, category] : spec.priors) priors[object] = ToString(category);
     nlohmann::ordered_json feature;
     feature["type"] = "Feature";
     feature["geometry"] = {{"type", "Polygon"},
                            {"coordinates", nlohmann::ordered_json::array({ring})}};
-    feature["properties"] = {{"name", spec.name}, {"height_m", spec.height_m}, {"priors", priors}};
+    feature["properties"] = {
+        {"name", spec.name}, {"height_m", spec.height_m}, {"priors", PriorsJson(spec.priors)}};
+    if (!spec.levels.empty()) feature["properties"]["levels"] = LevelsJson(spec.levels);
     root["features"].push_back(std::move(feature));
   }
   if (!categories.empty()) {

@@ -22,16 +22,44 @@ Result<PriorCategory> FromProto(v1::PriorCategory category, std::string_view obj
                                  " needs a category: GUARANTEED, LIKELY, UNLIKELY or IMPOSSIBLE");
 }
 
+namespace {
+
+maps::Polygon PolygonFromProto(const google::protobuf::RepeatedPtrField<v1::Point2D>& points) {
+  maps::Polygon polygon;
+  for (const auto& p : points) polygon.emplace_back(p.x(), p.y());
+  return maps::Normalised(std::move(polygon));
+}
+
+Result<std::map<std::string, PriorCategory>> PriorsOf(
+    const google::protobuf::Map<std::string, v1::PriorCategory>& priors) {
+  std::map<std::string, PriorCategory> out;
+  for (const auto& [object, category] : priors) {
+    SEEKD_ASSIGN_OR_RETURN(out[object], FromProto(category, object));
+  }
+  return out;
+}
+
+Result<maps::LevelSpec> LevelFromProto(const v1::LocationLevel& in) {
+  maps::LevelSpec level;
+  level.height_m = in.height_m();
+  level.polygon = PolygonFromProto(in.polygon());
+  level.open_sides.assign(in.open_sides().begin(), in.open_sides().end());
+  SEEKD_ASSIGN_OR_RETURN(level.priors, PriorsOf(in.priors()));
+  return level;
+}
+
+}  // namespace
+
 Result<maps::LocationSpec> FromProto(const v1::Location& in) {
   maps::LocationSpec spec;
   spec.name = in.name();
   spec.height_m = in.height_m();
-  maps::Polygon polygon;
-  for (const auto& p : in.polygon()) polygon.emplace_back(p.x(), p.y());
-  spec.polygon = maps::Normalised(std::move(polygon));
-  for (const auto& [object, category] : in.priors()) {
-    SEEKD_ASSIGN_OR_RETURN(auto c, FromProto(category, object));
-    spec.priors[object] = c;
+  spec.polygon = PolygonFromProto(in.polygon());
+  SEEKD_ASSIGN_OR_RETURN(spec.priors, PriorsOf(in.priors()));
+  for (int i = 0; i < in.levels_size(); ++i) {
+    auto level = LevelFromProto(in.levels(i));
+    if (!level.ok()) return level.status().WithPrefix("levels[" + std::to_string(i) + "]");
+    spec.levels.push_back(std::move(level).value());
   }
   return spec;
 }

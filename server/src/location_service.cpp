@@ -32,6 +32,7 @@ grpc::Status LocationServiceImpl::CreateLocation(grpc::ServerContext*,
     return ToGrpc(Status::InvalidArgument("location.map_id must name a map (id or name)"));
   }
   SEEKD_GRPC_ASSIGN_OR_RETURN(auto spec, FromProto(in));
+  maps::NormaliseLevels(spec);
   SEEKD_GRPC_RETURN_IF_ERROR(ValidateOnMap(db_, in.map_id(), spec));
   SEEKD_GRPC_ASSIGN_OR_RETURN(auto record,
                               storage::LocationRepository(db_).Create(in.map_id(), spec));
@@ -75,9 +76,10 @@ grpc::Status LocationServiceImpl::UpdateLocation(grpc::ServerContext*,
   const auto& paths = request->update_mask().paths();
   const bool all = paths.empty();
   for (const auto& path : paths) {
-    if (path != "name" && path != "polygon" && path != "height_m" && path != "priors") {
-      return ToGrpc(Status::InvalidArgument("update_mask path '" + path +
-                                            "' is not one of name, polygon, height_m, priors"));
+    if (path != "name" && path != "polygon" && path != "height_m" && path != "priors" &&
+        path != "levels") {
+      return ToGrpc(Status::InvalidArgument(
+          "update_mask path '" + path + "' is not one of name, polygon, height_m, priors, levels"));
     }
   }
   auto has = [&](std::string_view p) {
@@ -87,6 +89,8 @@ grpc::Status LocationServiceImpl::UpdateLocation(grpc::ServerContext*,
   if (has("polygon")) spec.polygon = patch.polygon;
   if (has("height_m")) spec.height_m = patch.height_m;
   if (has("priors")) spec.priors = patch.priors;
+  if (has("levels")) spec.levels = patch.levels;
+  maps::NormaliseLevels(spec);
 
   SEEKD_GRPC_RETURN_IF_ERROR(ValidateOnMap(db_, current.map_id, spec));
   SEEKD_GRPC_ASSIGN_OR_RETURN(auto record, repo.Update(current.id, spec));

@@ -44,18 +44,37 @@ void ToProto(const storage::MapRecord& in, v1::Map* out) {
   out->set_location_count(static_cast<std::uint32_t>(in.location_count));
 }
 
+namespace {
+
+void PolygonToProto(const maps::Polygon& polygon,
+                    google::protobuf::RepeatedPtrField<v1::Point2D>* out) {
+  for (const auto& v : polygon) {
+    auto* p = out->Add();
+    p->set_x(v.x());
+    p->set_y(v.y());
+  }
+}
+
+void PriorsToProto(const std::map<std::string, PriorCategory>& priors,
+                   google::protobuf::Map<std::string, v1::PriorCategory>* out) {
+  for (const auto& [object, category] : priors) (*out)[object] = ToProto(category);
+}
+
+}  // namespace
+
 void ToProto(const storage::LocationRecord& in, v1::Location* out) {
   out->set_id(in.id);
   out->set_map_id(in.map_id);
   out->set_name(in.spec.name);
   out->set_height_m(in.spec.height_m);
-  for (const auto& v : in.spec.polygon) {
-    auto* p = out->add_polygon();
-    p->set_x(v.x());
-    p->set_y(v.y());
-  }
-  for (const auto& [object, category] : in.spec.priors) {
-    (*out->mutable_priors())[object] = ToProto(category);
+  PolygonToProto(in.spec.polygon, out->mutable_polygon());
+  PriorsToProto(in.spec.priors, out->mutable_priors());
+  for (const auto& level : in.spec.levels) {
+    auto* l = out->add_levels();
+    l->set_height_m(level.height_m);
+    PolygonToProto(level.polygon, l->mutable_polygon());
+    for (const int side : level.open_sides) l->add_open_sides(side);
+    PriorsToProto(level.priors, l->mutable_priors());
   }
 }
 

@@ -39,11 +39,13 @@ Status LoadPriors(Database& db, std::int64_t location_row, maps::LocationSpec& s
   });
 }
 
-// Reads the locations a query selects (columns id, map_id, name, height_m, polygon).
+// Reads the locations a query selects (columns id, map_id, name, height_m, polygon, levels).
+// DATA_LOSS for levels that do not read back.
 Result<std::vector<LocationRecord>> ReadLocations(Database& db, Statement& st,
                                                   std::vector<std::int64_t>* rows = nullptr) {
   std::vector<LocationRecord> out;
   std::vector<std::int64_t> ids;
+  Status levels_read;
   SEEKD_RETURN_IF_ERROR(ForEachRow(st, [&](const Statement& row) {
     LocationRecord r;
     ids.push_back(row.ColumnInt(0));
@@ -52,8 +54,17 @@ Result<std::vector<LocationRecord>> ReadLocations(Database& db, Statement& st,
     r.spec.name = row.ColumnText(2);
     r.spec.height_m = row.ColumnDouble(3);
     r.spec.polygon = PolygonFromJson(row.ColumnText(4));
+    auto levels = maps::ParseLevelsJson(row.ColumnText(5));
+    if (levels.ok()) {
+      r.spec.levels = std::move(levels).value();
+    } else if (levels_read.ok()) {
+      levels_read =
+          Status(StatusCode::kDataLoss, "the stored levels of location '" + r.id +
+                                            "' do not read: " + levels.status().message());
+    }
     out.push_back(std::move(r));
   }));
+  SEEKD_RETURN_IF_ERROR(levels_read);
   for (size_t i = 0; i < out.size(); ++i)
     SEEKD_RETURN_IF_ERROR(LoadPriors(db, ids[i], out[i].spec));
   if (rows != nullptr) *rows = std::move(ids);
@@ -63,7 +74,7 @@ Result<std::vector<LocationRecord>> ReadLocations(Database& db, Statement& st,
 Result<LocationRecord> GetByRow(Database& db, std::int64_t row) {
   SEEKD_ASSIGN_OR_RETURN(
       auto st,
-      db.Prepare("SELECT id, map_id, name, height_m, polygon FROM locations WHERE id = ?"));
+      db.Prepare("SELECT id, map_id, name, height_m, polygon, levels FROM locations WHERE id = ?"));
   st.Bind(1, row);
   SEEKD_ASSIGN_OR_RETURN(auto records, ReadLocations(db, st));
   if (records.empty()) return Status::NotFound("no location '" + FormatId("loc", row) + "'");
@@ -102,13 +113,14 @@ Status WritePriors(Database& db, std::int64_t location_row, const maps::Location
 Result<std::int64_t> Insert(Database& db, std::int64_t map_row, const maps::LocationSpec& spec,
                             std::vector<std::string>* created) {
   SEEKD_RETURN_IF_ERROR(CheckNameFree(db, map_row, spec.name, 0));
-  auto st =
-      db.Prepare("INSERT INTO locations(map_id, name, height_m, polygon) VALUES (?, ?, ?, ?)");
+  auto st = db.Prepare(
+      "INSERT INTO locations(map_id, name, height_m, polygon, levels) VALUES (?, ?, ?, ?, ?)");
   if (!st.ok()) return st.status();
   st->Bind(1, map_row)
       .Bind(2, spec.name)
       .Bind(3, spec.height_m)
-      .Bind(4, PolygonToJson(spec.polygon));
+      .Bind(4, PolygonToJson(spec.polygon))
+      .Bind(5, maps::WriteLevelsJson(spec.levels));
   SEEKD_RETURN_IF_ERROR(st->Run());
   const std::int64_t row = db.LastInsertId();
   SEEKD_RETURN_IF_ERROR(WritePriors(db, row, spec, created));
@@ -138,11 +150,9 @@ Result<Page<LocationRecord>> LocationRepository::List(std::string_view map_id,
                                                       const PageRequest& page) {
   auto read = db_.Read();
   SEEKD_ASSIGN_OR_RETURN(auto map_row, ResolveMap(db_, map_id));
-  SEEKD_ASSIGN_OR_RETURN(
-      auto st,
-      db_.Prepare(
-          "SELECT id, map_id, name, height_m, polygon FROM locations WHERE map_id = ? AND id > ? "
-          "ORDER BY id LIMIT ?"));
+  SEEKD_ASSIGN_OR_RETURN(auto st, db_.Prepare("SELECT id, map_id, name, height_m, polygon, levels "
+                                              "FROM locations WHERE map_id = ? AND id > ? "
+                                              "ORDER BY id LIMIT ?"));
   st.Bind(1, map_row).Bind(2, page.after_row).Bind(3, static_cast<std::int64_t>(page.limit) + 1);
   std::vector<std::int64_t> rows;
   SEEKD_ASSIGN_OR_RETURN(auto records, ReadLocations(db_, st, &rows));
@@ -158,8 +168,9 @@ Result<Page<LocationRecord>> LocationRepository::List(std::string_view map_id,
 Result<std::vector<LocationRecord>> LocationRepository::ListAll(std::string_view map_id) {
   auto read = db_.Read();
   SEEKD_ASSIGN_OR_RETURN(auto map_row, ResolveMap(db_, map_id));
-  SEEKD_ASSIGN_OR_RETURN(auto st, db_.Prepare("SELECT id, map_id, name, height_m, polygon FROM "
-                                              "locations WHERE map_id = ? ORDER BY id"));
+  SEEKD_ASSIGN_OR_RETURN(auto st,
+                         db_.Prepare("SELECT id, map_id, name, height_m, polygon, levels FROM "
+                                     "locations WHERE map_id = ? ORDER BY id"));
   st.Bind(1, map_row);
   return ReadLocations(db_, st);
 }
@@ -174,8 +185,13 @@ Result<LocationRecord> LocationRepository::Update(std::string_view id,
   SEEKD_RETURN_IF_ERROR(CheckNameFree(db_, map_row, spec.name, row));
   SEEKD_ASSIGN_OR_RETURN(
       auto st,
-      db_.Prepare("UPDATE locations SET name = ?, height_m = ?, polygon = ? WHERE id = ?"));
-  st.Bind(1, spec.name).Bind(2, spec.height_m).Bind(3, PolygonToJson(spec.polygon)).Bind(4, row);
+      db_.Prepare(
+          "UPDATE locations SET name = ?, height_m = ?, polygon = ?, levels = ? WHERE id = ?"));
+  st.Bind(1, spec.name)
+      .Bind(2, spec.height_m)
+      .Bind(3, PolygonToJson(spec.polygon))
+      .Bind(4, maps::WriteLevelsJson(spec.levels))
+      .Bind(5, row);
   SEEKD_RETURN_IF_ERROR(st.Run());
   SEEKD_RETURN_IF_ERROR(WritePriors(db_, row, spec, nullptr));
   SEEKD_ASSIGN_OR_RETURN(auto record, GetByRow(db_, row));

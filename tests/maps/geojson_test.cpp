@@ -130,5 +130,64 @@ TEST(GeoJsonTest, RejectsEachKindOfBadFeature) {
   }
 }
 
+// A feature of the unit square with `levels` as its levels property.
+std::string WithLevels(const std::string& levels) {
+  return Collection(R"({"type": "Feature", "geometry": {"type": "Polygon", "coordinates": [)" +
+                    kSquare + R"(]}, "properties": {"name": "shelves", "levels": )" + levels +
+                    "}}");
+}
+
+TEST(GeoJsonTest, LevelsAreReadLowestFirstAndSetTheHeight) {
+  const GridInfo grid = ArenaGrid();
+  auto specs = ParseLocationsGeoJson(
+      WithLevels(R"([{"height_m": 0.5, "open_sides": [3], "priors": {"mug": "likely"}},
+                     {"height_m": 0.1, "polygon": [[1, 1], [2, 1], [2, 1.5], [1, 1.5]]}])"),
+      &grid);
+  ASSERT_TRUE(specs.ok()) << specs.status().ToString();
+  const LocationSpec& s = specs->front();
+  ASSERT_EQ(s.levels.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.levels[0].height_m, 0.1);
+  EXPECT_EQ(s.levels[0].polygon.size(), 4u);
+  EXPECT_DOUBLE_EQ(s.levels[1].height_m, 0.5);
+  EXPECT_EQ(s.levels[1].open_sides, std::vector<int>{3});
+  EXPECT_EQ(s.levels[1].priors.at("mug"), PriorCategory::kLikely);
+  EXPECT_DOUBLE_EQ(s.height_m, 0.5);  // the highest level's
+  // Written and read back equal; without levels nothing is written for them.
+  auto again = ParseLocationsGeoJson(WriteLocationsGeoJson("m", *specs), &grid);
+  ASSERT_TRUE(again.ok()) << again.status().ToString();
+  EXPECT_EQ(*again, *specs);
+  auto flat = ParseLocationsGeoJson(Collection(Feature("flat", kSquare)), &grid);
+  ASSERT_TRUE(flat.ok());
+  EXPECT_TRUE(flat->front().levels.empty());
+  EXPECT_EQ(WriteLocationsGeoJson("m", *flat).find("levels"), std::string::npos);
+}
+
+TEST(GeoJsonTest, RejectsEachKindOfBadLevelNamingIt) {
+  const GridInfo grid = ArenaGrid();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"([{"height_m": 3.2}])", "levels[0]: height_m 3.2"},
+      {R"([{"height_m": -0.1}])", "levels[0]: height_m -0.1"},
+      {R"([{"height_m": 0.4}, {"height_m": 0.4}])", "levels[0] and levels[1] are both at 0.4"},
+      {R"([{"height_m": 0.2, "polygon": [[1, 1], [2.5, 1], [2.5, 2], [1, 2]]}])",
+       "levels[0]: polygon vertex 1"},
+      {R"([{"height_m": 0.2, "open_sides": [4]}])", "levels[0]: open_sides: 4 is not an edge"},
+      {R"([{"height_m": 0.2, "open_sides": [1, 1]}])", "names edge 1 twice"},
+      {R"([{"height_m": "low"}])", "levels[0]: height_m must be a number"},
+      {R"({"height_m": 0.2})", "levels must be a list"},
+      {R"([{"height_m": 0.2, "priors": {"mug": "often"}}])", "unknown category 'often'"},
+      {R"([{"height_m": 0.1}, {"height_m": 0.2}, {"height_m": 0.3}, {"height_m": 0.4},
+           {"height_m": 0.5}, {"height_m": 0.6}, {"height_m": 0.7}, {"height_m": 0.8},
+           {"height_m": 0.9}])",
+       "at most 8 levels"},
+  };
+  for (const auto& [levels, says] : cases) {
+    auto specs = ParseLocationsGeoJson(WithLevels(levels), &grid);
+    ASSERT_FALSE(specs.ok()) << levels;
+    EXPECT_EQ(specs.status().code(), StatusCode::kInvalidArgument) << levels;
+    EXPECT_NE(specs.status().message().find(says), std::string::npos)
+        << levels << " -> " << specs.status().message();
+  }
+}
+
 }  // namespace
 }  // namespace seekd::maps

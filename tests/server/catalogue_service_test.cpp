@@ -212,6 +212,53 @@ TEST_F(CatalogueServiceTest, LocationCrudAndPriors) {
             grpc::StatusCode::NOT_FOUND);
 }
 
+// A bookcase's shelves, given in any order: kept lowest first, the location's height the top
+// shelf's; a shelf's own outline, open side and priors are kept, and an export and re-import
+// gives them back.
+TEST_F(CatalogueServiceTest, ALocationsLevelsAreKeptLowestFirstAndExported) {
+  ImportArena();
+  v1::CreateLocationRequest create;
+  *create.mutable_location() = Square("arena", "bookcase", 4.0, 5.0, 0.5);
+  auto* top = create.mutable_location()->add_levels();
+  top->set_height_m(1.2);
+  auto* low = create.mutable_location()->add_levels();
+  low->set_height_m(0.1);
+  for (auto [x, y] : {std::pair{4.0, 5.0}, {4.5, 5.0}, {4.5, 5.3}, {4.0, 5.3}}) {
+    auto* p = low->add_polygon();
+    p->set_x(x);
+    p->set_y(y);
+  }
+  low->add_open_sides(0);
+  (*low->mutable_priors())["shoes"] = v1::LIKELY;
+  v1::Location made;
+  ASSERT_TRUE(locations->CreateLocation(Ctx().get(), create, &made).ok());
+  v1::GetLocationRequest get;
+  get.set_id(made.id());
+  v1::Location stored;
+  ASSERT_TRUE(locations->GetLocation(Ctx().get(), get, &stored).ok());
+  ASSERT_EQ(stored.levels_size(), 2);
+  EXPECT_DOUBLE_EQ(stored.levels(0).height_m(), 0.1);
+  EXPECT_DOUBLE_EQ(stored.levels(1).height_m(), 1.2);
+  EXPECT_DOUBLE_EQ(stored.height_m(), 1.2);
+  EXPECT_EQ(stored.levels(0).polygon_size(), 4);
+  EXPECT_EQ(stored.levels(1).polygon_size(), 0);
+  ASSERT_EQ(stored.levels(0).open_sides_size(), 1);
+  EXPECT_EQ(stored.levels(0).priors().at("shoes"), v1::LIKELY);
+
+  v1::ExportLocationsRequest ex;
+  ex.set_map("arena");
+  v1::ExportLocationsResponse exported;
+  ASSERT_TRUE(locations->ExportLocations(Ctx().get(), ex, &exported).ok());
+  auto specs = maps::ParseLocationsGeoJson(exported.geojson(), nullptr);
+  ASSERT_TRUE(specs.ok()) << specs.status().ToString();
+  const auto it = std::find_if(specs->begin(), specs->end(),
+                               [](const maps::LocationSpec& s) { return s.name == "bookcase"; });
+  ASSERT_NE(it, specs->end());
+  ASSERT_EQ(it->levels.size(), 2u);
+  EXPECT_EQ(it->levels[0].open_sides, std::vector<int>{0});
+  EXPECT_EQ(it->levels[0].priors.at("shoes"), PriorCategory::kLikely);
+}
+
 TEST_F(CatalogueServiceTest, PagesThroughLocations) {
   ImportArena();
   v1::ListLocationsRequest request;
@@ -338,6 +385,30 @@ std::vector<BadRequest> BadRequests() {
          v1::DeleteMapResponse out;
          return t.maps->DeleteMap(ServerTest::Ctx().get(), r, &out);
        }},
+      {"a level above 3 m", C::INVALID_ARGUMENT,
+       create_location([](v1::Location& l) { l.add_levels()->set_height_m(3.2); })},
+      {"a level below the floor", C::INVALID_ARGUMENT,
+       create_location([](v1::Location& l) { l.add_levels()->set_height_m(-0.1); })},
+      {"two levels at one height", C::INVALID_ARGUMENT, create_location([](v1::Location& l) {
+         l.add_levels()->set_height_m(0.5);
+         l.add_levels()->set_height_m(0.5);
+       })},
+      {"a level's outline outside its location", C::INVALID_ARGUMENT,
+       create_location([](v1::Location& l) {
+         auto* level = l.add_levels();
+         level->set_height_m(0.2);
+         *level->mutable_polygon() = l.polygon();
+         level->mutable_polygon(1)->set_x(4.8);
+       })},
+      {"a level's open side that is not an edge", C::INVALID_ARGUMENT,
+       create_location([](v1::Location& l) {
+         auto* level = l.add_levels();
+         level->set_height_m(0.2);
+         level->add_open_sides(4);
+       })},
+      {"GeoJSON with a level above 3 m", C::INVALID_ARGUMENT,
+       import_locations(
+           R"({"type": "FeatureCollection", "features": [{"type": "Feature", "geometry": {"type": "Polygon", "coordinates": [[[4, 5], [4.5, 5], [4.5, 5.5], [4, 5.5]]]}, "properties": {"name": "tall", "levels": [{"height_m": 0.4}, {"height_m": 3.5}]}}]})")},
       {"polygon with 2 vertices", C::INVALID_ARGUMENT, create_location([](v1::Location& l) {
          l.mutable_polygon()->RemoveLast();
          l.mutable_polygon()->RemoveLast();

@@ -1,11 +1,13 @@
 // Search events in seekd's own stored form: what version 1 is, byte for byte; its round trip;
 // the refusals; and the migration that converts the API's JSON that earlier versions stored.
 #include "seekd/storage/event_payload.hpp"
-#include "seekd/storage/search_repository.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "seekd/storage/repositories.hpp"
+#include "seekd/storage/search_repository.hpp"
 #include "test_support.hpp"
 
 namespace seekd::storage {
@@ -103,8 +105,10 @@ TEST(EventPayloadTest, WhatIsNotAKnownVersionIsDataLoss) {
 TEST(EventPayloadTest, TheMigrationConvertsTheApisJsonThatEarlierVersionsStored) {
   TempDir dir;
   const auto& all = SeekdMigrations();
-  ASSERT_EQ(all.back().name, "event_payloads");
-  const std::vector<Migration> before(all.begin(), all.end() - 1);
+  const auto converting = std::find_if(
+      all.begin(), all.end(), [](const Migration& m) { return m.name == "event_payloads"; });
+  ASSERT_NE(converting, all.end());
+  const std::vector<Migration> before(all.begin(), converting);
   const std::vector<std::string> old_rows = {
       R"({"searchId":"search-1","kind":"STATE_CHANGED","state":"RUNNING","time":"2026-12-20T10:00:00.5Z"})",
       R"({"searchId":"search-1","kind":"DETECTION","elapsedS":185.22499999999999,)"

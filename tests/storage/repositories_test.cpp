@@ -391,6 +391,29 @@ TEST_F(RepositoriesTest, LocationUpdateAndNameClash) {
   EXPECT_EQ(locations.Delete(bar->id).code(), StatusCode::kNotFound);
 }
 
+TEST_F(RepositoriesTest, ALocationsLevelsAreStoredAndAnUnreadableOneIsDataLoss) {
+  ASSERT_TRUE(MapRepository(*db).Create(ArenaMap()).ok());
+  LocationRepository locations(*db);
+  maps::LocationSpec shelves = ArenaLocations()[0];
+  shelves.levels = {{0.1, {}, {0, 2}, {{"shoes", PriorCategory::kLikely}}},
+                    {1.1, shelves.polygon, {}, {}}};
+  auto made = locations.Create("arena", shelves);
+  ASSERT_TRUE(made.ok()) << made.status().ToString();
+  EXPECT_EQ(locations.Get(made->id)->spec, shelves);
+  shelves.levels.pop_back();
+  ASSERT_TRUE(locations.Update(made->id, shelves).ok());
+  EXPECT_EQ(locations.Get(made->id)->spec.levels, shelves.levels);
+
+  {
+    Transaction tx(*db);
+    ASSERT_TRUE(db->Exec("UPDATE locations SET levels = '{\"height_m\": 1}'").ok());
+    ASSERT_TRUE(tx.Commit().ok());
+  }
+  const auto read = locations.Get(made->id);
+  EXPECT_EQ(read.status().code(), StatusCode::kDataLoss);
+  EXPECT_NE(read.status().message().find(made->id), std::string::npos) << read.status().message();
+}
+
 TEST_F(RepositoriesTest, PriorsSetClearAndFilter) {
   ASSERT_TRUE(MapRepository(*db).Create(ArenaMap()).ok());
   ASSERT_TRUE(LocationRepository(*db).Import("arena", ArenaLocations(), false).ok());

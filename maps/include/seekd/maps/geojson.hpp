@@ -1,7 +1,8 @@
 #pragma once
 // Furniture annotations as GeoJSON: a FeatureCollection of Polygon features whose properties
-// are {"name": str, "height_m": number, "priors": {object: category}}, coordinates in metres
-// in the map frame.
+// are {"name": str, "height_m": number, "priors": {object: category}, "levels": [level]},
+// coordinates in metres in the map frame. A level is {"height_m": number, "polygon": [[x, y]],
+// "open_sides": [edge], "priors": {object: category}}, all but its height optional.
 
 #include <functional>
 #include <map>
@@ -15,17 +16,45 @@
 
 namespace seekd::maps {
 
+// One surface of a location that has several (a bookcase's shelves, the cubby under a table).
+struct LevelSpec {
+  double height_m = 0;  // m above the floor, in [0, kMaxLevelHeightM]
+  Polygon polygon;      // its own outline, inside the location's; empty: the location's
+  // The edges of its outline (edge i: vertex i to vertex i + 1) a camera can look in through; a
+  // closed edge is a wall up to the level above. Empty: every edge.
+  std::vector<int> open_sides;
+  std::map<std::string, PriorCategory> priors;  // empty: the location's
+
+  bool operator==(const LevelSpec&) const = default;
+};
+
+inline constexpr double kMaxLevelHeightM = 3.0;
+inline constexpr std::size_t kMaxLevels = 8;
+
 struct LocationSpec {
   std::string name;
   Polygon polygon;                              // normalised: not closed
-  double height_m = 0;                          // m
+  double height_m = 0;                          // m; with levels, the highest level's
   std::map<std::string, PriorCategory> priors;  // object name -> category
+  // Its surfaces, the lowest first; empty: one, at height_m.
+  std::vector<LevelSpec> levels;
 
   bool operator==(const LocationSpec&) const = default;
 };
 
-// Checks one location: its name, polygon (on `grid` when given), height and priors.
+// Puts the levels in order of height and, when there are any, height_m at the highest.
+void NormaliseLevels(LocationSpec& spec);
+
+// Checks one location: its name, polygon (on `grid` when given), height, priors and levels
+// (INVALID_ARGUMENT naming the level: a height outside [0, 3] m, two levels at one height, an
+// outline that is not a valid polygon or leaves the location's, a side that is not an edge of
+// it, more than kMaxLevels).
 [[nodiscard]] Status ValidateLocationSpec(const LocationSpec& spec, const GridInfo* grid);
+
+// The levels as the `levels` property holds them (and storage keeps them), and back.
+// INVALID_ARGUMENT naming the level and the field for one that is not such a list.
+std::string WriteLevelsJson(const std::vector<LevelSpec>& levels);
+[[nodiscard]] Result<std::vector<LevelSpec>> ParseLevelsJson(std::string_view text);
 
 // Asked between features: true stops the parse (the caller has gone or its deadline passed).
 using StopRequested = std::function<bool()>;
