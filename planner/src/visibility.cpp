@@ -108,6 +108,53 @@ double SeenShare(const CameraModel& camera, const Pose2D& viewpoint, double pitc
                  SamplePoints(levels[index].polygon, spacing_m));
 }
 
+LevelStack LevelsOf(const maps::LocationSpec& location) {
+  if (location.levels.empty()) return {{location.height_m, location.polygon, {}}};
+  LevelStack out;
+  for (const auto& spec : location.levels) {
+    Level level{spec.height_m, spec.polygon.empty() ? location.polygon : spec.polygon, {}};
+    if (!spec.open_sides.empty()) {
+      level.open_edges.assign(level.polygon.size(), false);
+      for (const int side : spec.open_sides) {
+        if (side >= 0 && static_cast<std::size_t>(side) < level.open_edges.size()) {
+          level.open_edges[static_cast<std::size_t>(side)] = true;
+        }
+      }
+    }
+    out.push_back(std::move(level));
+  }
+  return out;
+}
+
+LevelCoverage::LevelCoverage(LevelStack levels, double spacing_m) : levels_(std::move(levels)) {
+  for (const auto& level : levels_) {
+    points_.push_back(SamplePoints(level.polygon, spacing_m));
+    seen_.emplace_back(points_.back().size(), false);
+  }
+}
+
+void LevelCoverage::Look(const CameraModel& camera, const Pose2D& viewpoint, double pitch_rad) {
+  for (std::size_t i = 0; i < levels_.size(); ++i) {
+    for (std::size_t k = 0; k < points_[i].size(); ++k) {
+      if (!seen_[i][k]) seen_[i][k] = Sees(camera, viewpoint, pitch_rad, levels_, i, points_[i][k]);
+    }
+  }
+}
+
+double LevelCoverage::SeenShare(std::size_t level) const {
+  const auto& seen = seen_.at(level);
+  if (seen.empty()) return 0;
+  return static_cast<double>(std::count(seen.begin(), seen.end(), true)) /
+         static_cast<double>(seen.size());
+}
+
+bool LevelCoverage::Covered(double threshold) const {
+  for (std::size_t i = 0; i < levels_.size(); ++i) {
+    if (SeenShare(i) < threshold) return false;
+  }
+  return true;
+}
+
 Look BestLook(const CameraModel& camera, const Pose2D& viewpoint, const LevelStack& levels,
               std::size_t index, double pitch_step_rad, double spacing_m) {
   const auto points = SamplePoints(levels[index].polygon, spacing_m);

@@ -89,5 +89,38 @@ TEST(VisibilityTest, AClosedSideIsAWallUpToTheLevelAbove) {
   EXPECT_DOUBLE_EQ(SeenShare(camera, at_its_end, 0.55, bookcase, 0), 1.0);
 }
 
+// The shelves of the case above, open front and back: 0.3 m in front the camera sees 80 % of
+// the low one, 0.3 m behind the other 80 %; neither look alone reaches 90 %, both together see
+// both shelves whole.
+TEST(VisibilityTest, LooksFromTwoSidesTogetherCoverWhatNeitherCoversAlone) {
+  maps::LocationSpec cabinet;
+  cabinet.polygon = Box(1.0, -0.01, 1.3, 0.01);
+  cabinet.levels = {{0.1, {}, {1, 3}, {}}, {0.5, {}, {}, {}}};
+  const LevelStack levels = LevelsOf(cabinet);
+  ASSERT_EQ(levels.size(), 2u);
+  EXPECT_EQ(levels[0].open_edges, (std::vector<bool>{false, true, false, true}));
+  EXPECT_EQ(levels[1].polygon, cabinet.polygon);
+
+  const CameraModel camera = Fixed(1.1, 0.6);
+  LevelCoverage low_shelf({levels[0], levels[1]}, 0.001);
+  low_shelf.Look(camera, {0.7, 0, 0}, 1.1);
+  EXPECT_NEAR(low_shelf.SeenShare(0), 0.8, 0.005);
+  // The top shelf at 1.1 +- 0.3 rad: up to 0.5 / tan(0.8) = 0.486 m away, 62 % of it.
+  EXPECT_NEAR(low_shelf.SeenShare(1), 0.619, 0.005);
+  EXPECT_FALSE(low_shelf.Covered());
+  low_shelf.Look(camera, {1.6, 0, M_PI}, 1.1);
+  EXPECT_NEAR(low_shelf.SeenShare(0), 1.0, 1e-9);
+  EXPECT_NEAR(low_shelf.SeenShare(1), 1.0, 1e-9);
+  EXPECT_TRUE(low_shelf.Covered());
+
+  // Without levels, one surface at the location's height and outline, open all round.
+  cabinet.levels.clear();
+  cabinet.height_m = 0.75;
+  const LevelStack flat = LevelsOf(cabinet);
+  ASSERT_EQ(flat.size(), 1u);
+  EXPECT_DOUBLE_EQ(flat[0].height_m, 0.75);
+  EXPECT_TRUE(flat[0].open_edges.empty());
+}
+
 }  // namespace
 }  // namespace seekd::planner

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "seekd/core/pose.hpp"
+#include "seekd/maps/geojson.hpp"
 #include "seekd/maps/polygon.hpp"
 
 namespace seekd::planner {
@@ -40,6 +41,10 @@ struct Level {
 // A piece's levels, the lowest first (heights increasing).
 using LevelStack = std::vector<Level>;
 
+// A location's levels: its own (each outline its own or the location's, its open sides as open
+// edges), or one level at its height when it has none.
+LevelStack LevelsOf(const maps::LocationSpec& location);
+
 // True when the camera at `viewpoint` (its yaw the camera's heading) tilted by `pitch_rad` sees
 // the point `p` of level `index`: within range and both fields of view, looked down at by at
 // least min_elevation_rad, and the sight line reaching it through an open side or from above,
@@ -61,5 +66,23 @@ struct Look {
 // sees the most of level `index`; the lowest such pitch on a tie.
 Look BestLook(const CameraModel& camera, const Pose2D& viewpoint, const LevelStack& levels,
               std::size_t index, double pitch_step_rad = 0.02, double spacing_m = 0.02);
+
+// What has been seen of a location's levels, look by look: a level's share is that of its
+// points (a grid `spacing_m` apart) seen by any look so far.
+class LevelCoverage {
+ public:
+  explicit LevelCoverage(LevelStack levels, double spacing_m = 0.02);
+  // Marks what the camera sees from `viewpoint` at `pitch_rad`.
+  void Look(const CameraModel& camera, const Pose2D& viewpoint, double pitch_rad);
+  double SeenShare(std::size_t level) const;
+  // True when every level's seen share reaches `threshold`.
+  bool Covered(double threshold = 0.9) const;
+  const LevelStack& levels() const { return levels_; }
+
+ private:
+  LevelStack levels_;
+  std::vector<std::vector<Eigen::Vector2d>> points_;  // per level
+  std::vector<std::vector<bool>> seen_;               // per level, per point
+};
 
 }  // namespace seekd::planner
