@@ -39,11 +39,13 @@ class SimKindRobot final : public KindRobot {
     auto sim = std::make_shared<hw::SimRobot>(std::move(world), config_.sim,
                                               config_.start.value_or(Pose2D{}), clock);
     SEEKD_ASSIGN_OR_RETURN(auto detector, DetectorOf(sim, std::move(furniture), support));
-    // Unpaced, the simulator's calls are computation only; its camera's too.
+    // Unpaced, the simulator's calls and its coin toss are computation only (recognition in
+    // its rendered camera keeps the worker and its deadline, as any detector).
     const auto calls =
         sim->AnswersAtOnce() ? hw::GuardCalls::kOnCallersThread : hw::GuardCalls::kOnWorker;
+    const auto detector_calls = config_.detector == "opencv" ? hw::GuardCalls::kOnWorker : calls;
     active_.robot = std::make_shared<hw::GuardedRobot>(sim, calls);
-    active_.detector = std::make_shared<hw::GuardedDetector>(std::move(detector), calls);
+    active_.detector = std::make_shared<hw::GuardedDetector>(std::move(detector), detector_calls);
     active_.clock = clock;
     active_.wall_per_robot_s = config_.sim.time_scale > 0 ? 2.0 / config_.sim.time_scale : 0.0;
     sim_ = std::move(sim);
