@@ -124,144 +124,189 @@ Status AddPictures(storage::Database& db, server::ObjectModels& models, const Sc
   return Status::Ok();
 }
 
+// One home's seekd, in process: an in-memory database, the executor and what it needs.
+struct LabServer {
+  explicit LabServer(std::unique_ptr<storage::Database> database)
+      : db(std::move(database)),
+        models(*db),
+        robots(*db, models),
+        log(*db),
+        executor(*db, costmaps, robots, log) {
+    stopper.executor = &executor;
+  }
+  std::unique_ptr<storage::Database> db;
+  server::CostmapCache costmaps;
+  server::ObjectModels models;
+  server::RobotRegistry robots;
+  server::EventLog log;
+  server::SearchExecutor executor;
+  StopAtTargets stopper;
+};
+
+// Fresh furniture and priors for the scenario, then its overrides (and with detector opencv
+// the objects' pictures).
+Status SetScene(LabServer& lab, const std::string& map_id, const Home& home, const Scenario& sc,
+                const Settings& settings) {
+  storage::ObjectRepository objects(*lab.db);
+  SEEKD_ASSIGN_OR_RETURN(auto imported, storage::LocationRepository(*lab.db).Import(
+                                            map_id, home.specs, /*replace_existing=*/true));
+  for (const auto& [location, priors] : sc.priors_override) {
+    const std::string& wanted = location;  // a structured binding cannot be captured (clang 14)
+    const auto it = std::find_if(imported.locations.begin(), imported.locations.end(),
+                                 [&](const auto& l) { return l.spec.name == wanted; });
+    if (it == imported.locations.end()) {
+      return Status::InvalidArgument(sc.name + ": priors_override names unknown location '" +
+                                     location + "'");
+    }
+    for (const auto& [object, category] : priors) {
+      auto c = ParsePriorCategory(category);
+      if (!c) return Status::InvalidArgument(sc.name + ": unknown category '" + category + "'");
+      if (!objects.Get(object).ok()) (void)objects.Create(object);
+      SEEKD_ASSIGN_OR_RETURN(auto set, objects.SetPrior(it->id, object, *c));
+    }
+  }
+  if (settings.detector == "opencv") {
+    SEEKD_RETURN_IF_ERROR(AddPictures(*lab.db, lab.models, sc, settings.images));
+  }
+  return Status::Ok();
+}
+
+// The simulated robot of one run.
+server::RobotConfig LabRobot(const Settings& settings, const Scenario& sc, const std::string& id,
+                             std::uint64_t seed) {
+  server::RobotConfig robot;
+  robot.id = id;
+  robot.adapter = "sim";
+  robot.sim = settings.sim;
+  robot.sim.noise = settings.noise;
+  robot.sim.seed = seed;
+  robot.sim.max_linear_mps = settings.speed_mps;
+  robot.start = sc.start;
+  robot.objects = sc.truth;
+  robot.detector = settings.detector;
+  return robot;
+}
+
+// The search of one run: the variant is a strategy, or in experiment 2 a cost function.
+server::StartRequest LabRequest(const Settings& settings, const Scenario& sc,
+                                const std::string& map_id, const std::string& robot_id,
+                                const std::string& variant, std::uint64_t seed) {
+  server::StartRequest start;
+  start.plan.map = map_id;
+  start.plan.targets = sc.targets;
+  start.plan.start = sc.start.xy();
+  start.plan.seed = seed;
+  start.plan.speed_mps = settings.speed_mps;
+  start.has_start = true;
+  start.robot = robot_id;
+  start.strategy_options = settings.strategy_options;
+  if (settings.experiment == Experiment::kCostFunctions) {
+    start.strategy = planner::Strategy::kVisitOnly;
+    start.plan.cost = *planner::ParseCostFunction(variant);
+  } else {
+    start.strategy = *planner::ParseStrategy(variant);
+  }
+  return start;
+}
+
+Result<storage::SearchRecord> AwaitEnd(storage::SearchRepository& searches, const std::string& id) {
+  while (true) {
+    SEEKD_ASSIGN_OR_RETURN(auto now, searches.Get(id));
+    if (storage::IsFinal(now.state)) return now;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+}
+
+// What the events of a run say: the first plan, locations visited, viewpoints skipped, the
+// duration and what was left unsearched; in experiment 2 the objects found are those whose
+// location was reached, and the duration ends when the last of them was.
+void ReadEvents(const std::vector<v1::SearchEvent>& events, const Scenario& sc,
+                const std::set<std::string>& target_locations, bool visit_only, RunRow& row) {
+  std::set<std::string> reached;
+  double last_target_reached = -1;
+  for (const auto& e : events) {
+    if (e.kind() == v1::SearchEvent::PLAN_MADE) {
+      for (const auto& name : e.order())
+        row.first_plan += (row.first_plan.empty() ? "" : "|") + name;
+    }
+    if (visit_only ? e.kind() == v1::SearchEvent::ARRIVED
+                   : e.kind() == v1::SearchEvent::LOCATION_DONE)
+      ++row.locations_visited;
+    if (e.kind() == v1::SearchEvent::VIEWPOINT_SKIPPED) ++row.viewpoints_skipped;
+    if (e.kind() == v1::SearchEvent::ARRIVED && target_locations.count(e.location_name()) &&
+        reached.insert(e.location_name()).second && reached.size() == target_locations.size()) {
+      last_target_reached = e.elapsed_s();
+    }
+    if (e.kind() == v1::SearchEvent::FINISHED) {
+      row.duration_s = e.elapsed_s();
+      row.not_searched = e.unsearched_size();
+      row.recovery_s = e.recovery_s();
+    }
+  }
+  if (!visit_only) return;
+  for (const auto& t : sc.targets) {
+    if (sc.truth_location.count(t) && reached.count(sc.truth_location.at(t))) ++row.objects_found;
+  }
+  // Navigation time until the last location holding a target was reached (the whole run when
+  // one never was).
+  if (last_target_reached >= 0) row.duration_s = last_target_reached;
+}
+
+// One run: its robot, its search to the end, and its row.
+Result<RunRow> RunOnce(LabServer& lab, const std::string& map_id, const Home& home, size_t si,
+                       const std::string& variant, int rep, const Settings& settings) {
+  const Scenario& sc = home.scenarios[si];
+  const bool visit_only = settings.experiment == Experiment::kCostFunctions;
+  std::set<std::string> target_locations;
+  for (const auto& t : sc.targets) {
+    if (sc.truth_location.count(t)) target_locations.insert(sc.truth_location.at(t));
+  }
+  const std::uint64_t seed = RunSeed(settings.seed, home.first_index + si, rep);
+  const std::string robot_id =
+      "lab-" + std::to_string(si) + "-" + variant + "-" + std::to_string(rep);
+  SEEKD_RETURN_IF_ERROR(lab.robots.AddConfigured(LabRobot(settings, sc, robot_id, seed)));
+  if (visit_only) {
+    std::scoped_lock lock(lab.stopper.mutex);
+    lab.stopper.remaining = target_locations;
+  }
+  auto search = lab.executor.Start(LabRequest(settings, sc, map_id, robot_id, variant, seed));
+  if (!search.ok()) return search.status().WithPrefix(sc.name + " " + variant);
+  storage::SearchRepository searches(*lab.db);
+  SEEKD_ASSIGN_OR_RETURN(const auto record, AwaitEnd(searches, search->id));
+  SEEKD_ASSIGN_OR_RETURN(auto events, lab.log.After(search->id, 0, 100000));
+
+  RunRow row;
+  row.group = home.group;
+  row.scenario = sc.name;
+  row.variant = variant;
+  row.repetition = rep;
+  row.seed = seed;
+  row.targets = static_cast<int>(sc.targets.size());
+  row.state = std::string(storage::ToString(record.state));
+  if (!visit_only) row.objects_found = static_cast<int>(record.found.size());
+  ReadEvents(events, sc, target_locations, visit_only, row);
+  if (const auto stats = lab.robots.StatsOf(robot_id)) {
+    row.localisation_losses = stats->localisation_losses;
+    row.distance_m = stats->distance_m;
+  }
+  return row;
+}
+
 // Runs every (scenario, variant, repetition) of one home on its own database and executor.
 Status RunHome(const Home& home, const Settings& settings, std::vector<RunRow>& rows) {
   SEEKD_ASSIGN_OR_RETURN(auto db, storage::Database::Open(":memory:", storage::SeekdMigrations()));
   storage::NewMap new_map{"home", home.yaml_text, home.image, home.yaml, home.grid};
   SEEKD_ASSIGN_OR_RETURN(auto map, storage::MapRepository(*db).Create(new_map));
-
-  server::CostmapCache costmaps;
-  server::ObjectModels models(*db);
-  server::RobotRegistry robots(*db, models);
-  server::EventLog log(*db);
-  server::SearchExecutor executor(*db, costmaps, robots, log);
-  StopAtTargets stopper;
-  stopper.executor = &executor;
-  const bool visit_only = settings.experiment == Experiment::kCostFunctions;
-  if (visit_only) {
-    log.SetListener([&](const std::string& id, const v1::SearchEvent& e) { stopper.Hear(id, e); });
+  LabServer lab(std::move(db));
+  if (settings.experiment == Experiment::kCostFunctions) {
+    lab.log.SetListener(
+        [&lab](const std::string& id, const v1::SearchEvent& e) { lab.stopper.Hear(id, e); });
   }
-  storage::LocationRepository locations(*db);
-  storage::ObjectRepository objects(*db);
-  storage::SearchRepository searches(*db);
-
   for (size_t si = 0; si < home.scenarios.size(); ++si) {
-    const Scenario& sc = home.scenarios[si];
-    // Fresh furniture and priors for each scenario, then its overrides.
-    SEEKD_ASSIGN_OR_RETURN(auto imported,
-                           locations.Import(map.id, home.specs, /*replace_existing=*/true));
-    for (const auto& [location, priors] : sc.priors_override) {
-      const std::string& wanted = location;  // a structured binding cannot be captured (clang 14)
-      const auto it = std::find_if(imported.locations.begin(), imported.locations.end(),
-                                   [&](const auto& l) { return l.spec.name == wanted; });
-      if (it == imported.locations.end()) {
-        return Status::InvalidArgument(sc.name + ": priors_override names unknown location '" +
-                                       location + "'");
-      }
-      for (const auto& [object, category] : priors) {
-        auto c = ParsePriorCategory(category);
-        if (!c) return Status::InvalidArgument(sc.name + ": unknown category '" + category + "'");
-        if (!objects.Get(object).ok()) (void)objects.Create(object);
-        SEEKD_ASSIGN_OR_RETURN(auto set, objects.SetPrior(it->id, object, *c));
-      }
-    }
-    if (settings.detector == "opencv") {
-      SEEKD_RETURN_IF_ERROR(AddPictures(*db, models, sc, settings.images));
-    }
-    std::set<std::string> target_locations;
-    for (const auto& t : sc.targets) {
-      if (sc.truth_location.count(t)) target_locations.insert(sc.truth_location.at(t));
-    }
+    SEEKD_RETURN_IF_ERROR(SetScene(lab, map.id, home, home.scenarios[si], settings));
     for (const std::string& variant : settings.variants) {
       for (int rep = 0; rep < settings.repetitions; ++rep) {
-        const std::uint64_t seed = RunSeed(settings.seed, home.first_index + si, rep);
-        server::RobotConfig robot;
-        robot.id = "lab-" + std::to_string(si) + "-" + variant + "-" + std::to_string(rep);
-        robot.adapter = "sim";
-        robot.sim = settings.sim;
-        robot.sim.noise = settings.noise;
-        robot.sim.seed = seed;
-        robot.sim.max_linear_mps = settings.speed_mps;
-        robot.start = sc.start;
-        robot.objects = sc.truth;
-        robot.detector = settings.detector;
-        SEEKD_RETURN_IF_ERROR(robots.AddConfigured(robot));
-
-        server::StartRequest start;
-        start.plan.map = map.id;
-        start.plan.targets = sc.targets;
-        start.plan.start = sc.start.xy();
-        start.plan.seed = seed;
-        start.plan.speed_mps = settings.speed_mps;
-        start.has_start = true;
-        start.robot = robot.id;
-        start.strategy_options = settings.strategy_options;
-        if (visit_only) {
-          start.strategy = planner::Strategy::kVisitOnly;
-          start.plan.cost = *planner::ParseCostFunction(variant);
-          std::scoped_lock lock(stopper.mutex);
-          stopper.remaining = target_locations;
-        } else {
-          start.strategy = *planner::ParseStrategy(variant);
-        }
-        auto search = executor.Start(start);
-        if (!search.ok()) return search.status().WithPrefix(sc.name + " " + variant);
-        storage::SearchRecord record;
-        while (true) {
-          SEEKD_ASSIGN_OR_RETURN(auto now, searches.Get(search->id));
-          if (storage::IsFinal(now.state)) {
-            record = now;
-            break;
-          }
-          std::this_thread::sleep_for(std::chrono::microseconds(200));
-        }
-        SEEKD_ASSIGN_OR_RETURN(auto events, log.After(search->id, 0, 100000));
-
-        RunRow row;
-        row.group = home.group;
-        row.scenario = sc.name;
-        row.variant = variant;
-        row.repetition = rep;
-        row.seed = seed;
-        row.targets = static_cast<int>(sc.targets.size());
-        row.state = std::string(storage::ToString(record.state));
-        std::set<std::string> reached;
-        double last_target_reached = -1;
-        for (const auto& e : events) {
-          if (e.kind() == v1::SearchEvent::PLAN_MADE) {
-            for (const auto& name : e.order())
-              row.first_plan += (row.first_plan.empty() ? "" : "|") + name;
-          }
-          if (visit_only ? e.kind() == v1::SearchEvent::ARRIVED
-                         : e.kind() == v1::SearchEvent::LOCATION_DONE)
-            ++row.locations_visited;
-          if (e.kind() == v1::SearchEvent::VIEWPOINT_SKIPPED) ++row.viewpoints_skipped;
-          if (e.kind() == v1::SearchEvent::ARRIVED && target_locations.count(e.location_name()) &&
-              reached.insert(e.location_name()).second &&
-              reached.size() == target_locations.size()) {
-            last_target_reached = e.elapsed_s();
-          }
-          if (e.kind() == v1::SearchEvent::FINISHED) {
-            row.duration_s = e.elapsed_s();
-            row.not_searched = e.unsearched_size();
-            row.recovery_s = e.recovery_s();
-          }
-        }
-        if (!visit_only) {
-          row.objects_found = static_cast<int>(record.found.size());
-        } else {
-          for (const auto& t : sc.targets) {
-            if (sc.truth_location.count(t) && reached.count(sc.truth_location.at(t)))
-              ++row.objects_found;
-          }
-          // Navigation time until the last location holding a target was reached (the whole
-          // run when one never was).
-          if (last_target_reached >= 0) row.duration_s = last_target_reached;
-        }
-        if (const auto stats = robots.StatsOf(robot.id)) {
-          row.localisation_losses = stats->localisation_losses;
-          row.distance_m = stats->distance_m;
-        }
+        SEEKD_ASSIGN_OR_RETURN(auto row, RunOnce(lab, map.id, home, si, variant, rep, settings));
         rows.push_back(std::move(row));
       }
     }
