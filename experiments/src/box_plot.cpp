@@ -57,6 +57,35 @@ void DrawYTicks(cv::Mat& img, double lo, double hi, double step, int left, int r
   }
 }
 
+// One group's box at x = cx (half its width `half`): whiskers to the furthest values within
+// 1.5 IQR, the box from q1 to q3, the median, the outliers, and n under the axis.
+template <typename YOf>
+void DrawBox(cv::Mat& img, const BoxGroup& g, int cx, int half, int label_y, YOf y_of) {
+  const cv::Scalar box_fill(235, 206, 135), line(160, 90, 30);
+  const Summary s = Summarise(g.values);
+  const double fence_lo = s.q1 - 1.5 * s.iqr(), fence_hi = s.q3 + 1.5 * s.iqr();
+  double whisker_lo = s.q1, whisker_hi = s.q3;
+  for (double v : g.values) {
+    if (v >= fence_lo) whisker_lo = std::min(whisker_lo, v);
+    if (v <= fence_hi) whisker_hi = std::max(whisker_hi, v);
+  }
+  cv::line(img, {cx, y_of(whisker_lo)}, {cx, y_of(s.q1)}, line, 1, cv::LINE_AA);
+  cv::line(img, {cx, y_of(s.q3)}, {cx, y_of(whisker_hi)}, line, 1, cv::LINE_AA);
+  cv::line(img, {cx - half / 2, y_of(whisker_lo)}, {cx + half / 2, y_of(whisker_lo)}, line, 1);
+  cv::line(img, {cx - half / 2, y_of(whisker_hi)}, {cx + half / 2, y_of(whisker_hi)}, line, 1);
+  cv::rectangle(img, {cx - half, y_of(s.q3)}, {cx + half, y_of(s.q1)}, box_fill, cv::FILLED);
+  cv::rectangle(img, {cx - half, y_of(s.q3)}, {cx + half, y_of(s.q1)}, line, 1);
+  cv::line(img, {cx - half, y_of(s.median)}, {cx + half, y_of(s.median)}, cv::Scalar(30, 30, 200),
+           2);
+  for (double v : g.values) {
+    if (v < fence_lo || v > fence_hi) cv::circle(img, {cx, y_of(v)}, 3, line, 1, cv::LINE_AA);
+  }
+  const std::string n = "n=" + std::to_string(s.n);
+  const cv::Size ns = cv::getTextSize(n, cv::FONT_HERSHEY_SIMPLEX, 0.4, 1, nullptr);
+  cv::putText(img, n, {cx - ns.width / 2, label_y}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
+              cv::Scalar(110, 110, 110), 1, cv::LINE_AA);
+}
+
 }  // namespace
 
 std::string DrawBoxPlot(const std::vector<BoxGroup>& groups, const BoxPlotOptions& options,
@@ -81,7 +110,7 @@ std::string DrawBoxPlot(const std::vector<BoxGroup>& groups, const BoxPlotOption
   const int left = 80, right = 20, top = 50, bottom = 60;
   const int w = options.width, h = options.height;
   cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
-  const cv::Scalar ink(40, 40, 40), grid(225, 225, 225), box_fill(235, 206, 135), line(160, 90, 30);
+  const cv::Scalar ink(40, 40, 40), grid(225, 225, 225);
   auto y_of = [&](double v) {
     return static_cast<int>(std::lround(top + (hi - v) / (hi - lo) * (h - top - bottom)));
   };
@@ -99,28 +128,7 @@ std::string DrawBoxPlot(const std::vector<BoxGroup>& groups, const BoxPlotOption
     cv::putText(img, g.label, {cx - size.width / 2, h - bottom + 22}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
                 ink, 1, cv::LINE_AA);
     if (g.values.empty()) continue;
-    const Summary s = Summarise(g.values);
-    const double fence_lo = s.q1 - 1.5 * s.iqr(), fence_hi = s.q3 + 1.5 * s.iqr();
-    double whisker_lo = s.q1, whisker_hi = s.q3;
-    for (double v : g.values) {
-      if (v >= fence_lo) whisker_lo = std::min(whisker_lo, v);
-      if (v <= fence_hi) whisker_hi = std::max(whisker_hi, v);
-    }
-    cv::line(img, {cx, y_of(whisker_lo)}, {cx, y_of(s.q1)}, line, 1, cv::LINE_AA);
-    cv::line(img, {cx, y_of(s.q3)}, {cx, y_of(whisker_hi)}, line, 1, cv::LINE_AA);
-    cv::line(img, {cx - half / 2, y_of(whisker_lo)}, {cx + half / 2, y_of(whisker_lo)}, line, 1);
-    cv::line(img, {cx - half / 2, y_of(whisker_hi)}, {cx + half / 2, y_of(whisker_hi)}, line, 1);
-    cv::rectangle(img, {cx - half, y_of(s.q3)}, {cx + half, y_of(s.q1)}, box_fill, cv::FILLED);
-    cv::rectangle(img, {cx - half, y_of(s.q3)}, {cx + half, y_of(s.q1)}, line, 1);
-    cv::line(img, {cx - half, y_of(s.median)}, {cx + half, y_of(s.median)}, cv::Scalar(30, 30, 200),
-             2);
-    for (double v : g.values) {
-      if (v < fence_lo || v > fence_hi) cv::circle(img, {cx, y_of(v)}, 3, line, 1, cv::LINE_AA);
-    }
-    const std::string n = "n=" + std::to_string(s.n);
-    const cv::Size ns = cv::getTextSize(n, cv::FONT_HERSHEY_SIMPLEX, 0.4, 1, nullptr);
-    cv::putText(img, n, {cx - ns.width / 2, h - bottom + 40}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
-                cv::Scalar(110, 110, 110), 1, cv::LINE_AA);
+    DrawBox(img, g, cx, half, h - bottom + 40, y_of);
   }
   // Title and the y axis label (written upright beside the axis).
   cv::putText(img, options.title, {left, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6, ink, 1, cv::LINE_AA);

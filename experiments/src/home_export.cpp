@@ -8,24 +8,10 @@
 
 namespace seekd::experiments {
 
-Result<std::vector<std::string>> ExportHome(const GeneratedHome& home, const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) return Status::Internal("cannot create '" + dir + "': " + ec.message());
-  std::vector<std::string> written;
-  auto write = [&](const std::string& file, const std::string& bytes) -> Status {
-    const std::string path = (std::filesystem::path(dir) / file).string();
-    std::ofstream out(path, std::ios::binary);
-    out << bytes;
-    if (!out) return Status::Internal("cannot write '" + path + "'");
-    written.push_back(path);
-    return Status::Ok();
-  };
-  SEEKD_RETURN_IF_ERROR(write(home.name + ".yaml", home.yaml_text));
-  SEEKD_RETURN_IF_ERROR(write(home.name + ".pgm", home.image));
-  SEEKD_RETURN_IF_ERROR(
-      write(home.name + ".geojson", maps::WriteLocationsGeoJson(home.name, home.locations)));
+namespace {
 
+// The scenario file seekd-lab --scenarios reads: the home's one configuration.
+std::string ScenarioJson(const GeneratedHome& home) {
   nlohmann::ordered_json scenario;
   scenario["map"] = home.name + ".yaml";
   scenario["annotations"] = home.name + ".geojson";
@@ -43,9 +29,12 @@ Result<std::vector<std::string>> ExportHome(const GeneratedHome& home, const std
   }
   // An array of one: under clang a plain {configuration} is the object itself.
   scenario["configurations"] = nlohmann::ordered_json::array({configuration});
-  SEEKD_RETURN_IF_ERROR(write(home.name + "-scenarios.json", scenario.dump(1) + "\n"));
+  return scenario.dump(1) + "\n";
+}
 
-  // The picture, 1 px per cell, y up.
+// The picture, 1 or 2 px per cell, y up: the free space, the furniture, the objects (the
+// targets ringed) and the start as a triangle.
+cv::Mat Picture(const GeneratedHome& home) {
   const maps::GridInfo& info = home.grid.info();
   const int scale = info.width > 600 ? 1 : 2;
   cv::Mat image(info.height * scale, info.width * scale, CV_8UC3);
@@ -78,8 +67,31 @@ Result<std::vector<std::string>> ExportHome(const GeneratedHome& home, const std
   std::vector<cv::Point> tri = {px(s + 0.4 * f), px(s - 0.2 * f + 0.2 * left),
                                 px(s - 0.2 * f - 0.2 * left)};
   cv::fillConvexPoly(image, tri, cv::Scalar(0, 160, 0));
+  return image;
+}
+
+}  // namespace
+
+Result<std::vector<std::string>> ExportHome(const GeneratedHome& home, const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return Status::Internal("cannot create '" + dir + "': " + ec.message());
+  std::vector<std::string> written;
+  auto write = [&](const std::string& file, const std::string& bytes) -> Status {
+    const std::string path = (std::filesystem::path(dir) / file).string();
+    std::ofstream out(path, std::ios::binary);
+    out << bytes;
+    if (!out) return Status::Internal("cannot write '" + path + "'");
+    written.push_back(path);
+    return Status::Ok();
+  };
+  SEEKD_RETURN_IF_ERROR(write(home.name + ".yaml", home.yaml_text));
+  SEEKD_RETURN_IF_ERROR(write(home.name + ".pgm", home.image));
+  SEEKD_RETURN_IF_ERROR(
+      write(home.name + ".geojson", maps::WriteLocationsGeoJson(home.name, home.locations)));
+  SEEKD_RETURN_IF_ERROR(write(home.name + "-scenarios.json", ScenarioJson(home)));
   const std::string png = (std::filesystem::path(dir) / (home.name + ".png")).string();
-  if (!cv::imwrite(png, image)) return Status::Internal("cannot write '" + png + "'");
+  if (!cv::imwrite(png, Picture(home))) return Status::Internal("cannot write '" + png + "'");
   written.push_back(png);
   return written;
 }
