@@ -58,6 +58,78 @@ double Ms(std::chrono::steady_clock::duration d) {
   return std::chrono::duration<double, std::milli>(d).count();
 }
 
+// The home of attempt k: 2 x 2 or 3 x 2 rooms.
+Result<GeneratedHome> StudyHome(const PlannerStudyOptions& options, std::uint64_t k,
+                                std::uint64_t& seed) {
+  HomeOptions ho;
+  ho.seed = seed = options.seed * 1000003 + k;
+  ho.rooms_x = 2 + static_cast<int>(k % 2);
+  ho.rooms_y = 2;
+  char name[32];
+  std::snprintf(name, sizeof name, "home-%04d", static_cast<int>(k));
+  return GenerateHome(ho, name);
+}
+
+// The home's expected-time instance: each location's viewpoints, search time and, per target,
+// P(at location) from its priors; `categories` gets the priors, location by location.
+planner::BuiltInstance InstanceOf(const GeneratedHome& home, std::uint64_t seed, double speed_mps,
+                                  std::vector<std::vector<PriorCategory>>& categories) {
+  const maps::Costmap costmap(home.grid);
+  const auto start_cell = costmap.CellAt(home.start.head<2>());
+  const auto component = costmap.Components()[costmap.Index(*start_cell)];
+  std::mt19937_64 rng(seed);
+  const planner::StrategyOptions strategy;
+  std::vector<planner::ExpectedTimeInput> inputs;
+  for (const auto& l : home.locations) {
+    planner::ExpectedTimeInput in;
+    in.id = in.name = l.name;
+    std::vector<PriorCategory> cats;
+    for (const auto& t : home.targets) cats.push_back(l.priors.at(t));
+    categories.push_back(cats);
+    in.viewpoints = maps::GenerateViewpoints(l.polygon, costmap, component, {}, rng);
+    in.search_s = planner::EstimateSearchSeconds(planner::Strategy::kStepByStep, strategy,
+                                                 l.polygon, speed_mps);
+    inputs.push_back(std::move(in));
+  }
+  const planner::ProbabilityTable table;
+  for (size_t t = 0; t < home.targets.size(); ++t) {
+    std::vector<PriorCategory> column;
+    for (const auto& c : categories) column.push_back(c[t]);
+    const auto p = planner::LocationProbabilities(column, table);
+    for (size_t i = 0; i < inputs.size(); ++i) inputs[i].target_probabilities.push_back(p[i]);
+  }
+  planner::PathOracle oracle(costmap);
+  return planner::BuildTimeInstance(inputs, home.start.head<2>(), speed_mps, oracle);
+}
+
+// Every planner's expected time on the instance, the exact optimum and the times they took.
+Result<PlannerStudyRow> Compare(const planner::BuiltInstance& built,
+                                const std::vector<std::vector<PriorCategory>>& categories,
+                                const PlannerStudyOptions& options) {
+  PlannerStudyRow row;
+  const auto& inst = built.instance;
+  row.normal_euclidean = planner::ExpectedTimeObjective(
+      inst, GreedyOrder(built, categories, planner::CostFunction::kNormal, true));
+  row.normal = planner::ExpectedTimeObjective(
+      inst, GreedyOrder(built, categories, planner::CostFunction::kNormal));
+  row.weighted = planner::ExpectedTimeObjective(
+      inst, GreedyOrder(built, categories, planner::CostFunction::kWeighted));
+  row.quadratic = planner::ExpectedTimeObjective(
+      inst, GreedyOrder(built, categories, planner::CostFunction::kQuadratic));
+  auto t0 = std::chrono::steady_clock::now();
+  planner::HeuristicOptions ho_options;
+  ho_options.budget_s = options.heuristic_budget_s;
+  row.heuristic = planner::HeuristicExpectedTimeOrder(inst, ho_options).objective;
+  auto t1 = std::chrono::steady_clock::now();
+  auto exact = planner::ExactExpectedTimeOrder(inst, 16);
+  auto t2 = std::chrono::steady_clock::now();
+  if (!exact.ok()) return exact.status();
+  row.optimum = exact->objective;
+  row.heuristic_ms = Ms(t1 - t0);
+  row.exact_ms = Ms(t2 - t1);
+  return row;
+}
+
 }  // namespace
 
 Result<PlannerStudy> RunPlannerStudy(const PlannerStudyOptions& options) {
@@ -67,75 +139,22 @@ Result<PlannerStudy> RunPlannerStudy(const PlannerStudyOptions& options) {
     return Status::InvalidArgument("locations: 1 <= min <= max <= 16 (the exact planner's range)");
   }
   PlannerStudy study;
-  const planner::ProbabilityTable table;
-  const planner::StrategyOptions strategy;
   for (std::uint64_t k = 0; static_cast<int>(study.rows.size()) < options.homes; ++k) {
     if (k > static_cast<std::uint64_t>(options.homes) * 50)
       return Status::Internal("could not generate enough homes in the location range");
-    HomeOptions ho;
-    ho.seed = options.seed * 1000003 + k;
-    ho.rooms_x = 2 + static_cast<int>(k % 2);  // 2 x 2 or 3 x 2 rooms
-    ho.rooms_y = 2;
-    char name[32];
-    std::snprintf(name, sizeof name, "home-%04d", static_cast<int>(k));
-    SEEKD_ASSIGN_OR_RETURN(auto home, GenerateHome(ho, name));
-
-    const maps::Costmap costmap(home.grid);
-    const auto start_cell = costmap.CellAt(home.start.head<2>());
-    const auto component = costmap.Components()[costmap.Index(*start_cell)];
-    std::mt19937_64 rng(ho.seed);
-    std::vector<planner::ExpectedTimeInput> inputs;
+    std::uint64_t seed = 0;
+    SEEKD_ASSIGN_OR_RETURN(auto home, StudyHome(options, k, seed));
     std::vector<std::vector<PriorCategory>> categories;
-    for (const auto& l : home.locations) {
-      planner::ExpectedTimeInput in;
-      in.id = in.name = l.name;
-      std::vector<PriorCategory> cats;
-      for (const auto& t : home.targets) cats.push_back(l.priors.at(t));
-      categories.push_back(cats);
-      in.viewpoints = maps::GenerateViewpoints(l.polygon, costmap, component, {}, rng);
-      in.search_s = planner::EstimateSearchSeconds(planner::Strategy::kStepByStep, strategy,
-                                                   l.polygon, options.speed_mps);
-      inputs.push_back(std::move(in));
-    }
-    // Per target, P(at location) over the home.
-    for (size_t t = 0; t < home.targets.size(); ++t) {
-      std::vector<PriorCategory> column;
-      for (const auto& c : categories) column.push_back(c[t]);
-      const auto p = planner::LocationProbabilities(column, table);
-      for (size_t i = 0; i < inputs.size(); ++i) inputs[i].target_probabilities.push_back(p[i]);
-    }
-    planner::PathOracle oracle(costmap);
-    const planner::BuiltInstance built =
-        planner::BuildTimeInstance(inputs, home.start.head<2>(), options.speed_mps, oracle);
+    const planner::BuiltInstance built = InstanceOf(home, seed, options.speed_mps, categories);
     const int n = static_cast<int>(built.planned.size());
     if (n < options.min_locations || n > options.max_locations) {
       ++study.skipped_homes;
       continue;
     }
-    PlannerStudyRow row;
-    row.home = name;
+    SEEKD_ASSIGN_OR_RETURN(auto row, Compare(built, categories, options));
+    row.home = home.name;
     row.locations = n;
     row.targets = static_cast<int>(home.targets.size());
-    const auto& inst = built.instance;
-    row.normal_euclidean = planner::ExpectedTimeObjective(
-        inst, GreedyOrder(built, categories, planner::CostFunction::kNormal, true));
-    row.normal = planner::ExpectedTimeObjective(
-        inst, GreedyOrder(built, categories, planner::CostFunction::kNormal));
-    row.weighted = planner::ExpectedTimeObjective(
-        inst, GreedyOrder(built, categories, planner::CostFunction::kWeighted));
-    row.quadratic = planner::ExpectedTimeObjective(
-        inst, GreedyOrder(built, categories, planner::CostFunction::kQuadratic));
-    auto t0 = std::chrono::steady_clock::now();
-    planner::HeuristicOptions ho_options;
-    ho_options.budget_s = options.heuristic_budget_s;
-    row.heuristic = planner::HeuristicExpectedTimeOrder(inst, ho_options).objective;
-    auto t1 = std::chrono::steady_clock::now();
-    auto exact = planner::ExactExpectedTimeOrder(inst, 16);
-    auto t2 = std::chrono::steady_clock::now();
-    if (!exact.ok()) return exact.status();
-    row.optimum = exact->objective;
-    row.heuristic_ms = Ms(t1 - t0);
-    row.exact_ms = Ms(t2 - t1);
     study.rows.push_back(std::move(row));
   }
   return study;
