@@ -294,12 +294,13 @@ int Recovery(const std::vector<double>& method, const std::vector<double>& oracl
 
 }  // namespace
 
-std::string HabitStudyReport(const HabitStudy& study, const HabitStudyOptions& options,
-                             const std::string& plot_path) {
-  std::array<std::vector<double>, kMethods> mean;
-  for (int m = 0; m < kMethods; ++m) mean[m] = study.Mean(m);
-  std::string out = "# Learned priors against habits\n\n";
-  out += std::to_string(study.objects) + " objects in " + std::to_string(study.homes) +
+namespace {
+
+using Means = std::array<std::vector<double>, kMethods>;
+
+// The report's first paragraph: what was run, with which settings.
+std::string HabitSettings(const HabitStudy& study, const HabitStudyOptions& options) {
+  return std::to_string(study.objects) + " objects in " + std::to_string(study.homes) +
          " generated homes (seed " + std::to_string(options.seed) + "; " +
          std::to_string(study.skipped_homes) + " homes outside 3-" +
          std::to_string(options.max_locations) + " reachable locations skipped), " +
@@ -315,7 +316,11 @@ std::string HabitStudyReport(const HabitStudy& study, const HabitStudyOptions& o
          Fixed(options.learning.recency_half_life_s / kDay, 1) +
          " days. Mean time to find, s (travel at " + Fixed(options.speed_mps, 1) +
          " m/s and step-by-step search times):\n\n";
-  out +=
+}
+
+// The mean time to find of each method, window by window.
+std::string HabitTable(const Means& mean, const HabitStudyOptions& options) {
+  std::string out =
       "| searches | annotated | learned | last seen first | oracle | learned / oracle | "
       "learned vs annotated |\n| --- | --- | --- | --- | --- | --- | --- |\n";
   for (const auto& [a, b] : Windows(options)) {
@@ -325,11 +330,17 @@ std::string HabitStudyReport(const HabitStudy& study, const HabitStudyOptions& o
            Fixed(le, 1) + " | " + Fixed(ls, 1) + " | " + Fixed(orc, 1) + " | " +
            Fixed(le / orc, 3) + " | " + Fixed(100 * (1 - le / an), 1) + " % faster |\n";
   }
+  return out;
+}
+
+// Against the targets once learning has settled, and how soon each method recovers after the
+// habits change.
+std::string HabitVerdict(const Means& mean, const HabitStudyOptions& options) {
   const int settled_to = options.change_at > 0 ? options.change_at - 1 : options.searches;
   const double le = Window(mean[kLearned], 21, settled_to);
   const double orc = Window(mean[kOracle], 21, settled_to);
   const double an = Window(mean[kAnnotated], 21, settled_to);
-  out +=
+  std::string out =
       "\nAfter 20 searches (searches 21-" + std::to_string(settled_to) + "): learned / oracle " +
       Fixed(le / orc, 3) + " (target at most 1.10), learned " + Fixed(100 * (1 - le / an), 1) +
       " % faster than annotated (target at least 30 %); the oracle, the most any prior can give, "
@@ -345,18 +356,32 @@ std::string HabitStudyReport(const HabitStudy& study, const HabitStudyOptions& o
            said(Recovery(mean[kLastSeenFirst], mean[kOracle], options.change_at)) +
            " (means over three searches).\n";
   }
-  if (!plot_path.empty()) {
-    std::vector<LineSeries> series;
-    for (int m = 0; m < kMethods; ++m) series.push_back({HabitMethodName(m), mean[m]});
-    LinePlotOptions plot;
-    plot.title = "Mean time to find, " + std::to_string(study.objects) + " objects in " +
-                 std::to_string(study.homes) + " homes";
-    plot.x_label = "search (one a day; the habits change at the grey line)";
-    plot.y_label = "time to find (s)";
-    plot.marker_x = options.change_at;
-    const std::string error = DrawLinePlot(series, plot, plot_path);
-    out += error.empty() ? "\nPlot: " + plot_path + "\n" : "\nNo plot: " + error + "\n";
-  }
+  return out;
+}
+
+std::string HabitPlot(const HabitStudy& study, const Means& mean, const HabitStudyOptions& options,
+                      const std::string& plot_path) {
+  std::vector<LineSeries> series;
+  for (int m = 0; m < kMethods; ++m) series.push_back({HabitMethodName(m), mean[m]});
+  LinePlotOptions plot;
+  plot.title = "Mean time to find, " + std::to_string(study.objects) + " objects in " +
+               std::to_string(study.homes) + " homes";
+  plot.x_label = "search (one a day; the habits change at the grey line)";
+  plot.y_label = "time to find (s)";
+  plot.marker_x = options.change_at;
+  const std::string error = DrawLinePlot(series, plot, plot_path);
+  return error.empty() ? "\nPlot: " + plot_path + "\n" : "\nNo plot: " + error + "\n";
+}
+
+}  // namespace
+
+std::string HabitStudyReport(const HabitStudy& study, const HabitStudyOptions& options,
+                             const std::string& plot_path) {
+  Means mean;
+  for (int m = 0; m < kMethods; ++m) mean[m] = study.Mean(m);
+  std::string out = "# Learned priors against habits\n\n" + HabitSettings(study, options) +
+                    HabitTable(mean, options) + HabitVerdict(mean, options);
+  if (!plot_path.empty()) out += HabitPlot(study, mean, options, plot_path);
   return out;
 }
 
