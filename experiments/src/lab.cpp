@@ -314,6 +314,39 @@ Status RunHome(const Home& home, const Settings& settings, std::vector<RunRow>& 
   return Status::Ok();
 }
 
+// A scenario of the file: its targets, where they truly are, the start, its prior overrides.
+Scenario ScenarioOf(const json& s, const json& file) {
+  Scenario sc;
+  sc.name = s["name"].get<std::string>();
+  for (const auto& t : s["targets"]) sc.targets.push_back(t.get<std::string>());
+  for (const auto& t : s["truth"]) {
+    sc.truth.push_back(
+        {t["object"].get<std::string>(), {t["xy"][0].get<double>(), t["xy"][1].get<double>()}});
+    sc.truth_location[t["object"].get<std::string>()] = t["location"].get<std::string>();
+  }
+  const json& pose = s.contains("start_pose") ? s["start_pose"] : file["start_pose"];
+  sc.start = {pose["x"].get<double>(), pose["y"].get<double>(), pose.value("yaw", 0.0)};
+  if (s.contains("priors_override")) {
+    for (const auto& [location, priors] : s["priors_override"].items()) {
+      for (const auto& [object, category] : priors.items()) {
+        sc.priors_override[location][object] = category.get<std::string>();
+      }
+    }
+  }
+  return sc;
+}
+
+// The file's strategy_parameters over the defaults.
+void ReadStrategyParameters(const json& p, planner::StrategyOptions& so) {
+  so.approach_distance_m = p.value("approach_distance_m", so.approach_distance_m);
+  so.detect_timeout_s = p.value("detect_timeout_s", so.detect_timeout_s);
+  so.turn_rad = p.value("turn_deg", 90.0) * M_PI / 180;
+  so.step_m = p.value("step_m", so.step_m);
+  so.lap_radius_m = p.value("lap_radius_m", so.lap_radius_m);
+  so.min_stops_for_lap = p.value("min_stops_for_lap", so.min_stops_for_lap);
+  so.precomputed_points = p.value("precomputed_points", so.precomputed_points);
+}
+
 Result<Home> LoadScenarioFile(const LabOptions& options, Settings& settings) {
   SEEKD_ASSIGN_OR_RETURN(auto text, Read(options.scenarios));
   const json file = json::parse(text, nullptr, false);
@@ -345,37 +378,9 @@ Result<Home> LoadScenarioFile(const LabOptions& options, Settings& settings) {
 
   const json& list =
       settings.experiment == Experiment::kStrategies ? file["scenarios"] : file["configurations"];
-  for (const auto& s : list) {
-    Scenario sc;
-    sc.name = s["name"].get<std::string>();
-    for (const auto& t : s["targets"]) sc.targets.push_back(t.get<std::string>());
-    for (const auto& t : s["truth"]) {
-      sc.truth.push_back(
-          {t["object"].get<std::string>(), {t["xy"][0].get<double>(), t["xy"][1].get<double>()}});
-      sc.truth_location[t["object"].get<std::string>()] = t["location"].get<std::string>();
-    }
-    const json& pose = s.contains("start_pose") ? s["start_pose"] : file["start_pose"];
-    sc.start = {pose["x"].get<double>(), pose["y"].get<double>(), pose.value("yaw", 0.0)};
-    if (s.contains("priors_override")) {
-      for (const auto& [location, priors] : s["priors_override"].items()) {
-        for (const auto& [object, category] : priors.items()) {
-          sc.priors_override[location][object] = category.get<std::string>();
-        }
-      }
-    }
-    home.scenarios.push_back(std::move(sc));
-  }
-
+  for (const auto& s : list) home.scenarios.push_back(ScenarioOf(s, file));
   if (file.contains("strategy_parameters")) {
-    planner::StrategyOptions& so = settings.strategy_options;
-    const json& p = file["strategy_parameters"];
-    so.approach_distance_m = p.value("approach_distance_m", so.approach_distance_m);
-    so.detect_timeout_s = p.value("detect_timeout_s", so.detect_timeout_s);
-    so.turn_rad = p.value("turn_deg", 90.0) * M_PI / 180;
-    so.step_m = p.value("step_m", so.step_m);
-    so.lap_radius_m = p.value("lap_radius_m", so.lap_radius_m);
-    so.min_stops_for_lap = p.value("min_stops_for_lap", so.min_stops_for_lap);
-    so.precomputed_points = p.value("precomputed_points", so.precomputed_points);
+    ReadStrategyParameters(file["strategy_parameters"], settings.strategy_options);
   }
   settings.speed_mps = file.value("speed_mps", 0.3);
   return home;
@@ -420,44 +425,9 @@ Result<Home> GeneratedScenario(const std::string& layout, int index, std::uint64
   return home;
 }
 
-}  // namespace
-
-Result<LabResult> RunExperiment(const LabOptions& options) {
-  Settings settings;
-  settings.repetitions = options.repetitions;
-  settings.noise = options.noise;
-  settings.seed = options.seed;
-  settings.detector = options.detector;
-  settings.images = options.images;
-  if (!options.detection_curve.empty()) {
-    SEEKD_RETURN_IF_ERROR(hw::LoadDetectionCurve(options.detection_curve, settings.sim));
-  }
-  LabResult result;
-  if (options.homes <= 0) {
-    auto home = LoadScenarioFile(options, settings);
-    if (!home.ok()) return home.status();
-    result.experiment = settings.experiment;
-    result.variants = settings.variants;
-    result.groups = {""};
-    SEEKD_RETURN_IF_ERROR(RunHome(*home, settings, result.rows));
-    return result;
-  }
-
-  // The home study: experiment 2 on generated homes, homes spread over worker threads, each
-  // with its own database and executor; rows are gathered in home order.
-  if (options.layouts.empty()) return Status::InvalidArgument("no home layouts given");
-  for (const auto& layout : options.layouts) {
-    if (auto o = HomeLayout(layout); !o.ok()) return o.status();
-  }
-  settings.experiment = Experiment::kCostFunctions;
-  for (const auto& v : options.variants) {
-    if (!planner::ParseCostFunction(v))
-      return Status::InvalidArgument("unknown cost function '" + v + "'");
-  }
-  settings.variants = options.variants;
-  result.experiment = settings.experiment;
-  result.variants = settings.variants;
-  result.groups = options.layouts;
+// The home study: experiment 2 on generated homes, homes spread over worker threads, each with
+// its own database and executor; rows are gathered in home order.
+Status RunHomeStudy(const LabOptions& options, const Settings& settings, LabResult& result) {
   const size_t total = options.layouts.size() * static_cast<size_t>(options.homes);
   std::vector<std::vector<RunRow>> per_home(total);
   std::vector<Status> errors(total);
@@ -487,6 +457,46 @@ Result<LabResult> RunExperiment(const LabOptions& options) {
   for (auto& rows : per_home) {
     for (auto& r : rows) result.rows.push_back(std::move(r));
   }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<LabResult> RunExperiment(const LabOptions& options) {
+  Settings settings;
+  settings.repetitions = options.repetitions;
+  settings.noise = options.noise;
+  settings.seed = options.seed;
+  settings.detector = options.detector;
+  settings.images = options.images;
+  if (!options.detection_curve.empty()) {
+    SEEKD_RETURN_IF_ERROR(hw::LoadDetectionCurve(options.detection_curve, settings.sim));
+  }
+  LabResult result;
+  if (options.homes <= 0) {
+    auto home = LoadScenarioFile(options, settings);
+    if (!home.ok()) return home.status();
+    result.experiment = settings.experiment;
+    result.variants = settings.variants;
+    result.groups = {""};
+    SEEKD_RETURN_IF_ERROR(RunHome(*home, settings, result.rows));
+    return result;
+  }
+
+  if (options.layouts.empty()) return Status::InvalidArgument("no home layouts given");
+  for (const auto& layout : options.layouts) {
+    if (auto o = HomeLayout(layout); !o.ok()) return o.status();
+  }
+  settings.experiment = Experiment::kCostFunctions;
+  for (const auto& v : options.variants) {
+    if (!planner::ParseCostFunction(v))
+      return Status::InvalidArgument("unknown cost function '" + v + "'");
+  }
+  settings.variants = options.variants;
+  result.experiment = settings.experiment;
+  result.variants = settings.variants;
+  result.groups = options.layouts;
+  SEEKD_RETURN_IF_ERROR(RunHomeStudy(options, settings, result));
   return result;
 }
 
