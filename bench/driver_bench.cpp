@@ -97,6 +97,46 @@ BENCHMARK(BM_DriverCall)->ArgName("rotate")->Arg(0)->Arg(1)->Unit(benchmark::kMi
 // its end through a real seekd. remote 0: in-process simulator, 1: the simulator behind a
 // driver; scale: the simulator's time_scale (0: robot time costs no wall time, so only seekd's
 // own work and the calls are measured; 100: paced, 100 times faster than real time).
+// The arena's map and furniture, imported as a client would.
+void ImportArena(const std::shared_ptr<grpc::Channel>& channel) {
+  grpc::ClientContext c1, c2;
+  v1::ImportMapRequest map;
+  map.set_name("arena");
+  map.set_yaml(Read(Data("arena.yaml")));
+  map.set_image_data(Read(Data("arena.pgm")));
+  v1::Map m;
+  (void)v1::MapService::NewStub(channel)->ImportMap(&c1, map, &m);
+  v1::ImportLocationsRequest locations;
+  locations.set_map("arena");
+  locations.set_geojson(Read(Data("arena.geojson")));
+  v1::ImportLocationsResponse r;
+  (void)v1::LocationService::NewStub(channel)->ImportLocations(&c2, locations, &r);
+}
+
+// One search for the glasses and keys, watched to its end: its events; -1 when it could not
+// start, 0 when it did not succeed.
+int SearchOnce(v1::SearchService::Stub& search) {
+  v1::StartSearchRequest request;
+  request.set_map("arena");
+  request.add_targets("glasses");
+  request.add_targets("keys");
+  request.set_robot("sim-1");
+  request.mutable_start()->set_x(8.5);
+  request.mutable_start()->set_y(6.5);
+  v1::Search started;
+  grpc::ClientContext ctx;
+  if (!search.StartSearch(&ctx, request, &started).ok()) return -1;
+  grpc::ClientContext watch;
+  v1::WatchSearchRequest w;
+  w.set_id(started.id());
+  auto reader = search.WatchSearch(&watch, w);
+  v1::SearchEvent e;
+  int events = 0;
+  while (reader->Read(&e)) ++events;
+  (void)reader->Finish();
+  return e.state() == v1::SUCCEEDED ? events : 0;
+}
+
 void BM_ArenaSearch(benchmark::State& state) {
   const bool remote = state.range(0) == 1;
   const double scale = static_cast<double>(state.range(1));
@@ -126,46 +166,17 @@ void BM_ArenaSearch(benchmark::State& state) {
   auto srv = server::Server::Start(options).value();
   auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(srv->port()),
                                      grpc::InsecureChannelCredentials());
-  {
-    grpc::ClientContext c1, c2;
-    v1::ImportMapRequest map;
-    map.set_name("arena");
-    map.set_yaml(Read(Data("arena.yaml")));
-    map.set_image_data(Read(Data("arena.pgm")));
-    v1::Map m;
-    (void)v1::MapService::NewStub(channel)->ImportMap(&c1, map, &m);
-    v1::ImportLocationsRequest locations;
-    locations.set_map("arena");
-    locations.set_geojson(Read(Data("arena.geojson")));
-    v1::ImportLocationsResponse r;
-    (void)v1::LocationService::NewStub(channel)->ImportLocations(&c2, locations, &r);
-  }
+  ImportArena(channel);
   auto search = v1::SearchService::NewStub(channel);
   std::this_thread::sleep_for(300ms);  // the remote robot's first session
   int events = 0;
   for (auto _ : state) {
-    v1::StartSearchRequest request;
-    request.set_map("arena");
-    request.add_targets("glasses");
-    request.add_targets("keys");
-    request.set_robot("sim-1");
-    request.mutable_start()->set_x(8.5);
-    request.mutable_start()->set_y(6.5);
-    v1::Search started;
-    grpc::ClientContext ctx;
-    if (!search->StartSearch(&ctx, request, &started).ok()) {
+    events = SearchOnce(*search);
+    if (events < 0) {
       state.SkipWithError("StartSearch failed");
       break;
     }
-    grpc::ClientContext watch;
-    v1::WatchSearchRequest w;
-    w.set_id(started.id());
-    auto reader = search->WatchSearch(&watch, w);
-    v1::SearchEvent e;
-    events = 0;
-    while (reader->Read(&e)) ++events;
-    (void)reader->Finish();
-    if (e.state() != v1::SUCCEEDED) state.SkipWithError("the search did not succeed");
+    if (events == 0) state.SkipWithError("the search did not succeed");
   }
   state.counters["events"] = events;
   state.counters["rpcs"] = static_cast<double>(driver.service->calls()) / state.iterations();

@@ -78,7 +78,7 @@ add_test(NAME figures_test
     ${CMAKE_SOURCE_DIR})
 set_tests_properties(figures_test PROPERTIES TIMEOUT 300 LABELS figures)
 
-# The house rule on function length, in the libraries that hold seekd's logic.
+# The house rule on function length, in the libraries, the experiments and the benchmarks.
 find_program(SEEKD_PYTHON3 NAMES python3 REQUIRED)
 add_test(NAME function_length_test
   COMMAND ${SEEKD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/style/function_length_test.py

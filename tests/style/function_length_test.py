@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""No function over 60 lines in the libraries that hold seekd's logic.
+"""No function over 60 lines in the libraries that hold seekd's logic, the experiments and the
+benchmarks.
 
 Functions are found as clang-format lays them out: a definition starts at column 0 and its body
 ends with a "}" alone at column 0 (namespaces are not indented). A `main` is wiring and is left
@@ -12,7 +13,7 @@ import sys
 
 LIMIT = 60
 DIRS = ["server", "search", "planner", "hw_adapters", "storage", "maps", "vision", "core", "client",
-        "drivers"]
+        "drivers", "experiments", "bench"]
 NOT_A_FUNCTION = re.compile(r"^(namespace|class|struct|enum|union|using|template|typedef|extern|"
                             r"static_assert|#|//)")
 SIGNATURE_LINES = 8
