@@ -10,20 +10,14 @@ std::array<const RobotKind*, 2> Kinds() { return {&SimKind(), &RemoteKind()}; }
 
 }  // namespace
 
-const RobotKind* FindKind(std::string_view name) {
+Result<const RobotKind*> KindOf(const std::string& robot_id, const std::string& adapter) {
+  std::string known;
   for (const RobotKind* kind : Kinds()) {
-    if (kind->name == name) return kind;
+    if (kind->name == adapter) return kind;
+    known += (known.empty() ? "" : ", ") + std::string(kind->name);
   }
-  return nullptr;
-}
-
-std::string KnownKinds() {
-  std::string out;
-  for (const RobotKind* kind : Kinds()) {
-    if (!out.empty()) out += ", ";
-    out += kind->name;
-  }
-  return out;
+  return Status::InvalidArgument("robot '" + robot_id + "': unknown adapter type '" + adapter +
+                                 "' (known: " + known + ")");
 }
 
 bool UsesCategories(const std::string& detector) {

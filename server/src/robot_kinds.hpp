@@ -74,10 +74,10 @@ struct RobotKind {
 const RobotKind& SimKind();     // sim_kind.cpp
 const RobotKind& RemoteKind();  // remote_kind.cpp
 
-// The registered kind named `name`; null for none.
-const RobotKind* FindKind(std::string_view name);
-// The registered kinds' names, as an error message lists them ("sim, remote").
-std::string KnownKinds();
+// The registered kind robot `robot_id` names as its adapter; INVALID_ARGUMENT naming the robot
+// and the known kinds for none.
+[[nodiscard]] Result<const RobotKind*> KindOf(const std::string& robot_id,
+                                              const std::string& adapter);
 
 // Detectors that find objects by category (category, combined).
 bool UsesCategories(const std::string& detector);

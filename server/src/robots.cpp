@@ -73,11 +73,7 @@ Result<RobotConfig> ParseRobot(const YAML::Node& r, std::size_t index) {
   const std::string where = "robot '" + c.id + "'";
   SEEKD_RETURN_IF_ERROR(ValidateDisplayName(c.id, "robot id").WithPrefix(where));
   c.adapter = r["adapter"].as<std::string>();
-  const RobotKind* kind = FindKind(c.adapter);
-  if (!kind) {
-    return Status::InvalidArgument(where + ": unknown adapter type '" + c.adapter +
-                                   "' (known: " + KnownKinds() + ")");
-  }
+  SEEKD_ASSIGN_OR_RETURN(const RobotKind* kind, KindOf(c.id, c.adapter));
   for (const auto& entry : r) {
     const std::string key = entry.first.as<std::string>();
     if (key == "id" || key == "adapter") continue;
@@ -210,20 +206,15 @@ RobotRegistry::RobotRegistry(storage::Database& db, ObjectModels& models,
 
 RobotRegistry::~RobotRegistry() = default;
 
-Status RobotRegistry::Add(const std::string& id, Entry e) {
+Status RobotRegistry::CheckFree(const std::string& id) const {
   if (robots_.count(id)) return Status::InvalidArgument("robot '" + id + "' exists");
-  robots_[id] = std::move(e);
   return Status::Ok();
 }
 
 Status RobotRegistry::AddConfigured(const RobotConfig& config) {
   std::scoped_lock lock(mutex_);
-  if (robots_.count(config.id)) return Status::InvalidArgument("robot '" + config.id + "' exists");
-  const RobotKind* kind = FindKind(config.adapter);
-  if (!kind) {
-    return Status::InvalidArgument("robot '" + config.id + "': unknown adapter type '" +
-                                   config.adapter + "' (known: " + KnownKinds() + ")");
-  }
+  SEEKD_RETURN_IF_ERROR(CheckFree(config.id));  // before its kind builds it (and connects)
+  SEEKD_ASSIGN_OR_RETURN(const RobotKind* kind, KindOf(config.id, config.adapter));
   if (UsesCategories(config.detector)) {
     if (const auto& model = support_->CategoryModel(); !model.ok()) {
       spdlog::error(
@@ -232,13 +223,15 @@ Status RobotRegistry::AddConfigured(const RobotConfig& config) {
           config.id, config.detector, model.status().message());
     }
   }
-  return Add(config.id, {config.adapter, config.detector, kind->build(config), ""});
+  robots_[config.id] = {config.adapter, config.detector, kind->build(config), ""};
+  return Status::Ok();
 }
 
 Status RobotRegistry::AddReady(const std::string& id, const std::string& adapter,
                                hw::RobotAdapter::Ptr robot, hw::Detector::Ptr detector,
                                Clock::Ptr clock, double call_timeout_s, double wall_per_robot_s) {
   std::scoped_lock lock(mutex_);
+  SEEKD_RETURN_IF_ERROR(CheckFree(id));
   search::SearchRobot parts;
   parts.id = id;
   parts.robot = std::make_shared<hw::GuardedRobot>(std::move(robot));
@@ -246,7 +239,8 @@ Status RobotRegistry::AddReady(const std::string& id, const std::string& adapter
   parts.clock = std::move(clock);
   parts.call_timeout_s = call_timeout_s;
   parts.wall_per_robot_s = wall_per_robot_s;
-  return Add(id, {adapter, "", std::make_unique<ReadyRobot>(std::move(parts)), ""});
+  robots_[id] = {adapter, "", std::make_unique<ReadyRobot>(std::move(parts)), ""};
+  return Status::Ok();
 }
 
 Result<search::SearchRobot> RobotRegistry::Acquire(const std::string& robot_id,

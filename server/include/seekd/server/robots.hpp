@@ -102,7 +102,8 @@ class RobotRegistry {
     std::string busy_with;
   };
   RobotStatus StatusOf(const std::string& id, Entry& e);
-  [[nodiscard]] Status Add(const std::string& id, Entry e);
+  // INVALID_ARGUMENT when a robot has the id.
+  [[nodiscard]] Status CheckFree(const std::string& id) const;
   Status CheckImages(const std::string& robot_id, const std::vector<std::string>& targets);
 
   storage::Database& db_;
