@@ -7,6 +7,7 @@ add_library(seekd_maps
   src/costmap.cpp
   src/path_distance.cpp
   src/viewpoints.cpp
+  src/visibility.cpp
   src/map_picture.cpp
 )
 target_include_directories(seekd_maps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

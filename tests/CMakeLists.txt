@@ -24,12 +24,12 @@ seekd_test(maps_test
   SOURCES maps/occupancy_grid_test.cpp maps/image_codec_test.cpp maps/polygon_test.cpp
     maps/geojson_test.cpp
     maps/costmap_test.cpp maps/path_distance_test.cpp maps/viewpoints_test.cpp
+    maps/visibility_test.cpp
   LIBS seekd_maps OpenCV::imgcodecs)
 seekd_test(planner_test
   SOURCES planner/greedy_test.cpp planner/cost_test.cpp planner/path_oracle_test.cpp
     planner/field_cache_test.cpp
     planner/expected_time_test.cpp planner/belief_test.cpp planner/learning_test.cpp
-    planner/visibility_test.cpp
   LIBS seekd_planner)
 seekd_test(search_test
   SOURCES search/strategies_test.cpp
@@ -69,6 +69,9 @@ seekd_test(server_test
 # The executor and event log on their own threads, without gRPC (also run under TSan).
 seekd_test(executor_test
   SOURCES server/executor_test.cpp server/event_log_test.cpp
+  LIBS seekd_server)
+seekd_test(levels_search_test
+  SOURCES server/levels_search_test.cpp
   LIBS seekd_server)
 
 # The committed figures' CSVs, rerun and compared byte for byte (not under the sanitizers:

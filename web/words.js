@@ -36,9 +36,22 @@ export function what(d) {
   return d.category === "person" ? "someone" : the(d.object);
 }
 
+// "on the bed", "on the lower shelf of the TV cabinet", "on top of the bookcase".
+export function onLevel(level, place) {
+  if (!level) return 'on ' + the(place);
+  if (level === 'top') return 'on top of ' + the(place);
+  return 'on the ' + level + ' of ' + the(place);
+}
+
 function detections(e) {
-  const seen = (e.detections || []).filter((d) => d.accepted).map(what);
-  if (seen.length) return "Found " + seen.join(" and ") + " on " + the(e.locationName) + ".";
+  const accepted = (e.detections || []).filter((d) => d.accepted);
+  const seen = accepted.map(what);
+  const levels = [...new Set(accepted.map((d) => d.level || ''))];
+  const where = levels.length === 1 ?
+      onLevel(levels[0], e.locationName) :
+      accepted.map((d) => what(d) + ' ' + onLevel(d.level, e.locationName)).join(', ');
+  if (seen.length && levels.length === 1) return 'Found ' + seen.join(' and ') + ' ' + where + '.';
+  if (seen.length) return 'Found ' + where + '.';
   return "Looking at " + the(e.locationName) + ": something, but not sure enough.";
 }
 

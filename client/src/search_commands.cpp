@@ -39,6 +39,14 @@ void PrintSearches(const std::vector<v1::Search>& searches) {
   t.Print(std::cout);
 }
 
+// Where a detection was: "at TV cabinet", or on one of its levels, "on the lower shelf of TV
+// cabinet", "on top of bookcase".
+std::string FoundWhere(const v1::Detection& d, const std::string& location) {
+  if (d.level().empty()) return "at " + location;
+  if (d.level() == "top") return "on top of " + location;
+  return "on the " + d.level() + " of " + location;
+}
+
 std::string EventLine(const v1::SearchEvent& e) {
   std::string line = "#" + std::to_string(e.sequence()) + " " + Fixed(e.elapsed_s(), 1) + " s " +
                      Lower(v1::SearchEvent::Kind_Name(e.kind()));
@@ -48,7 +56,8 @@ std::string EventLine(const v1::SearchEvent& e) {
   }
   for (const auto& d : e.detections()) {
     line += " [" + d.object() + (d.category().empty() ? "" : " (" + d.category() + ")") + " " +
-            Fixed(d.confidence(), 2) + (d.accepted() ? "" : " rejected") + "]";
+            Fixed(d.confidence(), 2) + (d.accepted() ? "" : " rejected") +
+            (d.level().empty() ? "" : " " + FoundWhere(d, e.location_name())) + "]";
   }
   if (e.order_size() > 0) line += " order: " + Join(e.order());
   if (e.kind() == v1::SearchEvent::STATE_CHANGED || e.kind() == v1::SearchEvent::FINISHED) {
@@ -116,7 +125,7 @@ int Watch(v1::SearchService::Stub& stub, const std::string& id, std::int64_t aft
       if (e.kind() == v1::SearchEvent::DETECTION) {
         for (const auto& d : e.detections()) {
           if (d.accepted() && announced.insert(d.object()).second) {
-            std::cout << "\r\033[K  found " << d.object() << " at " << e.location_name()
+            std::cout << "\r\033[K  found " << d.object() << " " << FoundWhere(d, e.location_name())
                       << " after " << Fixed(e.elapsed_s(), 1) << " s\n";
           }
         }

@@ -51,6 +51,7 @@ Result<hw::SimWorld> LoadSimWorld(const std::filesystem::path& map_yaml,
     if (!specs.ok()) return specs.status().WithPrefix(furniture_geojson.string());
     for (const auto& s : *specs) {
       world.furniture.push_back(s.polygon);
+      world.levels.push_back(s.levels.empty() ? maps::LevelStack{} : maps::LevelsOf(s));
       if (heights) heights->push_back(s.height_m);
     }
   }

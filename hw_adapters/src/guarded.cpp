@@ -138,6 +138,12 @@ Result<bool> GuardedRobot::ObstructionAhead(double range_m, Deadline deadline) {
       [inner = inner_, range_m, deadline] { return inner->ObstructionAhead(range_m, deadline); });
 }
 
+Status GuardedRobot::TiltCamera(double pitch_rad, Deadline deadline) {
+  return RunGuarded<Status>(calls_, deadline, "TiltCamera", [inner = inner_, pitch_rad, deadline] {
+    return inner->TiltCamera(pitch_rad, deadline);
+  });
+}
+
 Status GuardedRobot::Stop() {
   return RunGuarded<Status>(calls_, std::chrono::steady_clock::now() + std::chrono::seconds(2),
                             "Stop", [inner = inner_] { return inner->Stop(); });

@@ -49,6 +49,10 @@ class OnTheMap final : public hw::RobotAdapter {
     return inner_.ObstructionAhead(m, d);
   }
   Status Stop() override { return inner_.Stop(); }
+  Status TiltCamera(double pitch_rad, hw::Deadline d) override {
+    SEEKD_RETURN_IF_ERROR(recorded_());
+    return inner_.TiltCamera(pitch_rad, d);
+  }
 
  private:
   hw::RobotAdapter& inner_;

@@ -147,6 +147,36 @@ planner::BeliefTable Probabilities(const World& world, const SearchProgress& pro
   return out;
 }
 
+bool LooksAtLevels(const PlanRequest& request, const storage::LocationRecord& location) {
+  return request.camera && request.strategy_options.look_at_levels && !location.spec.levels.empty();
+}
+
+// Of a location's candidates, those from which the level seen worst (at its best pitch, facing
+// the location's centre as the robot does on arrival) is seen within 0.1 of the best candidate's
+// worst level: a shelf hidden from far away is searched from close by. All are kept when no
+// candidate sees every level.
+void KeepThoseSeeingEveryLevel(const maps::CameraModel& camera, const maps::LocationSpec& location,
+                               std::vector<Eigen::Vector2d>& candidates) {
+  const maps::LevelStack levels = maps::LevelsOf(location);
+  const Eigen::Vector2d centre = maps::Centroid(location.polygon);
+  std::vector<double> worst;
+  for (const auto& c : candidates) {
+    const Pose2D pose{c.x(), c.y(), std::atan2(centre.y() - c.y(), centre.x() - c.x())};
+    double w = 1;
+    for (size_t i = 0; i < levels.size(); ++i) {
+      w = std::min(w, maps::BestLook(camera, pose, levels, i, 0.05, 0.05).share);
+    }
+    worst.push_back(w);
+  }
+  const double best = worst.empty() ? 0 : *std::max_element(worst.begin(), worst.end());
+  if (best <= 0) return;
+  std::vector<Eigen::Vector2d> kept;
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    if (worst[k] >= best - 0.1) kept.push_back(candidates[k]);
+  }
+  candidates = std::move(kept);
+}
+
 // A location's viewpoint candidates from a start in `component`: generated once, then kept.
 const std::vector<Eigen::Vector2d>& Viewpoints(World& world, const PlanRequest& request,
                                                const storage::LocationRecord& location,
@@ -156,6 +186,9 @@ const std::vector<Eigen::Vector2d>& Viewpoints(World& world, const PlanRequest& 
     std::mt19937_64 rng(LocationSeed(request.seed, location.spec.name));
     it->second = maps::GenerateViewpoints(location.spec.polygon, *world.costmap, component,
                                           request.viewpoints, rng);
+    if (LooksAtLevels(request, location)) {
+      KeepThoseSeeingEveryLevel(*request.camera, location.spec, it->second);
+    }
   }
   return it->second;
 }
@@ -195,8 +228,10 @@ void PlanExpectedTime(CostmapCache& cache, const PlanRequest& request, const Eig
     in.name = inputs[i].name;
     in.target_probabilities = out.probabilities.at(in.id);
     in.viewpoints = inputs[i].viewpoints;
-    in.search_s = planner::EstimateSearchSeconds(request.strategy, request.strategy_options,
-                                                 out.locations[i].spec.polygon, request.speed_mps);
+    const auto& spec = out.locations[i].spec;
+    in.search_s = planner::EstimateSearchSeconds(
+        request.strategy, request.strategy_options, spec.polygon, request.speed_mps, 0.8,
+        LooksAtLevels(request, out.locations[i]) ? static_cast<int>(spec.levels.size()) : 1);
     timed.push_back(std::move(in));
   }
   planner::ExpectedTimeOptions et;

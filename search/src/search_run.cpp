@@ -70,6 +70,11 @@ class SearchRun::Loop {
   bool MakeFirstPlan();
   Next VisitNext();
   std::string SearchAt(const storage::LocationRecord& location, Next& next, bool& partly);
+  std::string LevelsSeenWords() const;
+  maps::LevelCoverage* CoverageOf(const storage::LocationRecord& location);
+  std::string CountLevels(const std::string& ended, bool& partly) const;
+  std::string LevelOf(const hw::Detection& d, const StrategyEvent& look) const;
+  std::string LookWords(const StrategyEvent& look) const;
   void HearStrategy(const storage::LocationRecord& location, const StrategyEvent& se);
   bool AddDetections(const storage::LocationRecord& location, const StrategyEvent& se,
                      SearchEvent& e, Memory& memory);
@@ -96,6 +101,10 @@ class SearchRun::Loop {
   std::set<std::string> weak_;       // targets seen below min_confidence at this location
   std::set<std::string> revisited_;  // location ids searched a second time
   bool reached_ = false;             // the current location's viewpoint was reached
+  // What has been seen of the current location's levels (furniture with levels, a robot whose
+  // camera is known).
+  std::map<std::string, maps::LevelCoverage> seen_levels_;  // by location id
+  maps::LevelCoverage* coverage_ = nullptr;                 // the current location's
   std::optional<Eigen::Vector2d> last_viewpoint_;  // of the last location visited
   std::map<std::string, Unreached> unreached_;     // by location id
   // Locations the planner leaves out although a target may be there: id -> (name, why).
@@ -294,6 +303,7 @@ bool SearchRun::Loop::MakeFirstPlan() {
   run_.request.plan.start = run_.pose.xy();
   run_.request.plan.strategy = run_.request.strategy;
   run_.request.plan.strategy_options = run_.request.strategy_options;
+  run_.request.plan.camera = run_.robot.camera;
   run_.request.plan.now_s = ctx_.calendar.NowS();       // the memory of searches as of now
   auto world = ctx_.home.LoadWorld(run_.request.plan);  // validated at the start
   if (!world.ok()) {
@@ -377,6 +387,7 @@ SearchRun::Loop::Next SearchRun::Loop::VisitNext() {
 
 std::string SearchRun::Loop::SearchAt(const storage::LocationRecord& location, Next& next,
                                       bool& partly) {
+  coverage_ = CoverageOf(location);
   OnTheMap robot(*run_.robot.robot, run_.costmap->info(), [this] { return recorder_.Recorded(); });
   StrategyContext ctx{location.spec.name,
                       location.spec.polygon,
@@ -397,6 +408,10 @@ std::string SearchRun::Loop::SearchAt(const storage::LocationRecord& location, N
                         Pose2D to = goal;  // the start point: no other viewpoint stands in for it
                         return navigator_.Recover(location, to, {}, failure);
                       }};
+  if (coverage_) {
+    ctx.camera = &*run_.request.plan.camera;
+    ctx.coverage = coverage_;
+  }
   const StrategyReport report =
       SearchLocation(run_.request.strategy, ctx, run_.request.strategy_options);
   navigator_.RefreshPose();
@@ -413,7 +428,41 @@ std::string SearchRun::Loop::SearchAt(const storage::LocationRecord& location, N
     return "step failed: " + report.status.ToString();
   }
   partly = report.partly;
-  return report.ended_because;
+  return CountLevels(report.ended_because, partly);
+}
+
+// What has been seen of the location's levels, kept across visits (what an earlier one saw still
+// counts); null for a location without levels, or a robot whose camera is not known.
+maps::LevelCoverage* SearchRun::Loop::CoverageOf(const storage::LocationRecord& location) {
+  if (!run_.request.plan.camera || !run_.request.strategy_options.look_at_levels ||
+      location.spec.levels.empty()) {
+    return nullptr;
+  }
+  return &seen_levels_.try_emplace(location.id, maps::LevelsOf(location.spec)).first->second;
+}
+
+// A location with levels counts as searched once each level is seen enough: `ended` with each
+// level's share, and `partly` when one is short.
+std::string SearchRun::Loop::CountLevels(const std::string& ended, bool& partly) const {
+  const bool all_found =
+      run_.request.stop_when_found && run_.found.size() == run_.request.plan.targets.size();
+  if (coverage_ == nullptr || partly || all_found) return ended;
+  const double threshold = run_.request.strategy_options.level_seen_share;
+  partly = !coverage_->Covered(threshold);
+  return ended + "; " + LevelsSeenWords() +
+         (partly ? fmt::format(" (a level is seen less than {:.0f} %)", 100 * threshold) : "");
+}
+
+// "levels seen: 0.10 m 96 %, 0.50 m 100 %", for the location being searched.
+std::string SearchRun::Loop::LevelsSeenWords() const {
+  std::string out = "levels seen:";
+  const auto& levels = coverage_->levels();
+  for (size_t i = 0; i < levels.size(); ++i) {
+    const std::string name = maps::LevelName(i, levels.size());
+    out += fmt::format("{} {} ({:.2f} m) {:.0f} %", i == 0 ? "" : ",", name, levels[i].height_m,
+                       100 * coverage_->SeenShare(i));
+  }
+  return out;
 }
 
 void SearchRun::Loop::HearStrategy(const storage::LocationRecord& location,
@@ -436,7 +485,9 @@ void SearchRun::Loop::HearStrategy(const storage::LocationRecord& location,
   }
   e.location_id = location.id;
   e.location_name = location.spec.name;
-  if (!se.message.empty()) e.message = se.message;
+  std::string message = se.message;
+  if (se.pitch_rad) message += (message.empty() ? "" : "; ") + LookWords(se);
+  if (!message.empty()) e.message = message;
   if (!newly_found) {
     recorder_.Tell(std::move(e));
     return;
@@ -461,6 +512,7 @@ bool SearchRun::Loop::AddDetections(const storage::LocationRecord& location,
   bool newly_found = false;
   for (const auto& d : se.detections) {
     EventDetection& out = e.detections.emplace_back(ToEvent(d));
+    out.level = LevelOf(d, se);
     const std::string outside = Outside(location, d.position);
     out.accepted = d.confidence >= run_.request.min_confidence && outside.empty();
     if (!outside.empty()) {
@@ -477,12 +529,38 @@ bool SearchRun::Loop::AddDetections(const storage::LocationRecord& location,
     memory.sightings.push_back({d.object, plan_.map.id, location.spec.name, d.position.x(),
                                 d.position.y(), ctx_.calendar.NowS(), run_.id, d.confidence,
                                 out.photo_id});
-    spdlog::info("search {}: found {} at {} (confidence {:.2f}{}{})", run_.id, d.object,
-                 location.spec.name, d.confidence, d.category.empty() ? "" : ", seen as ",
-                 d.category);
+    spdlog::info("search {}: found {} {} (confidence {:.2f}{}{})", run_.id, d.object,
+                 maps::OnLevel(out.level, location.spec.name), d.confidence,
+                 d.category.empty() ? "" : ", seen as ", d.category);
   }
   e.found.assign(run_.found.begin(), run_.found.end());
   return newly_found;
+}
+
+// The level a detection lies on: the one nearest the height the detector gives, else the highest
+// level the look saw at that point; "" for a location without levels or when none saw it.
+std::string SearchRun::Loop::LevelOf(const hw::Detection& d, const StrategyEvent& look) const {
+  if (!coverage_ || !look.pitch_rad) return "";
+  const maps::LevelStack& levels = coverage_->levels();
+  if (d.height_m) return maps::LevelName(maps::NearestLevel(levels, *d.height_m), levels.size());
+  for (size_t i = levels.size(); i-- > 0;) {
+    if (maps::Sees(*run_.request.plan.camera, look.pose, *look.pitch_rad, levels, i, d.position)) {
+      return maps::LevelName(i, levels.size());
+    }
+  }
+  return "";
+}
+
+// "camera at 34 degrees; seen so far: top 97 %, lower shelf 12 %".
+std::string SearchRun::Loop::LookWords(const StrategyEvent& look) const {
+  std::string out =
+      fmt::format("camera at {:.0f} degrees; seen so far:", *look.pitch_rad * 180 / M_PI);
+  const size_t n = look.level_shares.size();
+  for (size_t i = n; i-- > 0;) {
+    out += fmt::format("{} {} {:.0f} %", i + 1 == n ? "" : ",", maps::LevelName(i, n),
+                       100 * look.level_shares[i]);
+  }
+  return out;
 }
 
 // Why a detection placed at `p` does not lie on `location` (empty when it does, within the

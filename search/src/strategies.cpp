@@ -32,6 +32,56 @@ Status FaceCentre(StrategyContext& ctx, const Eigen::Vector2d& centre) {
   return ctx.robot.Rotate(turn, ctx.deadline(std::abs(turn) / 0.3));
 }
 
+// One look at furniture with levels, the camera tilted to `pitch_rad` (a fixed camera is not
+// told): what it saw is added to the coverage and told with each level's share so far.
+Status LookAtPitch(StrategyContext& ctx, const Pose2D& pose, double pitch_rad,
+                   const StrategyOptions& options, StrategyReport& report, std::string note) {
+  const maps::CameraModel& camera = *ctx.camera;
+  if (camera.pitch_max_rad - camera.pitch_min_rad > 1e-9) {
+    const Status tilt = Move(ctx, [&] { return ctx.robot.TiltCamera(pitch_rad, ctx.deadline(2)); });
+    if (Fatal(tilt)) return tilt;
+    if (!tilt.ok())
+      note += (note.empty() ? "" : "; ") + ("the head did not tilt: " + tilt.message());
+  }
+  SEEKD_ASSIGN_OR_RETURN(auto seen, ctx.detector.Detect(ctx.targets, options.detect_timeout_s,
+                                                        ctx.deadline(options.detect_timeout_s)));
+  ++report.looks;
+  ctx.coverage->Look(camera, pose, pitch_rad);
+  StrategyEvent e{StrategyEvent::Kind::kLooked, pose, std::move(seen), std::move(note)};
+  e.pitch_rad = pitch_rad;
+  for (size_t i = 0; i < ctx.coverage->levels().size(); ++i) {
+    e.level_shares.push_back(ctx.coverage->SeenShare(i));
+  }
+  ctx.emit(e);
+  return Status::Ok();
+}
+
+// From where the robot stands, a look at each level not yet seen enough (the highest first),
+// at the pitch that sees most of what is left of it; a level of which it would see less than 1 %
+// more from here is left for another stop.
+Status LookAtEachLevel(StrategyContext& ctx, const StrategyOptions& options, StrategyReport& report,
+                       std::string note) {
+  SEEKD_ASSIGN_OR_RETURN(auto pose, ctx.robot.GetPose(ctx.deadline(0)));
+  bool looked = false;
+  for (size_t i = ctx.coverage->levels().size(); i-- > 0;) {
+    if (ctx.coverage->SeenShare(i) >= options.level_seen_share) continue;
+    const maps::Look look = ctx.coverage->BestNewLook(*ctx.camera, pose, i);
+    if (look.share < 0.01) continue;
+    SEEKD_RETURN_IF_ERROR(LookAtPitch(ctx, pose, look.pitch_rad, options, report, note));
+    looked = true;
+    if (ctx.done()) return Status::Ok();
+  }
+  if (!looked) {
+    ctx.emit({StrategyEvent::Kind::kNote, pose, {}, "no level left to see from here"});
+  }
+  return Status::Ok();
+}
+
+// True when every level of furniture with levels has been seen enough.
+bool LevelsSeen(const StrategyContext& ctx, const StrategyOptions& options) {
+  return ctx.coverage != nullptr && ctx.coverage->Covered(options.level_seen_share);
+}
+
 // Faces the centre, approaches the surface and looks: the paper's "search point".
 Status LookFromHere(StrategyContext& ctx, const Eigen::Vector2d& centre,
                     const StrategyOptions& options, StrategyReport& report) {
@@ -41,12 +91,15 @@ Status LookFromHere(StrategyContext& ctx, const Eigen::Vector2d& centre,
     return ctx.robot.ApproachSurface(options.approach_distance_m, ctx.deadline(10));
   });
   if (Fatal(approach)) return approach;
+  std::string note = approach.ok() ? "" : "no surface to approach: " + approach.message();
+  if (ctx.coverage != nullptr && ctx.camera != nullptr) {
+    return LookAtEachLevel(ctx, options, report, std::move(note));
+  }
   SEEKD_ASSIGN_OR_RETURN(auto seen, ctx.detector.Detect(ctx.targets, options.detect_timeout_s,
                                                         ctx.deadline(options.detect_timeout_s)));
   ++report.looks;
   SEEKD_ASSIGN_OR_RETURN(auto pose, ctx.robot.GetPose(ctx.deadline(0)));
-  ctx.emit({StrategyEvent::Kind::kLooked, pose, seen,
-            approach.ok() ? "" : "no surface to approach: " + approach.message()});
+  ctx.emit({StrategyEvent::Kind::kLooked, pose, seen, std::move(note)});
   return Status::Ok();
 }
 
@@ -137,6 +190,10 @@ StrategyReport SearchStepByStep(StrategyContext& ctx, const StrategyOptions& opt
       report.ended_because = "every target found";
       return report;
     }
+    if (LevelsSeen(ctx, options)) {
+      report.ended_because = "every level seen after " + std::to_string(stops) + " stops";
+      return report;
+    }
     auto pose = ctx.robot.GetPose(ctx.deadline(0));
     if (!pose.ok()) {
       report.status = pose.status();
@@ -217,6 +274,10 @@ StrategyReport SearchPrecomputedPoints(StrategyContext& ctx, const StrategyOptio
     }
     if (ctx.done()) {
       report.ended_because = "every target found";
+      return report;
+    }
+    if (LevelsSeen(ctx, options)) {
+      report.ended_because = "every level seen";
       return report;
     }
   }

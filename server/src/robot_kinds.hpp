@@ -18,6 +18,7 @@
 #include "seekd/hw/sim/robot.hpp"
 #include "seekd/hw/vision.hpp"
 #include "seekd/maps/occupancy_grid.hpp"
+#include "seekd/maps/visibility.hpp"
 #include "seekd/search/search_run.hpp"
 #include "seekd/server/robots.hpp"
 
@@ -32,6 +33,8 @@ class KindSupport {
   // The map's furniture as a camera sees it.
   [[nodiscard]] virtual Result<std::vector<vision::Surface>> Furniture(
       const std::string& map_id) = 0;
+  // The levels of the map's furniture, in the order Furniture gives it (empty: a flat piece).
+  [[nodiscard]] virtual Result<std::vector<maps::LevelStack>> Levels(const std::string& map_id) = 0;
   // The objects' reference pictures, as a simulated camera draws them.
   virtual hw::SimCamera::PictureSource Pictures() = 0;
   // The image-based detector `detector` (opencv, category, combined) on `camera`, placing what

@@ -126,6 +126,15 @@ class StoredSupport final : public KindSupport {
     return out;
   }
 
+  Result<std::vector<maps::LevelStack>> Levels(const std::string& map_id) override {
+    SEEKD_ASSIGN_OR_RETURN(auto locations, storage::LocationRepository(db_).ListAll(map_id));
+    std::vector<maps::LevelStack> out;
+    for (const auto& l : locations) {
+      out.push_back(l.spec.levels.empty() ? maps::LevelStack{} : maps::LevelsOf(l.spec));
+    }
+    return out;
+  }
+
   hw::SimCamera::PictureSource Pictures() override {
     return [&models = models_](const std::string& object) { return models.Picture(object); };
   }

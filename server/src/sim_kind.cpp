@@ -34,6 +34,7 @@ class SimKindRobot final : public KindRobot {
     hw::SimWorld world;
     world.grid = std::make_shared<const maps::OccupancyGrid>(std::move(grid));
     for (const auto& surface : furniture) world.furniture.push_back(surface.polygon);
+    SEEKD_ASSIGN_OR_RETURN(world.levels, support.Levels(map_id));
     world.objects = config_.objects;
     auto clock = std::make_shared<VirtualClock>();
     auto sim = std::make_shared<hw::SimRobot>(std::move(world), config_.sim,
@@ -47,6 +48,7 @@ class SimKindRobot final : public KindRobot {
     active_.robot = std::make_shared<hw::GuardedRobot>(sim, calls);
     active_.detector = std::make_shared<hw::GuardedDetector>(std::move(detector), detector_calls);
     active_.clock = clock;
+    active_.camera = hw::CameraModelOf(config_.sim);
     active_.wall_per_robot_s = config_.sim.time_scale > 0 ? 2.0 / config_.sim.time_scale : 0.0;
     sim_ = std::move(sim);
     map_ = map_id;

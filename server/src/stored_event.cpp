@@ -59,6 +59,7 @@ EventDetection ToPayload(const v1::Detection& d) {
   out.photo_id = d.photo_id();
   out.reason = d.reason();
   out.category = d.category();
+  out.level = d.level();
   if (d.has_box()) {
     out.box = EventBox{d.box().x(), d.box().y(), d.box().width(), d.box().height()};
   }
@@ -76,6 +77,7 @@ void FromPayload(const EventDetection& d, v1::Detection* out) {
   out->set_photo_id(d.photo_id);
   out->set_reason(d.reason);
   out->set_category(d.category);
+  out->set_level(d.level);
   if (d.box) {
     auto* box = out->mutable_box();
     box->set_x(d.box->x);

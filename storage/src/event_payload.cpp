@@ -22,6 +22,7 @@ json ToJson(const EventDetection& d) {
   Put(j, "photo_id", d.photo_id);
   Put(j, "reason", d.reason);
   Put(j, "category", d.category);
+  Put(j, "level", d.level);
   if (d.box) {
     j["box"] = {
         {"x", d.box->x}, {"y", d.box->y}, {"width", d.box->width}, {"height", d.box->height}};
@@ -54,6 +55,7 @@ EventDetection DetectionOf(const json& j) {
   d.photo_id = Get<std::string>(j, "photo_id");
   d.reason = Get<std::string>(j, "reason");
   d.category = Get<std::string>(j, "category");
+  d.level = Get<std::string>(j, "level");
   if (const auto b = j.find("box"); b != j.end() && b->is_object()) {
     d.box = EventBox{Get<double>(*b, "x"), Get<double>(*b, "y"), Get<double>(*b, "width"),
                      Get<double>(*b, "height")};

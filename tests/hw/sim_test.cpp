@@ -87,6 +87,40 @@ TEST_F(SimTest, CameraSeesOnlyWhatIsInViewInRangeAndNotBehindAWall) {
   EXPECT_TRUE(SimDetector(far).Detect({"keys"}, 6.0, Soon())->empty());
 }
 
+// The table (6.0..7.0 x 1.0..1.6) as a cabinet: a shelf at 0.1 m under its top at 0.5 m, the keys
+// on the shelf at (6.2, 1.3). From (5.45, 1.3), facing it, the camera 1 m up: the keys are
+// 0.75 m away and 0.9 m down (50 degrees), and the sight line leaves the cabinet's side
+// (x = 6.0) at 0.1 + 0.9 * 0.2 / 0.75 = 0.34 m, under the top: in view once the head tilts down
+// far enough (a 20-degree pitch sees down to 20 + 23.5 = 43.5 degrees).
+TEST_F(SimTest, AnObjectOnAShelfIsSeenOnlyWhereTheTiltedCameraSeesThatShelf) {
+  SimOptions options;
+  options.camera_pitch_min_rad = 0.35;
+  options.camera_pitch_max_rad = 1.0;
+  GridBuilder b(8, 4);
+  const maps::Polygon cabinet = b.Table(6.0, 1.0, 7.0, 1.6);
+  SimWorld world{b.Build(), {cabinet}, {{"keys", {6.2, 1.3}, 0.1}}};
+  world.levels = {{{0.1, cabinet, {}}, {0.5, cabinet, {}}}};
+  auto robot = std::make_shared<SimRobot>(world, options, Pose2D{5.45, 1.3, 0},
+                                          std::make_shared<VirtualClock>());
+  SimDetector eye(robot);
+  EXPECT_TRUE(eye.Detect({"keys"}, 6.0, Soon())->empty());
+  ASSERT_TRUE(robot->TiltCamera(0.9, Soon()).ok());
+  EXPECT_DOUBLE_EQ(robot->pitch(), 0.9);
+  auto seen = eye.Detect({"keys"}, 6.0, Soon());
+  ASSERT_EQ(seen->size(), 1u);
+  EXPECT_EQ((*seen)[0].height_m, 0.1);
+  // Keys 0.6 m in from the side: the sight line climbs to 0.1 + 0.9 * 0.6 / 1.15 = 0.57 m before
+  // it leaves the cabinet, above its top: hidden by it.
+  world.objects = {{"keys", {6.6, 1.3}, 0.1}};
+  auto deep = std::make_shared<SimRobot>(world, options, Pose2D{5.45, 1.3, 0},
+                                         std::make_shared<VirtualClock>());
+  ASSERT_TRUE(deep->TiltCamera(0.9, Soon()).ok());
+  EXPECT_TRUE(SimDetector(deep).Detect({"keys"}, 6.0, Soon())->empty());
+  // The head's range is enforced, and a fixed camera does not tilt.
+  EXPECT_EQ(robot->TiltCamera(1.2, Soon()).code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(Make({})->TiltCamera(0.5, Soon()).code(), StatusCode::kUnimplemented);
+}
+
 TEST(SimDetectionProbabilityTest, IsLinearBetweenPointsAndFlatBeyondThem) {
   const std::vector<DetectionPoint> curve{{0.05, 0.1}, {0.2, 0.4}, {0.4, 0.6}};
   EXPECT_DOUBLE_EQ(DetectionProbability(curve, 0.01), 0.1);

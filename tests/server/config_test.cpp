@@ -64,6 +64,12 @@ TEST(ConfigTest, RefusesWhatItCannotBuild) {
       {"robots:\n  - {id: r1, adapter: sim, camera: {height_m: 9}}\n", "camera.height_m"},
       {"robots:\n  - {id: r1, adapter: remote, address: 'h:1', camera: {height_m: 1}}\n",
        "unknown key 'camera' for adapter remote"},
+      {"robots:\n  - {id: r1, adapter: sim, camera_pitch_deg: [40, 10]}\n", "min <= max"},
+      {"robots:\n  - {id: r1, adapter: sim, camera_pitch_deg: [0, 95]}\n", "camera_pitch_deg[1]"},
+      {"robots:\n  - {id: r1, adapter: sim, camera_pitch_deg: {a: 1}}\n", "[min, max]"},
+      {"robots:\n  - {id: r1, adapter: sim, camera_height_m: 4}\n", "camera_height_m"},
+      {"robots:\n  - {id: r1, adapter: sim, objects: [{object: k, xy: [1, 1], height_m: 3.5}]}\n",
+       "objects.height_m"},
   };
   for (const auto& [text, part] : cases) {
     auto config = Load(dir, text);
@@ -128,6 +134,34 @@ TEST(ConfigTest, ReadsAMeasuredDetectionCurveForTheSimulator) {
                            (dir.path() / "bad.json").string() + "'}\n");
   EXPECT_NE(bad.status().message().find("a probability in [0, 1]"), std::string::npos)
       << bad.status().message();
+}
+
+TEST(ConfigTest, ReadsTheSimulatedCameraIn3DAndObjectsOnLevels) {
+  TempDir dir;
+  auto config = Load(dir,
+                     "robots:\n"
+                     "  - id: a\n"
+                     "    adapter: sim\n"
+                     "    camera_height_m: 1.4\n"
+                     "    camera_pitch_deg: [0, 60]\n"
+                     "    camera_vertical_fov_deg: 50\n"
+                     "    tilt_rps: 2\n"
+                     "    objects: [{object: keys, xy: [7.7, 3.3], height_m: 1.1}, "
+                     "{object: cup, xy: [1, 1]}]\n"
+                     "  - {id: b, adapter: sim, camera_pitch_deg: 30}\n");
+  ASSERT_TRUE(config.ok()) << config.status().ToString();
+  const auto& a = config->robots[0].sim;
+  EXPECT_DOUBLE_EQ(a.camera_height_m, 1.4);
+  EXPECT_DOUBLE_EQ(a.camera_pitch_min_rad, 0);
+  EXPECT_NEAR(a.camera_pitch_max_rad, M_PI / 3, 1e-12);
+  EXPECT_NEAR(a.camera_vertical_fov_rad, 50 * M_PI / 180, 1e-12);
+  EXPECT_DOUBLE_EQ(a.tilt_rps, 2);
+  ASSERT_EQ(config->robots[0].objects.size(), 2u);
+  EXPECT_EQ(config->robots[0].objects[0].height_m, 1.1);
+  EXPECT_FALSE(config->robots[0].objects[1].height_m);
+  const auto& b = config->robots[1].sim;
+  EXPECT_NEAR(b.camera_pitch_min_rad, M_PI / 6, 1e-12);
+  EXPECT_DOUBLE_EQ(b.camera_pitch_min_rad, b.camera_pitch_max_rad);
 }
 
 TEST(ConfigTest, ReadsADetectorAndItsCamera) {

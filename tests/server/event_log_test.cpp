@@ -81,6 +81,7 @@ v1::SearchEvent FullEvent() {
   d->set_accepted(true);
   d->set_photo_id("photo-1");
   d->set_category("mug");
+  d->set_level("lower shelf");
   d->set_reason("seen twice");
   d->mutable_box()->set_width(64);
   e.set_message("1 location not searched");

@@ -87,6 +87,20 @@ TEST(EventPayloadTest, AVersionOneRowReadsAsItWasWritten) {
   EXPECT_EQ(EncodeEventPayload(*read), row);
 }
 
+// A detection's level is a key of its own, left out when empty (so version 1 rows read as before).
+TEST(EventPayloadTest, ADetectionsLevelSurvivesTheRoundTrip) {
+  SearchEvent p;
+  p.kind = EventKind::kDetection;
+  p.detections = {EventDetection{}};
+  p.detections[0].object = "keys";
+  p.detections[0].level = "lower shelf";
+  const std::string row = EncodeEventPayload(p);
+  EXPECT_NE(row.find(R"("level":"lower shelf")"), std::string::npos) << row;
+  auto read = DecodeEventPayload(row);
+  ASSERT_TRUE(read.ok()) << read.status().ToString();
+  EXPECT_EQ(*read, p);
+}
+
 TEST(EventPayloadTest, WhatIsNotAKnownVersionIsDataLoss) {
   for (const std::string bad :
        {"", "[]", "not json", R"({"kind":"NOTE"})", R"({"v":2,"kind":"NOTE"})", R"({"v":"1"})",

@@ -19,3 +19,15 @@ test("anything else is named", () => {
   assert.equal(describe(detection([{ object: "mug", category: "mug", accepted: false }])),
                "Looking at the bed: something, but not sure enough.");
 });
+
+test("a find on a level of the furniture says which", () => {
+  const cabinet = (detections) => ({ kind: "DETECTION", locationName: "TV cabinet", detections });
+  assert.equal(describe(cabinet([{ object: "glasses", level: "lower shelf", accepted: true }])),
+               "Found the glasses on the lower shelf of the TV cabinet.");
+  assert.equal(describe(cabinet([{ object: "keys", level: "top", accepted: true }])),
+               "Found the keys on top of the TV cabinet.");
+  assert.equal(describe(cabinet([{ object: "keys", level: "top", accepted: true },
+                                 { object: "remote", level: "lower shelf", accepted: true }])),
+               "Found the keys on top of the TV cabinet, the remote on the lower shelf of the " +
+               "TV cabinet.");
+});

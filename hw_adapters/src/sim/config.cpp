@@ -18,9 +18,34 @@ Status ParseObjects(const YAML::Node& v, const std::string& field, std::vector<S
     if (!o["object"] || !o["xy"] || !o["xy"].IsSequence() || o["xy"].size() != 2) {
       return Status::InvalidArgument(field + " entries need object and xy: [x, y]");
     }
-    out.push_back(
-        {o["object"].as<std::string>(), {o["xy"][0].as<double>(), o["xy"][1].as<double>()}});
+    SimObject object{o["object"].as<std::string>(),
+                     {o["xy"][0].as<double>(), o["xy"][1].as<double>()}};
+    if (o["height_m"]) {
+      double height = 0;
+      SEEKD_RETURN_IF_ERROR(SetConfigNumber(height, o["height_m"], field + ".height_m", 0, 3));
+      object.height_m = height;
+    }
+    out.push_back(std::move(object));
   }
+  return Status::Ok();
+}
+
+// camera_pitch_deg: one pitch (a fixed camera) or [min, max] (a tilting head), degrees below
+// the horizontal.
+Status ParsePitchRange(const YAML::Node& v, const std::string& field, SimOptions& o) {
+  double lo = 0, hi = 0;
+  if (v.IsSequence() && v.size() == 2) {
+    SEEKD_RETURN_IF_ERROR(SetConfigNumber(lo, v[0], field + "[0]", -30, 80));
+    SEEKD_RETURN_IF_ERROR(SetConfigNumber(hi, v[1], field + "[1]", -30, 80));
+  } else if (v.IsScalar()) {
+    SEEKD_RETURN_IF_ERROR(SetConfigNumber(lo, v, field, -30, 80));
+    hi = lo;
+  } else {
+    return Status::InvalidArgument(field + " must be a pitch in degrees or [min, max]");
+  }
+  if (hi < lo) return Status::InvalidArgument(field + ": [min, max] needs min <= max");
+  o.camera_pitch_min_rad = lo * M_PI / 180;
+  o.camera_pitch_max_rad = hi * M_PI / 180;
   return Status::Ok();
 }
 
@@ -65,6 +90,12 @@ Status ParseSimKey(const std::string& key, const YAML::Node& v, const std::strin
     double deg = 60;
     SEEKD_RETURN_IF_ERROR(SetConfigNumber(deg, v, field, 1, 360));
     o.camera_fov_rad = deg * M_PI / 180;
+  } else if (key == "camera_vertical_fov_deg") {
+    double deg = 47;
+    SEEKD_RETURN_IF_ERROR(SetConfigNumber(deg, v, field, 1, 180));
+    o.camera_vertical_fov_rad = deg * M_PI / 180;
+  } else if (key == "camera_pitch_deg") {
+    return ParsePitchRange(v, field, o);
   } else if (key == "start") {
     c.start.emplace();
     return ConfigPose(v, field, *c.start);
@@ -81,6 +112,8 @@ Status ParseSimKey(const std::string& key, const YAML::Node& v, const std::strin
         {"max_angular_rps", {&o.max_angular_rps, 0.01, 10}},
         {"robot_radius_m", {&o.robot_radius_m, 0.05, 2}},
         {"camera_range_m", {&o.camera_range_m, 0.1, 20}},
+        {"camera_height_m", {&o.camera_height_m, 0.1, 3}},
+        {"tilt_rps", {&o.tilt_rps, 0.01, 10}},
         {"detect_probability", {&o.detect_probability, 0, 1}},
         {"false_alarm_rate", {&o.false_alarm_rate, 0, 1}},
         {"loss_per_m", {&o.loss_per_m, 0, 1}},

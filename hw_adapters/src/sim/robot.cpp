@@ -52,6 +52,7 @@ SimRobot::SimRobot(SimWorld world, SimOptions options, Pose2D start,
       costmap_(*world_.grid, Inflated(options.robot_radius_m)),
       obstacles_(*world_.grid, Raw()),
       true_pose_(start),
+      pitch_(options.camera_pitch_min_rad),
       rng_(options.seed) {}
 
 void SimRobot::Spend(double dt_s) {
@@ -366,6 +367,50 @@ double SimRobot::DetectProbability(const SimObject& object) const {
   return DetectionProbability(options_.detection_curve, options_.object_width_m / frame_width);
 }
 
+maps::CameraModel CameraModelOf(const SimOptions& options) {
+  maps::CameraModel camera;
+  camera.mount_height_m = options.camera_height_m;
+  camera.pitch_min_rad = options.camera_pitch_min_rad;
+  camera.pitch_max_rad = options.camera_pitch_max_rad;
+  camera.horizontal_fov_rad = options.camera_fov_rad;
+  camera.vertical_fov_rad = options.camera_vertical_fov_rad;
+  camera.range_m = options.camera_range_m;
+  return camera;
+}
+
+Status SimRobot::TiltCamera(double pitch_rad, Deadline) {
+  Pacer pace(*this);  // declared before the lock: pauses after it is released
+  std::scoped_lock lock(mutex_);
+  const double lo = options_.camera_pitch_min_rad, hi = options_.camera_pitch_max_rad;
+  if (hi - lo < 1e-9)
+    return Status(StatusCode::kUnimplemented, "this robot's camera does not tilt");
+  if (!(pitch_rad >= lo - 1e-9 && pitch_rad <= hi + 1e-9)) {
+    return Status::InvalidArgument(Format("pitch %.3f rad is outside the head's range", pitch_rad) +
+                                   Format(" [%.3f, %.3f] rad", lo, hi));
+  }
+  Record(Format("tilt %.2f", pitch_rad));
+  const double turn = std::abs(pitch_rad - pitch_);
+  pitch_ = std::clamp(pitch_rad, lo, hi);
+  Spend(turn / options_.tilt_rps);
+  return Status::Ok();
+}
+
+double SimRobot::pitch() const {
+  std::scoped_lock lock(mutex_);
+  return pitch_;
+}
+
+std::optional<bool> SimRobot::SeenOnLevel(const SimObject& object) const {
+  if (!object.height_m) return std::nullopt;
+  for (size_t i = 0; i < world_.furniture.size() && i < world_.levels.size(); ++i) {
+    const maps::LevelStack& stack = world_.levels[i];
+    if (stack.empty() || !maps::ContainsEvenOdd(world_.furniture[i], object.xy)) continue;
+    return maps::Sees(CameraModelOf(options_), true_pose_, pitch_, stack,
+                      maps::NearestLevel(stack, *object.height_m), object.xy);
+  }
+  return std::nullopt;
+}
+
 bool SimRobot::InView(const SimObject& object) const {
   const Eigen::Vector2d eye = true_pose_.xy();
   const Eigen::Vector2d to = object.xy - eye;
@@ -386,7 +431,7 @@ bool SimRobot::InView(const SimObject& object) const {
         });
     if (!on_furniture) return false;
   }
-  return true;
+  return SeenOnLevel(object).value_or(true);
 }
 
 SimRobot::View SimRobot::Glimpse(double take_s) {
@@ -419,7 +464,11 @@ Result<std::vector<Detection>> SimRobot::Look(const std::vector<std::string>& ta
     if (options_.noise && !std::bernoulli_distribution(DetectProbability(object))(rng_)) continue;
     out.push_back({object.name,
                    options_.noise ? std::uniform_real_distribution<double>(0.7, 0.98)(rng_) : 0.9,
-                   object.xy - offset_ + Eigen::Vector2d(Normal(0.03), Normal(0.03))});
+                   object.xy - offset_ + Eigen::Vector2d(Normal(0.03), Normal(0.03)),
+                   {},
+                   {},
+                   {},
+                   object.height_m});
   }
   if (options_.noise && !targets.empty() &&
       std::bernoulli_distribution(options_.false_alarm_rate)(rng_)) {

@@ -108,6 +108,7 @@ struct EventDetection {
   bool accepted = false;
   std::string photo_id, reason, category;
   std::optional<EventBox> box;
+  std::string level{};  // the level of the location it was seen on, as a person says it
   bool operator==(const EventDetection&) const = default;
 };
 

@@ -24,6 +24,7 @@ struct Detection {
   std::string snapshot_jpeg{};     // the evidence, when the detector keeps one
   std::string category{};          // what it was seen as ("mug"); empty for a recognised photo
   std::optional<PixelBox> box{};   // where in the frame; absent for detectors without a camera
+  std::optional<double> height_m{};  // m above the floor, when the detector can tell
 };
 
 class Detector {

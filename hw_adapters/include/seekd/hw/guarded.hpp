@@ -28,6 +28,7 @@ class GuardedRobot final : public RobotAdapter, public Placeable {
   Status ApproachSurface(double distance_m, Deadline deadline) override;
   Result<bool> ObstructionAhead(double range_m, Deadline deadline) override;
   Status Stop() override;
+  Status TiltCamera(double pitch_rad, Deadline deadline) override;
   // Placeable when the robot it guards is.
   Placeable* placeable() override { return inner_->placeable() ? this : nullptr; }
   Status PlaceAt(const Pose2D& pose, Deadline deadline) override;

@@ -52,6 +52,11 @@ class RobotAdapter {
   [[nodiscard]] virtual Result<bool> ObstructionAhead(double range_m, Deadline deadline) = 0;
   // Stops any motion now.
   virtual Status Stop() = 0;
+  // Tilts the camera to `pitch_rad` below the horizontal (a pan-tilt head), before a look.
+  // UNIMPLEMENTED for a fixed camera (the default); INVALID_ARGUMENT outside the head's range.
+  [[nodiscard]] virtual Status TiltCamera(double /*pitch_rad*/, Deadline /*deadline*/) {
+    return Status(StatusCode::kUnimplemented, "this robot's camera does not tilt");
+  }
   // The robot's Placeable side, when it can be put anywhere at once (a simulator, a driver that
   // says PLACE_AT); null for a real robot, which starts a search wherever it is.
   virtual Placeable* placeable() { return nullptr; }

@@ -29,15 +29,22 @@ struct StrategyOptions {
   int max_stops = 40;                  // safety bound, not in the paper
   int precomputed_points = 8;          // eight random points around the location
   maps::ViewpointOptions points_band;  // where those points may lie
+  // Furniture with levels (shelves), with a robot whose camera model is known: at each stop
+  // the camera looks at every level not yet seen enough, tilted for it, and the location counts
+  // as searched once each level's seen share reaches level_seen_share. Off: one look per stop,
+  // as on flat furniture (the flat behaviour, for comparison).
+  bool look_at_levels = true;
+  double level_seen_share = 0.9;
 };
 
 // How long searching a location is expected to take, s, for the expected-time planner:
 // step-by-step walks a loop around the polygon at the approach distance (perimeter + 2 pi d),
 // stopping every step_m (at least min_stops_for_lap, at most max_stops times) to turn and
 // detect; pre-computed points makes its stops on a loop through the middle of the band;
-// visit-only takes no time. `speed_mps` and `angular_rps` are the robot's.
+// visit-only takes no time. `speed_mps` and `angular_rps` are the robot's. With `levels` > 1
+// (and look_at_levels) each stop looks once per level.
 double EstimateSearchSeconds(Strategy strategy, const StrategyOptions& options,
                              const maps::Polygon& polygon, double speed_mps,
-                             double angular_rps = 0.8);
+                             double angular_rps = 0.8, int levels = 1);
 
 }  // namespace seekd::planner

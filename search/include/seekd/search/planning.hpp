@@ -15,6 +15,7 @@
 #include "seekd/core/status.hpp"
 #include "seekd/maps/costmap.hpp"
 #include "seekd/maps/viewpoints.hpp"
+#include "seekd/maps/visibility.hpp"
 #include "seekd/planner/belief.hpp"
 #include "seekd/planner/expected_time.hpp"
 #include "seekd/planner/field_cache.hpp"
@@ -52,6 +53,10 @@ struct PlanRequest {
   double time_budget_s = 0;  // > 0: maximise the probability found within it
   planner::Strategy strategy = planner::Strategy::kStepByStep;  // for the search durations
   planner::StrategyOptions strategy_options;
+  // The robot's camera: with it (and strategy_options.look_at_levels), a location with levels
+  // keeps the viewpoint candidates that see each of its levels best, and its search time counts
+  // a look per level.
+  std::optional<maps::CameraModel> camera;
 };
 
 // What a search has learnt as it runs, kept apart from what it was asked.

@@ -12,6 +12,7 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stop_token>
 #include <string>
 
@@ -19,6 +20,7 @@
 #include "seekd/core/status.hpp"
 #include "seekd/hw/detector.hpp"
 #include "seekd/hw/robot_adapter.hpp"
+#include "seekd/maps/visibility.hpp"
 #include "seekd/planner/strategy.hpp"
 #include "seekd/search/event_sink.hpp"
 #include "seekd/search/planning.hpp"
@@ -68,6 +70,9 @@ struct SearchRobot {
   double reconnect_wait_s = 0;
   // Wall seconds between the pose reports of a driving robot (POSE events); 0: none.
   double pose_update_s = 0.5;
+  // Its camera in 3D (mount, pitch range, fields of view), for looking at each level of
+  // furniture with levels; unknown: every location is looked at as one surface.
+  std::optional<maps::CameraModel> camera;
 };
 
 // What a search asks of the home it runs in (the server's is its database and robot registry).

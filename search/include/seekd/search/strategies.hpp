@@ -4,6 +4,7 @@
 // through the adapter interfaces only; they have no threads and no clock of their own.
 
 #include <functional>
+#include <optional>
 #include <random>
 #include <stop_token>
 #include <string>
@@ -14,6 +15,7 @@
 #include "seekd/hw/robot_adapter.hpp"
 #include "seekd/maps/costmap.hpp"
 #include "seekd/maps/polygon.hpp"
+#include "seekd/maps/visibility.hpp"
 #include "seekd/planner/strategy.hpp"
 
 namespace seekd::search {
@@ -29,11 +31,15 @@ struct StrategyEvent {
     kPointSkipped,     // a pre-computed point could not be reached
     kObstructed,       // step-by-step met an obstruction
     kReturnedToStart,  // step-by-step went back to the location's start point
+    kNote,             // a remark for the event log
   };
   Kind kind = Kind::kLooked;
   Pose2D pose;
   std::vector<hw::Detection> detections;
   std::string message;
+  // kLooked at furniture with levels: the camera's pitch, and each level's share seen so far.
+  std::optional<double> pitch_rad{};
+  std::vector<double> level_shares{};
 };
 
 struct StrategyContext {
@@ -55,6 +61,11 @@ struct StrategyContext {
   // the start): returns how the navigation to `goal` ended after them.
   std::function<Status(const Pose2D& goal, const Status& failure)> recover =
       [](const Pose2D&, const Status& failure) { return failure; };
+  // Furniture with levels and a robot whose camera is known: each stop looks at every level not
+  // yet seen enough (coverage->levels()), and what each look saw is added up in `coverage`.
+  // Null: one look per stop.
+  const maps::CameraModel* camera = nullptr;
+  maps::LevelCoverage* coverage = nullptr;
 };
 
 struct StrategyReport {

@@ -22,6 +22,7 @@
 #include "seekd/maps/costmap.hpp"
 #include "seekd/maps/path_distance.hpp"
 #include "seekd/maps/polygon.hpp"
+#include "seekd/maps/visibility.hpp"
 
 namespace seekd::hw {
 
@@ -41,6 +42,13 @@ struct SimOptions {
   double camera_fov_rad = 1.05;  // rad (60 degrees)
   double camera_range_m = 2.5;   // m
   double detect_time_s = 1.5;    // s a detection takes when an object is in view
+  // The camera in 3D, for objects on furniture with levels: its height, the pitches its head
+  // can take (equal: a fixed camera), its vertical field of view and how fast it tilts.
+  double camera_height_m = 1.0;
+  double camera_pitch_min_rad = 0.35;
+  double camera_pitch_max_rad = 0.35;
+  double camera_vertical_fov_rad = 0.82;
+  double tilt_rps = 1.0;
 
   bool noise = false;               // off: exact, deterministic outcomes
   double drift_per_m = 0.02;        // m of localisation error (sd) per sqrt(m) driven
@@ -67,9 +75,15 @@ struct SimOptions {
   double time_scale = 0;
 };
 
+// The camera model of the simulated robot's head (maps/visibility.hpp).
+maps::CameraModel CameraModelOf(const SimOptions& options);
+
 struct SimObject {
   std::string name;
   Eigen::Vector2d xy{0, 0};  // m
+  // Its height above the floor: on furniture with levels, the level it lies on (the nearest
+  // one), seen only where maps::Sees says; unset, it is seen over whatever it lies on.
+  std::optional<double> height_m{};
 };
 
 // What the simulator knows of the world: the map, the furniture (objects on it are seen over
@@ -78,6 +92,8 @@ struct SimWorld {
   std::shared_ptr<const maps::OccupancyGrid> grid;
   std::vector<maps::Polygon> furniture;
   std::vector<SimObject> objects;
+  // Per piece of furniture (in its order) its levels; a piece without (or past the end) is flat.
+  std::vector<maps::LevelStack> levels{};
 };
 
 // Counters a run reports (for experiments and tests).
@@ -113,6 +129,10 @@ class SimRobot final : public RobotAdapter,
   Status ApproachSurface(double distance_m, Deadline deadline) override;
   Result<bool> ObstructionAhead(double range_m, Deadline deadline) override;
   Status Stop() override;
+  // Tilts the head within [camera_pitch_min_rad, camera_pitch_max_rad] at tilt_rps;
+  // UNIMPLEMENTED for a fixed camera.
+  Status TiltCamera(double pitch_rad, Deadline deadline) override;
+  double pitch() const;
   // Unpaced (time_scale 0), a call is computation only: its guard may call it on the caller's
   // thread (hw::GuardCalls::kOnCallersThread).
   bool AnswersAtOnce() const { return options_.time_scale <= 0; }
@@ -181,6 +201,9 @@ class SimRobot final : public RobotAdapter,
   double FreeRun(const Eigen::Vector2d& from, double yaw, double range_m) const;
   Result<std::vector<Detection>> Look(const std::vector<std::string>& targets, double budget_s);
   bool InView(const SimObject& object) const;               // under mutex_
+  // Under mutex_, for an object with a height: whether the camera sees it on its level; nullopt
+  // when it lies on no furniture with levels.
+  std::optional<bool> SeenOnLevel(const SimObject& object) const;
   double DetectProbability(const SimObject& object) const;  // under mutex_, the object in view
 
   mutable std::mutex mutex_;
@@ -192,6 +215,7 @@ class SimRobot final : public RobotAdapter,
   std::shared_ptr<maps::SearchWorkspace> workspace_;
   maps::Costmap obstacles_;  // not inflated, for surfaces and line of sight
   Pose2D true_pose_;
+  double pitch_ = 0;              // the head's, rad below the horizontal
   Eigen::Vector2d offset_{0, 0};  // true position minus believed position, m
   std::mt19937_64 rng_;
   SimStats stats_;

@@ -8,13 +8,14 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "seekd/core/pose.hpp"
 #include "seekd/maps/geojson.hpp"
 #include "seekd/maps/polygon.hpp"
 
-namespace seekd::planner {
+namespace seekd::maps {
 
 // A robot's camera: its mount, the pitches its head can take (equal for a fixed camera), its
 // fields of view and its range. Pitch is measured below the horizontal.
@@ -32,7 +33,7 @@ struct CameraModel {
 // One surface of a piece of furniture.
 struct Level {
   double height_m = 0;
-  maps::Polygon polygon;  // m, map frame
+  Polygon polygon;  // m, map frame
   // Per edge i (vertex i to i + 1): true when the camera can look in through it; empty: every
   // edge is open. A closed edge is a wall from this level up to the next one.
   std::vector<bool> open_edges;
@@ -43,7 +44,18 @@ using LevelStack = std::vector<Level>;
 
 // A location's levels: its own (each outline its own or the location's, its open sides as open
 // edges), or one level at its height when it has none.
-LevelStack LevelsOf(const maps::LocationSpec& location);
+LevelStack LevelsOf(const LocationSpec& location);
+
+// What a person calls level `index` of `count` (the lowest 0): "" for a single level, "top" for
+// the highest, "lower shelf" under it when there are two, "bottom shelf" and "middle shelf"
+// with three, "bottom shelf" and "shelf 2 from the bottom" ... with more.
+std::string LevelName(std::size_t index, std::size_t count);
+
+// "on the lower shelf of TV cabinet", "on top of bookcase", "on sofa" (no level word).
+std::string OnLevel(const std::string& level_name, const std::string& location_name);
+
+// The level nearest `height_m`.
+std::size_t NearestLevel(const LevelStack& levels, double height_m);
 
 // True when the camera at `viewpoint` (its yaw the camera's heading) tilted by `pitch_rad` sees
 // the point `p` of level `index`: within range and both fields of view, looked down at by at
@@ -75,6 +87,10 @@ class LevelCoverage {
   // Marks what the camera sees from `viewpoint` at `pitch_rad`.
   void Look(const CameraModel& camera, const Pose2D& viewpoint, double pitch_rad);
   double SeenShare(std::size_t level) const;
+  // The pitch (as BestLook steps them) that would see the most of level `level` not seen yet,
+  // and that share of the level's area.
+  maps::Look BestNewLook(const CameraModel& camera, const Pose2D& viewpoint, std::size_t level,
+                         double pitch_step_rad = 0.05) const;
   // True when every level's seen share reaches `threshold`.
   bool Covered(double threshold = 0.9) const;
   const LevelStack& levels() const { return levels_; }
@@ -85,4 +101,4 @@ class LevelCoverage {
   std::vector<std::vector<bool>> seen_;               // per level, per point
 };
 
-}  // namespace seekd::planner
+}  // namespace seekd::maps

@@ -1,14 +1,14 @@
-#include "seekd/planner/visibility.hpp"
+#include "seekd/maps/visibility.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-namespace seekd::planner {
+namespace seekd::maps {
 namespace {
 
 // Counter-clockwise from (x0, y0): edge 0 along y0, 1 along x1, 2 along y1, 3 along x0.
-maps::Polygon Box(double x0, double y0, double x1, double y1) {
+Polygon Box(double x0, double y0, double x1, double y1) {
   return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
 }
 
@@ -62,7 +62,7 @@ TEST(VisibilityTest, AHeadThatTiltsFindsThePitchAFixedCameraMisses) {
 // line to a point x of the low shelf meets the height 0.5 at 0.556 x + 0.311, over the upper
 // shelf from x = 1.24 on: the upper shelf hides the back 0.06 m, 20 %, of the low one.
 TEST(VisibilityTest, TheLevelAboveHidesTheBackOfTheOneUnderIt) {
-  const maps::Polygon strip = Box(1.0, -0.01, 1.3, 0.01);
+  const Polygon strip = Box(1.0, -0.01, 1.3, 0.01);
   const LevelStack shelves = {{0.1, strip, {}}, {0.5, strip, {}}};
   const CameraModel camera = Fixed(1.1, 0.6);
   EXPECT_NEAR(SeenShare(camera, {0.7, 0, 0}, 1.1, shelves, 0, 0.001), 0.8, 0.005);
@@ -76,7 +76,7 @@ TEST(VisibilityTest, TheLevelAboveHidesTheBackOfTheOneUnderIt) {
 // low shelf leaves through the end's wall (below 0.48 m, under the shelf at 0.5): nothing is
 // seen; open all round, all of it; from the front, all of it despite its walls.
 TEST(VisibilityTest, AClosedSideIsAWallUpToTheLevelAbove) {
-  const maps::Polygon outline = Box(1.0, -0.4, 1.3, 0.4);
+  const Polygon outline = Box(1.0, -0.4, 1.3, 0.4);
   LevelStack bookcase = {{0.1, outline, {false, false, false, true}}, {0.5, outline, {}}};
   const CameraModel camera = Fixed(0.55, 0.6);
   const Pose2D at_its_end{1.15, -1.5, M_PI / 2};
@@ -93,7 +93,7 @@ TEST(VisibilityTest, AClosedSideIsAWallUpToTheLevelAbove) {
 // the low one, 0.3 m behind the other 80 %; neither look alone reaches 90 %, both together see
 // both shelves whole.
 TEST(VisibilityTest, LooksFromTwoSidesTogetherCoverWhatNeitherCoversAlone) {
-  maps::LocationSpec cabinet;
+  LocationSpec cabinet;
   cabinet.polygon = Box(1.0, -0.01, 1.3, 0.01);
   cabinet.levels = {{0.1, {}, {1, 3}, {}}, {0.5, {}, {}, {}}};
   const LevelStack levels = LevelsOf(cabinet);
@@ -122,5 +122,42 @@ TEST(VisibilityTest, LooksFromTwoSidesTogetherCoverWhatNeitherCoversAlone) {
   EXPECT_TRUE(flat[0].open_edges.empty());
 }
 
+// A bookcase 0.8 m wide and 0.3 m deep, open at the front (edge 0, y = 0), with a shelf at 0.1 m
+// under its top at 0.7 m; the camera 1 m up, 2.5 m of range. From 2.4 m in front every point of
+// the low shelf is at least sqrt(2.4^2 + 0.9^2) = 2.56 m from the eye, out of range: it is hidden
+// from there, while the top (0.3 m below the eye) is partly in view. From 0.6 m in front the
+// sight line from the shelf rises 0.9 m over 0.6 to 0.9 m and leaves through the open front
+// (within 0.3 m) long before it climbs the 0.6 m to the top: the shelf is seen.
+TEST(VisibilityTest, ABookcasesLowShelfIsHiddenFromAFarViewpointAndSeenFromClose) {
+  const LevelStack bookcase = {{0.1, Box(0, 0, 0.8, 0.3), {true, false, false, false}},
+                               {0.7, Box(0, 0, 0.8, 0.3), {}}};
+  CameraModel camera = Fixed(0.3, 0.82);
+  camera.pitch_min_rad = 0;
+  camera.pitch_max_rad = 1.0;
+  camera.range_m = 2.5;
+  const Pose2D far{0.4, -2.4, M_PI / 2}, near{0.4, -0.6, M_PI / 2};
+  EXPECT_DOUBLE_EQ(BestLook(camera, far, bookcase, 0).share, 0);
+  EXPECT_GT(BestLook(camera, far, bookcase, 1).share, 0.2);
+  const Look close = BestLook(camera, near, bookcase, 0);
+  EXPECT_GT(close.share, 0.9);
+  // Its points are 45 to 56 degrees down from there: the pitch that sees them is steep.
+  EXPECT_GT(close.pitch_rad, 0.5);
+}
+
+TEST(VisibilityTest, LevelsHaveTheNamesAPersonUses) {
+  EXPECT_EQ(LevelName(0, 1), "");
+  EXPECT_EQ(LevelName(0, 2), "lower shelf");
+  EXPECT_EQ(LevelName(1, 2), "top");
+  EXPECT_EQ(LevelName(0, 3), "bottom shelf");
+  EXPECT_EQ(LevelName(1, 3), "middle shelf");
+  EXPECT_EQ(LevelName(2, 4), "shelf 3 from the bottom");
+  EXPECT_EQ(OnLevel("lower shelf", "TV cabinet"), "on the lower shelf of TV cabinet");
+  EXPECT_EQ(OnLevel("top", "bookcase"), "on top of bookcase");
+  EXPECT_EQ(OnLevel("", "sofa"), "on sofa");
+  const LevelStack levels = {{0.1, {}, {}}, {0.5, {}, {}}, {1.8, {}, {}}};
+  EXPECT_EQ(NearestLevel(levels, 0.45), 1u);
+  EXPECT_EQ(NearestLevel(levels, 3.0), 2u);
+}
+
 }  // namespace
-}  // namespace seekd::planner
+}  // namespace seekd::maps

@@ -1,11 +1,11 @@
-#include "seekd/planner/visibility.hpp"
+#include "seekd/maps/visibility.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
 
-namespace seekd::planner {
+namespace seekd::maps {
 namespace {
 
 constexpr double kEps = 1e-9;
@@ -43,7 +43,7 @@ bool UnderALevel(const LevelStack& levels, std::size_t index, const Eigen::Vecto
     if (eye.z() <= z) continue;
     const double s = (z - q.z()) / (eye.z() - q.z());
     const Eigen::Vector2d at = q.head<2>() + s * (eye.head<2>() - q.head<2>());
-    if (maps::ContainsEvenOdd(levels[j].polygon, at)) return true;
+    if (ContainsEvenOdd(levels[j].polygon, at)) return true;
   }
   return false;
 }
@@ -68,17 +68,17 @@ bool ThroughAWall(const LevelStack& levels, std::size_t index, const Eigen::Vect
 }
 
 // Points of the polygon on a grid `spacing` apart (cell centres); its centroid when none.
-std::vector<Eigen::Vector2d> SamplePoints(const maps::Polygon& polygon, double spacing) {
+std::vector<Eigen::Vector2d> SamplePoints(const Polygon& polygon, double spacing) {
   std::vector<Eigen::Vector2d> out;
   if (polygon.empty()) return out;
   Eigen::Vector2d lo = polygon.front(), hi = polygon.front();
   for (const auto& v : polygon) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   for (double x = lo.x() + spacing / 2; x < hi.x(); x += spacing) {
     for (double y = lo.y() + spacing / 2; y < hi.y(); y += spacing) {
-      if (maps::ContainsEvenOdd(polygon, {x, y})) out.emplace_back(x, y);
+      if (ContainsEvenOdd(polygon, {x, y})) out.emplace_back(x, y);
     }
   }
-  if (out.empty()) out.push_back(maps::Centroid(polygon));
+  if (out.empty()) out.push_back(Centroid(polygon));
   return out;
 }
 
@@ -94,6 +94,31 @@ double ShareOf(const CameraModel& camera, const Pose2D& viewpoint, double pitch_
 
 }  // namespace
 
+std::string LevelName(std::size_t index, std::size_t count) {
+  if (count <= 1) return "";
+  if (index + 1 >= count) return "top";
+  if (count == 2) return "lower shelf";
+  if (index == 0) return "bottom shelf";
+  if (count == 3) return "middle shelf";
+  return "shelf " + std::to_string(index + 1) + " from the bottom";
+}
+
+std::string OnLevel(const std::string& level_name, const std::string& location_name) {
+  if (level_name.empty()) return "on " + location_name;
+  if (level_name == "top") return "on top of " + location_name;
+  return "on the " + level_name + " of " + location_name;
+}
+
+std::size_t NearestLevel(const LevelStack& levels, double height_m) {
+  std::size_t nearest = 0;
+  for (std::size_t k = 1; k < levels.size(); ++k) {
+    if (std::abs(levels[k].height_m - height_m) < std::abs(levels[nearest].height_m - height_m)) {
+      nearest = k;
+    }
+  }
+  return nearest;
+}
+
 bool Sees(const CameraModel& camera, const Pose2D& viewpoint, double pitch_rad,
           const LevelStack& levels, std::size_t index, const Eigen::Vector2d& p) {
   const Eigen::Vector3d eye(viewpoint.x, viewpoint.y, camera.mount_height_m);
@@ -108,7 +133,7 @@ double SeenShare(const CameraModel& camera, const Pose2D& viewpoint, double pitc
                  SamplePoints(levels[index].polygon, spacing_m));
 }
 
-LevelStack LevelsOf(const maps::LocationSpec& location) {
+LevelStack LevelsOf(const LocationSpec& location) {
   if (location.levels.empty()) return {{location.height_m, location.polygon, {}}};
   LevelStack out;
   for (const auto& spec : location.levels) {
@@ -155,6 +180,24 @@ bool LevelCoverage::Covered(double threshold) const {
   return true;
 }
 
+Look LevelCoverage::BestNewLook(const CameraModel& camera, const Pose2D& viewpoint,
+                                std::size_t level, double pitch_step_rad) const {
+  const auto& points = points_.at(level);
+  maps::Look best{camera.pitch_min_rad, 0};
+  if (points.empty()) return best;
+  for (double pitch = camera.pitch_min_rad;; pitch += pitch_step_rad) {
+    pitch = std::min(pitch, camera.pitch_max_rad);
+    std::size_t fresh = 0;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      if (!seen_[level][k] && Sees(camera, viewpoint, pitch, levels_, level, points[k])) ++fresh;
+    }
+    const double share = static_cast<double>(fresh) / static_cast<double>(points.size());
+    if (share > best.share) best = {pitch, share};
+    if (pitch >= camera.pitch_max_rad || pitch_step_rad <= 0) break;
+  }
+  return best;
+}
+
 Look BestLook(const CameraModel& camera, const Pose2D& viewpoint, const LevelStack& levels,
               std::size_t index, double pitch_step_rad, double spacing_m) {
   const auto points = SamplePoints(levels[index].polygon, spacing_m);
@@ -168,4 +211,4 @@ Look BestLook(const CameraModel& camera, const Pose2D& viewpoint, const LevelSta
   return best;
 }
 
-}  // namespace seekd::planner
+}  // namespace seekd::maps
