@@ -17,6 +17,7 @@
 #include "seekd/experiments/lab.hpp"
 #include "seekd/experiments/photo_study.hpp"
 #include "seekd/experiments/planner_study.hpp"
+#include "seekd/experiments/shelf_study.hpp"
 #include "seekd/vision/memory.hpp"
 
 namespace {
@@ -141,6 +142,21 @@ int RunCategoryStudy(const std::string& images, const std::string& models_dir,
   return 0;
 }
 
+int RunShelfStudy(seekd::experiments::ShelfStudyOptions options, const std::string& out) {
+  auto study = seekd::experiments::RunShelfStudy(options);
+  if (!study.ok()) {
+    std::cerr << "seekd-lab: " << study.status().ToString() << "\n";
+    return 1;
+  }
+  const std::filesystem::path dir(out);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "shelves.csv") << seekd::experiments::ShelfStudyCsv(*study);
+  const std::string report = seekd::experiments::ShelfStudyReport(*study, options);
+  std::ofstream(dir / "shelves.md") << report;
+  std::cout << report << "\nwrote " << out << "/shelves.csv, " << out << "/shelves.md\n";
+  return 0;
+}
+
 int RunHabitStudy(int homes, std::uint64_t seed, seekd::experiments::HabitStudyOptions options,
                   const std::string& out) {
   options.homes = homes;
@@ -201,6 +217,18 @@ int main(int argc, char** argv) {
                  "sim (the simulator's coin toss) or opencv (recognition in rendered frames)")
       ->check(CLI::IsMember({"sim", "opencv"}))
       ->capture_default_str();
+  seekd::experiments::ShelfStudyOptions shelves;
+  shelves.homes = 0;
+  app.add_option("--shelf-study", shelves.homes,
+                 "Instead: search generated homes with shelving units, flat and level by level "
+                 "(docs/search.md)");
+  app.add_option("--shelf-layout", shelves.layout, "With --shelf-study: the homes' layout")
+      ->capture_default_str();
+  app.add_option("--camera-height", shelves.camera_height_m,
+                 "With --shelf-study: the robot's camera height (m)")
+      ->capture_default_str();
+  app.add_flag("--shelf-noise", shelves.noise,
+               "With --shelf-study: the detector misses and raises false alarms");
   int planner_study = 0;
   app.add_option("--planner-study", planner_study,
                  "Instead: score the paper's greedy orders and the expected-time planner on this "
@@ -290,6 +318,10 @@ int main(int argc, char** argv) {
     return RunDetectionStudy(detection_study, features, images, options.seed, out, study);
   }
   if (habit_study > 0) return RunHabitStudy(habit_study, options.seed, habits, out);
+  if (shelves.homes > 0) {
+    shelves.seed = options.seed;
+    return RunShelfStudy(shelves, out);
+  }
   if (planner_study > 0) {
     seekd::experiments::PlannerStudyOptions study_options;
     study_options.homes = planner_study;

@@ -82,14 +82,15 @@ std::vector<Eigen::Vector2d> SamplePoints(const Polygon& polygon, double spacing
   return out;
 }
 
+// The share of `points` seen, of `all` points of the level.
 double ShareOf(const CameraModel& camera, const Pose2D& viewpoint, double pitch_rad,
                const LevelStack& levels, std::size_t index,
-               const std::vector<Eigen::Vector2d>& points) {
-  if (points.empty()) return 0;
+               const std::vector<Eigen::Vector2d>& points, std::size_t all) {
+  if (all == 0) return 0;
   const auto seen = std::count_if(points.begin(), points.end(), [&](const Eigen::Vector2d& p) {
     return Sees(camera, viewpoint, pitch_rad, levels, index, p);
   });
-  return static_cast<double>(seen) / static_cast<double>(points.size());
+  return static_cast<double>(seen) / static_cast<double>(all);
 }
 
 }  // namespace
@@ -129,8 +130,8 @@ bool Sees(const CameraModel& camera, const Pose2D& viewpoint, double pitch_rad,
 
 double SeenShare(const CameraModel& camera, const Pose2D& viewpoint, double pitch_rad,
                  const LevelStack& levels, std::size_t index, double spacing_m) {
-  return ShareOf(camera, viewpoint, pitch_rad, levels, index,
-                 SamplePoints(levels[index].polygon, spacing_m));
+  const auto points = SamplePoints(levels[index].polygon, spacing_m);
+  return ShareOf(camera, viewpoint, pitch_rad, levels, index, points, points.size());
 }
 
 LevelStack LevelsOf(const LocationSpec& location) {
@@ -158,12 +159,30 @@ LevelCoverage::LevelCoverage(LevelStack levels, double spacing_m) : levels_(std:
   }
 }
 
-void LevelCoverage::Look(const CameraModel& camera, const Pose2D& viewpoint, double pitch_rad) {
+void LevelCoverage::Look(const CameraModel& camera, const Pose2D& viewpoint, double pitch_rad,
+                         const ClearSight& clear) {
   for (std::size_t i = 0; i < levels_.size(); ++i) {
     for (std::size_t k = 0; k < points_[i].size(); ++k) {
-      if (!seen_[i][k]) seen_[i][k] = Sees(camera, viewpoint, pitch_rad, levels_, i, points_[i][k]);
+      if (seen_[i][k]) continue;
+      seen_[i][k] = Sees(camera, viewpoint, pitch_rad, levels_, i, points_[i][k]) &&
+                    (!clear || clear(viewpoint.xy(), points_[i][k]));
     }
   }
+}
+
+bool NothingBetween(const Costmap& costmap, const Polygon& piece, const Eigen::Vector2d& eye,
+                    const Eigen::Vector2d& p) {
+  const double step = costmap.info().resolution / 2;
+  const double d = (p - eye).norm();
+  for (double s = step; s < d; s += step) {
+    const Eigen::Vector2d q = eye + s * (p - eye) / d;
+    const auto cell = costmap.CellAt(q);
+    if (!cell || !costmap.IsObstacle(*cell)) continue;
+    if (!ContainsEvenOdd(piece, q) &&
+        PointPolygonDistance(piece, q) >= 2 * costmap.info().resolution)
+      return false;
+  }
+  return true;
 }
 
 double LevelCoverage::SeenShare(std::size_t level) const {
@@ -181,15 +200,20 @@ bool LevelCoverage::Covered(double threshold) const {
 }
 
 Look LevelCoverage::BestNewLook(const CameraModel& camera, const Pose2D& viewpoint,
-                                std::size_t level, double pitch_step_rad) const {
+                                std::size_t level, double pitch_step_rad,
+                                const ClearSight& clear) const {
   const auto& points = points_.at(level);
   maps::Look best{camera.pitch_min_rad, 0};
   if (points.empty()) return best;
+  std::vector<std::size_t> open;  // not seen yet, and not behind a wall from here
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (!seen_[level][k] && (!clear || clear(viewpoint.xy(), points[k]))) open.push_back(k);
+  }
   for (double pitch = camera.pitch_min_rad;; pitch += pitch_step_rad) {
     pitch = std::min(pitch, camera.pitch_max_rad);
     std::size_t fresh = 0;
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      if (!seen_[level][k] && Sees(camera, viewpoint, pitch, levels_, level, points[k])) ++fresh;
+    for (const std::size_t k : open) {
+      if (Sees(camera, viewpoint, pitch, levels_, level, points[k])) ++fresh;
     }
     const double share = static_cast<double>(fresh) / static_cast<double>(points.size());
     if (share > best.share) best = {pitch, share};
@@ -199,12 +223,16 @@ Look LevelCoverage::BestNewLook(const CameraModel& camera, const Pose2D& viewpoi
 }
 
 Look BestLook(const CameraModel& camera, const Pose2D& viewpoint, const LevelStack& levels,
-              std::size_t index, double pitch_step_rad, double spacing_m) {
-  const auto points = SamplePoints(levels[index].polygon, spacing_m);
+              std::size_t index, double pitch_step_rad, double spacing_m, const ClearSight& clear) {
+  const auto all = SamplePoints(levels[index].polygon, spacing_m);
+  std::vector<Eigen::Vector2d> points;  // those no wall hides from the viewpoint
+  for (const auto& p : all) {
+    if (!clear || clear(viewpoint.xy(), p)) points.push_back(p);
+  }
   Look best{camera.pitch_min_rad, -1};
   for (double pitch = camera.pitch_min_rad;; pitch += pitch_step_rad) {
     pitch = std::min(pitch, camera.pitch_max_rad);
-    const double share = ShareOf(camera, viewpoint, pitch, levels, index, points);
+    const double share = ShareOf(camera, viewpoint, pitch, levels, index, points, all.size());
     if (share > best.share) best = {pitch, share};
     if (pitch >= camera.pitch_max_rad || pitch_step_rad <= 0) break;
   }

@@ -155,8 +155,12 @@ bool LooksAtLevels(const PlanRequest& request, const storage::LocationRecord& lo
 // the location's centre as the robot does on arrival) is seen within 0.1 of the best candidate's
 // worst level: a shelf hidden from far away is searched from close by. All are kept when no
 // candidate sees every level.
-void KeepThoseSeeingEveryLevel(const maps::CameraModel& camera, const maps::LocationSpec& location,
+void KeepThoseSeeingEveryLevel(const maps::CameraModel& camera, const maps::Costmap& costmap,
+                               const maps::LocationSpec& location,
                                std::vector<Eigen::Vector2d>& candidates) {
+  const maps::ClearSight clear = [&](const Eigen::Vector2d& eye, const Eigen::Vector2d& p) {
+    return maps::NothingBetween(costmap, location.polygon, eye, p);
+  };
   const maps::LevelStack levels = maps::LevelsOf(location);
   const Eigen::Vector2d centre = maps::Centroid(location.polygon);
   std::vector<double> worst;
@@ -164,7 +168,7 @@ void KeepThoseSeeingEveryLevel(const maps::CameraModel& camera, const maps::Loca
     const Pose2D pose{c.x(), c.y(), std::atan2(centre.y() - c.y(), centre.x() - c.x())};
     double w = 1;
     for (size_t i = 0; i < levels.size(); ++i) {
-      w = std::min(w, maps::BestLook(camera, pose, levels, i, 0.05, 0.05).share);
+      w = std::min(w, maps::BestLook(camera, pose, levels, i, 0.05, 0.05, clear).share);
     }
     worst.push_back(w);
   }
@@ -187,7 +191,7 @@ const std::vector<Eigen::Vector2d>& Viewpoints(World& world, const PlanRequest& 
     it->second = maps::GenerateViewpoints(location.spec.polygon, *world.costmap, component,
                                           request.viewpoints, rng);
     if (LooksAtLevels(request, location)) {
-      KeepThoseSeeingEveryLevel(*request.camera, location.spec, it->second);
+      KeepThoseSeeingEveryLevel(*request.camera, *world.costmap, location.spec, it->second);
     }
   }
   return it->second;

@@ -32,6 +32,13 @@ Status FaceCentre(StrategyContext& ctx, const Eigen::Vector2d& centre) {
   return ctx.robot.Rotate(turn, ctx.deadline(std::abs(turn) / 0.3));
 }
 
+// What the costmap's walls (and other furniture) leave in view of the location.
+maps::ClearSight ClearOf(const StrategyContext& ctx) {
+  return [&ctx](const Eigen::Vector2d& eye, const Eigen::Vector2d& p) {
+    return maps::NothingBetween(ctx.costmap, ctx.polygon, eye, p);
+  };
+}
+
 // One look at furniture with levels, the camera tilted to `pitch_rad` (a fixed camera is not
 // told): what it saw is added to the coverage and told with each level's share so far.
 Status LookAtPitch(StrategyContext& ctx, const Pose2D& pose, double pitch_rad,
@@ -46,7 +53,7 @@ Status LookAtPitch(StrategyContext& ctx, const Pose2D& pose, double pitch_rad,
   SEEKD_ASSIGN_OR_RETURN(auto seen, ctx.detector.Detect(ctx.targets, options.detect_timeout_s,
                                                         ctx.deadline(options.detect_timeout_s)));
   ++report.looks;
-  ctx.coverage->Look(camera, pose, pitch_rad);
+  ctx.coverage->Look(camera, pose, pitch_rad, ClearOf(ctx));
   StrategyEvent e{StrategyEvent::Kind::kLooked, pose, std::move(seen), std::move(note)};
   e.pitch_rad = pitch_rad;
   for (size_t i = 0; i < ctx.coverage->levels().size(); ++i) {
@@ -64,8 +71,7 @@ Status LookAtEachLevel(StrategyContext& ctx, const StrategyOptions& options, Str
   SEEKD_ASSIGN_OR_RETURN(auto pose, ctx.robot.GetPose(ctx.deadline(0)));
   bool looked = false;
   for (size_t i = ctx.coverage->levels().size(); i-- > 0;) {
-    if (ctx.coverage->SeenShare(i) >= options.level_seen_share) continue;
-    const maps::Look look = ctx.coverage->BestNewLook(*ctx.camera, pose, i);
+    const maps::Look look = ctx.coverage->BestNewLook(*ctx.camera, pose, i, 0.05, ClearOf(ctx));
     if (look.share < 0.01) continue;
     SEEKD_RETURN_IF_ERROR(LookAtPitch(ctx, pose, look.pitch_rad, options, report, note));
     looked = true;
@@ -77,9 +83,11 @@ Status LookAtEachLevel(StrategyContext& ctx, const StrategyOptions& options, Str
   return Status::Ok();
 }
 
-// True when every level of furniture with levels has been seen enough.
-bool LevelsSeen(const StrategyContext& ctx, const StrategyOptions& options) {
-  return ctx.coverage != nullptr && ctx.coverage->Covered(options.level_seen_share);
+// True when every level of furniture with levels has been seen all over (99 %): the strategy may
+// end there. Short of it, it goes on as on flat furniture: what it sees beyond the threshold that
+// makes the location searched is still looked at.
+bool LevelsSeen(const StrategyContext& ctx) {
+  return ctx.coverage != nullptr && ctx.coverage->Covered(0.99);
 }
 
 // Faces the centre, approaches the surface and looks: the paper's "search point".
@@ -190,7 +198,7 @@ StrategyReport SearchStepByStep(StrategyContext& ctx, const StrategyOptions& opt
       report.ended_because = "every target found";
       return report;
     }
-    if (LevelsSeen(ctx, options)) {
+    if (LevelsSeen(ctx)) {
       report.ended_because = "every level seen after " + std::to_string(stops) + " stops";
       return report;
     }
@@ -276,7 +284,7 @@ StrategyReport SearchPrecomputedPoints(StrategyContext& ctx, const StrategyOptio
       report.ended_because = "every target found";
       return report;
     }
-    if (LevelsSeen(ctx, options)) {
+    if (LevelsSeen(ctx)) {
       report.ended_because = "every level seen";
       return report;
     }

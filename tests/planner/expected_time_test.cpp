@@ -8,6 +8,7 @@
 #include <random>
 
 #include "seekd/planner/belief.hpp"
+#include "seekd/planner/strategy.hpp"
 
 namespace seekd::planner {
 namespace {
@@ -196,6 +197,21 @@ TEST(ExpectedTimePlanTest, PlansOnViewpointsAndReportsPerTarget) {
   EXPECT_DOUBLE_EQ(PlanExpectedTime(inputs, {0, 0}, options, oracle).within_budget, 2.0);
   options.time_budget_s = 5;  // neither
   EXPECT_DOUBLE_EQ(PlanExpectedTime(inputs, {0, 0}, options, oracle).within_budget, 0.0);
+}
+
+// A 1.2 x 0.8 m unit: step-by-step's loop is 4.0 + 2 pi 0.3 = 5.885 m, so 6 stops of one look
+// each (6 s, two 90-degree turns at 0.8 rad/s) and the loop at 0.3 m/s. With three levels each
+// stop looks three times; with look_at_levels off, once.
+TEST(ExpectedTimeSearchSecondsTest, EachLevelAddsALookAtEveryStop) {
+  const maps::Polygon unit = {{0, 0}, {1.2, 0}, {1.2, 0.8}, {0, 0.8}};
+  StrategyOptions options;
+  const double loop = 4.0 + 2 * M_PI * 0.3;
+  const double one = EstimateSearchSeconds(Strategy::kStepByStep, options, unit, 0.3);
+  EXPECT_NEAR(one, 6 * (6.0 + M_PI / 0.8) + loop / 0.3, 1e-9);
+  EXPECT_NEAR(EstimateSearchSeconds(Strategy::kStepByStep, options, unit, 0.3, 0.8, 3),
+              one + 6 * 2 * 6.0, 1e-9);
+  options.look_at_levels = false;
+  EXPECT_DOUBLE_EQ(EstimateSearchSeconds(Strategy::kStepByStep, options, unit, 0.3, 0.8, 3), one);
 }
 
 }  // namespace

@@ -31,6 +31,9 @@ std::string Format(const char* fmt, double a, double b = 0) {
 
 double Wrap(double a) { return std::remainder(a, 2 * M_PI); }
 
+// Where a head that tilts points until told otherwise: 20 degrees down, as a fixed camera.
+constexpr double kRestingPitchRad = 0.35;
+
 // A grid path's corners: string-pulled to straight runs.
 std::vector<Eigen::Vector2d> Corners(const std::vector<Eigen::Vector2d>& path) {
   std::vector<Eigen::Vector2d> corners = {path.front()};
@@ -52,7 +55,8 @@ SimRobot::SimRobot(SimWorld world, SimOptions options, Pose2D start,
       costmap_(*world_.grid, Inflated(options.robot_radius_m)),
       obstacles_(*world_.grid, Raw()),
       true_pose_(start),
-      pitch_(options.camera_pitch_min_rad),
+      pitch_(
+          std::clamp(kRestingPitchRad, options.camera_pitch_min_rad, options.camera_pitch_max_rad)),
       rng_(options.seed) {}
 
 void SimRobot::Spend(double dt_s) {

@@ -8,10 +8,12 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "seekd/core/pose.hpp"
+#include "seekd/maps/costmap.hpp"
 #include "seekd/maps/geojson.hpp"
 #include "seekd/maps/polygon.hpp"
 
@@ -41,6 +43,15 @@ struct Level {
 
 // A piece's levels, the lowest first (heights increasing).
 using LevelStack = std::vector<Level>;
+
+// Whether walls (and other furniture) leave the floor plan's line from the eye to a point of the
+// piece open; the geometry here knows only the piece itself.
+using ClearSight = std::function<bool(const Eigen::Vector2d& eye, const Eigen::Vector2d& p)>;
+
+// No obstacle cell of `costmap` on the segment from `eye` to `p` but the piece's own (within
+// two cells of `piece`): a wall between a viewpoint in the next room and the piece hides it.
+bool NothingBetween(const Costmap& costmap, const Polygon& piece, const Eigen::Vector2d& eye,
+                    const Eigen::Vector2d& p);
 
 // A location's levels: its own (each outline its own or the location's, its open sides as open
 // edges), or one level at its height when it has none.
@@ -77,20 +88,23 @@ struct Look {
 // The pitch within the camera's range (in steps of `pitch_step_rad`, both ends included) that
 // sees the most of level `index`; the lowest such pitch on a tie.
 Look BestLook(const CameraModel& camera, const Pose2D& viewpoint, const LevelStack& levels,
-              std::size_t index, double pitch_step_rad = 0.02, double spacing_m = 0.02);
+              std::size_t index, double pitch_step_rad = 0.02, double spacing_m = 0.02,
+              const ClearSight& clear = {});
 
 // What has been seen of a location's levels, look by look: a level's share is that of its
 // points (a grid `spacing_m` apart) seen by any look so far.
 class LevelCoverage {
  public:
   explicit LevelCoverage(LevelStack levels, double spacing_m = 0.02);
-  // Marks what the camera sees from `viewpoint` at `pitch_rad`.
-  void Look(const CameraModel& camera, const Pose2D& viewpoint, double pitch_rad);
+  // Marks what the camera sees from `viewpoint` at `pitch_rad` (where `clear`, when given, leaves
+  // the line of sight open).
+  void Look(const CameraModel& camera, const Pose2D& viewpoint, double pitch_rad,
+            const ClearSight& clear = {});
   double SeenShare(std::size_t level) const;
   // The pitch (as BestLook steps them) that would see the most of level `level` not seen yet,
   // and that share of the level's area.
   maps::Look BestNewLook(const CameraModel& camera, const Pose2D& viewpoint, std::size_t level,
-                         double pitch_step_rad = 0.05) const;
+                         double pitch_step_rad = 0.05, const ClearSight& clear = {}) const;
   // True when every level's seen share reaches `threshold`.
   bool Covered(double threshold = 0.9) const;
   const LevelStack& levels() const { return levels_; }

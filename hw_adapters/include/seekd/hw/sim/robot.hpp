@@ -43,7 +43,8 @@ struct SimOptions {
   double camera_range_m = 2.5;   // m
   double detect_time_s = 1.5;    // s a detection takes when an object is in view
   // The camera in 3D, for objects on furniture with levels: its height, the pitches its head
-  // can take (equal: a fixed camera), its vertical field of view and how fast it tilts.
+  // can take (equal: a fixed camera; a head rests at 0.35 rad within them), its vertical field
+  // of view and how fast it tilts.
   double camera_height_m = 1.0;
   double camera_pitch_min_rad = 0.35;
   double camera_pitch_max_rad = 0.35;
