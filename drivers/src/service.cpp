@@ -277,6 +277,21 @@ grpc::Status DriverService::PlaceAt(grpc::ServerContext* context, const pb::Plac
       [&](hw::Deadline d, std::stop_token) { return placeable->PlaceAt(pose, d); }, reply);
 }
 
+grpc::Status DriverService::TiltCamera(grpc::ServerContext* context,
+                                       const pb::TiltCameraRequest* request,
+                                       pb::MotionReply* reply) {
+  ++calls_;
+  if (!Has(pb::TILT_CAMERA))
+    return {grpc::StatusCode::UNIMPLEMENTED, "this robot's camera does not tilt"};
+  if (!std::isfinite(request->pitch_rad())) {
+    return {grpc::StatusCode::INVALID_ARGUMENT, "pitch_rad is not finite"};
+  }
+  return RunMotion(
+      context, request->session(), "TiltCamera",
+      [&](hw::Deadline d, std::stop_token) { return robot_->TiltCamera(request->pitch_rad(), d); },
+      reply);
+}
+
 grpc::Status DriverService::ObstructionAhead(grpc::ServerContext* context,
                                              const pb::ObstructionAheadRequest* request,
                                              pb::ObstructionReply* reply) {

@@ -102,6 +102,13 @@ seekd::driver::DriverIdentity IdentityOf(const SimRobotEntry& robot) {
   id.footprint_radius_m = robot.sim.robot_radius_m;
   id.camera.set_horizontal_fov_rad(robot.sim.camera_fov_rad);
   id.camera.set_range_m(robot.sim.camera_range_m);
+  id.camera.set_mount_height_m(robot.sim.camera_height_m);
+  id.camera.set_pitch_min_rad(robot.sim.camera_pitch_min_rad);
+  id.camera.set_pitch_max_rad(robot.sim.camera_pitch_max_rad);
+  id.camera.set_vertical_fov_rad(robot.sim.camera_vertical_fov_rad);
+  if (robot.sim.camera_pitch_max_rad > robot.sim.camera_pitch_min_rad) {
+    id.capabilities.push_back(seekd::driver::pb::TILT_CAMERA);
+  }
   id.time_scale = robot.sim.time_scale;
   return id;
 }

@@ -16,6 +16,33 @@ namespace {
 
 using std::chrono::steady_clock;
 
+// The camera in 3D as a driver describes it: nothing without a mount height, or (with a
+// warning) when its numbers cannot be a camera's.
+std::optional<maps::CameraModel> CameraModelOf(const pb::CameraModel& c, const std::string& robot) {
+  if (c.mount_height_m() == 0) return std::nullopt;
+  const bool sane = c.mount_height_m() > 0 && c.mount_height_m() <= 3 &&
+                    c.pitch_min_rad() <= c.pitch_max_rad() && c.pitch_min_rad() >= -M_PI / 2 &&
+                    c.pitch_max_rad() <= M_PI / 2 && c.vertical_fov_rad() > 0 &&
+                    c.vertical_fov_rad() < M_PI && c.horizontal_fov_rad() > 0 && c.range_m() > 0;
+  if (!sane) {
+    spdlog::warn(
+        "robot {}: the driver's camera model is impossible (mount {} m, pitch {} to {} "
+        "rad, fields of view {} and {} rad, range {} m); furniture with levels is "
+        "looked at as one surface",
+        robot, c.mount_height_m(), c.pitch_min_rad(), c.pitch_max_rad(), c.horizontal_fov_rad(),
+        c.vertical_fov_rad(), c.range_m());
+    return std::nullopt;
+  }
+  maps::CameraModel camera;
+  camera.mount_height_m = c.mount_height_m();
+  camera.pitch_min_rad = c.pitch_min_rad();
+  camera.pitch_max_rad = c.pitch_max_rad();
+  camera.horizontal_fov_rad = c.horizontal_fov_rad();
+  camera.vertical_fov_rad = c.vertical_fov_rad();
+  camera.range_m = c.range_m();
+  return camera;
+}
+
 std::chrono::system_clock::time_point WallOf(Deadline deadline) {
   return std::chrono::system_clock::now() +
          std::chrono::duration_cast<std::chrono::system_clock::duration>(deadline -
@@ -200,13 +227,17 @@ Status RemoteRobot::Connect() {
                                     In(options_.connect_timeout_s), "StartSession",
                                     options_.address));
   clock_->Rebase(reply.robot_time_s());
-  RemoteInfo info{described.driver(),    false, false, false, described.footprint_radius_m(),
-                  described.time_scale()};
+  RemoteInfo info;
+  info.driver = described.driver();
+  info.footprint_radius_m = described.footprint_radius_m();
+  info.time_scale = described.time_scale();
   for (int c : described.capabilities()) {
     info.place_at |= c == pb::PLACE_AT;
     info.detect |= c == pb::DETECT;
     info.capture |= c == pb::CAPTURE;
+    info.tilt_camera |= c == pb::TILT_CAMERA;
   }
+  info.camera = CameraModelOf(described.camera(), options_.robot_id);
   std::scoped_lock lock(mutex_);
   session_ = reply.session();
   last_session_ = session_;
@@ -312,6 +343,20 @@ Status RemoteRobot::ApproachSurface(double distance_m, Deadline deadline) {
   pb::MotionReply reply;
   const Status outcome = link_->Call(&pb::RobotDriver::Stub::ApproachSurface, request, &reply,
                                      deadline, "ApproachSurface", options_.address);
+  return Settle(session, outcome, reply.robot_time_s());
+}
+
+Status RemoteRobot::TiltCamera(double pitch_rad, Deadline deadline) {
+  if (auto i = info(); !i || !i->tilt_camera) {
+    return Status(StatusCode::kUnimplemented, "this robot's camera does not tilt");
+  }
+  SEEKD_ASSIGN_OR_RETURN(auto session, Session());
+  pb::TiltCameraRequest request;
+  request.set_session(session);
+  request.set_pitch_rad(pitch_rad);
+  pb::MotionReply reply;
+  const Status outcome = link_->Call(&pb::RobotDriver::Stub::TiltCamera, request, &reply, deadline,
+                                     "TiltCamera", options_.address);
   return Settle(session, outcome, reply.robot_time_s());
 }
 

@@ -36,8 +36,10 @@ class RemoteKindRobot final : public KindRobot {
     if (Status health = remote_->Health(); !health.ok()) {
       return Status::Unavailable("robot '" + active_.id + "' is unavailable: " + health.message());
     }
-    const double scale = remote_->info() ? remote_->info()->time_scale : 1.0;
+    const auto info = remote_->info();
+    const double scale = info ? info->time_scale : 1.0;
     active_.wall_per_robot_s = scale > 0 ? 2.0 / scale : 0.0;
+    active_.camera = info ? info->camera : std::nullopt;
     if (ReadsFrames(detector_) && map_ != map_id) {
       SEEKD_RETURN_IF_ERROR(SeeFramesOn(map_id, support).WithPrefix("robot '" + active_.id + "'"));
     }

@@ -95,6 +95,39 @@ TEST_F(RemoteTest, DrivesTheRobotThroughTheDriverOnItsClock) {
   EXPECT_EQ(remote.PlaceAt({0, 0, 0}, In(1s)).code(), StatusCode::kUnimplemented);
 }
 
+// A driver that describes its camera in 3D and says TILT_CAMERA: seekd knows the camera model
+// (what it needs to look at each level of a shelf) and its tilts reach the robot. A driver that
+// says neither is looked at as before, and its camera does not tilt.
+TEST_F(RemoteTest, ATiltingHeadIsDescribedAndCommandedThroughTheDriver) {
+  auto id = MockIdentity();
+  id.capabilities.push_back(driver::pb::TILT_CAMERA);
+  id.camera.set_horizontal_fov_rad(1.0);
+  id.camera.set_range_m(3.0);
+  id.camera.set_mount_height_m(1.3);
+  id.camera.set_pitch_min_rad(0.0);
+  id.camera.set_pitch_max_rad(0.9);
+  id.camera.set_vertical_fov_rad(0.8);
+  driver = std::make_unique<LoopbackDriver>(id, robot, detector, clock);
+  {
+    hw::RemoteRobot remote(Options());
+    ASSERT_TRUE(remote.WaitReady(5s).ok()) << remote.Health().ToString();
+    ASSERT_TRUE(remote.info()->camera);
+    EXPECT_DOUBLE_EQ(remote.info()->camera->mount_height_m, 1.3);
+    EXPECT_DOUBLE_EQ(remote.info()->camera->pitch_max_rad, 0.9);
+    EXPECT_DOUBLE_EQ(remote.info()->camera->vertical_fov_rad, 0.8);
+    ASSERT_TRUE(remote.TiltCamera(0.6, In(1s)).ok());
+    EXPECT_TRUE(Called(*robot, "tilt 0.60"));
+    robot->Script("tilt", {{Status::InvalidArgument("pitch 1.2 is outside the head's range")}});
+    EXPECT_EQ(remote.TiltCamera(1.2, In(1s)).code(), StatusCode::kInvalidArgument);
+  }
+
+  driver = std::make_unique<LoopbackDriver>(MockIdentity(), robot, detector, clock);
+  hw::RemoteRobot plain(Options());
+  ASSERT_TRUE(plain.WaitReady(5s).ok()) << plain.Health().ToString();
+  EXPECT_FALSE(plain.info()->camera);
+  EXPECT_EQ(plain.TiltCamera(0.6, In(1s)).code(), StatusCode::kUnimplemented);
+}
+
 TEST_F(RemoteTest, RefusesADriverThatReportsAnotherRobot) {
   hw::RemoteRobot remote(Options("robot-2"));
   ASSERT_TRUE(Eventually([&] { return remote.Health().code() == StatusCode::kFailedPrecondition; }))

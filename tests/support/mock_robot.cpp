@@ -89,6 +89,10 @@ Status MockRobot::ApproachSurface(double distance_m, Deadline) {
   return Next("approach", Format("approach %.2f", distance_m)).status;
 }
 
+Status MockRobot::TiltCamera(double pitch_rad, Deadline) {
+  return Next("tilt", Format("tilt %.2f", pitch_rad)).status;
+}
+
 Result<bool> MockRobot::ObstructionAhead(double range_m, Deadline) {
   const ScriptedOutcome o = Next("obstruction", Format("obstruction %.2f", range_m));
   if (o.status.code() == StatusCode::kAborted) return true;

@@ -26,7 +26,7 @@ class MockRobot final : public RobotAdapter {
   explicit MockRobot(Pose2D start = {}) : pose_(start) {}
 
   // Kinds: "navigate", "rotate", "drive", "approach", "obstruction" (status OK = clear,
-  // ABORTED = obstructed), "pose".
+  // ABORTED = obstructed), "pose", "tilt".
   void Script(const std::string& kind, std::vector<ScriptedOutcome> outcomes);
   // The calls made, e.g. "navigate 1.00 2.00", "rotate -1.571", "drive 1.00", "approach 0.30".
   std::vector<std::string> calls() const;
@@ -38,6 +38,7 @@ class MockRobot final : public RobotAdapter {
   Status ApproachSurface(double distance_m, Deadline deadline) override;
   Result<bool> ObstructionAhead(double range_m, Deadline deadline) override;
   Status Stop() override;
+  Status TiltCamera(double pitch_rad, Deadline deadline) override;
 
  private:
   ScriptedOutcome Next(const std::string& kind, std::string call);

@@ -73,6 +73,8 @@ class DriverService final : public pb::RobotDriver::Service {
                                 const pb::ObstructionAheadRequest* request,
                                 pb::ObstructionReply* reply) override;
   grpc::Status Stop(grpc::ServerContext*, const pb::StopRequest*, pb::MotionReply* reply) override;
+  grpc::Status TiltCamera(grpc::ServerContext* context, const pb::TiltCameraRequest* request,
+                          pb::MotionReply* reply) override;
   grpc::Status PlaceAt(grpc::ServerContext* context, const pb::PlaceAtRequest* request,
                        pb::MotionReply* reply) override;
   grpc::Status Detect(grpc::ServerContext* context, const pb::DetectRequest* request,

@@ -19,6 +19,7 @@
 #include "seekd/hw/camera.hpp"
 #include "seekd/hw/detector.hpp"
 #include "seekd/hw/robot_adapter.hpp"
+#include "seekd/maps/visibility.hpp"
 
 namespace seekd::hw {
 
@@ -45,8 +46,11 @@ struct RemoteInfo {
   bool place_at = false;
   bool detect = false;
   bool capture = false;
+  bool tilt_camera = false;
   double footprint_radius_m = 0;
   double time_scale = 1;
+  // The camera in 3D as the driver describes it; nothing when it gives no mount height.
+  std::optional<maps::CameraModel> camera{};
 };
 
 class RemoteRobot final : public RobotAdapter, public Placeable {
@@ -79,6 +83,8 @@ class RemoteRobot final : public RobotAdapter, public Placeable {
   Status ApproachSurface(double distance_m, Deadline deadline) override;
   Result<bool> ObstructionAhead(double range_m, Deadline deadline) override;
   Status Stop() override;
+  // The head's tilt, while the driver says TILT_CAMERA; UNIMPLEMENTED otherwise.
+  Status TiltCamera(double pitch_rad, Deadline deadline) override;
   // Placeable while the driver says PLACE_AT (or has not yet said what it can do: PlaceAt then
   // asks it, and is UNIMPLEMENTED if it cannot).
   Placeable* placeable() override;
