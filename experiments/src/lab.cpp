@@ -16,6 +16,7 @@
 #include "seekd/experiments/box_plot.hpp"
 #include "seekd/experiments/format.hpp"
 #include "seekd/experiments/home_generator.hpp"
+#include "seekd/experiments/in_process.hpp"
 #include "seekd/experiments/statistics.hpp"
 #include "seekd/maps/geojson.hpp"
 #include "seekd/server/executor.hpp"
@@ -124,22 +125,12 @@ Status AddPictures(storage::Database& db, server::ObjectModels& models, const Sc
   return Status::Ok();
 }
 
-// One home's seekd, in process: an in-memory database, the executor and what it needs.
-struct LabServer {
+// One home's seekd, in process, on an in-memory database, and experiment 2's stopper.
+struct LabServer : InProcessSeekd {
   explicit LabServer(std::unique_ptr<storage::Database> database)
-      : db(std::move(database)),
-        models(*db),
-        robots(*db, models),
-        log(*db),
-        executor(*db, costmaps, robots, log) {
+      : InProcessSeekd(std::move(database)) {
     stopper.executor = &executor;
   }
-  std::unique_ptr<storage::Database> db;
-  server::CostmapCache costmaps;
-  server::ObjectModels models;
-  server::RobotRegistry robots;
-  server::EventLog log;
-  server::SearchExecutor executor;
   StopAtTargets stopper;
 };
 
@@ -207,14 +198,6 @@ server::StartRequest LabRequest(const Settings& settings, const Scenario& sc,
     start.strategy = *planner::ParseStrategy(variant);
   }
   return start;
-}
-
-Result<storage::SearchRecord> AwaitEnd(storage::SearchRepository& searches, const std::string& id) {
-  while (true) {
-    SEEKD_ASSIGN_OR_RETURN(auto now, searches.Get(id));
-    if (storage::IsFinal(now.state)) return now;
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
-  }
 }
 
 // What the events of a run say: the first plan, locations visited, viewpoints skipped, the
@@ -387,6 +370,14 @@ Result<Home> LoadScenarioFile(const LabOptions& options, Settings& settings) {
 }
 
 }  // namespace
+
+Result<storage::SearchRecord> AwaitEnd(storage::SearchRepository& searches, const std::string& id) {
+  while (true) {
+    SEEKD_ASSIGN_OR_RETURN(auto now, searches.Get(id));
+    if (storage::IsFinal(now.state)) return now;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+}
 
 Result<GeneratedHome> StudyHome(const std::string& layout, int index, std::uint64_t seed) {
   SEEKD_ASSIGN_OR_RETURN(auto options, HomeLayout(layout));

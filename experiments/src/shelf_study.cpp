@@ -6,14 +6,11 @@
 #include <chrono>
 #include <map>
 #include <random>
-#include <thread>
 
 #include "seekd/experiments/home_generator.hpp"
+#include "seekd/experiments/in_process.hpp"
 #include "seekd/experiments/lab.hpp"
 #include "seekd/experiments/statistics.hpp"
-#include "seekd/server/executor.hpp"
-#include "seekd/server/object_models.hpp"
-#include "seekd/storage/repositories.hpp"
 
 namespace seekd::experiments {
 namespace {
@@ -84,22 +81,6 @@ Result<ShelfHome> MakeShelfHome(const ShelfStudyOptions& o, int index) {
   return out;
 }
 
-// One home's seekd, in process, on an in-memory database.
-struct ShelfServer {
-  explicit ShelfServer(std::unique_ptr<storage::Database> database)
-      : db(std::move(database)),
-        models(*db),
-        robots(*db, models),
-        log(*db),
-        executor(*db, costmaps, robots, log) {}
-  std::unique_ptr<storage::Database> db;
-  server::CostmapCache costmaps;
-  server::ObjectModels models;
-  server::RobotRegistry robots;
-  server::EventLog log;
-  server::SearchExecutor executor;
-};
-
 server::RobotConfig ShelfRobot(const ShelfStudyOptions& o, const ShelfHome& h,
                                const std::string& id, std::uint64_t seed) {
   server::RobotConfig robot;
@@ -130,16 +111,8 @@ server::StartRequest ShelfRequest(const ShelfHome& h, const std::string& map_id,
   return start;
 }
 
-Result<storage::SearchRecord> AwaitEnd(storage::SearchRepository& searches, const std::string& id) {
-  while (true) {
-    SEEKD_ASSIGN_OR_RETURN(auto now, searches.Get(id));
-    if (storage::IsFinal(now.state)) return now;
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
-  }
-}
-
 // One variant's search of one home: its row and each target's find.
-Status SearchOnce(ShelfServer& lab, const std::string& map_id, const ShelfHome& h, int index,
+Status SearchOnce(InProcessSeekd& lab, const std::string& map_id, const ShelfHome& h, int index,
                   size_t variant, const ShelfStudyOptions& o, ShelfStudy& study) {
   const std::string robot = std::string(kVariants[variant]) + "-" + std::to_string(index);
   const std::uint64_t seed = o.seed * 1000003 + static_cast<std::uint64_t>(index);
@@ -180,7 +153,7 @@ Status RunShelfHome(const ShelfStudyOptions& o, int index, ShelfStudy& study) {
   SEEKD_ASSIGN_OR_RETURN(auto map, storage::MapRepository(*db).Create(new_map));
   SEEKD_RETURN_IF_ERROR(
       storage::LocationRepository(*db).Import(map.id, h.home.locations, false).status());
-  ShelfServer lab(std::move(db));
+  InProcessSeekd lab(std::move(db));
   for (size_t variant = 0; variant < kVariants.size(); ++variant) {
     SEEKD_RETURN_IF_ERROR(SearchOnce(lab, map.id, h, index, variant, o, study));
   }
