@@ -453,7 +453,7 @@ std::string SearchRun::Loop::CountLevels(const std::string& ended, bool& partly)
          (partly ? fmt::format(" (a level is seen less than {:.0f} %)", 100 * threshold) : "");
 }
 
-// "levels seen: 0.10 m 96 %, 0.50 m 100 %", for the location being searched.
+// "levels seen: lower shelf (0.10 m) 96 %, top (0.50 m) 100 %", for the location being searched.
 std::string SearchRun::Loop::LevelsSeenWords() const {
   std::string out = "levels seen:";
   const auto& levels = coverage_->levels();

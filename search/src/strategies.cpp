@@ -40,12 +40,14 @@ maps::ClearSight ClearOf(const StrategyContext& ctx) {
 }
 
 // One look at furniture with levels, the camera tilted to `pitch_rad` (a fixed camera is not
-// told): what it saw is added to the coverage and told with each level's share so far.
+// told): what it saw is added to the coverage and told with each level's share so far. A head
+// that did not tilt still looks, but where it points is not known, so nothing is counted seen.
 Status LookAtPitch(StrategyContext& ctx, const Pose2D& pose, double pitch_rad,
                    const StrategyOptions& options, StrategyReport& report, std::string note) {
   const maps::CameraModel& camera = *ctx.camera;
+  Status tilt;
   if (camera.pitch_max_rad - camera.pitch_min_rad > 1e-9) {
-    const Status tilt = Move(ctx, [&] { return ctx.robot.TiltCamera(pitch_rad, ctx.deadline(2)); });
+    tilt = Move(ctx, [&] { return ctx.robot.TiltCamera(pitch_rad, ctx.deadline(2)); });
     if (Fatal(tilt)) return tilt;
     if (!tilt.ok())
       note += (note.empty() ? "" : "; ") + ("the head did not tilt: " + tilt.message());
@@ -53,7 +55,7 @@ Status LookAtPitch(StrategyContext& ctx, const Pose2D& pose, double pitch_rad,
   SEEKD_ASSIGN_OR_RETURN(auto seen, ctx.detector.Detect(ctx.targets, options.detect_timeout_s,
                                                         ctx.deadline(options.detect_timeout_s)));
   ++report.looks;
-  ctx.coverage->Look(camera, pose, pitch_rad, ClearOf(ctx));
+  if (tilt.ok()) ctx.coverage->Look(camera, pose, pitch_rad, ClearOf(ctx));
   StrategyEvent e{StrategyEvent::Kind::kLooked, pose, std::move(seen), std::move(note)};
   e.pitch_rad = pitch_rad;
   for (size_t i = 0; i < ctx.coverage->levels().size(); ++i) {
@@ -63,9 +65,9 @@ Status LookAtPitch(StrategyContext& ctx, const Pose2D& pose, double pitch_rad,
   return Status::Ok();
 }
 
-// From where the robot stands, a look at each level not yet seen enough (the highest first),
-// at the pitch that sees most of what is left of it; a level of which it would see less than 1 %
-// more from here is left for another stop.
+// From where the robot stands, a look at each level of which it would see at least 1 % more (the
+// highest first), at the pitch that sees most of what is left of it; the others are left for
+// another stop.
 Status LookAtEachLevel(StrategyContext& ctx, const StrategyOptions& options, StrategyReport& report,
                        std::string note) {
   SEEKD_ASSIGN_OR_RETURN(auto pose, ctx.robot.GetPose(ctx.deadline(0)));

@@ -25,7 +25,9 @@ struct Rig {
         costmap(planned ? *planned : *grid) {}
 
   StrategyReport Run(Strategy strategy, const StrategyOptions& options = {},
-                     hw::Detector* with_detector = nullptr, std::stop_token stop = {}) {
+                     hw::Detector* with_detector = nullptr, std::stop_token stop = {},
+                     const maps::CameraModel* camera = nullptr,
+                     maps::LevelCoverage* coverage = nullptr) {
     StrategyContext ctx{
         "table",
         polygon,
@@ -37,6 +39,8 @@ struct Rig {
         stop,
         [](double) { return std::chrono::steady_clock::now() + std::chrono::seconds(5); },
         [this](const StrategyEvent& e) { events.push_back(e); }};
+    ctx.camera = camera;
+    ctx.coverage = coverage;
     return SearchLocation(strategy, ctx, options);
   }
 
@@ -95,6 +99,39 @@ TEST(StrategiesStepByStepTest, FullLapEndsWithinTwoMetresAfterFourStops) {
   EXPECT_TRUE(seen);
   // Six empty looks of 6 s and at least one hit of 1.5 s, plus the driving.
   EXPECT_GT(rig.clock->NowS(), 6 * 6.0 + 1.5);
+}
+
+// The table as a cabinet with a shelf under its top. A camera model with a head that tilts, on a
+// robot whose camera does not: each look is made and says so, but nothing is counted seen (where
+// the camera pointed is not known), so the levels stay unseen and the lap runs to its end. The
+// same model on a fixed camera (one pitch) looks once per stop and counts what it sees.
+TEST(StrategiesStepByStepTest, AHeadThatDoesNotTiltCountsNothingSeen) {
+  GridBuilder b(6, 6);
+  const maps::Polygon table = b.Table(2.4, 2.6, 3.6, 3.4);
+  Rig rig(b.Build(), table, {3.0, 1.8, M_PI / 2});
+  const maps::LevelStack cabinet = {{0.1, table, {}}, {0.5, table, {}}};
+  maps::CameraModel camera = hw::CameraModelOf(hw::SimOptions{});
+  camera.pitch_min_rad = 0;
+  camera.pitch_max_rad = 0.9;
+  maps::LevelCoverage coverage(cabinet);
+  const StrategyReport report = rig.Run(Strategy::kStepByStep, {}, nullptr, {}, &camera, &coverage);
+  ASSERT_TRUE(report.status.ok()) << report.status.ToString();
+  EXPECT_NE(report.ended_because.find("lap done"), std::string::npos) << report.ended_because;
+  EXPECT_EQ(rig.Count("detect"), report.looks);
+  ASSERT_GT(report.looks, 0);
+  for (const auto& e : rig.events) {
+    if (e.kind != StrategyEvent::Kind::kLooked) continue;
+    EXPECT_NE(e.message.find("the head did not tilt"), std::string::npos) << e.message;
+  }
+  EXPECT_DOUBLE_EQ(coverage.SeenShare(0), 0);
+  EXPECT_DOUBLE_EQ(coverage.SeenShare(1), 0);
+
+  Rig fixed(b.Build(), table, {3.0, 1.8, M_PI / 2});
+  const maps::CameraModel one_pitch = hw::CameraModelOf(hw::SimOptions{});
+  maps::LevelCoverage seen(cabinet);
+  ASSERT_TRUE(fixed.Run(Strategy::kStepByStep, {}, nullptr, {}, &one_pitch, &seen).status.ok());
+  EXPECT_EQ(fixed.Count("tilt 0.35"), 0);
+  EXPECT_GT(seen.SeenShare(1), 0.9);  // the top, from all round
 }
 
 TEST(StrategiesStepByStepTest, ObstructionSendsItBackToTurnLeftThenEnds) {
