@@ -19,6 +19,10 @@ class Ros1Robot final : public hw::RobotAdapter, public hw::Camera {
   Status ApproachSurface(double distance_m, hw::Deadline deadline) override;
   Result<bool> ObstructionAhead(double range_m, hw::Deadline deadline) override;
   Status Stop() override;
+  // The head is not driven through ROS yet: a fixed camera.
+  Status TiltCamera(double, hw::Deadline) override {
+    return Status(StatusCode::kUnimplemented, "this robot's camera does not tilt");
+  }
   Result<hw::CameraFrame> Capture(hw::Deadline deadline) override;
 
  private:

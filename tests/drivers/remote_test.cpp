@@ -47,6 +47,7 @@ class PoseRobot final : public hw::RobotAdapter {
   Status ApproachSurface(double, hw::Deadline) override { return Status::Ok(); }
   Result<bool> ObstructionAhead(double, hw::Deadline) override { return false; }
   Status Stop() override { return Status::Ok(); }
+  Status TiltCamera(double, hw::Deadline) override { return Status::Ok(); }
 };
 
 struct RemoteTest : ::testing::Test {

@@ -37,6 +37,7 @@ class OffTheMap final : public hw::RobotAdapter {
     return sim_->ObstructionAhead(m, d);
   }
   Status Stop() override { return sim_->Stop(); }
+  Status TiltCamera(double p, hw::Deadline d) override { return sim_->TiltCamera(p, d); }
   hw::Placeable* placeable() override { return sim_->placeable(); }
 
  private:

@@ -53,10 +53,9 @@ class RobotAdapter {
   // Stops any motion now.
   virtual Status Stop() = 0;
   // Tilts the camera to `pitch_rad` below the horizontal (a pan-tilt head), before a look.
-  // UNIMPLEMENTED for a fixed camera (the default); INVALID_ARGUMENT outside the head's range.
-  [[nodiscard]] virtual Status TiltCamera(double /*pitch_rad*/, Deadline /*deadline*/) {
-    return Status(StatusCode::kUnimplemented, "this robot's camera does not tilt");
-  }
+  // UNIMPLEMENTED for a fixed camera; INVALID_ARGUMENT outside the head's range. No default: a
+  // decorator that forgot to forward it would lose the tilt without a word.
+  [[nodiscard]] virtual Status TiltCamera(double pitch_rad, Deadline deadline) = 0;
   // The robot's Placeable side, when it can be put anywhere at once (a simulator, a driver that
   // says PLACE_AT); null for a real robot, which starts a search wherever it is.
   virtual Placeable* placeable() { return nullptr; }
