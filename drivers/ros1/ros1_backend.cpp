@@ -49,6 +49,11 @@ Settings StartRos(int& argc, char** argv) {
   p.param<std::string>("robot_id", s.robot_id, s.robot_id);
   p.param<std::string>("tls_cert", s.tls_cert, "");
   p.param<std::string>("tls_key", s.tls_key, "");
+  p.param("camera_height_m", s.camera.height_m, s.camera.height_m);
+  p.param("camera_pitch_deg", s.camera.pitch_deg, s.camera.pitch_deg);
+  p.param("camera_hfov_deg", s.camera.horizontal_fov_deg, s.camera.horizontal_fov_deg);
+  p.param("camera_vfov_deg", s.camera.vertical_fov_deg, s.camera.vertical_fov_deg);
+  p.param("camera_range_m", s.camera.range_m, s.camera.range_m);
   p.param<std::string>("map_frame", r.map_frame, r.map_frame);
   p.param<std::string>("base_frame", r.base_frame, r.base_frame);
   p.param<std::string>("move_base", r.move_base, r.move_base);

@@ -48,12 +48,25 @@ struct Options {
   double control_hz = 20;
 };
 
-// The driver's settings: private ROS parameters (~listen, ~robot_id, ~tls_cert, ~tls_key and
-// the Options' names).
+// The camera in 3D as the driver describes it to seekd, for furniture with levels: a fixed
+// camera (the driver does not tilt a head) camera_height_m up (0: not described), pitched
+// camera_pitch_deg below the horizontal, with its fields of view and range.
+struct CameraSettings {
+  double height_m = 0;
+  double pitch_deg = 20;
+  double horizontal_fov_deg = 60;
+  double vertical_fov_deg = 47;
+  double range_m = 2.5;
+};
+
+// The driver's settings: private ROS parameters (~listen, ~robot_id, ~tls_cert, ~tls_key, the
+// camera's ~camera_height_m, ~camera_pitch_deg, ~camera_hfov_deg, ~camera_vfov_deg,
+// ~camera_range_m and the Options' names).
 struct Settings {
   std::string listen = "127.0.0.1:50061";
   std::string robot_id = "ros-1";
   std::string tls_cert, tls_key;
+  CameraSettings camera;
   Options robot;
 };
 

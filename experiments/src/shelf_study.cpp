@@ -11,6 +11,8 @@
 #include "seekd/experiments/in_process.hpp"
 #include "seekd/experiments/lab.hpp"
 #include "seekd/experiments/statistics.hpp"
+#include "seekd/hw/sim/robot.hpp"
+#include "seekd/server/planning.hpp"
 
 namespace seekd::experiments {
 namespace {
@@ -111,14 +113,28 @@ server::StartRequest ShelfRequest(const ShelfHome& h, const std::string& map_id,
   return start;
 }
 
+// The planner's wall time for the plan the search starts with (the costmap already cached by the
+// search, as it is for a search's replans).
+Result<double> PlanMs(InProcessSeekd& lab, const server::StartRequest& start,
+                      const server::RobotConfig& robot) {
+  search::PlanRequest plan = start.plan;
+  plan.strategy_options = start.strategy_options;
+  plan.camera = hw::CameraModelOf(robot.sim);
+  const auto t0 = std::chrono::steady_clock::now();
+  SEEKD_RETURN_IF_ERROR(server::MakePlan(*lab.db, lab.costmaps, plan).status());
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
 // One variant's search of one home: its row and each target's find.
 Status SearchOnce(InProcessSeekd& lab, const std::string& map_id, const ShelfHome& h, int index,
                   size_t variant, const ShelfStudyOptions& o, ShelfStudy& study) {
   const std::string robot = std::string(kVariants[variant]) + "-" + std::to_string(index);
   const std::uint64_t seed = o.seed * 1000003 + static_cast<std::uint64_t>(index);
-  SEEKD_RETURN_IF_ERROR(lab.robots.AddConfigured(ShelfRobot(o, h, robot, seed)));
+  const server::RobotConfig config = ShelfRobot(o, h, robot, seed);
+  SEEKD_RETURN_IF_ERROR(lab.robots.AddConfigured(config));
+  const server::StartRequest request = ShelfRequest(h, map_id, robot, variant == 1, seed);
   const auto t0 = std::chrono::steady_clock::now();
-  auto search = lab.executor.Start(ShelfRequest(h, map_id, robot, variant == 1, seed));
+  auto search = lab.executor.Start(request);
   if (!search.ok()) return search.status().WithPrefix(h.home.name);
   storage::SearchRepository searches(*lab.db);
   SEEKD_ASSIGN_OR_RETURN(const auto record, AwaitEnd(searches, search->id));
@@ -129,7 +145,9 @@ Status SearchOnce(InProcessSeekd& lab, const std::string& map_id, const ShelfHom
                   std::string(storage::ToString(record.state)),
                   0,
                   std::chrono::duration<double, std::milli>(t1 - t0).count(),
+                  0,
                   0};
+  SEEKD_ASSIGN_OR_RETURN(row.plan_ms, PlanMs(lab, request, config));
   for (const auto& e : events) {
     if (e.kind() == v1::SearchEvent::LOOKED || e.kind() == v1::SearchEvent::DETECTION) ++row.looks;
     if (e.kind() == v1::SearchEvent::FINISHED) row.robot_s = e.elapsed_s();
@@ -178,10 +196,10 @@ std::string ShelfStudyCsv(const ShelfStudy& study) {
   for (const auto& f : study.finds) {
     out += fmt::format("{},{},{},{},{}\n", f.home, f.variant, f.object, f.level, f.found ? 1 : 0);
   }
-  out += "\nhome,variant,state,robot_s,wall_ms,looks\n";
+  out += "\nhome,variant,state,robot_s,wall_ms,plan_ms,looks\n";
   for (const auto& s : study.searches) {
-    out += fmt::format("{},{},{},{:.1f},{:.1f},{}\n", s.home, s.variant, s.state, s.robot_s,
-                       s.wall_ms, s.looks);
+    out += fmt::format("{},{},{},{:.1f},{:.1f},{:.1f},{}\n", s.home, s.variant, s.state, s.robot_s,
+                       s.wall_ms, s.plan_ms, s.looks);
   }
   return out;
 }
@@ -224,15 +242,16 @@ std::string ShelfStudyReport(const ShelfStudy& study, const ShelfStudyOptions& o
       o.pitch_min_rad * 180 / M_PI, o.pitch_max_rad * 180 / M_PI, o.noise ? "on" : "off");
   out +=
       "| search | low | middle | top | all | robot time, median (IQR) | seekd wall time, "
-      "median |\n|---|---|---|---|---|---|---|\n";
+      "median | a plan, median |\n|---|---|---|---|---|---|---|---|\n";
   for (const char* variant : kVariants) {
     const Summary robot = Of(study, variant, &ShelfSearch::robot_s);
     const Summary wall = Of(study, variant, &ShelfSearch::wall_ms);
-    out +=
-        fmt::format("| {} | {} | {} | {} | {} | {:.0f} s ({:.0f}-{:.0f}) | {:.0f} ms |\n", variant,
-                    FoundShare(study, variant, "low"), FoundShare(study, variant, "middle"),
-                    FoundShare(study, variant, "top"), FoundShare(study, variant, ""), robot.median,
-                    robot.q1, robot.q3, wall.median);
+    const Summary plan = Of(study, variant, &ShelfSearch::plan_ms);
+    out += fmt::format(
+        "| {} | {} | {} | {} | {} | {:.0f} s ({:.0f}-{:.0f}) | {:.0f} ms | {:.1f} ms |\n", variant,
+        FoundShare(study, variant, "low"), FoundShare(study, variant, "middle"),
+        FoundShare(study, variant, "top"), FoundShare(study, variant, ""), robot.median, robot.q1,
+        robot.q3, wall.median, plan.median);
   }
   double levels_share = 0;
   FoundShare(study, "levels", "", &levels_share);

@@ -24,11 +24,11 @@ vision::Pinhole PinholeOf(const CameraFrame& f) {
   return {f.width, f.height, f.fx, f.fy, f.cx, f.cy};
 }
 
-std::optional<Eigen::Vector2d> PlaceOnFurniture(const vision::Pinhole& k,
+std::optional<Eigen::Vector3d> PlaceOnFurniture(const vision::Pinhole& k,
                                                 const vision::CameraPose& pose, cv::Point2f pixel,
                                                 const std::vector<vision::Surface>& furniture) {
   const Eigen::Vector3d ray = vision::Ray(k, pose, pixel);
-  std::optional<Eigen::Vector2d> on_top, nearest;
+  std::optional<Eigen::Vector3d> on_top, nearest;
   double on_top_range = std::numeric_limits<double>::infinity();
   double nearest_gap = std::numeric_limits<double>::infinity();
   for (const auto& s : furniture) {
@@ -38,11 +38,14 @@ std::optional<Eigen::Vector2d> PlaceOnFurniture(const vision::Pinhole& k,
     const Eigen::Vector2d xy = hit->head<2>();
     const double range = (*hit - pose.position).norm();
     if (maps::ContainsEvenOdd(s.polygon, xy)) {
-      if (range < on_top_range) on_top_range = range, on_top = xy;
+      if (range < on_top_range) on_top_range = range, on_top = *hit;
       continue;
     }
     const double gap = maps::PointPolygonDistance(s.polygon, xy);
-    if (gap < nearest_gap) nearest_gap = gap, nearest = maps::NearestOnBoundary(s.polygon, xy);
+    if (gap >= nearest_gap) continue;
+    nearest_gap = gap;
+    const Eigen::Vector2d edge = maps::NearestOnBoundary(s.polygon, xy);
+    nearest = Eigen::Vector3d(edge.x(), edge.y(), s.height_m);
   }
   return on_top ? on_top : nearest;
 }
@@ -93,12 +96,13 @@ VisionDetector::VisionDetector(Camera::Ptr camera, ModelSource models,
       categories_(std::move(categories)),
       recogniser_(options.recogniser) {}
 
-Eigen::Vector2d VisionDetector::Locate(const CameraFrame& frame, cv::Point2f pixel) const {
+Eigen::Vector3d VisionDetector::Locate(const CameraFrame& frame, cv::Point2f pixel) const {
   const vision::CameraPose pose = PoseOf(frame);
-  if (auto xy = PlaceOnFurniture(PinholeOf(frame), pose, pixel, furniture_)) return *xy;
-  // No furniture to put it on: a metre ahead of the camera.
+  if (auto p = PlaceOnFurniture(PinholeOf(frame), pose, pixel, furniture_)) return *p;
+  // No furniture to put it on: a metre ahead of the camera, on the floor.
   const Eigen::Vector3d ahead = pose.rotation.col(2);
-  return pose.position.head<2>() + ahead.head<2>().normalized();
+  const Eigen::Vector2d xy = pose.position.head<2>() + ahead.head<2>().normalized();
+  return {xy.x(), xy.y(), 0.0};
 }
 
 Result<VisionDetector::Wanted> VisionDetector::Ask(const std::vector<std::string>& targets) const {
@@ -139,7 +143,14 @@ Detection VisionDetector::Report(const CameraFrame& frame, const cv::Mat& image,
                                  const std::string& object, double confidence,
                                  const std::array<cv::Point2f, 4>& outline, cv::Point2f foot,
                                  std::string category) const {
-  Detection d{object, confidence, Locate(frame, foot), "", std::move(category), BoxOf(outline)};
+  const Eigen::Vector3d at = Locate(frame, foot);
+  Detection d{object,
+              confidence,
+              at.head<2>(),
+              "",
+              std::move(category),
+              BoxOf(outline),
+              furniture_.empty() ? std::nullopt : std::optional<double>(at.z())};
   const std::string label = (d.category.empty() ? object : object + " (" + d.category + ")") +
                             " " + std::to_string(confidence).substr(0, 4);
   if (auto jpeg = vision::Snapshot(image, outline, label, options_.snapshot); jpeg.ok()) {

@@ -260,6 +260,46 @@ void NormaliseLevels(LocationSpec& spec) {
   spec.height_m = spec.levels.back().height_m;
 }
 
+namespace {
+
+PriorCategory Find(const std::map<std::string, PriorCategory>& priors, const std::string& object) {
+  const auto it = priors.find(object);
+  return it == priors.end() ? PriorCategory::kUnlikely : it->second;
+}
+
+}  // namespace
+
+PriorCategory PriorOnLevel(const LocationSpec& spec, std::size_t level, const std::string& object) {
+  const auto& own = spec.levels.at(level).priors;
+  return Find(own.empty() ? spec.priors : own, object);
+}
+
+PriorCategory PriorOn(const LocationSpec& spec, const std::string& object) {
+  const bool per_level = std::any_of(spec.levels.begin(), spec.levels.end(),
+                                     [](const LevelSpec& l) { return !l.priors.empty(); });
+  if (!per_level) return Find(spec.priors, object);
+  PriorCategory best = PriorCategory::kImpossible;
+  for (std::size_t i = 0; i < spec.levels.size(); ++i) {
+    best = std::max(best, PriorOnLevel(spec, i, object));
+  }
+  return best;
+}
+
+std::vector<std::size_t> LevelsMostLikelyFirst(const LocationSpec& spec,
+                                               const std::vector<std::string>& objects) {
+  std::vector<std::pair<PriorCategory, std::size_t>> ranked;
+  for (std::size_t i = 0; i < spec.levels.size(); ++i) {
+    PriorCategory best = PriorCategory::kImpossible;
+    for (const auto& object : objects) best = std::max(best, PriorOnLevel(spec, i, object));
+    ranked.emplace_back(best, i);
+  }
+  // Most likely first; among equals the higher level (its larger index) first.
+  std::sort(ranked.rbegin(), ranked.rend());
+  std::vector<std::size_t> order;
+  for (const auto& [category, i] : ranked) order.push_back(i);
+  return order;
+}
+
 std::string WriteLevelsJson(const std::vector<LevelSpec>& levels) {
   return LevelsJson(levels).dump();
 }

@@ -152,6 +152,24 @@ LevelStack LevelsOf(const LocationSpec& location) {
   return out;
 }
 
+double StandOffToSeeUnder(const CameraModel& camera, const LevelStack& levels,
+                          const Eigen::Vector2d& heading) {
+  double needed = 0;
+  for (std::size_t i = 0; i + 1 < levels.size(); ++i) {
+    const double gap = levels[i + 1].height_m - levels[i].height_m;
+    const double over = camera.mount_height_m - levels[i + 1].height_m;
+    if (over <= 0 || gap <= 0 || levels[i].polygon.empty()) continue;
+    double near = std::numeric_limits<double>::infinity(), far = -near;
+    for (const auto& v : levels[i].polygon) {
+      near = std::min(near, v.dot(heading));
+      far = std::max(far, v.dot(heading));
+    }
+    const double depth = far - near;
+    needed = std::max(needed, std::min(depth * over / gap, camera.range_m - depth));
+  }
+  return std::max(0.0, needed);
+}
+
 LevelCoverage::LevelCoverage(LevelStack levels, double spacing_m) : levels_(std::move(levels)) {
   for (const auto& level : levels_) {
     points_.push_back(SamplePoints(level.polygon, spacing_m));

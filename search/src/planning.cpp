@@ -109,6 +109,10 @@ Status ValidatePlanRequest(const PlanRequest& r) {
   if (!in_range(r.speed_mps, 1e-3, 10))
     return Status::InvalidArgument("speed_mps must lie in (0, 10] m/s");
   if (!in_range(r.weight, 1e-6, 100)) return Status::InvalidArgument("weight must lie in (0, 100]");
+  if (!in_range(r.strategy_options.level_seen_share, 1e-6, 1)) {
+    return Status::InvalidArgument(
+        "level_seen_share must lie in (0, 1]: the share of each level's area to see");
+  }
   SEEKD_RETURN_IF_ERROR(r.learning.Validate().WithPrefix("parameters.learning"));
   if (r.cost == planner::CostFunction::kExpectedTime) {
     SEEKD_RETURN_IF_ERROR(r.probabilities.Validate().WithPrefix("parameters.probabilities"));
@@ -207,11 +211,10 @@ std::vector<planner::PlanInput> MakeInputs(World& world, const PlanRequest& requ
     planner::PlanInput input;
     input.id = location.id;
     input.name = location.spec.name;
+    // No prior for a target on a location: it is not ruled out, so it counts as unlikely; on
+    // one whose levels have priors of their own, the most likely level's.
     for (const auto& target : out.targets) {
-      const auto it = location.spec.priors.find(target);
-      // No prior for a target on a location: it is not ruled out, so it counts as unlikely.
-      input.target_categories.push_back(it == location.spec.priors.end() ? PriorCategory::kUnlikely
-                                                                         : it->second);
+      input.target_categories.push_back(maps::PriorOn(location.spec, target));
     }
     input.viewpoints = Viewpoints(world, request, location, component);
     AvoidFailedViewpoints(progress, location.id, input.viewpoints);

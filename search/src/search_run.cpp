@@ -411,6 +411,7 @@ std::string SearchRun::Loop::SearchAt(const storage::LocationRecord& location, N
   if (coverage_) {
     ctx.camera = &*run_.request.plan.camera;
     ctx.coverage = coverage_;
+    ctx.level_order = maps::LevelsMostLikelyFirst(location.spec, run_.request.plan.targets);
   }
   const StrategyReport report =
       SearchLocation(run_.request.strategy, ctx, run_.request.strategy_options);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 
 namespace seekd::search {
 namespace {
@@ -65,14 +66,18 @@ Status LookAtPitch(StrategyContext& ctx, const Pose2D& pose, double pitch_rad,
   return Status::Ok();
 }
 
-// From where the robot stands, a look at each level of which it would see at least 1 % more (the
-// highest first), at the pitch that sees most of what is left of it; the others are left for
-// another stop.
+// From where the robot stands, a look at each level of which it would see at least 1 % more (in
+// ctx.level_order, else the highest first), at the pitch that sees most of what is left of it;
+// the others are left for another stop.
 Status LookAtEachLevel(StrategyContext& ctx, const StrategyOptions& options, StrategyReport& report,
                        std::string note) {
   SEEKD_ASSIGN_OR_RETURN(auto pose, ctx.robot.GetPose(ctx.deadline(0)));
+  std::vector<size_t> order = ctx.level_order;
+  if (order.empty()) {
+    for (size_t i = ctx.coverage->levels().size(); i-- > 0;) order.push_back(i);
+  }
   bool looked = false;
-  for (size_t i = ctx.coverage->levels().size(); i-- > 0;) {
+  for (const size_t i : order) {
     const maps::Look look = ctx.coverage->BestNewLook(*ctx.camera, pose, i, 0.05, ClearOf(ctx));
     if (look.share < 0.01) continue;
     SEEKD_RETURN_IF_ERROR(LookAtPitch(ctx, pose, look.pitch_rad, options, report, note));
@@ -83,6 +88,25 @@ Status LookAtEachLevel(StrategyContext& ctx, const StrategyOptions& options, Str
     ctx.emit({StrategyEvent::Kind::kNote, pose, {}, "no level left to see from here"});
   }
   return Status::Ok();
+}
+
+// Backs away from furniture with a level under another when the approach left the camera nearer
+// than StandOffToSeeUnder: close up, the level above hides all but the front of the one under it.
+// The front is the nearest point of the levels along the heading.
+Status StandBackForLowerLevels(StrategyContext& ctx, const StrategyOptions& options) {
+  SEEKD_ASSIGN_OR_RETURN(auto pose, ctx.robot.GetPose(ctx.deadline(0)));
+  const Eigen::Vector2d heading(std::cos(pose.yaw), std::sin(pose.yaw));
+  const maps::LevelStack& levels = ctx.coverage->levels();
+  const double needed = maps::StandOffToSeeUnder(*ctx.camera, levels, heading);
+  double front = std::numeric_limits<double>::infinity();
+  for (const auto& level : levels) {
+    for (const auto& v : level.polygon) front = std::min(front, (v - pose.xy()).dot(heading));
+  }
+  const double back = needed - front;
+  if (needed <= 0 || back < 0.05) return Status::Ok();
+  return Move(ctx, [&] {
+    return ctx.robot.ApproachSurface(options.approach_distance_m + back, ctx.deadline(10));
+  });
 }
 
 // True when every level of furniture with levels has been seen all over (99 %): the strategy may
@@ -103,6 +127,11 @@ Status LookFromHere(StrategyContext& ctx, const Eigen::Vector2d& centre,
   if (Fatal(approach)) return approach;
   std::string note = approach.ok() ? "" : "no surface to approach: " + approach.message();
   if (ctx.coverage != nullptr && ctx.camera != nullptr) {
+    if (approach.ok()) {
+      const Status back = StandBackForLowerLevels(ctx, options);
+      if (Fatal(back)) return back;
+      if (!back.ok()) note = "could not stand back for the lower levels: " + back.message();
+    }
     return LookAtEachLevel(ctx, options, report, std::move(note));
   }
   SEEKD_ASSIGN_OR_RETURN(auto seen, ctx.detector.Detect(ctx.targets, options.detect_timeout_s,

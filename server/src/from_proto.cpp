@@ -181,6 +181,7 @@ Result<PlanRequest> FromProto(const v1::PlanSearchRequest& in) {
   if (p.time_budget_s() != 0) r.time_budget_s = p.time_budget_s();
   if (p.detection_probability() != 0) r.detector.detection = p.detection_probability();
   if (p.false_alarm_rate() != 0) r.detector.false_alarm = p.false_alarm_rate();
+  if (p.level_seen_share() != 0) r.strategy_options.level_seen_share = p.level_seen_share();
   const v1::CategoryProbabilities& c = p.probabilities();
   if (c.unlikely() != 0) r.probabilities.unlikely = c.unlikely();
   if (c.likely() != 0) r.probabilities.likely = c.likely();
@@ -233,6 +234,7 @@ Result<StartRequest> FromProto(const v1::StartSearchRequest& in) {
   }
   r.robot = in.robot();
   r.strategy = r.plan.strategy;
+  r.strategy_options = r.plan.strategy_options;  // the share of each level to see
   r.stop_when_found = in.stop_when_found();
   SEEKD_ASSIGN_OR_RETURN(auto recovery, FromProto(in.recovery()));
   r.recovery = recovery;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 
+#include "seekd/maps/geojson.hpp"
 #include "seekd/storage/memory_repository.hpp"
 
 namespace seekd::server {
@@ -12,11 +13,9 @@ std::vector<double> Annotated(const std::string& object,
                               const std::vector<storage::LocationRecord>& locations,
                               const planner::ProbabilityTable& table) {
   std::vector<PriorCategory> column;
-  for (const auto& location : locations) {
-    const auto it = location.spec.priors.find(object);
-    // No prior for the object on a location: it is not ruled out, so it counts as unlikely.
-    column.push_back(it == location.spec.priors.end() ? PriorCategory::kUnlikely : it->second);
-  }
+  // No prior for the object on a location: it is not ruled out, so it counts as unlikely; on one
+  // whose levels have priors of their own, the most likely level's.
+  for (const auto& location : locations) column.push_back(maps::PriorOn(location.spec, object));
   return planner::LocationProbabilities(column, table);
 }
 

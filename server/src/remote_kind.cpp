@@ -52,11 +52,11 @@ class RemoteKindRobot final : public KindRobot {
   // seekd's own detector on the driver's camera frames, placing what it sees on the map's
   // furniture.
   Status SeeFramesOn(const std::string& map_id, KindSupport& support) {
-    SEEKD_ASSIGN_OR_RETURN(auto furniture, support.Furniture(map_id));
+    SEEKD_ASSIGN_OR_RETURN(auto furniture, support.FurnitureOf(map_id));
     SEEKD_ASSIGN_OR_RETURN(
         auto detector,
         support.VisionDetector(detector_, std::make_shared<hw::RemoteCamera>(remote_),
-                               std::move(furniture)));
+                               std::move(furniture.surfaces)));
     active_.detector = std::make_shared<hw::GuardedDetector>(std::move(detector));
     map_ = map_id;
     return Status::Ok();

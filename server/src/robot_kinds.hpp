@@ -24,17 +24,23 @@
 
 namespace seekd::server {
 
+// A map's furniture, as the simulator and a camera need it.
+struct Furniture {
+  std::vector<maps::Polygon> pieces;     // each piece's outline
+  std::vector<maps::LevelStack> levels;  // per piece, in order; empty for a flat piece
+  // What a camera sees: a surface per flat piece's top and per level of a piece with levels
+  // (the highest first), on which image detectors place their sightings.
+  std::vector<vision::Surface> surfaces;
+};
+
 // What a kind builds its robots with: the stored maps, their furniture, the objects' pictures
 // and seekd's image-based detectors.
 class KindSupport {
  public:
   virtual ~KindSupport() = default;
   [[nodiscard]] virtual Result<maps::OccupancyGrid> Grid(const std::string& map_id) = 0;
-  // The map's furniture as a camera sees it.
-  [[nodiscard]] virtual Result<std::vector<vision::Surface>> Furniture(
-      const std::string& map_id) = 0;
-  // The levels of the map's furniture, in the order Furniture gives it (empty: a flat piece).
-  [[nodiscard]] virtual Result<std::vector<maps::LevelStack>> Levels(const std::string& map_id) = 0;
+  // The map's furniture (read once).
+  [[nodiscard]] virtual Result<Furniture> FurnitureOf(const std::string& map_id) = 0;
   // The objects' reference pictures, as a simulated camera draws them.
   virtual hw::SimCamera::PictureSource Pictures() = 0;
   // The image-based detector `detector` (opencv, category, combined) on `camera`, placing what

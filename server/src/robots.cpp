@@ -119,18 +119,21 @@ class StoredSupport final : public KindSupport {
     return storage::MapRepository(db_).LoadGrid(map_id);
   }
 
-  Result<std::vector<vision::Surface>> Furniture(const std::string& map_id) override {
+  Result<Furniture> FurnitureOf(const std::string& map_id) override {
     SEEKD_ASSIGN_OR_RETURN(auto locations, storage::LocationRepository(db_).ListAll(map_id));
-    std::vector<vision::Surface> out;
-    for (const auto& l : locations) out.push_back({l.spec.polygon, l.spec.height_m});
-    return out;
-  }
-
-  Result<std::vector<maps::LevelStack>> Levels(const std::string& map_id) override {
-    SEEKD_ASSIGN_OR_RETURN(auto locations, storage::LocationRepository(db_).ListAll(map_id));
-    std::vector<maps::LevelStack> out;
+    Furniture out;
     for (const auto& l : locations) {
-      out.push_back(l.spec.levels.empty() ? maps::LevelStack{} : maps::LevelsOf(l.spec));
+      out.pieces.push_back(l.spec.polygon);
+      if (l.spec.levels.empty()) {
+        out.levels.emplace_back();
+        out.surfaces.push_back({l.spec.polygon, l.spec.height_m});
+        continue;
+      }
+      out.levels.push_back(maps::LevelsOf(l.spec));
+      // The highest first: what lies on the piece without a height is drawn on its top.
+      for (auto level = out.levels.back().rbegin(); level != out.levels.back().rend(); ++level) {
+        out.surfaces.push_back({level->polygon, level->height_m});
+      }
     }
     return out;
   }

@@ -30,16 +30,16 @@ class SimKindRobot final : public KindRobot {
  private:
   Status PlaceOn(const std::string& map_id, KindSupport& support) {
     SEEKD_ASSIGN_OR_RETURN(auto grid, support.Grid(map_id));
-    SEEKD_ASSIGN_OR_RETURN(auto furniture, support.Furniture(map_id));
+    SEEKD_ASSIGN_OR_RETURN(auto furniture, support.FurnitureOf(map_id));
     hw::SimWorld world;
     world.grid = std::make_shared<const maps::OccupancyGrid>(std::move(grid));
-    for (const auto& surface : furniture) world.furniture.push_back(surface.polygon);
-    SEEKD_ASSIGN_OR_RETURN(world.levels, support.Levels(map_id));
+    world.furniture = std::move(furniture.pieces);
+    world.levels = std::move(furniture.levels);
     world.objects = config_.objects;
     auto clock = std::make_shared<VirtualClock>();
     auto sim = std::make_shared<hw::SimRobot>(std::move(world), config_.sim,
                                               config_.start.value_or(Pose2D{}), clock);
-    SEEKD_ASSIGN_OR_RETURN(auto detector, DetectorOf(sim, std::move(furniture), support));
+    SEEKD_ASSIGN_OR_RETURN(auto detector, DetectorOf(sim, std::move(furniture.surfaces), support));
     // Unpaced, the simulator's calls and its coin toss are computation only (recognition in
     // its rendered camera keeps the worker and its deadline, as any detector).
     const auto calls =

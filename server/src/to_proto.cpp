@@ -162,6 +162,7 @@ void ParametersToProto(const PlanRequest& request, bool expected, v1::PlanParame
   p->set_seed(request.seed);
   p->set_nearest_by(DistanceToProto(request.nearest_by));
   p->set_unknown_is_free(!request.costmap.unknown_is_blocked);
+  p->set_level_seen_share(request.strategy_options.level_seen_share);
   if (expected) {
     p->set_time_budget_s(request.time_budget_s);
     p->set_detection_probability(request.detector.detection);

@@ -2,6 +2,7 @@
 // placed on its table, with a photo; what is behind a wall or out of view is not.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <opencv2/core/utility.hpp>
 #include <sstream>
@@ -104,17 +105,36 @@ TEST(VisionDetectorPlacementTest, TakesTheTopThatTheRayMeetsOrTheNearestEdge) {
       {{{1.0, -0.5}, {1.6, -0.5}, {1.6, 0.5}, {1.0, 0.5}}, 0.7},
       {{{3.0, -0.5}, {3.6, -0.5}, {3.6, 0.5}, {3.0, 0.5}}, 0.4}};
   const auto on_near = vision::Project(k, pose, {1.3, 0.2, 0.7});
-  auto xy = PlaceOnFurniture(k, pose, *on_near, furniture);
-  ASSERT_TRUE(xy);
-  EXPECT_LT((*xy - Eigen::Vector2d(1.3, 0.2)).norm(), 1e-3);
+  auto p = PlaceOnFurniture(k, pose, *on_near, furniture);
+  ASSERT_TRUE(p);
+  EXPECT_LT((*p - Eigen::Vector3d(1.3, 0.2, 0.7)).norm(), 1e-3);
   const auto on_far = vision::Project(k, pose, {3.3, -0.1, 0.4});
-  xy = PlaceOnFurniture(k, pose, *on_far, furniture);
-  EXPECT_LT((*xy - Eigen::Vector2d(3.3, -0.1)).norm(), 1e-3);
+  p = PlaceOnFurniture(k, pose, *on_far, furniture);
+  EXPECT_LT((*p - Eigen::Vector3d(3.3, -0.1, 0.4)).norm(), 1e-3);
   // Beside the near table at its height: the nearest point of its edge.
   const auto beside = vision::Project(k, pose, {1.3, 0.8, 0.7});
-  xy = PlaceOnFurniture(k, pose, *beside, furniture);
-  EXPECT_LT((*xy - Eigen::Vector2d(1.3, 0.5)).norm(), 1e-3);
+  p = PlaceOnFurniture(k, pose, *beside, furniture);
+  EXPECT_LT((*p - Eigen::Vector3d(1.3, 0.5, 0.7)).norm(), 1e-3);
   EXPECT_FALSE(PlaceOnFurniture(k, pose, *on_near, {}));
+}
+
+// A shelving unit is a surface per level, one outline at three heights: the ray to an object's
+// foot meets its own level first (the levels under it lie farther along the ray, the ones over
+// it behind the camera or outside the outline), so the object is placed on its level.
+TEST(VisionDetectorPlacementTest, PutsAnObjectOnTheLevelItStandsOn) {
+  const vision::Pinhole k;
+  const std::vector<Eigen::Vector2d> outline{{1.0, -0.5}, {1.4, -0.5}, {1.4, 0.5}, {1.0, 0.5}};
+  const std::vector<vision::Surface> shelves{{outline, 1.1}, {outline, 0.7}, {outline, 0.3}};
+  for (const double level : {1.1, 0.7, 0.3}) {
+    // A camera 1.4 m up, 0.4 m back from the front, looking down at the level's middle.
+    const double pitch = std::atan2(1.4 - level, 0.6);
+    const vision::CameraPose pose = vision::MountedCamera(0.6, 0, 0, 1.4, pitch);
+    const auto foot = vision::Project(k, pose, {1.2, 0.1, level});
+    ASSERT_TRUE(foot);
+    const auto p = PlaceOnFurniture(k, pose, *foot, shelves);
+    ASSERT_TRUE(p) << level;
+    EXPECT_LT((*p - Eigen::Vector3d(1.2, 0.1, level)).norm(), 1e-3) << level;
+  }
 }
 
 }  // namespace

@@ -162,6 +162,29 @@ TEST(GeoJsonTest, LevelsAreReadLowestFirstAndSetTheHeight) {
   EXPECT_EQ(WriteLocationsGeoJson("m", *flat).find("levels"), std::string::npos);
 }
 
+// A TV cabinet whose lower shelf holds the remote and whose top the cup: each level's own priors,
+// a level without priors has the location's, and the location is as likely as its likeliest level.
+TEST(GeoJsonTest, PriorsPerLevelFallBackToTheLocations) {
+  LocationSpec cabinet;
+  cabinet.priors = {{"cup", PriorCategory::kUnlikely}, {"keys", PriorCategory::kLikely}};
+  cabinet.levels = {{0.1, {}, {}, {{"remote", PriorCategory::kLikely}}},
+                    {0.5, {}, {}, {}},
+                    {0.9, {}, {}, {{"cup", PriorCategory::kGuaranteed}}}};
+  EXPECT_EQ(PriorOnLevel(cabinet, 0, "remote"), PriorCategory::kLikely);
+  EXPECT_EQ(PriorOnLevel(cabinet, 0, "keys"), PriorCategory::kUnlikely);  // named elsewhere
+  EXPECT_EQ(PriorOnLevel(cabinet, 1, "keys"), PriorCategory::kLikely);    // the location's
+  EXPECT_EQ(PriorOn(cabinet, "cup"), PriorCategory::kGuaranteed);
+  EXPECT_EQ(PriorOn(cabinet, "remote"), PriorCategory::kLikely);
+  EXPECT_EQ(PriorOn(cabinet, "phone"), PriorCategory::kUnlikely);
+  EXPECT_EQ(LevelsMostLikelyFirst(cabinet, {"remote"}), (std::vector<std::size_t>{0, 2, 1}));
+  EXPECT_EQ(LevelsMostLikelyFirst(cabinet, {"cup", "keys"}), (std::vector<std::size_t>{2, 1, 0}));
+  // Without priors of their own the levels are the location's, the highest first.
+  cabinet.levels[0].priors.clear();
+  cabinet.levels[2].priors.clear();
+  EXPECT_EQ(PriorOn(cabinet, "cup"), PriorCategory::kUnlikely);
+  EXPECT_EQ(LevelsMostLikelyFirst(cabinet, {"cup"}), (std::vector<std::size_t>{2, 1, 0}));
+}
+
 TEST(GeoJsonTest, RejectsEachKindOfBadLevelNamingIt) {
   const GridInfo grid = ArenaGrid();
   const std::vector<std::pair<std::string, std::string>> cases = {

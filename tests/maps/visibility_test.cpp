@@ -144,6 +144,30 @@ TEST(VisibilityTest, ABookcasesLowShelfIsHiddenFromAFarViewpointAndSeenFromClose
   EXPECT_GT(close.pitch_rad, 0.5);
 }
 
+// A unit 0.6 m deep (along x, the heading), shelves at 0.2 and 0.75 m, a camera 1.5 m up: through
+// the 0.55 m gap under the upper shelf the camera sees 0.55 / 0.75 of its distance into the lower
+// one, so it must stand 0.6 * 0.75 / 0.55 = 0.818 m from the front to see to the back.
+TEST(VisibilityTest, TheStandOffToSeeUnderAShelfGrowsWithItsDepth) {
+  CameraModel camera;
+  camera.mount_height_m = 1.5;
+  camera.range_m = 3.0;
+  const Polygon unit = Box(2.0, -0.5, 2.6, 0.5);
+  const LevelStack shelves = {{0.2, unit, {}}, {0.75, unit, {}}};
+  const Eigen::Vector2d along_x(1, 0), along_y(0, 1);
+  EXPECT_NEAR(StandOffToSeeUnder(camera, shelves, along_x), 0.6 * 0.75 / 0.55, 1e-9);
+  // Seen from the side it is 1 m deep.
+  EXPECT_NEAR(StandOffToSeeUnder(camera, shelves, along_y), 1.0 * 0.75 / 0.55, 1e-9);
+  // No farther than the back stays in range.
+  camera.range_m = 1.0;
+  EXPECT_NEAR(StandOffToSeeUnder(camera, shelves, along_x), 0.4, 1e-9);
+  // A camera under the upper shelf looks in below it from anywhere; a single level hides nothing.
+  camera.range_m = 3.0;
+  camera.mount_height_m = 0.7;
+  EXPECT_DOUBLE_EQ(StandOffToSeeUnder(camera, shelves, along_x), 0);
+  camera.mount_height_m = 1.5;
+  EXPECT_DOUBLE_EQ(StandOffToSeeUnder(camera, {{0.75, unit, {}}}, along_x), 0);
+}
+
 TEST(VisibilityTest, LevelsHaveTheNamesAPersonUses) {
   EXPECT_EQ(LevelName(0, 1), "");
   EXPECT_EQ(LevelName(0, 2), "lower shelf");

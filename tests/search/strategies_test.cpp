@@ -16,18 +16,19 @@ struct Rig {
   // `planned` is the map the costmap is made from, when it is not the world the robot is in.
   Rig(std::shared_ptr<const maps::OccupancyGrid> grid, maps::Polygon table, Pose2D start,
       std::vector<hw::SimObject> objects = {},
-      std::shared_ptr<const maps::OccupancyGrid> planned = nullptr)
+      std::shared_ptr<const maps::OccupancyGrid> planned = nullptr, hw::SimOptions options = {})
       : polygon(table),
         clock(std::make_shared<VirtualClock>()),
         robot(std::make_shared<hw::SimRobot>(hw::SimWorld{grid, {table}, std::move(objects)},
-                                             hw::SimOptions{}, start, clock)),
+                                             options, start, clock)),
         detector(robot),
         costmap(planned ? *planned : *grid) {}
 
   StrategyReport Run(Strategy strategy, const StrategyOptions& options = {},
                      hw::Detector* with_detector = nullptr, std::stop_token stop = {},
                      const maps::CameraModel* camera = nullptr,
-                     maps::LevelCoverage* coverage = nullptr) {
+                     maps::LevelCoverage* coverage = nullptr,
+                     std::vector<std::size_t> level_order = {}) {
     StrategyContext ctx{
         "table",
         polygon,
@@ -41,6 +42,7 @@ struct Rig {
         [this](const StrategyEvent& e) { events.push_back(e); }};
     ctx.camera = camera;
     ctx.coverage = coverage;
+    ctx.level_order = std::move(level_order);
     return SearchLocation(strategy, ctx, options);
   }
 
@@ -132,6 +134,76 @@ TEST(StrategiesStepByStepTest, AHeadThatDoesNotTiltCountsNothingSeen) {
   ASSERT_TRUE(fixed.Run(Strategy::kStepByStep, {}, nullptr, {}, &one_pitch, &seen).status.ok());
   EXPECT_EQ(fixed.Count("tilt 0.35"), 0);
   EXPECT_GT(seen.SeenShare(1), 0.9);  // the top, from all round
+}
+
+// A simulated robot whose head tilts from level to 0.9 rad down (its camera 1.0 m up).
+hw::SimOptions TiltingHead() {
+  hw::SimOptions options;
+  options.camera_pitch_min_rad = 0;
+  options.camera_pitch_max_rad = 0.9;
+  return options;
+}
+
+// The table as a cabinet 0.8 m deep with a shelf at 0.1 m under its top at 0.5 m, and a robot
+// whose head tilts (camera 1.0 m up). Approached to 0.30 m the camera stands 0.55 m from the
+// front and sees only 0.44 m into the shelf (0.4 / 0.5 of its distance); the stop stands back to
+// 1.0 m (0.8 * 0.5 / 0.4), an approach to 0.75 m, and its first looks see most of the shelf.
+TEST(StrategiesStepByStepTest, AStopStandsBackToSeeUnderTheLevelAbove) {
+  GridBuilder b(6, 6);
+  const maps::Polygon table = b.Table(2.4, 2.6, 3.6, 3.4);
+  const hw::SimOptions tilting = TiltingHead();
+  Rig rig(b.Build(), table, {3.0, 1.8, M_PI / 2}, {}, nullptr, tilting);
+  const maps::CameraModel camera = hw::CameraModelOf(tilting);
+  maps::LevelCoverage coverage({{0.1, table, {}}, {0.5, table, {}}});
+  ASSERT_TRUE(rig.Run(Strategy::kStepByStep, {}, nullptr, {}, &camera, &coverage).status.ok());
+  const auto actions = rig.robot->actions();
+  ASSERT_GE(actions.size(), 3u);
+  EXPECT_EQ(actions[1], "approach 0.30");
+  ASSERT_EQ(actions[2].rfind("approach ", 0), 0u) << actions[2];
+  EXPECT_NEAR(std::stod(actions[2].substr(9)), 0.75, 0.04) << actions[2];
+  const StrategyEvent* first = nullptr;
+  for (const auto& e : rig.events) {
+    if (e.kind == StrategyEvent::Kind::kLooked && first == nullptr) first = &e;
+  }
+  ASSERT_NE(first, nullptr);
+  ASSERT_EQ(first->level_shares.size(), 2u);
+  // The first stop's looks (from where it stood back) see nearly all of the shelf.
+  double shelf_seen = 0;
+  for (const auto& e : rig.events) {
+    if (e.kind != StrategyEvent::Kind::kLooked || (e.pose.xy() - first->pose.xy()).norm() > 1e-6)
+      continue;
+    shelf_seen = std::max(shelf_seen, e.level_shares[0]);
+  }
+  EXPECT_GT(shelf_seen, 0.75);
+}
+
+// The levels are looked at in the order given (the most likely to hold a target first): by
+// default the top, then the shelf under it at a steeper pitch; given the shelf first, the first
+// look is the shelf's.
+TEST(StrategiesStepByStepTest, AStopLooksAtTheLevelsInTheOrderGiven) {
+  GridBuilder b(6, 6);
+  const maps::Polygon table = b.Table(2.4, 2.6, 3.6, 3.4);
+  const hw::SimOptions tilting = TiltingHead();
+  const maps::CameraModel camera = hw::CameraModelOf(tilting);
+  auto first_two_pitches = [&](const std::vector<std::size_t>& order) {
+    Rig rig(b.Build(), table, {3.0, 1.8, M_PI / 2}, {}, nullptr, tilting);
+    maps::LevelCoverage coverage({{0.1, table, {}}, {0.5, table, {}}});
+    EXPECT_TRUE(
+        rig.Run(Strategy::kStepByStep, {}, nullptr, {}, &camera, &coverage, order).status.ok());
+    std::vector<double> pitches;
+    for (const auto& e : rig.events) {
+      if (e.kind == StrategyEvent::Kind::kLooked && pitches.size() < 2)
+        pitches.push_back(*e.pitch_rad);
+    }
+    return pitches;
+  };
+  const auto top_first = first_two_pitches({});
+  const auto shelf_first = first_two_pitches({0, 1});
+  ASSERT_EQ(top_first.size(), 2u);
+  ASSERT_GE(shelf_first.size(), 1u);
+  EXPECT_LT(top_first[0], top_first[1]);  // the top, then the shelf
+  // The shelf first, at a steeper pitch than the top's (from there it sees the top as well).
+  EXPECT_GT(shelf_first[0], top_first[0] + 0.1);
 }
 
 TEST(StrategiesStepByStepTest, ObstructionSendsItBackToTurnLeftThenEnds) {

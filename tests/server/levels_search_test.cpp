@@ -71,14 +71,19 @@ class LevelsSearchTest : public ::testing::Test {
   // A robot with its camera 1.4 m up, pitched down between `pitch_min` and `pitch_max`, with
   // the keys on the bar's top, 0.3 m in from its front edge.
   void AddRobot(const std::string& id, double pitch_min, double pitch_max, bool keys = true) {
+    RobotConfig robot = TiltingRobot(id, pitch_min, pitch_max);
+    if (keys) robot.objects = {{"keys", {7.7, 3.3}, 1.1}};
+    ASSERT_TRUE(robots->AddConfigured(robot).ok());
+  }
+
+  static RobotConfig TiltingRobot(const std::string& id, double pitch_min, double pitch_max) {
     RobotConfig robot = seekd::testing::ArenaSimRobot();
     robot.id = id;
     robot.sim.camera_height_m = 1.4;
     robot.sim.camera_pitch_min_rad = pitch_min;
     robot.sim.camera_pitch_max_rad = pitch_max;
     robot.objects.clear();
-    if (keys) robot.objects = {{"keys", {7.7, 3.3}, 1.1}};
-    ASSERT_TRUE(robots->AddConfigured(robot).ok());
+    return robot;
   }
 
   std::vector<v1::SearchEvent> Search(const std::string& robot) {
@@ -142,19 +147,69 @@ TEST_F(LevelsSearchTest, AnObjectOnTheTopShelfIsFoundOnlyByTilting) {
   EXPECT_TRUE(told);
 }
 
-// A location with levels counts as searched only once each level is seen enough. Without the keys
-// anywhere, the tilting robot looks at the bar's levels from its viewpoints, but step-by-step
-// cannot get round it (the costmap blocks its first turn both ways): the shelf at 0.3 m, under
-// the one at 0.7 m, is seen only at its front from 1.4 m up, so the bar is searched in part,
-// retried, and named in the outcome with each level's share.
-TEST_F(LevelsSearchTest, TheBarIsSearchedLevelByLevel) {
-  ASSERT_NO_FATAL_FAILURE(AddRobot("tilting", 0.0, 0.9, /*keys=*/false));
-  const auto events = Search("tilting");
+// Recognition in the rendered camera, level by level: the keys stand on the bar's middle shelf
+// (0.7 m, under its top at 1.1 m), 0.15 m in from the front. The frames are rendered from the
+// head at the pitch the search commanded, the keys drawn on their shelf; the detector places
+// them on the shelf the ray to their foot meets, so the sighting names it.
+TEST_F(LevelsSearchTest, TheRenderedCameraFindsAnObjectOnTheMiddleShelf) {
+  int features = 0;
+  ASSERT_TRUE(
+      models->Add("keys", ReadFile(ReferenceData("images/objects/keys.jpg")), &features).ok());
+  RobotConfig robot = TiltingRobot("seeing", 0.0, 0.9);
+  robot.detector = "opencv";
+  robot.objects = {{"keys", {7.7, 3.45}, 0.7}};
+  ASSERT_TRUE(robots->AddConfigured(robot).ok());
+
+  const auto events = Search("seeing");
   ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().state(), v1::SUCCEEDED);
+  const v1::Detection* keys = Accepted(events);
+  ASSERT_NE(keys, nullptr);
+  EXPECT_EQ(keys->level(), "middle shelf");
+  EXPECT_NEAR(keys->position().x(), 7.7, 0.15);
+  EXPECT_NEAR(keys->position().y(), 3.45, 0.15);
+}
+
+const v1::SearchEvent* BarDone(const std::vector<v1::SearchEvent>& events) {
   const v1::SearchEvent* done = nullptr;
   for (const auto& e : events) {
     if (e.kind() == v1::SearchEvent::LOCATION_DONE && e.location_name() == "bar") done = &e;
   }
+  return done;
+}
+
+// Close up, the shelf at 0.3 m under the one at 0.7 m is seen only at its front from 1.4 m up;
+// standing back from the bar (about 1 m from its front: 0.6 * 0.7 / 0.4) the camera sees to its
+// back. Without the keys anywhere, every level of the bar is seen and the search is exhausted.
+TEST_F(LevelsSearchTest, StandingBackTheRobotSeesTheBottomShelfToItsBack) {
+  ASSERT_NO_FATAL_FAILURE(AddRobot("tilting", 0.0, 0.9, /*keys=*/false));
+  const auto events = Search("tilting");
+  ASSERT_FALSE(events.empty());
+  const v1::SearchEvent* done = BarDone(events);
+  ASSERT_NE(done, nullptr);
+  EXPECT_NE(done->message().find("levels seen: bottom shelf (0.30 m) 9"), std::string::npos)
+      << done->message();
+  EXPECT_EQ(events.back().state(), v1::EXHAUSTED);
+  EXPECT_EQ(events.back().unsearched_size(), 0);
+}
+
+// A location with levels counts as searched only once each level is seen enough. The bar's
+// bottom level made a cubby 15 cm high (0.3 m, under a shelf at 0.45 m): from 1.4 m up the camera
+// sees 0.15 / 0.95 of its distance into it, so even as far back as its range allows it sees only
+// the front. The bar is searched in part, retried, and named in the outcome with each level's
+// share.
+TEST_F(LevelsSearchTest, ABarWhoseCubbyIsHiddenIsSearchedInPart) {
+  bar.levels = {{0.3, {}, {}, {}}, {0.45, {}, {}, {}}, {1.1, {}, {}, {}}};
+  auto stored = storage::LocationRepository(*db).ListAll("map-1");
+  ASSERT_TRUE(stored.ok());
+  for (const auto& l : *stored) {
+    if (l.spec.name != "bar") continue;
+    ASSERT_TRUE(storage::LocationRepository(*db).Update(l.id, bar).ok());
+  }
+  ASSERT_NO_FATAL_FAILURE(AddRobot("tilting", 0.0, 0.9, /*keys=*/false));
+  const auto events = Search("tilting");
+  ASSERT_FALSE(events.empty());
+  const v1::SearchEvent* done = BarDone(events);
   ASSERT_NE(done, nullptr);
   EXPECT_NE(done->message().find("levels seen: bottom shelf (0.30 m)"), std::string::npos)
       << done->message();

@@ -92,6 +92,9 @@ double ValueOf(const v1::Location& l, const v1::SearchPlan& plan, planner::CostF
 void CheckInvariants(const v1::SearchPlan& plan, const std::vector<v1::Location>& locations,
                      const maps::OccupancyGrid& grid, const v1::PlanSearchRequest& request) {
   const auto& params = plan.parameters();
+  // The parameters come back with the defaults filled in.
+  const double share = request.parameters().level_seen_share();
+  EXPECT_DOUBLE_EQ(params.level_seen_share(), share != 0 ? share : 0.9);
   maps::CostmapOptions costmap_options;
   costmap_options.robot_radius_m = params.robot_radius_m();
   const maps::Costmap costmap(grid, costmap_options);
@@ -204,6 +207,32 @@ TEST_F(PlanServiceTest, ImpossibleLocationsAreLeftOutAndSaidSo) {
   CheckInvariants(plan, locations_now, grid, request);
 }
 
+// Priors per level count for the location: the bed, where the keys are impossible, given a low
+// level (the drawer under it) where they are likely, is planned for; its top keeps the bed's.
+TEST_F(PlanServiceTest, ALevelsOwnPriorsCountForItsLocation) {
+  const auto locations_now = ApplyConfiguration(scenarios["configurations"][0]);
+  v1::UpdateLocationRequest update;
+  for (const auto& l : locations_now) {
+    if (l.name() == "bed") *update.mutable_location() = l;
+  }
+  ASSERT_FALSE(update.location().id().empty());
+  auto* drawer = update.mutable_location()->add_levels();
+  drawer->set_height_m(0.2);
+  (*drawer->mutable_priors())["keys"] = v1::LIKELY;
+  update.mutable_location()->add_levels()->set_height_m(0.5);
+  update.mutable_update_mask()->add_paths("levels");
+  v1::Location updated;
+  ASSERT_TRUE(locations->UpdateLocation(Ctx().get(), update, &updated).ok());
+
+  v1::PlanSearchRequest request = Request(scenarios["configurations"][0]);
+  request.clear_targets();
+  request.add_targets("keys");
+  v1::SearchPlan plan;
+  ASSERT_TRUE(search->PlanSearch(Ctx().get(), request, &plan).ok());
+  EXPECT_EQ(plan.steps_size(), 5);
+  EXPECT_EQ(plan.omitted_size(), 0);
+}
+
 TEST_F(PlanServiceTest, SameSeedSamePlanOtherSeedOtherViewpoints) {
   v1::PlanSearchRequest request = Request(scenarios["configurations"][0]);
   v1::SearchPlan a, b, c;
@@ -300,6 +329,10 @@ TEST_F(PlanServiceTest, RefusesBadRequestsWithClearStatuses) {
        "thresh_min_m"},
       {"negative radius", grpc::StatusCode::INVALID_ARGUMENT,
        [](auto& r) { r.mutable_parameters()->set_robot_radius_m(-1); }, "robot_radius_m"},
+      {"level share above one", grpc::StatusCode::INVALID_ARGUMENT,
+       [](auto& r) { r.mutable_parameters()->set_level_seen_share(1.5); }, "level_seen_share"},
+      {"negative level share", grpc::StatusCode::INVALID_ARGUMENT,
+       [](auto& r) { r.mutable_parameters()->set_level_seen_share(-0.2); }, "(0, 1]"},
       {"unknown cost function", grpc::StatusCode::INVALID_ARGUMENT,
        [](auto& r) { r.set_cost_function(static_cast<v1::CostFunction>(42)); }, "cost_function"},
   };

@@ -53,16 +53,19 @@ double SimCamera::Tilt(const Pose2D& robot) const {
 Result<CameraFrame> SimCamera::Capture(Deadline) {
   const SimRobot::View view = robot_->Glimpse(options_.capture_s);
   // Rendered from where the robot is; stamped with where it believes it is.
-  const double pitch = Tilt(view.pose);
+  // A head that tilts points where the search pointed it; a fixed one at the furniture ahead.
+  const double height = view.tilts ? view.camera_height_m : options_.height_m;
+  const double pitch = view.tilts ? view.pitch_rad : Tilt(view.pose);
   const vision::CameraPose pose =
-      vision::MountedCamera(view.pose.x, view.pose.y, view.pose.yaw, options_.height_m, pitch);
-  const vision::CameraPose stamped = vision::MountedCamera(
-      view.believed.x, view.believed.y, view.believed.yaw, options_.height_m, pitch);
+      vision::MountedCamera(view.pose.x, view.pose.y, view.pose.yaw, height, pitch);
+  const vision::CameraPose stamped =
+      vision::MountedCamera(view.believed.x, view.believed.y, view.believed.yaw, height, pitch);
   std::vector<vision::Card> cards;
   for (const auto& o : view.objects) {
     cv::Mat picture = pictures_(o.name);
     if (picture.empty()) continue;
-    const Eigen::Vector3d base(o.xy.x(), o.xy.y(), HeightAt(furniture_, o.xy));
+    // On its level when it has a height, else on the top of what it lies on.
+    const Eigen::Vector3d base(o.xy.x(), o.xy.y(), o.height_m.value_or(HeightAt(furniture_, o.xy)));
     const double facing =
         std::atan2(view.pose.y - o.xy.y(), view.pose.x - o.xy.x()) + TurnOf(o.name);
     cards.push_back(vision::UprightCard(picture, base, facing, options_.object_width_m));

@@ -443,7 +443,8 @@ SimRobot::View SimRobot::Glimpse(double take_s) {
   std::scoped_lock lock(mutex_);
   Record("capture");
   ++stats_.looks;
-  View view{true_pose_, Believed(), {}};
+  const bool tilts = options_.camera_pitch_max_rad - options_.camera_pitch_min_rad > 1e-9;
+  View view{true_pose_, Believed(), {}, options_.camera_height_m, pitch_, tilts};
   for (const auto& object : world_.objects) {
     if (InView(object)) view.objects.push_back(object);
   }

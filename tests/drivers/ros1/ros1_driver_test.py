@@ -87,6 +87,12 @@ def check_protocol(args, work, port):
     stub = rpc.RobotDriverStub(grpc.insecure_channel(f"127.0.0.1:{port}"))
     info = stub.Describe(pb.DescribeRequest(), timeout=5)
     check(info.robot_id == "ros-1" and pb.CAPTURE in info.capabilities, f"Describe: {info}")
+    # Its fixed camera in 3D, from its parameters (pitch 25 degrees), for furniture with levels.
+    camera = info.camera
+    check(abs(camera.mount_height_m - 1.2) < 1e-9 and
+          abs(camera.pitch_min_rad - math.radians(25)) < 1e-9 and
+          camera.pitch_max_rad == camera.pitch_min_rad and pb.TILT_CAMERA not in info.capabilities,
+          f"Describe's camera: {camera}")
     session = stub.StartSession(pb.StartSessionRequest(lease_ms=1000, client="test"), timeout=5)
     beating = threading.Event()
 
@@ -172,7 +178,8 @@ def run_with_master(args, work, children, env):
                      "_speed:=4.0", "_fail_goals:=1"], env=env, pattern=r"test robot ready")
     children.append(robot)
     driver = Process([args.ros1_driver, "_listen:=127.0.0.1:0", "_robot_id:=ros-1",
-                      "_linear_mps:=0.3", "_angular_rps:=0.8"], env=env)
+                      "_linear_mps:=0.3", "_angular_rps:=0.8", "_camera_height_m:=1.2",
+                      "_camera_pitch_deg:=25"], env=env)
     children.append(driver)
     check_protocol(args, work, driver.port)
 

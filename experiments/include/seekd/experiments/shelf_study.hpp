@@ -45,6 +45,7 @@ struct ShelfSearch {
   std::string state;
   double robot_s = 0;  // the search's duration, robot time
   double wall_ms = 0;  // seekd's wall time for the whole search (planning, geometry, simulator)
+  double plan_ms = 0;  // the planner's wall time for a plan of the search (PlanSearch)
   int looks = 0;
 };
 

@@ -67,7 +67,8 @@ class VisionDetector final : public Detector {
   Detection Report(const CameraFrame& frame, const cv::Mat& image, const std::string& object,
                    double confidence, const std::array<cv::Point2f, 4>& outline,
                    cv::Point2f foot, std::string category) const;
-  Eigen::Vector2d Locate(const CameraFrame& frame, cv::Point2f pixel) const;
+  // Where the object at `pixel` stands: on the surface the ray meets, at that surface's height.
+  Eigen::Vector3d Locate(const CameraFrame& frame, cv::Point2f pixel) const;
 
   Camera::Ptr camera_;
   ModelSource models_;
@@ -77,10 +78,12 @@ class VisionDetector final : public Detector {
   vision::Recogniser recogniser_;
 };
 
-// Where the ray through `pixel` meets a piece of furniture's top: the nearest top plane it hits
-// inside its polygon; when it hits none, the nearest point of the polygon nearest to where the
-// ray meets that piece's height. nullopt without furniture or when the ray points up.
-std::optional<Eigen::Vector2d> PlaceOnFurniture(const vision::Pinhole& k,
+// Where the ray through `pixel` meets a surface of the furniture (a top, or one level of a piece
+// with several, each a surface of its own): the nearest plane it hits inside its polygon; when it
+// hits none, the nearest point of the polygon nearest to where the ray meets that surface's
+// height. z is the surface's height. nullopt without furniture or when the ray points away from
+// every surface.
+std::optional<Eigen::Vector3d> PlaceOnFurniture(const vision::Pinhole& k,
                                                 const vision::CameraPose& pose, cv::Point2f pixel,
                                                 const std::vector<vision::Surface>& furniture);
 

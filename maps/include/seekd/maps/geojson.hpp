@@ -45,6 +45,20 @@ struct LocationSpec {
 // Puts the levels in order of height and, when there are any, height_m at the highest.
 void NormaliseLevels(LocationSpec& spec);
 
+// The category of `object` on level `level` (an index into spec.levels): the level's own prior,
+// or the location's when the level has no priors of its own; unlikely when neither names it
+// (not ruled out).
+PriorCategory PriorOnLevel(const LocationSpec& spec, std::size_t level, const std::string& object);
+
+// The category of `object` on the location: its own prior or, when any of its levels has priors
+// of its own, the most likely of its levels' (PriorOnLevel); unlikely when none names it.
+PriorCategory PriorOn(const LocationSpec& spec, const std::string& object);
+
+// The indices of spec.levels in the order a robot should look at them for `objects`: the level
+// most likely to hold one of them first (by PriorOnLevel), the higher first among equals.
+std::vector<std::size_t> LevelsMostLikelyFirst(const LocationSpec& spec,
+                                               const std::vector<std::string>& objects);
+
 // Checks one location: its name, polygon (on `grid` when given), height, priors and levels
 // (INVALID_ARGUMENT naming the level: a height outside [0, 3] m, two levels at one height, an
 // outline that is not a valid polygon or leaves the location's, a side that is not an edge of

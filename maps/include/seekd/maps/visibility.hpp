@@ -80,6 +80,16 @@ bool Sees(const CameraModel& camera, const Pose2D& viewpoint, double pitch_rad,
 double SeenShare(const CameraModel& camera, const Pose2D& viewpoint, double pitch_rad,
                  const LevelStack& levels, std::size_t index, double spacing_m = 0.02);
 
+// How far back from the front of the piece (the nearest point of its levels along `heading`, a
+// unit vector) the camera must stand, looking along `heading`, to see to the back of every level
+// under another: through the gap between a level at h and the one over it at h', a camera at H
+// above h' sees (h' - h) / (H - h') of its distance into the level. Each level's depth is its
+// extent along `heading`; a level the camera is not above the next one of puts no bound, and
+// none is farther than the camera's range allows (range_m less the level's depth). 0 when no
+// level is under another.
+double StandOffToSeeUnder(const CameraModel& camera, const LevelStack& levels,
+                          const Eigen::Vector2d& heading);
+
 struct Look {
   double pitch_rad = 0;
   double share = 0;  // of the level's area seen at that pitch

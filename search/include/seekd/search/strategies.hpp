@@ -66,6 +66,9 @@ struct StrategyContext {
   // Null: one look per stop.
   const maps::CameraModel* camera = nullptr;
   maps::LevelCoverage* coverage = nullptr;
+  // The order a stop looks at the levels in (indices into coverage->levels()), e.g. the most
+  // likely to hold a target first; empty: the highest first.
+  std::vector<std::size_t> level_order{};
 };
 
 struct StrategyReport {

@@ -19,8 +19,8 @@ namespace seekd::hw {
 
 struct SimCameraOptions {
   vision::Pinhole pinhole;
-  double height_m = 1.0;    // above the floor
-  double pitch_rad = 0.35;  // tilted down, when no furniture is ahead
+  double height_m = 1.0;    // above the floor, for a robot whose head does not tilt
+  double pitch_rad = 0.35;  // tilted down, when no furniture is ahead (the same)
   double object_width_m = 0.22;
   double capture_s = 0.3;  // robot time a frame takes
   vision::Conditions conditions{.blur_sigma_px = 0.5, .noise_sd = 2};
@@ -28,10 +28,13 @@ struct SimCameraOptions {
 };
 
 // The simulator's camera: the objects in view, each shown as its picture standing on the
-// furniture (facing the camera, turned by a fixed angle of its own), on a floor with the
-// furniture's tops, rendered from the robot's true pose. PNG frames. Its head tilts to the
-// nearest furniture ahead (a little above its top), as a searching robot looks at the surface
-// it searches; a fixed tilt would miss a bar top above the camera or a low table below it.
+// furniture (on its level when it has a height; facing the camera, turned by a fixed angle of
+// its own), on a floor with the furniture's surfaces, rendered from the robot's true pose. PNG
+// frames. A robot whose head tilts (camera_pitch_min_rad < camera_pitch_max_rad) renders from
+// its head, camera_height_m up at the pitch the search commanded. A fixed head is mounted
+// height_m up and tilts to the nearest furniture ahead (a little above its top), as a searching
+// robot looks at the surface it searches; a fixed tilt would miss a bar top above the camera or
+// a low table below it.
 class SimCamera final : public Camera {
  public:
   // An object's look (grey), asked at each frame; objects without one (empty) are not drawn.

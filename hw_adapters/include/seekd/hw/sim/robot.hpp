@@ -149,11 +149,15 @@ class SimRobot final : public RobotAdapter,
   // What the camera sees now, for a simulated camera: the true pose (the scene is rendered from
   // it), the pose the robot believes it has (its frames are stamped with it, as a real robot's
   // are, so its detections carry the localisation error) and the objects within the camera's
-  // range and field of view that no wall hides. Takes take_s of robot time.
+  // range and field of view that no wall hides (nor, on furniture with levels, the camera's
+  // 3D view); the head's height and pitch, and whether it tilts. Takes take_s of robot time.
   struct View {
     Pose2D pose;
     Pose2D believed;
     std::vector<SimObject> objects;
+    double camera_height_m = 1.0;
+    double pitch_rad = 0.35;
+    bool tilts = false;
   };
   View Glimpse(double take_s);
   SimStats stats() const;
