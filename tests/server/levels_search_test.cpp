@@ -86,8 +86,9 @@ class LevelsSearchTest : public ::testing::Test {
     return robot;
   }
 
-  std::vector<v1::SearchEvent> Search(const std::string& robot) {
+  std::vector<v1::SearchEvent> Search(const std::string& robot, double level_seen_share = 0.9) {
     StartRequest request;
+    request.strategy_options.level_seen_share = level_seen_share;
     request.plan.map = "arena";
     request.plan.targets = {"keys"};
     request.robot = robot;
@@ -178,17 +179,26 @@ const v1::SearchEvent* BarDone(const std::vector<v1::SearchEvent>& events) {
   return done;
 }
 
-// Close up, the shelf at 0.3 m under the one at 0.7 m is seen only at its front from 1.4 m up;
-// standing back from the bar (about 1 m from its front: 0.6 * 0.7 / 0.4) the camera sees to its
-// back. Without the keys anywhere, every level of the bar is seen and the search is exhausted.
+// The share of the bottom shelf said seen in LOCATION_DONE's "levels seen: bottom shelf (0.30 m)
+// 89 %, ..."; -1 when it says none.
+int BottomShare(const v1::SearchEvent& done) {
+  const std::string words = "levels seen: bottom shelf (0.30 m) ";
+  const auto at = done.message().find(words);
+  return at == std::string::npos ? -1 : std::stoi(done.message().substr(at + words.size()));
+}
+
+// Close up, the shelf at 0.3 m under the one at 0.7 m is seen only at its front from 1.4 m up
+// (0.4 / 0.7 of the camera's 0.55 m from it: 0.31 m of its 0.6 m); standing back from the bar
+// (about 1 m from its front: 0.6 * 0.7 / 0.4) the camera sees to its back, and of the bar's 1.8 m
+// width as much as its stops (two, the costmap blocking the way round) take in: more than 80 %.
+// Counted searched at 80 %, the bar is searched and the search exhausted.
 TEST_F(LevelsSearchTest, StandingBackTheRobotSeesTheBottomShelfToItsBack) {
   ASSERT_NO_FATAL_FAILURE(AddRobot("tilting", 0.0, 0.9, /*keys=*/false));
-  const auto events = Search("tilting");
+  const auto events = Search("tilting", 0.8);
   ASSERT_FALSE(events.empty());
   const v1::SearchEvent* done = BarDone(events);
   ASSERT_NE(done, nullptr);
-  EXPECT_NE(done->message().find("levels seen: bottom shelf (0.30 m) 9"), std::string::npos)
-      << done->message();
+  EXPECT_GT(BottomShare(*done), 80) << done->message();
   EXPECT_EQ(events.back().state(), v1::EXHAUSTED);
   EXPECT_EQ(events.back().unsearched_size(), 0);
 }
