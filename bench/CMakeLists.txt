@@ -37,3 +37,6 @@ target_compile_definitions(event_log_bench PRIVATE SEEKD_DATA_DIR="${SEEKD_DATA_
   SEEKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(event_log_bench PRIVATE seekd_server seekd_storage seekd_vision seekd_warnings
   benchmark::benchmark)
+
+add_executable(metrics_bench metrics_bench.cpp)
+target_link_libraries(metrics_bench PRIVATE seekd_server seekd_warnings benchmark::benchmark)

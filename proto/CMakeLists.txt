@@ -8,6 +8,7 @@ set(SEEKD_PROTOS
   seekd/v1/search.proto
   seekd/v1/robots.proto
   seekd/v1/tokens.proto
+  seekd/v1/operations.proto
 )
 # The standard health proto is compiled in too, so that reflection can describe
 # grpc.health.v1.Health (the default health service does not register its descriptor).

@@ -27,6 +27,7 @@ add_library(seekd_server
   src/config.cpp
   src/status_mapping.cpp
   src/status_guard.cpp
+  src/metrics.cpp
   src/to_proto.cpp
   src/from_proto.cpp
   src/map_service.cpp
@@ -52,6 +53,9 @@ add_library(seekd_server
   src/http_gateway.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp
 )
+# seekd_build_info's version label.
+set_source_files_properties(src/metrics.cpp PROPERTIES
+  COMPILE_DEFINITIONS SEEKD_VERSION="${PROJECT_VERSION}")
 target_include_directories(seekd_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(seekd_server

@@ -64,9 +64,12 @@ seekd_test(server_test
     server/search_service_test.cpp server/config_test.cpp server/expected_time_service_test.cpp
     server/instance_lock_test.cpp server/every_method_test.cpp server/disk_full_test.cpp
     server/access_test.cpp server/remote_robot_test.cpp server/detection_service_test.cpp
-    server/http_gateway_test.cpp server/memory_service_test.cpp
+    server/http_gateway_test.cpp server/memory_service_test.cpp server/metrics_test.cpp
   LIBS seekd_server seekd_planner seekd_driver seekd_sim_world nlohmann_json::nlohmann_json OpenCV::imgcodecs
     PkgConfig::HTTPLIB SQLite::SQLite3)
+# The version seekd_build_info reports.
+set_source_files_properties(server/metrics_test.cpp PROPERTIES
+  COMPILE_DEFINITIONS SEEKD_TEST_VERSION="${PROJECT_VERSION}")
 # The executor and event log on their own threads, without gRPC (also run under TSan).
 seekd_test(executor_test
   SOURCES server/executor_test.cpp server/event_log_test.cpp

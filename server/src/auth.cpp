@@ -14,6 +14,7 @@
 #include "seekd/v1/locations.pb.h"
 #include "seekd/v1/maps.pb.h"
 #include "seekd/v1/objects.pb.h"
+#include "seekd/v1/operations.pb.h"
 #include "seekd/v1/robots.pb.h"
 #include "seekd/v1/search.pb.h"
 #include "seekd/v1/tokens.pb.h"
@@ -112,7 +113,8 @@ std::vector<const google::protobuf::FileDescriptor*> SeekdApiFiles() {
           v1::CreateObjectRequest::descriptor()->file(),
           v1::StartSearchRequest::descriptor()->file(),
           v1::ListRobotsRequest::descriptor()->file(),
-          v1::CreateTokenRequest::descriptor()->file()};
+          v1::CreateTokenRequest::descriptor()->file(),
+          v1::GetMetricsRequest::descriptor()->file()};
 }
 
 std::optional<Role> FromProto(v1::Role role) {

@@ -61,6 +61,7 @@ void EventLog::DropIdleFeeds(const std::string& keep) {
 void EventLog::Publish(const std::string& search_id, std::int64_t seq, v1::SearchEvent event) {
   event.set_sequence(seq);
   if (listener_) listener_(search_id, event);
+  if (stored_observer_) stored_observer_(search_id, event);
   const bool finished = event.kind() == v1::SearchEvent::FINISHED;
   auto stored = std::make_shared<const v1::SearchEvent>(std::move(event));
   std::vector<std::shared_ptr<Subscription>> subscribers;
@@ -321,6 +322,13 @@ void EventLog::Unsubscribe(const std::shared_ptr<Subscription>& subscription) {
   if (it == feeds_.end()) return;
   auto& subs = it->second.subscribers;
   subs.erase(std::remove(subs.begin(), subs.end(), subscription), subs.end());
+}
+
+std::size_t EventLog::Watchers() {
+  std::scoped_lock lock(mutex_);
+  std::size_t n = 0;
+  for (const auto& [id, feed] : feeds_) n += feed.subscribers.size();
+  return n;
 }
 
 void EventLog::WakeAll() {

@@ -94,6 +94,7 @@ Result<storage::SearchRecord> SearchExecutor::Start(const StartRequest& request)
                                                 robot.status().message());
     return robot.status();
   }
+  if (on_start_) on_start_(search);
   StartRequest resolved = request;
   resolved.plan.map = map.id;
   resolved.plan.targets = targets;

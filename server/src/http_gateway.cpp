@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "seekd/core/address.hpp"
+#include "seekd/v1/operations.pb.h"
 #include "seekd/v1/search.grpc.pb.h"
 #include "status_mapping.hpp"
 #include "web_assets.hpp"
@@ -143,6 +144,7 @@ struct HttpGateway::Impl {
   grpc::Status Call(const std::string& path, const std::string& bearer, const pb::Message& request,
                     pb::Message& reply);
   void Unary(const httplib::Request& req, httplib::Response& res);
+  void Scrape(const httplib::Request& req, httplib::Response& res);
   void Watch(const httplib::Request& req, httplib::Response& res);
   bool StreamEvents(const std::string& bearer, const v1::WatchSearchRequest& request,
                     httplib::DataSink& sink);
@@ -225,6 +227,16 @@ void HttpGateway::Impl::Unary(const httplib::Request& req, httplib::Response& re
   if (grpc::Status s = Call(path, Bearer(req), **request, *reply); !s.ok())
     return WriteError(res, s);
   res.set_content(ToJson(*reply), "application/json");
+}
+
+// GET /metrics: GetMetrics's text, for Prometheus to scrape, the token checked as for the RPC.
+void HttpGateway::Impl::Scrape(const httplib::Request& req, httplib::Response& res) {
+  const std::string path = "/seekd.v1.OperationsService/GetMetrics";
+  if (grpc::Status s = Authorise(path, Bearer(req)); !s.ok()) return WriteError(res, s);
+  v1::MetricsText metrics;
+  if (grpc::Status s = Call(path, Bearer(req), v1::GetMetricsRequest(), metrics); !s.ok())
+    return WriteError(res, s);
+  res.set_content(metrics.text(), "text/plain; version=0.0.4; charset=utf-8");
 }
 
 // GET /seekd.v1.SearchService/WatchSearch?id=search-3[&after_sequence=N] as text/event-stream:
@@ -420,6 +432,8 @@ Result<std::unique_ptr<HttpGateway>> HttpGateway::Start(const HttpOptions& optio
             [self](const httplib::Request& req, httplib::Response& res) { self->Unary(req, res); });
   http.Get("/seekd.v1.SearchService/WatchSearch",
            [self](const httplib::Request& req, httplib::Response& res) { self->Watch(req, res); });
+  http.Get("/metrics",
+           [self](const httplib::Request& req, httplib::Response& res) { self->Scrape(req, res); });
   http.Get(R"(/[\w.-]*)", ServeAsset);
   if (IsLoopbackAddress(options.listen)) {
     http.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {

@@ -346,6 +346,13 @@ std::vector<RobotStatus> RobotRegistry::List() {
   return out;
 }
 
+std::vector<std::pair<std::string, std::string>> RobotRegistry::Assignments() {
+  std::scoped_lock lock(mutex_);
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& [id, e] : robots_) out.emplace_back(id, e.busy_with);
+  return out;
+}
+
 Result<RobotStatus> RobotRegistry::Get(const std::string& robot_id) {
   std::scoped_lock lock(mutex_);
   auto it = robots_.find(robot_id);

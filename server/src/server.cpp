@@ -5,6 +5,7 @@
 #include <grpcpp/health_check_service_interface.h>
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <sstream>
@@ -24,6 +25,9 @@ namespace seekd::server {
 struct Server::Impl {
   std::unique_ptr<InstanceLock> lock;  // released last, after the database is closed
   std::unique_ptr<storage::Database> db;
+  // Declared before what counts into it (the event log, the executor, the interceptors), so that
+  // it outlives them.
+  std::unique_ptr<Metrics> metrics;
   std::unique_ptr<MapServiceImpl> maps;
   std::unique_ptr<LocationServiceImpl> locations;
   std::unique_ptr<ObjectModels> models;
@@ -38,6 +42,7 @@ struct Server::Impl {
   std::unique_ptr<RobotServiceImpl> robot_service;
   std::unique_ptr<TokenRegistry> tokens;
   std::unique_ptr<TokenServiceImpl> token_service;
+  std::unique_ptr<OperationsServiceImpl> operations;
   std::unique_ptr<grpc::Server> grpc_server;
   std::unique_ptr<WatchStreams> watch_streams;  // stopped after the server's shutdown
   std::shared_ptr<AuthProcessor> auth;          // null: no access control at all
@@ -49,6 +54,7 @@ struct Server::Impl {
   Status OpenStorage(const ServerOptions& options);
   Status MakeServices(const ServerOptions& options);
   Status Listen(const ServerOptions& options);
+  void CountInto(Metrics& m);  // what the metrics read and hear of
 };
 
 namespace {
@@ -183,6 +189,7 @@ Status Server::Impl::OpenStorage(const ServerOptions& options) {
 Status Server::Impl::MakeServices(const ServerOptions& options) {
   maps = std::make_unique<MapServiceImpl>(*db, options.import_limits);
   locations = std::make_unique<LocationServiceImpl>(*db);
+  metrics = std::make_unique<Metrics>();
   models = std::make_unique<ObjectModels>(*db);
   objects = std::make_unique<ObjectServiceImpl>(*db, *models, *calendar);
   costmaps = std::make_unique<CostmapCache>();
@@ -202,7 +209,37 @@ Status Server::Impl::MakeServices(const ServerOptions& options) {
   token_service = std::make_unique<TokenServiceImpl>(*tokens);
   searches = std::make_unique<SearchServiceImpl>(*db, *costmaps, *executor, *events, *tokens);
   robot_service = std::make_unique<RobotServiceImpl>(*robots);
+  operations = std::make_unique<OperationsServiceImpl>(*metrics);
+  CountInto(*metrics);
   return Status::Ok();
+}
+
+void Server::Impl::CountInto(Metrics& m) {
+  executor->SetStartObserver([&m](const storage::SearchRecord& search) {
+    m.SearchStarted(search.id, search.robot_id, search.cost_function);
+  });
+  events->SetStoredObserver(
+      [&m](const std::string& id, const v1::SearchEvent& e) { m.EventStored(id, e); });
+  m.Read("seekd_watchers", [log = events.get()] {
+    return std::vector<std::pair<Metrics::Labels, double>>{
+        {{}, static_cast<double>(log->Watchers())}};
+  });
+  m.Read("seekd_robot_busy", [registry = robots.get()] {
+    std::vector<std::pair<Metrics::Labels, double>> out;
+    for (const auto& [id, search] : registry->Assignments()) {
+      out.push_back({{{"robot", id}}, search.empty() ? 0.0 : 1.0});
+    }
+    return out;
+  });
+  m.Read("seekd_database_bytes", [path = db->path()] {
+    std::vector<std::pair<Metrics::Labels, double>> out;
+    for (const auto& [file, suffix] : {std::pair{"database", ""}, {"wal", "-wal"}}) {
+      std::error_code error;
+      const auto size = std::filesystem::file_size(path.string() + suffix, error);
+      out.push_back({{{"file", file}}, error ? 0.0 : static_cast<double>(size)});
+    }
+    return out;
+  });
 }
 
 Status Server::Impl::Listen(const ServerOptions& options) {
@@ -213,6 +250,7 @@ Status Server::Impl::Listen(const ServerOptions& options) {
   std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> guards;
   guards.push_back(MakeStatusGuardFactory());
   guards.push_back(MakeAuditFactory(*tokens));
+  guards.push_back(MakeRpcMetricsFactory(*metrics));
   builder.experimental().SetInterceptorCreators(std::move(guards));
   builder.RegisterService(maps.get());
   builder.RegisterService(locations.get());
@@ -221,6 +259,7 @@ Status Server::Impl::Listen(const ServerOptions& options) {
   auto watch_queue = builder.AddCompletionQueue();
   builder.RegisterService(robot_service.get());
   builder.RegisterService(token_service.get());
+  builder.RegisterService(operations.get());
   grpc_server = builder.BuildAndStart();
   if (!grpc_server || port == 0) {
     return Status::Unavailable("cannot listen on '" + options.listen +

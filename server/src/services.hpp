@@ -4,6 +4,7 @@
 #include "seekd/maps/occupancy_grid.hpp"
 #include "seekd/server/auth.hpp"
 #include "seekd/server/executor.hpp"
+#include "seekd/server/metrics.hpp"
 #include "seekd/server/object_models.hpp"
 #include "seekd/server/planning.hpp"
 #include "seekd/server/robots.hpp"
@@ -11,6 +12,7 @@
 #include "seekd/v1/locations.grpc.pb.h"
 #include "seekd/v1/maps.grpc.pb.h"
 #include "seekd/v1/objects.grpc.pb.h"
+#include "seekd/v1/operations.grpc.pb.h"
 #include "seekd/v1/robots.grpc.pb.h"
 #include "seekd/v1/search.grpc.pb.h"
 #include "seekd/v1/tokens.grpc.pb.h"
@@ -148,6 +150,19 @@ class TokenServiceImpl final : public v1::TokenService::Service {
 
  private:
   TokenRegistry& tokens_;
+};
+
+class OperationsServiceImpl final : public v1::OperationsService::Service {
+ public:
+  explicit OperationsServiceImpl(const Metrics& metrics) : metrics_(metrics) {}
+  grpc::Status GetMetrics(grpc::ServerContext*, const v1::GetMetricsRequest*,
+                          v1::MetricsText* out) override {
+    out->set_text(metrics_.Text());
+    return grpc::Status::OK;
+  }
+
+ private:
+  const Metrics& metrics_;
 };
 
 }  // namespace seekd::server

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <string>
 
 namespace seekd::server {
@@ -67,10 +68,46 @@ class StatusGuardFactory final : public grpc::experimental::ServerInterceptorFac
   }
 };
 
+class RpcMetrics final : public grpc::experimental::Interceptor {
+ public:
+  RpcMetrics(grpc::experimental::ServerRpcInfo* info, Metrics& metrics)
+      : method_(info->method()), metrics_(metrics), arrived_(std::chrono::steady_clock::now()) {}
+
+  void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
+    if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::PRE_SEND_STATUS)) {
+      const std::chrono::duration<double> took = std::chrono::steady_clock::now() - arrived_;
+      metrics_.RpcAnswered(method_, methods->GetSendStatus().error_code(), took.count());
+    }
+    methods->Proceed();
+  }
+
+ private:
+  const char* method_;
+  Metrics& metrics_;
+  std::chrono::steady_clock::time_point arrived_;
+};
+
+class RpcMetricsFactory final : public grpc::experimental::ServerInterceptorFactoryInterface {
+ public:
+  explicit RpcMetricsFactory(Metrics& metrics) : metrics_(metrics) {}
+  grpc::experimental::Interceptor* CreateServerInterceptor(
+      grpc::experimental::ServerRpcInfo* info) override {
+    return new RpcMetrics(info, metrics_);
+  }
+
+ private:
+  Metrics& metrics_;
+};
+
 }  // namespace
 
 std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface> MakeStatusGuardFactory() {
   return std::make_unique<StatusGuardFactory>();
+}
+
+std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface> MakeRpcMetricsFactory(
+    Metrics& metrics) {
+  return std::make_unique<RpcMetricsFactory>(metrics);
 }
 
 }  // namespace seekd::server

@@ -6,6 +6,8 @@
 
 #include <memory>
 
+#include "seekd/server/metrics.hpp"
+
 namespace seekd::server {
 
 // Longest status message sent, in bytes: longer ones are cut (values quoted in full could make
@@ -17,5 +19,10 @@ inline constexpr std::size_t kMaxStatusMessageBytes = 512;
 // naming the method, turns gRPC's INTERNAL for a request it could not parse (a string that is
 // not UTF-8) into INVALID_ARGUMENT, and cuts over-long messages to kMaxStatusMessageBytes.
 std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface> MakeStatusGuardFactory();
+
+// Makes the interceptor that counts each RPC's final status (it goes after the status guard) and
+// how long it took to answer, from its arrival, in `metrics`.
+std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface> MakeRpcMetricsFactory(
+    Metrics& metrics);
 
 }  // namespace seekd::server

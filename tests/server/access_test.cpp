@@ -6,8 +6,8 @@
 #include <future>
 #include <thread>
 
-#include "seekd/core/address.hpp"
 #include "mock_robot.hpp"
+#include "seekd/core/address.hpp"
 #include "seekd/server/auth.hpp"
 #include "seekd/storage/repositories.hpp"
 #include "seekd/storage/token_repository.hpp"
@@ -15,6 +15,7 @@
 #include "seekd/v1/locations.grpc.pb.h"
 #include "seekd/v1/maps.grpc.pb.h"
 #include "seekd/v1/objects.grpc.pb.h"
+#include "seekd/v1/operations.pb.h"
 #include "seekd/v1/robots.grpc.pb.h"
 #include "seekd/v1/search.grpc.pb.h"
 #include "seekd/v1/tokens.grpc.pb.h"
@@ -33,7 +34,8 @@ std::vector<const google::protobuf::ServiceDescriptor*> SeekdServices() {
       v1::CreateObjectRequest::descriptor()->file(),
       v1::StartSearchRequest::descriptor()->file(),
       v1::ListRobotsRequest::descriptor()->file(),
-      v1::CreateTokenRequest::descriptor()->file()};
+      v1::CreateTokenRequest::descriptor()->file(),
+      v1::GetMetricsRequest::descriptor()->file()};
   std::vector<const google::protobuf::ServiceDescriptor*> out;
   for (const auto* f : files) {
     for (int i = 0; i < f->service_count(); ++i) out.push_back(f->service(i));

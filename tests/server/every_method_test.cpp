@@ -87,7 +87,8 @@ std::vector<const pb::ServiceDescriptor*> Services() {
   std::vector<const pb::ServiceDescriptor*> services;
   for (const char* file :
        {"seekd/v1/common.proto", "seekd/v1/maps.proto", "seekd/v1/locations.proto",
-        "seekd/v1/objects.proto", "seekd/v1/search.proto", "seekd/v1/robots.proto"}) {
+        "seekd/v1/objects.proto", "seekd/v1/search.proto", "seekd/v1/robots.proto",
+        "seekd/v1/operations.proto"}) {
     const pb::FileDescriptor* f = pb::DescriptorPool::generated_pool()->FindFileByName(file);
     EXPECT_NE(f, nullptr) << file;
     for (int i = 0; f && i < f->service_count(); ++i) services.push_back(f->service(i));

@@ -44,10 +44,7 @@ std::vector<Sse> ParseSse(const std::string& text) {
 
 struct HttpGatewayTest : testing::ServerTest {
   void ConfigureOptions(server::ServerOptions& options) override {
-    options.http_listen = "127.0.0.1:0";
-    options.anonymous = std::nullopt;
-    options.robots = {testing::ArenaSimRobot()};
-    token = CreateRoleTokens(options);
+    token = ServeHttpWithTokens(options);
   }
 
   httplib::Client Client() {

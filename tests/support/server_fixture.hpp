@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "arena_robot.hpp"
 #include "seekd/server/auth.hpp"
 #include "seekd/server/server.hpp"
 #include "seekd/storage/repositories.hpp"
@@ -57,6 +58,15 @@ struct ServerTest : ::testing::Test {
       if (made.ok()) out[r] = made->bearer;
     }
     return out;
+  }
+
+  // The HTTP port on a free loopback port, no anonymous callers, the arena's simulated robot,
+  // and a token per role (returned by role).
+  static std::map<server::Role, std::string> ServeHttpWithTokens(server::ServerOptions& options) {
+    options.http_listen = "127.0.0.1:0";
+    options.anonymous = std::nullopt;
+    options.robots = {ArenaSimRobot()};
+    return CreateRoleTokens(options);
   }
 
   void StopServer() {

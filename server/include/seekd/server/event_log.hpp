@@ -102,6 +102,12 @@ class EventLog {
   // must not append events itself.
   using Listener = std::function<void(const std::string& search_id, const v1::SearchEvent& event)>;
   void SetListener(Listener listener) { listener_ = std::move(listener); }
+  // Told of each event once it is stored (on the thread that committed it), as the listener but
+  // without changing how posted events are stored: for the metrics. Set it before any search
+  // starts; it must be quick and must not append events.
+  void SetStoredObserver(Listener observer) { stored_observer_ = std::move(observer); }
+  // Open subscriptions to searches' feeds: the watchers.
+  std::size_t Watchers();
 
   // Recent events kept in memory per search, and searches kept without subscribers.
   static constexpr std::size_t kRecentEvents = 1024;
@@ -157,6 +163,7 @@ class EventLog {
   std::uint64_t clock_ = 0;
   std::map<std::string, Status> halted_;
   Listener listener_;
+  Listener stored_observer_;
   std::jthread committer_;  // started by the first Post; last, so that it ends first
 };
 

@@ -44,6 +44,9 @@ class SearchExecutor {
   // Stops every running search; they end INTERRUPTED. Safe to call twice.
   void Shutdown();
   const Clock& calendar() const { return *calendar_; }
+  // Told of each search started (its record), before it runs; set before the first start.
+  using StartObserver = std::function<void(const storage::SearchRecord& search)>;
+  void SetStartObserver(StartObserver observer) { on_start_ = std::move(observer); }
 
  private:
   struct Running {
@@ -60,6 +63,7 @@ class SearchExecutor {
   RobotRegistry& robots_;
   EventLog& log_;
   Clock::Ptr calendar_;
+  StartObserver on_start_;
   std::mutex mutex_;
   std::map<std::string, std::unique_ptr<Running>> running_;
   bool shut_down_ = false;

@@ -92,6 +92,8 @@ class RobotRegistry {
   std::optional<hw::SimStats> StatsOf(const std::string& robot_id);
 
   std::vector<RobotStatus> List();
+  // Each robot's id and the search it runs (empty when idle), without asking the adapters.
+  std::vector<std::pair<std::string, std::string>> Assignments();
   [[nodiscard]] Result<RobotStatus> Get(const std::string& robot_id);
 
  private:
