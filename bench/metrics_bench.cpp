@@ -21,7 +21,7 @@ void Fill(Metrics& m) {
       m.Observe("seekd_search_duration_seconds", {{"state", state}}, 420);
     }
   }
-  std::vector<std::pair<Metrics::Labels, double>> robots;
+  Metrics::Samples robots;
   for (int r = 0; r < 10; ++r) robots.push_back({{{"robot", "robot-" + std::to_string(r)}}, 0});
   m.Read("seekd_robot_busy", [robots] { return robots; });
 }

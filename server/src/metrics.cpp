@@ -67,9 +67,7 @@ Metrics::Metrics() {
           "Wall time from an RPC's arrival to its status, by method.", kRpcSeconds);
   Declare("seekd_robot_busy", Type::kGauge, "1 while the robot runs a search, else 0.");
   Declare("seekd_database_bytes", Type::kGauge, "The SQLite file's size and its WAL's, by file.");
-  Read("seekd_build_info", [] {
-    return std::vector<std::pair<Labels, double>>{{{{"version", SEEKD_VERSION}}, 1}};
-  });
+  Read("seekd_build_info", [] { return Samples{{{{"version", SEEKD_VERSION}}, 1}}; });
 }
 
 void Metrics::Declare(std::string name, Type type, std::string help, std::vector<double> bounds) {
@@ -109,24 +107,25 @@ void Metrics::SearchStarted(const std::string& search_id, const std::string& rob
 
 void Metrics::EventStored(const std::string& search_id, const v1::SearchEvent& event) {
   Count("seekd_events_stored_total", {});
-  Running run;
+  std::string robot_id, cost_function;  // the run's labels, not its finds
   int firsts = 0;
   {
     std::scoped_lock lock(mutex_);
-    Running& kept = running_[search_id];
+    Running& run = running_[search_id];
     for (const auto& d : event.detections()) {
-      if (d.accepted() && kept.found.insert(d.object()).second) ++firsts;
+      if (d.accepted() && run.found.insert(d.object()).second) ++firsts;
     }
-    run = kept;
+    robot_id = run.robot_id;
+    cost_function = run.cost_function;
     if (event.kind() == v1::SearchEvent::FINISHED) running_.erase(search_id);
   }
   if (event.kind() == v1::SearchEvent::RECOVERY) {
-    Count("seekd_recoveries_total", {{"robot", run.robot_id}});
+    Count("seekd_recoveries_total", {{"robot", robot_id}});
   }
   for (int i = 0; i < firsts; ++i) Observe("seekd_time_to_find_seconds", {}, event.elapsed_s());
   if (event.kind() != v1::SearchEvent::FINISHED) return;
   const std::string state = v1::SearchState_Name(event.state());
-  Count("seekd_searches_ended_total", {{"state", state}, {"cost_function", run.cost_function}});
+  Count("seekd_searches_ended_total", {{"state", state}, {"cost_function", cost_function}});
   Observe("seekd_search_duration_seconds", {{"state", state}}, event.elapsed_s());
 }
 
@@ -136,8 +135,7 @@ void Metrics::RpcAnswered(const std::string& method, int grpc_code, double secon
   Observe("seekd_rpc_duration_seconds", {{"method", method}}, seconds);
 }
 
-void Metrics::Write(const Family& f, const std::vector<std::pair<Labels, double>>& gauges,
-                    std::string& out) {
+void Metrics::Write(const Family& f, const Samples& gauges, std::string& out) {
   static constexpr const char* kTypes[] = {"counter", "gauge", "histogram"};
   out += fmt::format("# HELP {} {}\n# TYPE {} {}\n", f.name, f.help, f.name,
                      kTypes[static_cast<int>(f.type)]);
@@ -168,8 +166,8 @@ std::string Metrics::Text() const {
     std::scoped_lock lock(mutex_);
     for (const auto& f : families_) readers.push_back(f.reader);
   }
-  std::vector<std::vector<std::pair<Labels, double>>> gauges;
-  for (const auto& read : readers) gauges.push_back(read ? read() : decltype(gauges)::value_type{});
+  std::vector<Samples> gauges;
+  for (const auto& read : readers) gauges.push_back(read ? read() : Samples{});
   std::string out;
   std::scoped_lock lock(mutex_);
   for (std::size_t i = 0; i < families_.size(); ++i) Write(families_[i], gauges[i], out);

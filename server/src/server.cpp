@@ -221,18 +221,17 @@ void Server::Impl::CountInto(Metrics& m) {
   events->SetStoredObserver(
       [&m](const std::string& id, const v1::SearchEvent& e) { m.EventStored(id, e); });
   m.Read("seekd_watchers", [log = events.get()] {
-    return std::vector<std::pair<Metrics::Labels, double>>{
-        {{}, static_cast<double>(log->Watchers())}};
+    return Metrics::Samples{{{}, static_cast<double>(log->Watchers())}};
   });
   m.Read("seekd_robot_busy", [registry = robots.get()] {
-    std::vector<std::pair<Metrics::Labels, double>> out;
+    Metrics::Samples out;
     for (const auto& [id, search] : registry->Assignments()) {
       out.push_back({{{"robot", id}}, search.empty() ? 0.0 : 1.0});
     }
     return out;
   });
   m.Read("seekd_database_bytes", [path = db->path()] {
-    std::vector<std::pair<Metrics::Labels, double>> out;
+    Metrics::Samples out;
     for (const auto& [file, suffix] : {std::pair{"database", ""}, {"wal", "-wal"}}) {
       std::error_code error;
       const auto size = std::filesystem::file_size(path.string() + suffix, error);

@@ -19,8 +19,10 @@ class Metrics {
  public:
   // Label names and values, in the order written.
   using Labels = std::vector<std::pair<std::string, std::string>>;
+  // A gauge's samples: each series' labels and value.
+  using Samples = std::vector<std::pair<Labels, double>>;
   // A gauge's samples, read at each scrape (quick, and without taking a lock Text() holds).
-  using Reader = std::function<std::vector<std::pair<Labels, double>>()>;
+  using Reader = std::function<Samples()>;
 
   // With seekd's families declared (the table in metrics.cpp) and seekd_build_info set.
   Metrics();
@@ -63,8 +65,7 @@ class Metrics {
   };
   void Declare(std::string name, Type type, std::string help, std::vector<double> bounds = {});
   Family& Get(const std::string& name);  // under mutex_
-  static void Write(const Family& f, const std::vector<std::pair<Labels, double>>& gauges,
-                    std::string& out);
+  static void Write(const Family& f, const Samples& gauges, std::string& out);
 
   mutable std::mutex mutex_;
   std::vector<Family> families_;
