@@ -57,6 +57,9 @@ find_package(nlohmann_json REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 
+# Log lines name their caller as a path in the repository (server/src/executor.cpp:106).
+add_compile_options(-fmacro-prefix-map=${CMAKE_SOURCE_DIR}/=)
+
 # Warnings apply to our own targets only.
 add_library(seekd_warnings INTERFACE)
 target_compile_options(seekd_warnings INTERFACE -Wall -Wextra -Wpedantic)
@@ -72,6 +75,7 @@ add_subdirectory(storage)
 add_subdirectory(server)
 add_subdirectory(drivers)
 add_subdirectory(client)
+add_subdirectory(exporter)
 add_subdirectory(experiments)
 
 if(SEEKD_BUILD_TESTS OR SEEKD_BUILD_BENCH)

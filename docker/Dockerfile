@@ -1,9 +1,9 @@
 # seekd's container image. Build from the repository root:
 #   podman build --format docker -t localhost/seekd:dev -f docker/Dockerfile .   (or docker build)
 # The builder installs the packages of scripts/deps/build.txt (the list scripts/install-deps.sh
-# uses) and builds seekd and seekctl in Release, through ccache with a cache mount (BuildKit's
+# uses) and builds seekd, seekctl and seekd-export in Release, through ccache with a cache mount (BuildKit's
 # and buildah's RUN --mount=type=cache). The runtime stage is the same base plus exactly
-# the shared libraries those two executables load (scripts/runtime-libs.sh), tini, the
+# the shared libraries those executables load (scripts/runtime-libs.sh), tini, the
 # configuration, the reference homes and the category detector's model (the context's models/,
 # put there by scripts/install-models.sh, which scripts/build.sh runs; checked by its SHA-256).
 #
@@ -26,11 +26,11 @@ COPY . /src
 RUN --mount=type=cache,target=/root/.cache/ccache \
     cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release \
       -DSEEKD_BUILD_TESTS=OFF -DSEEKD_BUILD_BENCH=OFF \
- && cmake --build /build --target seekd seekctl \
+ && cmake --build /build --target seekd seekctl seekd-export \
  && mkdir -p /out/bin \
- && cp /build/server/seekd /build/client/seekctl /out/bin/ \
- && strip /out/bin/seekd /out/bin/seekctl \
- && bash /src/scripts/runtime-libs.sh /base-packages.txt /out/runtime /out/bin/seekd /out/bin/seekctl
+ && cp /build/server/seekd /build/client/seekctl /build/exporter/seekd-export /out/bin/ \
+ && strip /out/bin/* \
+ && bash /src/scripts/runtime-libs.sh /base-packages.txt /out/runtime /out/bin/*
 # The model comes from the context, never from the network; install-models.sh only checks it here.
 RUN mkdir -p /out/models && cp -r /src/models/. /out/models/ 2>/dev/null; \
     bash /src/scripts/install-models.sh /out/models \
@@ -54,7 +54,7 @@ COPY --from=binaries /out/runtime/packages.txt /usr/share/doc/seekd/runtime-pack
 COPY --from=binaries /out/bin/ /usr/local/bin/
 # The libraries are found through ld.so's cache; the build fails here if one is missing.
 RUN echo /usr/local/lib/seekd > /etc/ld.so.conf.d/seekd.conf && ldconfig \
- && ! ldd /usr/local/bin/seekd /usr/local/bin/seekctl | grep "not found"
+ && ! ldd /usr/local/bin/* | grep "not found"
 COPY docker/seekd.yaml /etc/seekd/seekd.yaml
 COPY data/ /usr/share/seekd/data/
 COPY --from=binaries /out/models/ /usr/share/seekd/models/

@@ -59,7 +59,7 @@ set_source_files_properties(src/metrics.cpp PROPERTIES
 target_include_directories(seekd_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(seekd_server
-  PUBLIC seekd_core seekd_maps seekd_planner seekd_search seekd_hw seekd_hw_remote seekd_hw_vision seekd_sim seekd_storage seekd_proto yaml-cpp
+  PUBLIC seekd_core seekd_log seekd_maps seekd_planner seekd_search seekd_hw seekd_hw_remote seekd_hw_vision seekd_sim seekd_storage seekd_proto yaml-cpp
     seekd_grpc_settings
   PRIVATE seekd_warnings gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog nlohmann_json::nlohmann_json
     OpenSSL::Crypto PkgConfig::HTTPLIB)

@@ -18,8 +18,8 @@ function(seekd_test name)
 endfunction()
 
 seekd_test(core_test
-  SOURCES core/status_test.cpp
-  LIBS seekd_core)
+  SOURCES core/status_test.cpp core/log_test.cpp
+  LIBS seekd_core seekd_log spdlog::spdlog nlohmann_json::nlohmann_json)
 seekd_test(maps_test
   SOURCES maps/occupancy_grid_test.cpp maps/image_codec_test.cpp maps/polygon_test.cpp
     maps/geojson_test.cpp
@@ -138,6 +138,27 @@ if(SEEKD_PYTHON)
       --cases disk-full)
   set_tests_properties(fault_disk_full_test PROPERTIES
     TIMEOUT 300 LABELS slow SKIP_RETURN_CODE 77)
+  # Operations: Debian's Prometheus scraping seekd (PromQL through its API), and seekd-export
+  # into a temporary PostgreSQL cluster across kill -9 of all three (docs/operations.md; about
+  # a minute, labelled slow).
+  # Skipped, with the reason, where Prometheus or PostgreSQL 15 is not installed.
+  add_test(NAME prometheus_test
+    COMMAND ${SEEKD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/operations/prometheus_test.py
+      --seekd $<TARGET_FILE:seekd> --data ${SEEKD_DATA_DIR} --proto ${CMAKE_SOURCE_DIR}/proto)
+  set_tests_properties(prometheus_test PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+  if(TARGET seekd-export)
+    add_test(NAME export_test
+      COMMAND ${SEEKD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/operations/export_test.py
+        --seekd $<TARGET_FILE:seekd> --exporter $<TARGET_FILE:seekd-export>
+        --data ${SEEKD_DATA_DIR} --proto ${CMAKE_SOURCE_DIR}/proto
+        --docs ${CMAKE_SOURCE_DIR}/docs/operations.md)
+    set_tests_properties(export_test PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 LABELS slow)
+    # The export-lag study for a moment (4 robots, 5 s): scripts/export-lag.py keeps working.
+    add_test(NAME export_lag_smoke_test
+      COMMAND ${SEEKD_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/export-lag.py --smoke
+        --build ${CMAKE_BINARY_DIR})
+    set_tests_properties(export_lag_smoke_test PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+  endif()
   # Robots behind driver processes: seekd-sim-driver and the Python example driver, seekd
   # killed and drivers killed mid-search (about 20 s).
   add_test(NAME driver_process_test
@@ -166,9 +187,14 @@ endif()
 # The container image and compose stack, end to end (scripts/container-test.sh). Slow (it builds
 # the image), so it runs alone and carries the label 'slow': `scripts/test.sh --quick` leaves
 # it out. Skipped, with the reason printed, where no container engine can be set up.
+# With seekd-export built, the operations overlay (Prometheus, PostgreSQL, the exporter) too.
+set(_container_export "")
+if(TARGET seekd-export)
+  set(_container_export $<TARGET_FILE:seekd-export>)
+endif()
 add_test(NAME container_test
   COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/container-test.sh $<TARGET_FILE:seekd>
-    $<TARGET_FILE:seekctl>)
+    $<TARGET_FILE:seekctl> ${_container_export})
 set_tests_properties(container_test PROPERTIES
   TIMEOUT 2400 RUN_SERIAL TRUE SKIP_RETURN_CODE 77 LABELS slow)
 

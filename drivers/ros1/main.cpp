@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   auto robot = std::make_shared<seekd::ros1::Ros1Robot>(settings.robot);
   seekd::driver::DriverService service(IdentityOf(settings), robot, nullptr,
                                        std::make_shared<seekd::ros1::RosClock>(), robot);
-  spdlog::info("seekd-ros1-driver: move_base at {}", settings.robot.move_base);
+  SPDLOG_INFO("seekd-ros1-driver: move_base at {}", settings.robot.move_base);
   const int code =
       seekd::driver::ServeUntilSignalled(service, *robot, "seekd-ros1-driver", settings.robot_id,
                                          settings.listen, settings.tls_cert, settings.tls_key);

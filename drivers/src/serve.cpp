@@ -50,15 +50,15 @@ int ServeUntilSignalled(DriverService& service, hw::RobotAdapter& robot, const s
   builder.RegisterService(&service);
   auto server = builder.BuildAndStart();
   if (!server || port == 0) {
-    spdlog::error("{}: cannot listen on {}", name, listen);
+    SPDLOG_ERROR("{}: cannot listen on {}", name, listen);
     return 1;
   }
-  spdlog::info("{}: robot {} listening on {} (port {})", name, robot_id, listen, port);
+  SPDLOG_INFO("{}: robot {} listening on {} (port {})", name, robot_id, listen, port);
   std::thread waiter([&] {
     const sigset_t signals = StopSignals();
     int signal = 0;
     sigwait(&signals, &signal);
-    spdlog::info("{} received {}, stopping", name, signal == SIGINT ? "SIGINT" : "SIGTERM");
+    SPDLOG_INFO("{} received {}, stopping", name, signal == SIGINT ? "SIGINT" : "SIGTERM");
     (void)robot.Stop();
     server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
   });

@@ -93,13 +93,12 @@ void DriverService::Watch(std::stop_token stop) {
 }
 
 void DriverService::EndSession(const std::string& why) {
-  spdlog::warn("driver {}: session {} ended ({}); stopping the robot", identity_.robot_id, session_,
-               why);
+  SPDLOG_WARN("driver {}: session {} ended ({}); stopping the robot", identity_.robot_id, session_,
+              why);
   session_.clear();
   for (auto& m : motions_) m.first->request_stop();
   if (Status s = robot_->Stop(); !s.ok()) {
-    spdlog::error("driver {}: the robot did not take the stop: {}", identity_.robot_id,
-                  s.message());
+    SPDLOG_ERROR("driver {}: the robot did not take the stop: {}", identity_.robot_id, s.message());
   }
 }
 
@@ -138,8 +137,8 @@ grpc::Status DriverService::StartSession(grpc::ServerContext*,
   std::scoped_lock lock(mutex_);
   if (!session_.empty() && request->resume() == session_) {
     last_heartbeat_ = steady_clock::now();
-    spdlog::info("driver {}: session {} resumed by {}", identity_.robot_id, session_,
-                 request->client());
+    SPDLOG_INFO("driver {}: session {} resumed by {}", identity_.robot_id, session_,
+                request->client());
   } else if (!session_.empty()) {
     return {grpc::StatusCode::FAILED_PRECONDITION,
             "robot " + identity_.robot_id + " is driven by another session (" + session_client_ +
@@ -149,8 +148,8 @@ grpc::Status DriverService::StartSession(grpc::ServerContext*,
     session_client_ = request->client().empty() ? "a client" : request->client();
     lease_ = std::min(std::chrono::milliseconds(request->lease_ms()), kMaxLease);
     last_heartbeat_ = steady_clock::now();
-    spdlog::info("driver {}: session {} started by {} (lease {} ms)", identity_.robot_id, session_,
-                 session_client_, lease_.count());
+    SPDLOG_INFO("driver {}: session {} started by {} (lease {} ms)", identity_.robot_id, session_,
+                session_client_, lease_.count());
   }
   reply->set_session(session_);
   reply->set_lease_ms(static_cast<std::uint32_t>(lease_.count()));
@@ -199,7 +198,7 @@ grpc::Status DriverService::RunMotion(grpc::ServerContext* context, const std::s
     result = Status(StatusCode::kCancelled, std::string(what) + " was stopped");
   }
   if (!result.ok()) {
-    spdlog::info("driver {}: {} failed: {}", identity_.robot_id, what, result.message());
+    SPDLOG_INFO("driver {}: {} failed: {}", identity_.robot_id, what, result.message());
     return ToGrpc(result);
   }
   if (auto pose = robot_->GetPose(DeadlineOf(context)); pose.ok()) {

@@ -42,7 +42,7 @@ seekd::hw::Camera::Ptr CameraFor(const Flags& f, const SimRobotEntry& robot,
       (*pictures)[o.name] = grey;
       break;
     }
-    if (!pictures->count(o.name)) spdlog::warn("no picture of {} in {}", o.name, f.pictures);
+    if (!pictures->count(o.name)) SPDLOG_WARN("no picture of {} in {}", o.name, f.pictures);
   }
   return std::make_shared<seekd::hw::SimCamera>(
       std::move(sim), surfaces,

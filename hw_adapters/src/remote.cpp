@@ -25,7 +25,7 @@ std::optional<maps::CameraModel> CameraModelOf(const pb::CameraModel& c, const s
                     c.pitch_max_rad() <= M_PI / 2 && c.vertical_fov_rad() > 0 &&
                     c.vertical_fov_rad() < M_PI && c.horizontal_fov_rad() > 0 && c.range_m() > 0;
   if (!sane) {
-    spdlog::warn(
+    SPDLOG_WARN(
         "robot {}: the driver's camera model is impossible (mount {} m, pitch {} to {} "
         "rad, fields of view {} and {} rad, range {} m); furniture with levels is "
         "looked at as one surface",
@@ -186,7 +186,7 @@ void RemoteRobot::Keep(std::stop_token stop) {
       if (Status s = Connect(); !s.ok()) {
         std::unique_lock lock(mutex_);
         if (health_.message() != s.message()) {
-          spdlog::warn("robot {}: {}", options_.robot_id, s.message());
+          SPDLOG_WARN("robot {}: {}", options_.robot_id, s.message());
         }
         health_ = s;
         changed_.notify_all();
@@ -245,8 +245,8 @@ Status RemoteRobot::Connect() {
   health_ = Status::Ok();
   ++sessions_;
   changed_.notify_all();
-  spdlog::info("robot {}: driver at {} connected ({}), session {} with a {} ms lease",
-               options_.robot_id, options_.address, info.driver, session_, reply.lease_ms());
+  SPDLOG_INFO("robot {}: driver at {} connected ({}), session {} with a {} ms lease",
+              options_.robot_id, options_.address, info.driver, session_, reply.lease_ms());
   return Status::Ok();
 }
 
@@ -270,8 +270,8 @@ Result<std::string> RemoteRobot::Session() const {
 void RemoteRobot::Lost(const std::string& session, const Status& why) {
   std::scoped_lock lock(mutex_);
   if (session_ != session) return;  // already replaced
-  spdlog::warn("robot {}: lost the driver's session {}: {}", options_.robot_id, session,
-               why.message());
+  SPDLOG_WARN("robot {}: lost the driver's session {}: {}", options_.robot_id, session,
+              why.message());
   session_.clear();
   health_ = Status::Unavailable(why.message());
   changed_.notify_all();

@@ -29,7 +29,7 @@ void Navigator::RefreshPose() {
         SearchEvent e = recorder_.Event(EventKind::kNote);
         e.message = on.message();
         recorder_.Tell(std::move(e));
-        spdlog::warn("search {}: robot {}: {}", run_.id, run_.robot.id, on.message());
+        SPDLOG_WARN("search {}: robot {}: {}", run_.id, run_.robot.id, on.message());
       }
       return;
     }
@@ -63,12 +63,12 @@ Status Navigator::Navigate(const storage::LocationRecord& location, Pose2D& goal
   SearchEvent skipped = recorder_.At(EventKind::kViewpointSkipped, location);
   skipped.message = reached.ToString();
   recorder_.Tell(std::move(skipped));
-  spdlog::warn("search {}: viewpoint of {} skipped: {}", run_.id, location.spec.name,
-               reached.ToString());
+  SPDLOG_WARN("search {}: viewpoint of {} skipped: {}", run_.id, location.spec.name,
+              reached.ToString());
   if (++failed_in_a_row_ >= run_.request.recovery.stuck_after) {
     stuck_ = "the robot is stuck: " + std::to_string(failed_in_a_row_) +
              " navigations failed in a row, the last: " + reached.ToString();
-    spdlog::warn("search {}: {}", run_.id, stuck_);
+    SPDLOG_WARN("search {}: {}", run_.id, stuck_);
   }
   return reached;
 }
@@ -82,10 +82,10 @@ Status Navigator::AwaitDriver(const storage::LocationRecord& location, const Pos
   e.message = "waiting up to " + std::to_string(std::lround(run_.robot.reconnect_wait_s)) +
               " s for the robot's driver after: " + failure.ToString();
   recorder_.Tell(std::move(e));
-  spdlog::warn("search {}: robot {} lost its driver; waiting for it: {}", run_.id, run_.robot.id,
-               failure.message());
+  SPDLOG_WARN("search {}: robot {} lost its driver; waiting for it: {}", run_.id, run_.robot.id,
+              failure.message());
   if (Status back = run_.robot.await_driver(run_.halt.get_token()); !back.ok()) return failure;
-  spdlog::info("search {}: robot {}'s driver is back", run_.id, run_.robot.id);
+  SPDLOG_INFO("search {}: robot {}'s driver is back", run_.id, run_.robot.id);
   Status reached = DriveTo(location, goal, NavigationDeadline(goal));
   RefreshPose();
   return reached;
@@ -119,8 +119,8 @@ Status Navigator::Recover(const storage::LocationRecord& location, Pose2D& goal,
     SearchEvent e = recorder_.At(EventKind::kRecovery, location);
     e.message = std::string(r.name) + " after: " + last.ToString();
     recorder_.Tell(std::move(e));
-    spdlog::info("search {}: recovery for {}: {} ({})", run_.id, location.spec.name, r.name,
-                 last.ToString());
+    SPDLOG_INFO("search {}: recovery for {}: {} ({})", run_.id, location.spec.name, r.name,
+                last.ToString());
     const double t = run_.robot.clock->NowS();
     const Status acted = r.act();
     recovery_s_ += run_.robot.clock->NowS() - t;

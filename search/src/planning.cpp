@@ -252,8 +252,8 @@ void PlanExpectedTime(CostmapCache& cache, const PlanRequest& request, const Eig
   const double cells = static_cast<double>(out.costmap->width()) * out.costmap->height();
   const bool by_path = (static_cast<double>(timed.size()) + 1) * cells <= 5e7;
   if (!by_path) {
-    spdlog::info("plan on {}: {} locations on {:.0f} cells, travel times in straight lines",
-                 out.map.id, timed.size(), cells);
+    SPDLOG_INFO("plan on {}: {} locations on {:.0f} cells, travel times in straight lines",
+                out.map.id, timed.size(), cells);
   }
   out.expected_by_path = by_path;
   planner::EuclideanOracle euclidean;

@@ -29,7 +29,7 @@ SearchEvent Recorder::At(EventKind kind, const storage::LocationRecord& location
 void Recorder::Stored(const Status& status, std::string_view what) {
   if (status.ok() || !failure_.ok()) return;
   const std::string& id = run_.id;
-  spdlog::error("search {}: cannot store {}; stopping the search: {}", id, what, status.message());
+  SPDLOG_ERROR("search {}: cannot store {}; stopping the search: {}", id, what, status.message());
   failure_ = status;
   // Only a full disk clears by itself; anything else is a fault to report as what it is.
   const bool full = status.code() == StatusCode::kResourceExhausted;
@@ -68,8 +68,8 @@ bool Recorder::StoreFinal(const SearchEvent& finished, const StateChange& change
     const Status stored = sink_.Record(finished, change);
     if (stored.ok()) break;
     if (attempt == 0) {
-      spdlog::error("search {}: cannot store its final state {}; retrying: {}", run_.id,
-                    ToString(change.state), stored.message());
+      SPDLOG_ERROR("search {}: cannot store its final state {}; retrying: {}", run_.id,
+                   ToString(change.state), stored.message());
     }
     if (interrupted) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(250));

@@ -129,11 +129,11 @@ SearchRun::Loop::Loop(RunContext ctx, std::string id, StartRequest request, Sear
       forward_(stop, [this] { run_.halt.request_stop(); }),
       stop_robot_(run_.halt.get_token(),
                   [this] {
-                    spdlog::info("search {}: stop requested; telling robot {} to stop", run_.id,
-                                 run_.robot.id);
+                    SPDLOG_INFO("search {}: stop requested; telling robot {} to stop", run_.id,
+                                run_.robot.id);
                     if (Status s = run_.robot.robot->Stop(); !s.ok()) {
-                      spdlog::error("search {}: robot {} did not take the stop: {}", run_.id,
-                                    run_.robot.id, s.message());
+                      SPDLOG_ERROR("search {}: robot {} did not take the stop: {}", run_.id,
+                                   run_.robot.id, s.message());
                     }
                   }),
       recorder_(run_, ctx.events),
@@ -187,10 +187,10 @@ void SearchRun::Loop::Finish(SearchState state, std::string message) {
   }
   const StateChange change{state, {run_.found.begin(), run_.found.end()}, message, Outcomes()};
   if (recorder_.StoreFinal(FinishedEvent(state, message), change, interrupted_)) {
-    spdlog::info("search {}: {} ({}), found {} of {}", run_.id, ToString(state), message,
-                 run_.found.size(), run_.request.plan.targets.size());
+    SPDLOG_INFO("search {}: {} ({}), found {} of {}", run_.id, ToString(state), message,
+                run_.found.size(), run_.request.plan.targets.size());
   } else {
-    spdlog::warn(
+    SPDLOG_WARN(
         "search {}: final state {} not stored before the shutdown; the next start records it "
         "as INTERRUPTED",
         run_.id, ToString(state));
@@ -293,8 +293,8 @@ bool SearchRun::Loop::MakeFirstPlan() {
           run_.DeadlineFor(0));
     }
     if (!placed.ok()) {
-      spdlog::info("search {}: robot {} not placed at the start ({}); planning from its pose",
-                   run_.id, run_.robot.id, placed.message());
+      SPDLOG_INFO("search {}: robot {} not placed at the start ({}); planning from its pose",
+                  run_.id, run_.robot.id, placed.message());
     }
   }
   navigator_.RefreshPose();
@@ -423,8 +423,8 @@ std::string SearchRun::Loop::SearchAt(const storage::LocationRecord& location, N
     return "";
   }
   if (!report.status.ok()) {
-    spdlog::warn("search {}: searching {} failed: {}", run_.id, location.spec.name,
-                 report.status.ToString());
+    SPDLOG_WARN("search {}: searching {} failed: {}", run_.id, location.spec.name,
+                report.status.ToString());
     partly = true;  // not searched through: retried like a location not reached
     return "step failed: " + report.status.ToString();
   }
@@ -518,7 +518,7 @@ bool SearchRun::Loop::AddDetections(const storage::LocationRecord& location,
     out.accepted = d.confidence >= run_.request.min_confidence && outside.empty();
     if (!outside.empty()) {
       out.reason = outside;
-      spdlog::info("search {}: {} seen but not counted: {}", run_.id, d.object, outside);
+      SPDLOG_INFO("search {}: {} seen but not counted: {}", run_.id, d.object, outside);
     } else if (!out.accepted) {
       out.reason = fmt::format("confidence below {:.2f}", run_.request.min_confidence);
       weak_.insert(d.object);
@@ -530,9 +530,9 @@ bool SearchRun::Loop::AddDetections(const storage::LocationRecord& location,
     memory.sightings.push_back({d.object, plan_.map.id, location.spec.name, d.position.x(),
                                 d.position.y(), ctx_.calendar.NowS(), run_.id, d.confidence,
                                 out.photo_id});
-    spdlog::info("search {}: found {} {} (confidence {:.2f}{}{})", run_.id, d.object,
-                 maps::OnLevel(out.level, location.spec.name), d.confidence,
-                 d.category.empty() ? "" : ", seen as ", d.category);
+    SPDLOG_INFO("search {}: found {} {} (confidence {:.2f}{}{})", run_.id, d.object,
+                maps::OnLevel(out.level, location.spec.name), d.confidence,
+                d.category.empty() ? "" : ", seen as ", d.category);
   }
   e.found.assign(run_.found.begin(), run_.found.end());
   return newly_found;
@@ -582,13 +582,13 @@ void SearchRun::Loop::KeepPhoto(const hw::Detection& d, EventDetection& out) {
   if (d.snapshot_jpeg.empty()) return;
   auto photo = ctx_.home.KeepPhoto(run_.id, d.object, d.snapshot_jpeg, ctx_.calendar.NowS());
   if (!photo.ok()) {
-    spdlog::warn("search {}: the photo of {} is not kept: {}", run_.id, d.object,
-                 photo.status().message());
+    SPDLOG_WARN("search {}: the photo of {} is not kept: {}", run_.id, d.object,
+                photo.status().message());
     return;
   }
   out.photo_id = *photo;
-  spdlog::info("search {}: photo {} of {} kept ({} bytes)", run_.id, *photo, d.object,
-               d.snapshot_jpeg.size());
+  SPDLOG_INFO("search {}: photo {} of {} kept ({} bytes)", run_.id, *photo, d.object,
+              d.snapshot_jpeg.size());
 }
 
 // Bayes' rule for each target not yet found: a miss lowers this location's probability, a weak
@@ -605,8 +605,8 @@ void SearchRun::Loop::UpdateBelief(const storage::LocationRecord& location) {
       std::count(outcomes.begin(), outcomes.end(), planner::LookOutcome::kWeakDetection) > 0;
   if (search_again && revisited_.insert(location.id).second) {
     progress_.exclude_location_ids.erase(location.id);
-    spdlog::info("search {}: weak detection at {}; it may be searched again", run_.id,
-                 location.spec.name);
+    SPDLOG_INFO("search {}: weak detection at {}; it may be searched again", run_.id,
+                location.spec.name);
   }
 }
 

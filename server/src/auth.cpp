@@ -259,7 +259,7 @@ void TokenRegistry::FlushLastUsed(bool now) {
     flushed_ = t;
   }
   if (Status s = storage::TokenRepository(db_).Touch(ids); !s.ok())
-    spdlog::warn("tokens: cannot record when they were last used: {}", s.message());
+    SPDLOG_WARN("tokens: cannot record when they were last used: {}", s.message());
 }
 
 bool FailureLimiter::Allow(std::string_view method, std::string_view why) {
@@ -267,17 +267,17 @@ bool FailureLimiter::Allow(std::string_view method, std::string_view why) {
   const auto now = std::chrono::steady_clock::now();
   if (now - window_ >= std::chrono::minutes(1)) {
     if (suppressed_ > 0)
-      spdlog::warn("auth: {} more failed authentications in the last minute were refused unchecked",
-                   suppressed_);
+      SPDLOG_WARN("auth: {} more failed authentications in the last minute were refused unchecked",
+                  suppressed_);
     window_ = now;
     count_ = suppressed_ = 0;
   }
   if (++count_ <= per_minute_) {
-    spdlog::warn("auth: refused {}: {}", method, why);
+    SPDLOG_WARN("auth: refused {}: {}", method, why);
     return true;
   }
   if (suppressed_++ == 0)
-    spdlog::warn(
+    SPDLOG_WARN(
         "auth: more than {} failed authentications this minute; refusing bad tokens "
         "unchecked",
         per_minute_);
@@ -335,7 +335,7 @@ grpc::Status AuthProcessor::Process(const InputMetadata& metadata, grpc::AuthCon
     return Refuse(caller.status());
   }
   if (caller->role < least) {
-    spdlog::warn("auth: {} ({}) may not call {}", caller->name, ToString(caller->role), method);
+    SPDLOG_WARN("auth: {} ({}) may not call {}", caller->name, ToString(caller->role), method);
     return Refuse(Status(StatusCode::kPermissionDenied,
                          "token " + Quoted(caller->name) + " has role " +
                              std::string(ToString(caller->role)) + "; " + std::string(method) +
@@ -365,9 +365,9 @@ class Audit final : public grpc::experimental::Interceptor {
     if (access != table.end() && access->second.mutating) {
       const Caller caller = tokens_.CallerOf(*info_->server_context());
       const grpc::Status status = methods->GetSendStatus();
-      spdlog::info("audit: method={} caller={} role={} outcome={}{}", info_->method(), caller.name,
-                   ToString(caller.role), ToString(static_cast<StatusCode>(status.error_code())),
-                   status.ok() ? "" : " message=" + Quoted(status.error_message(), 200));
+      SPDLOG_INFO("audit: method={} caller={} role={} outcome={}{}", info_->method(), caller.name,
+                  ToString(caller.role), ToString(static_cast<StatusCode>(status.error_code())),
+                  status.ok() ? "" : " message=" + Quoted(status.error_message(), 200));
     }
     tokens_.FlushLastUsed();
   }

@@ -42,6 +42,7 @@ std::optional<std::string>* StringField(FileConfig& config, const std::string& k
       {"http_listen", &FileConfig::http_listen},
       {"db", &FileConfig::db},
       {"log_level", &FileConfig::log_level},
+      {"log_format", &FileConfig::log_format},
       {"models_dir", &FileConfig::models_dir},
       {"photo_role", &FileConfig::photo_role},
       {"tls_cert", &FileConfig::tls_cert},
@@ -70,7 +71,8 @@ Status ParseEntry(const std::string& key, const YAML::Node& value, FileConfig& c
   } else {
     return Status::InvalidArgument(
         "unknown key " + Quoted(key) +
-        " (known: listen, http_listen, db, db_max_mb, log_level, models_dir, photo_retention_days, "
+        " (known: listen, http_listen, db, db_max_mb, log_level, log_format, models_dir, "
+        "photo_retention_days, "
         "photo_role, robots, tls_cert, tls_key, tls_client_ca, anonymous, "
         "insecure_allow_anonymous)");
   }

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "log_sink.hpp"
+#include "seekd/core/log.hpp"
 #include "seekd/storage/image_repository.hpp"
 #include "seekd/storage/repositories.hpp"
 
@@ -103,9 +104,9 @@ Result<storage::SearchRecord> SearchExecutor::Start(const StartRequest& request)
   running->thread = std::jthread([this, id = search.id, resolved, active = *robot,
                                   raw](std::stop_token st) { Run(st, id, resolved, active, raw); });
   running_[search.id] = std::move(running);
-  spdlog::info("search {}: started on robot {} for {} on map {} ({}, {})", search.id, request.robot,
-               fmt::join(targets, ","), map.id, planner::ToString(request.strategy),
-               planner::ToString(request.plan.cost));
+  SPDLOG_INFO("search {}: started on robot {} for {} on map {} ({}, {})", search.id, request.robot,
+              fmt::join(targets, ","), map.id, planner::ToString(request.strategy),
+              planner::ToString(request.plan.cost));
   return search;
 }
 
@@ -114,7 +115,7 @@ Result<storage::SearchRecord> SearchExecutor::Cancel(const std::string& id) {
   std::scoped_lock lock(mutex_);
   if (auto it = running_.find(id); it != running_.end() && !it->second->done) {
     it->second->thread.request_stop();
-    spdlog::info("search {}: cancel requested", id);
+    SPDLOG_INFO("search {}: cancel requested", id);
   }
   return search;
 }
@@ -135,6 +136,7 @@ void SearchExecutor::Shutdown() {
 
 void SearchExecutor::Run(std::stop_token stop, std::string id, StartRequest request,
                          search::SearchRobot robot, Running* running) {
+  const log::ScopedSearch log_context(id);  // this thread's log lines name the search
   LogSink events(log_, id);
   StoredHome home(db_, costmaps_, robots_);
   search::SearchRun(search::RunContext{home, costmaps_, events, *calendar_}, std::move(id),

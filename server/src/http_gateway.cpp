@@ -454,8 +454,8 @@ Result<std::unique_ptr<HttpGateway>> HttpGateway::Start(const HttpOptions& optio
   }
   impl->thread = std::thread([self] { self->http->listen_after_bind(); });
   impl->heartbeat = std::jthread([self](std::stop_token stop) { self->Heartbeats(stop); });
-  spdlog::info("seekd serves the web app and JSON API on {}://{}:{}",
-               options.tls_cert.empty() ? "http" : "https", host, impl->port);
+  SPDLOG_INFO("seekd serves the web app and JSON API on {}://{}:{}",
+              options.tls_cert.empty() ? "http" : "https", host, impl->port);
   return std::unique_ptr<HttpGateway>(new HttpGateway(std::move(impl)));
 }
 

@@ -36,8 +36,8 @@ grpc::Status LocationServiceImpl::CreateLocation(grpc::ServerContext*,
   SEEKD_GRPC_RETURN_IF_ERROR(ValidateOnMap(db_, in.map_id(), spec));
   SEEKD_GRPC_ASSIGN_OR_RETURN(auto record,
                               storage::LocationRepository(db_).Create(in.map_id(), spec));
-  spdlog::info("location created: id={} map={} name='{}' {} vertices", record.id, record.map_id,
-               record.spec.name, record.spec.polygon.size());
+  SPDLOG_INFO("location created: id={} map={} name='{}' {} vertices", record.id, record.map_id,
+              record.spec.name, record.spec.polygon.size());
   ToProto(record, response);
   return grpc::Status::OK;
 }
@@ -94,7 +94,7 @@ grpc::Status LocationServiceImpl::UpdateLocation(grpc::ServerContext*,
 
   SEEKD_GRPC_RETURN_IF_ERROR(ValidateOnMap(db_, current.map_id, spec));
   SEEKD_GRPC_ASSIGN_OR_RETURN(auto record, repo.Update(current.id, spec));
-  spdlog::info("location updated: id={} name='{}'", record.id, record.spec.name);
+  SPDLOG_INFO("location updated: id={} name='{}'", record.id, record.spec.name);
   ToProto(record, response);
   return grpc::Status::OK;
 }
@@ -103,7 +103,7 @@ grpc::Status LocationServiceImpl::DeleteLocation(grpc::ServerContext*,
                                                  const v1::DeleteLocationRequest* request,
                                                  v1::DeleteLocationResponse*) {
   SEEKD_GRPC_RETURN_IF_ERROR(storage::LocationRepository(db_).Delete(request->id()));
-  spdlog::info("location deleted: id={}", request->id());
+  SPDLOG_INFO("location deleted: id={}", request->id());
   return grpc::Status::OK;
 }
 
@@ -154,8 +154,8 @@ grpc::Status LocationServiceImpl::ImportLocations(grpc::ServerContext* context,
   SEEKD_GRPC_ASSIGN_OR_RETURN(auto result,
                               storage::LocationRepository(db_).Import(
                                   map->id, *specs, request->replace_existing(), categories));
-  spdlog::info("locations imported: map={} count={} new objects={}", map->id,
-               result.locations.size(), result.created_objects.size());
+  SPDLOG_INFO("locations imported: map={} count={} new objects={}", map->id,
+              result.locations.size(), result.created_objects.size());
   for (const auto& r : result.locations) ToProto(r, response->add_locations());
   for (const auto& o : result.created_objects) response->add_created_objects(o);
   return grpc::Status::OK;

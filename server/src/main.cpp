@@ -8,6 +8,7 @@
 #include <optional>
 #include <thread>
 
+#include "seekd/core/log.hpp"
 #include "seekd/server/auth.hpp"
 #include "seekd/server/config.hpp"
 #include "seekd/server/server.hpp"
@@ -19,7 +20,7 @@ namespace {
 constexpr const char* kDefaultHttp = "127.0.0.1:8080";
 
 struct Flags {
-  std::string listen, db, config_path, log_level, models_dir;
+  std::string listen, db, config_path, log_level, log_format, models_dir;
   std::optional<std::string> http_listen;
   std::string tls_cert, tls_key, tls_client_ca, anonymous;
   bool insecure_allow_anonymous = false;
@@ -36,11 +37,15 @@ void AddServerFlags(CLI::App& app, Flags& f) {
   app.add_option("--models-dir", f.models_dir,
                  "Where scripts/install-models.sh put the category detector's model (default "
                  "models)");
-  app.add_option("--config", f.config_path,
-                 "YAML configuration file (keys: listen, http_listen, db, db_max_mb, log_level, "
-                 "models_dir, photo_retention_days, photo_role, robots, tls_cert, tls_key, "
-                 "tls_client_ca, anonymous, insecure_allow_anonymous)");
+  app.add_option(
+      "--config", f.config_path,
+      "YAML configuration file (keys: listen, http_listen, db, db_max_mb, log_level, log_format, "
+      "models_dir, photo_retention_days, photo_role, robots, tls_cert, tls_key, "
+      "tls_client_ca, anonymous, insecure_allow_anonymous)");
   app.add_option("--log-level", f.log_level, "trace, debug, info, warn, error (default info)");
+  app.add_option("--log-format", f.log_format,
+                 "text (default), or json: one object a line with time, level, message, search, "
+                 "method and caller, for log shippers");
   app.add_option("--tls-cert", f.tls_cert, "Server certificate chain (PEM)");
   app.add_option("--tls-key", f.tls_key, "Server private key (PEM)");
   app.add_option("--tls-client-ca", f.tls_client_ca,
@@ -54,7 +59,8 @@ void AddServerFlags(CLI::App& app, Flags& f) {
 }
 
 // The configuration file first, the flags over it. Exit code 2 and a message when invalid.
-int BuildOptions(const Flags& f, seekd::server::ServerOptions& options, std::string& level) {
+int BuildOptions(const Flags& f, seekd::server::ServerOptions& options, std::string& level,
+                 std::string& log_format) {
   seekd::server::FileConfig config;
   if (!f.config_path.empty()) {
     auto loaded = seekd::server::LoadConfig(f.config_path);
@@ -76,6 +82,7 @@ int BuildOptions(const Flags& f, seekd::server::ServerOptions& options, std::str
   if (config.db_max_mb)
     options.db_max_bytes = static_cast<std::int64_t>(*config.db_max_mb * (1 << 20));
   level = pick(f.log_level, config.log_level.value_or("info"));
+  log_format = pick(f.log_format, config.log_format.value_or("text"));
   options.robots = config.robots;
   options.tls_cert = pick(f.tls_cert, config.tls_cert);
   options.tls_key = pick(f.tls_key, config.tls_key);
@@ -128,13 +135,13 @@ int Serve(const seekd::server::ServerOptions& options) {
 
   auto server = seekd::server::Server::Start(options);
   if (!server.ok()) {
-    spdlog::error("seekd cannot start: {}", server.status().message());
+    SPDLOG_ERROR("seekd cannot start: {}", server.status().message());
     return 1;
   }
   std::thread waiter([&] {
     int signal = 0;
     sigwait(&signals, &signal);
-    spdlog::info("seekd received {}, shutting down", signal == SIGINT ? "SIGINT" : "SIGTERM");
+    SPDLOG_INFO("seekd received {}, shutting down", signal == SIGINT ? "SIGINT" : "SIGTERM");
     (*server)->Shutdown();
   });
   (*server)->Wait();
@@ -160,14 +167,19 @@ int main(int argc, char** argv) {
   seekd::vision::KeepFrameBuffers();
 
   seekd::server::ServerOptions options;
-  std::string level;
-  if (int rc = BuildOptions(flags, options, level); rc != 0) return rc;
+  std::string level, log_format;
+  if (int rc = BuildOptions(flags, options, level, log_format); rc != 0) return rc;
+  seekd::log::Format format;
+  if (!seekd::log::ParseFormat(log_format, format)) {
+    std::cerr << "seekd: --log-format must be text or json, not '" << log_format << "'\n";
+    return 2;
+  }
   const auto parsed_level = spdlog::level::from_str(level);
   if (parsed_level == spdlog::level::off && level != "off") {
     std::cerr << "seekd: unknown log level '" << level << "'\n";
     return 2;
   }
   spdlog::set_level(parsed_level);
-  spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
+  seekd::log::UseFormat(format);
   return Serve(options);
 }

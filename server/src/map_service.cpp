@@ -44,9 +44,9 @@ grpc::Status MapServiceImpl::ImportMap(grpc::ServerContext*, const v1::ImportMap
   storage::NewMap map{request->name(), request->yaml(), request->image_data(), yaml,
                       std::move(grid)};
   SEEKD_GRPC_ASSIGN_OR_RETURN(auto record, storage::MapRepository(db_).Create(map));
-  spdlog::info("map imported: id={} name='{}' {}x{} cells at {} m, {} free, {} occupied", record.id,
-               record.name, record.info.width, record.info.height, record.info.resolution,
-               record.counts.free, record.counts.occupied);
+  SPDLOG_INFO("map imported: id={} name='{}' {}x{} cells at {} m, {} free, {} occupied", record.id,
+              record.name, record.info.width, record.info.height, record.info.resolution,
+              record.counts.free, record.counts.occupied);
   ToProto(record, response);
   return grpc::Status::OK;
 }
@@ -74,7 +74,7 @@ grpc::Status MapServiceImpl::DeleteMap(grpc::ServerContext*, const v1::DeleteMap
   SEEKD_GRPC_RETURN_IF_ERROR(RequireReference(request->map(), "map"));
   SEEKD_GRPC_ASSIGN_OR_RETURN(auto deleted,
                               storage::MapRepository(db_).Delete(request->map(), request->force()));
-  spdlog::info("map deleted: '{}' with {} location(s)", request->map(), deleted);
+  SPDLOG_INFO("map deleted: '{}' with {} location(s)", request->map(), deleted);
   response->set_deleted_locations(static_cast<std::uint32_t>(deleted));
   return grpc::Status::OK;
 }

@@ -14,6 +14,8 @@ namespace {
 const std::vector<double> kSearchSeconds = {10, 30, 60, 120, 300, 600, 1200, 1800, 3600};
 // Wall seconds an RPC takes to answer (a WatchSearch: how long it was watched).
 const std::vector<double> kRpcSeconds = {0.001, 0.005, 0.01, 0.05, 0.1, 0.5, 1, 5, 30, 300};
+const std::vector<double> kDetectorSeconds = {0.001, 0.005, 0.01, 0.025, 0.05, 0.1,
+                                              0.25,  0.5,   1,    2.5,   5,    10};
 
 // A label value as the format quotes it: backslash, double quote and newline escaped.
 std::string Quoted(const std::string& value) {
@@ -65,6 +67,8 @@ Metrics::Metrics() {
   Declare("seekd_rpcs_total", Type::kCounter, "RPCs answered, by method and status code.");
   Declare("seekd_rpc_duration_seconds", Type::kHistogram,
           "Wall time from an RPC's arrival to its status, by method.", kRpcSeconds);
+  Declare("seekd_detector_seconds", Type::kHistogram,
+          "Wall time of one detection attempt (a look), by robot.", kDetectorSeconds);
   Declare("seekd_robot_busy", Type::kGauge, "1 while the robot runs a search, else 0.");
   Declare("seekd_database_bytes", Type::kGauge, "The SQLite file's size and its WAL's, by file.");
   Read("seekd_build_info", [] { return Samples{{{{"version", SEEKD_VERSION}}, 1}}; });
@@ -133,6 +137,10 @@ void Metrics::RpcAnswered(const std::string& method, int grpc_code, double secon
   const std::string code(ToString(static_cast<StatusCode>(grpc_code)));
   Count("seekd_rpcs_total", {{"method", method}, {"code", code}});
   Observe("seekd_rpc_duration_seconds", {{"method", method}}, seconds);
+}
+
+void Metrics::DetectorAnswered(const std::string& robot_id, double seconds) {
+  Observe("seekd_detector_seconds", {{"robot", robot_id}}, seconds);
 }
 
 void Metrics::Write(const Family& f, const Samples& gauges, std::string& out) {

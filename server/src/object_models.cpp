@@ -44,15 +44,15 @@ const ObjectModels::Entry* ObjectModels::Load(const std::string& object,
   if (!image.ok()) return nullptr;
   auto checked = Check(object, image->data);
   if (!checked.ok()) {
-    spdlog::warn("object {}: reference image {} skipped: {}", object, image_id,
-                 checked.status().message());
+    SPDLOG_WARN("object {}: reference image {} skipped: {}", object, image_id,
+                checked.status().message());
     return nullptr;
   }
   checked->model.image_id = image_id;
   auto& entry = cache_[image_id];
   entry = {std::make_shared<const vision::ObjectModel>(std::move(checked->model)), checked->grey};
-  spdlog::info("object {}: features of reference image {} computed ({} keypoints)", object,
-               image_id, entry.model->keypoints.size());
+  SPDLOG_INFO("object {}: features of reference image {} computed ({} keypoints)", object, image_id,
+              entry.model->keypoints.size());
   return &entry;
 }
 

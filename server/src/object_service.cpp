@@ -34,8 +34,8 @@ grpc::Status ObjectServiceImpl::CreateObject(grpc::ServerContext*,
   if (!categories.ok()) return ToGrpc(categories.status());
   SEEKD_GRPC_ASSIGN_OR_RETURN(auto record,
                               storage::ObjectRepository(db_).Create(request->name(), *categories));
-  spdlog::info("object created: id={} name='{}' categories='{}'", record.id, record.name,
-               fmt::join(record.categories, ","));
+  SPDLOG_INFO("object created: id={} name='{}' categories='{}'", record.id, record.name,
+              fmt::join(record.categories, ","));
   ToProto(record, response);
   return grpc::Status::OK;
 }
@@ -49,8 +49,8 @@ grpc::Status ObjectServiceImpl::SetObjectCategories(grpc::ServerContext*,
   SEEKD_GRPC_ASSIGN_OR_RETURN(auto categories, Categories(request->categories()));
   SEEKD_GRPC_ASSIGN_OR_RETURN(
       auto record, storage::ObjectRepository(db_).SetCategories(request->object(), categories));
-  spdlog::info("object {} '{}': categories '{}'", record.id, record.name,
-               fmt::join(record.categories, ","));
+  SPDLOG_INFO("object {} '{}': categories '{}'", record.id, record.name,
+              fmt::join(record.categories, ","));
   ToProto(record, response);
   return grpc::Status::OK;
 }
@@ -74,7 +74,7 @@ grpc::Status ObjectServiceImpl::DeleteObject(grpc::ServerContext*,
   }
   SEEKD_GRPC_ASSIGN_OR_RETURN(
       auto deleted, storage::ObjectRepository(db_).Delete(request->object(), request->force()));
-  spdlog::info("object deleted: '{}' with {} prior(s)", request->object(), deleted);
+  SPDLOG_INFO("object deleted: '{}' with {} prior(s)", request->object(), deleted);
   response->set_deleted_priors(static_cast<std::uint32_t>(deleted));
   return grpc::Status::OK;
 }
@@ -93,9 +93,9 @@ grpc::Status ObjectServiceImpl::SetPrior(grpc::ServerContext*, const v1::SetPrio
   auto record =
       storage::ObjectRepository(db_).SetPrior(request->location_id(), request->object(), category);
   if (!record.ok()) return ToGrpc(record.status());
-  spdlog::info("prior {}: location={} object='{}' category={}", category ? "set" : "cleared",
-               record->location_id, record->object,
-               category ? ToString(*category) : std::string_view("none"));
+  SPDLOG_INFO("prior {}: location={} object='{}' category={}", category ? "set" : "cleared",
+              record->location_id, record->object,
+              category ? ToString(*category) : std::string_view("none"));
   ToProto(*record, response);
   if (!category) response->set_category(v1::PRIOR_CATEGORY_UNSPECIFIED);
   return grpc::Status::OK;
@@ -138,8 +138,8 @@ grpc::Status ObjectServiceImpl::AddObjectImage(grpc::ServerContext*,
   SEEKD_GRPC_ASSIGN_OR_RETURN(auto object, storage::ObjectRepository(db_).Get(request->object()));
   int features = 0;
   SEEKD_GRPC_ASSIGN_OR_RETURN(auto record, models_.Add(object.name, request->data(), &features));
-  spdlog::info("object {}: reference image {} added ({}x{}, {} bytes, {} features)", object.name,
-               record.id, record.width, record.height, record.bytes, features);
+  SPDLOG_INFO("object {}: reference image {} added ({}x{}, {} bytes, {} features)", object.name,
+              record.id, record.width, record.height, record.bytes, features);
   ToProto(record, response);
   response->set_features(features);
   return grpc::Status::OK;
@@ -167,7 +167,7 @@ grpc::Status ObjectServiceImpl::DeleteObjectImage(grpc::ServerContext*,
   if (Status s = storage::ImageRepository(db_).DeleteObjectImage(request->image_id()); !s.ok()) {
     return ToGrpc(s);
   }
-  spdlog::info("reference image {} deleted", request->image_id());
+  SPDLOG_INFO("reference image {} deleted", request->image_id());
   return grpc::Status::OK;
 }
 

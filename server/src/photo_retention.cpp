@@ -11,8 +11,8 @@ PhotoRetention::PhotoRetention(storage::Database& db, Clock::Ptr calendar, doubl
     : db_(db), calendar_(std::move(calendar)), days_(days), every_(every) {
   if (days_ <= 0) return;
   if (auto swept = Sweep(); !swept.ok()) {
-    spdlog::warn("photos: the sweep of photos older than {} days failed: {}", days_,
-                 swept.status().message());
+    SPDLOG_WARN("photos: the sweep of photos older than {} days failed: {}", days_,
+                swept.status().message());
   }
   thread_ = std::jthread([this](std::stop_token stop) { Run(stop); });
 }
@@ -25,7 +25,7 @@ PhotoRetention::~PhotoRetention() {
 Result<int> PhotoRetention::Sweep() {
   auto deleted = storage::ImageRepository(db_).DeletePhotosBefore(calendar_->NowS() - days_ * 86400);
   if (deleted.ok() && *deleted > 0) {
-    spdlog::info("photos: {} detection photo(s) older than {} days deleted", *deleted, days_);
+    SPDLOG_INFO("photos: {} detection photo(s) older than {} days deleted", *deleted, days_);
   }
   return deleted;
 }
@@ -37,7 +37,7 @@ void PhotoRetention::Run(std::stop_token stop) {
     if (stop.stop_requested()) return;
     lock.unlock();
     if (auto swept = Sweep(); !swept.ok()) {
-      spdlog::warn("photos: the sweep failed: {}", swept.status().message());
+      SPDLOG_WARN("photos: the sweep failed: {}", swept.status().message());
     }
     lock.lock();
   }

@@ -27,7 +27,7 @@ class RemoteKindRobot final : public KindRobot {
     active_.await_driver = [remote = remote_, wait](std::stop_token stop) {
       return remote->WaitReady(wait, stop);
     };
-    spdlog::info("robot {}: driven through the driver at {}", config.id, config.remote.address);
+    SPDLOG_INFO("robot {}: driven through the driver at {}", config.id, config.remote.address);
   }
 
   Status Health() override { return remote_->Health(); }

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <chrono>
 #include <map>
 
 #include "robot_kinds.hpp"
@@ -15,6 +16,27 @@
 
 namespace seekd::server {
 namespace {
+
+// A detector that tells how long each of its attempts took, in wall time.
+class TimedDetector final : public hw::Detector {
+ public:
+  TimedDetector(hw::Detector::Ptr inner, std::string robot_id,
+                RobotRegistry::DetectorObserver observer)
+      : inner_(std::move(inner)), robot_id_(std::move(robot_id)), observer_(std::move(observer)) {}
+  Result<std::vector<hw::Detection>> Detect(const std::vector<std::string>& targets,
+                                            double budget_s, hw::Deadline deadline) override {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto seen = inner_->Detect(targets, budget_s, deadline);
+    observer_(robot_id_,
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    return seen;
+  }
+
+ private:
+  hw::Detector::Ptr inner_;
+  std::string robot_id_;
+  RobotRegistry::DetectorObserver observer_;
+};
 
 // The categories of the named objects that have some.
 Result<std::map<std::string, std::vector<std::string>>> CategoriesOf(
@@ -162,7 +184,7 @@ const Result<std::shared_ptr<vision::CategoryDetector>>& StoredSupport::Category
     auto loaded = vision::CategoryDetector::Load(models_dir_);
     if (loaded.ok()) {
       category_model_ = std::shared_ptr<vision::CategoryDetector>(std::move(loaded).value());
-      spdlog::info("category detector loaded from {}", models_dir_.string());
+      SPDLOG_INFO("category detector loaded from {}", models_dir_.string());
     } else {
       category_model_ = loaded.status();
     }
@@ -229,7 +251,7 @@ Status RobotRegistry::AddConfigured(const RobotConfig& config) {
   SEEKD_ASSIGN_OR_RETURN(const RobotKind* kind, KindOf(config.id, config.adapter));
   if (UsesCategories(config.detector)) {
     if (const auto& model = support_->CategoryModel(); !model.ok()) {
-      spdlog::error(
+      SPDLOG_ERROR(
           "robot {}: detector {} cannot find objects by category until the model is "
           "installed: {}",
           config.id, config.detector, model.status().message());
@@ -269,6 +291,9 @@ Result<search::SearchRobot> RobotRegistry::Acquire(const std::string& robot_id,
                                       "; cancel it or wait for it to end");
   }
   SEEKD_ASSIGN_OR_RETURN(auto parts, e.robot->ForMap(map_id, *support_));
+  if (detector_observer_) {
+    parts.detector = std::make_shared<TimedDetector>(parts.detector, robot_id, detector_observer_);
+  }
   e.busy_with = search_id;
   return parts;
 }

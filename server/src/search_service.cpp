@@ -21,7 +21,7 @@ grpc::Status SearchServiceImpl::PlanSearch(grpc::ServerContext*,
   ToProto(plan_request, outcome, response);
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
-  spdlog::info(
+  SPDLOG_INFO(
       "plan made: map={} targets={} cost={} steps={} omitted={} distance={:.2f} m in {:.1f} ms",
       outcome.map.id, fmt::join(outcome.targets, ","), planner::ToString(plan_request.cost),
       outcome.plan.steps.size(), outcome.plan.omitted.size(), outcome.plan.total_distance_m, ms);
@@ -73,7 +73,7 @@ grpc::Status SearchServiceImpl::CancelSearch(grpc::ServerContext* context,
   if (!storage::IsFinal(search.state)) {
     if (Status s = storage::SearchRepository(db_).SetCancelledBy(search.id, caller); !s.ok())
       return ToGrpc(s);
-    spdlog::info("search {}: cancel asked by {}", search.id, caller);
+    SPDLOG_INFO("search {}: cancel asked by {}", search.id, caller);
     if (search.cancelled_by.empty()) search.cancelled_by = caller;
   }
   ToProto(search, response);

@@ -110,7 +110,7 @@ Result<std::shared_ptr<grpc::ServerCredentials>> Credentials(const ServerOptions
           "create tokens: docs/security.md), or --insecure-allow-anonymous to serve it in plain "
           "text with no access control");
     }
-    spdlog::warn(
+    SPDLOG_WARN(
         "seekd serves {} in plain text with no access control "
         "(--insecure-allow-anonymous): anyone who reaches the port is admin",
         options.listen);
@@ -125,8 +125,8 @@ Result<std::shared_ptr<grpc::ServerCredentials>> Credentials(const ServerOptions
         options.listen.rfind("unix:", 0) == 0 ? UDS : LOCAL_TCP);
   }
   if (options.anonymous) {
-    spdlog::warn("seekd lets callers without a token act as {} ({})", ToString(*options.anonymous),
-                 options.insecure_allow_anonymous ? "--insecure-allow-anonymous" : "loopback only");
+    SPDLOG_WARN("seekd lets callers without a token act as {} ({})", ToString(*options.anonymous),
+                options.insecure_allow_anonymous ? "--insecure-allow-anonymous" : "loopback only");
   }
   auth = std::make_shared<AuthProcessor>(tokens, options.anonymous,
                                          options.auth_failures_per_minute, options.photo_role);
@@ -164,12 +164,12 @@ Result<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
   SEEKD_RETURN_IF_ERROR(impl->MakeServices(options));
   ApplyProcessSettings();
   SEEKD_RETURN_IF_ERROR(impl->Listen(options));
-  spdlog::info("seekd listening on {} (port {}), database {}", options.listen, impl->port,
-               impl->db->path().string());
-  spdlog::info("access: {}; {}", options.tls_cert.empty() ? "no TLS" : "TLS",
-               options.anonymous
-                   ? "callers without a token are " + std::string(ToString(*options.anonymous))
-                   : std::string("every call but health needs a token"));
+  SPDLOG_INFO("seekd listening on {} (port {}), database {}", options.listen, impl->port,
+              impl->db->path().string());
+  SPDLOG_INFO("access: {}; {}", options.tls_cert.empty() ? "no TLS" : "TLS",
+              options.anonymous
+                  ? "callers without a token are " + std::string(ToString(*options.anonymous))
+                  : std::string("every call but health needs a token"));
   return std::unique_ptr<Server>(new Server(std::move(impl)));
 }
 
@@ -182,7 +182,7 @@ Status Server::Impl::OpenStorage(const ServerOptions& options) {
   // Searches that were running when the server last stopped cannot resume.
   SEEKD_ASSIGN_OR_RETURN(auto interrupted, storage::SearchRepository(*db).InterruptUnfinished());
   for (const auto& id : interrupted)
-    spdlog::warn("search {}: INTERRUPTED (the server had stopped)", id);
+    SPDLOG_WARN("search {}: INTERRUPTED (the server had stopped)", id);
   return Status::Ok();
 }
 
@@ -196,7 +196,7 @@ Status Server::Impl::MakeServices(const ServerOptions& options) {
   robots = std::make_unique<RobotRegistry>(*db, *models, options.models_dir);
   for (const auto& robot : options.robots) {
     if (Status s = robots->AddConfigured(robot); !s.ok()) return s;
-    spdlog::info("robot {}: {} adapter configured", robot.id, robot.adapter);
+    SPDLOG_INFO("robot {}: {} adapter configured", robot.id, robot.adapter);
   }
   if (options.add_robots) {
     if (Status s = options.add_robots(*robots); !s.ok()) return s;
@@ -220,6 +220,8 @@ void Server::Impl::CountInto(Metrics& m) {
   });
   events->SetStoredObserver(
       [&m](const std::string& id, const v1::SearchEvent& e) { m.EventStored(id, e); });
+  robots->SetDetectorObserver(
+      [&m](const std::string& robot_id, double seconds) { m.DetectorAnswered(robot_id, seconds); });
   m.Read("seekd_watchers", [log = events.get()] {
     return Metrics::Samples{{{}, static_cast<double>(log->Watchers())}};
   });
@@ -296,7 +298,7 @@ void Server::Shutdown(std::chrono::milliseconds grace) {
     }
     if (impl_->watch_streams) impl_->watch_streams->Stop();
     impl_->db.reset();
-    spdlog::info("seekd stopped; database closed");
+    SPDLOG_INFO("seekd stopped; database closed");
   });
 }
 

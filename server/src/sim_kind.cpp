@@ -52,8 +52,8 @@ class SimKindRobot final : public KindRobot {
     active_.wall_per_robot_s = config_.sim.time_scale > 0 ? 2.0 / config_.sim.time_scale : 0.0;
     sim_ = std::move(sim);
     map_ = map_id;
-    spdlog::info("robot {}: simulated robot placed on map {} (detector {})", config_.id, map_id,
-                 config_.detector);
+    SPDLOG_INFO("robot {}: simulated robot placed on map {} (detector {})", config_.id, map_id,
+                config_.detector);
     return Status::Ok();
   }
 

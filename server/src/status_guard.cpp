@@ -5,6 +5,8 @@
 #include <chrono>
 #include <string>
 
+#include "seekd/core/log.hpp"
+
 namespace seekd::server {
 namespace {
 
@@ -16,12 +18,13 @@ class StatusGuard final : public grpc::experimental::Interceptor {
 
   void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
     // A request that gRPC could not parse reaches this hook with no message.
-    if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::POST_RECV_MESSAGE) &&
-        methods->GetRecvMessage() == nullptr) {
-      unparsed_ = true;
+    if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::POST_RECV_MESSAGE)) {
+      if (methods->GetRecvMessage() == nullptr) unparsed_ = true;
+      log::SetMethod(method_);  // the handler's log lines name it (--log-format json)
     }
     if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::PRE_SEND_STATUS)) {
       Guard(methods);
+      log::SetMethod("");
     }
     methods->Proceed();
   }
@@ -42,8 +45,8 @@ class StatusGuard final : public grpc::experimental::Interceptor {
       return;
     }
     if (status.error_code() == grpc::StatusCode::UNKNOWN) {
-      spdlog::error("{}: an exception escaped the handler ({}); answered INTERNAL", method_,
-                    status.error_message());
+      SPDLOG_ERROR("{}: an exception escaped the handler ({}); answered INTERNAL", method_,
+                   status.error_message());
       status = grpc::Status(grpc::StatusCode::INTERNAL,
                             std::string("seekd failed inside ") + method_ +
                                 "; this is a bug: the server log has the details");

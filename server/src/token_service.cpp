@@ -33,8 +33,8 @@ grpc::Status TokenServiceImpl::CreateToken(grpc::ServerContext* context,
   }
   SEEKD_GRPC_ASSIGN_OR_RETURN(auto made,
                               tokens_.Create(request->name(), static_cast<Role>(request->role())));
-  spdlog::info("token {} ({}) created by {}", made.record.name, made.record.role,
-               tokens_.CallerOf(*context).name);
+  SPDLOG_INFO("token {} ({}) created by {}", made.record.name, made.record.role,
+              tokens_.CallerOf(*context).name);
   ToProto(made.record, response->mutable_token());
   response->set_secret(made.bearer);
   return grpc::Status::OK;
@@ -51,7 +51,7 @@ grpc::Status TokenServiceImpl::RevokeToken(grpc::ServerContext* context,
                                            const v1::RevokeTokenRequest* request,
                                            v1::Token* response) {
   SEEKD_GRPC_ASSIGN_OR_RETURN(auto revoked, tokens_.Revoke(request->token()));
-  spdlog::info("token {} revoked by {}", revoked.name, tokens_.CallerOf(*context).name);
+  SPDLOG_INFO("token {} revoked by {}", revoked.name, tokens_.CallerOf(*context).name);
   ToProto(revoked, response);
   return grpc::Status::OK;
 }

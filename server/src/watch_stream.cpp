@@ -140,7 +140,7 @@ std::int64_t WatchStream::Known() const {
 void WatchStream::PumpLocked() {
   if (ended_ || writing_) return;
   if (streams_.tokens_.IsRevoked(caller_.token_id)) {
-    spdlog::info("search {}: watcher {} ended: its token was revoked", search_id_, caller_.name);
+    SPDLOG_INFO("search {}: watcher {} ended: its token was revoked", search_id_, caller_.name);
     return End(grpc::Status(grpc::StatusCode::UNAUTHENTICATED,
                             "token " + Quoted(caller_.name) + " has been revoked"));
   }

@@ -183,7 +183,7 @@ Transaction::~Transaction() {
   // SQLite ends a transaction itself on some errors (SQLITE_FULL among them).
   if (!done_ && sqlite3_get_autocommit(handle) == 0) {
     if (sqlite3_exec(handle, "ROLLBACK", nullptr, nullptr, nullptr) != SQLITE_OK) {
-      spdlog::error("storage: rollback failed: {}", sqlite3_errmsg(handle));
+      SPDLOG_ERROR("storage: rollback failed: {}", sqlite3_errmsg(handle));
     }
   }
   db_.EndWrite();
@@ -210,7 +210,7 @@ ReadScope::ReadScope(Database& db) : db_(db) {
   held.push_back({&db_, reader_});
   pushed_ = true;
   if (Status s = reader_->Exec("BEGIN"); !s.ok()) {
-    spdlog::warn("storage: a read transaction did not begin: {}", s.message());
+    SPDLOG_WARN("storage: a read transaction did not begin: {}", s.message());
   }
 }
 
@@ -283,8 +283,8 @@ Status Database::CapSize(std::int64_t max_bytes) {
                          writer_->Prepare("PRAGMA max_page_count = " + std::to_string(pages)));
   row = cap.Step();
   if (!row.ok()) return row.status();
-  spdlog::info("storage: database size capped at {} pages ({} bytes)", cap.ColumnInt(0),
-               cap.ColumnInt(0) * page_size.ColumnInt(0));
+  SPDLOG_INFO("storage: database size capped at {} pages ({} bytes)", cap.ColumnInt(0),
+              cap.ColumnInt(0) * page_size.ColumnInt(0));
   return Status::Ok();
 }
 
@@ -307,7 +307,7 @@ Database::Connection* Database::AcquireReader() {
       Status error;
       sqlite3* handle = OpenHandle(path_, SQLITE_OPEN_READONLY, &error);
       if (handle == nullptr) {
-        spdlog::warn("storage: no reader connection, reads share the writer: {}", error.message());
+        SPDLOG_WARN("storage: no reader connection, reads share the writer: {}", error.message());
         has_readers_ = false;
         return nullptr;
       }
@@ -437,7 +437,7 @@ Status Database::ApplyMigrations(const std::vector<Migration>& migrations, int c
     st.Bind(1, static_cast<std::int64_t>(m.version)).Bind(2, m.name);
     SEEKD_RETURN_IF_ERROR(st.Run());
     SEEKD_RETURN_IF_ERROR(tx.Commit());
-    spdlog::info("storage: applied migration {:04d} {}", m.version, m.name);
+    SPDLOG_INFO("storage: applied migration {:04d} {}", m.version, m.name);
   }
   return Status::Ok();
 }

@@ -104,6 +104,7 @@ struct MetricsServiceTest : testing::ServerTest {
     auto ctx = As(Role::kViewer);
     auto reader = search->WatchSearch(ctx.get(), watch);
     for (v1::SearchEvent e; reader->Read(&e);) {
+      if (e.kind() == v1::SearchEvent::LOOKED || e.kind() == v1::SearchEvent::DETECTION) ++looks;
     }
     EXPECT_TRUE(reader->Finish().ok());
     v1::GetSearchRequest get;
@@ -115,6 +116,7 @@ struct MetricsServiceTest : testing::ServerTest {
 
   std::map<Role, std::string> token;
   std::unique_ptr<v1::SearchService::Stub> search;
+  int looks = 0;  // the detection attempts the search's events tell of
 };
 
 TEST_F(MetricsServiceTest, AViewerReadsWhatAScriptedSearchDid) {
@@ -161,6 +163,8 @@ TEST_F(MetricsServiceTest, AViewerReadsWhatAScriptedSearchDid) {
                    "code=\"OK\"}"),
             1);
   EXPECT_EQ(Sample(text, "seekd_robot_busy{robot=\"sim-1\"}"), 0);
+  EXPECT_GT(looks, 0);
+  EXPECT_EQ(Sample(text, "seekd_detector_seconds_count{robot=\"sim-1\"}"), looks);
   EXPECT_GT(Sample(text, "seekd_database_bytes{file=\"database\"}"), 0);
   EXPECT_EQ(Sample(text, "seekd_build_info{version=\"" SEEKD_TEST_VERSION "\"}"), 1);
 }

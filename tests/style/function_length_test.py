@@ -13,7 +13,7 @@ import sys
 
 LIMIT = 60
 DIRS = ["server", "search", "planner", "hw_adapters", "storage", "maps", "vision", "core", "client",
-        "drivers", "experiments", "bench"]
+        "drivers", "experiments", "bench", "exporter"]
 NOT_A_FUNCTION = re.compile(r"^(namespace|class|struct|enum|union|using|template|typedef|extern|"
                             r"static_assert|#|//)")
 SIGNATURE_LINES = 8

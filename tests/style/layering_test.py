@@ -4,7 +4,8 @@
 The planner is pure (no hardware, storage or server); the search engine speaks domain types
 (no gRPC, no SQLite, no server, no simulator; of storage only the records it plans on); the
 hardware layer's interfaces know nothing of the simulator (hw_adapters/src/sim); maps, vision
-and core know nothing of the service. Reads every source and header of each library and its
+and core know nothing of the service; seekd-export is a client of the API, with none of the
+server's insides. Reads every source and header of each library and its
 CMakeLists.txt; prints each include or link that breaks the rule; exits 1 if any.
 """
 import argparse
@@ -20,6 +21,8 @@ RULES = {
     "maps": (SERVICE + ["seekd/storage/", "seekd/hw/", "seekd/search/"], []),
     "vision": (SERVICE + ["seekd/storage/", "seekd/search/"], []),
     "core": (SERVICE + ["seekd/storage/", "seekd/hw/", "seekd/search/", "seekd/planner/"], []),
+    # A client of seekd's API, as seekctl is: none of the server's insides.
+    "exporter": (["seekd/server/", "seekd/storage/", "seekd/search/", "seekd/hw/", "sqlite3"], []),
 }
 FORBIDDEN_LINKS = {
     "planner": ["seekd_hw", "seekd_storage", "seekd_server", "seekd_proto", "gRPC::", "SQLite::"],

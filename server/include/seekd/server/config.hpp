@@ -18,6 +18,7 @@ struct FileConfig {
   std::optional<std::string> db;
   std::optional<double> db_max_mb;  // cap on the database's size, MiB
   std::optional<std::string> log_level;
+  std::optional<std::string> log_format;  // text or json
   std::optional<std::string> models_dir;
   std::optional<double> photo_retention_days;  // 0: photos are kept
   std::optional<std::string> photo_role;        // viewer, operator or admin

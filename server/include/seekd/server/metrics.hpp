@@ -40,6 +40,7 @@ class Metrics {
   // end read from it.
   void EventStored(const std::string& search_id, const v1::SearchEvent& event);
   void RpcAnswered(const std::string& method, int grpc_code, double seconds);
+  void DetectorAnswered(const std::string& robot_id, double seconds);
 
   // Every family, in the order declared, each series in label order.
   std::string Text() const;

@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -96,6 +97,11 @@ class RobotRegistry {
   std::vector<std::pair<std::string, std::string>> Assignments();
   [[nodiscard]] Result<RobotStatus> Get(const std::string& robot_id);
 
+  // Told the wall time of each detection attempt of every robot acquired from now on (the
+  // metrics' detector latency). Set before the first search.
+  using DetectorObserver = std::function<void(const std::string& robot_id, double seconds)>;
+  void SetDetectorObserver(DetectorObserver observer) { detector_observer_ = std::move(observer); }
+
  private:
   struct Entry {
     std::string adapter;
@@ -111,6 +117,7 @@ class RobotRegistry {
   storage::Database& db_;
   ObjectModels& models_;
   std::unique_ptr<StoredSupport> support_;  // what the kinds build their robots with
+  DetectorObserver detector_observer_;
   std::mutex mutex_;
   std::map<std::string, Entry> robots_;
 };
