@@ -17,6 +17,11 @@ function(seekd_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 endfunction()
 
+if(TARGET seekd_exporter)
+  seekd_test(exporter_test
+    SOURCES exporter/rows_test.cpp
+    LIBS seekd_exporter seekd_proto nlohmann_json::nlohmann_json)
+endif()
 seekd_test(core_test
   SOURCES core/status_test.cpp core/log_test.cpp
   LIBS seekd_core seekd_log spdlog::spdlog nlohmann_json::nlohmann_json)

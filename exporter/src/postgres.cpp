@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <pqxx/pqxx>
+#include <regex>
 
 namespace seekd::exporter {
 
@@ -53,6 +54,12 @@ std::string Explained(const char* doing, const pqxx::broken_connection& e) {
 
 }  // namespace
 
+std::string Redacted(const std::string& conninfo) {
+  static const std::regex kKeyword(R"((password\s*=\s*)('(\\.|[^'])*'|\S+))");
+  static const std::regex kUri(R"((postgres(ql)?://[^:/@\s]*):[^@\s]*@)");
+  return std::regex_replace(std::regex_replace(conninfo, kKeyword, "$1***"), kUri, "$1:***@");
+}
+
 Postgres::Postgres(std::string conninfo, std::string home)
     : conninfo_(std::move(conninfo)), home_(std::move(home)) {}
 
@@ -93,7 +100,7 @@ auto Postgres::Guarded(const char* doing, F&& f) -> decltype(f()) {
 }
 
 std::string Postgres::Describe() {
-  if (!connection_ || !connection_->is_open()) return "PostgreSQL at '" + conninfo_ + "'";
+  if (!connection_ || !connection_->is_open()) return "PostgreSQL at '" + Redacted(conninfo_) + "'";
   const char* host = connection_->hostname();
   return fmt::format("database {} on {}:{} as {}", connection_->dbname(),
                      host && *host ? host : "local socket", connection_->port(),

@@ -23,6 +23,9 @@ class ExportError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A connection string fit for a log line: its password (keyword or URI form) as "***".
+std::string Redacted(const std::string& conninfo);
+
 // What the table holds of one search.
 struct Stored {
   std::int64_t last_sequence = 0;

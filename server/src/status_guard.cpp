@@ -18,15 +18,19 @@ class StatusGuard final : public grpc::experimental::Interceptor {
 
   void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
     // A request that gRPC could not parse reaches this hook with no message.
-    if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::POST_RECV_MESSAGE)) {
-      if (methods->GetRecvMessage() == nullptr) unparsed_ = true;
-      log::SetMethod(method_);  // the handler's log lines name it (--log-format json)
-    }
     if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::PRE_SEND_STATUS)) {
       Guard(methods);
-      log::SetMethod("");
     }
+    if (!methods->QueryInterceptionHookPoint(InterceptionHookPoints::POST_RECV_MESSAGE)) {
+      methods->Proceed();
+      return;
+    }
+    if (methods->GetRecvMessage() == nullptr) unparsed_ = true;
+    // A synchronous handler runs within Proceed, on this thread: its log lines name the method
+    // (--log-format json). An asynchronous one's later steps run elsewhere and name none.
+    log::SetMethod(method_);
     methods->Proceed();
+    log::SetMethod("");
   }
 
  private:
