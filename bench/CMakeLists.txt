@@ -7,6 +7,10 @@ target_link_libraries(planner_bench PRIVATE seekd_server seekd_planner seekd_sto
 add_executable(expected_time_bench expected_time_bench.cpp)
 target_link_libraries(expected_time_bench PRIVATE seekd_planner seekd_warnings benchmark::benchmark)
 
+add_executable(team_bench team_bench.cpp)
+target_include_directories(team_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/planner)
+target_link_libraries(team_bench PRIVATE seekd_planner seekd_warnings benchmark::benchmark)
+
 add_executable(access_bench access_bench.cpp)
 target_compile_definitions(access_bench PRIVATE SEEKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(access_bench PRIVATE seekd_server seekd_storage seekd_warnings

@@ -35,6 +35,7 @@ seekd_test(planner_test
   SOURCES planner/greedy_test.cpp planner/cost_test.cpp planner/path_oracle_test.cpp
     planner/field_cache_test.cpp
     planner/expected_time_test.cpp planner/belief_test.cpp planner/learning_test.cpp
+    planner/team_test.cpp
   LIBS seekd_planner)
 seekd_test(search_test
   SOURCES search/strategies_test.cpp

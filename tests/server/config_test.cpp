@@ -32,6 +32,15 @@ TEST(ConfigTest, ReadsTheShippedDefault) {
   EXPECT_EQ(sim.objects.size(), 6u);
 }
 
+TEST(ConfigTest, ReadsTheLogFormat) {
+  TempDir dir;
+  auto config = Load(dir, "log_format: json\nlog_level: warn\n");
+  ASSERT_TRUE(config.ok()) << config.status().ToString();
+  EXPECT_EQ(config->log_format, "json");
+  EXPECT_EQ(config->log_level, "warn");
+  EXPECT_FALSE(Load(dir, "log_level: info\n")->log_format.has_value());
+}
+
 TEST(ConfigTest, RefusesWhatItCannotBuild) {
   TempDir dir;
   const std::vector<std::pair<std::string, std::string>> cases = {
