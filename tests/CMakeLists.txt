@@ -59,7 +59,7 @@ seekd_test(experiments_test
 seekd_test(lab_test
   SOURCES experiments/lab_test.cpp experiments/home_generator_test.cpp
     experiments/planner_study_test.cpp experiments/habit_study_test.cpp
-    experiments/shelf_study_test.cpp
+    experiments/shelf_study_test.cpp experiments/team_study_test.cpp
   LIBS seekd_lab seekd_homes seekd_planner_study OpenCV::imgcodecs nlohmann_json::nlohmann_json)
 seekd_test(storage_test
   SOURCES storage/repositories_test.cpp storage/image_repository_test.cpp

@@ -18,6 +18,7 @@
 #include "seekd/experiments/photo_study.hpp"
 #include "seekd/experiments/planner_study.hpp"
 #include "seekd/experiments/shelf_study.hpp"
+#include "seekd/experiments/team_study.hpp"
 #include "seekd/vision/memory.hpp"
 
 namespace {
@@ -157,6 +158,26 @@ int RunShelfStudy(seekd::experiments::ShelfStudyOptions options, const std::stri
   return 0;
 }
 
+// The team study on the layouts given (small, medium and large unless --layouts says).
+int RunTeamStudy(seekd::experiments::TeamStudyOptions team,
+                 const seekd::experiments::LabOptions& lab, bool layouts_given,
+                 const std::string& out) {
+  team.seed = lab.seed;
+  if (layouts_given) team.layouts = lab.layouts;
+  auto rows = seekd::experiments::RunTeamStudy(team);
+  if (!rows.ok()) {
+    std::cerr << "seekd-lab: " << rows.status().ToString() << "\n";
+    return 1;
+  }
+  const std::filesystem::path dir(out);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "team.csv") << seekd::experiments::TeamStudyCsv(*rows);
+  const std::string report = seekd::experiments::TeamStudyReport(*rows, team);
+  std::ofstream(dir / "team.md") << report;
+  std::cout << report << "\nwrote " << out << "/team.csv, " << out << "/team.md\n";
+  return 0;
+}
+
 int RunHabitStudy(int homes, std::uint64_t seed, seekd::experiments::HabitStudyOptions options,
                   const std::string& out) {
   options.homes = homes;
@@ -233,6 +254,12 @@ int main(int argc, char** argv) {
   app.add_option("--planner-study", planner_study,
                  "Instead: score the paper's greedy orders and the expected-time planner on this "
                  "many generated homes (5-14 locations) against the optimum")
+      ->check(CLI::Range(1, 100000));
+  seekd::experiments::TeamStudyOptions team;
+  team.homes = 0;
+  app.add_option("--team-study", team.homes,
+                 "Instead: plan one search for 1, 2 and 3 robots on this many generated homes per "
+                 "layout (--layouts; docs/expected-time.md)")
       ->check(CLI::Range(1, 100000));
   int habit_study = 0;
   seekd::experiments::HabitStudyOptions habits;
@@ -322,6 +349,7 @@ int main(int argc, char** argv) {
     shelves.seed = options.seed;
     return RunShelfStudy(shelves, out);
   }
+  if (team.homes > 0) return RunTeamStudy(team, options, app.count("--layouts") > 0, out);
   if (planner_study > 0) {
     seekd::experiments::PlannerStudyOptions study_options;
     study_options.homes = planner_study;

@@ -70,11 +70,11 @@ Result<GeneratedHome> StudyHome(const PlannerStudyOptions& options, std::uint64_
   return GenerateHome(ho, name);
 }
 
-// The home's expected-time instance: each location's viewpoints, search time and, per target,
-// P(at location) from its priors; `categories` gets the priors, location by location.
-planner::BuiltInstance InstanceOf(const GeneratedHome& home, std::uint64_t seed, double speed_mps,
-                                  std::vector<std::vector<PriorCategory>>& categories) {
-  const maps::Costmap costmap(home.grid);
+}  // namespace
+
+std::vector<planner::ExpectedTimeInput> StudyInputs(
+    const GeneratedHome& home, const maps::Costmap& costmap, std::uint64_t seed, double speed_mps,
+    std::vector<std::vector<PriorCategory>>& categories) {
   const auto start_cell = costmap.CellAt(home.start.head<2>());
   const auto component = costmap.Components()[costmap.Index(*start_cell)];
   std::mt19937_64 rng(seed);
@@ -98,6 +98,16 @@ planner::BuiltInstance InstanceOf(const GeneratedHome& home, std::uint64_t seed,
     const auto p = planner::LocationProbabilities(column, table);
     for (size_t i = 0; i < inputs.size(); ++i) inputs[i].target_probabilities.push_back(p[i]);
   }
+  return inputs;
+}
+
+namespace {
+
+// The home's expected-time instance from where the robot starts.
+planner::BuiltInstance InstanceOf(const GeneratedHome& home, std::uint64_t seed, double speed_mps,
+                                  std::vector<std::vector<PriorCategory>>& categories) {
+  const maps::Costmap costmap(home.grid);
+  const auto inputs = StudyInputs(home, costmap, seed, speed_mps, categories);
   planner::PathOracle oracle(costmap);
   return planner::BuildTimeInstance(inputs, home.start.head<2>(), speed_mps, oracle);
 }

@@ -9,7 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "seekd/core/prior.hpp"
 #include "seekd/core/status.hpp"
+#include "seekd/experiments/home_generator.hpp"
+#include "seekd/maps/costmap.hpp"
+#include "seekd/planner/expected_time.hpp"
 
 namespace seekd::experiments {
 
@@ -38,6 +42,13 @@ struct PlannerStudy {
 };
 
 [[nodiscard]] Result<PlannerStudy> RunPlannerStudy(const PlannerStudyOptions& options);
+
+// A generated home's expected-time inputs: each location's viewpoints (seeded) reachable from
+// the start, its step-by-step search time and, per target, P(at location) from the default
+// table; `categories` gets the priors, location by location.
+std::vector<planner::ExpectedTimeInput> StudyInputs(
+    const GeneratedHome& home, const maps::Costmap& costmap, std::uint64_t seed, double speed_mps,
+    std::vector<std::vector<PriorCategory>>& categories);
 
 std::string PlannerStudyCsv(const PlannerStudy& study);
 // Ratios to the optimum per planner (mean, p90, max, share within 0.1 %), and the lead of the

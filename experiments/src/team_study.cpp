@@ -1,0 +1,184 @@
+#include "seekd/experiments/team_study.hpp"
+
+#include <chrono>
+#include <limits>
+#include <map>
+#include <random>
+
+#include "seekd/experiments/format.hpp"
+#include "seekd/experiments/lab.hpp"
+#include "seekd/experiments/planner_study.hpp"
+#include "seekd/experiments/statistics.hpp"
+#include "seekd/maps/costmap.hpp"
+#include "seekd/planner/path_oracle.hpp"
+#include "seekd/planner/team.hpp"
+
+namespace seekd::experiments {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kExactMax = 10;  // the exact split up to this many locations (under 1 ms)
+
+// Robot 1 at the home's start; the others at seeded random free cells of its component.
+std::vector<Eigen::Vector2d> Starts(const GeneratedHome& home, const maps::Costmap& costmap,
+                                    std::uint64_t seed) {
+  std::vector<Eigen::Vector2d> starts = {home.start.head<2>()};
+  const auto& components = costmap.Components();
+  const auto component = components[costmap.Index(*costmap.CellAt(starts[0]))];
+  std::vector<size_t> cells;
+  for (size_t i = 0; i < components.size(); ++i)
+    if (components[i] == component) cells.push_back(i);
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<size_t> pick(0, cells.size() - 1);
+  while (starts.size() < kTeamStudyRobots)
+    starts.push_back(costmap.Centre(costmap.CellOf(cells[pick(rng)])));
+  return starts;
+}
+
+// One robot's times over every input location (+inf where it has no reachable viewpoint).
+planner::RobotTimes TimesFrom(const std::vector<planner::ExpectedTimeInput>& inputs,
+                              const Eigen::Vector2d& start, double speed_mps,
+                              planner::PathOracle& oracle) {
+  const auto built = planner::BuildTimeInstance(inputs, start, speed_mps, oracle);
+  const size_t n = inputs.size(), m = built.planned.size();
+  planner::RobotTimes times;
+  times.travel_s.assign((n + 1) * (n + 1), kInf);
+  for (const auto& in : inputs) times.search_s.push_back(in.search_s);
+  const auto index = [&](size_t a) { return a == 0 ? 0 : built.planned[a - 1] + 1; };
+  for (size_t a = 0; a <= m; ++a) {
+    for (size_t b = 0; b <= m; ++b)
+      times.travel_s[index(a) * (n + 1) + index(b)] = built.instance.travel(a, b);
+  }
+  return times;
+}
+
+// What one robot's EXPECTED_TIME search plans: exact up to 16 locations, else the heuristic.
+planner::TimedOrder SingleRobotPlan(const planner::TimeInstance& instance,
+                                    const TeamStudyOptions& options) {
+  auto exact = planner::ExactExpectedTimeOrder(instance, 16);
+  if (exact.ok()) return *exact;
+  planner::HeuristicOptions heuristic;
+  heuristic.budget_s = options.budget_s;
+  return planner::HeuristicExpectedTimeOrder(instance, heuristic);
+}
+
+// The team of the first `robots` robots, planned; the plan's objective and time.
+void PlanTeam(planner::TeamInstance team, int robots, const TeamStudyOptions& options,
+              TeamStudyRow& row) {
+  team.robots.resize(static_cast<size_t>(robots));
+  const auto t0 = std::chrono::steady_clock::now();
+  auto exact = planner::ExactTeamPlan(team, kExactMax);
+  planner::TeamPlan plan;
+  if (exact.ok()) {
+    plan = std::move(*exact);
+  } else {
+    planner::HeuristicOptions heuristic;
+    heuristic.budget_s = options.budget_s;
+    plan = planner::HeuristicTeamPlan(team, heuristic);
+  }
+  if (robots == 1) {  // the baseline is the best one-robot plan seekd makes
+    const auto single = SingleRobotPlan(team.ForRobot(0), options);
+    if (single.objective < plan.objective)
+      plan = {{single.order}, single.objective, single.optimal};
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  row.expected_s[robots - 1] = plan.objective;
+  row.plan_ms[robots - 1] = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  row.exact[robots - 1] = plan.optimal;
+}
+
+Result<TeamStudyRow> StudyRow(const std::string& layout, int index,
+                              const TeamStudyOptions& options) {
+  SEEKD_ASSIGN_OR_RETURN(auto home, StudyHome(layout, index, options.seed));
+  const maps::Costmap costmap(home.grid);
+  std::vector<std::vector<PriorCategory>> categories;
+  const std::uint64_t seed = options.seed * 1000003 + static_cast<std::uint64_t>(index);
+  const auto inputs = StudyInputs(home, costmap, seed, options.speed_mps, categories);
+  planner::PathOracle oracle(costmap);
+  planner::TeamInstance team;
+  for (const auto& in : inputs) {
+    double p = 0;
+    for (double q : in.target_probabilities) p += q;
+    team.probability.push_back(p);
+  }
+  for (const auto& start : Starts(home, costmap, seed))
+    team.robots.push_back(TimesFrom(inputs, start, options.speed_mps, oracle));
+  TeamStudyRow row;
+  row.layout = layout;
+  row.home = home.name;
+  for (size_t i = 0; i < inputs.size(); ++i)
+    row.locations += team.probability[i] > 0 && std::isfinite(team.robots[0].travel_s[i + 1]);
+  for (int robots = 1; robots <= kTeamStudyRobots; ++robots) PlanTeam(team, robots, options, row);
+  return row;
+}
+
+}  // namespace
+
+Result<std::vector<TeamStudyRow>> RunTeamStudy(const TeamStudyOptions& options) {
+  if (options.homes < 1) return Status::InvalidArgument("homes must be at least 1");
+  std::vector<TeamStudyRow> rows;
+  for (const auto& layout : options.layouts) {
+    for (int i = 0; i < options.homes; ++i) {
+      SEEKD_ASSIGN_OR_RETURN(auto row, StudyRow(layout, i, options));
+      rows.push_back(std::move(row));
+    }
+  }
+  return rows;
+}
+
+std::string TeamStudyCsv(const std::vector<TeamStudyRow>& rows) {
+  std::string out =
+      "layout,home,locations,expected_1_s,expected_2_s,expected_3_s,plan_1_ms,plan_2_ms,"
+      "plan_3_ms,exact_1,exact_2,exact_3\n";
+  for (const auto& r : rows) {
+    out += r.layout + "," + r.home + "," + std::to_string(r.locations);
+    for (double e : r.expected_s) out += "," + Fixed(e, 3);
+    for (double t : r.plan_ms) out += "," + Fixed(t, 3);
+    for (bool x : r.exact) out += x ? ",1" : ",0";
+    out += "\n";
+  }
+  return out;
+}
+
+std::string TeamStudyReport(const std::vector<TeamStudyRow>& rows,
+                            const TeamStudyOptions& options) {
+  std::string out =
+      "# Several robots, one search: the planned expected time to find\n\n"
+      "`seekd-lab --team-study " +
+      std::to_string(options.homes) + " --seed " + std::to_string(options.seed) +
+      "`: the homes study's generated homes; robot 1 at the home's start, robots 2 and 3 at "
+      "seeded random free cells reachable from it, all at " +
+      Fixed(options.speed_mps, 1) +
+      " m/s with the same step-by-step search durations. Expected time = sum over the targets "
+      "of E[T_k] in the plan (the team planner: exact up to 10 locations, its heuristic "
+      "beyond). Reduction = 1 - (expected time with k robots) / (with one), per home.\n\n"
+      "| layout | homes | locations (mean) | 1 robot (s) | 2 robots (s) | 3 robots (s) | "
+      "2 robots: reduction mean / median | 3 robots: reduction mean / median | planned "
+      "exactly | plan, 3 robots (median / max ms) |\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  std::map<std::string, std::vector<const TeamStudyRow*>> by_layout;
+  for (const auto& r : rows) by_layout[r.layout].push_back(&r);
+  for (const auto& layout : options.layouts) {
+    const auto& group = by_layout[layout];
+    std::vector<double> loc, e[kTeamStudyRobots], cut2, cut3, ms3;
+    int exact = 0;
+    for (const auto* r : group) {
+      loc.push_back(r->locations);
+      for (int k = 0; k < kTeamStudyRobots; ++k) e[k].push_back(r->expected_s[k]);
+      cut2.push_back(100 * (1 - r->expected_s[1] / r->expected_s[0]));
+      cut3.push_back(100 * (1 - r->expected_s[2] / r->expected_s[0]));
+      ms3.push_back(r->plan_ms[2]);
+      exact += r->exact[2];
+    }
+    const auto s2 = Summarise(cut2), s3 = Summarise(cut3), t3 = Summarise(ms3);
+    out += "| " + layout + " | " + std::to_string(group.size()) + " | " +
+           Fixed(Summarise(loc).mean, 1) + " | " + Fixed(Summarise(e[0]).mean, 1) + " | " +
+           Fixed(Summarise(e[1]).mean, 1) + " | " + Fixed(Summarise(e[2]).mean, 1) + " | " +
+           Fixed(s2.mean, 1) + " % / " + Fixed(s2.median, 1) + " % | " + Fixed(s3.mean, 1) +
+           " % / " + Fixed(s3.median, 1) + " % | " + std::to_string(exact) + " | " +
+           Fixed(t3.median, 1) + " / " + Fixed(t3.max, 1) + " |\n";
+  }
+  return out;
+}
+
+}  // namespace seekd::experiments

@@ -1,0 +1,47 @@
+#include "seekd/experiments/team_study.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+namespace seekd::experiments {
+namespace {
+
+TEST(TeamStudyTest, AnotherRobotNeverLengthensAnExactPlanAndTheReportSaysSo) {
+  TeamStudyOptions options;
+  options.homes = 4;
+  options.layouts = {"small"};  // 5-9 locations: planned exactly
+  auto rows = RunTeamStudy(options);
+  ASSERT_TRUE(rows.ok()) << rows.status().ToString();
+  ASSERT_EQ(rows->size(), 4u);
+  for (const auto& r : *rows) {
+    EXPECT_GT(r.locations, 0) << r.home;
+    EXPECT_TRUE(r.exact[1] && r.exact[2]) << r.home;
+    // A robot more can always stay idle, so the optimum never grows; in these homes it shrinks.
+    EXPECT_LT(r.expected_s[1], r.expected_s[0]) << r.home;
+    EXPECT_LE(r.expected_s[2], r.expected_s[1] * (1 + 1e-12)) << r.home;
+  }
+  const std::string csv = TeamStudyCsv(*rows);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "layout,home,locations,expected_1_s,expected_2_s,expected_3_s,plan_1_ms,plan_2_ms,"
+            "plan_3_ms,exact_1,exact_2,exact_3");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);
+  const std::string report = TeamStudyReport(*rows, options);
+  EXPECT_NE(report.find("| small | 4 |"), std::string::npos) << report;
+  // The same seed gives the same homes and plans.
+  auto again = RunTeamStudy(options);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ((*again)[3].expected_s[2], (*rows)[3].expected_s[2]);
+}
+
+TEST(TeamStudyTest, RefusesNoHomesAndAnUnknownLayout) {
+  TeamStudyOptions options;
+  options.homes = 0;
+  EXPECT_FALSE(RunTeamStudy(options).ok());
+  options.homes = 1;
+  options.layouts = {"castle"};
+  EXPECT_FALSE(RunTeamStudy(options).ok());
+}
+
+}  // namespace
+}  // namespace seekd::experiments
