@@ -121,6 +121,9 @@ int main(int argc, char** argv) {
   if (f.postgres.empty()) {
     if (const char* env = std::getenv("SEEKD_EXPORT_POSTGRES")) f.postgres = env;
   }
+  // libpq waits for a connection without end by default: a host that drops packets would hold
+  // every retry. The connection string's connect_timeout, or PGCONNECT_TIMEOUT, still wins.
+  setenv("PGCONNECT_TIMEOUT", "10", 0);
   if (f.postgres.empty()) {
     std::cerr << "seekd-export: say where PostgreSQL is: --postgres or SEEKD_EXPORT_POSTGRES\n";
     return 2;
