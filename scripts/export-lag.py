@@ -20,10 +20,10 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-sys.path.insert(0, os.path.join(ROOT, "tests", "operations"))
+sys.path.insert(0, os.path.join(ROOT, "tests", "support"))
 
-from processes import (Exporter, Postgres, Seekd, check, import_arena,  # noqa: E402
-                       load_messages, wait_for)
+from processes import (FINAL_STATES, Exporter, Postgres, Seekd, check,  # noqa: E402
+                       import_arena, load_messages, wait_for)
 
 ROBOT = """  - id: sim-{i}
     adapter: sim
@@ -34,7 +34,6 @@ ROBOT = """  - id: sim-{i}
       - {{object: glasses, xy: [0.55, 3.65]}}
       - {{object: keys, xy: [7.2, 3.3]}}
 """
-FINAL = {"SUCCEEDED", "EXHAUSTED", "CANCELLED", "FAILED", "INTERRUPTED", "INCOMPLETE"}
 
 
 def robot_loop(seekd, m, robot, until, searches):
@@ -46,7 +45,7 @@ def robot_loop(seekd, m, robot, until, searches):
         searches.append(search.id)
         get = m["search"].GetSearchRequest(id=search.id)
         while m["search"].SearchState.Name(
-                seekd.call("SearchService", "GetSearch", get, m["search"].Search).state) not in FINAL:
+                seekd.call("SearchService", "GetSearch", get, m["search"].Search).state) not in FINAL_STATES:
             time.sleep(0.05)
 
 

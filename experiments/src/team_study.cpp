@@ -52,14 +52,12 @@ planner::RobotTimes TimesFrom(const std::vector<planner::ExpectedTimeInput>& inp
   return times;
 }
 
-// What one robot's EXPECTED_TIME search plans: exact up to 16 locations, else the heuristic.
+// What one robot's EXPECTED_TIME search plans (exact up to 16 locations, else the heuristic).
 planner::TimedOrder SingleRobotPlan(const planner::TimeInstance& instance,
                                     const TeamStudyOptions& options) {
-  auto exact = planner::ExactExpectedTimeOrder(instance, 16);
-  if (exact.ok()) return *exact;
-  planner::HeuristicOptions heuristic;
-  heuristic.budget_s = options.budget_s;
-  return planner::HeuristicExpectedTimeOrder(instance, heuristic);
+  planner::ExpectedTimeOptions single;
+  single.heuristic.budget_s = options.budget_s;
+  return planner::SolveTimeInstance(instance, single);
 }
 
 // The team of the first `robots` robots, planned; the plan's objective and time.

@@ -364,6 +364,21 @@ BuiltInstance BuildTimeInstance(const std::vector<ExpectedTimeInput>& inputs,
   return out;
 }
 
+TimedOrder SolveTimeInstance(const TimeInstance& instance, const ExpectedTimeOptions& options,
+                             double* within_budget) {
+  if (options.mode == ExpectedTimeMode::kTimeBudget) {
+    double within = 0;
+    TimedOrder order = TimeBudgetOrder(instance, options.time_budget_s, options.exact_max,
+                                       options.heuristic, &within);
+    if (within_budget) *within_budget = within;
+    return order;
+  }
+  if (static_cast<int>(Candidates(instance).size()) <= options.exact_max) {
+    return *ExactExpectedTimeOrder(instance, options.exact_max);
+  }
+  return HeuristicExpectedTimeOrder(instance, options.heuristic);
+}
+
 ExpectedTimePlan PlanExpectedTime(const std::vector<ExpectedTimeInput>& inputs,
                                   const Eigen::Vector2d& start, const ExpectedTimeOptions& options,
                                   DistanceOracle& distance) {
@@ -377,15 +392,7 @@ ExpectedTimePlan PlanExpectedTime(const std::vector<ExpectedTimeInput>& inputs,
   const std::vector<double>& metres = built.metres;
   const size_t n = planned.size();
 
-  TimedOrder order;
-  if (options.mode == ExpectedTimeMode::kTimeBudget) {
-    order = TimeBudgetOrder(instance, options.time_budget_s, options.exact_max, options.heuristic,
-                            &out.within_budget);
-  } else if (static_cast<int>(Candidates(instance).size()) <= options.exact_max) {
-    order = *ExactExpectedTimeOrder(instance, options.exact_max);
-  } else {
-    order = HeuristicExpectedTimeOrder(instance, options.heuristic);
-  }
+  const TimedOrder order = SolveTimeInstance(instance, options, &out.within_budget);
   out.optimal = order.optimal;
   out.expected_s = order.objective;
   std::vector<double> completion;

@@ -20,9 +20,11 @@ import tempfile
 import time
 
 import subprocess
+import sys
 
-from processes import (Exporter, Postgres, Seekd, check, fail, free_port, import_arena,
-                       load_messages, wait_for)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from processes import (FINAL_STATES, Exporter, Postgres, Seekd, check, free_port,  # noqa: E402
+                       import_arena, load_messages, wait_for)
 
 CONFIG = """robots:
   - id: sim-1
@@ -44,7 +46,6 @@ CONFIG = """robots:
     objects:
       - {{object: glasses, xy: [0.55, 3.65]}}
 """
-FINAL = {"SUCCEEDED", "EXHAUSTED", "CANCELLED", "FAILED", "INTERRUPTED", "INCOMPLETE"}
 
 
 def main():
@@ -113,7 +114,7 @@ def case_config(args, m, work):
 def finished_last_sequence(seekd, m, search_id):
     s = seekd.call("SearchService", "GetSearch", m["search"].GetSearchRequest(id=search_id),
                    m["search"].Search)
-    return s.last_sequence if m["search"].SearchState.Name(s.state) in FINAL else None
+    return s.last_sequence if m["search"].SearchState.Name(s.state) in FINAL_STATES else None
 
 
 def start_searches(seekd, m, robots):

@@ -12,6 +12,7 @@ import json
 import os
 import shutil
 import subprocess
+import sys
 import tempfile
 import threading
 import urllib.parse
@@ -19,8 +20,9 @@ import urllib.request
 
 import grpc
 
-from processes import (Seekd, check, free_port, import_arena, load_messages, skip, stop,
-                       wait_for)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from processes import (Seekd, check, free_port, import_arena, load_messages, skip,  # noqa: E402
+                       stop, wait_for)
 
 CONFIG = """robots:
   - id: sim-1

@@ -23,15 +23,8 @@ import zlib
 import grpc
 from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
 
-
-def fail(message):
-    print(f"FAIL: {message}", file=sys.stderr)
-    sys.exit(1)
-
-
-def check(condition, message):
-    if not condition:
-        fail(message)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from processes import check, fail  # noqa: E402
 
 
 def check_categories(seekctl):

@@ -109,6 +109,11 @@ BuiltInstance BuildTimeInstance(const std::vector<ExpectedTimeInput>& inputs,
                                 const Eigen::Vector2d& start, double speed_mps,
                                 DistanceOracle& distance);
 
+// The order for an instance: exact up to options.exact_max locations, else the heuristic; or
+// the time-budget mode, which sets `within_budget`.
+TimedOrder SolveTimeInstance(const TimeInstance& instance, const ExpectedTimeOptions& options,
+                             double* within_budget = nullptr);
+
 // Solves the instance built from the inputs: exact up to options.exact_max locations, else the
 // heuristic; or the time-budget mode.
 ExpectedTimePlan PlanExpectedTime(const std::vector<ExpectedTimeInput>& inputs,

@@ -1,5 +1,6 @@
-"""Real processes for the operations tests, each on loopback and stopped afterwards: seekd, a
-temporary PostgreSQL cluster, seekd-export and Prometheus."""
+"""What the Python tests share: failing with a message, seekd's API messages, and real
+processes on loopback, each stopped afterwards: seekd, a temporary PostgreSQL cluster and
+seekd-export. A test imports it after putting this folder on sys.path."""
 import importlib
 import os
 import pwd
@@ -15,6 +16,8 @@ import time
 import grpc
 
 SKIPPED = 77  # CTest's SKIP_RETURN_CODE
+# A search's states once it has ended.
+FINAL_STATES = {"SUCCEEDED", "EXHAUSTED", "CANCELLED", "FAILED", "INTERRUPTED", "INCOMPLETE"}
 PG_BIN = "/usr/lib/postgresql/15/bin"
 
 
