@@ -71,6 +71,7 @@ seekd_test(server_test
     server/instance_lock_test.cpp server/every_method_test.cpp server/disk_full_test.cpp
     server/access_test.cpp server/remote_robot_test.cpp server/detection_service_test.cpp
     server/http_gateway_test.cpp server/memory_service_test.cpp server/metrics_test.cpp
+    server/team_search_test.cpp
   LIBS seekd_server seekd_planner seekd_driver seekd_sim_world nlohmann_json::nlohmann_json OpenCV::imgcodecs
     PkgConfig::HTTPLIB SQLite::SQLite3)
 # The version seekd_build_info reports.

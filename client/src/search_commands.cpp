@@ -6,7 +6,9 @@
 #include <chrono>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
+#include <sstream>
 
 #include "choices.hpp"
 #include "errors.hpp"
@@ -29,10 +31,15 @@ std::string Join(const google::protobuf::RepeatedPtrField<std::string>& items) {
   return out.empty() ? "-" : out;
 }
 
+// "sim-1", or "sim-1,sim-2" for a search on several robots.
+std::string RobotsOf(const v1::Search& s) {
+  return s.robots_size() > 1 ? Joined(s.robots()) : s.robot_id();
+}
+
 void PrintSearches(const std::vector<v1::Search>& searches) {
   Table t({"ID", "STATE", "ROBOT", "MAP", "TARGETS", "FOUND", "STRATEGY", "COST"});
   for (const auto& s : searches) {
-    t.AddRow({s.id(), v1::SearchState_Name(s.state()), s.robot_id(), s.map_id(), Join(s.targets()),
+    t.AddRow({s.id(), v1::SearchState_Name(s.state()), RobotsOf(s), s.map_id(), Join(s.targets()),
               Join(s.found()), Word(v1::Strategy_Name(s.strategy())),
               Lower(v1::CostFunction_Name(s.cost_function()))});
   }
@@ -47,8 +54,10 @@ std::string FoundWhere(const v1::Detection& d, const std::string& location) {
   return "on the " + d.level() + " of " + location;
 }
 
-std::string EventLine(const v1::SearchEvent& e) {
+// One event; `team`: the search runs on several robots, and the line names the robot's.
+std::string EventLine(const v1::SearchEvent& e, bool team = false) {
   std::string line = "#" + std::to_string(e.sequence()) + " " + Fixed(e.elapsed_s(), 1) + " s " +
+                     (team && !e.robot().empty() ? e.robot() + " " : "") +
                      Lower(v1::SearchEvent::Kind_Name(e.kind()));
   if (!e.location_name().empty()) line += " " + e.location_name();
   if (e.kind() == v1::SearchEvent::POSE) {
@@ -94,57 +103,126 @@ int PrintSummary(v1::SearchService::Stub& stub, const std::string& id, const v1:
   return state == v1::SUCCEEDED || state == v1::EXHAUSTED ? 0 : 4;
 }
 
-// Follows a search's events: a live progress line on a terminal, one line per event otherwise;
-// then a summary. Returns 0 when the search succeeded or was exhausted.
+// The live view on a terminal: a progress bar, and under it a line per robot of a search on
+// several; the finds are printed above it as they come.
+class LiveView {
+ public:
+  explicit LiveView(std::vector<std::string> robots) {
+    for (const auto& r : robots) robots_.push_back({r, "waiting"});
+  }
+
+  void Show(const v1::SearchEvent& e) {
+    const std::string doing = e.kind() == v1::SearchEvent::POSE
+                                  ? "navigating"
+                                  : Lower(v1::SearchEvent::Kind_Name(e.kind()));
+    const std::string where = e.location_name().empty() ? "" : doing + " " + e.location_name();
+    std::vector<std::string> finds;
+    if (e.kind() == v1::SearchEvent::DETECTION) {
+      for (const auto& d : e.detections()) {
+        if (d.accepted() && announced_.insert(d.object()).second) {
+          finds.push_back("  found " + d.object() + " " + FoundWhere(d, e.location_name()) +
+                          (e.robot().empty() || robots_.empty() ? "" : " by " + e.robot()) +
+                          " after " + Fixed(e.elapsed_s(), 1) + " s");
+        }
+      }
+    }
+    for (auto& [robot, doing] : robots_) {
+      if (robot != e.robot()) continue;
+      if (!where.empty()) doing = where;
+      if (e.kind() == v1::SearchEvent::NOTE) doing = e.message();
+    }
+    const int width = 24;
+    const int total = std::max(1, e.locations_total());
+    const int filled = width * e.locations_done() / total;
+    std::string bar = "[" + std::string(filled, '#') + std::string(width - filled, '.') + "] " +
+                      std::to_string(e.locations_done()) + "/" +
+                      std::to_string(e.locations_total()) + " locations  " +
+                      Fixed(e.elapsed_s(), 1) + " s  found: " + Join(e.found());
+    if (robots_.empty() && !where.empty()) bar += " " + where;
+    Draw(finds, bar);
+  }
+
+  void End() const { std::cout << "\n"; }
+
+ private:
+  // Clears what was drawn (the bar, and the robots' lines under it), prints the finds, redraws.
+  void Draw(const std::vector<std::string>& finds, const std::string& bar) {
+    std::cout << "\r\033[K";
+    for (size_t i = 0; i < robots_.size() && drawn_; ++i) std::cout << "\033[1A\r\033[K";
+    for (const auto& f : finds) std::cout << f << "\n";
+    std::cout << bar;
+    for (const auto& [robot, doing] : robots_) std::cout << "\n  " << robot << ": " << doing;
+    std::cout << std::flush;
+    drawn_ = true;
+  }
+
+  std::vector<std::pair<std::string, std::string>> robots_;  // (robot, what it is doing)
+  std::set<std::string> announced_;
+  bool drawn_ = false;
+};
+
+// The robots of a search on several (none for a search on one, or when it cannot be asked).
+std::vector<std::string> TeamOf(v1::SearchService::Stub& stub, const std::string& id) {
+  v1::GetSearchRequest get;
+  get.set_id(id);
+  v1::Search search;
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+  if (!stub.GetSearch(&ctx, get, &search).ok() || search.robots_size() < 2) return {};
+  return {search.robots().begin(), search.robots().end()};
+}
+
+// Follows a search's events: a live progress line on a terminal (and a line per robot of a
+// search on several), one line per event otherwise; then a summary. Returns 0 when the search
+// succeeded or was exhausted.
 int Watch(v1::SearchService::Stub& stub, const std::string& id, std::int64_t after, bool verbose,
           const std::string& server) {
+  const std::vector<std::string> team = TeamOf(stub, id);
   grpc::ClientContext ctx;
   v1::WatchSearchRequest request;
   request.set_id(id);
   request.set_after_sequence(after);
   auto reader = stub.WatchSearch(&ctx, request);
   const bool tty = isatty(STDOUT_FILENO) && !verbose;
+  LiveView live(team);
   v1::SearchEvent e, last;
-  std::set<std::string> announced;
   bool got_any = false;
   while (reader->Read(&e)) {
     got_any = true;
     last = e;
     if (tty) {
-      const int width = 24;
-      const int total = std::max(1, e.locations_total());
-      const int filled = width * e.locations_done() / total;
-      std::string where =
-          e.location_name().empty()
-              ? ""
-              : " " + Lower(v1::SearchEvent::Kind_Name(e.kind())) + " " + e.location_name();
-      std::cout << "\r\033[K[" << std::string(filled, '#') << std::string(width - filled, '.')
-                << "] " << e.locations_done() << "/" << e.locations_total() << " locations  "
-                << Fixed(e.elapsed_s(), 1) << " s  found: " << Join(e.found()) << where
-                << std::flush;
-      if (e.kind() == v1::SearchEvent::DETECTION) {
-        for (const auto& d : e.detections()) {
-          if (d.accepted() && announced.insert(d.object()).second) {
-            std::cout << "\r\033[K  found " << d.object() << " " << FoundWhere(d, e.location_name())
-                      << " after " << Fixed(e.elapsed_s(), 1) << " s\n";
-          }
-        }
-      }
+      live.Show(e);
     } else {
-      std::cout << EventLine(e) << "\n";
+      std::cout << EventLine(e, !team.empty()) << "\n";
     }
   }
   const grpc::Status status = reader->Finish();
-  if (tty) std::cout << "\n";
+  if (tty) live.End();
   if (!status.ok()) return Fail(status, server);
   return PrintSummary(stub, id, got_any ? &last : nullptr, server);
 }
 
+// "x,y" or "x,y,yaw"; none for anything else.
+std::optional<v1::Pose2D> PoseOf(const std::string& text) {
+  std::vector<double> v;
+  std::stringstream in(text);
+  for (std::string part; std::getline(in, part, ',');) {
+    char* end = nullptr;
+    v.push_back(std::strtod(part.c_str(), &end));
+    if (part.empty() || *end != '\0') return std::nullopt;
+  }
+  if (v.size() < 2 || v.size() > 3) return std::nullopt;
+  v1::Pose2D pose;
+  pose.set_x(v[0]);
+  pose.set_y(v[1]);
+  if (v.size() == 3) pose.set_yaw(v[2]);
+  return pose;
+}
+
 struct SearchArgs {
-  std::string map = "arena", robot = "sim-1", strategy = "step-by-step", cost = "normal",
-              distance = "euclidean", id, state;
-  std::vector<std::string> objects;
-  std::vector<double> start;
+  std::string map = "arena", strategy = "step-by-step", cost = "normal", distance = "euclidean", id,
+              state;
+  std::vector<std::string> objects, robots = {"sim-1"}, starts;
   bool stop_when_found = false, watch = false, verbose = false;
   std::int64_t after = 0;
 };
@@ -190,7 +268,10 @@ class SearchCommands : public std::enable_shared_from_this<SearchCommands> {
     start->add_option("--objects", args_.objects, "Target objects, comma-separated")
         ->required()
         ->delimiter(',');
-    start->add_option("--robot", args_.robot, "Robot id")->capture_default_str();
+    start
+        ->add_option("--robot", args_.robots, "Robot id; several, comma-separated, search together")
+        ->delimiter(',')
+        ->capture_default_str();
     start
         ->add_option("--strategy", args_.strategy, "step-by-step, precomputed-points or visit-only")
         ->capture_default_str()
@@ -201,9 +282,13 @@ class SearchCommands : public std::enable_shared_from_this<SearchCommands> {
     start->add_option("--distance", args_.distance, "euclidean or path")
         ->capture_default_str()
         ->check(CLI::IsMember({"euclidean", "path"}));
-    start->add_option("--start", args_.start, "Start pose x,y[,yaw] (default: the robot's pose)")
-        ->delimiter(',')
-        ->expected(2, 3);
+    start
+        ->add_option("--start", args_.starts,
+                     "Start pose x,y[,yaw] (default: the robot's pose); once per robot, in "
+                     "--robot's order, for several")
+        ->check(CLI::Validator(
+            [](std::string& s) { return PoseOf(s) ? std::string() : "expected x,y[,yaw]"; },
+            "X,Y[,YAW]"));
     start->add_flag("--stop-when-found", args_.stop_when_found, "End once every target is found");
     start->add_flag("--watch", args_.watch, "Follow the search live until it ends");
     start->add_flag("-v,--verbose", args_.verbose, "With --watch: one line per event");
@@ -225,14 +310,14 @@ class SearchCommands : public std::enable_shared_from_this<SearchCommands> {
     v1::StartSearchRequest request;
     request.set_map(args_.map);
     for (const auto& o : args_.objects) request.add_targets(o);
-    request.set_robot(args_.robot);
+    if (args_.robots.size() == 1) request.set_robot(args_.robots[0]);
+    if (args_.robots.size() > 1)
+      *request.mutable_robots() = {args_.robots.begin(), args_.robots.end()};
     request.set_strategy(Strategies().at(args_.strategy));
     request.set_cost_function(CostFunctions().at(args_.cost));
     request.set_distance(args_.distance == "path" ? v1::PATH : v1::EUCLIDEAN);
-    if (args_.start.size() >= 2) {
-      request.mutable_start()->set_x(args_.start[0]);
-      request.mutable_start()->set_y(args_.start[1]);
-      if (args_.start.size() > 2) request.mutable_start()->set_yaw(args_.start[2]);
+    for (const auto& s : args_.starts) {
+      *(args_.robots.size() > 1 ? request.add_starts() : request.mutable_start()) = *PoseOf(s);
     }
     request.set_stop_when_found(args_.stop_when_found);
     return request;
@@ -243,8 +328,7 @@ class SearchCommands : public std::enable_shared_from_this<SearchCommands> {
     v1::Search s;
     if (auto status = stub->StartSearch(Context().get(), StartRequest(), &s); !status.ok())
       return Fail(status, server_);
-    std::cout << "started " << s.id() << " on " << s.robot_id() << ": " << Join(s.targets())
-              << "\n";
+    std::cout << "started " << s.id() << " on " << RobotsOf(s) << ": " << Join(s.targets()) << "\n";
     if (!args_.watch) return 0;
     return Watch(*stub, s.id(), 0, args_.verbose, server_);
   }

@@ -16,7 +16,6 @@
 namespace seekd::experiments {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kExactMax = 10;  // the exact split up to this many locations (under 1 ms)
 
 // Robot 1 at the home's start; the others at seeded random free cells of its component.
@@ -33,23 +32,6 @@ std::vector<Eigen::Vector2d> Starts(const GeneratedHome& home, const maps::Costm
   while (starts.size() < kTeamStudyRobots)
     starts.push_back(costmap.Centre(costmap.CellOf(cells[pick(rng)])));
   return starts;
-}
-
-// One robot's times over every input location (+inf where it has no reachable viewpoint).
-planner::RobotTimes TimesFrom(const std::vector<planner::ExpectedTimeInput>& inputs,
-                              const Eigen::Vector2d& start, double speed_mps,
-                              planner::PathOracle& oracle) {
-  const auto built = planner::BuildTimeInstance(inputs, start, speed_mps, oracle);
-  const size_t n = inputs.size(), m = built.planned.size();
-  planner::RobotTimes times;
-  times.travel_s.assign((n + 1) * (n + 1), kInf);
-  for (const auto& in : inputs) times.search_s.push_back(in.search_s);
-  const auto index = [&](size_t a) { return a == 0 ? 0 : built.planned[a - 1] + 1; };
-  for (size_t a = 0; a <= m; ++a) {
-    for (size_t b = 0; b <= m; ++b)
-      times.travel_s[index(a) * (n + 1) + index(b)] = built.instance.travel(a, b);
-  }
-  return times;
 }
 
 // What one robot's EXPECTED_TIME search plans (exact up to 16 locations, else the heuristic).
@@ -100,7 +82,7 @@ Result<TeamStudyRow> StudyRow(const std::string& layout, int index,
     team.probability.push_back(p);
   }
   for (const auto& start : Starts(home, costmap, seed))
-    team.robots.push_back(TimesFrom(inputs, start, options.speed_mps, oracle));
+    team.robots.push_back(planner::RobotTimesFrom(inputs, start, options.speed_mps, oracle));
   TeamStudyRow row;
   row.layout = layout;
   row.home = home.name;

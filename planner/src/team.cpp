@@ -296,4 +296,20 @@ TeamPlan HeuristicTeamPlan(const TeamInstance& in, const HeuristicOptions& optio
   return TeamSearch(in, options).Run();
 }
 
+RobotTimes RobotTimesFrom(const std::vector<ExpectedTimeInput>& inputs,
+                          const Eigen::Vector2d& start, double speed_mps,
+                          DistanceOracle& distance) {
+  const auto built = BuildTimeInstance(inputs, start, speed_mps, distance);
+  const size_t n = inputs.size(), m = built.planned.size();
+  RobotTimes times;
+  times.travel_s.assign((n + 1) * (n + 1), std::numeric_limits<double>::infinity());
+  for (const auto& in : inputs) times.search_s.push_back(in.search_s);
+  const auto index = [&](size_t a) { return a == 0 ? 0 : built.planned[a - 1] + 1; };
+  for (size_t a = 0; a <= m; ++a) {
+    for (size_t b = 0; b <= m; ++b)
+      times.travel_s[index(a) * (n + 1) + index(b)] = built.instance.travel(a, b);
+  }
+  return times;
+}
+
 }  // namespace seekd::planner

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <set>
 
 #include "seekd/planner/path_oracle.hpp"
+#include "seekd/planner/team.hpp"
 
 namespace seekd::search {
 namespace {
@@ -224,6 +226,21 @@ std::vector<planner::PlanInput> MakeInputs(World& world, const PlanRequest& requ
   return inputs;
 }
 
+// How long searching the location takes, as the expected-time planner estimates it.
+double SearchSeconds(const PlanRequest& request, const storage::LocationRecord& location) {
+  const auto& spec = location.spec;
+  return planner::EstimateSearchSeconds(
+      request.strategy, request.strategy_options, spec.polygon, request.speed_mps, 0.8,
+      LooksAtLevels(request, location) ? static_cast<int>(spec.levels.size()) : 1);
+}
+
+// Travel along paths unless the map is too large for one path search per location: more than
+// 50 M cells searched in all (e.g. 100 locations on 2000 x 2000 cells) gives straight lines.
+bool TravelByPath(const maps::Costmap& costmap, size_t locations) {
+  const double cells = static_cast<double>(costmap.width()) * costmap.height();
+  return (static_cast<double>(locations) + 1) * cells <= 5e7;
+}
+
 // The expected-time planner, on travel times along paths (whatever `distance` says: the model
 // is about time) unless the map is too large for one path search per location.
 void PlanExpectedTime(CostmapCache& cache, const PlanRequest& request, const Eigen::Vector2d& start,
@@ -235,10 +252,7 @@ void PlanExpectedTime(CostmapCache& cache, const PlanRequest& request, const Eig
     in.name = inputs[i].name;
     in.target_probabilities = out.probabilities.at(in.id);
     in.viewpoints = inputs[i].viewpoints;
-    const auto& spec = out.locations[i].spec;
-    in.search_s = planner::EstimateSearchSeconds(
-        request.strategy, request.strategy_options, spec.polygon, request.speed_mps, 0.8,
-        LooksAtLevels(request, out.locations[i]) ? static_cast<int>(spec.levels.size()) : 1);
+    in.search_s = SearchSeconds(request, out.locations[i]);
     timed.push_back(std::move(in));
   }
   planner::ExpectedTimeOptions et;
@@ -247,13 +261,10 @@ void PlanExpectedTime(CostmapCache& cache, const PlanRequest& request, const Eig
     et.mode = planner::ExpectedTimeMode::kTimeBudget;
     et.time_budget_s = request.time_budget_s;
   }
-  // More than 50 M cells searched in all (e.g. 100 locations on 2000 x 2000 cells): straight
-  // lines.
-  const double cells = static_cast<double>(out.costmap->width()) * out.costmap->height();
-  const bool by_path = (static_cast<double>(timed.size()) + 1) * cells <= 5e7;
+  const bool by_path = TravelByPath(*out.costmap, timed.size());
   if (!by_path) {
-    SPDLOG_INFO("plan on {}: {} locations on {:.0f} cells, travel times in straight lines",
-                out.map.id, timed.size(), cells);
+    SPDLOG_INFO("plan on {}: {} locations on {} x {} cells, travel times in straight lines",
+                out.map.id, timed.size(), out.costmap->width(), out.costmap->height());
   }
   out.expected_by_path = by_path;
   planner::EuclideanOracle euclidean;
@@ -309,6 +320,65 @@ Result<PlanOutcome> PlanOn(World& world, CostmapCache& cache, const PlanRequest&
                                       "' can be reached from start " + Fmt(start));
   }
   return out;
+}
+
+namespace {
+
+// Member `m`'s times over `locations`: none to those it may not plan.
+planner::RobotTimes MemberTimes(World& world, CostmapCache& cache, const PlanRequest& request,
+                                const TeamMember& member,
+                                const std::vector<storage::LocationRecord>& locations,
+                                const std::vector<double>& probability) {
+  const auto component = StartComponent(world, member.start, request.costmap.robot_radius_m);
+  std::vector<planner::ExpectedTimeInput> inputs;
+  for (size_t i = 0; i < locations.size(); ++i) {
+    planner::ExpectedTimeInput in;
+    in.id = locations[i].id;
+    in.target_probabilities = {probability[i]};
+    in.search_s = SearchSeconds(request, locations[i]);
+    if (component.ok() && !member.progress.exclude_location_ids.count(in.id)) {
+      in.viewpoints = Viewpoints(world, request, locations[i], *component);
+      AvoidFailedViewpoints(member.progress, in.id, in.viewpoints);
+    }
+    inputs.push_back(std::move(in));
+  }
+  planner::EuclideanOracle euclidean;
+  planner::CachedPathOracle cached(cache.FieldsFor(world.costmap));
+  planner::DistanceOracle& oracle = TravelByPath(*world.costmap, locations.size())
+                                        ? static_cast<planner::DistanceOracle&>(cached)
+                                        : euclidean;
+  return planner::RobotTimesFrom(inputs, member.start, request.speed_mps, oracle);
+}
+
+}  // namespace
+
+std::vector<std::set<std::string>> SplitBetween(World& world, CostmapCache& cache,
+                                                const PlanRequest& request,
+                                                const std::vector<TeamMember>& members,
+                                                const planner::BeliefTable& belief) {
+  std::vector<storage::LocationRecord> locations;
+  planner::TeamInstance team;
+  const SearchProgress with_belief{{}, {}, belief};
+  const planner::BeliefTable probabilities = Probabilities(world, with_belief);
+  for (const auto& location : world.locations) {
+    const bool open = std::any_of(members.begin(), members.end(), [&](const TeamMember& m) {
+      return !m.progress.exclude_location_ids.count(location.id);
+    });
+    if (!open) continue;
+    const auto& p = probabilities.at(location.id);
+    locations.push_back(location);
+    team.probability.push_back(std::accumulate(p.begin(), p.end(), 0.0));
+  }
+  for (const auto& member : members) {
+    team.robots.push_back(MemberTimes(world, cache, request, member, locations, team.probability));
+  }
+  auto exact = planner::ExactTeamPlan(team, 10);
+  const planner::TeamPlan plan = exact.ok() ? std::move(*exact) : planner::HeuristicTeamPlan(team);
+  std::vector<std::set<std::string>> shares(members.size());
+  for (size_t r = 0; r < plan.orders.size(); ++r) {
+    for (size_t i : plan.orders[r]) shares[r].insert(locations[i].id);
+  }
+  return shares;
 }
 
 }  // namespace seekd::search

@@ -15,6 +15,10 @@ SearchEvent Recorder::Event(EventKind kind) const {
   e.locations_done = run_.done;
   e.locations_total = run_.total;
   e.found.assign(run_.found.begin(), run_.found.end());
+  // A search on several robots: its state changes and its end are the search's own.
+  const bool own =
+      run_.request.team && (kind == EventKind::kStateChanged || kind == EventKind::kFinished);
+  if (!own) e.robot = run_.robot.id;
   return e;
 }
 

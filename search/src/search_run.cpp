@@ -12,10 +12,12 @@
 #include <set>
 #include <vector>
 
+#include "crew.hpp"
 #include "navigator.hpp"
 #include "on_the_map.hpp"
 #include "recorder.hpp"
 #include "run_state.hpp"
+#include "seekd/core/log.hpp"
 #include "seekd/maps/polygon.hpp"
 #include "seekd/search/strategies.hpp"
 
@@ -39,8 +41,11 @@ EventDetection ToEvent(const hw::Detection& d) {
 // was not reached, and the outcome.
 class SearchRun::Loop {
  public:
+  // `crew`: the others' of a search on several robots (this one is its `member`); null for a
+  // search on one.
   Loop(RunContext ctx, std::string id, StartRequest request, SearchRobot robot,
-       std::stop_token stop, const std::atomic<bool>& interrupted);
+       std::stop_token stop, const std::atomic<bool>& interrupted, Crew* crew = nullptr,
+       size_t member = 0);
   void Execute();
 
  private:
@@ -60,8 +65,18 @@ class SearchRun::Loop {
   };
 
   Memory Outcomes() const;
+  std::vector<EventUnsearched> Unsearched() const;
   SearchEvent FinishedEvent(SearchState state, const std::string& message) const;
   void Finish(SearchState state, std::string message);
+  void FinishInCrew(SearchState state, const std::string& message);
+  bool Begin();
+  Result<PlanOutcome> PlanFrom(const Eigen::Vector2d& start);
+  void SyncWithCrew();
+  void HandOver();
+  void Tally(const storage::LocationRecord& location, const planner::PlanStep& step,
+             const Pose2D& goal, const Status& reached, std::string ended, bool partly);
+  void GiveUpTheRest();
+  bool AwaitWork(bool& ended);
   void FinishWithOutcome();
   std::string UnsearchedSummary() const;
   SearchState StoppedState() const;
@@ -85,6 +100,8 @@ class SearchRun::Loop {
   bool RetryUnreached(bool& ended);
 
   RunContext ctx_;
+  Crew* crew_;
+  size_t member_;
   RunState run_;
   const std::atomic<bool>& interrupted_;
   std::stop_callback<std::function<void()>> forward_;     // the thread's stop halts the run
@@ -114,16 +131,63 @@ class SearchRun::Loop {
 
 SearchRun::SearchRun(RunContext ctx, std::string id, StartRequest request, SearchRobot robot,
                      std::stop_token stop, const std::atomic<bool>& interrupted)
-    : loop_(std::make_unique<Loop>(ctx, std::move(id), std::move(request), std::move(robot),
-                                   std::move(stop), interrupted)) {}
+    : id_(id) {
+  loops_.push_back(std::make_unique<Loop>(ctx, std::move(id), std::move(request), std::move(robot),
+                                          std::move(stop), interrupted));
+}
+
+namespace {
+
+// Member m's part of a search on several robots: its robot, and where it is placed.
+StartRequest MemberRequest(const StartRequest& request, size_t m) {
+  StartRequest out = request;
+  out.robot = request.robots[m];
+  out.team = true;
+  out.has_start = !request.starts.empty();
+  if (out.has_start) {
+    out.plan.start = request.starts[m].xy();
+    out.start_yaw = request.starts[m].yaw;
+  }
+  return out;
+}
+
+}  // namespace
+
+SearchRun::SearchRun(RunContext ctx, std::string id, StartRequest request,
+                     std::vector<SearchRobot> robots, std::stop_token stop,
+                     const std::atomic<bool>& interrupted)
+    : id_(id) {
+  if (robots.size() > 1) {
+    crew_ = std::make_unique<Crew>(request.robots, request.stop_when_found,
+                                   request.plan.targets.size());
+  }
+  for (size_t m = 0; m < robots.size(); ++m) {
+    loops_.push_back(std::make_unique<Loop>(ctx, id, crew_ ? MemberRequest(request, m) : request,
+                                            std::move(robots[m]), stop, interrupted, crew_.get(),
+                                            m));
+  }
+}
 
 SearchRun::~SearchRun() = default;
 
-void SearchRun::Execute() { loop_->Execute(); }
+// One robot runs on the caller's thread; several each on its own, the caller waiting for all.
+void SearchRun::Execute() {
+  if (loops_.size() == 1) return loops_[0]->Execute();
+  std::vector<std::jthread> threads;
+  for (auto& loop : loops_) {
+    threads.emplace_back([this, &loop] {
+      const log::ScopedSearch context(id_);
+      loop->Execute();
+    });
+  }
+}
 
 SearchRun::Loop::Loop(RunContext ctx, std::string id, StartRequest request, SearchRobot robot,
-                      std::stop_token stop, const std::atomic<bool>& interrupted)
+                      std::stop_token stop, const std::atomic<bool>& interrupted, Crew* crew,
+                      size_t member)
     : ctx_(ctx),
+      crew_(crew),
+      member_(member),
       run_{std::move(id), std::move(request), std::move(robot)},
       interrupted_(interrupted),
       forward_(stop, [this] { run_.halt.request_stop(); }),
@@ -137,8 +201,18 @@ SearchRun::Loop::Loop(RunContext ctx, std::string id, StartRequest request, Sear
                     }
                   }),
       recorder_(run_, ctx.events),
-      rng_(run_.request.plan.seed * 2654435761u + 17),
+      rng_(run_.request.plan.seed * 2654435761u + 17 + member),
       navigator_(run_, recorder_) {}
+
+// Each location not searched, with why.
+std::vector<EventUnsearched> SearchRun::Loop::Unsearched() const {
+  std::vector<EventUnsearched> out;
+  for (const auto& [lid, u] : unreached_) out.push_back({lid, u.name, u.reason, u.attempts});
+  for (const auto& [lid, o] : omitted_) {
+    out.push_back({lid, o.first, "left out of the plan: " + o.second, 0});
+  }
+  return out;
+}
 
 // The FINISHED event: the outcome, and each location not searched with why.
 SearchEvent SearchRun::Loop::FinishedEvent(SearchState state, const std::string& message) const {
@@ -146,12 +220,7 @@ SearchEvent SearchRun::Loop::FinishedEvent(SearchState state, const std::string&
   finished.state = state;
   finished.message = message;
   finished.recovery_s = navigator_.recovery_s();
-  for (const auto& [lid, u] : unreached_) {
-    finished.unsearched.push_back({lid, u.name, u.reason, u.attempts});
-  }
-  for (const auto& [lid, o] : omitted_) {
-    finished.unsearched.push_back({lid, o.first, "left out of the plan: " + o.second, 0});
-  }
+  finished.unsearched = Unsearched();
   return finished;
 }
 
@@ -160,6 +229,9 @@ SearchEvent SearchRun::Loop::FinishedEvent(SearchState state, const std::string&
 Memory SearchRun::Loop::Outcomes() const {
   Memory memory;
   if (plan_.map.id.empty()) return memory;  // it never planned
+  if (crew_) {
+    return crew_->Outcomes(run_.id, run_.request.plan.targets, plan_.map.id, ctx_.calendar.NowS());
+  }
   for (const auto& target : run_.request.plan.targets) {
     SearchOutcome o;
     o.search_id = run_.id;
@@ -185,6 +257,7 @@ void SearchRun::Loop::Finish(SearchState state, std::string message) {
     state = SearchState::kFailed;
     message = "stopped: events could not be stored (" + recorder_.failure().message() + ")";
   }
+  if (crew_) return FinishInCrew(state, message);
   const StateChange change{state, {run_.found.begin(), run_.found.end()}, message, Outcomes()};
   if (recorder_.StoreFinal(FinishedEvent(state, message), change, interrupted_)) {
     SPDLOG_INFO("search {}: {} ({}), found {} of {}", run_.id, ToString(state), message,
@@ -194,6 +267,34 @@ void SearchRun::Loop::Finish(SearchState state, std::string message) {
         "search {}: final state {} not stored before the shutdown; the next start records it "
         "as INTERRUPTED",
         run_.id, ToString(state));
+  }
+}
+
+// This robot's part ends; the last robot's end is the search's, from every robot's part.
+void SearchRun::Loop::FinishInCrew(SearchState state, const std::string& message) {
+  const bool failed = !recorder_.failure().ok();
+  const double elapsed_s = run_.robot.clock->NowS() - run_.t0;
+  const auto end = crew_->Ended(member_, {state, message, Unsearched(), navigator_.recovery_s(),
+                                          elapsed_s, navigator_.stuck(), failed});
+  if (!end) {
+    SearchEvent note = recorder_.Event(EventKind::kNote);
+    note.message = "this robot is done (" + std::string(ToString(state)) + ": " + message + ")";
+    recorder_.Tell(std::move(note));
+    (void)recorder_.Recorded();
+    return;
+  }
+  SearchEvent finished = recorder_.Event(EventKind::kFinished);
+  finished.state = end->state;
+  finished.message = end->message;
+  finished.recovery_s = end->recovery_s;
+  finished.elapsed_s = end->elapsed_s;
+  finished.unsearched = end->unsearched;
+  const std::set<std::string> found = crew_->found();
+  finished.found.assign(found.begin(), found.end());
+  const StateChange change{end->state, finished.found, end->message, Outcomes()};
+  if (recorder_.StoreFinal(finished, change, interrupted_)) {
+    SPDLOG_INFO("search {}: {} ({}), found {} of {} with {} robots", run_.id, ToString(end->state),
+                end->message, found.size(), run_.request.plan.targets.size(), crew_->size());
   }
 }
 
@@ -215,16 +316,10 @@ void SearchRun::Loop::FinishWithOutcome() {
 }
 
 std::string SearchRun::Loop::UnsearchedSummary() const {
-  const size_t n = unreached_.size() + omitted_.size();
-  std::string out = std::to_string(n) + (n == 1 ? " location" : " locations") + " not searched: ";
-  bool first = true;
-  auto add = [&](const std::string& name, const std::string& why) {
-    out += (first ? "" : ", ") + name + " (" + why + ")";
-    first = false;
-  };
-  for (const auto& [lid, u] : unreached_) add(u.name, u.reason);
-  for (const auto& [lid, o] : omitted_) add(o.first, o.second);
-  return out;
+  std::vector<std::pair<std::string, std::string>> locations;
+  for (const auto& [lid, u] : unreached_) locations.emplace_back(u.name, u.reason);
+  for (const auto& [lid, o] : omitted_) locations.push_back(o);
+  return NotSearchedWords(locations);
 }
 
 SearchState SearchRun::Loop::StoppedState() const {
@@ -257,14 +352,15 @@ void SearchRun::Loop::UpdateOmitted() {
 void SearchRun::Loop::Execute() {
   run_.t0 = run_.robot.clock->NowS();
   bayes_ = run_.request.plan.cost == planner::CostFunction::kExpectedTime;
-  recorder_.SetState(SearchState::kPlanning, "");
+  if (crew_) crew_->Enlist(member_, run_.halt);
+  if (member_ == 0) recorder_.SetState(SearchState::kPlanning, "");
   if (!MakeFirstPlan()) return;
   OrderEvent(EventKind::kPlanMade);
-  recorder_.SetState(SearchState::kRunning, "");
+  if (!Begin()) return;
   while (true) {
     if (plan_.plan.steps.empty()) {
       bool ended = false;
-      if (!RetryUnreached(ended)) break;
+      if (!RetryUnreached(ended) && !AwaitWork(ended)) break;
       if (ended) return;
       continue;
     }
@@ -278,6 +374,52 @@ void SearchRun::Loop::Execute() {
     if (next == Next::kDone) break;
   }
   FinishWithOutcome();
+}
+
+// RUNNING once every robot has its first plan.
+bool SearchRun::Loop::Begin() {
+  if (!crew_) {
+    recorder_.SetState(SearchState::kRunning, "");
+    return true;
+  }
+  const bool gathered = crew_->Gather(member_, run_.halt.get_token());
+  if (gathered && member_ == 0) recorder_.SetState(SearchState::kRunning, "");
+  if (!gathered || !crew_->Gather(member_, run_.halt.get_token())) {
+    Finish(StoppedState(), "stopped before it began");
+    return false;
+  }
+  return true;
+}
+
+// A plan of its own, or this robot's part of the crew's.
+Result<PlanOutcome> SearchRun::Loop::PlanFrom(const Eigen::Vector2d& start) {
+  if (!crew_) return PlanOn(*world_, ctx_.costmaps, run_.request.plan, start, progress_);
+  auto plan = crew_->Plan(member_, *world_, ctx_.costmaps, run_.request.plan, start, progress_);
+  SyncWithCrew();
+  return plan;
+}
+
+// The search's counts and finds, as the crew has them.
+void SearchRun::Loop::SyncWithCrew() {
+  const auto [done, total] = crew_->Counts();
+  run_.done = done;
+  run_.total = total;
+  run_.found = crew_->found();
+}
+
+// With nothing left to plan, a robot of a crew waits for the others' news (a location freed, a
+// share of theirs); false when there is none to come; `ended` when it stopped meanwhile or
+// replanning failed.
+bool SearchRun::Loop::AwaitWork(bool& ended) {
+  if (!crew_ || !navigator_.stuck().empty()) return false;
+  if (!crew_->AwaitWork(member_, run_.halt.get_token())) {
+    if (!run_.halt.stop_requested()) return false;
+    Finish(StoppedState(), "stopped while waiting for the others");
+    ended = true;
+    return true;
+  }
+  ended = !Replan(last_viewpoint_);
+  return true;
 }
 
 bool SearchRun::Loop::MakeFirstPlan() {
@@ -298,6 +440,13 @@ bool SearchRun::Loop::MakeFirstPlan() {
     }
   }
   navigator_.RefreshPose();
+  if (crew_) {  // every robot stands before the first split
+    crew_->Stand(member_, run_.pose.xy());
+    if (!crew_->Gather(member_, run_.halt.get_token())) {
+      Finish(StoppedState(), "stopped before planning");
+      return false;
+    }
+  }
   // The search plans from where the robot stands (where it was placed, or where it was); the
   // request, so completed, is the run's for the rest of it, and replans start from the pose.
   run_.request.plan.start = run_.pose.xy();
@@ -311,7 +460,7 @@ bool SearchRun::Loop::MakeFirstPlan() {
     return false;
   }
   world_ = std::move(world).value();
-  auto plan = PlanOn(*world_, ctx_.costmaps, run_.request.plan, run_.request.plan.start, progress_);
+  auto plan = PlanFrom(run_.request.plan.start);
   if (!plan.ok()) {
     Finish(SearchState::kFailed, plan.status().message());
     return false;
@@ -319,7 +468,7 @@ bool SearchRun::Loop::MakeFirstPlan() {
   plan_ = std::move(plan).value();
   run_.costmap = plan_.costmap;
   progress_.belief = plan_.probabilities;
-  run_.total = static_cast<int>(plan_.plan.steps.size());
+  if (!crew_) run_.total = static_cast<int>(plan_.plan.steps.size());
   UpdateOmitted();
   return true;
 }
@@ -348,8 +497,24 @@ SearchRun::Loop::Next SearchRun::Loop::VisitNext() {
     ended = SearchAt(location, next, partly);
     if (next == Next::kEnded) return next;
   }
-  // A location searched through is done; one reached but searched only in part keeps its
-  // count of attempts, so that its retries end.
+  Tally(location, step, goal, reached, ended, partly);
+  if (run_.request.stop_when_found && run_.found.size() == run_.request.plan.targets.size()) {
+    return Next::kDone;
+  }
+  if (!navigator_.stuck().empty()) {
+    GiveUpTheRest();
+    return Next::kDone;
+  }
+  if (bayes_ && reached_ && !partly && progress_.belief.count(location.id)) UpdateBelief(location);
+  last_viewpoint_ = reached_ ? goal.xy() : step.viewpoint;
+  return Replan(*last_viewpoint_) ? Next::kGoOn : Next::kEnded;
+}
+
+// A location searched through is done; one reached but searched only in part keeps its count of
+// attempts, so that its retries end. LOCATION_DONE says which.
+void SearchRun::Loop::Tally(const storage::LocationRecord& location, const planner::PlanStep& step,
+                            const Pose2D& goal, const Status& reached, std::string ended,
+                            bool partly) {
   if (reached_ && !partly) {
     unreached_.erase(location.id);
     searched_.push_back(location.spec.name);
@@ -365,24 +530,37 @@ SearchRun::Loop::Next SearchRun::Loop::VisitNext() {
     if (!reached_) ended = "viewpoint not reached";
   }
   ++run_.done;
+  if (crew_) {
+    crew_->Done(member_, location.id, location.spec.name, reached_ && !partly);
+    SyncWithCrew();
+  }
   SearchEvent location_done = recorder_.At(EventKind::kLocationDone, location);
   location_done.message = ended;
   recorder_.Tell(std::move(location_done));
-  if (run_.request.stop_when_found && run_.found.size() == run_.request.plan.targets.size()) {
-    return Next::kDone;
+}
+
+// The robot is stuck: the search ends here (a crew's robot, its part: the others take over), and
+// what the plan still held is named in its outcome.
+void SearchRun::Loop::GiveUpTheRest() {
+  for (const auto& s : plan_.plan.steps) {
+    const storage::LocationRecord& l = plan_.locations[s.location];
+    if (!unreached_.count(l.id))
+      unreached_[l.id] = {l.spec.name, "not tried: the robot was stuck", 0, {}};
   }
-  if (!navigator_.stuck().empty()) {
-    // The search ends here; what the plan still held is named in its outcome.
-    for (const auto& s : plan_.plan.steps) {
-      const storage::LocationRecord& l = plan_.locations[s.location];
-      if (!unreached_.count(l.id))
-        unreached_[l.id] = {l.spec.name, "not tried: the robot was stuck", 0, {}};
-    }
-    return Next::kDone;
-  }
-  if (bayes_ && reached_ && !partly && progress_.belief.count(location.id)) UpdateBelief(location);
-  last_viewpoint_ = reached_ ? goal.xy() : step.viewpoint;
-  return Replan(*last_viewpoint_) ? Next::kGoOn : Next::kEnded;
+  if (crew_) HandOver();
+}
+
+// A robot of a crew that is stuck tells which of its locations the others take over.
+void SearchRun::Loop::HandOver() {
+  std::vector<std::string> names;
+  for (const auto& s : plan_.plan.steps) names.push_back(plan_.locations[s.location].spec.name);
+  SearchEvent note = recorder_.Event(EventKind::kNote);
+  note.message =
+      run_.robot.id + " is stuck (" + navigator_.stuck() + "); " +
+      (names.empty() ? std::string("it had no location left")
+                     : fmt::format("the other robots take over {}", fmt::join(names, ", ")));
+  SPDLOG_WARN("search {}: {}", run_.id, note.message);
+  recorder_.Tell(std::move(note));
 }
 
 std::string SearchRun::Loop::SearchAt(const storage::LocationRecord& location, Next& next,
@@ -502,7 +680,11 @@ void SearchRun::Loop::HearStrategy(const storage::LocationRecord& location,
       {SearchState::kRunning, {run_.found.begin(), run_.found.end()}, "", std::move(memory)},
       "a detection");
   if (!stored.ok()) {
-    for (const auto& object : newly) run_.found.erase(object), found_at_.erase(object);
+    for (const auto& object : newly) {
+      run_.found.erase(object);
+      found_at_.erase(object);
+      if (crew_) crew_->Lost(object);
+    }
   }
 }
 
@@ -525,6 +707,7 @@ bool SearchRun::Loop::AddDetections(const storage::LocationRecord& location,
     }
     if (out.accepted) KeepPhoto(d, out);
     if (!out.accepted || !run_.found.insert(d.object).second) continue;
+    if (crew_ && !crew_->Found(member_, d.object, location.spec.name)) continue;  // by another
     newly_found = true;
     found_at_[d.object] = {location.spec.name, searched_};
     memory.sightings.push_back({d.object, plan_.map.id, location.spec.name, d.position.x(),
@@ -600,10 +783,15 @@ void SearchRun::Loop::UpdateBelief(const storage::LocationRecord& location) {
                        : weak_.count(target)    ? planner::LookOutcome::kWeakDetection
                                                 : planner::LookOutcome::kMiss);
   }
-  planner::UpdateAfterLook(progress_.belief, location.id, outcomes, run_.request.plan.detector);
-  const bool search_again =
+  const bool weak =
       std::count(outcomes.begin(), outcomes.end(), planner::LookOutcome::kWeakDetection) > 0;
-  if (search_again && revisited_.insert(location.id).second) {
+  const bool search_again = weak && revisited_.insert(location.id).second;
+  if (crew_) {
+    crew_->Looked(location.id, outcomes, run_.request.plan.detector, search_again);
+  } else {
+    planner::UpdateAfterLook(progress_.belief, location.id, outcomes, run_.request.plan.detector);
+  }
+  if (search_again) {
     progress_.exclude_location_ids.erase(location.id);
     SPDLOG_INFO("search {}: weak detection at {}; it may be searched again", run_.id,
                 location.spec.name);
@@ -612,11 +800,11 @@ void SearchRun::Loop::UpdateBelief(const storage::LocationRecord& location) {
 
 // Replans the rest from where the robot is, with the same cost function.
 bool SearchRun::Loop::Replan(std::optional<Eigen::Vector2d> fallback_start) {
-  auto next = PlanOn(*world_, ctx_.costmaps, run_.request.plan, run_.pose.xy(), progress_);
+  auto next = PlanFrom(run_.pose.xy());
   if (!next.ok() && fallback_start) {
     // The robot may stand where the costmap says it cannot (e.g. mis-localised): plan from the
     // last viewpoint instead.
-    next = PlanOn(*world_, ctx_.costmaps, run_.request.plan, *fallback_start, progress_);
+    next = PlanFrom(*fallback_start);
   }
   if (!next.ok()) {
     Finish(SearchState::kFailed, "replanning failed: " + next.status().message());
@@ -624,7 +812,7 @@ bool SearchRun::Loop::Replan(std::optional<Eigen::Vector2d> fallback_start) {
   }
   plan_ = std::move(next).value();
   run_.costmap = plan_.costmap;
-  run_.total = run_.done + static_cast<int>(plan_.plan.steps.size());
+  if (!crew_) run_.total = run_.done + static_cast<int>(plan_.plan.steps.size());
   UpdateOmitted();
   if (!plan_.plan.steps.empty()) OrderEvent(EventKind::kReplanned);
   return true;

@@ -233,6 +233,8 @@ Result<StartRequest> FromProto(const v1::StartSearchRequest& in) {
     return Status::InvalidArgument("start.yaw must be a finite number of radians");
   }
   r.robot = in.robot();
+  r.robots.assign(in.robots().begin(), in.robots().end());
+  for (const auto& s : in.starts()) r.starts.push_back({s.x(), s.y(), s.yaw()});
   r.strategy = r.plan.strategy;
   r.strategy_options = r.plan.strategy_options;  // the share of each level to see
   r.stop_when_found = in.stop_when_found();

@@ -116,6 +116,7 @@ void ProgressFromPayload(const SearchEvent& p, v1::SearchEvent& e) {
     out->set_attempts(u.attempts);
   }
   e.set_recovery_s(p.recovery_s);
+  e.set_robot(p.robot);
 }
 
 }  // namespace
@@ -145,6 +146,7 @@ SearchEvent ToPayload(const v1::SearchEvent& e) {
     p.unsearched.push_back({u.location_id(), u.location_name(), u.reason(), u.attempts()});
   }
   p.recovery_s = e.recovery_s();
+  p.robot = e.robot();
   return p;
 }
 

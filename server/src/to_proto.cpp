@@ -227,6 +227,13 @@ void ToProto(const storage::SearchRecord& in, v1::Search* out) {
   out->set_last_sequence(in.last_sequence);
   out->set_started_by(in.started_by);
   out->set_cancelled_by(in.cancelled_by);
+  const auto request = nlohmann::json::parse(in.request_json, nullptr, false);
+  if (request.is_object() && request.contains("robots") && request["robots"].is_array()) {
+    for (const auto& r : request["robots"])
+      if (r.is_string()) out->add_robots(r.get<std::string>());
+  } else {
+    out->add_robots(in.robot_id);
+  }
   const auto unsearched = nlohmann::json::parse(in.unsearched_json, nullptr, false);
   if (unsearched.is_array()) {
     for (const auto& u : unsearched) {

@@ -94,6 +94,7 @@ SearchEvent PayloadOf(const json& j) {
   p.time = Get<std::string>(j, "time");
   for (const auto& u : Get<json>(j, "unsearched")) p.unsearched.push_back(UnsearchedOf(u));
   p.recovery_s = Get<double>(j, "recovery_s");
+  p.robot = Get<std::string>(j, "robot");
   return p;
 }
 
@@ -118,6 +119,7 @@ std::string EncodeEventPayload(const SearchEvent& p) {
   Put(j, "time", p.time);
   for (const auto& u : p.unsearched) j["unsearched"].push_back(ToJson(u));
   Put(j, "recovery_s", p.recovery_s);
+  Put(j, "robot", p.robot);
   return j.dump();
 }
 

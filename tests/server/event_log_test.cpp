@@ -96,6 +96,7 @@ v1::SearchEvent FullEvent() {
   u->set_reason("viewpoint not reached");
   u->set_attempts(2);
   e.set_recovery_s(4.25);
+  e.set_robot("sim-2");
   return e;
 }
 

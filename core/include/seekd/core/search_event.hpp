@@ -132,6 +132,7 @@ struct SearchEvent {
   std::string time;  // RFC 3339, UTC; set when it is stored
   std::vector<EventUnsearched> unsearched;
   double recovery_s = 0;
+  std::string robot;  // the robot whose doing it tells ("" for a team's own events)
   bool operator==(const SearchEvent&) const = default;
 };
 

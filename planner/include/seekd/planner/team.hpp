@@ -39,6 +39,11 @@ struct TeamPlan {
   bool optimal = false;                     // proven optimal (exact programme)
 };
 
+// One robot's times over every input location, from `start` (+inf where it has no viewpoint
+// that `distance` reaches): each location is represented by its candidate nearest the start.
+RobotTimes RobotTimesFrom(const std::vector<ExpectedTimeInput>& inputs,
+                          const Eigen::Vector2d& start, double speed_mps, DistanceOracle& distance);
+
 // sum_i P_i C_i of the robots' orders.
 double TeamObjective(const TeamInstance& instance, const std::vector<std::vector<size_t>>& orders);
 

@@ -139,4 +139,20 @@ class CostmapCache {
                                          const PlanRequest& request, const Eigen::Vector2d& start,
                                          const SearchProgress& progress = {});
 
+// One robot of a search on several, as the split sees it: where it will be free next, and its
+// own progress (what it may not be sent to, and the viewpoints it failed to reach).
+struct TeamMember {
+  Eigen::Vector2d start{0, 0};
+  SearchProgress progress;
+};
+
+// The split of the locations left between the robots of a kExpectedTime search: for each
+// member, the ids of its share, minimising the sum over the targets of the expected time to find
+// them (planner/team.hpp, on `belief`). Exact up to 10 locations, else the heuristic within its
+// budget; a location no member may plan is in no share. A member whose start is in an obstacle
+// gets none.
+[[nodiscard]] std::vector<std::set<std::string>> SplitBetween(
+    World& world, CostmapCache& cache, const PlanRequest& request,
+    const std::vector<TeamMember>& members, const planner::BeliefTable& belief);
+
 }  // namespace seekd::search

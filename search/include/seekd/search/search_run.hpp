@@ -15,8 +15,10 @@
 #include <optional>
 #include <stop_token>
 #include <string>
+#include <vector>
 
 #include "seekd/core/clock.hpp"
+#include "seekd/core/pose.hpp"
 #include "seekd/core/status.hpp"
 #include "seekd/hw/detector.hpp"
 #include "seekd/hw/robot_adapter.hpp"
@@ -51,6 +53,11 @@ struct StartRequest {
   double placement_tolerance_m = 0.5;
   RecoveryOptions recovery;
   std::string started_by;  // the caller's token name, for the audit trail
+  // A search on several robots (instead of `robot`), and where each is placed (empty: each
+  // starts where it stands; else one per robot).
+  std::vector<std::string> robots;
+  std::vector<Pose2D> starts;
+  bool team = false;  // set on each robot's part of a search on several
 };
 
 // The robot a search drives: adapters whose every call has a deadline, and the clock its time
@@ -98,10 +105,16 @@ struct RunContext {
   const Clock& calendar;  // dates the memory of objects
 };
 
+class Crew;
+
 class SearchRun {
  public:
   // `interrupted`: set when the stop is a shutdown (the search ends INTERRUPTED, not CANCELLED).
   SearchRun(RunContext ctx, std::string id, StartRequest request, SearchRobot robot,
+            std::stop_token stop, const std::atomic<bool>& interrupted);
+  // A search on several robots at once (request.robots, in the same order), each on its own
+  // thread: they share the belief and split the locations between them (search/src/crew.hpp).
+  SearchRun(RunContext ctx, std::string id, StartRequest request, std::vector<SearchRobot> robots,
             std::stop_token stop, const std::atomic<bool>& interrupted);
   ~SearchRun();
   SearchRun(const SearchRun&) = delete;
@@ -112,7 +125,9 @@ class SearchRun {
 
  private:
   class Loop;
-  std::unique_ptr<Loop> loop_;
+  std::string id_;
+  std::unique_ptr<Crew> crew_;  // several robots only
+  std::vector<std::unique_ptr<Loop>> loops_;
 };
 
 }  // namespace seekd::search

@@ -1,7 +1,7 @@
 #pragma once
 // Runs searches: one search = one robot following a plan, searching each location with a
-// strategy, replanning after each. Every event is written to SQLite before any watcher hears
-// of it.
+// strategy, replanning after each (or several robots sharing the plan and the belief). Every event
+// is written to SQLite before any watcher hears of it.
 
 #include <atomic>
 #include <chrono>
@@ -54,8 +54,11 @@ class SearchExecutor {
     std::atomic<bool> done{false};
     std::atomic<bool> interrupted{false};
   };
-  void Run(std::stop_token stop, std::string id, StartRequest request, search::SearchRobot robot,
-           Running* running);
+  void Run(std::stop_token stop, std::string id, StartRequest request,
+           std::vector<search::SearchRobot> robots, Running* running);
+  Result<std::vector<search::SearchRobot>> AcquireAll(const std::vector<std::string>& robot_ids,
+                                                      const std::string& map_id,
+                                                      const std::string& search_id);
   void Reap();  // joins the threads of finished searches
 
   storage::Database& db_;
