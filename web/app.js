@@ -59,28 +59,26 @@ async function viewHome() {
   const [{ robots }, { searches }] = await Promise.all([
     call("RobotService/ListRobots"), call("SearchService/ListSearches", { pageSize: 10 }),
   ]);
-  const robot = robots.find((r) => r.pose) || {};
   const history = el("ul", { class: "history feed" }, ...searches.map((s) =>
     el("li", {}, el("a", { href: "#/search/" + s.id, text: s.targets.join(", ") }),
        " " + stateWords(s))));
-  const canvas = mapCanvas({ robot: robot.pose });
+  const canvas = mapCanvas({ robots });
   show(canvas,
        el("button", { id: "find", onclick: () => (location.hash = "#/find"), text: "Find something" }),
        el("h2", { text: "Earlier searches" }),
        searches.length ? history : el("p", { class: "quiet", text: "None yet." }));
   live = new AbortController();
-  followRobot(canvas, robot.id, live.signal);
+  followRobots(canvas, live.signal);
 }
 
-// Redraws the robot where it is every two seconds while the home view is shown.
-async function followRobot(canvas, id, signal) {
-  while (id && !signal.aborted) {
+// Redraws the robots where they are every two seconds while the home view is shown.
+async function followRobots(canvas, signal) {
+  while (!signal.aborted) {
     await new Promise((r) => setTimeout(r, 2000));
     if (signal.aborted) return;
     const reply = await call("RobotService/ListRobots").catch(() => null);
-    const robot = reply && reply.robots.find((r) => r.id === id);
-    if (robot && robot.pose && !signal.aborted) {
-      drawMap(canvas, home.map, home.picture, { locations: home.locations, robot: robot.pose });
+    if (reply && !signal.aborted) {
+      drawMap(canvas, home.map, home.picture, { locations: home.locations, robots: reply.robots });
     }
   }
 }
@@ -100,19 +98,26 @@ async function viewFind() {
   // Where each was last seen, from seekd's memory (no robot moves); a refusal leaves it blank.
   objects.forEach((o, i) => call("ObjectService/WhereIs", { object: o.name, map: home.map.id })
     .then((w) => { boxes[i].querySelector(".seen").textContent = lastSeen(w); }).catch(() => {}));
-  const robot = el("select", { id: "robot", "aria-label": "robot" }, ...robots.map((r) =>
-    el("option", { value: r.id, text: r.id + (r.state === "IDLE" ? "" : " (" + r.state.toLowerCase() + ")") })));
+  // Every idle robot is ticked: they search together unless some are unticked.
+  const idle = robots.filter((r) => r.state === "IDLE");
+  const picks = robots.map((r) => el("label", {}, el("input", { type: "checkbox", value: r.id, id: "robot-" + r.id }),
+    el("span", {}, r.id, el("small", { class: "seen", text: r.state === "IDLE" ? "ready" : r.state.toLowerCase() }))));
+  picks.forEach((p) => { p.firstChild.checked = idle.some((r) => r.id === p.firstChild.value) || idle.length === 0; });
   const status = el("div");
   const start = async () => {
     const targets = boxes.map((b) => b.firstChild).filter((c) => c.checked).map((c) => c.value);
+    const chosen = picks.map((p) => p.firstChild).filter((c) => c.checked).map((c) => c.value);
     if (!targets.length) return status.replaceChildren(el("div", { class: "message error", text: "Choose what to find first." }));
+    if (!chosen.length) return status.replaceChildren(el("div", { class: "message error", text: "Choose a robot first." }));
+    const who = chosen.length === 1 ? { robot: chosen[0] } : { robots: chosen };
     try {
-      const search = await call("SearchService/StartSearch", { map: home.map.id, targets, robot: robot.value, stopWhenFound: true });
+      const search = await call("SearchService/StartSearch", { map: home.map.id, targets, ...who, stopWhenFound: true });
       location.hash = "#/search/" + search.id;
     } catch (e) { status.replaceChildren(problem(e)); }
   };
   show(el("h2", { text: "What should the robot find?" }), el("div", { class: "objects" }, ...boxes),
-       el("h2", { text: "Which robot?" }), robot, status,
+       el("h2", { text: robots.length > 1 ? "Which robots?" : "Which robot?" }),
+       el("div", { class: "objects", id: "robots" }, ...picks), status,
        el("button", { id: "start", onclick: start, text: "Start" }),
        el("button", { class: "secondary", onclick: () => (location.hash = "#/"), text: "Back" }));
 }
@@ -125,7 +130,9 @@ async function viewSearch(id) {
   const feed = el("ul", { id: "feed", class: "feed" });
   const result = el("section", { id: "result" });
   const stop = el("button", { class: "secondary", id: "stop", text: "Stop the search" });
-  const state = { route: [], robot: null, highlight: null };
+  // Each robot of the search, in its order: where it is and the route it has driven.
+  const ids = search.robots && search.robots.length ? search.robots : [search.robotId || ""];
+  const state = { robots: ids.map((r) => ({ id: r, pose: null, route: [] })), highlight: null, team: ids.length > 1 };
   const canvas = mapCanvas(state);
   stop.addEventListener("click", () => call("SearchService/CancelSearch", { id }).catch((e) => result.append(problem(e))));
   show(el("h2", { text: "Looking for " + search.targets.map((t) => "the " + t).join(" and ") }),
@@ -144,12 +151,14 @@ function render(e, v) {
     v.bar.style.width = Math.round((100 * e.locationsDone) / e.locationsTotal) + "%";
     v.progress.textContent = `${e.locationsDone} of ${e.locationsTotal} places searched · robot time ${Math.round(e.elapsedS || 0)} s`;
   }
-  if (e.robotPose && (e.robotPose.x || e.robotPose.y)) {
-    v.state.robot = e.robotPose;
-    v.state.route.push(e.robotPose);
+  const robot = v.state.robots.find((r) => r.id === e.robot) || (!e.robot && !v.state.team && v.state.robots[0]);
+  if (robot && e.robotPose && (e.robotPose.x || e.robotPose.y)) {
+    robot.pose = e.robotPose;
+    robot.route.push(e.robotPose);
   }
   if (e.locationName) v.state.highlight = e.locationName;
-  const words = describe(e);
+  const said = describe(e);
+  const words = said && v.state.team && e.robot ? e.robot + ": " + said : said;
   if (words) {
     const item = el("li", { "data-sequence": e.sequence, class: isFound(e) ? "found" : "", text: words });
     item.dataset.renderedAt = String(Date.now());

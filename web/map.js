@@ -36,7 +36,12 @@ export async function loadMapPicture(mapImage) {
   return createImageBitmap(new Blob([bytes], { type: "image/png" }));
 }
 
-// map: a Map message; picture: from loadMapPicture; state: {locations, robot, route, highlight}.
+// Each robot's colour, in the order the search names them.
+export const ROBOT_COLOURS = ["#a4262c", "#6b2fa0", "#b35900", "#0b6e4f"];
+
+// map: a Map message; picture: from loadMapPicture; state: {locations, robots, highlight}, where
+// robots is a list of {id, pose, route} (a route: the poses it has driven through); with more
+// than one, each is drawn in its own colour with its name.
 export function drawMap(canvas, map, picture, state) {
   const scale = Math.max(1, Math.floor(900 / picture.width));
   canvas.width = picture.width * scale;
@@ -72,28 +77,44 @@ export function drawMap(canvas, map, picture, state) {
     g.fillText(loc.name, x, ly);
     g.lineWidth = 2 * scale;
   }
-  const route = state.route || [];
-  if (route.length > 1) {
-    g.beginPath();
-    route.forEach((p, k) => (k ? g.lineTo(...px(p)) : g.moveTo(...px(p))));
-    g.strokeStyle = "rgba(164,38,44,0.7)";
-    g.setLineDash([4 * scale, 3 * scale]);
-    g.stroke();
-    g.setLineDash([]);
-  }
-  if (state.robot) drawRobot(g, px(state.robot), state.robot.yaw || 0, scale);
+  const robots = (state.robots || []).filter((r) => r.pose);
+  robots.forEach((r, i) => drawRoute(g, (r.route || []).map(px), ROBOT_COLOURS[i % ROBOT_COLOURS.length], scale));
+  robots.forEach((r, i) => drawRobot(g, px(r.pose), r.pose.yaw || 0, scale,
+                                     ROBOT_COLOURS[i % ROBOT_COLOURS.length], robots.length > 1 ? r.id : ""));
+  canvas.dataset.robots = robots.map((r) => r.id).join(",");
 }
 
-function drawRobot(g, [x, y], yaw, scale) {
+function drawRoute(g, points, colour, scale) {
+  if (points.length < 2) return;
+  g.beginPath();
+  points.forEach((p, k) => (k ? g.lineTo(...p) : g.moveTo(...p)));
+  g.strokeStyle = colour;
+  g.globalAlpha = 0.7;
+  g.setLineDash([4 * scale, 3 * scale]);
+  g.stroke();
+  g.setLineDash([]);
+  g.globalAlpha = 1;
+}
+
+function drawRobot(g, [x, y], yaw, scale, colour, name) {
   const r = 5 * scale;
   g.beginPath();
   g.arc(x, y, r, 0, 2 * Math.PI);
-  g.fillStyle = "#a4262c";
+  g.fillStyle = colour;
   g.fill();
   g.beginPath();
   g.moveTo(x, y);
   g.lineTo(x + 1.8 * r * Math.cos(yaw), y - 1.8 * r * Math.sin(yaw));
-  g.strokeStyle = "#a4262c";
+  g.strokeStyle = colour;
   g.lineWidth = 2 * scale;
   g.stroke();
+  if (!name) return;
+  g.textAlign = "left";
+  g.textBaseline = "bottom";
+  g.strokeStyle = "white";
+  g.lineWidth = 3 * scale;
+  g.strokeText(name, x + r, y - r);
+  g.fillStyle = colour;
+  g.fillText(name, x + r, y - r);
+  g.lineWidth = 2 * scale;
 }

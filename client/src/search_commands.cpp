@@ -202,27 +202,11 @@ int Watch(v1::SearchService::Stub& stub, const std::string& id, std::int64_t aft
   return PrintSummary(stub, id, got_any ? &last : nullptr, server);
 }
 
-// "x,y" or "x,y,yaw"; none for anything else.
-std::optional<v1::Pose2D> PoseOf(const std::string& text) {
-  std::vector<double> v;
-  std::stringstream in(text);
-  for (std::string part; std::getline(in, part, ',');) {
-    char* end = nullptr;
-    v.push_back(std::strtod(part.c_str(), &end));
-    if (part.empty() || *end != '\0') return std::nullopt;
-  }
-  if (v.size() < 2 || v.size() > 3) return std::nullopt;
-  v1::Pose2D pose;
-  pose.set_x(v[0]);
-  pose.set_y(v[1]);
-  if (v.size() == 3) pose.set_yaw(v[2]);
-  return pose;
-}
-
 struct SearchArgs {
   std::string map = "arena", strategy = "step-by-step", cost = "normal", distance = "euclidean", id,
               state;
-  std::vector<std::string> objects, robots = {"sim-1"}, starts;
+  std::vector<std::string> objects, robots = {"sim-1"};
+  std::vector<double> start;  // x, y[, yaw]; for several robots x, y, yaw each
   bool stop_when_found = false, watch = false, verbose = false;
   std::int64_t after = 0;
 };
@@ -283,12 +267,11 @@ class SearchCommands : public std::enable_shared_from_this<SearchCommands> {
         ->capture_default_str()
         ->check(CLI::IsMember({"euclidean", "path"}));
     start
-        ->add_option("--start", args_.starts,
-                     "Start pose x,y[,yaw] (default: the robot's pose); once per robot, in "
-                     "--robot's order, for several")
-        ->check(CLI::Validator(
-            [](std::string& s) { return PoseOf(s) ? std::string() : "expected x,y[,yaw]"; },
-            "X,Y[,YAW]"));
+        ->add_option("--start", args_.start,
+                     "Start pose x,y[,yaw] (default: the robot's pose); for several robots "
+                     "x,y,yaw once per robot, in --robot's order")
+        ->delimiter(',')
+        ->expected(2, 3 * 8);
     start->add_flag("--stop-when-found", args_.stop_when_found, "End once every target is found");
     start->add_flag("--watch", args_.watch, "Follow the search live until it ends");
     start->add_flag("-v,--verbose", args_.verbose, "With --watch: one line per event");
@@ -316,14 +299,27 @@ class SearchCommands : public std::enable_shared_from_this<SearchCommands> {
     request.set_strategy(Strategies().at(args_.strategy));
     request.set_cost_function(CostFunctions().at(args_.cost));
     request.set_distance(args_.distance == "path" ? v1::PATH : v1::EUCLIDEAN);
-    for (const auto& s : args_.starts) {
-      *(args_.robots.size() > 1 ? request.add_starts() : request.mutable_start()) = *PoseOf(s);
+    const size_t per = args_.robots.size() > 1 ? 3 : args_.start.size();
+    for (size_t i = 0; per >= 2 && i + per <= args_.start.size(); i += per) {
+      v1::Pose2D* pose = args_.robots.size() > 1 ? request.add_starts() : request.mutable_start();
+      pose->set_x(args_.start[i]);
+      pose->set_y(args_.start[i + 1]);
+      if (per > 2) pose->set_yaw(args_.start[i + 2]);
     }
     request.set_stop_when_found(args_.stop_when_found);
     return request;
   }
 
   int Start() {
+    const size_t robots = args_.robots.size();
+    if (robots > 1 && !args_.start.empty() && args_.start.size() != 3 * robots) {
+      std::cerr << "seekctl: with " << robots << " robots, --start takes x,y,yaw once per robot\n";
+      return 2;
+    }
+    if (robots == 1 && args_.start.size() > 3) {
+      std::cerr << "seekctl: --start takes x,y[,yaw] for one robot\n";
+      return 2;
+    }
     auto stub = v1::SearchService::NewStub(channel_());
     v1::Search s;
     if (auto status = stub->StartSearch(Context().get(), StartRequest(), &s); !status.ok())

@@ -2,10 +2,10 @@
 """The caregiver app in a real browser: Debian's chromium, headless, driven over the
 DevTools protocol, against the real seekd binary on loopback ports.
 
-An operator opens the app with a token, finds the glasses on the arena with the simulated robot
-(recognition in rendered frames, so there is a photo), reloads mid-search and sees the search go
-on with no event twice, sees the result with the photo and the place; a viewer token cannot
-start a search. Prints the time from an event being stored to it being on the page (p50/p99)
+An operator opens the app with a token, finds the glasses on the arena with the two simulated
+robots together (recognition in rendered frames, so there is a photo), reloads mid-search and
+sees the search go on with no event twice, sees the result with the photo and the place, both
+robots and their routes on the map; a viewer token cannot start a search. Prints the time from an event being stored to it being on the page (p50/p99)
 and the page's transfer size on first load. --screenshots DIR saves phone and desktop pictures.
 
 Exit 0: passed; 77: skipped (no chromium or no python3-websocket; the reason is printed)."""
@@ -63,6 +63,9 @@ class Seekd:
             f.write("robots:\n"
                     "  - {id: sim-1, adapter: sim, start: [8.5, 6.5, 3.14159], time_scale: 6,\n"
                     "     noise: false, seed: 1, detector: opencv,\n"
+                    "     objects: [{object: glasses, xy: [0.55, 3.65]}]}\n"
+                    "  - {id: sim-2, adapter: sim, start: [4.5, 3.0, 0], time_scale: 6,\n"
+                    "     noise: false, seed: 2, detector: opencv,\n"
                     "     objects: [{object: glasses, xy: [0.55, 3.65]}]}\n")
         self.log_path = os.path.join(work, "seekd.log")
         self.log = open(self.log_path, "w")
@@ -213,6 +216,11 @@ def run(args, work):
               .startswith("Done: everything was found"), "the page says the search succeeded")
         check("Found the glasses on the side table" in browser.js("document.body.innerText"),
               "the result names the object and the place")
+        drawn = browser.js("document.querySelector('canvas.map').dataset.robots")
+        check(drawn == "sim-1,sim-2", f"the map draws both robots of the search: {drawn!r}")
+        said = browser.js("[...document.querySelectorAll('#feed li')].map(li => li.textContent)"
+                          ".join('\\n')")
+        check("sim-1: " in said and "sim-2: " in said, "the feed says which robot did what")
         browser.wait("(document.getElementById('photo-glasses') || {}).naturalWidth > 0", 20,
                      "the detection photo")
         check(True, "the page shows the detection photo")
