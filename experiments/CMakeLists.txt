@@ -24,7 +24,8 @@ target_link_libraries(seekd_detection_study PUBLIC seekd_vision seekd_experiment
   OpenCV::calib3d fmt::fmt)
 
 # The runner drives the server's executor in-process, on the simulator's virtual clock.
-add_library(seekd_lab src/lab.cpp src/shelf_study.cpp src/team_study.cpp)
+add_library(seekd_lab src/lab.cpp src/shelf_study.cpp src/team_study.cpp
+  src/team_simulation.cpp)
 target_include_directories(seekd_lab PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(seekd_lab PUBLIC seekd_experiments seekd_homes seekd_server seekd_planner_study
   PRIVATE seekd_warnings nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt)

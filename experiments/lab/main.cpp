@@ -158,6 +158,27 @@ int RunShelfStudy(seekd::experiments::ShelfStudyOptions options, const std::stri
   return 0;
 }
 
+// The team study's searches on simulated robots, on the layouts given.
+int RunTeamSimulation(seekd::experiments::TeamSimulationOptions simulate,
+                      const seekd::experiments::LabOptions& lab, bool layouts_given,
+                      const std::string& out) {
+  simulate.seed = lab.seed;
+  if (layouts_given) simulate.layouts = lab.layouts;
+  auto rows = seekd::experiments::RunTeamSimulation(simulate);
+  if (!rows.ok()) {
+    std::cerr << "seekd-lab: " << rows.status().ToString() << "\n";
+    return 1;
+  }
+  const std::filesystem::path dir(out);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "team-simulation.csv") << seekd::experiments::TeamSimulationCsv(*rows);
+  const std::string report = seekd::experiments::TeamSimulationReport(*rows, simulate);
+  std::ofstream(dir / "team-simulation.md") << report;
+  std::cout << report << "\nwrote " << out << "/team-simulation.csv, " << out
+            << "/team-simulation.md\n";
+  return 0;
+}
+
 // The team study on the layouts given (small, medium and large unless --layouts says).
 int RunTeamStudy(seekd::experiments::TeamStudyOptions team,
                  const seekd::experiments::LabOptions& lab, bool layouts_given,
@@ -261,6 +282,16 @@ int main(int argc, char** argv) {
                  "Instead: plan one search for 1, 2 and 3 robots on this many generated homes per "
                  "layout (--layouts; docs/expected-time.md)")
       ->check(CLI::Range(1, 100000));
+  seekd::experiments::TeamSimulationOptions simulate;
+  simulate.homes = 0;
+  app.add_option("--team-simulate", simulate.homes,
+                 "Instead: search the team study's first homes of each layout for real, on 1, 2 "
+                 "and 3 simulated robots (docs/search.md)")
+      ->check(CLI::Range(1, 100000));
+  app.add_option("--team-time-scale", simulate.time_scale,
+                 "With --team-simulate: how much faster than real time the robots go")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 10000.0));
   int habit_study = 0;
   seekd::experiments::HabitStudyOptions habits;
   app.add_option("--habit-study", habit_study,
@@ -350,6 +381,9 @@ int main(int argc, char** argv) {
     return RunShelfStudy(shelves, out);
   }
   if (team.homes > 0) return RunTeamStudy(team, options, app.count("--layouts") > 0, out);
+  if (simulate.homes > 0) {
+    return RunTeamSimulation(simulate, options, app.count("--layouts") > 0, out);
+  }
   if (planner_study > 0) {
     seekd::experiments::PlannerStudyOptions study_options;
     study_options.homes = planner_study;

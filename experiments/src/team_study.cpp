@@ -18,9 +18,10 @@ namespace {
 
 constexpr int kExactMax = 10;  // the exact split up to this many locations (under 1 ms)
 
-// Robot 1 at the home's start; the others at seeded random free cells of its component.
-std::vector<Eigen::Vector2d> Starts(const GeneratedHome& home, const maps::Costmap& costmap,
-                                    std::uint64_t seed) {
+}  // namespace
+
+std::vector<Eigen::Vector2d> TeamStarts(const GeneratedHome& home, const maps::Costmap& costmap,
+                                        std::uint64_t seed) {
   std::vector<Eigen::Vector2d> starts = {home.start.head<2>()};
   const auto& components = costmap.Components();
   const auto component = components[costmap.Index(*costmap.CellAt(starts[0]))];
@@ -33,6 +34,8 @@ std::vector<Eigen::Vector2d> Starts(const GeneratedHome& home, const maps::Costm
     starts.push_back(costmap.Centre(costmap.CellOf(cells[pick(rng)])));
   return starts;
 }
+
+namespace {
 
 // What one robot's EXPECTED_TIME search plans (exact up to 16 locations, else the heuristic).
 planner::TimedOrder SingleRobotPlan(const planner::TimeInstance& instance,
@@ -81,7 +84,7 @@ Result<TeamStudyRow> StudyRow(const std::string& layout, int index,
     for (double q : in.target_probabilities) p += q;
     team.probability.push_back(p);
   }
-  for (const auto& start : Starts(home, costmap, seed))
+  for (const auto& start : TeamStarts(home, costmap, seed))
     team.robots.push_back(planner::RobotTimesFrom(inputs, start, options.speed_mps, oracle));
   TeamStudyRow row;
   row.layout = layout;

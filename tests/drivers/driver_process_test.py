@@ -139,10 +139,25 @@ def start_seekd(args, work, sim_port, py_port, tls_port, tls, cam_port):
                 f"  - {{id: sim-tls, adapter: remote, address: '127.0.0.1:{tls_port}',"
                 f" tls_ca: '{os.path.join(tls, 'ca.pem')}', detector: opencv}}\n"
                 f"  - {{id: py-cam, adapter: remote, address: '127.0.0.1:{cam_port}',"
-                f" detector: category}}\n")
+                f" detector: category}}\n"
+                "  - {id: sim-local, adapter: sim, start: [2.5, 4.5, 0], noise: false,\n"
+                "     objects: [{object: glasses, xy: [0.55, 3.65]}, {object: keys, xy: [7.2, 3.3]}]}\n")
     return Process([args.seekd, "--config", config, "--listen", "127.0.0.1:0",
                     "--http-listen", "127.0.0.1:0", "--models-dir", args.models,
                     "--db", os.path.join(work, "seekd.db")])
+
+
+def search_together(seekctl):
+    # One search on two robots behind drivers, then on a simulated robot and one behind a driver:
+    # the locations are split between them, and each robot's events name it.
+    for team in ("py-1,sim-remote", "sim-local,sim-remote"):
+        r = seekctl("search", "start", "--objects", "glasses,keys", "--robot", team,
+                    "--cost", "expected_time", "--watch", "-v", timeout=120)
+        check(r.returncode == 0 and "SUCCEEDED" in r.stdout,
+              f"the search on {team}: rc={r.returncode} {r.stdout[-800:]} {r.stderr}")
+        for robot in team.split(","):
+            check(re.search(rf"s {robot} arrived ", r.stdout) is not None,
+                  f"{robot} searched a share of the search on {team}: {r.stdout[-1500:]}")
 
 
 def check_photo(seekctl, search_id, work):
@@ -234,6 +249,7 @@ def run(args, work, children):
               f"search on {robot}: rc={r.returncode} {r.stdout[-600:]} {r.stderr}")
     check_photo(seekctl, re.search(r"started (\S+)", r.stdout).group(1), work)
     find_by_category(args, seekctl, work)
+    search_together(seekctl)
 
     # The sim driver dies mid-search and is restarted on its port.
     r = seekctl("search", "start", "--objects", "glasses,keys", "--robot", "sim-remote")

@@ -34,6 +34,29 @@ TEST(TeamStudyTest, AnotherRobotNeverLengthensAnExactPlanAndTheReportSaysSo) {
   EXPECT_EQ((*again)[3].expected_s[2], (*rows)[3].expected_s[2]);
 }
 
+TEST(TeamStudyTest, TwoSimulatedRobotsFindTheTargetsSoonerThanOne) {
+  TeamSimulationOptions options;
+  options.homes = 1;
+  options.layouts = {"small"};
+  options.time_scale = 200;
+  auto rows = RunTeamSimulation(options);
+  ASSERT_TRUE(rows.ok()) << rows.status().ToString();
+  ASSERT_EQ(rows->size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    const auto& r = (*rows)[k];
+    EXPECT_EQ(r.robots, k + 1);
+    EXPECT_EQ(r.state, "SUCCEEDED") << r.home << " with " << r.robots;
+    EXPECT_EQ(r.found, r.targets);
+    EXPECT_GT(r.find_s, 0);
+  }
+  // The split of the home: with two robots each target is found sooner on average.
+  EXPECT_LT((*rows)[1].find_s, (*rows)[0].find_s);
+  const std::string report = TeamSimulationReport(*rows, options);
+  EXPECT_NE(report.find("| small | 1 | 2 |"), std::string::npos) << report;
+  options.time_scale = 0;
+  EXPECT_EQ(RunTeamSimulation(options).status().code(), StatusCode::kInvalidArgument);
+}
+
 TEST(TeamStudyTest, RefusesNoHomesAndAnUnknownLayout) {
   TeamStudyOptions options;
   options.homes = 0;

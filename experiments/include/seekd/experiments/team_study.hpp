@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "seekd/core/status.hpp"
+#include "seekd/experiments/home_generator.hpp"
+#include "seekd/maps/costmap.hpp"
 
 namespace seekd::experiments {
 
@@ -34,6 +36,37 @@ struct TeamStudyRow {
 };
 
 [[nodiscard]] Result<std::vector<TeamStudyRow>> RunTeamStudy(const TeamStudyOptions& options);
+
+// Where the robots of a home's team start: robot 1 at the home's start, the others at seeded
+// random free cells of its component (kTeamStudyRobots in all).
+std::vector<Eigen::Vector2d> TeamStarts(const GeneratedHome& home, const maps::Costmap& costmap,
+                                        std::uint64_t seed);
+
+// The same homes and starts searched for real: seekd's executor in process, one search on 1, 2
+// and 3 simulated robots (noise off, paced at `time_scale` so that the robots' clocks keep
+// together), EXPECTED_TIME, ending once every target is found. The time to find a target is the
+// robot time of the first detection that counts it.
+struct TeamSimulationOptions {
+  int homes = 10;  // per layout
+  std::vector<std::string> layouts = {"small", "medium", "large"};
+  std::uint64_t seed = 1;
+  double time_scale = 100;
+};
+
+struct TeamSimulationRow {
+  std::string layout, home, state;
+  int robots = 1, targets = 0, found = 0;
+  double find_s = 0;   // mean over the targets found of the time to find, s
+  double robot_s = 0;  // the search's robot time
+};
+
+[[nodiscard]] Result<std::vector<TeamSimulationRow>> RunTeamSimulation(
+    const TeamSimulationOptions& options);
+std::string TeamSimulationCsv(const std::vector<TeamSimulationRow>& rows);
+// Per layout and count of robots: the mean time to find, its reduction against one robot (per
+// home, then the mean), and the share found.
+std::string TeamSimulationReport(const std::vector<TeamSimulationRow>& rows,
+                                 const TeamSimulationOptions& options);
 
 std::string TeamStudyCsv(const std::vector<TeamStudyRow>& rows);
 // Per layout: mean expected time with 1, 2, 3 robots, the mean and median reduction against one
