@@ -381,4 +381,30 @@ std::vector<std::set<std::string>> SplitBetween(World& world, CostmapCache& cach
   return shares;
 }
 
+Result<std::vector<PlanOutcome>> PlanTeam(World& world, CostmapCache& cache,
+                                          const PlanRequest& request,
+                                          const std::vector<Eigen::Vector2d>& starts) {
+  if (request.cost != planner::CostFunction::kExpectedTime) {
+    return Status::InvalidArgument("a plan for several robots needs cost_function EXPECTED_TIME");
+  }
+  std::vector<TeamMember> members;
+  for (size_t r = 0; r < starts.size(); ++r) {
+    SEEKD_RETURN_IF_ERROR(StartComponent(world, starts[r], request.costmap.robot_radius_m)
+                              .status()
+                              .WithPrefix("starts[" + std::to_string(r) + "]"));
+    members.push_back({starts[r], {}});
+  }
+  const auto shares = SplitBetween(world, cache, request, members, {});
+  std::vector<PlanOutcome> plans;
+  for (size_t r = 0; r < starts.size(); ++r) {
+    SearchProgress others;  // what the other robots search
+    for (size_t k = 0; k < shares.size(); ++k) {
+      if (k != r) others.exclude_location_ids.insert(shares[k].begin(), shares[k].end());
+    }
+    SEEKD_ASSIGN_OR_RETURN(auto plan, PlanOn(world, cache, request, starts[r], others));
+    plans.push_back(std::move(plan));
+  }
+  return plans;
+}
+
 }  // namespace seekd::search

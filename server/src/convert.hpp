@@ -25,6 +25,9 @@ void ToProto(const storage::ObjectRecord& in, v1::Object* out);
 void ToProto(const storage::PriorRecord& in, v1::Prior* out);
 v1::PriorCategory ToProto(PriorCategory category);
 void ToProto(const PlanRequest& request, const PlanOutcome& in, v1::SearchPlan* out);
+// A plan for several robots: one share per plan, the omissions and candidates of the first.
+void ToProto(const PlanRequest& request, const std::vector<PlanOutcome>& plans,
+             v1::SearchPlan* out);
 void ToProto(const storage::SearchRecord& in, v1::Search* out);
 void ToProto(const RobotStatus& in, v1::Robot* out);
 

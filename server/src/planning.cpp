@@ -73,4 +73,22 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
   return search::PlanOn(world, cache, request, request.start);
 }
 
+Result<std::vector<PlanOutcome>> MakeTeamPlan(storage::Database& db, CostmapCache& cache,
+                                              PlanRequest request,
+                                              const std::vector<Eigen::Vector2d>& starts) {
+  constexpr size_t kMaxRobots = 8;
+  if (starts.size() > kMaxRobots) {
+    return Status::InvalidArgument("a plan is for at most " + std::to_string(kMaxRobots) +
+                                   " robots, got " + std::to_string(starts.size()) + " starts");
+  }
+  for (size_t r = 0; r < starts.size(); ++r) {
+    request.start = starts[r];  // each start is checked as a single plan's would be
+    SEEKD_RETURN_IF_ERROR(
+        ValidatePlanRequest(request).WithPrefix("starts[" + std::to_string(r) + "]"));
+  }
+  request.start = starts[0];  // LoadWorld's errors about it give its coordinates
+  SEEKD_ASSIGN_OR_RETURN(World world, LoadWorld(db, cache, request));
+  return search::PlanTeam(world, cache, request, starts);
+}
+
 }  // namespace seekd::server

@@ -17,6 +17,7 @@ grpc::Status SearchServiceImpl::PlanSearch(grpc::ServerContext*,
   const auto started = std::chrono::steady_clock::now();
   SEEKD_GRPC_ASSIGN_OR_RETURN(auto plan_request, FromProto(*request));
   plan_request.now_s = executor_.calendar().NowS();
+  if (request->starts_size() > 0) return PlanForSeveral(*request, plan_request, response);
   SEEKD_GRPC_ASSIGN_OR_RETURN(auto outcome, MakePlan(db_, costmaps_, plan_request));
   ToProto(plan_request, outcome, response);
   const double ms =
@@ -25,6 +26,23 @@ grpc::Status SearchServiceImpl::PlanSearch(grpc::ServerContext*,
       "plan made: map={} targets={} cost={} steps={} omitted={} distance={:.2f} m in {:.1f} ms",
       outcome.map.id, fmt::join(outcome.targets, ","), planner::ToString(plan_request.cost),
       outcome.plan.steps.size(), outcome.plan.omitted.size(), outcome.plan.total_distance_m, ms);
+  return grpc::Status::OK;
+}
+
+// PlanSearch with several starts: one share per robot.
+grpc::Status SearchServiceImpl::PlanForSeveral(const v1::PlanSearchRequest& request,
+                                               const PlanRequest& plan_request,
+                                               v1::SearchPlan* response) {
+  if (request.has_start()) {
+    return ToGrpc(
+        Status::InvalidArgument("give start for one robot or starts for several, not both"));
+  }
+  std::vector<Eigen::Vector2d> starts;
+  for (const auto& s : request.starts()) starts.emplace_back(s.x(), s.y());
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto plans, MakeTeamPlan(db_, costmaps_, plan_request, starts));
+  ToProto(plan_request, plans, response);
+  SPDLOG_INFO("plan made: map={} targets={} for {} robots, expected {:.1f} s", plans[0].map.id,
+              fmt::join(plans[0].targets, ","), plans.size(), response->expected_time_s());
   return grpc::Status::OK;
 }
 

@@ -120,6 +120,9 @@ class SearchServiceImpl final : public WatchService {
                                  v1::DetectionImage*) override;
 
  private:
+  grpc::Status PlanForSeveral(const v1::PlanSearchRequest& request, const PlanRequest& plan_request,
+                              v1::SearchPlan* response);
+
   storage::Database& db_;
   CostmapCache& costmaps_;
   SearchExecutor& executor_;

@@ -200,6 +200,29 @@ void ToProto(const PlanRequest& request, const PlanOutcome& in, v1::SearchPlan* 
   out->set_optimal(in.expected->optimal);
 }
 
+void ToProto(const PlanRequest& request, const std::vector<PlanOutcome>& plans,
+             v1::SearchPlan* out) {
+  ToProto(request, plans.front(), out);
+  out->clear_steps();
+  out->clear_expected();
+  double expected = 0, longest = 0, metres = 0;
+  for (const auto& plan : plans) {
+    v1::SearchPlan one;
+    StepsToProto(plan, &one);
+    v1::RobotShare* share = out->add_shares();
+    *share->mutable_steps() = std::move(*one.mutable_steps());
+    share->set_expected_time_s(plan.expected ? plan.expected->expected_s : 0);
+    share->set_total_time_s(plan.plan.total_time_s);
+    expected += share->expected_time_s();
+    longest = std::max(longest, plan.plan.total_time_s);
+    metres += plan.plan.total_distance_m;
+  }
+  out->set_expected_time_s(expected);
+  out->set_total_time_s(longest);
+  out->set_total_distance_m(metres);
+  out->set_optimal(false);  // each share's order may be; the split is not reported as proven
+}
+
 }  // namespace seekd::server
 
 namespace seekd::server {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <set>
 
 #include "arena_robot.hpp"
 #include "seekd/v1/search.grpc.pb.h"
@@ -100,6 +101,62 @@ TEST_F(ExpectedTimeServiceTest, PlanReportsTheExpectedTimeItMinimises) {
   v1::SearchPlan v;
   ASSERT_TRUE(search->PlanSearch(Ctx().get(), visit, &v).ok());
   EXPECT_LT(v.expected_time_s(), plan.expected_time_s());
+}
+
+TEST_F(ExpectedTimeServiceTest, APlanForTwoRobotsSplitsTheLocationsForLessExpectedTime) {
+  v1::SearchPlan alone;
+  ASSERT_TRUE(search->PlanSearch(Ctx().get(), Plan(), &alone).ok());
+  auto r = Plan();
+  r.clear_start();
+  *r.add_starts() = Plan().start();
+  r.add_starts()->set_x(2.5);
+  r.mutable_starts(1)->set_y(4.5);
+  v1::SearchPlan two;
+  const auto status = search->PlanSearch(Ctx().get(), r, &two);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_EQ(two.shares_size(), 2);
+  EXPECT_EQ(two.steps_size(), 0);
+  std::multiset<std::string> planned, planned_alone;
+  double sum = 0;
+  for (const auto& share : two.shares()) {
+    EXPECT_GT(share.steps_size(), 0);
+    for (const auto& s : share.steps()) planned.insert(s.location_name());
+    sum += share.expected_time_s();
+  }
+  for (const auto& s : alone.steps()) planned_alone.insert(s.location_name());
+  EXPECT_EQ(planned, planned_alone);  // each location once, between the two
+  EXPECT_NEAR(two.expected_time_s(), sum, 1e-9);
+  EXPECT_LT(two.expected_time_s(), 0.8 * alone.expected_time_s());
+
+  struct Case {
+    const char* what;
+    std::function<void(v1::PlanSearchRequest&)> change;
+    grpc::StatusCode code;
+    const char* says;
+  };
+  const std::vector<Case> cases = {
+      {"the paper's cost", [](auto& q) { q.set_cost_function(v1::NORMAL); },
+       grpc::StatusCode::INVALID_ARGUMENT, "EXPECTED_TIME"},
+      {"a start off the map", [](auto& q) { q.mutable_starts(1)->set_x(80); },
+       grpc::StatusCode::INVALID_ARGUMENT, "starts[1]"},
+      {"a start in a wall",
+       [](auto& q) {
+         q.mutable_starts(1)->set_x(0.02);
+         q.mutable_starts(1)->set_y(0.02);
+       },
+       grpc::StatusCode::FAILED_PRECONDITION, "starts[1]"},
+      {"start and starts", [](auto& q) { *q.mutable_start() = q.starts(0); },
+       grpc::StatusCode::INVALID_ARGUMENT, "not both"},
+  };
+  for (const auto& c : cases) {
+    auto q = r;
+    c.change(q);
+    v1::SearchPlan plan;
+    const auto refused = search->PlanSearch(Ctx().get(), q, &plan);
+    EXPECT_EQ(refused.error_code(), c.code) << c.what << ": " << refused.error_message();
+    EXPECT_NE(refused.error_message().find(c.says), std::string::npos)
+        << c.what << ": " << refused.error_message();
+  }
 }
 
 TEST_F(ExpectedTimeServiceTest, RefusesAModelThatMakesNoSense) {

@@ -155,4 +155,12 @@ struct TeamMember {
     World& world, CostmapCache& cache, const PlanRequest& request,
     const std::vector<TeamMember>& members, const planner::BeliefTable& belief);
 
+// A kExpectedTime plan for several robots at once: the split of the locations between them
+// (SplitBetween), then each robot's share in its own order from its start. INVALID_ARGUMENT for
+// another cost function or a start off the map, FAILED_PRECONDITION for a start in an obstacle,
+// each naming starts[i].
+[[nodiscard]] Result<std::vector<PlanOutcome>> PlanTeam(World& world, CostmapCache& cache,
+                                                        const PlanRequest& request,
+                                                        const std::vector<Eigen::Vector2d>& starts);
+
 }  // namespace seekd::search

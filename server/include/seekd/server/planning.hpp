@@ -34,5 +34,9 @@ using search::World;
 // PlanSearch: the request validated, its world loaded, one plan on it.
 [[nodiscard]] Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
                                            const PlanRequest& request);
+// The same for several robots at once (search::PlanTeam), one plan per start.
+[[nodiscard]] Result<std::vector<PlanOutcome>> MakeTeamPlan(
+    storage::Database& db, CostmapCache& cache, PlanRequest request,
+    const std::vector<Eigen::Vector2d>& starts);
 
 }  // namespace seekd::server
