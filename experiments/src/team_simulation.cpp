@@ -62,18 +62,15 @@ Result<TeamSimulationRow> SearchOnce(InProcessSeekd& lab, const server::StartReq
   SEEKD_ASSIGN_OR_RETURN(const auto events, lab.log.After(search.id, 0, 1000000));
   TeamSimulationRow row;
   row.state = std::string(storage::ToString(record.state));
-  row.targets = static_cast<int>(request.plan.targets.size());
-  std::map<std::string, double> found_at;
+  row.targets = request.plan.targets;
   for (const auto& e : events) {
     for (const auto& d : e.detections()) {
       if (!d.accepted()) continue;
-      auto [it, fresh] = found_at.try_emplace(d.object(), e.elapsed_s());
+      auto [it, fresh] = row.found_s.try_emplace(d.object(), e.elapsed_s());
       if (!fresh) it->second = std::min(it->second, e.elapsed_s());
     }
     if (e.kind() == v1::SearchEvent::FINISHED) row.robot_s = e.elapsed_s();
   }
-  row.found = static_cast<int>(found_at.size());
-  for (const auto& [object, t] : found_at) row.find_s += t / row.found;
   return row;
 }
 
@@ -121,13 +118,59 @@ Result<std::vector<TeamSimulationRow>> RunTeamSimulation(const TeamSimulationOpt
 }
 
 std::string TeamSimulationCsv(const std::vector<TeamSimulationRow>& rows) {
-  std::string out = "layout,home,robots,state,targets,found,find_s,robot_s\n";
+  std::string out = "layout,home,robots,state,robot_s,target,found,find_s\n";
   for (const auto& r : rows) {
-    out += fmt::format("{},{},{},{},{},{},{:.1f},{:.1f}\n", r.layout, r.home, r.robots, r.state,
-                       r.targets, r.found, r.find_s, r.robot_s);
+    for (const auto& target : r.targets) {
+      const auto it = r.found_s.find(target);
+      out += fmt::format("{},{},{},{},{:.1f},{},{},{}\n", r.layout, r.home, r.robots, r.state,
+                         r.robot_s, target, it != r.found_s.end() ? 1 : 0,
+                         it != r.found_s.end() ? fmt::format("{:.1f}", it->second) : "");
+    }
   }
   return out;
 }
+
+namespace {
+
+// One layout's lines of the report: with k robots, the targets found, and over the targets that
+// every count of robots found, the mean time to find.
+std::string LayoutLines(const std::vector<TeamSimulationRow>& rows, const std::string& layout) {
+  // (home, target) -> the time to find with 1, 2, 3 robots (negative: not found)
+  std::map<std::pair<std::string, std::string>, std::vector<double>> times;
+  int found[kTeamStudyRobots] = {}, targets = 0, homes = 0;
+  for (const auto& r : rows) {
+    if (r.layout != layout) continue;
+    homes += r.robots == 1;
+    targets += r.robots == 1 ? static_cast<int>(r.targets.size()) : 0;
+    found[r.robots - 1] += static_cast<int>(r.found_s.size());
+    for (const auto& target : r.targets) {
+      auto& t = times[{r.home, target}];
+      t.resize(kTeamStudyRobots, -1);
+      if (auto it = r.found_s.find(target); it != r.found_s.end()) t[r.robots - 1] = it->second;
+    }
+  }
+  std::vector<double> by[kTeamStudyRobots], cut[kTeamStudyRobots];
+  for (const auto& [pair, t] : times) {
+    if (*std::min_element(t.begin(), t.end()) < 0) continue;  // not found by every count
+    for (int k = 0; k < kTeamStudyRobots; ++k) {
+      by[k].push_back(t[k]);
+      if (t[0] > 0) cut[k].push_back(100 * (1 - t[k] / t[0]));
+    }
+  }
+  std::string out;
+  const double alone = Summarise(by[0]).mean;
+  for (int k = 0; k < kTeamStudyRobots; ++k) {
+    const double mean = Summarise(by[k]).mean;
+    out += fmt::format("| {} | {} | {} | {} of {} | {} | {:.1f} | {} |\n", layout, homes, k + 1,
+                       found[k], targets, by[k].size(), mean,
+                       k == 0 ? "-"
+                              : fmt::format("{:.1f} % / {:.1f} %", 100 * (1 - mean / alone),
+                                            Summarise(cut[k]).median));
+  }
+  return out;
+}
+
+}  // namespace
 
 std::string TeamSimulationReport(const std::vector<TeamSimulationRow>& rows,
                                  const TeamSimulationOptions& options) {
@@ -136,36 +179,14 @@ std::string TeamSimulationReport(const std::vector<TeamSimulationRow>& rows,
       "`seekd-lab --team-simulate {} --seed {}`: the team study's homes and starts, each "
       "searched by seekd's executor on 1, 2 and 3 simulated robots (noise off, {}x real time), "
       "EXPECTED_TIME on the annotated priors, ending once every target is found. Time to find = "
-      "the robot time of the first detection that counts the target, averaged over the targets "
-      "found; reduction = 1 - (with k robots) / (with one), per home, then the mean.\n\n"
-      "| layout | homes | robots | time to find (mean s) | reduction (mean / median) | found | "
-      "search's robot time (mean s) |\n| --- | --- | --- | --- | --- | --- | --- |\n",
+      "the robot time of the first detection that counts the target. The times compare the "
+      "targets that every count of robots found (a target none found is the simulated camera "
+      "missing it from the viewpoints searched); less = 1 - (mean with k robots) / (mean with "
+      "one), and the median of that per target.\n\n"
+      "| layout | homes | robots | found | compared | time to find (mean s) | less: of the mean "
+      "/ median per target |\n| --- | --- | --- | --- | --- | --- | --- |\n",
       options.homes, options.seed, options.time_scale);
-  std::map<std::pair<std::string, std::string>, double> alone;  // (layout, home) -> 1 robot
-  for (const auto& r : rows)
-    if (r.robots == 1) alone[{r.layout, r.home}] = r.find_s;
-  for (const auto& layout : options.layouts) {
-    for (int robots = 1; robots <= kTeamStudyRobots; ++robots) {
-      std::vector<double> find, cut, robot_s;
-      int found = 0, targets = 0, homes = 0;
-      for (const auto& r : rows) {
-        if (r.layout != layout || r.robots != robots) continue;
-        ++homes;
-        find.push_back(r.find_s);
-        robot_s.push_back(r.robot_s);
-        found += r.found;
-        targets += r.targets;
-        const double one = alone[{r.layout, r.home}];
-        if (one > 0) cut.push_back(100 * (1 - r.find_s / one));
-      }
-      if (homes == 0) continue;
-      const auto c = Summarise(cut);
-      out += fmt::format("| {} | {} | {} | {:.1f} | {} | {} of {} | {:.1f} |\n", layout, homes,
-                         robots, Summarise(find).mean,
-                         robots == 1 ? "-" : fmt::format("{:.1f} % / {:.1f} %", c.mean, c.median),
-                         found, targets, Summarise(robot_s).mean);
-    }
-  }
+  for (const auto& layout : options.layouts) out += LayoutLines(rows, layout);
   return out;
 }
 

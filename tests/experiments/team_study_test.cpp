@@ -42,17 +42,20 @@ TEST(TeamStudyTest, TwoSimulatedRobotsFindTheTargetsSoonerThanOne) {
   auto rows = RunTeamSimulation(options);
   ASSERT_TRUE(rows.ok()) << rows.status().ToString();
   ASSERT_EQ(rows->size(), 3u);
+  double mean[3] = {};
   for (int k = 0; k < 3; ++k) {
     const auto& r = (*rows)[k];
     EXPECT_EQ(r.robots, k + 1);
     EXPECT_EQ(r.state, "SUCCEEDED") << r.home << " with " << r.robots;
-    EXPECT_EQ(r.found, r.targets);
-    EXPECT_GT(r.find_s, 0);
+    ASSERT_EQ(r.found_s.size(), r.targets.size());
+    for (const auto& [target, t] : r.found_s) mean[k] += t / r.targets.size();
   }
-  // The split of the home: with two robots each target is found sooner on average.
-  EXPECT_LT((*rows)[1].find_s, (*rows)[0].find_s);
+  // The split of the home: with two robots the targets are found sooner on average.
+  EXPECT_LT(mean[1], mean[0]);
   const std::string report = TeamSimulationReport(*rows, options);
-  EXPECT_NE(report.find("| small | 1 | 2 |"), std::string::npos) << report;
+  EXPECT_NE(report.find("| small | 1 | 2 | 3 of 3 | 3 |"), std::string::npos) << report;
+  const std::string csv = TeamSimulationCsv(*rows);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 3 * 3) << csv;
   options.time_scale = 0;
   EXPECT_EQ(RunTeamSimulation(options).status().code(), StatusCode::kInvalidArgument);
 }

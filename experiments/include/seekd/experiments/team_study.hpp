@@ -8,6 +8,7 @@
 // the baseline is the best one-robot plan seekd makes.
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -55,16 +56,17 @@ struct TeamSimulationOptions {
 
 struct TeamSimulationRow {
   std::string layout, home, state;
-  int robots = 1, targets = 0, found = 0;
-  double find_s = 0;   // mean over the targets found of the time to find, s
-  double robot_s = 0;  // the search's robot time
+  int robots = 1;
+  std::vector<std::string> targets;
+  std::map<std::string, double> found_s;  // target -> robot time of its first counted detection
+  double robot_s = 0;                     // the search's robot time
 };
 
 [[nodiscard]] Result<std::vector<TeamSimulationRow>> RunTeamSimulation(
     const TeamSimulationOptions& options);
 std::string TeamSimulationCsv(const std::vector<TeamSimulationRow>& rows);
-// Per layout and count of robots: the mean time to find, its reduction against one robot (per
-// home, then the mean), and the share found.
+// Per layout and count of robots: the share found, and over the targets every count of robots
+// found, the mean time to find and its reduction against one robot.
 std::string TeamSimulationReport(const std::vector<TeamSimulationRow>& rows,
                                  const TeamSimulationOptions& options);
 
