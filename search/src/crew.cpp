@@ -31,9 +31,16 @@ void Crew::News() {
   changed_.notify_all();
 }
 
-bool Crew::Gather(size_t m, std::stop_token stop) {
+bool Crew::Leads(size_t m) const {
+  std::scoped_lock lock(mutex_);
+  for (size_t k = 0; k < m; ++k) {
+    if (members_[k].in) return false;
+  }
+  return true;
+}
+
+bool Crew::Gather(std::stop_token stop) {
   std::unique_lock lock(mutex_);
-  (void)m;
   const std::uint64_t generation = gathered_;
   ++gathering_;
   const auto in = [&] {

@@ -51,7 +51,9 @@ class Crew {
   void Enlist(size_t m, std::stop_source halt);
 
   // Waits until every member still in the search has called it (or `stop`); false when stopped.
-  bool Gather(size_t m, std::stop_token stop);
+  bool Gather(std::stop_token stop);
+  // The member speaks for the search (its state changes): the first still in it.
+  bool Leads(size_t m) const;
   // Where the member stands before its first plan.
   void Stand(size_t m, const Eigen::Vector2d& at);
 

@@ -382,9 +382,9 @@ bool SearchRun::Loop::Begin() {
     recorder_.SetState(SearchState::kRunning, "");
     return true;
   }
-  const bool gathered = crew_->Gather(member_, run_.halt.get_token());
-  if (gathered && member_ == 0) recorder_.SetState(SearchState::kRunning, "");
-  if (!gathered || !crew_->Gather(member_, run_.halt.get_token())) {
+  const bool gathered = crew_->Gather(run_.halt.get_token());
+  if (gathered && crew_->Leads(member_)) recorder_.SetState(SearchState::kRunning, "");
+  if (!gathered || !crew_->Gather(run_.halt.get_token())) {
     Finish(StoppedState(), "stopped before it began");
     return false;
   }
@@ -442,7 +442,7 @@ bool SearchRun::Loop::MakeFirstPlan() {
   navigator_.RefreshPose();
   if (crew_) {  // every robot stands before the first split
     crew_->Stand(member_, run_.pose.xy());
-    if (!crew_->Gather(member_, run_.halt.get_token())) {
+    if (!crew_->Gather(run_.halt.get_token())) {
       Finish(StoppedState(), "stopped before planning");
       return false;
     }
@@ -708,6 +708,7 @@ bool SearchRun::Loop::AddDetections(const storage::LocationRecord& location,
     if (out.accepted) KeepPhoto(d, out);
     if (!out.accepted || !run_.found.insert(d.object).second) continue;
     if (crew_ && !crew_->Found(member_, d.object, location.spec.name)) continue;  // by another
+    if (crew_) run_.found = crew_->found();  // what the others found too, in the search's row
     newly_found = true;
     found_at_[d.object] = {location.spec.name, searched_};
     memory.sightings.push_back({d.object, plan_.map.id, location.spec.name, d.position.x(),

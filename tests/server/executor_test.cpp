@@ -7,6 +7,7 @@
 #include <google/protobuf/util/time_util.h>
 #include <gtest/gtest.h>
 
+#include <set>
 #include <thread>
 
 #include "arena_robot.hpp"
@@ -72,6 +73,9 @@ class ExecutorTest : public ::testing::Test {
     RobotConfig robot = seekd::testing::ArenaSimRobot();
     robot.sim.time_scale = time_scale;
     robot.pose_updates_hz = pose_updates_hz;
+    ASSERT_TRUE(robots->AddConfigured(robot).ok());
+    robot.id = "sim-2";  // for the searches on two robots
+    robot.start = Pose2D{2.5, 4.5, 0};
     ASSERT_TRUE(robots->AddConfigured(robot).ok());
     log = std::make_unique<EventLog>(*db);
     executor = std::make_unique<SearchExecutor>(*db, costmaps, *robots, *log);
@@ -151,6 +155,41 @@ TEST_F(ExecutorTest, ACancelFromAnotherThreadEndsTheSearchForEveryWatcher) {
   });
   ExpectSameAndContiguous(watchers);
   EXPECT_EQ(watchers[0].events.back().state(), v1::CANCELLED);
+}
+
+// One search on two robots, each on its own thread and sharing the crew (the case TSan runs for
+// it): every watcher sees the same events once, both robots search, and a cancel from another
+// thread stops both and frees them.
+TEST_F(ExecutorTest, TwoRobotsShareOneSearchAndACancelStopsBoth) {
+  StartRequest request;
+  request.plan.map = "arena";
+  request.plan.targets = {"glasses", "keys"};
+  request.plan.cost = planner::CostFunction::kExpectedTime;
+  request.robots = {"sim-1", "sim-2"};
+  request.starts = {{8.5, 6.5, 3.14159}, {2.5, 4.5, 0}};
+  auto search = executor->Start(request);
+  ASSERT_TRUE(search.ok()) << search.status().ToString();
+  const auto watchers = WatchWith(search->id, 3);
+  ExpectSameAndContiguous(watchers);
+  std::set<std::string> arrived;
+  for (const auto& e : watchers[0].events)
+    if (e.kind() == v1::SearchEvent::ARRIVED) arrived.insert(e.robot());
+  EXPECT_EQ(arrived, (std::set<std::string>{"sim-1", "sim-2"}));
+  EXPECT_EQ(watchers[0].events.back().state(), v1::SUCCEEDED)
+      << watchers[0].events.back().message();
+
+  Close();
+  time_scale = 20;  // paced, so the cancel lands mid-search
+  ASSERT_NO_FATAL_FAILURE(Open(0));
+  search = executor->Start(request);
+  ASSERT_TRUE(search.ok()) << search.status().ToString();
+  const auto cancelled = WatchWith(search->id, 2, [&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    EXPECT_TRUE(executor->Cancel(search->id).ok());
+  });
+  ExpectSameAndContiguous(cancelled);
+  EXPECT_EQ(cancelled[0].events.back().state(), v1::CANCELLED);
+  for (const auto* id : {"sim-1", "sim-2"}) EXPECT_EQ(robots->Get(id)->current_search, "") << id;
 }
 
 TEST_F(ExecutorTest, AShutdownInterruptsARunningSearchForEveryWatcher) {
