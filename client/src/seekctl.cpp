@@ -246,10 +246,12 @@ void Seekctl::AddPlanCommand(CLI::App& app) {
   plan->add_option("--objects", objects_, "Target objects, comma-separated")
       ->required()
       ->delimiter(',');
-  plan->add_option("--start", start_, "Start pose x,y[,yaw] in metres and radians")
+  plan->add_option("--start", start_,
+                   "Start pose x,y[,yaw] in metres and radians; for several robots (expected_time) "
+                   "x,y,yaw once per robot")
       ->required()
       ->delimiter(',')
-      ->expected(2, 3);
+      ->expected(2, 3 * 8);
   plan->add_option("--cost", cost_, kCostHelp)
       ->capture_default_str()
       ->check(CLI::IsMember(Words(CostFunctions())));
@@ -482,6 +484,14 @@ int Seekctl::SetObjectCategories() {
 }
 
 int Seekctl::Plan() {
+  if (start_.size() > 3 && start_.size() % 3 != 0) {
+    std::cerr << "seekctl: --start takes x,y[,yaw] for one robot, or x,y,yaw once per robot\n";
+    return 2;
+  }
+  if (start_.size() > 3 && !output_.empty()) {
+    std::cerr << "seekctl: --png draws a plan for one robot\n";
+    return 2;
+  }
   const v1::PlanSearchRequest request = PlanRequest();
   v1::SearchPlan plan;
   auto status = v1::SearchService::NewStub(Channel())->PlanSearch(Context().get(), request, &plan);
@@ -494,9 +504,13 @@ v1::PlanSearchRequest Seekctl::PlanRequest() const {
   v1::PlanSearchRequest request;
   request.set_map(map_);
   for (const auto& o : objects_) request.add_targets(o);
-  request.mutable_start()->set_x(start_[0]);
-  request.mutable_start()->set_y(start_[1]);
-  if (start_.size() > 2) request.mutable_start()->set_yaw(start_[2]);
+  const size_t per = start_.size() > 3 ? 3 : start_.size();
+  for (size_t i = 0; i + per <= start_.size(); i += per) {
+    v1::Pose2D* pose = start_.size() > 3 ? request.add_starts() : request.mutable_start();
+    pose->set_x(start_[i]);
+    pose->set_y(start_[i + 1]);
+    if (per > 2) pose->set_yaw(start_[i + 2]);
+  }
   request.set_cost_function(CostFunctions().at(cost_));
   request.set_strategy(Strategies().at(strategy_));
   request.set_distance(distance_ == "path" ? v1::PATH : v1::EUCLIDEAN);
@@ -514,23 +528,45 @@ v1::PlanSearchRequest Seekctl::PlanRequest() const {
   return request;
 }
 
-void Seekctl::PrintPlan(const v1::SearchPlan& plan) const {
-  std::string targets;
-  for (const auto& t : plan.targets()) targets += (targets.empty() ? "" : ", ") + t;
-  const std::string distance = Lower(v1::DistanceKind_Name(plan.distance()));
-  std::cout << "plan on " << map_ << " for " << targets << " (cost " << cost_ << ", distance "
-            << distance << "): " << plan.steps_size() << " steps, "
-            << Fixed(plan.total_distance_m(), 2) << " m, " << Fixed(plan.total_time_s(), 1)
-            << " s at " << Fixed(plan.parameters().speed_mps(), 2) << " m/s\n";
+namespace {
+
+// A plan's steps as a table.
+void PrintSteps(const google::protobuf::RepeatedPtrField<v1::PlanStep>& steps) {
+  if (steps.empty()) return;
   Table t({"STEP", "LOCATION", "VIEWPOINT (m)", "DISTANCE (m)", "TIME (s)", "VALUE", "COST"});
-  for (int i = 0; i < plan.steps_size(); ++i) {
-    const auto& s = plan.steps(i);
+  for (int i = 0; i < steps.size(); ++i) {
+    const auto& s = steps[i];
     t.AddRow({std::to_string(i + 1), s.location_name(),
               "(" + Fixed(s.viewpoint().x(), 2) + ", " + Fixed(s.viewpoint().y(), 2) + ")",
               Fixed(s.distance_m(), 2), Fixed(s.travel_time_s(), 1), Fixed(s.location_value(), 2),
               Fixed(s.cost(), 2)});
   }
   t.Print(std::cout);
+}
+
+}  // namespace
+
+void Seekctl::PrintPlan(const v1::SearchPlan& plan) const {
+  std::string targets;
+  for (const auto& t : plan.targets()) targets += (targets.empty() ? "" : ", ") + t;
+  const std::string distance = Lower(v1::DistanceKind_Name(plan.distance()));
+  int steps = plan.steps_size();
+  for (const auto& share : plan.shares()) steps += share.steps_size();
+  std::cout << "plan on " << map_ << " for " << targets << " (cost " << cost_ << ", distance "
+            << distance << ")"
+            << (plan.shares_size() > 1 ? " for " + std::to_string(plan.shares_size()) + " robots"
+                                       : "")
+            << ": " << steps << " steps, " << Fixed(plan.total_distance_m(), 2) << " m, "
+            << Fixed(plan.total_time_s(), 1) << " s at " << Fixed(plan.parameters().speed_mps(), 2)
+            << " m/s\n";
+  PrintSteps(plan.steps());
+  for (int r = 0; r < plan.shares_size(); ++r) {
+    const auto& share = plan.shares(r);
+    std::cout << "robot " << r + 1 << ": " << share.steps_size() << " steps, "
+              << Fixed(share.total_time_s(), 1) << " s, expected "
+              << Fixed(share.expected_time_s(), 1) << " s\n";
+    PrintSteps(share.steps());
+  }
   for (const auto& o : plan.omitted()) {
     std::cout << "omitted: " << o.location_name() << " (" << o.reason() << ")\n";
   }

@@ -131,10 +131,8 @@ class SearchRun::Loop {
 
 SearchRun::SearchRun(RunContext ctx, std::string id, StartRequest request, SearchRobot robot,
                      std::stop_token stop, const std::atomic<bool>& interrupted)
-    : id_(id) {
-  loops_.push_back(std::make_unique<Loop>(ctx, std::move(id), std::move(request), std::move(robot),
-                                          std::move(stop), interrupted));
-}
+    : SearchRun(ctx, std::move(id), std::move(request), std::vector<SearchRobot>{std::move(robot)},
+                std::move(stop), interrupted) {}
 
 namespace {
 

@@ -67,8 +67,6 @@ std::string StoredParameters(const StartRequest& request) {
   return params.dump();
 }
 
-constexpr size_t kMaxRobots = 8;
-
 // A request on several robots: each named once, with a start each or none, on the map.
 Status CheckTeam(const StartRequest& request, const storage::MapRecord& map) {
   if (request.robots.empty()) {
@@ -78,8 +76,8 @@ Status CheckTeam(const StartRequest& request, const storage::MapRecord& map) {
   if (!request.robot.empty()) {
     return Status::InvalidArgument("set robot for one robot or robots for several, not both");
   }
-  if (request.robots.size() > kMaxRobots) {
-    return Status::InvalidArgument("a search runs on at most " + std::to_string(kMaxRobots) +
+  if (request.robots.size() > search::kMaxTeam) {
+    return Status::InvalidArgument("a search runs on at most " + std::to_string(search::kMaxTeam) +
                                    " robots, got " + std::to_string(request.robots.size()));
   }
   std::set<std::string> seen;

@@ -76,9 +76,8 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
 Result<std::vector<PlanOutcome>> MakeTeamPlan(storage::Database& db, CostmapCache& cache,
                                               PlanRequest request,
                                               const std::vector<Eigen::Vector2d>& starts) {
-  constexpr size_t kMaxRobots = 8;
-  if (starts.size() > kMaxRobots) {
-    return Status::InvalidArgument("a plan is for at most " + std::to_string(kMaxRobots) +
+  if (starts.size() > search::kMaxTeam) {
+    return Status::InvalidArgument("a plan is for at most " + std::to_string(search::kMaxTeam) +
                                    " robots, got " + std::to_string(starts.size()) + " starts");
   }
   for (size_t r = 0; r < starts.size(); ++r) {

@@ -9,6 +9,7 @@
 #include "arena_robot.hpp"
 #include "seekd/v1/search.grpc.pb.h"
 #include "server_fixture.hpp"
+#include "watch_events.hpp"
 
 namespace seekd::testing {
 namespace {
@@ -39,14 +40,9 @@ struct ExpectedTimeServiceTest : ServerTest {
 
   // Every event of a search, up to its end; empty if the stream fails.
   std::vector<v1::SearchEvent> WatchToEnd(const std::string& id) {
-    grpc::ClientContext ctx;
-    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
-    v1::WatchSearchRequest watch;
-    watch.set_id(id);
-    auto reader = search->WatchSearch(&ctx, watch);
-    std::vector<v1::SearchEvent> events;
-    for (v1::SearchEvent e; reader->Read(&e);) events.push_back(e);
-    if (!reader->Finish().ok()) events.clear();
+    grpc::Status ended;
+    auto events = WatchEvents(*search, id, 0, 1000000, &ended);
+    if (!ended.ok()) events.clear();
     return events;
   }
 

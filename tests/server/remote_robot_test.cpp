@@ -11,6 +11,7 @@
 #include "seekd/v1/robots.grpc.pb.h"
 #include "seekd/v1/search.grpc.pb.h"
 #include "server_fixture.hpp"
+#include "watch_events.hpp"
 
 namespace seekd::testing {
 namespace {
@@ -115,17 +116,7 @@ struct RemoteRobotTest : ServerTest {
     return search->StartSearch(Ctx().get(), request, out);
   }
 
-  std::vector<v1::SearchEvent> Watch(const std::string& id) {
-    grpc::ClientContext ctx;
-    ctx.set_deadline(std::chrono::system_clock::now() + 60s);
-    v1::WatchSearchRequest request;
-    request.set_id(id);
-    auto reader = search->WatchSearch(&ctx, request);
-    std::vector<v1::SearchEvent> events;
-    for (v1::SearchEvent e; reader->Read(&e);) events.push_back(e);
-    reader->Finish();
-    return events;
-  }
+  std::vector<v1::SearchEvent> Watch(const std::string& id) { return WatchEvents(*search, id); }
 
   v1::Robot Robot(const std::string& id) {
     v1::GetRobotRequest request;

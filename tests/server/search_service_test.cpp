@@ -11,6 +11,7 @@
 #include "seekd/v1/robots.grpc.pb.h"
 #include "seekd/v1/search.grpc.pb.h"
 #include "server_fixture.hpp"
+#include "watch_events.hpp"
 
 namespace seekd::testing {
 namespace {
@@ -53,18 +54,7 @@ struct SearchServiceTest : ServerTest {
   // Reads a watch stream to its end (or until `max` events).
   std::vector<v1::SearchEvent> Watch(const std::string& id, std::int64_t after = 0,
                                      size_t max = 100000) {
-    grpc::ClientContext ctx;
-    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
-    v1::WatchSearchRequest request;
-    request.set_id(id);
-    request.set_after_sequence(after);
-    auto reader = search->WatchSearch(&ctx, request);
-    std::vector<v1::SearchEvent> events;
-    v1::SearchEvent e;
-    while (events.size() < max && reader->Read(&e)) events.push_back(e);
-    if (events.size() >= max) ctx.TryCancel();
-    reader->Finish();
-    return events;
+    return WatchEvents(*search, id, after, max);
   }
 
   v1::Search Get(const std::string& id) {

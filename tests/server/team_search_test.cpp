@@ -12,6 +12,7 @@
 #include "seekd/v1/robots.grpc.pb.h"
 #include "seekd/v1/search.grpc.pb.h"
 #include "server_fixture.hpp"
+#include "watch_events.hpp"
 
 namespace seekd::testing {
 namespace {
@@ -66,14 +67,9 @@ struct TeamSearchTest : ServerTest {
   }
 
   std::vector<v1::SearchEvent> Watch(const std::string& id) {
-    grpc::ClientContext ctx;
-    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
-    v1::WatchSearchRequest request;
-    request.set_id(id);
-    auto reader = search->WatchSearch(&ctx, request);
-    std::vector<v1::SearchEvent> events;
-    for (v1::SearchEvent e; reader->Read(&e);) events.push_back(e);
-    EXPECT_TRUE(reader->Finish().ok());
+    grpc::Status ended;
+    auto events = WatchEvents(*search, id, 0, 1000000, &ended);
+    EXPECT_TRUE(ended.ok()) << ended.error_message();
     return events;
   }
 

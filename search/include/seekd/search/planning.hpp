@@ -139,6 +139,9 @@ class CostmapCache {
                                          const PlanRequest& request, const Eigen::Vector2d& start,
                                          const SearchProgress& progress = {});
 
+// The most robots one search (or one plan) is for.
+inline constexpr size_t kMaxTeam = 8;
+
 // One robot of a search on several, as the split sees it: where it will be free next, and its
 // own progress (what it may not be sent to, and the viewpoints it failed to reach).
 struct TeamMember {
