@@ -38,7 +38,7 @@ seekd_test(planner_test
     planner/team_test.cpp
   LIBS seekd_planner)
 seekd_test(search_test
-  SOURCES search/strategies_test.cpp
+  SOURCES search/strategies_test.cpp search/split_test.cpp
   LIBS seekd_search seekd_sim)
 seekd_test(vision_test
   SOURCES vision/recogniser_test.cpp vision/scene_test.cpp vision/model_file_test.cpp

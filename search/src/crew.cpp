@@ -57,9 +57,10 @@ bool Crew::Gather(std::stop_token stop) {
   return gathered_ != generation;
 }
 
-void Crew::Stand(size_t m, const Eigen::Vector2d& at) {
+void Crew::Stand(size_t m, const Eigen::Vector2d& at, const RobotPace& pace) {
   std::scoped_lock lock(mutex_);
   members_[m].at = at;
+  members_[m].pace = pace;
 }
 
 // What member m may plan: its own exclusions, what anyone has searched, the others' locations
@@ -88,7 +89,7 @@ std::set<std::string> Crew::OthersShare(size_t m, World& world, CostmapCache& ca
   std::vector<size_t> who;
   for (size_t k = 0; k < members_.size(); ++k) {
     if (!members_[k].in || (k != m && !members_[k].at)) continue;
-    team.push_back({k == m ? start : *members_[k].at, ProgressFor(k, world, {})});
+    team.push_back({k == m ? start : *members_[k].at, ProgressFor(k, world, {}), members_[k].pace});
     who.push_back(k);
   }
   std::set<std::string> others;

@@ -54,8 +54,8 @@ class Crew {
   bool Gather(std::stop_token stop);
   // The member speaks for the search (its state changes): the first still in it.
   bool Leads(size_t m) const;
-  // Where the member stands before its first plan.
-  void Stand(size_t m, const Eigen::Vector2d& at);
+  // Where the member stands before its first plan, and its pace for the split.
+  void Stand(size_t m, const Eigen::Vector2d& at, const RobotPace& pace);
 
   // Member m's plan from `start`: what anyone has searched, the locations the others are at or
   // have in their share, and viewpoints within 0.5 m of the others' are left out; the belief
@@ -93,6 +93,7 @@ class Crew {
     bool idle = false;                  // waiting in AwaitWork
     std::uint64_t seen = 0;             // the news it has planned on
     std::optional<Eigen::Vector2d> at;  // where it will be free next
+    RobotPace pace;
     std::string claimed;                // the location it is at (or on its way to)
     std::optional<Eigen::Vector2d> viewpoint;
     SearchProgress own;             // its own exclusions and failed viewpoints

@@ -110,6 +110,8 @@ Status ValidatePlanRequest(const PlanRequest& r) {
   }
   if (!in_range(r.speed_mps, 1e-3, 10))
     return Status::InvalidArgument("speed_mps must lie in (0, 10] m/s");
+  if (!in_range(r.angular_rps, 1e-3, 10))
+    return Status::InvalidArgument("angular_rps must lie in (0, 10] rad/s");
   if (!in_range(r.weight, 1e-6, 100)) return Status::InvalidArgument("weight must lie in (0, 100]");
   if (!in_range(r.strategy_options.level_seen_share, 1e-6, 1)) {
     return Status::InvalidArgument(
@@ -230,7 +232,8 @@ std::vector<planner::PlanInput> MakeInputs(World& world, const PlanRequest& requ
 double SearchSeconds(const PlanRequest& request, const storage::LocationRecord& location) {
   const auto& spec = location.spec;
   return planner::EstimateSearchSeconds(
-      request.strategy, request.strategy_options, spec.polygon, request.speed_mps, 0.8,
+      request.strategy, request.strategy_options, spec.polygon, request.speed_mps,
+      request.angular_rps,
       LooksAtLevels(request, location) ? static_cast<int>(spec.levels.size()) : 1);
 }
 
@@ -293,6 +296,17 @@ void PlanGreedily(const PlanRequest& request, const Eigen::Vector2d& start,
 
 }  // namespace
 
+RobotPace RobotPace::Of(const PlanRequest& request) {
+  return {request.speed_mps, request.angular_rps, request.detector};
+}
+
+PlanRequest WithPace(PlanRequest request, const RobotPace& pace) {
+  request.speed_mps = pace.speed_mps;
+  request.angular_rps = pace.angular_rps;
+  request.detector = pace.detector;
+  return request;
+}
+
 Result<PlanOutcome> PlanOn(World& world, CostmapCache& cache, const PlanRequest& request,
                            const Eigen::Vector2d& start, const SearchProgress& progress) {
   SEEKD_ASSIGN_OR_RETURN(const std::int32_t component,
@@ -324,11 +338,13 @@ Result<PlanOutcome> PlanOn(World& world, CostmapCache& cache, const PlanRequest&
 
 namespace {
 
-// Member `m`'s times over `locations`: none to those it may not plan.
-planner::RobotTimes MemberTimes(World& world, CostmapCache& cache, const PlanRequest& request,
-                                const TeamMember& member,
+// Member `m`'s times over `locations`, at its pace, each search 1 / `detection` times as long:
+// none to those it may not plan.
+planner::RobotTimes MemberTimes(World& world, CostmapCache& cache, const PlanRequest& team_request,
+                                const TeamMember& member, double detection,
                                 const std::vector<storage::LocationRecord>& locations,
                                 const std::vector<double>& probability) {
+  const PlanRequest request = WithPace(team_request, member.pace);
   const auto component = StartComponent(world, member.start, request.costmap.robot_radius_m);
   std::vector<planner::ExpectedTimeInput> inputs;
   for (size_t i = 0; i < locations.size(); ++i) {
@@ -336,6 +352,7 @@ planner::RobotTimes MemberTimes(World& world, CostmapCache& cache, const PlanReq
     in.id = locations[i].id;
     in.target_probabilities = {probability[i]};
     in.search_s = SearchSeconds(request, locations[i]);
+    if (detection != 1) in.search_s /= detection;
     if (component.ok() && !member.progress.exclude_location_ids.count(in.id)) {
       in.viewpoints = Viewpoints(world, request, locations[i], *component);
       AvoidFailedViewpoints(member.progress, in.id, in.viewpoints);
@@ -369,8 +386,12 @@ std::vector<std::set<std::string>> SplitBetween(World& world, CostmapCache& cach
     locations.push_back(location);
     team.probability.push_back(std::accumulate(p.begin(), p.end(), 0.0));
   }
+  double best = 0;
+  for (const auto& member : members) best = std::max(best, member.pace.detector.detection);
   for (const auto& member : members) {
-    team.robots.push_back(MemberTimes(world, cache, request, member, locations, team.probability));
+    team.robots.push_back(MemberTimes(world, cache, request, member,
+                                      member.pace.detector.detection / best, locations,
+                                      team.probability));
   }
   auto exact = planner::ExactTeamPlan(team, 10);
   const planner::TeamPlan plan = exact.ok() ? std::move(*exact) : planner::HeuristicTeamPlan(team);
@@ -383,7 +404,8 @@ std::vector<std::set<std::string>> SplitBetween(World& world, CostmapCache& cach
 
 Result<std::vector<PlanOutcome>> PlanTeam(World& world, CostmapCache& cache,
                                           const PlanRequest& request,
-                                          const std::vector<Eigen::Vector2d>& starts) {
+                                          const std::vector<Eigen::Vector2d>& starts,
+                                          const std::vector<RobotPace>& paces) {
   if (request.cost != planner::CostFunction::kExpectedTime) {
     return Status::InvalidArgument("a plan for several robots needs cost_function EXPECTED_TIME");
   }
@@ -392,7 +414,7 @@ Result<std::vector<PlanOutcome>> PlanTeam(World& world, CostmapCache& cache,
     SEEKD_RETURN_IF_ERROR(StartComponent(world, starts[r], request.costmap.robot_radius_m)
                               .status()
                               .WithPrefix("starts[" + std::to_string(r) + "]"));
-    members.push_back({starts[r], {}});
+    members.push_back({starts[r], {}, r < paces.size() ? paces[r] : RobotPace::Of(request)});
   }
   const auto shares = SplitBetween(world, cache, request, members, {});
   std::vector<PlanOutcome> plans;
@@ -401,7 +423,8 @@ Result<std::vector<PlanOutcome>> PlanTeam(World& world, CostmapCache& cache,
     for (size_t k = 0; k < shares.size(); ++k) {
       if (k != r) others.exclude_location_ids.insert(shares[k].begin(), shares[k].end());
     }
-    SEEKD_ASSIGN_OR_RETURN(auto plan, PlanOn(world, cache, request, starts[r], others));
+    SEEKD_ASSIGN_OR_RETURN(
+        auto plan, PlanOn(world, cache, WithPace(request, members[r].pace), starts[r], others));
     plans.push_back(std::move(plan));
   }
   return plans;

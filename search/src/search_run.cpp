@@ -83,6 +83,7 @@ class SearchRun::Loop {
   void OrderEvent(EventKind kind);
   void UpdateOmitted();
   bool MakeFirstPlan();
+  void TakeRobotsPace(PlanRequest& plan) const;
   Next VisitNext();
   std::string SearchAt(const storage::LocationRecord& location, Next& next, bool& partly);
   std::string LevelsSeenWords() const;
@@ -420,6 +421,21 @@ bool SearchRun::Loop::AwaitWork(bool& ended) {
   return true;
 }
 
+// The robot's own speeds and detector model, where it has them, in place of the request's.
+void SearchRun::Loop::TakeRobotsPace(PlanRequest& plan) const {
+  const SearchRobot& robot = run_.robot;
+  plan.speed_mps = robot.speed_mps.value_or(plan.speed_mps);
+  plan.angular_rps = robot.angular_rps.value_or(plan.angular_rps);
+  plan.detector = robot.detector_model.value_or(plan.detector);
+  if (robot.speed_mps || robot.angular_rps || robot.detector_model) {
+    SPDLOG_INFO(
+        "search {}: robot {} plans at its own pace: {:.2f} m/s, {:.2f} rad/s, detection {:.2f}, "
+        "false alarms {:.2f}",
+        run_.id, robot.id, plan.speed_mps, plan.angular_rps, plan.detector.detection,
+        plan.detector.false_alarm);
+  }
+}
+
 bool SearchRun::Loop::MakeFirstPlan() {
   if (run_.request.has_start) {
     hw::Placeable* placeable = run_.robot.robot->placeable();
@@ -438,8 +454,9 @@ bool SearchRun::Loop::MakeFirstPlan() {
     }
   }
   navigator_.RefreshPose();
+  TakeRobotsPace(run_.request.plan);
   if (crew_) {  // every robot stands before the first split
-    crew_->Stand(member_, run_.pose.xy());
+    crew_->Stand(member_, run_.pose.xy(), RobotPace::Of(run_.request.plan));
     if (!crew_->Gather(run_.halt.get_token())) {
       Finish(StoppedState(), "stopped before planning");
       return false;

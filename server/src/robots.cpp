@@ -77,6 +77,17 @@ Status ParseCommonKey(const std::string& key, const YAML::Node& value, const std
   if (key == "call_timeout_s")
     return hw::SetConfigNumber(c.call_timeout_s, value, field, 0.01, 3600);
   if (key == "pose_updates_hz") return hw::SetConfigNumber(c.pose_updates_hz, value, field, 0, 10);
+  if (key == "speed_mps" || key == "angular_rps") {
+    auto& target = key == "speed_mps" ? c.speed_mps : c.angular_rps;
+    target = 0;
+    return hw::SetConfigNumber(*target, value, field, 0.001, 10);
+  }
+  if (key == "detection_probability" || key == "false_alarm_rate") {
+    if (!c.detector_model) c.detector_model.emplace();
+    auto& target = key == "detection_probability" ? c.detector_model->detection
+                                                  : c.detector_model->false_alarm;
+    return hw::SetConfigNumber(target, value, field, 0, 1);
+  }
   if (key == "detector") {
     c.detector = value.as<std::string>();
     return Status::Ok();
@@ -109,6 +120,10 @@ Result<RobotConfig> ParseRobot(const YAML::Node& r, std::size_t index) {
     }
   }
   SEEKD_RETURN_IF_ERROR(kind->check(r, c).WithPrefix(where));
+  if (c.detector_model) {
+    SEEKD_RETURN_IF_ERROR(c.detector_model->Validate().WithPrefix(
+        where + ": detection_probability and false_alarm_rate"));
+  }
   SEEKD_RETURN_IF_ERROR(CheckDetector(*kind, c).WithPrefix(where));
   c.remote.robot_id = c.id;
   return c;

@@ -12,8 +12,10 @@ namespace {
 
 class SimKindRobot final : public KindRobot {
  public:
-  explicit SimKindRobot(const RobotConfig& config)
-      : config_(config), active_(CommonParts(config)) {}
+  explicit SimKindRobot(const RobotConfig& config) : config_(config), active_(CommonParts(config)) {
+    active_.speed_mps = config.sim.max_linear_mps;  // what it drives at, and so plans with
+    active_.angular_rps = config.sim.max_angular_rps;
+  }
 
   Result<search::SearchRobot> ForMap(const std::string& map_id, KindSupport& support) override {
     if (!sim_ || map_ != map_id) SEEKD_RETURN_IF_ERROR(PlaceOn(map_id, support));
@@ -79,7 +81,17 @@ Status ParseKey(const std::string& key, const YAML::Node& value, const std::stri
   return hw::ParseSimKey(key, value, field, config, known);
 }
 
-Status Check(const YAML::Node& entry, const RobotConfig&) { return hw::CheckSimEntry(entry); }
+Status Check(const YAML::Node& entry, const RobotConfig&) {
+  for (const char* key : {"speed_mps", "angular_rps"}) {
+    if (entry[key]) {
+      return Status::InvalidArgument(
+          std::string(key) +
+          ": a simulated robot moves at its simulator's max_linear_mps and max_angular_rps; set "
+          "those");
+    }
+  }
+  return hw::CheckSimEntry(entry);
+}
 
 std::unique_ptr<KindRobot> Build(const RobotConfig& config) {
   return std::make_unique<SimKindRobot>(config);

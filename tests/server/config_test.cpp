@@ -79,6 +79,13 @@ TEST(ConfigTest, RefusesWhatItCannotBuild) {
       {"robots:\n  - {id: r1, adapter: sim, camera_height_m: 4}\n", "camera_height_m"},
       {"robots:\n  - {id: r1, adapter: sim, objects: [{object: k, xy: [1, 1], height_m: 3.5}]}\n",
        "objects.height_m"},
+      {"robots:\n  - {id: r1, adapter: sim, speed_mps: 0.5}\n",
+       "speed_mps: a simulated robot moves at its simulator's max_linear_mps"},
+      {"robots:\n  - {id: r1, adapter: remote, address: 'h:1', speed_mps: 0}\n", "speed_mps"},
+      {"robots:\n  - {id: r1, adapter: remote, address: 'h:1', angular_rps: 20}\n", "angular_rps"},
+      {"robots:\n  - {id: r1, adapter: sim, detection_probability: 0.04}\n",
+       "detection_probability and false_alarm_rate"},
+      {"robots:\n  - {id: r1, adapter: sim, false_alarm_rate: 1.5}\n", "false_alarm_rate"},
   };
   for (const auto& [text, part] : cases) {
     auto config = Load(dir, text);
@@ -104,7 +111,10 @@ TEST(ConfigTest, ReadsARobotBehindADriver) {
                          "    lease_s: 0.4\n"
                          "    reconnect_wait_s: 30\n"
                          "    call_timeout_s: 60\n"
-                         "    pose_updates_hz: 5\n");
+                         "    pose_updates_hz: 5\n"
+                         "    speed_mps: 0.7\n"
+                         "    angular_rps: 1.5\n"
+                         "    detection_probability: 0.75\n");
   ASSERT_TRUE(config.ok()) << config.status().ToString();
   const RobotConfig& r = config->robots.at(0);
   EXPECT_EQ(r.adapter, "remote");
@@ -116,6 +126,12 @@ TEST(ConfigTest, ReadsARobotBehindADriver) {
   EXPECT_DOUBLE_EQ(r.remote.reconnect_wait_s, 30);
   EXPECT_DOUBLE_EQ(r.call_timeout_s, 60);
   EXPECT_DOUBLE_EQ(r.pose_updates_hz, 5);
+  // Its own pace, for its plans; the false alarms it does not give are the default's.
+  EXPECT_EQ(r.speed_mps, 0.7);
+  EXPECT_EQ(r.angular_rps, 1.5);
+  ASSERT_TRUE(r.detector_model.has_value());
+  EXPECT_DOUBLE_EQ(r.detector_model->detection, 0.75);
+  EXPECT_DOUBLE_EQ(r.detector_model->false_alarm, planner::DetectorModel{}.false_alarm);
 }
 
 TEST(ConfigTest, ReadsAMeasuredDetectionCurveForTheSimulator) {

@@ -41,6 +41,7 @@ struct PlanRequest {
   maps::CostmapOptions costmap;
   maps::ViewpointOptions viewpoints;
   double speed_mps = 0.3;
+  double angular_rps = 0.8;  // how fast the robot turns, for the search durations
   double weight = 0.6;
   std::uint64_t seed = 1;
   // kExpectedTime only:
@@ -142,28 +143,45 @@ class CostmapCache {
 // The most robots one search (or one plan) is for.
 inline constexpr size_t kMaxTeam = 8;
 
-// One robot of a search on several, as the split sees it: where it will be free next, and its
-// own progress (what it may not be sent to, and the viewpoints it failed to reach).
+// How one robot moves and sees: its travel times and search durations, and the belief after
+// its looks. The robots of one search may each have their own.
+struct RobotPace {
+  double speed_mps = 0.3;
+  double angular_rps = 0.8;
+  planner::DetectorModel detector;
+  static RobotPace Of(const PlanRequest& request);
+};
+
+// The request with the robot's pace in place of its own.
+PlanRequest WithPace(PlanRequest request, const RobotPace& pace);
+
+// One robot of a search on several, as the split sees it: where it will be free next, its own
+// progress (what it may not be sent to, and the viewpoints it failed to reach) and its pace.
 struct TeamMember {
   Eigen::Vector2d start{0, 0};
   SearchProgress progress;
+  RobotPace pace;
 };
 
 // The split of the locations left between the robots of a kExpectedTime search: for each
 // member, the ids of its share, minimising the sum over the targets of the expected time to find
-// them (planner/team.hpp, on `belief`). Exact up to 10 locations, else the heuristic within its
-// budget; a location no member may plan is in no share. A member whose start is in an obstacle
-// gets none.
+// them (planner/team.hpp, on `belief`). Each member's times are at its own pace; its search of a
+// location counts 1 / d times as long, d its detection probability over the team's best (a
+// detector that sees a target with probability d needs 1 / d searches of a location on average
+// to see it there), so that equal detectors give the plain objective. Exact up to 10 locations,
+// else the heuristic within its budget; a location no member may plan is in no share. A member
+// whose start is in an obstacle gets none.
 [[nodiscard]] std::vector<std::set<std::string>> SplitBetween(
     World& world, CostmapCache& cache, const PlanRequest& request,
     const std::vector<TeamMember>& members, const planner::BeliefTable& belief);
 
 // A kExpectedTime plan for several robots at once: the split of the locations between them
-// (SplitBetween), then each robot's share in its own order from its start. INVALID_ARGUMENT for
-// another cost function or a start off the map, FAILED_PRECONDITION for a start in an obstacle,
-// each naming starts[i].
+// (SplitBetween), then each robot's share in its own order from its start, at its pace (the
+// request's for a robot without one). INVALID_ARGUMENT for another cost function or a start
+// off the map, FAILED_PRECONDITION for a start in an obstacle, each naming starts[i].
 [[nodiscard]] Result<std::vector<PlanOutcome>> PlanTeam(World& world, CostmapCache& cache,
                                                         const PlanRequest& request,
-                                                        const std::vector<Eigen::Vector2d>& starts);
+                                                        const std::vector<Eigen::Vector2d>& starts,
+                                                        const std::vector<RobotPace>& paces = {});
 
 }  // namespace seekd::search

@@ -39,6 +39,14 @@ struct RobotConfig : hw::SimConfig {
   // objects' categories, by the category detector) or "combined" (both: hw::VisionDetector).
   std::string detector;
   double pose_updates_hz = 2;  // POSE events a second at most while the robot drives; 0: none
+  // The robot's own pace, where the entry gives it, for its plans and its share of a search on
+  // several (unset: the request's parameters). A simulated robot's speeds are its simulator's
+  // max_linear_mps and max_angular_rps.
+  std::optional<double> speed_mps;
+  std::optional<double> angular_rps;
+  // Its detector's model for the belief after its looks: P(seen | there) of one search of a
+  // location, and P(reported | not there).
+  std::optional<planner::DetectorModel> detector_model;
 };
 
 // Parses the `robots:` list of the configuration file. INVALID_ARGUMENT naming the robot and
