@@ -5,6 +5,7 @@ add_library(seekd_maps
   src/self_contact.cpp
   src/geojson.cpp
   src/costmap.cpp
+  src/passages.cpp
   src/path_distance.cpp
   src/viewpoints.cpp
   src/visibility.cpp

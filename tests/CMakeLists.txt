@@ -29,7 +29,7 @@ seekd_test(maps_test
   SOURCES maps/occupancy_grid_test.cpp maps/image_codec_test.cpp maps/polygon_test.cpp
     maps/geojson_test.cpp
     maps/costmap_test.cpp maps/path_distance_test.cpp maps/viewpoints_test.cpp
-    maps/visibility_test.cpp
+    maps/visibility_test.cpp maps/passages_test.cpp
   LIBS seekd_maps OpenCV::imgcodecs)
 seekd_test(planner_test
   SOURCES planner/greedy_test.cpp planner/cost_test.cpp planner/path_oracle_test.cpp

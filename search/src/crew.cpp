@@ -241,9 +241,57 @@ bool Crew::AwaitWork(size_t m, std::stop_token stop) {
   return !stop.stop_requested() && !finished_ && me.seen != news_;
 }
 
+const maps::Passages& Crew::PassagesOf(std::shared_ptr<const maps::Costmap> costmap,
+                                       double robot_radius_m) {
+  std::call_once(passages_found_, [&] {
+    passages_costmap_ = std::move(costmap);
+    passages_ = std::make_unique<maps::Passages>(*passages_costmap_, robot_radius_m);
+    SPDLOG_INFO("{} narrow passages on the map, where the robots take turns", passages_->count());
+  });
+  return *passages_;
+}
+
+bool Crew::HeldByOthers(size_t m, const std::set<std::int32_t>& passages) const {
+  for (size_t k = 0; k < members_.size(); ++k) {
+    if (k == m) continue;
+    for (std::int32_t p : members_[k].passages) {
+      if (passages.count(p)) return true;
+    }
+  }
+  return false;
+}
+
+std::vector<std::string> Crew::Holding(size_t m, const std::set<std::int32_t>& passages) const {
+  std::scoped_lock lock(mutex_);
+  std::vector<std::string> out;
+  for (size_t k = 0; k < members_.size(); ++k) {
+    if (k != m && std::any_of(members_[k].passages.begin(), members_[k].passages.end(),
+                              [&](std::int32_t p) { return passages.count(p) > 0; })) {
+      out.push_back(robots_[k]);
+    }
+  }
+  return out;
+}
+
+bool Crew::Hold(size_t m, const std::set<std::int32_t>& passages,
+                std::chrono::duration<double> wait, std::stop_token stop) {
+  std::unique_lock lock(mutex_);
+  const bool turn = changed_.wait_for(lock, stop, wait, [&] { return !HeldByOthers(m, passages); });
+  members_[m].passages = passages;
+  return turn;
+}
+
+void Crew::Passed(size_t m) {
+  std::scoped_lock lock(mutex_);
+  if (members_[m].passages.empty()) return;
+  members_[m].passages.clear();
+  changed_.notify_all();
+}
+
 std::optional<CrewEnd> Crew::Ended(size_t m, MemberEnd end) {
   std::scoped_lock lock(mutex_);
   Member& me = members_[m];
+  me.passages.clear();
   SPDLOG_INFO("robot {} is done: {} ({})", robots_[m], ToString(end.state), end.message);
   me.in = false;
   me.end = std::move(end);

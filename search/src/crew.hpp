@@ -4,8 +4,10 @@
 // robot runs its own loop on its own thread and asks the crew for its plan; the last to end
 // stores the search's end.
 
+#include <chrono>
 #include <condition_variable>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <set>
@@ -14,6 +16,7 @@
 #include <vector>
 
 #include "seekd/core/search_event.hpp"
+#include "seekd/maps/passages.hpp"
 #include "seekd/search/planning.hpp"
 
 namespace seekd::search {
@@ -81,6 +84,19 @@ class Crew {
   // Locations searched, and in all (searched + planned by the members still searching).
   std::pair<int, int> Counts() const;
 
+  // The narrow passages of the search's costmap (found at the first call), where two robots
+  // cannot pass each other: the robots take turns through them.
+  const maps::Passages& PassagesOf(std::shared_ptr<const maps::Costmap> costmap,
+                                   double robot_radius_m);
+  // The other members whose drives hold one of `passages`.
+  std::vector<std::string> Holding(size_t m, const std::set<std::int32_t>& passages) const;
+  // Waits while another member's drive holds one of `passages` (at most `wait`, or until
+  // `stop`), then holds them for m's drive until Passed(m). False when it stopped waiting
+  // without its turn (the wait ran out, or it was stopped); it holds them all the same.
+  bool Hold(size_t m, const std::set<std::int32_t>& passages, std::chrono::duration<double> wait,
+            std::stop_token stop);
+  void Passed(size_t m);  // m's drive has ended
+
   // With nothing left to plan: waits until another member's news may give m work (true), or
   // every member is out of work or stopped (false).
   bool AwaitWork(size_t m, std::stop_token stop);
@@ -98,6 +114,7 @@ class Crew {
     std::optional<Eigen::Vector2d> viewpoint;
     SearchProgress own;             // its own exclusions and failed viewpoints
     std::set<std::string> planned;  // the locations of its last plan not yet done
+    std::set<std::int32_t> passages;  // the narrow passages its drive holds
     std::optional<MemberEnd> end;
     std::stop_source halt;
   };
@@ -110,6 +127,7 @@ class Crew {
   std::set<std::string> OthersShare(size_t m, World& world, CostmapCache& cache,
                                     const PlanRequest& request, const Eigen::Vector2d& start);
   bool AllIdle() const;
+  bool HeldByOthers(size_t m, const std::set<std::int32_t>& passages) const;
   bool RuledOut(const std::string& location_id) const;
   CrewEnd End() const;
   void News();  // holding mutex_
@@ -129,6 +147,9 @@ class Crew {
   std::vector<std::string> searched_;  // names, in order
   std::map<std::string, FoundAt> found_;
   bool finished_ = false;
+  std::once_flag passages_found_;
+  std::shared_ptr<const maps::Costmap> passages_costmap_;  // what passages_ refers to
+  std::unique_ptr<maps::Passages> passages_;
 };
 
 }  // namespace seekd::search

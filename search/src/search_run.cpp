@@ -19,6 +19,7 @@
 #include "run_state.hpp"
 #include "seekd/core/log.hpp"
 #include "seekd/maps/polygon.hpp"
+#include "seekd/planner/path_oracle.hpp"
 #include "seekd/search/strategies.hpp"
 
 namespace seekd::search {
@@ -84,6 +85,7 @@ class SearchRun::Loop {
   void UpdateOmitted();
   bool MakeFirstPlan();
   void TakeRobotsPace(PlanRequest& plan) const;
+  void TakeTurn(const storage::LocationRecord& location, const Pose2D& goal);
   Next VisitNext();
   std::string SearchAt(const storage::LocationRecord& location, Next& next, bool& partly);
   std::string LevelsSeenWords() const;
@@ -488,6 +490,33 @@ bool SearchRun::Loop::MakeFirstPlan() {
   return true;
 }
 
+// On several robots, the drive to `goal` takes its turn through the narrow passages its route
+// crosses: while another robot's drive holds one, it waits (and says so), then holds them until
+// it ends. It waits at most two minutes of robot time on top of the call timeout.
+void SearchRun::Loop::TakeTurn(const storage::LocationRecord& location, const Pose2D& goal) {
+  if (!crew_ || !run_.costmap) return;
+  const maps::Passages& passages =
+      crew_->PassagesOf(run_.costmap, run_.request.plan.costmap.robot_radius_m);
+  if (passages.count() == 0) return;
+  planner::PathOracle path(*run_.costmap);
+  const std::set<std::int32_t> crossed = passages.Along(path.Route(run_.pose.xy(), goal.xy()));
+  if (crossed.empty()) return;
+  if (const auto others = crew_->Holding(member_, crossed); !others.empty()) {
+    SearchEvent note = recorder_.At(EventKind::kNote, location);
+    note.message = fmt::format("{} waits for {} to clear a narrow passage on the way to {}",
+                               run_.robot.id, fmt::join(others, " and "), location.spec.name);
+    SPDLOG_INFO("search {}: {}", run_.id, note.message);
+    recorder_.Tell(std::move(note));
+  }
+  const double wait_s = run_.robot.call_timeout_s + 120 * run_.robot.wall_per_robot_s;
+  if (!crew_->Hold(member_, crossed, std::chrono::duration<double>(wait_s),
+                   run_.halt.get_token()) &&
+      !run_.halt.stop_requested()) {
+    SPDLOG_WARN("search {}: robot {} goes on to {} after {:.0f} s waiting for a narrow passage",
+                run_.id, run_.robot.id, location.spec.name, wait_s);
+  }
+}
+
 // Goes to the plan's first location and searches it, then replans the rest.
 SearchRun::Loop::Next SearchRun::Loop::VisitNext() {
   const planner::PlanStep step = plan_.plan.steps.front();
@@ -496,6 +525,7 @@ SearchRun::Loop::Next SearchRun::Loop::VisitNext() {
   const Eigen::Vector2d centre = maps::Centroid(location.spec.polygon);
   Pose2D goal{step.viewpoint.x(), step.viewpoint.y(),
               std::atan2(centre.y() - step.viewpoint.y(), centre.x() - step.viewpoint.x())};
+  TakeTurn(location, goal);
   const Status reached =
       navigator_.Navigate(location, goal, step.distance_m, plan_.candidates[step.location]);
   if (run_.halt.stop_requested()) {
@@ -507,8 +537,9 @@ SearchRun::Loop::Next SearchRun::Loop::VisitNext() {
   std::string ended;
   Next next = Next::kGoOn;
   bool partly = false;
+  if (reached_) recorder_.Tell(recorder_.At(EventKind::kArrived, location));
+  if (crew_) crew_->Passed(member_);  // a stop above: its end frees its passages
   if (reached_) {
-    recorder_.Tell(recorder_.At(EventKind::kArrived, location));
     ended = SearchAt(location, next, partly);
     if (next == Next::kEnded) return next;
   }

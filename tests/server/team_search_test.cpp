@@ -2,6 +2,7 @@
 // split the arena's locations and search each once, a find by one ends the other's work, a robot
 // that gets stuck hands its locations to the other, a cancel stops both, and a start that names
 // a robot twice, an unknown or a busy one starts nothing.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <map>
@@ -106,6 +107,46 @@ struct TeamSearchTest : ServerTest {
     for (const auto& e : events)
       if (e.kind() == kind) out.insert(e.robot());
     return out;
+  }
+
+  // A 10 m x 8 m home: the hall where the robots stand, and south of a wall (y in [2.9, 3.1])
+  // a room with two tables, reached through one doorway 0.8 m wide (x in [4.6, 5.4]), where two
+  // robots cannot pass each other.
+  void ImportDoorwayHome() {
+    constexpr int kW = 200, kH = 160;  // 0.05 m cells
+    std::string pgm = "P5\n" + std::to_string(kW) + " " + std::to_string(kH) + "\n255\n";
+    for (int row = 0; row < kH; ++row) {  // the image's first row is the map's north edge
+      const double y = (kH - row - 0.5) * 0.05;
+      for (int col = 0; col < kW; ++col) {
+        const double x = (col + 0.5) * 0.05;
+        const bool border = col == 0 || row == 0 || col == kW - 1 || row == kH - 1;
+        const bool wall = y > 2.9 && y < 3.1 && !(x > 4.6 && x < 5.4);
+        pgm.push_back(static_cast<char>(border || wall ? 0 : 254));
+      }
+    }
+    v1::ImportMapRequest map;
+    map.set_name("doorway");
+    map.set_yaml(
+        "image: doorway.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+        "occupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n");
+    map.set_image_data(pgm);
+    v1::Map imported;
+    auto status = maps->ImportMap(Ctx().get(), map, &imported);
+    ASSERT_TRUE(status.ok()) << status.error_message();
+    std::string features;
+    for (const auto& [name, x] : {std::pair{"west table", 3.0}, std::pair{"east table", 7.0}}) {
+      features += fmt::format(
+          R"({}{{"type": "Feature", "properties": {{"name": "{}", "priors": {{"keys": "likely"}}}},
+              "geometry": {{"type": "Polygon", "coordinates": [[[{}, 1.0], [{}, 1.0],
+              [{}, 1.4], [{}, 1.4], [{}, 1.0]]]}}}})",
+          features.empty() ? "" : ",", name, x - 0.2, x + 0.2, x + 0.2, x - 0.2, x - 0.2);
+    }
+    v1::ImportLocationsRequest request;
+    request.set_map("doorway");
+    request.set_geojson(R"({"type": "FeatureCollection", "features": [)" + features + "]}");
+    v1::ImportLocationsResponse response;
+    status = locations->ImportLocations(Ctx().get(), request, &response);
+    ASSERT_TRUE(status.ok()) << status.error_message();
   }
 
   std::map<std::string, Mock> mocks;
@@ -230,6 +271,41 @@ TEST_F(TeamSearchTest, ACancelStopsEveryRobot) {
   EXPECT_EQ(events.back().state(), v1::CANCELLED) << events.back().message();
   EXPECT_EQ(CurrentSearch("mock-1"), "");
   EXPECT_EQ(CurrentSearch("mock-2"), "");
+}
+
+// Both robots are sent through one narrow doorway: they take turns. The second waits (and says
+// so) until the first has arrived: their drives do not overlap.
+TEST_F(TeamSearchTest, TwoRobotsTakeTurnsThroughANarrowDoorway) {
+  ImportDoorwayHome();
+  for (const auto& [id, m] : mocks) m.robot->Script("navigate", {{Status::Ok(), 0.4}});
+  v1::StartSearchRequest request = Request();
+  request.set_map("doorway");
+  request.clear_targets();
+  request.add_targets("keys");  // nowhere: both tables are searched
+  v1::Search started;
+  const auto status = Start(request, &started);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  const auto events = Watch(started.id());
+  EXPECT_EQ(SearchedBy(events).size(), 2u) << "both tables searched";
+  std::map<std::string, std::vector<std::pair<int64_t, int64_t>>> drives;  // robot -> [from, to]
+  std::vector<std::string> waits;
+  for (const auto& e : events) {
+    if (e.kind() == v1::SearchEvent::NAVIGATING) drives[e.robot()].push_back({e.sequence(), -1});
+    if (e.kind() == v1::SearchEvent::ARRIVED) drives[e.robot()].back().second = e.sequence();
+    if (e.kind() == v1::SearchEvent::NOTE &&
+        e.message().find("to clear a narrow passage") != std::string::npos) {
+      waits.push_back(e.message());
+    }
+  }
+  ASSERT_EQ(drives.size(), 2u) << "each robot drives";
+  const auto first = drives["mock-1"].front(), second = drives["mock-2"].front();
+  ASSERT_GT(first.second, 0);
+  ASSERT_GT(second.second, 0);
+  EXPECT_TRUE(first.second < second.first || second.second < first.first)
+      << "mock-1 drove over [" << first.first << ", " << first.second << "], mock-2 over ["
+      << second.first << ", " << second.second << "]";
+  ASSERT_EQ(waits.size(), 1u);
+  EXPECT_NE(waits[0].find("waits for mock-"), std::string::npos) << waits[0];
 }
 
 TEST_F(TeamSearchTest, ABadTeamStartsNothing) {
