@@ -45,20 +45,21 @@ planner::TimedOrder SingleRobotPlan(const planner::TimeInstance& instance,
   return planner::SolveTimeInstance(instance, single);
 }
 
+// The team planner's plan: exact up to kExactMax locations, else the heuristic.
+planner::TeamPlan SolveTeam(const planner::TeamInstance& team, const TeamStudyOptions& options) {
+  auto exact = planner::ExactTeamPlan(team, kExactMax);
+  if (exact.ok()) return std::move(*exact);
+  planner::HeuristicOptions heuristic;
+  heuristic.budget_s = options.budget_s;
+  return planner::HeuristicTeamPlan(team, heuristic);
+}
+
 // The team of the first `robots` robots, planned; the plan's objective and time.
 void PlanTeam(planner::TeamInstance team, int robots, const TeamStudyOptions& options,
               TeamStudyRow& row) {
   team.robots.resize(static_cast<size_t>(robots));
   const auto t0 = std::chrono::steady_clock::now();
-  auto exact = planner::ExactTeamPlan(team, kExactMax);
-  planner::TeamPlan plan;
-  if (exact.ok()) {
-    plan = std::move(*exact);
-  } else {
-    planner::HeuristicOptions heuristic;
-    heuristic.budget_s = options.budget_s;
-    plan = planner::HeuristicTeamPlan(team, heuristic);
-  }
+  planner::TeamPlan plan = SolveTeam(team, options);
   if (robots == 1) {  // the baseline is the best one-robot plan seekd makes
     const auto single = SingleRobotPlan(team.ForRobot(0), options);
     if (single.objective < plan.objective)
@@ -68,6 +69,23 @@ void PlanTeam(planner::TeamInstance team, int robots, const TeamStudyOptions& op
   row.expected_s[robots - 1] = plan.objective;
   row.plan_ms[robots - 1] = std::chrono::duration<double, std::milli>(t1 - t0).count();
   row.exact[robots - 1] = plan.optimal;
+}
+
+// Robots 1 and 2 of `team` (both at the study's speed), robot 2 made slower: the split at each
+// one's speed against the split as if both were at robot 1's, on the true speeds.
+void SlowerPartner(const GeneratedHome& home, const maps::Costmap& costmap, std::uint64_t seed,
+                   const planner::TeamInstance& team, const Eigen::Vector2d& start,
+                   const TeamStudyOptions& options, TeamStudyRow& row) {
+  const double slow_mps = options.speed_mps * options.slow_factor;
+  std::vector<std::vector<PriorCategory>> categories;
+  const auto slow_inputs = StudyInputs(home, costmap, seed, slow_mps, categories);
+  planner::PathOracle oracle(costmap);
+  planner::TeamInstance unpaced = team;
+  unpaced.robots.resize(2);
+  planner::TeamInstance paced = unpaced;
+  paced.robots[1] = planner::RobotTimesFrom(slow_inputs, start, slow_mps, oracle);
+  row.paced_s = SolveTeam(paced, options).objective;
+  row.unpaced_s = planner::TeamObjective(paced, SolveTeam(unpaced, options).orders);
 }
 
 Result<TeamStudyRow> StudyRow(const std::string& layout, int index,
@@ -84,7 +102,8 @@ Result<TeamStudyRow> StudyRow(const std::string& layout, int index,
     for (double q : in.target_probabilities) p += q;
     team.probability.push_back(p);
   }
-  for (const auto& start : TeamStarts(home, costmap, seed))
+  const auto starts = TeamStarts(home, costmap, seed);
+  for (const auto& start : starts)
     team.robots.push_back(planner::RobotTimesFrom(inputs, start, options.speed_mps, oracle));
   TeamStudyRow row;
   row.layout = layout;
@@ -92,6 +111,7 @@ Result<TeamStudyRow> StudyRow(const std::string& layout, int index,
   for (size_t i = 0; i < inputs.size(); ++i)
     row.locations += team.probability[i] > 0 && std::isfinite(team.robots[0].travel_s[i + 1]);
   for (int robots = 1; robots <= kTeamStudyRobots; ++robots) PlanTeam(team, robots, options, row);
+  SlowerPartner(home, costmap, seed, team, starts[1], options, row);
   return row;
 }
 
@@ -112,16 +132,47 @@ Result<std::vector<TeamStudyRow>> RunTeamStudy(const TeamStudyOptions& options) 
 std::string TeamStudyCsv(const std::vector<TeamStudyRow>& rows) {
   std::string out =
       "layout,home,locations,expected_1_s,expected_2_s,expected_3_s,plan_1_ms,plan_2_ms,"
-      "plan_3_ms,exact_1,exact_2,exact_3\n";
+      "plan_3_ms,exact_1,exact_2,exact_3,paced_2_s,unpaced_2_s\n";
   for (const auto& r : rows) {
     out += r.layout + "," + r.home + "," + std::to_string(r.locations);
     for (double e : r.expected_s) out += "," + Fixed(e, 3);
     for (double t : r.plan_ms) out += "," + Fixed(t, 3);
     for (bool x : r.exact) out += x ? ",1" : ",0";
-    out += "\n";
+    out += "," + Fixed(r.paced_s, 3) + "," + Fixed(r.unpaced_s, 3) + "\n";
   }
   return out;
 }
+
+namespace {
+
+// Two robots of different paces: the split at each one's speed against the split as if equal.
+std::string PacesReport(std::map<std::string, std::vector<const TeamStudyRow*>>& by_layout,
+                        const TeamStudyOptions& options) {
+  std::string out =
+      "\n## Two robots of different paces\n\nRobots 1 and 2 as above, robot 2 at " +
+      Fixed(options.slow_factor * options.speed_mps, 2) +
+      " m/s (its travel and its search durations). The split at each robot's own speed (what "
+      "seekd plans with the robots' configured speeds) against the split as if robot 2 drove at "
+      "robot 1's speed, both plans' expected times taken at the true speeds. Less = 1 - (each "
+      "one's speed) / (as if equal), per home.\n\n"
+      "| layout | homes | each one's speed (s) | as if equal (s) | less: mean / median / max |\n"
+      "| --- | --- | --- | --- | --- |\n";
+  for (const auto& layout : options.layouts) {
+    std::vector<double> paced, unpaced, less;
+    for (const auto* r : by_layout[layout]) {
+      paced.push_back(r->paced_s);
+      unpaced.push_back(r->unpaced_s);
+      less.push_back(100 * (1 - r->paced_s / r->unpaced_s));
+    }
+    const auto s = Summarise(less);
+    out += "| " + layout + " | " + std::to_string(paced.size()) + " | " +
+           Fixed(Summarise(paced).mean, 1) + " | " + Fixed(Summarise(unpaced).mean, 1) + " | " +
+           Fixed(s.mean, 1) + " % / " + Fixed(s.median, 1) + " % / " + Fixed(s.max, 1) + " % |\n";
+  }
+  return out;
+}
+
+}  // namespace
 
 std::string TeamStudyReport(const std::vector<TeamStudyRow>& rows,
                             const TeamStudyOptions& options) {
@@ -161,7 +212,7 @@ std::string TeamStudyReport(const std::vector<TeamStudyRow>& rows,
            " % / " + Fixed(s3.median, 1) + " % | " + std::to_string(exact) + " | " +
            Fixed(t3.median, 1) + " / " + Fixed(t3.max, 1) + " |\n";
   }
-  return out;
+  return out + PacesReport(by_layout, options);
 }
 
 }  // namespace seekd::experiments

@@ -20,14 +20,19 @@ TEST(TeamStudyTest, AnotherRobotNeverLengthensAnExactPlanAndTheReportSaysSo) {
     // A robot more can always stay idle, so the optimum never grows; in these homes it shrinks.
     EXPECT_LT(r.expected_s[1], r.expected_s[0]) << r.home;
     EXPECT_LE(r.expected_s[2], r.expected_s[1] * (1 + 1e-12)) << r.home;
+    // A slower robot 2: the exact split at each one's speed is the optimum at the true speeds,
+    // so the split as if both were equally fast is never sooner; and the slower robot costs.
+    EXPECT_LE(r.paced_s, r.unpaced_s * (1 + 1e-12)) << r.home;
+    EXPECT_GT(r.paced_s, r.expected_s[1]) << r.home;
   }
   const std::string csv = TeamStudyCsv(*rows);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "layout,home,locations,expected_1_s,expected_2_s,expected_3_s,plan_1_ms,plan_2_ms,"
-            "plan_3_ms,exact_1,exact_2,exact_3");
+            "plan_3_ms,exact_1,exact_2,exact_3,paced_2_s,unpaced_2_s");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);
   const std::string report = TeamStudyReport(*rows, options);
   EXPECT_NE(report.find("| small | 4 |"), std::string::npos) << report;
+  EXPECT_NE(report.find("## Two robots of different paces"), std::string::npos) << report;
   // The same seed gives the same homes and plans.
   auto again = RunTeamStudy(options);
   ASSERT_TRUE(again.ok());

@@ -5,7 +5,10 @@
 // at the same speed and searches at the same pace, travel along costmap paths. Every count of
 // robots is planned by the team planner (planner/team.hpp): exact up to 10 locations, its
 // heuristic beyond; one robot also by the single-robot planner, the better plan kept, so that
-// the baseline is the best one-robot plan seekd makes.
+// the baseline is the best one-robot plan seekd makes. Robots of different paces: robots 1 and 2
+// with robot 2 at `slow_factor` of the linear speed (its travel and its search durations), split at
+// each one's speed or as if both drove at robot 1's, each plan's expected time taken at the true
+// speeds.
 
 #include <cstdint>
 #include <map>
@@ -23,7 +26,8 @@ struct TeamStudyOptions {
   std::vector<std::string> layouts = {"small", "medium", "large"};
   std::uint64_t seed = 1;
   double speed_mps = 0.3;
-  double budget_s = 0.05;  // the heuristic's
+  double budget_s = 0.05;    // the heuristic's
+  double slow_factor = 0.5;  // robot 2's speed, of robot 1's, for the two paces
 };
 
 inline constexpr int kTeamStudyRobots = 3;
@@ -34,6 +38,9 @@ struct TeamStudyRow {
   double expected_s[kTeamStudyRobots] = {};  // sum_k E[T_k] with 1, 2, 3 robots
   double plan_ms[kTeamStudyRobots] = {};
   bool exact[kTeamStudyRobots] = {};
+  // Robots 1 and 2, robot 2 slower: sum_k E[T_k] of the split at each one's speed, and of the
+  // split as if both were at robot 1's (both at the true speeds).
+  double paced_s = 0, unpaced_s = 0;
 };
 
 [[nodiscard]] Result<std::vector<TeamStudyRow>> RunTeamStudy(const TeamStudyOptions& options);
