@@ -249,9 +249,12 @@ void Seekctl::AddPlanCommand(CLI::App& app) {
   plan->add_option("--start", start_,
                    "Start pose x,y[,yaw] in metres and radians; for several robots (expected_time) "
                    "x,y,yaw once per robot")
-      ->required()
       ->delimiter(',')
       ->expected(2, 3 * 8);
+  plan->add_option("--robot", plan_robots_,
+                   "expected_time: plan for these robots, comma-separated, each at its own pace, "
+                   "from --start (once per robot) or else where each stands")
+      ->delimiter(',');
   plan->add_option("--cost", cost_, kCostHelp)
       ->capture_default_str()
       ->check(CLI::IsMember(Words(CostFunctions())));
@@ -484,11 +487,15 @@ int Seekctl::SetObjectCategories() {
 }
 
 int Seekctl::Plan() {
+  if (start_.empty() && plan_robots_.empty()) {
+    std::cerr << "seekctl: plan needs --start x,y[,yaw], or --robot\n";
+    return 2;
+  }
   if (start_.size() > 3 && start_.size() % 3 != 0) {
     std::cerr << "seekctl: --start takes x,y[,yaw] for one robot, or x,y,yaw once per robot\n";
     return 2;
   }
-  if (start_.size() > 3 && !output_.empty()) {
+  if ((start_.size() > 3 || !plan_robots_.empty()) && !output_.empty()) {
     std::cerr << "seekctl: --png draws a plan for one robot\n";
     return 2;
   }
@@ -504,9 +511,11 @@ v1::PlanSearchRequest Seekctl::PlanRequest() const {
   v1::PlanSearchRequest request;
   request.set_map(map_);
   for (const auto& o : objects_) request.add_targets(o);
+  for (const auto& robot : plan_robots_) request.add_robots(robot);
+  const bool several = start_.size() > 3 || !plan_robots_.empty();
   const size_t per = start_.size() > 3 ? 3 : start_.size();
-  for (size_t i = 0; i + per <= start_.size(); i += per) {
-    v1::Pose2D* pose = start_.size() > 3 ? request.add_starts() : request.mutable_start();
+  for (size_t i = 0; per > 0 && i + per <= start_.size(); i += per) {
+    v1::Pose2D* pose = several ? request.add_starts() : request.mutable_start();
     pose->set_x(start_[i]);
     pose->set_y(start_[i + 1]);
     if (per > 2) pose->set_yaw(start_[i + 2]);
@@ -557,14 +566,18 @@ void Seekctl::PrintPlan(const v1::SearchPlan& plan) const {
             << (plan.shares_size() > 1 ? " for " + std::to_string(plan.shares_size()) + " robots"
                                        : "")
             << ": " << steps << " steps, " << Fixed(plan.total_distance_m(), 2) << " m, "
-            << Fixed(plan.total_time_s(), 1) << " s at " << Fixed(plan.parameters().speed_mps(), 2)
-            << " m/s\n";
+            << Fixed(plan.total_time_s(), 1) << " s "
+            << (plan_robots_.empty() ? "at " + Fixed(plan.parameters().speed_mps(), 2) + " m/s"
+                                     : "at each robot's own pace")
+            << "\n";
   PrintSteps(plan.steps());
   for (int r = 0; r < plan.shares_size(); ++r) {
     const auto& share = plan.shares(r);
-    std::cout << "robot " << r + 1 << ": " << share.steps_size() << " steps, "
-              << Fixed(share.total_time_s(), 1) << " s, expected "
-              << Fixed(share.expected_time_s(), 1) << " s\n";
+    const std::string robot = static_cast<size_t>(r) < plan_robots_.size()
+                                  ? plan_robots_[static_cast<size_t>(r)]
+                                  : "robot " + std::to_string(r + 1);
+    std::cout << robot << ": " << share.steps_size() << " steps, " << Fixed(share.total_time_s(), 1)
+              << " s, expected " << Fixed(share.expected_time_s(), 1) << " s\n";
     PrintSteps(share.steps());
   }
   for (const auto& o : plan.omitted()) {

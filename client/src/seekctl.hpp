@@ -65,6 +65,7 @@ class Seekctl {
   std::string name_, file_, image_, map_, id_, object_, category_, location_, output_;
   bool force_ = false, replace_ = false;
   std::vector<std::string> objects_;
+  std::vector<std::string> plan_robots_;  // plan --robot
   std::vector<std::string> categories_;
   std::vector<double> start_, band_;
   std::string cost_ = "normal", distance_ = "euclidean", nearest_by_ = "euclidean";

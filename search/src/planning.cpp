@@ -300,6 +300,11 @@ RobotPace RobotPace::Of(const PlanRequest& request) {
   return {request.speed_mps, request.angular_rps, request.detector};
 }
 
+RobotPace OwnPace::Over(const PlanRequest& request) const {
+  return {speed_mps.value_or(request.speed_mps), angular_rps.value_or(request.angular_rps),
+          detector.value_or(request.detector)};
+}
+
 PlanRequest WithPace(PlanRequest request, const RobotPace& pace) {
   request.speed_mps = pace.speed_mps;
   request.angular_rps = pace.angular_rps;

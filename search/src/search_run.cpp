@@ -426,10 +426,8 @@ bool SearchRun::Loop::AwaitWork(bool& ended) {
 // The robot's own speeds and detector model, where it has them, in place of the request's.
 void SearchRun::Loop::TakeRobotsPace(PlanRequest& plan) const {
   const SearchRobot& robot = run_.robot;
-  plan.speed_mps = robot.speed_mps.value_or(plan.speed_mps);
-  plan.angular_rps = robot.angular_rps.value_or(plan.angular_rps);
-  plan.detector = robot.detector_model.value_or(plan.detector);
-  if (robot.speed_mps || robot.angular_rps || robot.detector_model) {
+  plan = WithPace(plan, robot.pace.Over(plan));
+  if (robot.pace.known()) {
     SPDLOG_INFO(
         "search {}: robot {} plans at its own pace: {:.2f} m/s, {:.2f} rad/s, detection {:.2f}, "
         "false alarms {:.2f}",

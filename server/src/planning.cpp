@@ -75,7 +75,8 @@ Result<PlanOutcome> MakePlan(storage::Database& db, CostmapCache& cache,
 
 Result<std::vector<PlanOutcome>> MakeTeamPlan(storage::Database& db, CostmapCache& cache,
                                               PlanRequest request,
-                                              const std::vector<Eigen::Vector2d>& starts) {
+                                              const std::vector<Eigen::Vector2d>& starts,
+                                              const std::vector<search::RobotPace>& paces) {
   if (starts.size() > search::kMaxTeam) {
     return Status::InvalidArgument("a plan is for at most " + std::to_string(search::kMaxTeam) +
                                    " robots, got " + std::to_string(starts.size()) + " starts");
@@ -87,7 +88,7 @@ Result<std::vector<PlanOutcome>> MakeTeamPlan(storage::Database& db, CostmapCach
   }
   request.start = starts[0];  // LoadWorld's errors about it give its coordinates
   SEEKD_ASSIGN_OR_RETURN(World world, LoadWorld(db, cache, request));
-  return search::PlanTeam(world, cache, request, starts);
+  return search::PlanTeam(world, cache, request, starts, paces);
 }
 
 }  // namespace seekd::server

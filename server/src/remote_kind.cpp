@@ -47,6 +47,7 @@ class RemoteKindRobot final : public KindRobot {
   }
 
   hw::RobotAdapter::Ptr Robot() override { return active_.robot; }
+  const search::SearchRobot& Parts() const override { return active_; }
 
  private:
   // seekd's own detector on the driver's camera frames, placing what it sees on the map's

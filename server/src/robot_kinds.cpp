@@ -33,9 +33,7 @@ search::SearchRobot CommonParts(const RobotConfig& config) {
   out.id = config.id;
   out.call_timeout_s = config.call_timeout_s;
   out.pose_update_s = config.pose_updates_hz > 0 ? 1 / config.pose_updates_hz : 0;
-  out.speed_mps = config.speed_mps;
-  out.angular_rps = config.angular_rps;
-  out.detector_model = config.detector_model;
+  out.pace = config.pace;
   return out;
 }
 

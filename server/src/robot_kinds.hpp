@@ -63,6 +63,8 @@ class KindRobot {
                                                            KindSupport& support) = 0;
   // Its guarded robot now (for its pose); null before a simulated robot is first placed.
   virtual hw::RobotAdapter::Ptr Robot() = 0;
+  // Its parts as last built: their pace is known before any map.
+  virtual const search::SearchRobot& Parts() const = 0;
   // What the simulator behind it has measured; nothing for a robot without one.
   virtual std::optional<hw::SimStats> Stats() const { return std::nullopt; }
 };

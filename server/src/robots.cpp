@@ -78,14 +78,14 @@ Status ParseCommonKey(const std::string& key, const YAML::Node& value, const std
     return hw::SetConfigNumber(c.call_timeout_s, value, field, 0.01, 3600);
   if (key == "pose_updates_hz") return hw::SetConfigNumber(c.pose_updates_hz, value, field, 0, 10);
   if (key == "speed_mps" || key == "angular_rps") {
-    auto& target = key == "speed_mps" ? c.speed_mps : c.angular_rps;
+    auto& target = key == "speed_mps" ? c.pace.speed_mps : c.pace.angular_rps;
     target = 0;
     return hw::SetConfigNumber(*target, value, field, 0.001, 10);
   }
   if (key == "detection_probability" || key == "false_alarm_rate") {
-    if (!c.detector_model) c.detector_model.emplace();
-    auto& target = key == "detection_probability" ? c.detector_model->detection
-                                                  : c.detector_model->false_alarm;
+    auto& model = c.pace.detector;
+    if (!model) model.emplace();
+    auto& target = key == "detection_probability" ? model->detection : model->false_alarm;
     return hw::SetConfigNumber(target, value, field, 0, 1);
   }
   if (key == "detector") {
@@ -120,8 +120,8 @@ Result<RobotConfig> ParseRobot(const YAML::Node& r, std::size_t index) {
     }
   }
   SEEKD_RETURN_IF_ERROR(kind->check(r, c).WithPrefix(where));
-  if (c.detector_model) {
-    SEEKD_RETURN_IF_ERROR(c.detector_model->Validate().WithPrefix(
+  if (c.pace.detector) {
+    SEEKD_RETURN_IF_ERROR(c.pace.detector->Validate().WithPrefix(
         where + ": detection_probability and false_alarm_rate"));
   }
   SEEKD_RETURN_IF_ERROR(CheckDetector(*kind, c).WithPrefix(where));
@@ -239,6 +239,7 @@ class ReadyRobot final : public KindRobot {
  public:
   explicit ReadyRobot(search::SearchRobot parts) : parts_(std::move(parts)) {}
   Result<search::SearchRobot> ForMap(const std::string&, KindSupport&) override { return parts_; }
+  const search::SearchRobot& Parts() const override { return parts_; }
   hw::RobotAdapter::Ptr Robot() override { return parts_.robot; }
 
  private:
@@ -398,6 +399,16 @@ Result<RobotStatus> RobotRegistry::Get(const std::string& robot_id) {
   auto it = robots_.find(robot_id);
   if (it == robots_.end()) return Status::NotFound("no robot " + Quoted(robot_id));
   return StatusOf(robot_id, it->second);
+}
+
+Result<RobotPlanning> RobotRegistry::PlanningOf(const std::string& robot_id) {
+  std::scoped_lock lock(mutex_);
+  auto it = robots_.find(robot_id);
+  if (it == robots_.end()) {
+    return Status::NotFound("no robot " + Quoted(robot_id) + " (seekctl robot list shows them)");
+  }
+  const search::SearchRobot& parts = it->second.robot->Parts();
+  return RobotPlanning{parts.pace, StatusOf(robot_id, it->second).pose};
 }
 
 }  // namespace seekd::server

@@ -17,7 +17,9 @@ grpc::Status SearchServiceImpl::PlanSearch(grpc::ServerContext*,
   const auto started = std::chrono::steady_clock::now();
   SEEKD_GRPC_ASSIGN_OR_RETURN(auto plan_request, FromProto(*request));
   plan_request.now_s = executor_.calendar().NowS();
-  if (request->starts_size() > 0) return PlanForSeveral(*request, plan_request, response);
+  if (request->starts_size() > 0 || request->robots_size() > 0) {
+    return PlanForSeveral(*request, plan_request, response);
+  }
   SEEKD_GRPC_ASSIGN_OR_RETURN(auto outcome, MakePlan(db_, costmaps_, plan_request));
   ToProto(plan_request, outcome, response);
   const double ms =
@@ -39,11 +41,48 @@ grpc::Status SearchServiceImpl::PlanForSeveral(const v1::PlanSearchRequest& requ
   }
   std::vector<Eigen::Vector2d> starts;
   for (const auto& s : request.starts()) starts.emplace_back(s.x(), s.y());
-  SEEKD_GRPC_ASSIGN_OR_RETURN(auto plans, MakeTeamPlan(db_, costmaps_, plan_request, starts));
+  std::vector<search::RobotPace> paces;
+  if (request.robots_size() > 0) {
+    if (Status s = TeamOf(request, plan_request, starts, paces); !s.ok()) return ToGrpc(s);
+  }
+  SEEKD_GRPC_ASSIGN_OR_RETURN(auto plans,
+                              MakeTeamPlan(db_, costmaps_, plan_request, starts, paces));
   ToProto(plan_request, plans, response);
   SPDLOG_INFO("plan made: map={} targets={} for {} robots, expected {:.1f} s", plans[0].map.id,
               fmt::join(plans[0].targets, ","), plans.size(), response->expected_time_s());
   return grpc::Status::OK;
+}
+
+// The robots a plan is for: each one's pace and, without starts, where it stands.
+Status SearchServiceImpl::TeamOf(const v1::PlanSearchRequest& request,
+                                 const PlanRequest& plan_request,
+                                 std::vector<Eigen::Vector2d>& starts,
+                                 std::vector<search::RobotPace>& paces) {
+  const size_t n = static_cast<size_t>(request.robots_size());
+  if (n > search::kMaxTeam) {
+    return Status::InvalidArgument("a plan is for at most " + std::to_string(search::kMaxTeam) +
+                                   " robots, got " + std::to_string(n));
+  }
+  const bool from_poses = starts.empty();
+  if (!from_poses && starts.size() != n) {
+    return Status::InvalidArgument("starts must give one pose per robot: " + std::to_string(n) +
+                                   " robots, " + std::to_string(starts.size()) + " starts");
+  }
+  std::set<std::string> named;
+  for (const std::string& id : request.robots()) {
+    if (!named.insert(id).second) {
+      return Status::InvalidArgument("robot '" + id + "' is named twice in robots");
+    }
+    SEEKD_ASSIGN_OR_RETURN(const RobotPlanning robot, executor_.robots().PlanningOf(id));
+    paces.push_back(robot.pace.Over(plan_request));
+    if (!from_poses) continue;
+    if (!robot.pose) {
+      return Status::FailedPrecondition("robot '" + id +
+                                        "' has not said where it is; give starts, one per robot");
+    }
+    starts.emplace_back(robot.pose->x, robot.pose->y);
+  }
+  return Status::Ok();
 }
 
 }  // namespace seekd::server

@@ -122,6 +122,8 @@ class SearchServiceImpl final : public WatchService {
  private:
   grpc::Status PlanForSeveral(const v1::PlanSearchRequest& request, const PlanRequest& plan_request,
                               v1::SearchPlan* response);
+  Status TeamOf(const v1::PlanSearchRequest& request, const PlanRequest& plan_request,
+                std::vector<Eigen::Vector2d>& starts, std::vector<search::RobotPace>& paces);
 
   storage::Database& db_;
   CostmapCache& costmaps_;

@@ -13,8 +13,8 @@ namespace {
 class SimKindRobot final : public KindRobot {
  public:
   explicit SimKindRobot(const RobotConfig& config) : config_(config), active_(CommonParts(config)) {
-    active_.speed_mps = config.sim.max_linear_mps;  // what it drives at, and so plans with
-    active_.angular_rps = config.sim.max_angular_rps;
+    active_.pace.speed_mps = config.sim.max_linear_mps;  // what it drives at, and so plans with
+    active_.pace.angular_rps = config.sim.max_angular_rps;
   }
 
   Result<search::SearchRobot> ForMap(const std::string& map_id, KindSupport& support) override {
@@ -23,6 +23,7 @@ class SimKindRobot final : public KindRobot {
   }
 
   hw::RobotAdapter::Ptr Robot() override { return active_.robot; }
+  const search::SearchRobot& Parts() const override { return active_; }
 
   std::optional<hw::SimStats> Stats() const override {
     if (!sim_) return std::nullopt;

@@ -127,11 +127,11 @@ TEST(ConfigTest, ReadsARobotBehindADriver) {
   EXPECT_DOUBLE_EQ(r.call_timeout_s, 60);
   EXPECT_DOUBLE_EQ(r.pose_updates_hz, 5);
   // Its own pace, for its plans; the false alarms it does not give are the default's.
-  EXPECT_EQ(r.speed_mps, 0.7);
-  EXPECT_EQ(r.angular_rps, 1.5);
-  ASSERT_TRUE(r.detector_model.has_value());
-  EXPECT_DOUBLE_EQ(r.detector_model->detection, 0.75);
-  EXPECT_DOUBLE_EQ(r.detector_model->false_alarm, planner::DetectorModel{}.false_alarm);
+  EXPECT_EQ(r.pace.speed_mps, 0.7);
+  EXPECT_EQ(r.pace.angular_rps, 1.5);
+  ASSERT_TRUE(r.pace.detector.has_value());
+  EXPECT_DOUBLE_EQ(r.pace.detector->detection, 0.75);
+  EXPECT_DOUBLE_EQ(r.pace.detector->false_alarm, planner::DetectorModel{}.false_alarm);
 }
 
 TEST(ConfigTest, ReadsAMeasuredDetectionCurveForTheSimulator) {

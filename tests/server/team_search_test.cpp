@@ -308,6 +308,93 @@ TEST_F(TeamSearchTest, TwoRobotsTakeTurnsThroughANarrowDoorway) {
   EXPECT_NE(waits[0].find("waits for mock-"), std::string::npos) << waits[0];
 }
 
+// The mocks, and two simulated robots of different speeds, not yet placed on a map.
+struct PacedTeamTest : TeamSearchTest {
+  void ConfigureOptions(server::ServerOptions& options) override {
+    TeamSearchTest::ConfigureOptions(options);
+    options.add_robots = [mocks = options.add_robots](server::RobotRegistry& registry) {
+      SEEKD_RETURN_IF_ERROR(mocks(registry));
+      for (const auto& [id, speed] : {std::pair{"sim-slow", 0.3}, std::pair{"sim-fast", 0.9}}) {
+        server::RobotConfig config;
+        config.id = id;
+        config.adapter = "sim";
+        config.sim.max_linear_mps = speed;
+        SEEKD_RETURN_IF_ERROR(registry.AddConfigured(config));
+      }
+      return Status::Ok();
+    };
+  }
+
+  static v1::PlanSearchRequest Plan(const std::vector<std::string>& robots, int starts) {
+    v1::PlanSearchRequest r;
+    r.set_map("arena");
+    r.add_targets("glasses");
+    r.add_targets("keys");
+    r.set_cost_function(v1::EXPECTED_TIME);
+    r.set_distance(v1::PATH);
+    for (const auto& robot : robots) r.add_robots(robot);
+    for (int i = 0; i < starts; ++i) {
+      v1::Pose2D* start = r.add_starts();
+      start->set_x(8.5);
+      start->set_y(6.5);
+    }
+    return r;
+  }
+
+  grpc::Status PlanFor(const v1::PlanSearchRequest& request, v1::SearchPlan* plan) {
+    return search->PlanSearch(Ctx().get(), request, plan);
+  }
+};
+
+// A plan for robots is timed at each one's pace: from one start, the robot three times as fast
+// takes more of the locations, and its travel is timed at its own speed.
+TEST_F(PacedTeamTest, APlanForRobotsTimesEachShareAtItsRobotsPace) {
+  v1::SearchPlan plan;
+  auto status = PlanFor(Plan({"sim-fast", "sim-slow"}, 2), &plan);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_EQ(plan.shares_size(), 2);
+  const auto& fast = plan.shares(0);
+  const auto& slow = plan.shares(1);
+  EXPECT_GT(fast.steps_size(), slow.steps_size());
+  EXPECT_EQ(fast.steps_size() + slow.steps_size(), 5) << "every location once";
+  double metres = 0;
+  for (const auto& step : fast.steps()) metres += step.distance_m();
+  EXPECT_NEAR(fast.total_time_s(), metres / 0.9, 1e-6 * metres) << "at sim-fast's 0.9 m/s";
+  // Two equally fast robots from that start: the first takes no more than the second.
+  v1::SearchPlan equal;
+  ASSERT_TRUE(PlanFor(Plan({}, 2), &equal).ok());
+  EXPECT_LE(equal.shares(0).steps_size(), equal.shares(1).steps_size());
+
+  // Without starts, from where each robot stands (the mocks at their poses).
+  v1::SearchPlan posed;
+  status = PlanFor(Plan({"mock-1", "mock-2"}, 0), &posed);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_EQ(posed.shares_size(), 2);
+}
+
+TEST_F(PacedTeamTest, APlanForBadRobotsIsAClearError) {
+  const struct {
+    std::vector<std::string> robots;
+    int starts;
+    grpc::StatusCode code;
+    std::string says;
+  } cases[] = {
+      {{"mock-1", "ghost"}, 2, grpc::StatusCode::NOT_FOUND, "no robot 'ghost'"},
+      {{"mock-1", "mock-1"}, 2, grpc::StatusCode::INVALID_ARGUMENT, "named twice"},
+      {{"mock-1", "mock-2"}, 1, grpc::StatusCode::INVALID_ARGUMENT, "one pose per robot"},
+      {{"sim-slow", "mock-2"},
+       0,
+       grpc::StatusCode::FAILED_PRECONDITION,
+       "robot 'sim-slow' has not said where it is; give starts"},
+  };
+  for (const auto& c : cases) {
+    v1::SearchPlan plan;
+    const auto status = PlanFor(Plan(c.robots, c.starts), &plan);
+    EXPECT_EQ(status.error_code(), c.code) << c.says << ": " << status.error_message();
+    EXPECT_NE(status.error_message().find(c.says), std::string::npos) << status.error_message();
+  }
+}
+
 TEST_F(TeamSearchTest, ABadTeamStartsNothing) {
   struct Case {
     const char* what;

@@ -155,6 +155,17 @@ struct RobotPace {
 // The request with the robot's pace in place of its own.
 PlanRequest WithPace(PlanRequest request, const RobotPace& pace);
 
+// A robot's own pace, as far as its configuration (or its simulator) gives it.
+struct OwnPace {
+  std::optional<double> speed_mps;
+  std::optional<double> angular_rps;
+  // P(seen | there) of one search of a location, and P(reported | not there).
+  std::optional<planner::DetectorModel> detector;
+  bool known() const { return speed_mps || angular_rps || detector; }
+  // Its pace, the request's where it gives none.
+  RobotPace Over(const PlanRequest& request) const;
+};
+
 // One robot of a search on several, as the split sees it: where it will be free next, its own
 // progress (what it may not be sent to, and the viewpoints it failed to reach) and its pace.
 struct TeamMember {

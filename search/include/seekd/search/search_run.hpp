@@ -83,9 +83,7 @@ struct SearchRobot {
   // Its own pace where its configuration (or its simulator) gives it, else the request's: its
   // speeds for its travel times and search durations, its detector's model for the belief
   // after its looks. A search on several robots splits the home by each one's.
-  std::optional<double> speed_mps;
-  std::optional<double> angular_rps;
-  std::optional<planner::DetectorModel> detector_model;
+  OwnPace pace;
 };
 
 // What a search asks of the home it runs in (the server's is its database and robot registry).

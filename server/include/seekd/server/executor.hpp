@@ -44,6 +44,7 @@ class SearchExecutor {
   // Stops every running search; they end INTERRUPTED. Safe to call twice.
   void Shutdown();
   const Clock& calendar() const { return *calendar_; }
+  RobotRegistry& robots() { return robots_; }
   // Told of each search started (its record), before it runs; set before the first start.
   using StartObserver = std::function<void(const storage::SearchRecord& search)>;
   void SetStartObserver(StartObserver observer) { on_start_ = std::move(observer); }

@@ -37,6 +37,6 @@ using search::World;
 // The same for several robots at once (search::PlanTeam), one plan per start.
 [[nodiscard]] Result<std::vector<PlanOutcome>> MakeTeamPlan(
     storage::Database& db, CostmapCache& cache, PlanRequest request,
-    const std::vector<Eigen::Vector2d>& starts);
+    const std::vector<Eigen::Vector2d>& starts, const std::vector<search::RobotPace>& paces = {});
 
 }  // namespace seekd::server

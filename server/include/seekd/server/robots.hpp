@@ -41,12 +41,8 @@ struct RobotConfig : hw::SimConfig {
   double pose_updates_hz = 2;  // POSE events a second at most while the robot drives; 0: none
   // The robot's own pace, where the entry gives it, for its plans and its share of a search on
   // several (unset: the request's parameters). A simulated robot's speeds are its simulator's
-  // max_linear_mps and max_angular_rps.
-  std::optional<double> speed_mps;
-  std::optional<double> angular_rps;
-  // Its detector's model for the belief after its looks: P(seen | there) of one search of a
-  // location, and P(reported | not there).
-  std::optional<planner::DetectorModel> detector_model;
+  // max_linear_mps and max_angular_rps. Its detector's model is for the belief after its looks.
+  search::OwnPace pace;
 };
 
 // Parses the `robots:` list of the configuration file. INVALID_ARGUMENT naming the robot and
@@ -60,6 +56,13 @@ struct RobotStatus {
   std::string current_search;  // empty when idle
   std::optional<Pose2D> pose;
   std::string unavailable;  // why the adapter cannot be used now; empty when it can
+};
+
+// What a plan for a robot takes of it, without reserving it: its own pace (unset: the plan
+// request's) and where it stands (unknown before a simulated robot is first placed).
+struct RobotPlanning {
+  search::OwnPace pace;
+  std::optional<Pose2D> pose;
 };
 
 class ObjectModels;
@@ -104,6 +107,8 @@ class RobotRegistry {
   // Each robot's id and the search it runs (empty when idle), without asking the adapters.
   std::vector<std::pair<std::string, std::string>> Assignments();
   [[nodiscard]] Result<RobotStatus> Get(const std::string& robot_id);
+  // NOT_FOUND for an unknown robot.
+  [[nodiscard]] Result<RobotPlanning> PlanningOf(const std::string& robot_id);
 
   // Told the wall time of each detection attempt of every robot acquired from now on (the
   // metrics' detector latency). Set before the first search.
