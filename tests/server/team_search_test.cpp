@@ -309,7 +309,7 @@ TEST_F(TeamSearchTest, TwoRobotsTakeTurnsThroughANarrowDoorway) {
 }
 
 // The mocks, and two simulated robots of different speeds, not yet placed on a map.
-struct PacedTeamTest : TeamSearchTest {
+struct TeamSearchPlanTest : TeamSearchTest {
   void ConfigureOptions(server::ServerOptions& options) override {
     TeamSearchTest::ConfigureOptions(options);
     options.add_robots = [mocks = options.add_robots](server::RobotRegistry& registry) {
@@ -348,7 +348,7 @@ struct PacedTeamTest : TeamSearchTest {
 
 // A plan for robots is timed at each one's pace: from one start, the robot three times as fast
 // takes more of the locations, and its travel is timed at its own speed.
-TEST_F(PacedTeamTest, APlanForRobotsTimesEachShareAtItsRobotsPace) {
+TEST_F(TeamSearchPlanTest, APlanForRobotsTimesEachShareAtItsRobotsPace) {
   v1::SearchPlan plan;
   auto status = PlanFor(Plan({"sim-fast", "sim-slow"}, 2), &plan);
   ASSERT_TRUE(status.ok()) << status.error_message();
@@ -372,7 +372,7 @@ TEST_F(PacedTeamTest, APlanForRobotsTimesEachShareAtItsRobotsPace) {
   EXPECT_EQ(posed.shares_size(), 2);
 }
 
-TEST_F(PacedTeamTest, APlanForBadRobotsIsAClearError) {
+TEST_F(TeamSearchPlanTest, APlanForBadRobotsIsAClearError) {
   const struct {
     std::vector<std::string> robots;
     int starts;
