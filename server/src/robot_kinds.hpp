@@ -65,6 +65,8 @@ class KindRobot {
   virtual hw::RobotAdapter::Ptr Robot() = 0;
   // Its parts as last built: their pace is known before any map.
   virtual const search::SearchRobot& Parts() const = 0;
+  // Where it will stand on a map it is not on yet (a simulated robot's configured start).
+  virtual std::optional<Pose2D> Start() const { return std::nullopt; }
   // What the simulator behind it has measured; nothing for a robot without one.
   virtual std::optional<hw::SimStats> Stats() const { return std::nullopt; }
 };

@@ -408,7 +408,8 @@ Result<RobotPlanning> RobotRegistry::PlanningOf(const std::string& robot_id) {
     return Status::NotFound("no robot " + Quoted(robot_id) + " (seekctl robot list shows them)");
   }
   const search::SearchRobot& parts = it->second.robot->Parts();
-  return RobotPlanning{parts.pace, StatusOf(robot_id, it->second).pose};
+  const std::optional<Pose2D> pose = StatusOf(robot_id, it->second).pose;
+  return RobotPlanning{parts.pace, pose ? pose : it->second.robot->Start()};
 }
 
 }  // namespace seekd::server

@@ -24,6 +24,7 @@ class SimKindRobot final : public KindRobot {
 
   hw::RobotAdapter::Ptr Robot() override { return active_.robot; }
   const search::SearchRobot& Parts() const override { return active_; }
+  std::optional<Pose2D> Start() const override { return config_.start; }
 
   std::optional<hw::SimStats> Stats() const override {
     if (!sim_) return std::nullopt;

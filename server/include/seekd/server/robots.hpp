@@ -59,7 +59,8 @@ struct RobotStatus {
 };
 
 // What a plan for a robot takes of it, without reserving it: its own pace (unset: the plan
-// request's) and where it stands (unknown before a simulated robot is first placed).
+// request's) and where it stands (a simulated robot not yet placed: its configured start, if
+// any).
 struct RobotPlanning {
   search::OwnPace pace;
   std::optional<Pose2D> pose;
