@@ -251,32 +251,31 @@ const maps::Passages& Crew::PassagesOf(std::shared_ptr<const maps::Costmap> cost
   return *passages_;
 }
 
-bool Crew::HeldByOthers(size_t m, const std::set<std::int32_t>& passages) const {
+// The members other than m whose drives hold one of `passages`.
+std::vector<size_t> Crew::HoldersOf(size_t m, const std::set<std::int32_t>& passages) const {
+  std::vector<size_t> out;
   for (size_t k = 0; k < members_.size(); ++k) {
-    if (k == m) continue;
-    for (std::int32_t p : members_[k].passages) {
-      if (passages.count(p)) return true;
+    const auto& held = members_[k].passages;
+    if (k != m && std::any_of(held.begin(), held.end(),
+                              [&](std::int32_t p) { return passages.count(p) > 0; })) {
+      out.push_back(k);
     }
   }
-  return false;
+  return out;
 }
 
 std::vector<std::string> Crew::Holding(size_t m, const std::set<std::int32_t>& passages) const {
   std::scoped_lock lock(mutex_);
   std::vector<std::string> out;
-  for (size_t k = 0; k < members_.size(); ++k) {
-    if (k != m && std::any_of(members_[k].passages.begin(), members_[k].passages.end(),
-                              [&](std::int32_t p) { return passages.count(p) > 0; })) {
-      out.push_back(robots_[k]);
-    }
-  }
+  for (size_t k : HoldersOf(m, passages)) out.push_back(robots_[k]);
   return out;
 }
 
 bool Crew::Hold(size_t m, const std::set<std::int32_t>& passages,
                 std::chrono::duration<double> wait, std::stop_token stop) {
   std::unique_lock lock(mutex_);
-  const bool turn = changed_.wait_for(lock, stop, wait, [&] { return !HeldByOthers(m, passages); });
+  const bool turn =
+      changed_.wait_for(lock, stop, wait, [&] { return HoldersOf(m, passages).empty(); });
   members_[m].passages = passages;
   return turn;
 }

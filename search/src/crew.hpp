@@ -127,7 +127,7 @@ class Crew {
   std::set<std::string> OthersShare(size_t m, World& world, CostmapCache& cache,
                                     const PlanRequest& request, const Eigen::Vector2d& start);
   bool AllIdle() const;
-  bool HeldByOthers(size_t m, const std::set<std::int32_t>& passages) const;
+  std::vector<size_t> HoldersOf(size_t m, const std::set<std::int32_t>& passages) const;
   bool RuledOut(const std::string& location_id) const;
   CrewEnd End() const;
   void News();  // holding mutex_

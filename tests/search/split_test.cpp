@@ -58,24 +58,26 @@ Shares Split(const RobotPace& first, const RobotPace& second) {
   return {shares[0].size(), shares[1].size()};
 }
 
+// `better` takes more of the tables than `worse`, whether it is the first robot or the second.
+void ExpectTakesMore(const RobotPace& better, const RobotPace& worse) {
+  const Shares second = Split(worse, better);
+  EXPECT_GT(second.second, second.first);
+  const Shares first = Split(better, worse);
+  EXPECT_GT(first.first, first.second);
+}
+
 TEST(SplitTest, TheFasterRobotTakesMoreOfTheLocations) {
-  RobotPace slow, fast;
+  RobotPace fast;
   fast.speed_mps = 1.2;
   fast.angular_rps = 3.2;
-  const Shares a = Split(slow, fast);
-  EXPECT_GT(a.second, a.first);
-  const Shares b = Split(fast, slow);
-  EXPECT_GT(b.first, b.second);
+  ExpectTakesMore(fast, RobotPace{});
 }
 
 TEST(SplitTest, TheRobotWithTheBetterDetectorTakesMoreOfTheLocations) {
-  RobotPace sharp, poor;
+  RobotPace poor;
   poor.detector.detection = 0.3;
   poor.detector.false_alarm = 0.01;
-  const Shares a = Split(poor, sharp);
-  EXPECT_GT(a.second, a.first);
-  const Shares b = Split(sharp, poor);
-  EXPECT_GT(b.first, b.second);
+  ExpectTakesMore(RobotPace{}, poor);
 }
 
 TEST(SplitTest, EqualDetectorsSplitAsTheRequestsOwnWhateverTheirModel) {
